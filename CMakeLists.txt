@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(vplpool VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Where the third-party test scenes live (read-only, never copied into the repo).
+set(VPLPOOL_SCENES "${CMAKE_SOURCE_DIR}/../shared/scenes" CACHE PATH "Third-party test scenes")
+
+find_package(glm CONFIG REQUIRED)
+find_package(draco CONFIG REQUIRED)
+find_package(yaml-cpp CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+add_compile_options(-Wall -Wextra)
+
+add_subdirectory(pipeline)
+add_subdirectory(io)
+add_subdirectory(gpu)
+add_subdirectory(cli)
+
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest CONFIG REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,24 @@
+#pragma once
+// glTF 2.0 (.gltf, .glb) with KHR_draco_mesh_compression into the scene model.
+// Every structural problem is an InputError naming the file and the JSON path
+// (e.g. "meshes[2].primitives[0].indices"); declared sizes are checked against
+// the data before anything is allocated. Nothing here throws anything else.
+#include "pipeline/scene.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace vpl {
+
+// Loads a file; its extension (.gltf or .glb, or the GLB magic) picks the parser.
+Scene loadGltfFile(const std::string& path);
+
+// Loads GLB bytes held in memory; `name` is used in messages and as sourcePath.
+Scene loadGlbFromMemory(const std::vector<std::uint8_t>& glb, const std::string& name);
+
+// Human-readable summary for `vplpool inspect`: nodes, meshes, triangles,
+// materials, textures, lights, cameras, animations, extensions, bounds.
+std::string describeScene(const Scene& scene);
+
+}  // namespace vpl

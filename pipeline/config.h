@@ -1,0 +1,95 @@
+#pragma once
+// What a render is asked to do: the parsed YAML config plus command-line
+// overrides. io/config_yaml.cpp fills it; it holds no YAML types.
+#include "pipeline/error.h"
+#include "pipeline/keyframes.h"
+#include "pipeline/scene.h"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace vpl {
+
+enum class RenderMode { Direct, Rsm, Pooled, AllSm };
+enum class Backend { Auto, Egl, OSMesa };
+enum class ToneMap { Aces, Reinhard, Clamp };
+
+const char* toString(RenderMode m);
+const char* toString(Backend b);
+const char* toString(ToneMap t);
+// Parse the names above ("direct", "rsm", "pooled", "allsm"; "auto", "egl",
+// "osmesa"; "aces", "reinhard", "clamp"). Return false on an unknown name.
+bool parseRenderMode(const std::string& s, RenderMode& out);
+bool parseBackend(const std::string& s, Backend& out);
+bool parseToneMap(const std::string& s, ToneMap& out);
+
+struct CameraSpec {
+    enum class Kind { Auto, Gltf, LookAt };
+    Kind kind = Kind::Auto;  // Auto: the glTF's first camera if any, else framing the bounds
+    std::string gltfName;    // Kind::Gltf
+    glm::vec3 position{0.f}, target{0.f, 0.f, -1.f}, up{0.f, 1.f, 0.f};  // Kind::LookAt
+    float yfovRad = 0.8f;
+    std::optional<float> znear, zfar;
+    SourceLoc where;
+};
+
+// Keyframed light properties; each track may be empty (then the static value holds).
+struct LightPath {
+    Track<glm::vec3> position, target, direction, color;
+    Track<float> intensity;
+};
+
+// A light in the config: either an override of a glTF light (gltfName set) or
+// a new light (type set). Unset fields keep the glTF's (or the defaults').
+struct LightSpec {
+    std::string name;      // for new lights; for overrides, the glTF light's name
+    bool overridesGltf = false;
+    std::optional<LightType> type;
+    std::optional<glm::vec3> position, target, direction, color;
+    std::optional<float> intensity, range, innerConeRad, outerConeRad;
+    LightPath path;
+    SourceLoc where;
+};
+
+struct FrameRange {
+    int start = 0;
+    int end = 0;      // inclusive
+    float fps = 24.f;
+    int count() const { return end - start + 1; }
+    float timeSec(int frame) const { return float(frame) / fps; }
+};
+
+struct RenderSettings {
+    RenderMode mode = RenderMode::Direct;
+    Backend backend = Backend::Auto;
+    float exposureEv = 0.f;       // image = radiance * 2^exposureEv before tone mapping
+    ToneMap toneMap = ToneMap::Aces;
+    int shadowMapSize = 1024;     // per light (cube faces for point lights)
+    float shadowFilterRadius = 1.5f;  // PCF radius in shadow-map texels
+    glm::vec3 background{0.f};    // linear radiance behind the scene
+    std::uint64_t seed = 0;
+};
+
+struct OutputSettings {
+    std::string folder = "out";
+    std::string pattern = "frame_%04d";  // printf pattern taking the frame index
+    bool png = true;
+    bool exr = false;
+};
+
+struct Config {
+    std::string sourcePath;   // the YAML file, empty when built from the command line alone
+    std::string scenePath;    // resolved against the config's folder, or "generated:NAME"
+    SourceLoc sceneWhere;
+    CameraSpec camera;
+    bool gltfLights = true;   // keep the glTF's lights that are not overridden
+    std::vector<LightSpec> lights;
+    FrameRange frames;
+    int width = 256, height = 256;
+    RenderSettings render;
+    OutputSettings output;
+};
+
+}  // namespace vpl

@@ -1,0 +1,44 @@
+#pragma once
+// One frame, fully resolved: where the camera is and what every light does at
+// this frame's time. The renderer needs nothing else from the config.
+#include "pipeline/config.h"
+#include "pipeline/scene.h"
+
+#include <vector>
+
+namespace vpl {
+
+struct FrameLight {
+    std::string name;
+    LightType type = LightType::Point;
+    glm::vec3 position{0.f};      // world; unused for directional
+    glm::vec3 direction{0.f, 0.f, -1.f};  // world, unit: where the light points (spot, directional)
+    glm::vec3 color{1.f};
+    float intensity = 0.f;        // cd or lx
+    float range = 0.f;            // 0 = infinite
+    float innerConeRad = 0.f, outerConeRad = 0.7853981633974483f;
+};
+
+struct FrameCamera {
+    glm::mat4 viewFromWorld{1.f};
+    glm::mat4 clipFromView{1.f};
+    glm::vec3 position{0.f};
+    float znear = 0.01f, zfar = 100.f;  // finite planes used for the depth buffer
+};
+
+struct FrameSetup {
+    int frame = 0;
+    float timeSec = 0.f;
+    FrameCamera camera;
+    std::vector<FrameLight> lights;
+};
+
+// Resolves camera and lights for a frame. Throws InputError (with the config's
+// location) when the config names a glTF camera or light the scene lacks.
+FrameSetup resolveFrame(const Scene& scene, const Config& config, int frame);
+
+// Checks the config against the scene once before rendering (names exist,
+// overrides make sense) so that errors come before any output is written.
+void validateConfigAgainstScene(const Scene& scene, const Config& config);
+
+}  // namespace vpl

@@ -1,0 +1,37 @@
+#pragma once
+// Keyframed tracks: exact at keys, continuous, clamped outside the keyed range.
+#include "pipeline/scene.h"
+
+#include <vector>
+
+namespace vpl {
+
+// One property over time. Keys must be sorted by time (duplicates allowed: the
+// later key wins from that time on, which makes a jump).
+template <class T>
+struct Track {
+    Interpolation interpolation = Interpolation::Linear;
+    std::vector<float> timesSec;
+    std::vector<T> values;
+
+    bool empty() const { return timesSec.empty(); }
+    // Value at timeSec. Requires !empty().
+    T eval(float timeSec) const;
+};
+
+extern template struct Track<float>;
+extern template struct Track<glm::vec3>;
+
+// Evaluates a glTF animation sampler at timeSec (clamped). Rotations use
+// normalized slerp / normalized cubic spline as the glTF spec says.
+glm::vec4 evalSampler(const AnimationSampler& sampler, float timeSec, bool isRotation);
+
+// World transform of a node at timeSec, with every animation's channels applied
+// to the node and its ancestors (animations drive lights and cameras; geometry
+// is baked at rest pose).
+glm::mat4 worldFromNode(const Scene& scene, int node, float timeSec);
+
+// Local transform of a node from its TRS or matrix, ignoring animation.
+glm::mat4 localFromNodeRest(const Node& node);
+
+}  // namespace vpl

@@ -1,0 +1,23 @@
+# Every tests/<area>/*_test.cpp is one GoogleTest executable. The folder gives
+# the label: pipeline -> unit, io -> io, gpu -> gpu, cli -> cli. Tests find the
+# shared scenes through VPLPOOL_SCENES and skip with a message where it is absent.
+include(GoogleTest)
+
+function(vplpool_add_tests area label)
+  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_test.cpp)
+  foreach(src ${tests})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    gtest_discover_tests(${name}
+      PROPERTIES LABELS ${label}
+                 ENVIRONMENT "VPLPOOL_SCENES=${VPLPOOL_SCENES};VPLPOOL_BIN=${CMAKE_BINARY_DIR}/vplpool;VPLPOOL_SOURCE=${CMAKE_SOURCE_DIR}"
+      DISCOVERY_TIMEOUT 60)
+  endforeach()
+endfunction()
+
+vplpool_add_tests(pipeline unit vplpool_pipeline)
+vplpool_add_tests(io io vplpool_io vplpool_pipeline)
+vplpool_add_tests(gpu gpu vplpool_gpu vplpool_io vplpool_pipeline)
+vplpool_add_tests(cli cli vplpool_pipeline)

@@ -1,0 +1,34 @@
+#pragma once
+// Small helpers shared by the test executables.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+namespace vpltest {
+
+// The shared third-party scenes folder (VPLPOOL_SCENES), or "" when absent.
+inline std::string scenesDir() {
+    const char* env = std::getenv("VPLPOOL_SCENES");
+    std::string dir = env ? env : "../shared/scenes";
+    return std::filesystem::is_directory(dir) ? dir : std::string();
+}
+
+// A fresh empty folder under the system temp dir, unique per test.
+inline std::filesystem::path freshTempDir(const std::string& tag) {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = tag + "_" + (info ? std::string(info->test_suite_name()) + "_" + info->name() : "x");
+    auto dir = std::filesystem::temp_directory_path() / "vplpool_tests" / name;
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+}  // namespace vpltest
+
+// Skips the current test with a clear message when the shared scenes are absent.
+#define VPL_REQUIRE_SCENES(var)                                                        \
+    std::string var = vpltest::scenesDir();                                            \
+    if (var.empty()) GTEST_SKIP() << "shared scenes not found: set VPLPOOL_SCENES to " \
+                                     "the folder of third-party test scenes (../shared/scenes)"
