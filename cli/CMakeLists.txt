@@ -1,4 +1,14 @@
-add_executable(vplpool ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/commands.cpp)
+# The configs shipped in configs/ are embedded, so `vplpool render` works from any folder.
+file(GLOB CONFIG_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/configs/*.yaml)
+set(CONFIGS_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_configs.cpp)
+add_custom_command(
+  OUTPUT ${CONFIGS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CONFIGS_CPP} -DDIR=${CMAKE_SOURCE_DIR}/configs
+          -DGLOB=*.yaml -DSYMBOL=kEmbeddedConfigs -P ${CMAKE_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  DEPENDS ${CONFIG_FILES} ${CMAKE_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  COMMENT "Embedding configs" VERBATIM)
+
+add_executable(vplpool main.cpp commands.cpp render_command.cpp ${CONFIGS_CPP})
 target_link_libraries(vplpool PRIVATE vplpool_gpu vplpool_io vplpool_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(vplpool PRIVATE
   VPLPOOL_VERSION="${PROJECT_VERSION}" VPLPOOL_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

@@ -1,0 +1,56 @@
+#include "cli/commands.h"
+
+#include "gpu/context.h"
+#include "io/atomic_file.h"
+#include "io/config_yaml.h"
+#include "io/gltf_loader.h"
+#include "io/scene_gen.h"
+#include "io/scene_source.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <string_view>
+#include <utility>
+
+namespace vpl {
+extern const std::pair<std::string_view, std::string_view> kEmbeddedConfigs[];
+extern const int kEmbeddedConfigsCount;
+}  // namespace vpl
+
+namespace vpl::cli {
+
+Config embeddedDefaultConfig() {
+    for (int i = 0; i < kEmbeddedConfigsCount; ++i) {
+        if (kEmbeddedConfigs[i].first == "default.yaml") {
+            // Paths in it resolve as if configs/default.yaml were read from the
+            // current folder: its output lands in ./out/default.
+            const auto base = std::filesystem::current_path() / "configs";
+            return parseConfigText(std::string(kEmbeddedConfigs[i].second), "configs/default.yaml (embedded)",
+                                   base.string());
+        }
+    }
+    throw RuntimeFailure("this binary was built without configs/default.yaml");
+}
+
+int printVersion() {
+    std::printf("vplpool %s (%s build)\n", VPLPOOL_VERSION, VPLPOOL_BUILD_TYPE);
+    for (const auto& line : gpu::probeBackends()) std::printf("  %s\n", line.c_str());
+    return 0;
+}
+
+int runInspect(const std::string& scenePath) {
+    const Scene scene = loadScene(scenePath);
+    std::fputs(describeScene(scene).c_str(), stdout);
+    return 0;
+}
+
+int runGenerate(const std::string& name, const std::string& outPath) {
+    const auto glb = generateSceneGlb(name);
+    const auto parent = std::filesystem::path(outPath).parent_path();
+    if (!parent.empty()) ensureWritableFolder(parent.string());
+    writeFileAtomic(outPath, glb);
+    std::printf("wrote %s (%zu bytes)\n", outPath.c_str(), glb.size());
+    return 0;
+}
+
+}  // namespace vpl::cli

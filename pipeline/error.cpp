@@ -3,12 +3,12 @@
 namespace vpl {
 
 std::string SourceLoc::str() const {
-    std::string s = file.empty() ? std::string("<input>") : file;
+    std::string s(file.empty() ? "<input>" : file);
     if (line > 0) {
-        s += ":" + std::to_string(line);
-        if (column > 0) s += ":" + std::to_string(column);
+        s.append(":").append(std::to_string(line));
+        if (column > 0) s.append(":").append(std::to_string(column));
     }
-    if (!jsonPath.empty()) s += ": " + jsonPath;
+    if (!jsonPath.empty()) s.append(": ").append(jsonPath);
     return s;
 }
 

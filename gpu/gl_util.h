@@ -1,0 +1,74 @@
+#pragma once
+// Small RAII wrappers and helpers over GL objects. Requires a current context.
+#include <glad/gl.h>
+#include <glm/glm.hpp>
+
+#include <string>
+#include <utility>
+
+namespace vpl::gpu {
+
+// One GL name with its deleter; movable, not copyable.
+template <void (*Delete)(GLuint)>
+class GlName {
+public:
+    GlName() = default;
+    explicit GlName(GLuint id) : id_(id) {}
+    GlName(GlName&& o) noexcept : id_(std::exchange(o.id_, 0)) {}
+    GlName& operator=(GlName&& o) noexcept {
+        if (this != &o) { reset(); id_ = std::exchange(o.id_, 0); }
+        return *this;
+    }
+    ~GlName() { reset(); }
+    void reset() { if (id_) Delete(id_); id_ = 0; }
+    GLuint get() const { return id_; }
+    explicit operator bool() const { return id_ != 0; }
+
+private:
+    GLuint id_ = 0;
+};
+
+void deleteTexture(GLuint id);
+void deleteBuffer(GLuint id);
+void deleteFramebuffer(GLuint id);
+void deleteVertexArray(GLuint id);
+void deleteProgram(GLuint id);
+void deleteQuery(GLuint id);
+
+using Texture = GlName<deleteTexture>;
+using Buffer = GlName<deleteBuffer>;
+using Framebuffer = GlName<deleteFramebuffer>;
+using VertexArray = GlName<deleteVertexArray>;
+using ProgramName = GlName<deleteProgram>;
+using Query = GlName<deleteQuery>;
+
+Texture makeTexture(GLenum target);
+
+// A linked program built from embedded shader files (gpu/shaders/NAME), with
+// `#include "file.glsl"` resolved. Throws RuntimeFailure with the compile log.
+class Program {
+public:
+    Program() = default;
+    Program(const std::string& vertexFile, const std::string& fragmentFile);
+    void use() const { glUseProgram(id_.get()); }
+    GLint loc(const char* name) const { return glGetUniformLocation(id_.get(), name); }
+    void set(const char* name, int v) const { glProgramUniform1i(id_.get(), loc(name), v); }
+    void set(const char* name, float v) const { glProgramUniform1f(id_.get(), loc(name), v); }
+    void set(const char* name, const glm::vec2& v) const { glProgramUniform2fv(id_.get(), loc(name), 1, &v.x); }
+    void set(const char* name, const glm::vec3& v) const { glProgramUniform3fv(id_.get(), loc(name), 1, &v.x); }
+    void set(const char* name, const glm::vec4& v) const { glProgramUniform4fv(id_.get(), loc(name), 1, &v.x); }
+    void set(const char* name, const glm::mat3& m) const {
+        glProgramUniformMatrix3fv(id_.get(), loc(name), 1, GL_FALSE, &m[0][0]);
+    }
+    void set(const char* name, const glm::mat4& m) const {
+        glProgramUniformMatrix4fv(id_.get(), loc(name), 1, GL_FALSE, &m[0][0]);
+    }
+
+private:
+    ProgramName id_;
+};
+
+// The text of an embedded shader file with includes expanded.
+std::string shaderSource(const std::string& file);
+
+}  // namespace vpl::gpu

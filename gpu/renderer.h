@@ -1,0 +1,45 @@
+#pragma once
+// The deferred renderer: shadow maps, G-buffer, direct light, resolve with
+// exposure and tone mapping, read-back. Needs a current GlContext.
+#include "pipeline/config.h"
+#include "pipeline/frame.h"
+#include "pipeline/scene.h"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace vpl::gpu {
+
+struct RenderedFrame {
+    int width = 0, height = 0;
+    std::vector<float> linearRgb;             // scene-linear radiance, top row first
+    std::vector<std::uint8_t> displayRgba8;   // tone-mapped sRGB, top row first
+    std::vector<std::pair<std::string, double>> passMs;  // GPU time per pass
+    double frameMs = 0;                        // wall time, submission to read-back
+};
+
+class Renderer {
+public:
+    // Uploads the scene. Throws RuntimeFailure on GL errors (shader compile,
+    // incomplete framebuffer, out of memory) and InputError for a mode this
+    // renderer does not support.
+    Renderer(const Scene& scene, const RenderSettings& settings, int width, int height);
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+
+    RenderedFrame render(const FrameSetup& frame);
+
+    // Pass names in the order RenderedFrame::passMs reports them.
+    static std::vector<std::string> passNames();
+
+    struct Impl;
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vpl::gpu

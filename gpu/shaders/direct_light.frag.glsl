@@ -1,0 +1,100 @@
+#include "common.glsl"
+// Adds one punctual light's reflected radiance (Lambertian, glTF units:
+// candela for point/spot, lux for directional) with filtered shadows.
+in vec2 vUv;
+out vec4 outRadiance;
+
+uniform sampler2D uGPosition;
+uniform sampler2D uGNormal;
+uniform sampler2D uGAlbedo;
+
+uniform int uLightType;
+uniform vec3 uLightPos;
+uniform vec3 uLightDir;        // unit, where the light points
+uniform vec3 uLightRadiantColor;  // colour * intensity
+uniform float uLightRange;     // 0 = infinite
+uniform float uSpotScale;      // glTF cone falloff: clamp(cd * scale + offset)^2
+uniform float uSpotOffset;
+
+uniform int uShadowKind;
+uniform sampler2DShadow uShadow2D;
+uniform mat4 uShadowClipFromWorld;
+uniform samplerCube uShadowCube;
+uniform float uShadowTexelAtUnitDist;  // world size of a texel one unit from the light (ortho: absolute)
+uniform int uShadowOrtho;
+uniform float uFilterRadius;  // texels
+
+// A fixed Poisson disc; deterministic so identical configs give identical images.
+const vec2 POISSON[12] = vec2[](vec2(-0.326, -0.406), vec2(-0.840, -0.074), vec2(-0.696, 0.457),
+    vec2(-0.203, 0.621), vec2(0.962, -0.195), vec2(0.473, -0.480), vec2(0.519, 0.767),
+    vec2(0.185, -0.893), vec2(0.507, 0.064), vec2(0.896, 0.412), vec2(-0.322, -0.933),
+    vec2(-0.792, -0.598));
+
+float visibility(vec3 p, vec3 n, vec3 toLight, float dist) {
+    if (uShadowKind == SHADOW_NONE) return 1.0;
+    float texel = uShadowOrtho != 0 ? uShadowTexelAtUnitDist : uShadowTexelAtUnitDist * dist;
+    // Normal offset against acne, larger at grazing angles.
+    float cosTheta = clamp(dot(n, toLight), 0.0, 1.0);
+    vec3 q = p + n * texel * (1.0 + 1.5 * sqrt(1.0 - cosTheta * cosTheta)) + toLight * texel * 0.5;
+    if (uShadowKind == SHADOW_2D) {
+        vec4 c = uShadowClipFromWorld * vec4(q, 1.0);
+        vec3 ndc = c.xyz / c.w;
+        vec3 tc = ndc * 0.5 + 0.5;
+        if (c.w <= 0.0 || any(lessThan(tc.xy, vec2(0.0))) || any(greaterThan(tc.xy, vec2(1.0)))) return 1.0;
+        vec2 texelUv = 1.0 / vec2(textureSize(uShadow2D, 0));
+        float sum = 0.0;
+        for (int i = 0; i < 12; ++i)
+            sum += texture(uShadow2D, vec3(tc.xy + POISSON[i] * uFilterRadius * texelUv, tc.z));
+        return sum / 12.0;
+    }
+    // Cube: compare distances along jittered directions around the light-to-point ray.
+    vec3 fromLight = q - uLightPos;
+    float d = length(fromLight);
+    vec3 w = fromLight / d;
+    vec3 a = abs(w.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0);
+    vec3 u = normalize(cross(w, a));
+    vec3 v = cross(w, u);
+    float spread = uFilterRadius * uShadowTexelAtUnitDist;
+    float sum = 0.0;
+    for (int i = 0; i < 12; ++i) {
+        vec3 dir = w + (u * POISSON[i].x + v * POISSON[i].y) * spread;
+        sum += d <= texture(uShadowCube, dir).r ? 1.0 : 0.0;
+    }
+    return sum / 12.0;
+}
+
+void main() {
+    vec4 pos = texture(uGPosition, vUv);
+    if (pos.w == 0.0) discard;
+    vec3 albedo = texture(uGAlbedo, vUv).rgb;
+    vec3 n = texture(uGNormal, vUv).xyz;
+    vec3 p = pos.xyz;
+
+    vec3 toLight;
+    float dist;
+    float atten;
+    if (uLightType == LIGHT_DIRECTIONAL) {
+        toLight = -uLightDir;
+        dist = 1.0;
+        atten = 1.0;
+    } else {
+        vec3 l = uLightPos - p;
+        dist = max(length(l), 1e-6);
+        toLight = l / dist;
+        atten = 1.0 / (dist * dist);
+        if (uLightRange > 0.0) {
+            float r = dist / uLightRange;
+            atten *= clamp(1.0 - r * r * r * r, 0.0, 1.0);
+        }
+        if (uLightType == LIGHT_SPOT) {
+            float cd = dot(uLightDir, -toLight);
+            float s = clamp(cd * uSpotScale + uSpotOffset, 0.0, 1.0);
+            atten *= s * s;
+        }
+    }
+    float cosTheta = dot(n, toLight);
+    if (cosTheta <= 0.0 || atten <= 0.0) discard;
+    float vis = visibility(p, n, toLight, dist);
+    vec3 irradiance = uLightRadiantColor * (cosTheta * atten * vis);
+    outRadiance = vec4(finiteOrZero(albedo / PI * irradiance), 0.0);
+}

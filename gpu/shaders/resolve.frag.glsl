@@ -1,0 +1,37 @@
+#include "common.glsl"
+// Final image: reflected light + emission, background where there is no
+// geometry; writes linear radiance (for EXR) and the tone-mapped sRGB image.
+in vec2 vUv;
+layout(location = 0) out vec4 outLinear;
+layout(location = 1) out vec4 outDisplay;
+
+uniform sampler2D uReflected;
+uniform sampler2D uGPosition;
+uniform sampler2D uGEmission;
+uniform vec3 uBackground;
+uniform float uExposure;   // 2^EV
+uniform int uToneMap;      // 0 ACES (fitted), 1 Reinhard, 2 clamp
+
+vec3 acesFitted(vec3 x) {
+    // Narkowicz 2015 fit of the ACES RRT+ODT.
+    return clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0);
+}
+
+vec3 srgbEncode(vec3 c) {
+    c = clamp(c, 0.0, 1.0);
+    return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
+}
+
+void main() {
+    vec3 radiance;
+    if (texture(uGPosition, vUv).w == 0.0) {
+        radiance = uBackground;
+    } else {
+        radiance = texture(uReflected, vUv).rgb + texture(uGEmission, vUv).rgb;
+    }
+    radiance = finiteOrZero(radiance);
+    outLinear = vec4(radiance, 1.0);
+    vec3 x = radiance * uExposure;
+    vec3 mapped = uToneMap == 0 ? acesFitted(x) : (uToneMap == 1 ? x / (1.0 + x) : clamp(x, 0.0, 1.0));
+    outDisplay = vec4(srgbEncode(mapped), 1.0);
+}

@@ -1,0 +1,198 @@
+#include "io/image_io.h"
+
+#include "io/atomic_file.h"
+#include "pipeline/error.h"
+
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#define STBI_WRITE_NO_STDIO
+#include <stb/stb_image_write.h>
+#include <stb/stb_image.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+namespace vpl {
+
+namespace {
+
+void append(std::vector<std::uint8_t>& out, const void* p, size_t n) {
+    const auto* b = static_cast<const std::uint8_t*>(p);
+    out.insert(out.end(), b, b + n);
+}
+template <class T>
+void appendLe(std::vector<std::uint8_t>& out, T v) {
+    append(out, &v, sizeof v);  // x86-64 and aarch64 are little-endian, as EXR is
+}
+void appendAttr(std::vector<std::uint8_t>& out, const char* name, const char* type, const std::vector<std::uint8_t>& value) {
+    append(out, name, std::strlen(name) + 1);
+    append(out, type, std::strlen(type) + 1);
+    appendLe<std::int32_t>(out, std::int32_t(value.size()));
+    append(out, value.data(), value.size());
+}
+
+float halfToFloat(std::uint16_t h) {
+    const int sign = h >> 15, exp = (h >> 10) & 31, mant = h & 1023;
+    float v;
+    if (exp == 0) v = std::ldexp(float(mant), -24);
+    else if (exp == 31) v = mant ? NAN : INFINITY;
+    else v = std::ldexp(float(mant | 1024), exp - 25);
+    return sign ? -v : v;
+}
+
+std::vector<std::uint8_t> readAll(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(SourceLoc{path}, "cannot open image file");
+    return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), {});
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encodePng(const ImageRgba8& image) {
+    std::vector<std::uint8_t> out;
+    auto sink = [](void* ctx, void* data, int size) {
+        auto* v = static_cast<std::vector<std::uint8_t>*>(ctx);
+        v->insert(v->end(), static_cast<std::uint8_t*>(data), static_cast<std::uint8_t*>(data) + size);
+    };
+    if (!stbi_write_png_to_func(sink, &out, image.width, image.height, 4, image.rgba.data(), image.width * 4))
+        throw RuntimeFailure("PNG encoding failed");
+    return out;
+}
+
+std::vector<std::uint8_t> encodeExr(const ImageRgbF& image) {
+    const int w = image.width, h = image.height;
+    std::vector<std::uint8_t> out;
+    const std::uint8_t magic[4] = {0x76, 0x2f, 0x31, 0x01};
+    append(out, magic, 4);
+    appendLe<std::uint32_t>(out, 2);  // version 2, single-part scanline
+
+    std::vector<std::uint8_t> chlist;
+    for (const char* ch : {"B", "G", "R"}) {  // channels in alphabetical order
+        append(chlist, ch, 2);
+        appendLe<std::int32_t>(chlist, 2);  // FLOAT
+        appendLe<std::uint32_t>(chlist, 0);  // pLinear + reserved
+        appendLe<std::int32_t>(chlist, 1);
+        appendLe<std::int32_t>(chlist, 1);
+    }
+    chlist.push_back(0);
+    appendAttr(out, "channels", "chlist", chlist);
+    appendAttr(out, "compression", "compression", {0});
+    std::vector<std::uint8_t> box;
+    for (std::int32_t v : {0, 0, w - 1, h - 1}) appendLe(box, v);
+    appendAttr(out, "dataWindow", "box2i", box);
+    appendAttr(out, "displayWindow", "box2i", box);
+    appendAttr(out, "lineOrder", "lineOrder", {0});
+    std::vector<std::uint8_t> one;
+    appendLe(one, 1.0f);
+    appendAttr(out, "pixelAspectRatio", "float", one);
+    std::vector<std::uint8_t> center;
+    appendLe(center, 0.0f);
+    appendLe(center, 0.0f);
+    appendAttr(out, "screenWindowCenter", "v2f", center);
+    appendAttr(out, "screenWindowWidth", "float", one);
+    out.push_back(0);
+
+    const size_t lineBytes = size_t(w) * 3 * 4;
+    std::uint64_t offset = out.size() + size_t(h) * 8;
+    for (int y = 0; y < h; ++y) {
+        appendLe<std::uint64_t>(out, offset);
+        offset += 8 + lineBytes;
+    }
+    for (int y = 0; y < h; ++y) {
+        appendLe<std::int32_t>(out, y);
+        appendLe<std::int32_t>(out, std::int32_t(lineBytes));
+        for (int c : {2, 1, 0})
+            for (int x = 0; x < w; ++x) appendLe<float>(out, image.rgb[(size_t(y) * w + x) * 3 + c]);
+    }
+    return out;
+}
+
+void writePng(const std::string& path, const ImageRgba8& image) { writeFileAtomic(path, encodePng(image)); }
+void writeExr(const std::string& path, const ImageRgbF& image) { writeFileAtomic(path, encodeExr(image)); }
+
+ImageRgba8 readPng(const std::string& path) {
+    const auto bytes = readAll(path);
+    int w = 0, h = 0, n = 0;
+    stbi_uc* data = stbi_load_from_memory(bytes.data(), int(bytes.size()), &w, &h, &n, 4);
+    if (!data) throw InputError(SourceLoc{path}, std::string("not a readable PNG: ") + stbi_failure_reason());
+    ImageRgba8 img{w, h, std::vector<std::uint8_t>(data, data + size_t(w) * h * 4)};
+    stbi_image_free(data);
+    return img;
+}
+
+ImageRgbF readExr(const std::string& path) {
+    const auto bytes = readAll(path);
+    size_t pos = 0;
+    auto need = [&](size_t n) {
+        if (pos + n > bytes.size()) throw InputError(SourceLoc{path}, "truncated EXR file");
+    };
+    auto readI32 = [&]() { need(4); std::int32_t v; std::memcpy(&v, &bytes[pos], 4); pos += 4; return v; };
+    auto readStr = [&]() {
+        std::string s;
+        while (true) { need(1); char c = char(bytes[pos++]); if (!c) break; s += c; if (s.size() > 255) throw InputError(SourceLoc{path}, "bad EXR header"); }
+        return s;
+    };
+    need(8);
+    if (bytes[0] != 0x76 || bytes[1] != 0x2f || bytes[2] != 0x31 || bytes[3] != 0x01)
+        throw InputError(SourceLoc{path}, "not an OpenEXR file (bad magic number)");
+    pos = 4;
+    if ((readI32() & 0xff) != 2) throw InputError(SourceLoc{path}, "unsupported EXR version");
+    struct Channel { std::string name; int type; };
+    std::vector<Channel> channels;
+    int compression = -1;
+    std::int32_t box[4] = {0, 0, -1, -1};
+    while (true) {
+        std::string name = readStr();
+        if (name.empty()) break;
+        std::string type = readStr();
+        const std::int32_t size = readI32();
+        if (size < 0) throw InputError(SourceLoc{path}, "bad EXR attribute size");
+        need(size_t(size));
+        const size_t end = pos + size_t(size);
+        if (name == "channels") {
+            while (pos < end && bytes[pos] != 0) {
+                Channel c{readStr(), readI32()};
+                pos += 12;
+                channels.push_back(c);
+            }
+        } else if (name == "compression") {
+            compression = bytes[pos];
+        } else if (name == "dataWindow") {
+            for (auto& b : box) b = readI32();
+        }
+        pos = end;
+    }
+    if (compression != 0) throw InputError(SourceLoc{path}, "only uncompressed EXR files are read here");
+    const int w = box[2] - box[0] + 1, h = box[3] - box[1] + 1;
+    if (w <= 0 || h <= 0 || w > 65536 || h > 65536) throw InputError(SourceLoc{path}, "bad EXR data window");
+    ImageRgbF img{w, h, std::vector<float>(size_t(w) * h * 3, 0.f)};
+    size_t lineBytes = 0;
+    for (const auto& c : channels) lineBytes += size_t(w) * (c.type == 1 ? 2 : 4);
+    pos += size_t(h) * 8;  // offset table: lines are stored in order
+    for (int y = 0; y < h; ++y) {
+        const int ly = readI32() - box[1];
+        const std::int32_t size = readI32();
+        if (ly < 0 || ly >= h || size_t(size) != lineBytes) throw InputError(SourceLoc{path}, "bad EXR scanline");
+        need(lineBytes);
+        for (const auto& c : channels) {
+            const int target = c.name == "R" ? 0 : c.name == "G" ? 1 : c.name == "B" ? 2 : -1;
+            for (int x = 0; x < w; ++x) {
+                float v;
+                if (c.type == 1) {
+                    std::uint16_t hv;
+                    std::memcpy(&hv, &bytes[pos], 2);
+                    v = halfToFloat(hv);
+                    pos += 2;
+                } else {
+                    std::memcpy(&v, &bytes[pos], 4);
+                    pos += 4;
+                }
+                if (target >= 0) img.rgb[(size_t(ly) * w + x) * 3 + target] = v;
+            }
+        }
+    }
+    return img;
+}
+
+}  // namespace vpl

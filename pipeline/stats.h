@@ -1,0 +1,34 @@
+#pragma once
+// Per-frame statistics and their two file forms (CSV and JSON Lines). The
+// column set is fixed for a run: the base columns below, then one
+// `ms_<pass>` column per render pass in the order the renderer reports them.
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace vpl {
+
+struct FrameStats {
+    int frame = 0;
+    double timeSec = 0;
+    std::string mode;
+    // VPL pool (zero in direct mode).
+    int poolSize = 0;
+    int vplAdded = 0;
+    int vplRemovedOccluded = 0;
+    int vplRemovedAged = 0;
+    int shadowMapsRendered = 0;
+    int unpooledVpls = 0;
+    double frameMs = 0;  // wall time of the frame's rendering and read-back
+    // GPU time per pass (timer queries), in milliseconds.
+    std::vector<std::pair<std::string, double>> passMs;
+};
+
+// "frame,time_s,mode,...,frame_ms,ms_gbuffer,..." for the given pass names.
+std::string statsCsvHeader(const std::vector<std::string>& passNames);
+// One CSV row (no newline); numbers with enough digits to round-trip what matters.
+std::string statsCsvRow(const FrameStats& s);
+// One JSON object (no newline) with the same fields.
+std::string statsJsonLine(const FrameStats& s);
+
+}  // namespace vpl
