@@ -500,6 +500,16 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, int width
 
 Renderer::~Renderer() = default;
 
+std::vector<float> Renderer::readWorldPositions() const {
+    const int w = impl_->width, h = impl_->height;
+    std::vector<float> raw(size_t(w) * h * 4), out(raw.size());
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glGetTextureImage(impl_->gPosition.get(), 0, GL_RGBA, GL_FLOAT, GLsizei(raw.size() * sizeof(float)), raw.data());
+    for (int y = 0; y < h; ++y)
+        std::copy_n(&raw[size_t(h - 1 - y) * w * 4], size_t(w) * 4, &out[size_t(y) * w * 4]);
+    return out;
+}
+
 RenderedFrame Renderer::render(const FrameSetup& frame) { return impl_->render(frame); }
 
 std::vector<std::string> Renderer::passNames() { return {kPassNames, kPassNames + kPassCount}; }

@@ -33,6 +33,10 @@ public:
 
     RenderedFrame render(const FrameSetup& frame);
 
+    // World position (xyz) and coverage (w: 1 where geometry) of every pixel of
+    // the last rendered frame, top row first: lets tests relate pixels to the scene.
+    std::vector<float> readWorldPositions() const;
+
     // Pass names in the order RenderedFrame::passMs reports them.
     static std::vector<std::string> passNames();
 
