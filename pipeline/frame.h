@@ -24,6 +24,8 @@ struct FrameCamera {
     glm::mat4 clipFromView{1.f};
     glm::vec3 position{0.f};
     float znear = 0.01f, zfar = 100.f;  // finite planes used for the depth buffer
+    bool perspective = true;  // false: orthographic glTF camera
+    float yfovRad = 0.8f;     // vertical field of view (perspective only, 0 for orthographic)
 };
 
 struct FrameSetup {
@@ -33,8 +35,11 @@ struct FrameSetup {
     std::vector<FrameLight> lights;
 };
 
-// Resolves camera and lights for a frame. Throws InputError (with the config's
-// location) when the config names a glTF camera or light the scene lacks.
+// Resolves camera and lights for a frame at time frame / fps. Throws InputError
+// (with the config's location) when the config names a glTF camera or light the
+// scene lacks, overrides a glTF light twice, adds a light without a type, aims a
+// light at its own position, or leaves a spot's cone invalid. When no light
+// remains, an automatic spot light ("auto_key") lights the bounds (docs/config.md).
 FrameSetup resolveFrame(const Scene& scene, const Config& config, int frame);
 
 // Checks the config against the scene once before rendering (names exist,

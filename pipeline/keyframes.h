@@ -7,7 +7,12 @@
 namespace vpl {
 
 // One property over time. Keys must be sorted by time (duplicates allowed: the
-// later key wins from that time on, which makes a jump).
+// later key wins from that time on, which makes a jump). Step, Linear and
+// CatmullRom take one value per key; CatmullRom is the time-aware cardinal form
+// with tangents (p[i+1]-p[i-1])/(t[i+1]-t[i-1]), one-sided at the ends and next
+// to a jump. CubicSpline takes glTF triplets (in-tangent, value, out-tangent)
+// per key, tangents per second; with only one value per key it falls back to
+// CatmullRom. Non-finite times clamp to the nearer end.
 template <class T>
 struct Track {
     Interpolation interpolation = Interpolation::Linear;
@@ -21,6 +26,7 @@ struct Track {
 
 extern template struct Track<float>;
 extern template struct Track<glm::vec3>;
+extern template struct Track<glm::vec4>;  // component-wise; used for glTF samplers
 
 // Evaluates a glTF animation sampler at timeSec (clamped). Rotations use
 // normalized slerp / normalized cubic spline as the glTF spec says.

@@ -1,6 +1,7 @@
 # Every tests/<area>/*_test.cpp is one GoogleTest executable. The folder gives
 # the label: pipeline -> unit, io -> io, gpu -> gpu, cli -> cli. Tests find the
-# shared scenes through VPLPOOL_SCENES and skip with a message where it is absent.
+# shared scenes through $VPLPOOL_SCENES (default: the configured VPLPOOL_SCENES)
+# and skip with a message where it is absent; the binary through $VPLPOOL_BIN.
 include(GoogleTest)
 
 function(vplpool_add_tests area label)
@@ -10,10 +11,10 @@ function(vplpool_add_tests area label)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    gtest_discover_tests(${name}
-      PROPERTIES LABELS ${label}
-                 ENVIRONMENT "VPLPOOL_SCENES=${VPLPOOL_SCENES};VPLPOOL_BIN=${CMAKE_BINARY_DIR}/vplpool;VPLPOOL_SOURCE=${CMAKE_SOURCE_DIR}"
-      DISCOVERY_TIMEOUT 60)
+    target_compile_definitions(${name} PRIVATE
+      VPLPOOL_TEST_SCENES="${VPLPOOL_SCENES}" VPLPOOL_TEST_BIN="${CMAKE_BINARY_DIR}/vplpool"
+      VPLPOOL_TEST_SOURCE="${CMAKE_SOURCE_DIR}")
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
   endforeach()
 endfunction()
 

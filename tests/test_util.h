@@ -8,12 +8,23 @@
 
 namespace vpltest {
 
-// The shared third-party scenes folder (VPLPOOL_SCENES), or "" when absent.
+// $NAME when set, else the value CMake configured.
+inline std::string setting(const char* name, const char* configured) {
+    const char* env = std::getenv(name);
+    return env && *env ? env : configured;
+}
+
+// The shared third-party scenes folder ($VPLPOOL_SCENES), or "" when absent.
 inline std::string scenesDir() {
-    const char* env = std::getenv("VPLPOOL_SCENES");
-    std::string dir = env ? env : "../shared/scenes";
+    std::string dir = setting("VPLPOOL_SCENES", VPLPOOL_TEST_SCENES);
     return std::filesystem::is_directory(dir) ? dir : std::string();
 }
+
+// The vplpool binary under test ($VPLPOOL_BIN).
+inline std::string binaryPath() { return setting("VPLPOOL_BIN", VPLPOOL_TEST_BIN); }
+
+// The repository's root.
+inline std::string sourceDir() { return setting("VPLPOOL_SOURCE", VPLPOOL_TEST_SOURCE); }
 
 // A fresh empty folder under the system temp dir, unique per test.
 inline std::filesystem::path freshTempDir(const std::string& tag) {

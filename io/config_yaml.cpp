@@ -1,0 +1,639 @@
+#include "io/config_yaml.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <sstream>
+
+namespace vpl {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr float kDegToRad = 0.017453292519943295f;
+constexpr int kMaxResolution = 16384;
+constexpr const char* kGeneratedPrefix = "generated:";
+
+// One YAML node with what messages need: where it sits and its dotted path
+// ("lights[0].path.keys[2].time").
+struct Val {
+    YAML::Node node;
+    SourceLoc where;
+    std::string path;
+};
+
+// A map's entries in file order, after checking keys against the allowed set.
+struct Fields {
+    SourceLoc where;
+    std::string path;
+    std::vector<std::pair<std::string, Val>> entries;
+    std::vector<SourceLoc> keyWhere;  // per entry: where its key sits
+
+    const Val* get(const std::string& name) const {
+        for (const auto& e : entries)
+            if (e.first == name) return &e.second;
+        return nullptr;
+    }
+    const SourceLoc& keyLoc(const std::string& name) const {
+        for (std::size_t i = 0; i < entries.size(); ++i)
+            if (entries[i].first == name) return keyWhere[i];
+        return where;
+    }
+    bool has(const std::string& name) const { return get(name) != nullptr; }
+};
+
+std::string describe(const YAML::Node& n) {
+    switch (n.Type()) {
+        case YAML::NodeType::Null: return "nothing";
+        case YAML::NodeType::Scalar: {
+            bool quoted = n.Tag() == "!";
+            std::string s = n.Scalar();
+            if (s.size() > 40) s = s.substr(0, 37) + "...";
+            return quoted ? "the string \"" + s + "\"" : "'" + s + "'";
+        }
+        case YAML::NodeType::Sequence: return "a list of " + std::to_string(n.size());
+        case YAML::NodeType::Map: return "a map";
+        default: return "an undefined value";
+    }
+}
+
+std::string lower(std::string s) {
+    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+std::string join(std::initializer_list<const char*> names, const char* sep) {
+    std::string s;
+    for (const char* n : names) {
+        if (!s.empty()) s += sep;
+        s += n;
+    }
+    return s;
+}
+
+class Parser {
+public:
+    Parser(std::string file, std::string baseDir) : file_(std::move(file)), baseDir_(std::move(baseDir)) {}
+
+    Config parse(const std::string& text);
+
+private:
+    std::string file_;
+    std::string baseDir_;
+
+    SourceLoc loc(const YAML::Node& n, const SourceLoc& fallback) const {
+        YAML::Mark m = n.Mark();
+        if (m.line < 0 || m.column < 0) return fallback;
+        return SourceLoc{file_, m.line + 1, m.column + 1, {}};
+    }
+
+    [[noreturn]] void fail(const SourceLoc& where, const std::string& message) const { throw InputError(where, message); }
+    [[noreturn]] void fail(const Val& v, const std::string& message) const { throw InputError(v.where, v.path + ": " + message); }
+
+    Val element(const Val& seq, std::size_t i) const {
+        YAML::Node n = seq.node[i];
+        return Val{n, loc(n, seq.where), seq.path + "[" + std::to_string(i) + "]"};
+    }
+
+    Fields fields(const Val& v, std::initializer_list<const char*> allowed) const;
+    std::string scalar(const Val& v, const char* what) const;
+    double number(const Val& v) const;
+    float finiteFloat(const Val& v) const;
+    float floatIn(const Val& v, double lo, double hi, bool loOpen = false) const;
+    long long integer(const Val& v) const;
+    int intIn(const Val& v, long long lo, long long hi) const;
+    bool boolean(const Val& v) const;
+    std::string string(const Val& v) const;
+    glm::vec3 vec3(const Val& v) const;
+    glm::vec3 nonNegativeVec3(const Val& v) const;
+    glm::vec3 nonZeroVec3(const Val& v) const;
+
+    std::string resolvePath(const std::string& p) const;
+
+    void parseCamera(const Val& v, CameraSpec& cam) const;
+    LightSpec parseLight(const Val& v, std::size_t index) const;
+    void parsePath(const Val& v, LightSpec& spec) const;
+    void parseFrames(const Val& v, FrameRange& frames) const;
+    void parseResolution(const Val& v, Config& config) const;
+    void parseRender(const Val& v, RenderSettings& render) const;
+    void parseOutput(const Val& v, OutputSettings& output) const;
+    void checkPattern(const Val& v, const std::string& pattern) const;
+};
+
+Fields Parser::fields(const Val& v, std::initializer_list<const char*> allowed) const {
+    std::string allowedList = join(allowed, ", ");
+    if (!v.node.IsMap())
+        fail(v, "expected a map with keys " + allowedList + ", got " + describe(v.node));
+    Fields f;
+    f.where = v.where;
+    f.path = v.path;
+    for (auto it = v.node.begin(); it != v.node.end(); ++it) {
+        YAML::Node key = it->first;
+        SourceLoc keyWhere = loc(key, v.where);
+        if (!key.IsScalar()) fail(keyWhere, (v.path.empty() ? "" : v.path + ": ") + "map keys must be plain names");
+        std::string name = key.Scalar();
+        std::string fullPath = v.path.empty() ? name : v.path + "." + name;
+        bool known = std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return name == a; });
+        if (!known) {
+            std::string inside = v.path.empty() ? "at the top level" : "in " + v.path;
+            std::string hint = name == "<<" ? " (YAML merge keys are not supported)" : "";
+            fail(keyWhere, "unknown key '" + name + "' " + inside + hint + "; allowed keys: " + allowedList);
+        }
+        for (std::size_t i = 0; i < f.entries.size(); ++i) {
+            if (f.entries[i].first == name)
+                fail(keyWhere, "duplicate key '" + fullPath + "' (first at line " +
+                                   std::to_string(f.keyWhere[i].line) + ")");
+        }
+        YAML::Node value = it->second;
+        // A key with nothing after it is a null whose mark points past the line: blame the key.
+        SourceLoc valueWhere = value.IsNull() ? keyWhere : loc(value, keyWhere);
+        f.entries.push_back({name, Val{value, valueWhere, fullPath}});
+        f.keyWhere.push_back(keyWhere);
+    }
+    return f;
+}
+
+std::string Parser::scalar(const Val& v, const char* what) const {
+    if (v.node.IsNull()) fail(v, std::string("has no value; expected ") + what);
+    if (!v.node.IsScalar()) fail(v, std::string("expected ") + what + ", got " + describe(v.node));
+    return v.node.Scalar();
+}
+
+double Parser::number(const Val& v) const {
+    std::string s = scalar(v, "a number");
+    const std::string& tag = v.node.Tag();
+    if (tag == "!" || (tag.size() >= 4 && tag.compare(tag.size() - 4, 4, ":str") == 0))
+        fail(v, "expected a number, got " + describe(v.node));
+    std::string l = lower(s);
+    if (l == ".nan" || l == ".inf" || l == "-.inf" || l == "+.inf")
+        fail(v, "must be a finite number, got " + s);
+    const char* begin = s.c_str();
+    char* end = nullptr;
+    errno = 0;
+    double d = std::strtod(begin, &end);
+    if (end == begin || *end != '\0' || std::isspace(static_cast<unsigned char>(s[0])))
+        fail(v, "expected a number, got " + describe(v.node));
+    if (!std::isfinite(d) || (errno == ERANGE && std::fabs(d) > 1.0))
+        fail(v, "must be a finite number, got " + s);
+    return d;
+}
+
+float Parser::finiteFloat(const Val& v) const {
+    double d = number(v);
+    if (std::fabs(d) > double(std::numeric_limits<float>::max())) fail(v, "is too large: " + v.node.Scalar());
+    return float(d);
+}
+
+float Parser::floatIn(const Val& v, double lo, double hi, bool loOpen) const {
+    double d = number(v);
+    bool ok = (loOpen ? d > lo : d >= lo) && d <= hi;
+    if (!ok) {
+        std::ostringstream msg;
+        msg << "must be in " << (loOpen ? "(" : "[") << lo << ", " << hi << "], got " << v.node.Scalar();
+        fail(v, msg.str());
+    }
+    return float(d);
+}
+
+long long Parser::integer(const Val& v) const {
+    std::string s = scalar(v, "an integer");
+    if (v.node.Tag() == "!") fail(v, "expected an integer, got " + describe(v.node));
+    const char* begin = s.c_str();
+    char* end = nullptr;
+    errno = 0;
+    long long n = std::strtoll(begin, &end, 10);
+    if (end == begin || *end != '\0' || std::isspace(static_cast<unsigned char>(s[0]))) {
+        std::string l = lower(s);
+        if (l == ".nan" || l == ".inf" || l == "-.inf" || l == "+.inf") fail(v, "must be a finite integer, got " + s);
+        fail(v, "expected an integer, got " + describe(v.node));
+    }
+    if (errno == ERANGE) fail(v, "is out of range: " + s);
+    return n;
+}
+
+int Parser::intIn(const Val& v, long long lo, long long hi) const {
+    long long n = integer(v);
+    if (n < lo || n > hi)
+        fail(v, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + std::to_string(n));
+    return int(n);
+}
+
+bool Parser::boolean(const Val& v) const {
+    std::string s = scalar(v, "true or false");
+    std::string l = lower(s);
+    if (v.node.Tag() != "!") {
+        if (l == "true" || l == "yes" || l == "on") return true;
+        if (l == "false" || l == "no" || l == "off") return false;
+    }
+    fail(v, "expected true or false, got " + describe(v.node));
+}
+
+std::string Parser::string(const Val& v) const { return scalar(v, "a string"); }
+
+glm::vec3 Parser::vec3(const Val& v) const {
+    if (!v.node.IsSequence() || v.node.size() != 3)
+        fail(v, "expected [x, y, z] (3 numbers), got " + describe(v.node));
+    glm::vec3 out;
+    for (std::size_t i = 0; i < 3; ++i) out[int(i)] = finiteFloat(element(v, i));
+    return out;
+}
+
+glm::vec3 Parser::nonNegativeVec3(const Val& v) const {
+    if (!v.node.IsSequence() || v.node.size() != 3)
+        fail(v, "expected [r, g, b] (3 numbers), got " + describe(v.node));
+    glm::vec3 out;
+    for (std::size_t i = 0; i < 3; ++i) {
+        Val e = element(v, i);
+        out[int(i)] = finiteFloat(e);
+        if (out[int(i)] < 0.f) fail(e, "must be >= 0, got " + e.node.Scalar());
+    }
+    return out;
+}
+
+glm::vec3 Parser::nonZeroVec3(const Val& v) const {
+    glm::vec3 d = vec3(v);
+    if (glm::length(d) < 1e-6f) fail(v, "must not be the zero vector");
+    return d;
+}
+
+std::string Parser::resolvePath(const std::string& p) const {
+    if (p.rfind(kGeneratedPrefix, 0) == 0) return p;
+    fs::path path(p);
+    if (path.is_absolute() || baseDir_.empty()) return path.lexically_normal().string();
+    return (fs::path(baseDir_) / path).lexically_normal().string();
+}
+
+void Parser::parseCamera(const Val& v, CameraSpec& cam) const {
+    Fields f = fields(v, {"gltf", "position", "target", "up", "fov_deg", "near", "far"});
+    cam.where = f.where;
+    if (const Val* g = f.get("gltf")) {
+        for (const char* k : {"position", "target", "up", "fov_deg"})
+            if (f.has(k))
+                fail(f.keyLoc(k), "camera." + std::string(k) + " cannot be combined with camera.gltf "
+                                  "(a glTF camera keeps its own pose and field of view)");
+        cam.kind = CameraSpec::Kind::Gltf;
+        cam.gltfName = string(*g);
+        cam.where = g->where;
+    } else if (f.has("position") || f.has("target")) {
+        if (!f.has("position")) fail(f.where, "camera: a look-at camera needs position as well as target");
+        if (!f.has("target")) fail(f.where, "camera: a look-at camera needs target as well as position");
+        cam.kind = CameraSpec::Kind::LookAt;
+        cam.position = vec3(*f.get("position"));
+        cam.target = vec3(*f.get("target"));
+        if (glm::length(cam.target - cam.position) < 1e-6f) fail(*f.get("target"), "must differ from camera.position");
+        if (const Val* up = f.get("up")) {
+            cam.up = nonZeroVec3(*up);
+            glm::vec3 forward = glm::normalize(cam.target - cam.position);
+            if (glm::length(glm::cross(forward, glm::normalize(cam.up))) < 1e-4f)
+                fail(*up, "must not be parallel to the view direction (target - position)");
+        }
+        if (const Val* fov = f.get("fov_deg")) cam.yfovRad = floatIn(*fov, 0.0, 179.0, true) * kDegToRad;
+    } else {
+        for (const char* k : {"up", "fov_deg"})
+            if (f.has(k))
+                fail(f.keyLoc(k), "camera." + std::string(k) + " needs camera.position and camera.target "
+                                  "(the automatic camera chooses its own)");
+        cam.kind = CameraSpec::Kind::Auto;
+    }
+    if (const Val* n = f.get("near")) cam.znear = floatIn(*n, 0.0, 1e30, true);
+    if (const Val* n = f.get("far")) {
+        cam.zfar = floatIn(*n, 0.0, 1e30, true);
+        if (cam.znear && *cam.zfar <= *cam.znear) fail(*n, "must be greater than camera.near");
+    }
+}
+
+void Parser::parsePath(const Val& v, LightSpec& spec) const {
+    Fields f = fields(v, {"interpolation", "keys"});
+    Interpolation interp = Interpolation::Linear;
+    if (const Val* i = f.get("interpolation")) {
+        std::string s = string(*i);
+        if (s == "step") interp = Interpolation::Step;
+        else if (s == "linear") interp = Interpolation::Linear;
+        else if (s == "catmull_rom") interp = Interpolation::CatmullRom;
+        else fail(*i, "unknown interpolation '" + s + "'; expected step | linear | catmull_rom");
+    }
+    const Val* keysVal = f.get("keys");
+    if (!keysVal) fail(f.where, v.path + ": needs keys (a list of {time: seconds, property: value})");
+    if (!keysVal->node.IsSequence() || keysVal->node.size() == 0)
+        fail(*keysVal, "expected a non-empty list of keys, got " + describe(keysVal->node));
+
+    LightPath& path = spec.path;
+    for (auto* t : {&path.position, &path.target, &path.direction, &path.color})
+        t->interpolation = interp;
+    path.intensity.interpolation = interp;
+
+    const Val* firstAim = nullptr;  // the first key setting target or direction
+    std::string firstAimKind;
+    float previousTime = -std::numeric_limits<float>::infinity();
+    for (std::size_t k = 0; k < keysVal->node.size(); ++k) {
+        Val keyVal = element(*keysVal, k);
+        Fields kf = fields(keyVal, {"time", "position", "target", "direction", "color", "intensity"});
+        const Val* timeVal = kf.get("time");
+        if (!timeVal) fail(kf.where, keyVal.path + ": needs time (seconds)");
+        float t = finiteFloat(*timeVal);
+        if (t < previousTime) {
+            std::ostringstream msg;
+            msg << "keys must be sorted by time: " << t << " comes after " << previousTime;
+            fail(*timeVal, msg.str());
+        }
+        previousTime = t;
+        if (kf.entries.size() < 2)
+            fail(kf.where, keyVal.path + ": sets no property; give position, target, direction, color or intensity");
+        if (kf.has("target") && kf.has("direction"))
+            fail(*kf.get("direction"), "cannot be combined with target in the same key");
+        for (const char* aim : {"target", "direction"}) {
+            const Val* a = kf.get(aim);
+            if (!a) continue;
+            if (!firstAim) {
+                firstAim = a;
+                firstAimKind = aim;
+            } else if (firstAimKind != aim) {
+                fail(*a, "a path aims with either target or direction in every key; " + firstAim->path +
+                             " (line " + std::to_string(firstAim->where.line) + ") uses " + firstAimKind);
+            }
+        }
+        if (const Val* p = kf.get("position")) {
+            path.position.timesSec.push_back(t);
+            path.position.values.push_back(vec3(*p));
+        }
+        if (const Val* p = kf.get("target")) {
+            glm::vec3 target = vec3(*p);
+            if (kf.has("position") && glm::length(target - path.position.values.back()) < 1e-6f)
+                fail(*p, "must differ from this key's position");
+            path.target.timesSec.push_back(t);
+            path.target.values.push_back(target);
+        }
+        if (const Val* p = kf.get("direction")) {
+            path.direction.timesSec.push_back(t);
+            path.direction.values.push_back(nonZeroVec3(*p));
+        }
+        if (const Val* p = kf.get("color")) {
+            path.color.timesSec.push_back(t);
+            path.color.values.push_back(nonNegativeVec3(*p));
+        }
+        if (const Val* p = kf.get("intensity")) {
+            path.intensity.timesSec.push_back(t);
+            path.intensity.values.push_back(floatIn(*p, 0.0, 1e30));
+        }
+    }
+}
+
+LightSpec Parser::parseLight(const Val& v, std::size_t index) const {
+    Fields f = fields(v, {"gltf", "name", "type", "position", "target", "direction", "color", "intensity", "range",
+                          "inner_cone_deg", "outer_cone_deg", "path"});
+    LightSpec spec;
+    spec.where = f.where;
+    if (const Val* g = f.get("gltf")) {
+        if (f.has("name"))
+            fail(f.keyLoc("name"), v.path + ": use either gltf (override the glTF light of that name) or name "
+                                            "(add a new light), not both");
+        spec.overridesGltf = true;
+        spec.name = string(*g);
+        spec.where = g->where;
+    } else {
+        spec.name = f.has("name") ? string(*f.get("name")) : "light" + std::to_string(index);
+        if (!f.has("type"))
+            fail(f.where, v.path + ": a new light needs type: spot | point | directional "
+                                   "(or gltf: NAME to override a glTF light)");
+    }
+    if (const Val* t = f.get("type")) {
+        std::string s = string(*t);
+        if (s == "spot") spec.type = LightType::Spot;
+        else if (s == "point") spec.type = LightType::Point;
+        else if (s == "directional") spec.type = LightType::Directional;
+        else fail(*t, "unknown light type '" + s + "'; expected spot | point | directional");
+    }
+    if (f.has("target") && f.has("direction")) {
+        std::string later;  // whichever of the two comes second in the file
+        for (const auto& e : f.entries)
+            if (e.first == "target" || e.first == "direction") later = e.first;
+        fail(*f.get(later), "cannot be combined with " + std::string(later == "target" ? "direction" : "target") +
+                                " (give one way of aiming the light)");
+    }
+    if (const Val* p = f.get("position")) spec.position = vec3(*p);
+    if (const Val* p = f.get("target")) {
+        spec.target = vec3(*p);
+        if (spec.position && glm::length(*spec.target - *spec.position) < 1e-6f)
+            fail(*p, "must differ from the light's position");
+    }
+    if (const Val* p = f.get("direction")) spec.direction = nonZeroVec3(*p);
+    if (const Val* p = f.get("color")) spec.color = nonNegativeVec3(*p);
+    if (const Val* p = f.get("intensity")) spec.intensity = floatIn(*p, 0.0, 1e30);
+    if (const Val* p = f.get("range")) spec.range = floatIn(*p, 0.0, 1e30);
+
+    const Val* inner = f.get("inner_cone_deg");
+    const Val* outer = f.get("outer_cone_deg");
+    if (spec.type && *spec.type != LightType::Spot && (inner || outer))
+        fail(inner ? *inner : *outer, "only spot lights have cones");
+    if (inner) spec.innerConeRad = floatIn(*inner, 0.0, 90.0) * kDegToRad;
+    if (outer) spec.outerConeRad = floatIn(*outer, 0.0, 90.0, true) * kDegToRad;
+    if (inner && !spec.overridesGltf) {
+        // A new spot's unset outer cone is the glTF default (45 degrees); overrides are checked against the scene.
+        float outerRad = spec.outerConeRad ? *spec.outerConeRad : Light{}.outerConeRad;
+        if (*spec.innerConeRad > outerRad + 1e-7f)
+            fail(*inner, "must not exceed outer_cone_deg (" + std::to_string(int(std::lround(outerRad / kDegToRad))) +
+                             (outer ? ")" : ", the default)"));
+    } else if (inner && outer && *spec.innerConeRad > *spec.outerConeRad + 1e-7f) {
+        fail(*inner, "must not exceed outer_cone_deg");
+    }
+    if (const Val* p = f.get("path")) parsePath(*p, spec);
+    return spec;
+}
+
+void Parser::parseFrames(const Val& v, FrameRange& frames) const {
+    if (v.node.IsScalar()) {
+        int count = intIn(v, 1, 10000000);
+        frames.start = 0;
+        frames.end = count - 1;
+        return;
+    }
+    if (!v.node.IsMap()) fail(v, "expected a frame count or {start, end, fps}, got " + describe(v.node));
+    Fields f = fields(v, {"start", "end", "fps"});
+    if (const Val* s = f.get("start")) frames.start = intIn(*s, 0, 100000000);
+    frames.end = frames.start;
+    if (const Val* e = f.get("end")) {
+        frames.end = intIn(*e, 0, 100000000);
+        if (frames.end < frames.start)
+            fail(*e, "must not be before frames.start (" + std::to_string(frames.start) + "), got " +
+                         std::to_string(frames.end));
+    }
+    if (const Val* fps = f.get("fps")) frames.fps = floatIn(*fps, 0.0, 1e6, true);
+}
+
+void Parser::parseResolution(const Val& v, Config& config) const {
+    if (v.node.IsScalar()) {
+        config.width = config.height = intIn(v, 1, kMaxResolution);
+        return;
+    }
+    if (!v.node.IsSequence() || v.node.size() != 2)
+        fail(v, "expected [width, height] (2 integers), got " + describe(v.node));
+    config.width = intIn(element(v, 0), 1, kMaxResolution);
+    config.height = intIn(element(v, 1), 1, kMaxResolution);
+}
+
+void Parser::parseRender(const Val& v, RenderSettings& render) const {
+    Fields f = fields(v, {"mode", "backend", "exposure_ev", "tonemap", "shadow_map_size", "shadow_filter_radius",
+                          "background", "seed"});
+    if (const Val* p = f.get("mode")) {
+        std::string s = string(*p);
+        if (!parseRenderMode(s, render.mode))
+            fail(*p, "unknown mode '" + s + "'; expected direct | rsm | pooled | allsm");
+    }
+    if (const Val* p = f.get("backend")) {
+        std::string s = string(*p);
+        if (!parseBackend(s, render.backend)) fail(*p, "unknown backend '" + s + "'; expected auto | egl | osmesa");
+    }
+    if (const Val* p = f.get("exposure_ev")) render.exposureEv = floatIn(*p, -64.0, 64.0);
+    if (const Val* p = f.get("tonemap")) {
+        std::string s = string(*p);
+        if (!parseToneMap(s, render.toneMap)) fail(*p, "unknown tonemap '" + s + "'; expected aces | reinhard | clamp");
+    }
+    if (const Val* p = f.get("shadow_map_size")) render.shadowMapSize = intIn(*p, 16, 8192);
+    if (const Val* p = f.get("shadow_filter_radius")) render.shadowFilterRadius = floatIn(*p, 0.0, 64.0);
+    if (const Val* p = f.get("background")) render.background = nonNegativeVec3(*p);
+    if (const Val* p = f.get("seed")) {
+        std::string s = scalar(*p, "a non-negative integer");
+        const char* begin = s.c_str();
+        char* end = nullptr;
+        errno = 0;
+        unsigned long long n = std::strtoull(begin, &end, 10);
+        if (p->node.Tag() == "!" || end == begin || *end != '\0' || s.find('-') != std::string::npos ||
+            std::isspace(static_cast<unsigned char>(s[0])))
+            fail(*p, "expected a non-negative integer, got " + describe(p->node));
+        if (errno == ERANGE) fail(*p, "is out of range: " + s);
+        render.seed = n;
+    }
+}
+
+void Parser::checkPattern(const Val& v, const std::string& pattern) const {
+    if (pattern.empty()) fail(v, "must not be empty");
+    if (pattern.find('/') != std::string::npos || pattern.find('\\') != std::string::npos)
+        fail(v, "must be a file name without folders (put folders in output.folder), got \"" + pattern + "\"");
+    std::string l = lower(pattern);
+    for (const char* ext : {".png", ".exr"})
+        if (l.size() >= 4 && l.compare(l.size() - 4, 4, ext) == 0)
+            fail(v, "must not end in an extension (.png / .exr are added per format), got \"" + pattern + "\"");
+    int conversions = 0;
+    for (std::size_t i = 0; i < pattern.size(); ++i) {
+        if (pattern[i] != '%') continue;
+        if (i + 1 < pattern.size() && pattern[i + 1] == '%') {
+            ++i;
+            continue;
+        }
+        std::size_t j = i + 1;
+        if (j < pattern.size() && pattern[j] == '0') ++j;
+        std::size_t widthStart = j;
+        while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j]))) ++j;
+        if (j - widthStart > 2)
+            fail(v, "field width in \"" + pattern + "\" is too large (at most 2 digits, e.g. %04d)");
+        if (j >= pattern.size() || (pattern[j] != 'd' && pattern[j] != 'i'))
+            fail(v, "must contain exactly one integer conversion such as %d or %04d (use %% for a literal %), got \"" +
+                        pattern + "\"");
+        ++conversions;
+        i = j;
+    }
+    if (conversions != 1)
+        fail(v, "must contain exactly one integer conversion such as %d or %04d, got \"" + pattern + "\" with " +
+                    std::to_string(conversions));
+}
+
+void Parser::parseOutput(const Val& v, OutputSettings& output) const {
+    Fields f = fields(v, {"folder", "pattern", "png", "exr"});
+    if (const Val* p = f.get("folder")) {
+        std::string folder = string(*p);
+        if (folder.empty()) fail(*p, "must not be empty");
+        output.folder = folder;
+    }
+    if (const Val* p = f.get("pattern")) {
+        output.pattern = string(*p);
+        checkPattern(*p, output.pattern);
+    }
+    if (const Val* p = f.get("png")) output.png = boolean(*p);
+    if (const Val* p = f.get("exr")) output.exr = boolean(*p);
+}
+
+Config Parser::parse(const std::string& text) {
+    YAML::Node root;
+    try {
+        root = YAML::Load(text);
+    } catch (const YAML::ParserException& e) {
+        SourceLoc where{file_, e.mark.line >= 0 ? e.mark.line + 1 : 0, e.mark.column >= 0 ? e.mark.column + 1 : 0, {}};
+        throw InputError(where, "YAML syntax error: " + e.msg);
+    } catch (const YAML::Exception& e) {
+        SourceLoc where{file_, e.mark.line >= 0 ? e.mark.line + 1 : 0, e.mark.column >= 0 ? e.mark.column + 1 : 0, {}};
+        throw InputError(where, "cannot read YAML: " + e.msg);
+    }
+    SourceLoc fileLoc{file_, 0, 0, {}};
+    if (root.IsNull()) fail(fileLoc, "the config is empty; it needs at least `scene:`");
+    Val rootVal{root, loc(root, SourceLoc{file_, 1, 1, {}}), ""};
+    if (!root.IsMap()) fail(rootVal.where, "expected a map of settings at the top level, got " + describe(root));
+    Fields f = fields(rootVal, {"scene", "camera", "gltf_lights", "lights", "frames", "resolution", "render", "output"});
+
+    Config config;
+    config.sourcePath = file_;
+    const Val* scene = f.get("scene");
+    if (!scene) fail(rootVal.where, "missing key 'scene' (a .glb/.gltf path or generated:NAME)");
+    std::string scenePath = string(*scene);
+    if (scenePath.empty()) fail(*scene, "must not be empty");
+    if (scenePath == kGeneratedPrefix)
+        fail(*scene, "needs a generator name after 'generated:', e.g. generated:relic_room");
+    config.scenePath = resolvePath(scenePath);
+    config.sceneWhere = scene->where;
+
+    if (const Val* p = f.get("camera")) {
+        config.camera.where = p->where;
+        if (!p->node.IsNull()) parseCamera(*p, config.camera);
+    }
+    if (const Val* p = f.get("gltf_lights")) config.gltfLights = boolean(*p);
+    if (const Val* p = f.get("lights")) {
+        if (!p->node.IsNull()) {
+            if (!p->node.IsSequence()) fail(*p, "expected a list of lights, got " + describe(p->node));
+            for (std::size_t i = 0; i < p->node.size(); ++i) config.lights.push_back(parseLight(element(*p, i), i));
+            // Two overrides of one glTF light would silently fight: refuse the second.
+            for (std::size_t i = 0; i < config.lights.size(); ++i)
+                for (std::size_t j = 0; j < i; ++j)
+                    if (config.lights[i].overridesGltf && config.lights[j].overridesGltf &&
+                        config.lights[i].name == config.lights[j].name)
+                        fail(config.lights[i].where, "glTF light '" + config.lights[i].name +
+                                                         "' is already overridden at line " +
+                                                         std::to_string(config.lights[j].where.line));
+        }
+    }
+    if (const Val* p = f.get("frames")) parseFrames(*p, config.frames);
+    if (const Val* p = f.get("resolution")) parseResolution(*p, config);
+    // A section written with nothing under it (`render:`) keeps its defaults, like `camera:`.
+    if (const Val* p = f.get("render"); p && !p->node.IsNull()) parseRender(*p, config.render);
+    if (const Val* p = f.get("output"); p && !p->node.IsNull()) parseOutput(*p, config.output);
+    config.output.folder = resolvePath(config.output.folder);
+    return config;
+}
+
+}  // namespace
+
+Config parseConfigText(const std::string& text, const std::string& name, const std::string& baseDir) {
+    return Parser(name, baseDir).parse(text);
+}
+
+Config loadConfigFile(const std::string& path) {
+    SourceLoc where{path, 0, 0, {}};
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw InputError(where, "config file not found");
+    if (fs::is_directory(path, ec)) throw InputError(where, "is a folder, not a config file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(where, std::string("cannot open config file: ") + std::strerror(errno));
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw InputError(where, "cannot read config file");
+    return parseConfigText(text.str(), path, fs::path(path).parent_path().string());
+}
+
+}  // namespace vpl

@@ -1,0 +1,64 @@
+#include "pipeline/config.h"
+
+namespace vpl {
+
+const char* toString(RenderMode m) {
+    switch (m) {
+        case RenderMode::Direct: return "direct";
+        case RenderMode::Rsm: return "rsm";
+        case RenderMode::Pooled: return "pooled";
+        case RenderMode::AllSm: return "allsm";
+    }
+    return "?";
+}
+
+const char* toString(Backend b) {
+    switch (b) {
+        case Backend::Auto: return "auto";
+        case Backend::Egl: return "egl";
+        case Backend::OSMesa: return "osmesa";
+    }
+    return "?";
+}
+
+const char* toString(ToneMap t) {
+    switch (t) {
+        case ToneMap::Aces: return "aces";
+        case ToneMap::Reinhard: return "reinhard";
+        case ToneMap::Clamp: return "clamp";
+    }
+    return "?";
+}
+
+namespace {
+
+// Looks `s` up among every value of an enum by its toString name (exact, lower case).
+template <class E, std::size_t N>
+bool parseByName(const std::string& s, const E (&all)[N], E& out) {
+    for (E e : all) {
+        if (s == toString(e)) {
+            out = e;
+            return true;
+        }
+    }
+    return false;
+}
+
+}  // namespace
+
+bool parseRenderMode(const std::string& s, RenderMode& out) {
+    static const RenderMode all[] = {RenderMode::Direct, RenderMode::Rsm, RenderMode::Pooled, RenderMode::AllSm};
+    return parseByName(s, all, out);
+}
+
+bool parseBackend(const std::string& s, Backend& out) {
+    static const Backend all[] = {Backend::Auto, Backend::Egl, Backend::OSMesa};
+    return parseByName(s, all, out);
+}
+
+bool parseToneMap(const std::string& s, ToneMap& out) {
+    static const ToneMap all[] = {ToneMap::Aces, ToneMap::Reinhard, ToneMap::Clamp};
+    return parseByName(s, all, out);
+}
+
+}  // namespace vpl

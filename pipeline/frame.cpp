@@ -1,0 +1,335 @@
+#include "pipeline/frame.h"
+
+#include "pipeline/keyframes.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <set>
+#include <string>
+
+namespace vpl {
+namespace {
+
+constexpr float kHalfPi = 1.5707963267948966f;
+// Illuminance the automatic key light gives the bounds centre: a white Lambertian
+// surface facing it then has radiance 5/pi ~ 1.6, a well exposed value at exposure_ev 0.
+constexpr float kAutoLightLux = 5.f;
+// Lengths below this (metres) count as zero when aiming cameras and lights.
+constexpr float kTinyLength = 1e-6f;
+
+std::string formatTime(float t) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", double(t));
+    return buf;
+}
+
+template <class Items>
+std::string nameList(const Items& items) {
+    if (items.empty()) return "none";
+    std::string s;
+    for (const auto& item : items) {
+        if (!s.empty()) s += ", ";
+        s += "'" + item.name + "'";
+    }
+    return s;
+}
+
+bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// Distances from `eye` to the nearest and farthest points of the bounds.
+void boundsDistances(const Bounds& b, const glm::vec3& eye, float& nearest, float& farthest) {
+    nearest = glm::length(glm::clamp(eye, b.min, b.max) - eye);
+    farthest = 0.f;
+    for (int i = 0; i < 8; ++i) {
+        glm::vec3 corner((i & 1) ? b.max.x : b.min.x, (i & 2) ? b.max.y : b.min.y, (i & 4) ? b.max.z : b.min.z);
+        farthest = std::max(farthest, glm::length(corner - eye));
+    }
+}
+
+// Finite depth planes enclosing the scene from `eye`, unless the config or the
+// glTF gave them. A view-space depth never exceeds the Euclidean distance, so
+// the farthest corner bounds zfar; znear stays within 1/1000 of zfar to keep
+// 24-bit depth precise even when the eye is inside the bounds (a room).
+// A given plane <= 0 means "choose one".
+void choosePlanes(const Bounds& b, const glm::vec3& eye, float znearGiven, float zfarGiven, float& znear,
+                  float& zfar) {
+    float autoNear = 0.05f, autoFar = 100.f;
+    if (!b.empty()) {
+        float nearest, farthest;
+        boundsDistances(b, eye, nearest, farthest);
+        autoFar = std::max(farthest * 1.01f, 1e-3f);
+        autoNear = std::max(nearest * 0.5f, autoFar * 1e-3f);
+    }
+    znear = znearGiven > 0.f ? znearGiven : autoNear;
+    zfar = zfarGiven > 0.f ? zfarGiven : autoFar;
+    if (!(zfar > znear)) {
+        // A given plane wins over a chosen one: move the chosen one out of its way.
+        if (zfarGiven > 0.f && !(znearGiven > 0.f)) znear = zfar * 1e-3f;
+        else zfar = znear * 1000.f;
+    }
+}
+
+// An up vector not parallel to `forward`: the requested one, else the world axis
+// least aligned with the view direction.
+glm::vec3 usableUp(const glm::vec3& forward, const glm::vec3& up) {
+    glm::vec3 f = glm::normalize(forward);
+    if (glm::length(up) > kTinyLength && glm::length(glm::cross(f, glm::normalize(up))) > 1e-4f) return up;
+    glm::vec3 a = glm::abs(f);
+    if (a.y <= a.x && a.y <= a.z) return {0.f, 1.f, 0.f};
+    if (a.z <= a.x) return {0.f, 0.f, 1.f};
+    return {1.f, 0.f, 0.f};
+}
+
+float outputAspect(const Config& config) {
+    return config.height > 0 && config.width > 0 ? float(config.width) / float(config.height) : 1.f;
+}
+
+const Camera* findCamera(const Scene& scene, const std::string& name) {
+    for (const Camera& c : scene.cameras)
+        if (c.name == name) return &c;
+    return nullptr;
+}
+
+int findLight(const Scene& scene, const std::string& name) {
+    for (std::size_t i = 0; i < scene.lights.size(); ++i)
+        if (scene.lights[i].name == name) return int(i);
+    return -1;
+}
+
+FrameCamera lookAtCamera(const glm::vec3& eye, const glm::vec3& target, const glm::vec3& up, float yfovRad,
+                         float aspect, const Scene& scene, const CameraSpec& spec) {
+    FrameCamera cam;
+    cam.position = eye;
+    cam.perspective = true;
+    cam.yfovRad = yfovRad;
+    choosePlanes(scene.bounds, eye, spec.znear.value_or(0.f), spec.zfar.value_or(0.f), cam.znear, cam.zfar);
+    cam.viewFromWorld = glm::lookAt(eye, target, usableUp(target - eye, up));
+    cam.clipFromView = glm::perspective(yfovRad, aspect, cam.znear, cam.zfar);
+    return cam;
+}
+
+// A glTF camera at its node's (animated) world transform. The output's aspect
+// replaces the camera's aspectRatio so pixels stay square (no letterbox);
+// orthographic cameras keep ymag and widen xmag to the output's aspect.
+FrameCamera gltfCamera(const Scene& scene, const Camera& c, const CameraSpec& spec, float aspect, float timeSec) {
+    glm::mat4 world = c.node >= 0 && std::size_t(c.node) < scene.nodes.size()
+                          ? worldFromNode(scene, c.node, timeSec)
+                          : glm::mat4(1.f);
+    glm::vec3 eye(world[3]);
+    glm::vec3 forward = -glm::vec3(world[2]);
+    glm::vec3 up(world[1]);
+    if (!finite(eye) || !finite(forward) || glm::length(forward) < kTinyLength) {
+        SourceLoc where = spec.where;
+        if (where.file.empty()) where.file = scene.sourcePath;
+        throw InputError(where, "glTF camera '" + c.name + "' has a degenerate node transform at t=" +
+                                    formatTime(timeSec) + "s");
+    }
+    FrameCamera cam;
+    cam.position = eye;
+    cam.viewFromWorld = glm::lookAt(eye, eye + glm::normalize(forward), usableUp(forward, up));
+    float znear = spec.znear.value_or(c.znear);
+    float zfar = spec.zfar.value_or(c.zfar);  // glTF zfar 0 (absent) = infinite: chosen from the bounds
+    if (c.perspective) {
+        choosePlanes(scene.bounds, eye, znear, zfar, cam.znear, cam.zfar);
+        cam.perspective = true;
+        cam.yfovRad = c.yfovRad;
+        cam.clipFromView = glm::perspective(c.yfovRad, aspect, cam.znear, cam.zfar);
+    } else {
+        // glTF allows znear = 0 for orthographic cameras; ortho depth is linear, so keep it.
+        choosePlanes(scene.bounds, eye, 0.f, zfar, cam.znear, cam.zfar);
+        if (znear >= 0.f && znear < cam.zfar) cam.znear = znear;
+        cam.perspective = false;
+        cam.yfovRad = 0.f;
+        float ymag = c.ymag > 0.f ? c.ymag : 1.f;
+        float xmag = ymag * aspect;
+        cam.clipFromView = glm::ortho(-xmag, xmag, -ymag, ymag, cam.znear, cam.zfar);
+    }
+    return cam;
+}
+
+// Frames the bounding sphere from the front (+Z) and above, looking at its centre.
+FrameCamera autoCamera(const Scene& scene, const CameraSpec& spec, float aspect) {
+    glm::vec3 centre = scene.bounds.center();
+    float radius = scene.bounds.radius() > 0.f ? scene.bounds.radius() : 1.f;
+    float yfov = spec.yfovRad;
+    float hfov = 2.f * std::atan(std::tan(yfov * 0.5f) * aspect);
+    float fov = std::min(yfov, hfov);
+    float distance = radius / std::sin(fov * 0.5f);
+    glm::vec3 fromCentre = glm::normalize(glm::vec3(0.f, 0.4f, 1.f));
+    return lookAtCamera(centre + fromCentre * distance, centre, {0.f, 1.f, 0.f}, yfov, aspect, scene, spec);
+}
+
+FrameCamera resolveCamera(const Scene& scene, const Config& config, float timeSec) {
+    const CameraSpec& spec = config.camera;
+    float aspect = outputAspect(config);
+    switch (spec.kind) {
+        case CameraSpec::Kind::Gltf: {
+            const Camera* c = findCamera(scene, spec.gltfName);
+            if (!c)
+                throw InputError(spec.where, "the scene has no camera named '" + spec.gltfName +
+                                                 "'; its cameras: " + nameList(scene.cameras));
+            return gltfCamera(scene, *c, spec, aspect, timeSec);
+        }
+        case CameraSpec::Kind::LookAt:
+            if (!finite(spec.position) || !finite(spec.target) || glm::length(spec.target - spec.position) < kTinyLength)
+                throw InputError(spec.where, "camera target must differ from its position");
+            return lookAtCamera(spec.position, spec.target, spec.up, spec.yfovRad, aspect, scene, spec);
+        case CameraSpec::Kind::Auto:
+            if (!scene.cameras.empty()) return gltfCamera(scene, scene.cameras.front(), spec, aspect, timeSec);
+            return autoCamera(scene, spec, aspect);
+    }
+    return autoCamera(scene, spec, aspect);
+}
+
+FrameLight lightFromGltf(const Scene& scene, const Light& light, float timeSec) {
+    FrameLight fl;
+    fl.name = light.name;
+    fl.type = light.type;
+    fl.color = light.color;
+    fl.intensity = light.intensity;
+    fl.range = light.range;
+    fl.innerConeRad = light.innerConeRad;
+    fl.outerConeRad = light.outerConeRad;
+    if (light.node >= 0 && std::size_t(light.node) < scene.nodes.size()) {
+        glm::mat4 world = worldFromNode(scene, light.node, timeSec);
+        fl.position = glm::vec3(world[3]);
+        glm::vec3 d = -glm::vec3(world[2]);
+        if (finite(d) && glm::length(d) > kTinyLength) fl.direction = glm::normalize(d);
+    }
+    return fl;
+}
+
+FrameLight newLight(const LightSpec& spec) {
+    if (!spec.type) throw InputError(spec.where, "light '" + spec.name + "' needs a type (spot, point or directional)");
+    Light defaults;
+    FrameLight fl;
+    fl.name = spec.name;
+    fl.type = *spec.type;
+    fl.color = defaults.color;
+    fl.intensity = defaults.intensity;
+    fl.range = defaults.range;
+    fl.innerConeRad = defaults.innerConeRad;
+    fl.outerConeRad = defaults.outerConeRad;
+    return fl;
+}
+
+// Applies a spec's static fields, then its keyframed path at timeSec. Path
+// tracks beat static values; a target (aiming from the final position) beats a
+// direction given at the same level.
+void applySpec(FrameLight& fl, const LightSpec& spec, float timeSec) {
+    if (spec.type) fl.type = *spec.type;
+    if (spec.position) fl.position = *spec.position;
+    if (spec.color) fl.color = *spec.color;
+    if (spec.intensity) fl.intensity = *spec.intensity;
+    if (spec.range) fl.range = *spec.range;
+    if (spec.innerConeRad) fl.innerConeRad = *spec.innerConeRad;
+    if (spec.outerConeRad) fl.outerConeRad = *spec.outerConeRad;
+
+    const LightPath& path = spec.path;
+    if (!path.position.empty()) fl.position = path.position.eval(timeSec);
+    // Catmull-Rom can overshoot below zero between keys; light cannot be negative.
+    if (!path.color.empty()) fl.color = glm::max(path.color.eval(timeSec), glm::vec3(0.f));
+    if (!path.intensity.empty()) fl.intensity = std::max(path.intensity.eval(timeSec), 0.f);
+
+    std::optional<glm::vec3> direction, target;
+    if (!path.direction.empty()) direction = path.direction.eval(timeSec);
+    else if (!path.target.empty()) target = path.target.eval(timeSec);
+    else if (spec.target) target = *spec.target;
+    else if (spec.direction) direction = *spec.direction;
+    if (target) direction = *target - fl.position;
+    if (direction) {
+        if (!finite(*direction) || glm::length(*direction) < kTinyLength)
+            throw InputError(spec.where, "light '" + spec.name + "': " +
+                                             (target ? "target equals position" : "direction is zero") +
+                                             " at t=" + formatTime(timeSec) + "s");
+        fl.direction = glm::normalize(*direction);
+    }
+
+    if (fl.type == LightType::Spot &&
+        !(fl.innerConeRad >= 0.f && fl.innerConeRad <= fl.outerConeRad && fl.outerConeRad > 0.f &&
+          fl.outerConeRad <= kHalfPi))
+        throw InputError(spec.where, "light '" + spec.name + "': cone angles need 0 <= inner <= outer <= 90 degrees, outer > 0");
+    if (!(fl.intensity >= 0.f) || !std::isfinite(fl.intensity))
+        throw InputError(spec.where, "light '" + spec.name + "': intensity must be finite and >= 0");
+}
+
+// The key light used when nothing else lights the scene: a spot above and in
+// front of the bounds, aimed at the centre, its cone just covering the bounding
+// sphere, giving kAutoLightLux at the centre (E = I / d^2 at normal incidence).
+FrameLight autoLight(const Scene& scene) {
+    glm::vec3 centre = scene.bounds.center();
+    float radius = scene.bounds.radius() > 0.f ? scene.bounds.radius() : 1.f;
+    float distance = 2.f * radius;
+    FrameLight fl;
+    fl.name = "auto_key";
+    fl.type = LightType::Spot;
+    fl.position = centre + glm::normalize(glm::vec3(0.35f, 1.f, 0.8f)) * distance;
+    fl.direction = glm::normalize(centre - fl.position);
+    fl.intensity = kAutoLightLux * distance * distance;
+    fl.outerConeRad = std::asin(radius / distance) + 0.1f;  // 30 degrees + margin
+    fl.innerConeRad = fl.outerConeRad * 0.75f;
+    return fl;
+}
+
+std::vector<FrameLight> resolveLights(const Scene& scene, const Config& config, float timeSec) {
+    // Which config spec overrides which glTF light (by index).
+    std::vector<const LightSpec*> overrideOf(scene.lights.size(), nullptr);
+    for (const LightSpec& spec : config.lights) {
+        if (!spec.overridesGltf) continue;
+        int i = findLight(scene, spec.name);
+        if (i < 0)
+            throw InputError(spec.where, "the scene has no light named '" + spec.name + "'; its lights: " +
+                                             nameList(scene.lights));
+        if (overrideOf[std::size_t(i)])
+            throw InputError(spec.where, "glTF light '" + spec.name + "' is overridden twice (first at " +
+                                             overrideOf[std::size_t(i)]->where.str() + ")");
+        overrideOf[std::size_t(i)] = &spec;
+    }
+
+    std::vector<FrameLight> lights;
+    for (std::size_t i = 0; i < scene.lights.size(); ++i) {
+        if (!config.gltfLights && !overrideOf[i]) continue;
+        FrameLight fl = lightFromGltf(scene, scene.lights[i], timeSec);
+        if (overrideOf[i]) {
+            applySpec(fl, *overrideOf[i], timeSec);
+        } else {
+            // Repair what a loose glTF may carry rather than refuse it.
+            fl.outerConeRad = std::clamp(fl.outerConeRad, 1e-4f, kHalfPi);
+            fl.innerConeRad = std::clamp(fl.innerConeRad, 0.f, fl.outerConeRad);
+        }
+        lights.push_back(fl);
+    }
+    for (const LightSpec& spec : config.lights) {
+        if (spec.overridesGltf) continue;
+        FrameLight fl = newLight(spec);
+        applySpec(fl, spec, timeSec);
+        lights.push_back(fl);
+    }
+    if (lights.empty()) lights.push_back(autoLight(scene));
+    return lights;
+}
+
+}  // namespace
+
+FrameSetup resolveFrame(const Scene& scene, const Config& config, int frame) {
+    FrameSetup setup;
+    setup.frame = frame;
+    setup.timeSec = config.frames.fps > 0.f ? config.frames.timeSec(frame) : 0.f;
+    setup.camera = resolveCamera(scene, config, setup.timeSec);
+    setup.lights = resolveLights(scene, config, setup.timeSec);
+    return setup;
+}
+
+void validateConfigAgainstScene(const Scene& scene, const Config& config) {
+    // Every frame is resolved once: names, overrides and per-time problems (a
+    // light path passing through its target) all surface before any output.
+    // Resolving is microseconds per frame, so even long ranges are cheap.
+    for (int f = config.frames.start; f <= config.frames.end; ++f) resolveFrame(scene, config, f);
+    if (config.frames.end < config.frames.start) resolveFrame(scene, config, config.frames.start);
+}
+
+}  // namespace vpl

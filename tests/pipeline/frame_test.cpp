@@ -1,0 +1,446 @@
+// Frame resolution on hand-built scenes: cameras (look-at, automatic, glTF by
+// name, orthographic, animated), lights (glTF nodes, overrides, config paths,
+// the automatic key light) and the errors that name the config's location.
+#include "pipeline/frame.h"
+
+#include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <cmath>
+
+namespace vpl {
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+
+glm::vec3 ndcOf(const FrameCamera& cam, const glm::vec3& world) {
+    glm::vec4 clip = cam.clipFromView * cam.viewFromWorld * glm::vec4(world, 1.f);
+    return glm::vec3(clip) / clip.w;
+}
+
+bool insideNdc(const glm::vec3& ndc) {
+    return std::fabs(ndc.x) <= 1.f && std::fabs(ndc.y) <= 1.f && std::fabs(ndc.z) <= 1.f;
+}
+
+// A 2 m box away from the origin, so an implementation that ignores the bounds'
+// centre (or uses the origin) fails.
+Scene boxScene() {
+    Scene scene;
+    scene.sourcePath = "test.glb";
+    scene.bounds.extend(glm::vec3(2.f, 0.f, -4.f));
+    scene.bounds.extend(glm::vec3(4.f, 2.f, -2.f));
+    return scene;
+}
+
+SourceLoc configLoc(int line, int column) { return SourceLoc{"test.yaml", line, column, {}}; }
+
+int addNode(Scene& scene, const std::string& name, glm::vec3 translation, glm::quat rotation = {1, 0, 0, 0}) {
+    Node n;
+    n.name = name;
+    n.translation = translation;
+    n.rotation = rotation;
+    scene.nodes.push_back(n);
+    scene.rootNodes.push_back(int(scene.nodes.size()) - 1);
+    return int(scene.nodes.size()) - 1;
+}
+
+void addCamera(Scene& scene, const std::string& name, int node, bool perspective = true) {
+    Camera c;
+    c.name = name;
+    c.node = node;
+    c.perspective = perspective;
+    c.yfovRad = 0.6f;
+    c.znear = 0.1f;
+    c.zfar = 0.f;  // infinite: a finite far must come from the bounds
+    c.xmag = 3.f;
+    c.ymag = 2.f;
+    scene.nodes[std::size_t(node)].camera = int(scene.cameras.size());
+    scene.cameras.push_back(c);
+}
+
+void addSpot(Scene& scene, const std::string& name, int node, float intensity) {
+    Light l;
+    l.name = name;
+    l.type = LightType::Spot;
+    l.intensity = intensity;
+    l.innerConeRad = 0.2f;
+    l.outerConeRad = 0.5f;
+    l.node = node;
+    scene.nodes[std::size_t(node)].light = int(scene.lights.size());
+    scene.lights.push_back(l);
+}
+
+TEST(Frame, LookAtMatrices) {
+    Scene scene = boxScene();
+    Config config;
+    config.camera.kind = CameraSpec::Kind::LookAt;
+    config.camera.position = {3.f, 1.f, 6.f};
+    config.camera.target = {3.f, 1.f, -3.f};
+    config.camera.yfovRad = 0.7f;
+    config.width = 200;
+    config.height = 100;
+    FrameSetup f = resolveFrame(scene, config, 0);
+    EXPECT_EQ(f.camera.position, config.camera.position);
+    // The target is straight ahead: view space (0, 0, -9), image centre.
+    glm::vec4 v = f.camera.viewFromWorld * glm::vec4(config.camera.target, 1.f);
+    EXPECT_NEAR(glm::distance(glm::vec3(v), glm::vec3(0, 0, -9)), 0.f, 1e-4f);
+    glm::vec3 centre = ndcOf(f.camera, scene.bounds.center());
+    EXPECT_NEAR(centre.x, 0.f, 1e-5f);
+    EXPECT_NEAR(centre.y, 0.f, 1e-5f);
+    // +X world is image right and +Y is image up for this un-rotated camera.
+    EXPECT_GT(ndcOf(f.camera, {3.5f, 1.f, -3.f}).x, 0.f);
+    EXPECT_GT(ndcOf(f.camera, {3.f, 1.5f, -3.f}).y, 0.f);
+    // Output aspect 2:1 gives the standard GL perspective matrix.
+    glm::mat4 expected = glm::perspective(0.7f, 2.f, f.camera.znear, f.camera.zfar);
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) EXPECT_NEAR(f.camera.clipFromView[c][r], expected[c][r], 1e-6f);
+    // The planes enclose the bounds: every corner has depth inside -1..1.
+    for (int i = 0; i < 8; ++i) {
+        glm::vec3 corner((i & 1) ? 4.f : 2.f, (i & 2) ? 2.f : 0.f, (i & 4) ? -2.f : -4.f);
+        float z = ndcOf(f.camera, corner).z;
+        EXPECT_GT(z, -1.f);
+        EXPECT_LT(z, 1.f);
+    }
+    EXPECT_TRUE(f.camera.perspective);
+}
+
+TEST(Frame, LookAtHonoursNearFarAndRefusesTargetAtPosition) {
+    Scene scene = boxScene();
+    Config config;
+    config.camera.kind = CameraSpec::Kind::LookAt;
+    config.camera.position = {0.f, 0.f, 5.f};
+    config.camera.target = {0.f, 0.f, 0.f};
+    config.camera.znear = 0.5f;
+    config.camera.zfar = 50.f;
+    FrameSetup f = resolveFrame(scene, config, 0);
+    EXPECT_FLOAT_EQ(f.camera.znear, 0.5f);
+    EXPECT_FLOAT_EQ(f.camera.zfar, 50.f);
+
+    config.camera.target = config.camera.position;
+    config.camera.where = configLoc(3, 5);
+    try {
+        resolveFrame(scene, config, 0);
+        FAIL() << "expected InputError";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.where().line, 3);
+        EXPECT_EQ(e.where().column, 5);
+    }
+}
+
+// An up vector parallel to the view direction falls back to another axis instead of NaN.
+TEST(Frame, LookAtStraightDownIsFinite) {
+    Scene scene = boxScene();
+    Config config;
+    config.camera.kind = CameraSpec::Kind::LookAt;
+    config.camera.position = {3.f, 10.f, -3.f};
+    config.camera.target = {3.f, 0.f, -3.f};
+    FrameSetup f = resolveFrame(scene, config, 0);
+    glm::vec3 c = ndcOf(f.camera, {3.f, 1.f, -3.f});
+    EXPECT_NEAR(c.x, 0.f, 1e-5f);
+    EXPECT_NEAR(c.y, 0.f, 1e-5f);
+}
+
+TEST(Frame, AutoCameraFramesBounds) {
+    for (auto [w, h] : {std::pair{256, 256}, std::pair{320, 180}, std::pair{100, 300}}) {
+        Scene scene = boxScene();
+        Config config;
+        config.width = w;
+        config.height = h;
+        FrameSetup f = resolveFrame(scene, config, 0);
+        glm::vec3 centre = ndcOf(f.camera, scene.bounds.center());
+        EXPECT_NEAR(centre.x, 0.f, 1e-5f) << w << "x" << h;
+        EXPECT_NEAR(centre.y, 0.f, 1e-5f) << w << "x" << h;
+        // Front and above: the camera is at +Z and +Y of the centre.
+        EXPECT_GT(f.camera.position.z, scene.bounds.center().z);
+        EXPECT_GT(f.camera.position.y, scene.bounds.center().y);
+        for (int i = 0; i < 8; ++i) {
+            glm::vec3 corner((i & 1) ? 4.f : 2.f, (i & 2) ? 2.f : 0.f, (i & 4) ? -2.f : -4.f);
+            EXPECT_TRUE(insideNdc(ndcOf(f.camera, corner))) << "corner " << i << " at " << w << "x" << h;
+        }
+    }
+}
+
+TEST(Frame, AutoCameraUsesFirstGltfCamera) {
+    Scene scene = boxScene();
+    addCamera(scene, "First", addNode(scene, "cam1", {3.f, 1.f, 8.f}));
+    addCamera(scene, "Second", addNode(scene, "cam2", {-9.f, 0.f, 0.f}));
+    Config config;
+    FrameSetup f = resolveFrame(scene, config, 0);
+    EXPECT_EQ(f.camera.position, glm::vec3(3.f, 1.f, 8.f));
+}
+
+TEST(Frame, GltfCameraByName) {
+    Scene scene = boxScene();
+    addCamera(scene, "Other", addNode(scene, "other", {100.f, 0.f, 0.f}));
+    // Turned 90 degrees about +Y: glTF cameras look down their -Z, which is now world -X.
+    int node = addNode(scene, "camnode", {10.f, 1.f, -3.f}, glm::angleAxis(kPi / 2.f, glm::vec3(0, 1, 0)));
+    addCamera(scene, "Main", node);
+    Config config;
+    config.camera.kind = CameraSpec::Kind::Gltf;
+    config.camera.gltfName = "Main";
+    config.width = 300;
+    config.height = 150;
+    FrameSetup f = resolveFrame(scene, config, 0);
+    EXPECT_NEAR(glm::distance(f.camera.position, glm::vec3(10.f, 1.f, -3.f)), 0.f, 1e-5f);
+    glm::vec3 c = ndcOf(f.camera, scene.bounds.center());
+    EXPECT_NEAR(c.x, 0.f, 1e-5f);
+    EXPECT_NEAR(c.y, 0.f, 1e-5f);
+    // The glTF yfov with the output's aspect (not the camera's).
+    glm::mat4 expected = glm::perspective(0.6f, 2.f, f.camera.znear, f.camera.zfar);
+    EXPECT_NEAR(f.camera.clipFromView[0][0], expected[0][0], 1e-6f);
+    EXPECT_NEAR(f.camera.clipFromView[1][1], expected[1][1], 1e-6f);
+    EXPECT_FLOAT_EQ(f.camera.znear, 0.1f);
+    // Infinite glTF zfar: a finite far past the farthest corner (sqrt(8^2+1^2+1^2) ~ 8.12 away).
+    EXPECT_GT(f.camera.zfar, 8.12f);
+    EXPECT_LT(f.camera.zfar, 20.f);
+}
+
+TEST(Frame, GltfCameraMissingNameIsInputErrorAtSpec) {
+    Scene scene = boxScene();
+    addCamera(scene, "Main", addNode(scene, "camnode", {0.f, 0.f, 5.f}));
+    Config config;
+    config.camera.kind = CameraSpec::Kind::Gltf;
+    config.camera.gltfName = "Nope";
+    config.camera.where = configLoc(4, 9);
+    try {
+        validateConfigAgainstScene(scene, config);
+        FAIL() << "expected InputError";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.where().file, "test.yaml");
+        EXPECT_EQ(e.where().line, 4);
+        EXPECT_EQ(e.where().column, 9);
+        EXPECT_NE(e.message().find("'Main'"), std::string::npos) << e.message();
+    }
+}
+
+TEST(Frame, OrthographicGltfCamera) {
+    Scene scene = boxScene();
+    addCamera(scene, "Ortho", addNode(scene, "o", {3.f, 1.f, 10.f}), false);
+    Config config;
+    config.camera.kind = CameraSpec::Kind::Gltf;
+    config.camera.gltfName = "Ortho";
+    config.width = 400;
+    config.height = 200;
+    FrameSetup f = resolveFrame(scene, config, 0);
+    EXPECT_FALSE(f.camera.perspective);
+    // ymag 2 kept, xmag widened to 4 for the 2:1 output: (3+4, 1+2) is the top-right corner.
+    glm::vec3 corner = ndcOf(f.camera, {7.f, 3.f, -3.f});
+    EXPECT_NEAR(corner.x, 1.f, 1e-5f);
+    EXPECT_NEAR(corner.y, 1.f, 1e-5f);
+}
+
+TEST(Frame, AnimatedCameraNodeMoves) {
+    Scene scene = boxScene();
+    int node = addNode(scene, "camnode", {0.f, 1.f, 5.f});
+    addCamera(scene, "Cam", node);
+    Animation a;
+    a.samplers.push_back(AnimationSampler{Interpolation::Linear, {0.f, 2.f},
+                                          {glm::vec4(0, 1, 5, 0), glm::vec4(4, 1, 5, 0)}});
+    a.channels.push_back(AnimationChannel{0, node, AnimationPath::Translation});
+    scene.animations.push_back(a);
+    Config config;
+    config.frames.fps = 10.f;
+    EXPECT_NEAR(glm::distance(resolveFrame(scene, config, 10).camera.position, glm::vec3(2, 1, 5)), 0.f, 1e-5f);
+    FrameSetup f = resolveFrame(scene, config, 40);  // t = 4 s, clamped to the last key
+    EXPECT_FLOAT_EQ(f.timeSec, 4.f);
+    EXPECT_NEAR(glm::distance(f.camera.position, glm::vec3(4, 1, 5)), 0.f, 1e-5f);
+}
+
+// The light hangs below an animated parent and is rotated to point down.
+TEST(Frame, AnimatedLightNodeMovesItsLight) {
+    Scene scene = boxScene();
+    int parent = addNode(scene, "rig", {0.f, 0.f, 0.f});
+    int node = addNode(scene, "lightnode", {0.f, 3.f, 0.f}, glm::angleAxis(-kPi / 2.f, glm::vec3(1, 0, 0)));
+    scene.rootNodes.pop_back();
+    scene.nodes[std::size_t(node)].parent = parent;
+    scene.nodes[std::size_t(parent)].children.push_back(node);
+    addSpot(scene, "Spot", node, 30.f);
+    Animation a;
+    a.samplers.push_back(AnimationSampler{Interpolation::Linear, {0.f, 1.f},
+                                          {glm::vec4(0, 0, 0, 0), glm::vec4(2, 0, 0, 0)}});
+    a.channels.push_back(AnimationChannel{0, parent, AnimationPath::Translation});
+    scene.animations.push_back(a);
+    Config config;
+    config.frames.fps = 24.f;
+
+    FrameSetup f0 = resolveFrame(scene, config, 0);
+    FrameSetup f12 = resolveFrame(scene, config, 12);
+    ASSERT_EQ(f0.lights.size(), 1u);
+    EXPECT_EQ(f0.lights[0].name, "Spot");
+    EXPECT_EQ(f0.lights[0].type, LightType::Spot);
+    EXPECT_FLOAT_EQ(f0.lights[0].intensity, 30.f);
+    EXPECT_NEAR(glm::distance(f0.lights[0].position, glm::vec3(0, 3, 0)), 0.f, 1e-5f);
+    EXPECT_NEAR(glm::distance(f12.lights[0].position, glm::vec3(1, 3, 0)), 0.f, 1e-5f);
+    // -Z rotated -90 degrees about X points down.
+    EXPECT_NEAR(glm::distance(f12.lights[0].direction, glm::vec3(0, -1, 0)), 0.f, 1e-5f);
+}
+
+TEST(Frame, LightOverrideAndPath) {
+    Scene scene = boxScene();
+    addSpot(scene, "Spot", addNode(scene, "s", {0.f, 3.f, 0.f}), 30.f);
+    addSpot(scene, "Fill", addNode(scene, "f", {1.f, 3.f, 0.f}), 5.f);
+
+    LightSpec over;
+    over.name = "Spot";
+    over.overridesGltf = true;
+    over.intensity = 40.f;
+    over.target = glm::vec3(3.f, 0.f, -3.f);
+    over.path.position.interpolation = Interpolation::Linear;
+    over.path.position.timesSec = {0.f, 1.f};
+    over.path.position.values = {glm::vec3(0, 3, 0), glm::vec3(6, 3, 0)};
+    over.path.intensity.timesSec = {0.f, 1.f};
+    over.path.intensity.values = {40.f, 80.f};
+
+    LightSpec added;
+    added.name = "key";
+    added.type = LightType::Point;
+    added.position = glm::vec3(0.f, 5.f, 0.f);
+    added.color = glm::vec3(1.f, 0.5f, 0.25f);
+    added.intensity = 12.f;
+
+    Config config;
+    config.frames.fps = 2.f;
+    config.lights = {over, added};
+    FrameSetup f = resolveFrame(scene, config, 1);  // t = 0.5 s
+    ASSERT_EQ(f.lights.size(), 3u);
+    const FrameLight& spot = f.lights[0];
+    EXPECT_EQ(spot.name, "Spot");
+    EXPECT_NEAR(glm::distance(spot.position, glm::vec3(3, 3, 0)), 0.f, 1e-5f);
+    EXPECT_FLOAT_EQ(spot.intensity, 60.f);
+    // Aimed at the static target from the path's position.
+    EXPECT_NEAR(glm::distance(spot.direction, glm::normalize(glm::vec3(0, -3, -3))), 0.f, 1e-5f);
+    EXPECT_FLOAT_EQ(spot.outerConeRad, 0.5f);  // unset fields keep the glTF's
+    EXPECT_EQ(f.lights[1].name, "Fill");
+    EXPECT_FLOAT_EQ(f.lights[1].intensity, 5.f);
+    EXPECT_EQ(f.lights[2].name, "key");
+    EXPECT_EQ(f.lights[2].type, LightType::Point);
+    EXPECT_EQ(f.lights[2].color, glm::vec3(1.f, 0.5f, 0.25f));
+    EXPECT_FLOAT_EQ(f.lights[2].intensity, 12.f);
+
+    // gltf_lights: false drops the glTF lights that are not overridden.
+    config.gltfLights = false;
+    f = resolveFrame(scene, config, 1);
+    ASSERT_EQ(f.lights.size(), 2u);
+    EXPECT_EQ(f.lights[0].name, "Spot");
+    EXPECT_EQ(f.lights[1].name, "key");
+}
+
+TEST(Frame, PathTargetAndDirectionTracks) {
+    Scene scene = boxScene();
+    LightSpec spot;
+    spot.name = "sweep";
+    spot.type = LightType::Spot;
+    spot.path.position.interpolation = Interpolation::CatmullRom;
+    spot.path.position.timesSec = {0.f, 1.f, 2.f};
+    spot.path.position.values = {glm::vec3(-2, 3, 1), glm::vec3(0, 3.5f, 1), glm::vec3(2, 3, 1)};
+    spot.path.target.timesSec = {0.f};
+    spot.path.target.values = {glm::vec3(0, 1, 0)};
+    spot.path.color.timesSec = {0.f, 2.f};
+    spot.path.color.values = {glm::vec3(1, 0, 0), glm::vec3(0, 0, 1)};
+    Config config;
+    config.frames.fps = 1.f;
+    config.lights = {spot};
+    for (int frame : {0, 1, 2}) {
+        FrameLight l = resolveFrame(scene, config, frame).lights.at(0);
+        glm::vec3 expectedPos = spot.path.position.values[std::size_t(frame)];
+        EXPECT_NEAR(glm::distance(l.position, expectedPos), 0.f, 1e-5f);
+        EXPECT_NEAR(glm::length(l.direction), 1.f, 1e-6f);
+        EXPECT_NEAR(glm::distance(l.direction, glm::normalize(glm::vec3(0, 1, 0) - expectedPos)), 0.f, 1e-5f);
+    }
+    EXPECT_NEAR(glm::distance(resolveFrame(scene, config, 1).lights[0].color, glm::vec3(0.5f, 0, 0.5f)), 0.f, 1e-6f);
+
+    // A direction track replaces aiming; it is normalized.
+    spot.path.target = {};
+    spot.path.direction.timesSec = {0.f};
+    spot.path.direction.values = {glm::vec3(0, -2, 0)};
+    config.lights = {spot};
+    EXPECT_EQ(resolveFrame(scene, config, 0).lights[0].direction, glm::vec3(0, -1, 0));
+}
+
+TEST(Frame, MissingLightNameIsInputErrorAtSpec) {
+    Scene scene = boxScene();
+    addSpot(scene, "Spot", addNode(scene, "s", {0.f, 3.f, 0.f}), 30.f);
+    LightSpec over;
+    over.name = "Spott";
+    over.overridesGltf = true;
+    over.where = configLoc(7, 11);
+    Config config;
+    config.lights = {over};
+    try {
+        validateConfigAgainstScene(scene, config);
+        FAIL() << "expected InputError";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.where().line, 7);
+        EXPECT_EQ(e.where().column, 11);
+        EXPECT_NE(e.message().find("'Spot'"), std::string::npos) << e.message();
+    }
+}
+
+TEST(Frame, NewLightWithoutTypeIsInputError) {
+    Scene scene = boxScene();
+    LightSpec spec;
+    spec.name = "untyped";
+    spec.where = configLoc(2, 3);
+    Config config;
+    config.lights = {spec};
+    EXPECT_THROW(resolveFrame(scene, config, 0), InputError);
+}
+
+// A path that passes through its static target at t=1 only: validation resolves
+// every frame, so the error comes before rendering, at the spec's location.
+TEST(Frame, ValidateCatchesPathThroughTarget) {
+    Scene scene = boxScene();
+    LightSpec spot;
+    spot.name = "bad";
+    spot.type = LightType::Spot;
+    spot.target = glm::vec3(0.f);
+    spot.path.position.timesSec = {0.f, 2.f};
+    spot.path.position.values = {glm::vec3(-1, 0, 0), glm::vec3(1, 0, 0)};
+    spot.where = configLoc(9, 5);
+    Config config;
+    config.frames = {0, 2, 1.f};
+    config.lights = {spot};
+    EXPECT_NO_THROW(resolveFrame(scene, config, 0));
+    try {
+        validateConfigAgainstScene(scene, config);
+        FAIL() << "expected InputError";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.where().line, 9);
+        EXPECT_NE(e.message().find("t=1"), std::string::npos) << e.message();
+    }
+}
+
+TEST(Frame, OverrideConeBeyondGltfOuterIsInputError) {
+    Scene scene = boxScene();
+    addSpot(scene, "Spot", addNode(scene, "s", {0.f, 3.f, 0.f}), 30.f);  // outer 0.5 rad
+    LightSpec over;
+    over.name = "Spot";
+    over.overridesGltf = true;
+    over.innerConeRad = 0.7f;
+    Config config;
+    config.lights = {over};
+    EXPECT_THROW(validateConfigAgainstScene(scene, config), InputError);
+}
+
+TEST(Frame, AutomaticKeyLightWhenNothingLights) {
+    Scene scene = boxScene();
+    Config config;
+    FrameSetup f = resolveFrame(scene, config, 0);
+    ASSERT_EQ(f.lights.size(), 1u);
+    const FrameLight& l = f.lights[0];
+    EXPECT_EQ(l.name, "auto_key");
+    EXPECT_EQ(l.type, LightType::Spot);
+    glm::vec3 centre = scene.bounds.center();
+    EXPECT_GT(l.position.y, scene.bounds.max.y);  // above
+    EXPECT_GT(l.position.z, centre.z);            // in front
+    EXPECT_NEAR(glm::distance(l.direction, glm::normalize(centre - l.position)), 0.f, 1e-5f);
+    // About 5 lux at the centre (E = I / d^2 on the axis).
+    float d = glm::distance(l.position, centre);
+    EXPECT_NEAR(l.intensity / (d * d), 5.f, 1e-3f);
+    // The cone covers the bounding sphere.
+    EXPECT_GE(l.outerConeRad, std::asin(scene.bounds.radius() / d));
+    EXPECT_LE(l.innerConeRad, l.outerConeRad);
+}
+
+}  // namespace
+}  // namespace vpl
