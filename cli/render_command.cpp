@@ -48,7 +48,11 @@ Config buildConfig(const std::string& configPath, const RenderOptions& o) {
     } else {
         cfg.output.folder = (fs::current_path() / "out" / fs::path(o.scene).stem()).string();
     }
-    if (!o.scene.empty()) cfg.scenePath = fs::absolute(o.scene).string(), cfg.sceneWhere = SourceLoc{o.scene};
+    if (!o.scene.empty()) {
+        const bool generated = o.scene.rfind("generated:", 0) == 0;
+        cfg.scenePath = generated ? o.scene : fs::absolute(o.scene).string();
+        cfg.sceneWhere = SourceLoc{"--scene"};
+    }
     if (!o.frames.empty()) cfg.frames = selectFrames(cfg.frames, o.frames);
     if (!o.resolution.empty()) parseResolution(o.resolution, cfg.width, cfg.height);
     if (!o.mode.empty() && !parseRenderMode(o.mode, cfg.render.mode))

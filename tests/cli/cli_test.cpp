@@ -1,0 +1,185 @@
+// The real binary, run as a user would: exit codes (0 ok, 2 bad input or
+// usage, 1 other failure), their messages, and the files a render leaves.
+#include "test_util.h"
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+    int code;
+    std::string output;
+};
+
+std::string bin() { return vpltest::binaryPath(); }
+
+Result run(const std::string& args) {
+    const std::string cmd = bin() + " " + args + " 2>&1";
+    FILE* p = ::popen(cmd.c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buf;
+    size_t n;
+    while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+    const int status = ::pclose(p);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+// stats.csv without the timing columns (frame_ms and ms_*), which differ run to run.
+std::string statsWithoutTimes(const fs::path& csv) {
+    std::stringstream in(slurp(csv)), out;
+    std::string line;
+    std::vector<bool> keep;
+    while (std::getline(in, line)) {
+        std::stringstream cells(line);
+        std::string cell;
+        int i = 0;
+        bool header = keep.empty();
+        while (std::getline(cells, cell, ',')) {
+            if (header) keep.push_back(cell != "frame_ms" && cell.rfind("ms_", 0) != 0);
+            if (i < int(keep.size()) && keep[i]) out << cell << ',';
+            ++i;
+        }
+        out << '\n';
+    }
+    return out.str();
+}
+
+void writeText(const fs::path& p, const std::string& text) {
+    std::ofstream(p) << text;
+}
+
+}  // namespace
+
+TEST(Cli, VersionNamesBuildAndBackends) {
+    const Result r = run("--version");
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("vplpool 0."), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("build"), std::string::npos);
+    EXPECT_NE(r.output.find("egl:"), std::string::npos);
+    EXPECT_NE(r.output.find("osmesa:"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorsExitWithTwo) {
+    EXPECT_EQ(run("frobnicate").code, 2);
+    EXPECT_EQ(run("render --no-such-flag").code, 2);
+    const Result frames = run("render --scene generated:relic_room --frames 0");
+    EXPECT_EQ(frames.code, 2);
+    EXPECT_NE(frames.output.find("--frames"), std::string::npos) << frames.output;
+    const Result res = run("render --scene generated:relic_room --resolution 64by64");
+    EXPECT_EQ(res.code, 2);
+    EXPECT_NE(res.output.find("--resolution"), std::string::npos) << res.output;
+    const Result mode = run("render --scene generated:relic_room --mode fancy");
+    EXPECT_EQ(mode.code, 2);
+    EXPECT_NE(mode.output.find("unknown mode"), std::string::npos) << mode.output;
+}
+
+TEST(Cli, ModesOfTheVplRendererAreRefusedClearly) {
+    const Result r = run("render --scene generated:relic_room --mode pooled --frames 1");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find("not available"), std::string::npos) << r.output;
+}
+
+TEST(Cli, MissingSceneNamesTheFileAndWritesNothing) {
+    const auto dir = vpltest::freshTempDir("cli");
+    const Result r = run("render --scene " + (dir / "nope.glb").string() + " --out " + (dir / "out").string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("nope.glb"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(Cli, ConfigErrorsCarryLineAndColumn) {
+    const auto dir = vpltest::freshTempDir("cli");
+    writeText(dir / "bad.yaml", "scene: generated:relic_room\nresolution: [64, 64]\nrender:\n  modde: direct\n");
+    const Result r = run("render " + (dir / "bad.yaml").string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("bad.yaml:4:3"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("modde"), std::string::npos) << r.output;
+}
+
+TEST(Cli, UnwritableOutputIsAFailureWithOne) {
+    const auto dir = vpltest::freshTempDir("cli");
+    writeText(dir / "file", "x");
+    const Result r = run("render --scene generated:relic_room --frames 1 --resolution 16x16 --out " +
+                         (dir / "file" / "sub").string());
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("file/sub"), std::string::npos) << r.output;
+}
+
+TEST(Cli, RenderWritesFramesStatisticsAndRunReport) {
+    const auto dir = vpltest::freshTempDir("cli");
+    const std::string args = "render --scene generated:relic_room --frames 2 --resolution 64x64 --exr --out ";
+    const Result a = run(args + (dir / "a").string());
+    ASSERT_EQ(a.code, 0) << a.output;
+    for (const char* f : {"frame_0000.png", "frame_0001.png", "frame_0000.exr", "frame_0001.exr", "stats.csv",
+                          "stats.jsonl", "run.json"})
+        EXPECT_TRUE(fs::exists(dir / "a" / f)) << f;
+    for (const auto& e : fs::directory_iterator(dir / "a"))
+        EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << "left behind: " << e.path();
+    const std::string csv = slurp(dir / "a" / "stats.csv");
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;
+    EXPECT_EQ(csv.rfind("frame,time_s,mode,pool_size,vpl_added,vpl_removed_occluded,vpl_removed_aged,"
+                        "shadow_maps_rendered,unpooled_vpls,frame_ms,ms_",
+                        0),
+              0u)
+        << csv;
+    const std::string run1 = slurp(dir / "a" / "run.json");
+    EXPECT_NE(run1.find("\"gl_renderer\""), std::string::npos);
+    EXPECT_NE(run1.find("\"complete\""), std::string::npos);
+
+    // The same render again gives identical images and statistics (timings aside).
+    const Result b = run(args + (dir / "b").string());
+    ASSERT_EQ(b.code, 0) << b.output;
+    for (const char* f : {"frame_0000.png", "frame_0001.png", "frame_0000.exr", "frame_0001.exr"})
+        EXPECT_EQ(slurp(dir / "a" / f), slurp(dir / "b" / f)) << f;
+    EXPECT_EQ(statsWithoutTimes(dir / "a" / "stats.csv"), statsWithoutTimes(dir / "b" / "stats.csv"));
+}
+
+TEST(Cli, BatchKeepsGoingPastAFailingConfigAndReportsIt) {
+    const auto dir = vpltest::freshTempDir("cli");
+    writeText(dir / "good.yaml", "scene: generated:relic_room\nresolution: [16, 16]\nframes: 1\noutput:\n  folder: good\n");
+    writeText(dir / "bad.yaml", "scene: missing.glb\nframes: 1\noutput:\n  folder: bad\n");
+    const Result r = run("render " + (dir / "bad.yaml").string() + " " + (dir / "good.yaml").string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("1 of 2 renders failed"), std::string::npos) << r.output;
+    EXPECT_TRUE(fs::exists(dir / "good" / "frame_0000.png"));
+    EXPECT_FALSE(fs::exists(dir / "bad"));
+}
+
+TEST(Cli, EverySharedSceneRendersOnBothBackends) {
+    VPL_REQUIRE_SCENES(scenes);
+    const auto dir = vpltest::freshTempDir("cli");
+    int rendered = 0, files = 0;
+    for (const auto& e : fs::recursive_directory_iterator(scenes)) {
+        const auto ext = e.path().extension();
+        if (ext != ".glb" && ext != ".gltf") continue;
+        ++files;
+        for (const char* backend : {"egl", "osmesa"}) {
+            const auto out = dir / (e.path().stem().string() + "_" + backend);
+            const Result r = run("render --scene " + e.path().string() + " --frames 3 --resolution 96x96 --backend " +
+                                 backend + " --out " + out.string());
+            // A scene the loader refuses must be refused cleanly (exit 2), never crash.
+            EXPECT_TRUE(r.code == 0 || r.code == 2) << e.path() << "\n" << r.output;
+            if (r.code == 0) {
+                EXPECT_TRUE(fs::exists(out / "frame_0002.png")) << e.path();
+                ++rendered;
+            }
+        }
+    }
+    // Every scene renders; lights_sphere's README entry marks it broken (wrong accessor
+    // min/max), which the loader may refuse, so one file may drop out.
+    EXPECT_GE(rendered, 2 * (files - 1));
+}

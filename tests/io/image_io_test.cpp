@@ -1,0 +1,105 @@
+// PNG and EXR files: exact round trips, atomic writes, clear failures.
+#include "io/atomic_file.h"
+#include "io/image_io.h"
+#include "pipeline/error.h"
+#include "test_util.h"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+
+using namespace vpl;
+
+namespace {
+
+ImageRgbF gradient(int w, int h) {
+    ImageRgbF img{w, h, std::vector<float>(size_t(w) * h * 3)};
+    for (size_t i = 0; i < img.rgb.size(); ++i) img.rgb[i] = float(i) * 0.37f - 3.f;  // negatives and > 1 survive
+    img.rgb[4] = 1e30f;
+    return img;
+}
+
+}  // namespace
+
+TEST(Exr, FloatRoundTripIsExact) {
+    const auto dir = vpltest::freshTempDir("exr");
+    const ImageRgbF img = gradient(7, 5);
+    writeExr((dir / "a.exr").string(), img);
+    const ImageRgbF back = readExr((dir / "a.exr").string());
+    EXPECT_EQ(back.width, 7);
+    EXPECT_EQ(back.height, 5);
+    EXPECT_EQ(back.rgb, img.rgb);
+}
+
+TEST(Exr, HeaderIsWhatOpenExrExpects) {
+    const auto bytes = encodeExr(gradient(2, 2));
+    ASSERT_GT(bytes.size(), 8u);
+    EXPECT_EQ(bytes[0], 0x76);
+    EXPECT_EQ(bytes[1], 0x2f);
+    EXPECT_EQ(bytes[2], 0x31);
+    EXPECT_EQ(bytes[3], 0x01);
+    EXPECT_EQ(bytes[4], 2);  // version 2, scanline, no long names
+    const std::string text(bytes.begin(), bytes.end());
+    for (const char* attr : {"channels", "compression", "dataWindow", "displayWindow", "lineOrder",
+                             "pixelAspectRatio", "screenWindowCenter", "screenWindowWidth"})
+        EXPECT_NE(text.find(attr), std::string::npos) << attr;
+}
+
+TEST(Exr, TruncatedFileIsAnInputError) {
+    const auto dir = vpltest::freshTempDir("exr");
+    auto bytes = encodeExr(gradient(4, 4));
+    bytes.resize(bytes.size() - 10);
+    const auto path = (dir / "t.exr").string();
+    writeFileAtomic(path, bytes);
+    EXPECT_THROW(readExr(path), InputError);
+}
+
+TEST(Png, RoundTripIsExact) {
+    const auto dir = vpltest::freshTempDir("png");
+    ImageRgba8 img{3, 2, {}};
+    for (int i = 0; i < 24; ++i) img.rgba.push_back(std::uint8_t(i * 10));
+    writePng((dir / "a.png").string(), img);
+    const ImageRgba8 back = readPng((dir / "a.png").string());
+    EXPECT_EQ(back.width, 3);
+    EXPECT_EQ(back.height, 2);
+    EXPECT_EQ(back.rgba, img.rgba);
+}
+
+TEST(AtomicFile, LeavesNoTemporaryBehind) {
+    const auto dir = vpltest::freshTempDir("atomic");
+    writeFileAtomic((dir / "x.txt").string(), std::string_view("hello"));
+    writeFileAtomic((dir / "x.txt").string(), std::string_view("again"));
+    int files = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+        ++files;
+        EXPECT_EQ(e.path().filename(), "x.txt");
+    }
+    EXPECT_EQ(files, 1);
+    std::ifstream in(dir / "x.txt");
+    std::string s;
+    in >> s;
+    EXPECT_EQ(s, "again");
+}
+
+TEST(AtomicFile, UnwritableFolderIsReportedWithThePath) {
+    if (::geteuid() == 0) {
+        // root ignores permission bits; a path under a regular file fails for everyone.
+        const auto dir = vpltest::freshTempDir("atomic");
+        writeFileAtomic((dir / "file").string(), std::string_view("x"));
+        try {
+            writeFileAtomic((dir / "file" / "y.png").string(), std::string_view("x"));
+            FAIL() << "wrote under a regular file";
+        } catch (const RuntimeFailure& e) {
+            EXPECT_NE(std::string(e.what()).find("file/y.png"), std::string::npos) << e.what();
+        }
+        EXPECT_THROW(ensureWritableFolder((dir / "file").string()), RuntimeFailure);
+        return;
+    }
+    const auto dir = vpltest::freshTempDir("atomic");
+    ::chmod(dir.c_str(), 0555);
+    EXPECT_THROW(writeFileAtomic((dir / "y.png").string(), std::string_view("x")), RuntimeFailure);
+    EXPECT_THROW(ensureWritableFolder(dir.string()), RuntimeFailure);
+    ::chmod(dir.c_str(), 0755);
+}
