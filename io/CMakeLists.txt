@@ -5,6 +5,6 @@ add_library(vplpool_io STATIC ${IO_SOURCES})
 target_link_libraries(vplpool_io
   PUBLIC vplpool_pipeline
   PRIVATE draco::draco yaml-cpp nlohmann_json::nlohmann_json PkgConfig::STB)
-# tinygltf's implementation is compiled here with Draco enabled (Debian's
-# prebuilt libtinygltf lacks Draco); the Debian .so is deliberately not linked.
-target_compile_definitions(vplpool_io PRIVATE TINYGLTF_ENABLE_DRACO)
+# tinygltf's implementation is compiled in io/gltf_loader.cpp (Debian's
+# prebuilt libtinygltf is not linked); Draco primitives are decoded there with
+# draco::draco directly rather than through tinygltf's unchecked Draco path.

@@ -15,9 +15,10 @@ namespace vpl {
 namespace {
 
 constexpr float kHalfPi = 1.5707963267948966f;
-// Illuminance the automatic key light gives the bounds centre: a white Lambertian
-// surface facing it then has radiance 5/pi ~ 1.6, a well exposed value at exposure_ev 0.
-constexpr float kAutoLightLux = 5.f;
+// Illuminance the automatic key light gives the bounds centre: pi lux, so a
+// Lambertian surface facing it shows radiance equal to its albedo, which ACES
+// at exposure_ev 0 keeps clear of clipping even for white marble scans.
+constexpr float kAutoLightLux = 3.14159265358979f;
 // Lengths below this (metres) count as zero when aiming cameras and lights.
 constexpr float kTinyLength = 1e-6f;
 

@@ -434,9 +434,9 @@ TEST(Frame, AutomaticKeyLightWhenNothingLights) {
     EXPECT_GT(l.position.y, scene.bounds.max.y);  // above
     EXPECT_GT(l.position.z, centre.z);            // in front
     EXPECT_NEAR(glm::distance(l.direction, glm::normalize(centre - l.position)), 0.f, 1e-5f);
-    // About 5 lux at the centre (E = I / d^2 on the axis).
+    // Pi lux at the centre (E = I / d^2 on the axis): radiance = albedo there.
     float d = glm::distance(l.position, centre);
-    EXPECT_NEAR(l.intensity / (d * d), 5.f, 1e-3f);
+    EXPECT_NEAR(l.intensity / (d * d), 3.14159265f, 1e-3f);
     // The cone covers the bounding sphere.
     EXPECT_GE(l.outerConeRad, std::asin(scene.bounds.radius() / d));
     EXPECT_LE(l.innerConeRad, l.outerConeRad);
