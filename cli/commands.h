@@ -19,6 +19,7 @@ struct RenderOptions {
     std::string backend;
     std::string out;
     std::optional<std::uint64_t> seed;
+    std::optional<int> vpls;
     bool exr = false;
 };
 

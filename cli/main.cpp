@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
     renderCmd->add_option("--backend", render.backend, "auto | egl | osmesa");
     renderCmd->add_option("--out", render.out, "output folder");
     renderCmd->add_option("--seed", render.seed, "random seed");
+    renderCmd->add_option("--vpls", render.vpls, "VPLs shaded per frame in every mode (pooled: pool + unpooled)");
     renderCmd->add_flag("--exr", render.exr, "also write linear OpenEXR frames beside the PNGs");
 
     std::string inspectScene;

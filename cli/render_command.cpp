@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -61,13 +62,16 @@ Config buildConfig(const std::string& configPath, const RenderOptions& o) {
         throw InputError(SourceLoc{"--backend"}, "unknown back end '" + o.backend + "' (auto, egl, osmesa)");
     if (!o.out.empty()) cfg.output.folder = fs::absolute(o.out).string();
     if (o.seed) cfg.render.seed = *o.seed;
+    if (o.vpls) {
+        if (*o.vpls < 2 || *o.vpls > 4096) throw InputError(SourceLoc{"--vpls"}, "expected 2..4096 VPLs");
+        // Keep the config's split between pooled and unpooled VPLs.
+        const double unpooledShare = double(cfg.render.unpooledVpls) / cfg.render.vplCount;
+        cfg.render.vplCount = *o.vpls;
+        cfg.render.unpooledVpls = std::min(*o.vpls - 1, int(unpooledShare * *o.vpls + 0.5));
+    }
     if (o.exr) cfg.output.exr = true;
     if (cfg.scenePath.empty())
         throw InputError(SourceLoc{configPath.empty() ? "--scene" : configPath}, "no scene given (set `scene:` or --scene)");
-    if (cfg.render.mode != RenderMode::Direct)
-        throw InputError(SourceLoc{o.mode.empty() ? cfg.sourcePath : "--mode"},
-                         std::string("mode '") + toString(cfg.render.mode) +
-                             "' comes with the VPL renderer and is not available in this build; use --mode direct");
     return cfg;
 }
 
@@ -102,7 +106,16 @@ nlohmann::json configJson(const Config& c) {
           {"shadow_map_size", c.render.shadowMapSize},
           {"shadow_filter_radius", c.render.shadowFilterRadius},
           {"background", vec(c.render.background)},
-          {"seed", c.render.seed}}},
+          {"seed", c.render.seed},
+          {"vpls", c.render.vplCount},
+          {"unpooled_vpls", c.render.unpooledVpls},
+          {"pool_min_removed", c.render.poolMinRemoved},
+          {"pool_max_added", c.render.poolMaxAdded},
+          {"rsm_size", c.render.rsmSize},
+          {"vpl_shadow_map_size", c.render.vplShadowMapSize},
+          {"indirect_clamp", c.render.indirectClamp},
+          {"reweight_cells", c.render.reweightCells},
+          {"tiled", c.render.tiled}}},
         {"output",
          {{"folder", c.output.folder}, {"pattern", c.output.pattern}, {"png", c.output.png}, {"exr", c.output.exr}}},
     };
@@ -169,6 +182,15 @@ void renderOne(const Config& cfg) {
         FrameStats s;
         s.frameMs = img.frameMs;
         s.passMs = std::move(img.passMs);
+        s.poolSize = img.poolSize;
+        s.vplAdded = img.vplAdded;
+        s.vplRemovedOccluded = img.vplRemovedOccluded;
+        s.vplRemovedAged = img.vplRemovedAged;
+        s.shadowMapsRendered = img.shadowMapsRendered;
+        s.unpooledVpls = img.unpooledVpls;
+        s.meanVplAge = img.meanVplAge;
+        s.maxVplAge = img.maxVplAge;
+        s.totalVplFlux = img.totalVplFlux;
         return s;
     };
     hooks.statsChanged = [&](const std::vector<FrameStats>& all) { writeStats(folder, all); };

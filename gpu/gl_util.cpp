@@ -3,6 +3,7 @@
 #include "pipeline/error.h"
 
 #include <string_view>
+#include <vector>
 #include <utility>
 
 namespace vpl {
@@ -77,24 +78,30 @@ std::string shaderSource(const std::string& file) {
     return "#version 450 core\n" + expandIncludes(file, 0);
 }
 
-Program::Program(const std::string& vertexFile, const std::string& fragmentFile) {
-    GLuint vs = compile(GL_VERTEX_SHADER, vertexFile);
-    GLuint fs = compile(GL_FRAGMENT_SHADER, fragmentFile);
+namespace {
+
+GLuint link(const std::vector<GLuint>& shaders, const std::string& what) {
     GLuint p = glCreateProgram();
-    glAttachShader(p, vs);
-    glAttachShader(p, fs);
+    for (GLuint s : shaders) glAttachShader(p, s);
     glLinkProgram(p);
-    glDeleteShader(vs);
-    glDeleteShader(fs);
+    for (GLuint s : shaders) glDeleteShader(s);
     GLint ok = 0;
     glGetProgramiv(p, GL_LINK_STATUS, &ok);
     if (!ok) {
         char log[4096];
         glGetProgramInfoLog(p, sizeof log, nullptr, log);
         glDeleteProgram(p);
-        throw RuntimeFailure("program " + vertexFile + " + " + fragmentFile + " does not link: " + log);
+        throw RuntimeFailure("program " + what + " does not link: " + log);
     }
-    id_ = ProgramName(p);
+    return p;
 }
+
+}  // namespace
+
+Program::Program(const std::string& vertexFile, const std::string& fragmentFile)
+    : id_(link({compile(GL_VERTEX_SHADER, vertexFile), compile(GL_FRAGMENT_SHADER, fragmentFile)},
+               vertexFile + " + " + fragmentFile)) {}
+
+Program::Program(const std::string& computeFile) : id_(link({compile(GL_COMPUTE_SHADER, computeFile)}, computeFile)) {}
 
 }  // namespace vpl::gpu

@@ -50,10 +50,13 @@ class Program {
 public:
     Program() = default;
     Program(const std::string& vertexFile, const std::string& fragmentFile);
+    // A compute program.
+    explicit Program(const std::string& computeFile);
     void use() const { glUseProgram(id_.get()); }
     GLint loc(const char* name) const { return glGetUniformLocation(id_.get(), name); }
     void set(const char* name, int v) const { glProgramUniform1i(id_.get(), loc(name), v); }
     void set(const char* name, float v) const { glProgramUniform1f(id_.get(), loc(name), v); }
+    void set(const char* name, const glm::ivec2& v) const { glProgramUniform2i(id_.get(), loc(name), v.x, v.y); }
     void set(const char* name, const glm::vec2& v) const { glProgramUniform2fv(id_.get(), loc(name), 1, &v.x); }
     void set(const char* name, const glm::vec3& v) const { glProgramUniform3fv(id_.get(), loc(name), 1, &v.x); }
     void set(const char* name, const glm::vec4& v) const { glProgramUniform4fv(id_.get(), loc(name), 1, &v.x); }

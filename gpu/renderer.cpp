@@ -2,6 +2,7 @@
 
 #include "gpu/gl_util.h"
 #include "pipeline/error.h"
+#include "pipeline/vpl.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -16,9 +17,44 @@ namespace {
 
 constexpr int kVertexFloats = 14;  // position 3, normal 3, tangent 4, uv0 2, uv1 2
 
-// Pass order for timings; the stats columns follow it.
-enum Pass { kPassShadow, kPassGBuffer, kPassDirect, kPassResolve, kPassCount };
-const char* const kPassNames[kPassCount] = {"shadow", "gbuffer", "direct", "resolve"};
+// Pass order for timings; the stats columns follow it. Validation runs on the
+// CPU (wall time); every other pass is timed on the GPU.
+enum Pass { kPassShadow, kPassRsm, kPassValidation, kPassVplShadow, kPassGBuffer, kPassDirect, kPassIndirect,
+            kPassResolve, kPassCount };
+const char* const kPassNames[kPassCount] = {"shadow", "rsm", "validation", "vpl_shadow", "gbuffer", "direct",
+                                            "indirect", "resolve"};
+
+// One VPL as the shaders read it (gpu/shaders/vpl_common.glsl, std430).
+struct GpuVpl {
+    glm::vec4 positionLayer;
+    glm::vec4 normal;
+    glm::vec4 flux;
+    glm::vec4 tangent;
+    glm::vec4 bitangent;
+};
+static_assert(sizeof(GpuVpl) == 80, "GpuVpl must match vpl_common.glsl's std430 layout");
+
+// The views a light is rendered from: one perspective or orthographic view,
+// or six cube faces for point lights and spots too wide for one frustum.
+struct LightViews {
+    std::vector<glm::mat4> clipFromWorld;
+    std::vector<glm::vec3> axis;   // forward axis per view
+    bool cube = false;
+    bool ortho = false;
+    float texelAtUnitDist = 0.f;   // per texel of `size`; ortho: absolute
+    float planeTexelArea = 0.f;    // area of one texel on the plane at distance 1 (ortho: world area)
+};
+
+// Orthonormal frame (tangent, bitangent) around a VPL normal; the shadow-map
+// faces are rendered in it and vpl_common.glsl samples in it.
+void vplFrame(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
+    const glm::vec3 a = std::abs(n.y) < 0.99f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+    t = glm::normalize(glm::cross(a, n));
+    b = glm::cross(n, t);
+}
+
+constexpr glm::vec3 kCubeTargets[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+constexpr glm::vec3 kCubeUps[6] = {{0, -1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, {0, -1, 0}, {0, -1, 0}};
 
 struct GpuPrimitive {
     VertexArray vao;
@@ -84,7 +120,23 @@ struct Renderer::Impl {
     Texture linearOut, displayOut;
 
     std::vector<ShadowMap> shadowMaps;
-    std::array<Query, kPassCount> queries;
+    // Two GL_TIMESTAMP queries per pass (start, end): llvmpipe reports a bogus
+    // GL_TIME_ELAPSED for the first pass of a context.
+    std::array<Query, 2 * kPassCount> queries;
+
+    // Indirect light.
+    Program rsmProgram, vplShadowProgram, gatherProgram, tiledProgram;
+    Framebuffer rsmFbo;
+    Texture rsmPosition, rsmNormal, rsmFlux, rsmDepth;  // 2D arrays, one layer per light view
+    Framebuffer vplShadowFbo;
+    Texture vplShadow;  // 2D array of 3x2-face atlases, one layer per shadowed VPL
+    int vplShadowLayers = 0;
+    Buffer vplBuffer;
+    std::size_t vplBufferCapacity = 0;
+    std::unique_ptr<VplPool> pool;
+    FrameLight lastPrimary;
+    bool hasLastPrimary = false;
+    int framesRendered = 0;
 
     Impl(const Scene& s, const RenderSettings& rs, int w, int h) : scene(s), settings(rs), width(w), height(h) {}
 
@@ -349,13 +401,343 @@ struct Renderer::Impl {
         sm.renderedFor = light;
     }
 
-    void begin(Pass p) { glBeginQuery(GL_TIME_ELAPSED, queries[p].get()); }
-    void end() { glEndQuery(GL_TIME_ELAPSED); }
+    LightViews lightViews(const FrameLight& light, int size) const {
+        LightViews v;
+        const bool wide = light.type == LightType::Point ||
+                          (light.type == LightType::Spot && light.outerConeRad > glm::radians(60.f));
+        if (light.type == LightType::Directional) {
+            const float r = std::max(scene.bounds.radius(), 1e-4f) * 1.01f;
+            const glm::vec3 c = scene.bounds.center();
+            const glm::mat4 view = glm::lookAt(c - light.direction * r * 2.f, c, anyPerpendicular(light.direction));
+            v.clipFromWorld.push_back(glm::ortho(-r, r, -r, r, r * 0.5f, r * 3.5f) * view);
+            v.axis.push_back(light.direction);
+            v.ortho = true;
+            v.texelAtUnitDist = 2.f * r / float(size);
+            v.planeTexelArea = v.texelAtUnitDist * v.texelAtUnitDist;
+        } else if (!wide) {
+            const float fov = std::min(2.f * light.outerConeRad + glm::radians(4.f), glm::radians(150.f));
+            auto [n, f] = depthRange(light.position);
+            const glm::mat4 view =
+                glm::lookAt(light.position, light.position + light.direction, anyPerpendicular(light.direction));
+            v.clipFromWorld.push_back(glm::perspective(fov, 1.f, n, f) * view);
+            v.axis.push_back(light.direction);
+            v.texelAtUnitDist = 2.f * std::tan(fov * 0.5f) / float(size);
+            v.planeTexelArea = v.texelAtUnitDist * v.texelAtUnitDist;
+        } else {
+            auto [n, f] = depthRange(light.position);
+            n = std::min(n, f * 1e-3f);  // faces look in every direction
+            const glm::mat4 proj = glm::perspective(glm::radians(90.f), 1.f, n, f);
+            for (int face = 0; face < 6; ++face) {
+                v.clipFromWorld.push_back(
+                    proj * glm::lookAt(light.position, light.position + kCubeTargets[face], kCubeUps[face]));
+                v.axis.push_back(kCubeTargets[face]);
+            }
+            v.cube = true;
+            v.texelAtUnitDist = 2.f / float(size);
+            v.planeTexelArea = v.texelAtUnitDist * v.texelAtUnitDist;
+        }
+        return v;
+    }
+
+    void setLightUniforms(const Program& p, const FrameLight& l) const {
+        p.set("uLightType", l.type == LightType::Point ? 0 : l.type == LightType::Spot ? 1 : 2);
+        p.set("uLightPos", l.position);
+        p.set("uLightDir", l.direction);
+        p.set("uLightRadiantColor", l.color * l.intensity);
+        p.set("uLightRange", l.range);
+        // glTF's spot falloff: scale = 1/max(1e-3, cos(inner) - cos(outer)), offset = -cos(outer) * scale.
+        const float scale = 1.f / std::max(1e-3f, std::cos(l.innerConeRad) - std::cos(l.outerConeRad));
+        p.set("uSpotScale", scale);
+        p.set("uSpotOffset", -std::cos(l.outerConeRad) * scale);
+    }
+
+    Texture makeArray(GLenum format, int w, int h, int layers, GLenum filter) {
+        Texture t = makeTexture(GL_TEXTURE_2D_ARRAY);
+        glTextureStorage3D(t.get(), 1, format, w, h, layers);
+        glTextureParameteri(t.get(), GL_TEXTURE_MIN_FILTER, filter);
+        glTextureParameteri(t.get(), GL_TEXTURE_MAG_FILTER, filter);
+        glTextureParameteri(t.get(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        glTextureParameteri(t.get(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        return t;
+    }
+
+    void createIndirectResources() {
+        rsmProgram = Program("gbuffer.vert.glsl", "rsm.frag.glsl");
+        vplShadowProgram = Program("shadow.vert.glsl", "vpl_shadow.frag.glsl");
+        gatherProgram = Program("fullscreen.vert.glsl", "vpl_gather.frag.glsl");
+        tiledProgram = Program("vpl_tiled.comp.glsl");
+        const int r = settings.rsmSize;
+        rsmPosition = makeArray(GL_RGBA32F, r, r, 6, GL_NEAREST);
+        rsmNormal = makeArray(GL_RGBA16F, r, r, 6, GL_NEAREST);
+        rsmFlux = makeArray(GL_RGBA32F, r, r, 6, GL_NEAREST);
+        rsmDepth = makeArray(GL_DEPTH_COMPONENT32F, r, r, 6, GL_NEAREST);
+        rsmFbo = makeFbo();
+        const GLenum bufs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+        glNamedFramebufferDrawBuffers(rsmFbo.get(), 3, bufs);
+
+        // Shadowed VPLs: the pool's capacity, or every VPL in allsm mode.
+        vplShadowLayers = settings.mode == RenderMode::Pooled ? settings.poolCapacity()
+                          : settings.mode == RenderMode::AllSm ? settings.vplCount
+                                                               : 0;
+        if (vplShadowLayers > 0) {
+            const int f = settings.vplShadowMapSize;
+            vplShadow = makeArray(GL_DEPTH_COMPONENT32F, 3 * f, 2 * f, vplShadowLayers, GL_LINEAR);
+            glTextureParameteri(vplShadow.get(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+            glTextureParameteri(vplShadow.get(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+            vplShadowFbo = makeFbo();
+            glNamedFramebufferDrawBuffer(vplShadowFbo.get(), GL_NONE);
+        }
+        if (settings.mode == RenderMode::Pooled) {
+            PoolSettings ps;
+            ps.capacity = settings.poolCapacity();
+            ps.minRemoved = settings.poolMinRemoved;
+            ps.maxAdded = settings.poolMaxAdded;
+            pool = std::make_unique<VplPool>(ps);
+        }
+        checkGlError("indirect-light resources");
+    }
+
+    // Renders the primary light's RSM and reads it back.
+    RsmData renderRsm(const FrameLight& light) {
+        const int size = settings.rsmSize;
+        const LightViews views = lightViews(light, size);
+        RsmData rsm;
+        rsm.size = size;
+        rsm.layers = int(views.clipFromWorld.size());
+        rsm.clipFromWorld = views.clipFromWorld;
+        glViewport(0, 0, size, size);
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        rsmProgram.use();
+        setLightUniforms(rsmProgram, light);
+        rsmProgram.set("uTexelArea", views.planeTexelArea);
+        rsmProgram.set("uBaseColorTex", 0);
+        // bindMaterial drives the G-buffer program; the RSM needs base colour only.
+        for (int layer = 0; layer < rsm.layers; ++layer) {
+            glNamedFramebufferTextureLayer(rsmFbo.get(), GL_COLOR_ATTACHMENT0, rsmPosition.get(), 0, layer);
+            glNamedFramebufferTextureLayer(rsmFbo.get(), GL_COLOR_ATTACHMENT1, rsmNormal.get(), 0, layer);
+            glNamedFramebufferTextureLayer(rsmFbo.get(), GL_COLOR_ATTACHMENT2, rsmFlux.get(), 0, layer);
+            glNamedFramebufferTextureLayer(rsmFbo.get(), GL_DEPTH_ATTACHMENT, rsmDepth.get(), 0, layer);
+            checkFramebuffer(rsmFbo.get(), "the RSM");
+            glBindFramebuffer(GL_FRAMEBUFFER, rsmFbo.get());
+            const float zero[4] = {0, 0, 0, 0};
+            for (int a = 0; a < 3; ++a) glClearBufferfv(GL_COLOR, a, zero);
+            glClear(GL_DEPTH_BUFFER_BIT);
+            rsmProgram.set("uClipFromWorld", views.clipFromWorld[layer]);
+            rsmProgram.set("uViewAxis", views.axis[layer]);
+            for (const auto& g : primitives) {
+                if (g.indexCount == 0) continue;
+                static const Material kDefault;
+                const Material& m = g.material >= 0 && g.material < int(scene.materials.size())
+                                        ? scene.materials[g.material] : kDefault;
+                rsmProgram.set("uBaseColorFactor", m.baseColorFactor);
+                rsmProgram.set("uUnlit", m.unlit ? 1 : 0);
+                rsmProgram.set("uAlphaMask", m.alphaMode == AlphaMode::Mask ? 1 : 0);
+                rsmProgram.set("uAlphaCutoff", m.alphaCutoff);
+                const TextureRef& ref = m.baseColorTexture;
+                const GLuint id = ref.valid() && ref.texture < int(textures.size()) ? textures[ref.texture].get() : 0;
+                rsmProgram.set("uHasBaseColorTex", id ? 1 : 0);
+                rsmProgram.set("uBaseColorUvSet", ref.texCoord);
+                rsmProgram.set("uBaseColorUvXform", ref.uvFromTexCoord);
+                glBindTextureUnit(0, id);
+                glBindVertexArray(g.vao.get());
+                glDrawElements(GL_TRIANGLES, g.indexCount, GL_UNSIGNED_INT, nullptr);
+            }
+        }
+        const size_t layerTexels = size_t(size) * size;
+        const size_t n = layerTexels * rsm.layers;
+        std::vector<float> raw(n * 4);
+        auto readLayers = [&](const Texture& t) {
+            glGetTextureSubImage(t.get(), 0, 0, 0, 0, size, size, rsm.layers, GL_RGBA, GL_FLOAT,
+                                 GLsizei(raw.size() * sizeof(float)), raw.data());
+        };
+        readLayers(rsmPosition);
+        rsm.position.resize(n);
+        for (size_t i = 0; i < n; ++i) rsm.position[i] = glm::vec4(raw[i * 4], raw[i * 4 + 1], raw[i * 4 + 2], raw[i * 4 + 3]);
+        readLayers(rsmNormal);
+        rsm.normal.resize(n);
+        for (size_t i = 0; i < n; ++i) rsm.normal[i] = glm::vec4(raw[i * 4], raw[i * 4 + 1], raw[i * 4 + 2], 0.f);
+        readLayers(rsmFlux);
+        rsm.flux.resize(n);
+        for (size_t i = 0; i < n; ++i) rsm.flux[i] = glm::vec3(raw[i * 4], raw[i * 4 + 1], raw[i * 4 + 2]);
+        checkGlError("the RSM pass");
+        return rsm;
+    }
+
+    // Renders the five hemisphere faces of a VPL's shadow atlas into `layer`.
+    void renderVplShadow(const Vpl& v, int layer) {
+        const int f = settings.vplShadowMapSize;
+        const float far = std::max(scene.bounds.radius(), 1e-4f) * 2.02f;
+        glm::vec3 t, b;
+        vplFrame(v.normal, t, b);
+        const glm::mat3 worldFromLocal(t, b, v.normal);
+        glNamedFramebufferTextureLayer(vplShadowFbo.get(), GL_DEPTH_ATTACHMENT, vplShadow.get(), 0, layer);
+        glBindFramebuffer(GL_FRAMEBUFFER, vplShadowFbo.get());
+        glViewport(0, 0, 3 * f, 2 * f);
+        glClear(GL_DEPTH_BUFFER_BIT);
+        const glm::mat4 proj = glm::perspective(glm::radians(90.f), 1.f, far * 1e-4f, far);
+        for (int face = 0; face < 5; ++face) {
+            glViewport((face % 3) * f, (face / 3) * f, f, f);
+            const glm::mat4 view = glm::lookAt(v.position, v.position + worldFromLocal * kCubeTargets[face],
+                                               worldFromLocal * kCubeUps[face]);
+            vplShadowProgram.set("uClipFromWorld", proj * view);
+            drawScene(false);
+        }
+    }
+
+    void beginVplShadows() {
+        const float far = std::max(scene.bounds.radius(), 1e-4f) * 2.02f;
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        vplShadowProgram.use();
+        vplShadowProgram.set("uFar", far);
+    }
+
+    void uploadVpls(const std::vector<GpuVpl>& vpls) {
+        if (vpls.size() > vplBufferCapacity || !vplBuffer) {
+            GLuint id = 0;
+            glCreateBuffers(1, &id);
+            vplBuffer = Buffer(id);
+            vplBufferCapacity = std::max<std::size_t>(vpls.size(), 64);
+            glNamedBufferStorage(id, GLsizeiptr(vplBufferCapacity * sizeof(GpuVpl)), nullptr, GL_DYNAMIC_STORAGE_BIT);
+        }
+        if (!vpls.empty())
+            glNamedBufferSubData(vplBuffer.get(), 0, GLsizeiptr(vpls.size() * sizeof(GpuVpl)), vpls.data());
+    }
+
+    static GpuVpl toGpu(const Vpl& v, int layer) {
+        glm::vec3 t, b;
+        vplFrame(v.normal, t, b);
+        return {glm::vec4(v.position, float(layer)), glm::vec4(v.normal, 0), glm::vec4(v.flux, 0), glm::vec4(t, 0),
+                glm::vec4(b, 0)};
+    }
+
+    void setGatherUniforms(const Program& p, int count) const {
+        const float clamp = settings.indirectClamp * std::max(scene.bounds.radius(), 1e-4f);
+        p.set("uVplCount", count);
+        p.set("uClampDistSq", clamp * clamp);
+        p.set("uVplShadowFar", std::max(scene.bounds.radius(), 1e-4f) * 2.02f);
+        p.set("uVplFaceSize", settings.vplShadowMapSize);
+        p.set("uGPosition", 0);
+        p.set("uGNormal", 1);
+        p.set("uGAlbedo", 2);
+        p.set("uVplShadow", 3);
+    }
+
+    // Adds albedo/pi * VPL irradiance to the reflected-light buffer.
+    void gatherIndirect(int count) {
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, vplBuffer.get());
+        glBindTextureUnit(0, gPosition.get());
+        glBindTextureUnit(1, gNormal.get());
+        glBindTextureUnit(2, gAlbedo.get());
+        glBindTextureUnit(3, vplShadow ? vplShadow.get() : 0);
+        if (settings.tiled) {
+            setGatherUniforms(tiledProgram, count);
+            tiledProgram.set("uSize", glm::ivec2(width, height));
+            tiledProgram.use();
+            glBindImageTexture(0, reflected.get(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_RGBA32F);
+            glDispatchCompute(GLuint((width + 15) / 16), GLuint((height + 15) / 16), 1);
+            glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+        } else {
+            setGatherUniforms(gatherProgram, count);
+            glBindFramebuffer(GL_FRAMEBUFFER, reflectedFbo.get());
+            glViewport(0, 0, width, height);
+            glDisable(GL_DEPTH_TEST);
+            glEnable(GL_BLEND);
+            glBlendFunc(GL_ONE, GL_ONE);
+            glBindVertexArray(emptyVao.get());
+            gatherProgram.use();
+            glDrawArrays(GL_TRIANGLES, 0, 3);
+            glDisable(GL_BLEND);
+        }
+    }
+
+    // What the pool did this frame, for the statistics.
+    struct IndirectStats {
+        int poolSize = 0, added = 0, removedOccluded = 0, removedAged = 0, shadowMaps = 0, unpooled = 0;
+        double meanAge = 0, maxAge = 0, totalFlux = 0;
+        double validationMs = 0;
+    };
+
+    IndirectStats renderIndirectSources(const FrameSetup& frame) {
+        IndirectStats st;
+        const FrameLight* primary = nullptr;
+        for (const auto& l : frame.lights)
+            if (l.intensity > 0.f) { primary = &l; break; }
+        std::vector<GpuVpl> gpu;
+        if (primary) {
+            begin(kPassRsm);
+            const RsmData rsm = renderRsm(*primary);
+            end();
+            const std::uint64_t seed = settings.seed;
+            if (settings.mode == RenderMode::Rsm) {
+                for (const auto& v : sampleVpls(rsm, settings.vplCount, seed)) gpu.push_back(toGpu(v, -1));
+                st.unpooled = int(gpu.size());
+            } else if (settings.mode == RenderMode::AllSm) {
+                const auto vpls = sampleVpls(rsm, settings.vplCount, seed);
+                begin(kPassVplShadow);
+                beginVplShadows();
+                for (size_t i = 0; i < vpls.size(); ++i) {
+                    renderVplShadow(vpls[i], int(i));
+                    gpu.push_back(toGpu(vpls[i], int(i)));
+                }
+                end();
+                st.shadowMaps = int(vpls.size());
+            } else {
+                const auto t0 = std::chrono::steady_clock::now();
+                const bool moved = !hasLastPrimary || !samePose(lastPrimary, *primary) ||
+                                   lastPrimary.intensity != primary->intensity || lastPrimary.color != primary->color;
+                std::vector<bool> valid;
+                for (const auto& p : pool->vpls()) valid.push_back(rsmTexelOf(rsm, p.vpl.position, p.vpl.normal) >= 0);
+                // Fresh candidates differ from frame to frame so the pool can refresh.
+                const auto candidates = sampleVpls(rsm, pool->settings().capacity, seed + 0x9e3779b97f4a7c15ull * std::uint64_t(framesRendered + 1));
+                const PoolFrameReport report = pool->update(valid, candidates, moved);
+                std::vector<int> texelOf;
+                for (const auto& p : pool->vpls()) texelOf.push_back(rsmTexelOf(rsm, p.vpl.position, p.vpl.normal));
+                const auto holes = reweightPool(rsm, pool->vpls(), texelOf, settings.reweightCells);
+                const auto unpooled = sampleVpls(rsm, settings.unpooledVpls, seed, holes);
+                st.validationMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+                begin(kPassVplShadow);
+                beginVplShadows();
+                for (int slot : report.addedSlots)
+                    for (const auto& p : pool->vpls())
+                        if (p.slot == slot) renderVplShadow(p.vpl, slot);
+                end();
+                for (const auto& p : pool->vpls()) gpu.push_back(toGpu(p.vpl, p.slot));
+                for (const auto& v : unpooled) gpu.push_back(toGpu(v, -1));
+                st.poolSize = report.size;
+                st.added = int(report.addedSlots.size());
+                st.shadowMaps = st.added;
+                st.removedOccluded = report.removedOccluded;
+                st.removedAged = report.removedAged;
+                st.unpooled = int(unpooled.size());
+                st.meanAge = report.meanAge;
+                st.maxAge = report.maxAge;
+            }
+            lastPrimary = *primary;
+            hasLastPrimary = true;
+        }
+        for (const auto& v : gpu) st.totalFlux += 0.2126 * v.flux.x + 0.7152 * v.flux.y + 0.0722 * v.flux.z;
+        uploadVpls(gpu);
+        vplCountThisFrame = int(gpu.size());
+        return st;
+    }
+    int vplCountThisFrame = 0;
+
+    std::array<bool, kPassCount> passUsed{};
+    Pass openPass = kPassCount;
+    void begin(Pass p) {
+        passUsed[p] = true;
+        openPass = p;
+        glQueryCounter(queries[2 * p].get(), GL_TIMESTAMP);
+    }
+    void end() { glQueryCounter(queries[2 * openPass + 1].get(), GL_TIMESTAMP); }
 
     RenderedFrame render(const FrameSetup& frame) {
         const auto t0 = std::chrono::steady_clock::now();
         glDisable(GL_CULL_FACE);
         glDisable(GL_BLEND);
+        passUsed.fill(false);
 
         // Shadow maps for every light that casts onto the scene.
         shadowMaps.resize(frame.lights.size());
@@ -363,6 +745,9 @@ struct Renderer::Impl {
         for (size_t i = 0; i < frame.lights.size(); ++i)
             if (frame.lights[i].intensity > 0.f) updateShadow(shadowMaps[i], frame.lights[i]);
         end();
+
+        IndirectStats indirect;
+        if (settings.mode != RenderMode::Direct) indirect = renderIndirectSources(frame);
 
         // G-buffer.
         begin(kPassGBuffer);
@@ -424,6 +809,12 @@ struct Renderer::Impl {
         glDisable(GL_BLEND);
         end();
 
+        if (settings.mode != RenderMode::Direct && vplCountThisFrame > 0) {
+            begin(kPassIndirect);
+            gatherIndirect(vplCountThisFrame);
+            end();
+        }
+
         // Resolve: emission, background, exposure, tone mapping.
         begin(kPassResolve);
         glBindFramebuffer(GL_FRAMEBUFFER, resolveFbo.get());
@@ -465,10 +856,24 @@ struct Renderer::Impl {
             std::copy_n(&display[size_t(src) * width * 4], size_t(width) * 4, &out.displayRgba8[size_t(y) * width * 4]);
         }
         for (int p = 0; p < kPassCount; ++p) {
-            GLuint64 ns = 0;
-            glGetQueryObjectui64v(queries[p].get(), GL_QUERY_RESULT, &ns);
-            out.passMs.emplace_back(kPassNames[p], double(ns) * 1e-6);
+            GLuint64 t0 = 0, t1 = 0;
+            if (passUsed[p]) {
+                glGetQueryObjectui64v(queries[2 * p].get(), GL_QUERY_RESULT, &t0);
+                glGetQueryObjectui64v(queries[2 * p + 1].get(), GL_QUERY_RESULT, &t1);
+            }
+            const double gpuMs = t1 > t0 ? double(t1 - t0) * 1e-6 : 0.0;
+            out.passMs.emplace_back(kPassNames[p], p == kPassValidation ? indirect.validationMs : gpuMs);
         }
+        out.poolSize = indirect.poolSize;
+        out.vplAdded = indirect.added;
+        out.vplRemovedOccluded = indirect.removedOccluded;
+        out.vplRemovedAged = indirect.removedAged;
+        out.shadowMapsRendered = indirect.shadowMaps;
+        out.unpooledVpls = indirect.unpooled;
+        out.meanVplAge = indirect.meanAge;
+        out.maxVplAge = indirect.maxAge;
+        out.totalVplFlux = indirect.totalFlux;
+        ++framesRendered;
         out.frameMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         return out;
     }
@@ -476,10 +881,6 @@ struct Renderer::Impl {
 
 Renderer::Renderer(const Scene& scene, const RenderSettings& settings, int width, int height)
     : impl_(std::make_unique<Impl>(scene, settings, width, height)) {
-    if (settings.mode != RenderMode::Direct)
-        throw InputError(SourceLoc{"--mode"}, std::string("mode '") + toString(settings.mode) +
-                                                   "' is not available yet: this build renders direct light only "
-                                                   "(use --mode direct)");
     Impl& m = *impl_;
     m.gbufferProgram = Program("gbuffer.vert.glsl", "gbuffer.frag.glsl");
     m.shadowProgram = Program("shadow.vert.glsl", "shadow.frag.glsl");
@@ -490,12 +891,13 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, int width
     m.emptyVao = VertexArray(vao);
     for (auto& q : m.queries) {
         GLuint id = 0;
-        glCreateQueries(GL_TIME_ELAPSED, 1, &id);
+        glCreateQueries(GL_TIMESTAMP, 1, &id);
         q = Query(id);
     }
     m.createTargets();
     m.uploadTextures();
     m.uploadGeometry();
+    if (settings.mode != RenderMode::Direct) m.createIndirectResources();
 }
 
 Renderer::~Renderer() = default;

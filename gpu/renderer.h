@@ -19,13 +19,16 @@ struct RenderedFrame {
     std::vector<std::uint8_t> displayRgba8;   // tone-mapped sRGB, top row first
     std::vector<std::pair<std::string, double>> passMs;  // GPU time per pass
     double frameMs = 0;                        // wall time, submission to read-back
+    // What the VPL stages did (zero in direct mode).
+    int poolSize = 0, vplAdded = 0, vplRemovedOccluded = 0, vplRemovedAged = 0;
+    int shadowMapsRendered = 0, unpooledVpls = 0;
+    double meanVplAge = 0, maxVplAge = 0, totalVplFlux = 0;
 };
 
 class Renderer {
 public:
     // Uploads the scene. Throws RuntimeFailure on GL errors (shader compile,
-    // incomplete framebuffer, out of memory) and InputError for a mode this
-    // renderer does not support.
+    // incomplete framebuffer, out of memory).
     Renderer(const Scene& scene, const RenderSettings& settings, int width, int height);
     ~Renderer();
     Renderer(const Renderer&) = delete;

@@ -482,7 +482,8 @@ void Parser::parseResolution(const Val& v, Config& config) const {
 
 void Parser::parseRender(const Val& v, RenderSettings& render) const {
     Fields f = fields(v, {"mode", "backend", "exposure_ev", "tonemap", "shadow_map_size", "shadow_filter_radius",
-                          "background", "seed"});
+                          "background", "seed", "vpls", "unpooled_vpls", "pool_min_removed", "pool_max_added",
+                          "rsm_size", "vpl_shadow_map_size", "indirect_clamp", "reweight_cells", "tiled"});
     if (const Val* p = f.get("mode")) {
         std::string s = string(*p);
         if (!parseRenderMode(s, render.mode))
@@ -500,6 +501,17 @@ void Parser::parseRender(const Val& v, RenderSettings& render) const {
     if (const Val* p = f.get("shadow_map_size")) render.shadowMapSize = intIn(*p, 16, 8192);
     if (const Val* p = f.get("shadow_filter_radius")) render.shadowFilterRadius = floatIn(*p, 0.0, 64.0);
     if (const Val* p = f.get("background")) render.background = nonNegativeVec3(*p);
+    if (const Val* p = f.get("vpls")) render.vplCount = intIn(*p, 1, 4096);
+    if (const Val* p = f.get("unpooled_vpls")) render.unpooledVpls = intIn(*p, 0, 4096);
+    if (const Val* p = f.get("pool_min_removed")) render.poolMinRemoved = intIn(*p, 0, 4096);
+    if (const Val* p = f.get("pool_max_added")) render.poolMaxAdded = intIn(*p, 1, 4096);
+    if (const Val* p = f.get("rsm_size")) render.rsmSize = intIn(*p, 8, 2048);
+    if (const Val* p = f.get("vpl_shadow_map_size")) render.vplShadowMapSize = intIn(*p, 4, 1024);
+    if (const Val* p = f.get("indirect_clamp")) render.indirectClamp = floatIn(*p, 0.0, 1.0);
+    if (const Val* p = f.get("reweight_cells")) render.reweightCells = intIn(*p, 1, 256);
+    if (const Val* p = f.get("tiled")) render.tiled = boolean(*p);
+    if (const Val* p = f.get("unpooled_vpls"); p && render.unpooledVpls >= render.vplCount)
+        fail(*p, "must be below vpls (" + std::to_string(render.vplCount) + ") so the pool holds at least one VPL");
     if (const Val* p = f.get("seed")) {
         std::string s = scalar(*p, "a non-negative integer");
         const char* begin = s.c_str();

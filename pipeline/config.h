@@ -70,6 +70,19 @@ struct RenderSettings {
     float shadowFilterRadius = 1.5f;  // PCF radius in shadow-map texels
     glm::vec3 background{0.f};    // linear radiance behind the scene
     std::uint64_t seed = 0;
+
+    // Indirect light (modes rsm, pooled, allsm).
+    int vplCount = 256;           // VPLs shaded per frame in every mode
+    int unpooledVpls = 32;        // pooled: of vplCount, those drawn fresh without visibility
+    int poolMinRemoved = 2;       // pooled: L, retired per frame at least while the light moves
+    int poolMaxAdded = 8;         // pooled: U, added (shadow maps rendered) per frame at most
+    int rsmSize = 128;            // RSM texels per side (per cube face for point and wide spot lights)
+    int vplShadowMapSize = 64;    // texels per side of each of a VPL's five shadow-map faces
+    float indirectClamp = 0.02f;  // VPL geometry term stops growing below this distance,
+                                  // as a fraction of the scene's bounding radius
+    int reweightCells = 8;        // pooled: strata per RSM side for the VPL weights
+    bool tiled = true;            // tiled (region) gathering; false = per pixel
+    int poolCapacity() const { return vplCount - unpooledVpls; }
 };
 
 struct OutputSettings {

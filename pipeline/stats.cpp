@@ -32,6 +32,9 @@ std::vector<Field> fields(const FrameStats& s) {
         {"shadow_maps_rendered", std::to_string(s.shadowMapsRendered), false},
         {"unpooled_vpls", std::to_string(s.unpooledVpls), false},
         {"frame_ms", num(s.frameMs), false},
+        {"vpl_age_mean", num(s.meanVplAge), false},
+        {"vpl_age_max", num(s.maxVplAge), false},
+        {"vpl_flux_total", num(s.totalVplFlux), false},
     };
     for (const auto& [pass, ms] : s.passMs) f.push_back({"ms_" + pass, num(ms), false});
     return f;

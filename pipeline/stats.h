@@ -1,7 +1,8 @@
 #pragma once
 // Per-frame statistics and their two file forms (CSV and JSON Lines). The
-// column set is fixed for a run: the base columns below, then one
-// `ms_<pass>` column per render pass in the order the renderer reports them.
+// column set is fixed for a run: the base columns below (frame ... frame_ms,
+// then vpl_age_mean, vpl_age_max, vpl_flux_total), then one `ms_<pass>`
+// column per render pass in the order the renderer reports them.
 #include <string>
 #include <utility>
 #include <vector>
@@ -20,6 +21,8 @@ struct FrameStats {
     int shadowMapsRendered = 0;
     int unpooledVpls = 0;
     double frameMs = 0;  // wall time of the frame's rendering and read-back
+    double meanVplAge = 0, maxVplAge = 0;  // frames resident, over the pool
+    double totalVplFlux = 0;               // luminance flux of every VPL shaded
     // GPU time per pass (timer queries), in milliseconds.
     std::vector<std::pair<std::string, double>> passMs;
 };

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -87,10 +88,37 @@ TEST(Cli, UsageErrorsExitWithTwo) {
     EXPECT_NE(mode.output.find("unknown mode"), std::string::npos) << mode.output;
 }
 
-TEST(Cli, ModesOfTheVplRendererAreRefusedClearly) {
-    const Result r = run("render --scene generated:relic_room --mode pooled --frames 1");
-    EXPECT_EQ(r.code, 2);
-    EXPECT_NE(r.output.find("not available"), std::string::npos) << r.output;
+// Each mode's statistics say what it did: allsm renders a shadow map for every
+// VPL every frame, pooled only for the VPLs it adds, rsm none.
+TEST(Cli, EveryModeReportsItsShadowMapWork) {
+    const auto dir = vpltest::freshTempDir("cli");
+    for (const char* mode : {"rsm", "pooled", "allsm"}) {
+        const auto out = dir / mode;
+        const Result r = run(std::string("render --scene generated:relic_room --frames 2 --resolution 32x32 --vpls 64 --mode ") +
+                             mode + " --out " + out.string());
+        ASSERT_EQ(r.code, 0) << r.output;
+        std::stringstream csv(slurp(out / "stats.csv"));
+        std::string header, line;
+        std::getline(csv, header);
+        std::vector<std::string> names;
+        std::stringstream hs(header);
+        for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
+        for (int frame = 0; frame < 2; ++frame) {
+            ASSERT_TRUE(std::getline(csv, line)) << mode;
+            std::map<std::string, std::string> row;
+            std::stringstream ls(line);
+            for (size_t i = 0; i < names.size(); ++i) std::getline(ls, row[names[i]], ',');
+            EXPECT_EQ(row["mode"], mode);
+            const int shadowMaps = std::stoi(row["shadow_maps_rendered"]);
+            if (std::string(mode) == "allsm") EXPECT_EQ(shadowMaps, 64);
+            if (std::string(mode) == "rsm") EXPECT_EQ(shadowMaps, 0);
+            if (std::string(mode) == "pooled") {
+                EXPECT_EQ(shadowMaps, std::stoi(row["vpl_added"]));
+                EXPECT_LE(std::stoi(row["pool_size"]), 64 - std::stoi(row["unpooled_vpls"]));
+                if (frame == 0) EXPECT_EQ(shadowMaps, std::stoi(row["pool_size"]));  // filled before frame 0
+            }
+        }
+    }
 }
 
 TEST(Cli, MissingSceneNamesTheFileAndWritesNothing) {
@@ -132,7 +160,7 @@ TEST(Cli, RenderWritesFramesStatisticsAndRunReport) {
     const std::string csv = slurp(dir / "a" / "stats.csv");
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;
     EXPECT_EQ(csv.rfind("frame,time_s,mode,pool_size,vpl_added,vpl_removed_occluded,vpl_removed_aged,"
-                        "shadow_maps_rendered,unpooled_vpls,frame_ms,ms_",
+                        "shadow_maps_rendered,unpooled_vpls,frame_ms,vpl_age_mean,vpl_age_max,vpl_flux_total,ms_",
                         0),
               0u)
         << csv;

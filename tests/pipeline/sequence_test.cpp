@@ -42,7 +42,8 @@ TEST(FrameFileStem, AppliesThePattern) {
 TEST(Stats, CsvHeaderHasTheRequiredColumnsThenOnePerPass) {
     EXPECT_EQ(statsCsvHeader({"gbuffer", "direct"}),
               "frame,time_s,mode,pool_size,vpl_added,vpl_removed_occluded,vpl_removed_aged,"
-              "shadow_maps_rendered,unpooled_vpls,frame_ms,ms_gbuffer,ms_direct");
+              "shadow_maps_rendered,unpooled_vpls,frame_ms,vpl_age_mean,vpl_age_max,vpl_flux_total,"
+              "ms_gbuffer,ms_direct");
 }
 
 TEST(Stats, RowsAndJsonCarryTheSameValues) {
@@ -53,11 +54,12 @@ TEST(Stats, RowsAndJsonCarryTheSameValues) {
     s.poolSize = 5;
     s.frameMs = 12.5;
     s.passMs = {{"gbuffer", 1.25}};
-    EXPECT_EQ(statsCsvRow(s), "3,0.1250,direct,5,0,0,0,0,0,12.5000,1.2500");
+    EXPECT_EQ(statsCsvRow(s), "3,0.1250,direct,5,0,0,0,0,0,12.5000,0.0000,0.0000,0.0000,1.2500");
     EXPECT_EQ(statsJsonLine(s),
               "{\"frame\":3,\"time_s\":0.1250,\"mode\":\"direct\",\"pool_size\":5,\"vpl_added\":0,"
               "\"vpl_removed_occluded\":0,\"vpl_removed_aged\":0,\"shadow_maps_rendered\":0,"
-              "\"unpooled_vpls\":0,\"frame_ms\":12.5000,\"ms_gbuffer\":1.2500}");
+              "\"unpooled_vpls\":0,\"frame_ms\":12.5000,\"vpl_age_mean\":0.0000,\"vpl_age_max\":0.0000,"
+              "\"vpl_flux_total\":0.0000,\"ms_gbuffer\":1.2500}");
 }
 
 TEST(Stats, NonFiniteTimesNeverReachTheFiles) {

@@ -1,0 +1,70 @@
+#include "common.glsl"
+// Reflective shadow map: per texel the surface the light sees, its normal
+// (facing the light) and the flux it reflects. For point and spot lights the
+// flux of a texel is rho * I(w) * solid angle of the texel, since the
+// cos/d^2 of the irradiance and the d^2/cos of the texel's surface area cancel.
+// For directional lights it is rho * E * (texel area across the beam).
+in vec3 vWorldPos;
+in vec3 vNormal;
+in vec4 vTangent;
+in vec2 vUv0;
+in vec2 vUv1;
+
+layout(location = 0) out vec4 outPosition;  // xyz world, w = 1
+layout(location = 1) out vec4 outNormal;
+layout(location = 2) out vec4 outFlux;
+
+uniform vec4 uBaseColorFactor;
+uniform int uUnlit;
+uniform int uAlphaMask;
+uniform float uAlphaCutoff;
+uniform sampler2D uBaseColorTex;
+uniform int uHasBaseColorTex;
+uniform int uBaseColorUvSet;
+uniform mat3 uBaseColorUvXform;
+
+uniform int uLightType;
+uniform vec3 uLightPos;
+uniform vec3 uLightDir;
+uniform vec3 uLightRadiantColor;  // colour * intensity
+uniform float uLightRange;
+uniform float uSpotScale;
+uniform float uSpotOffset;
+uniform vec3 uViewAxis;           // this layer's forward axis (perspective views)
+uniform float uTexelArea;         // perspective: texel area on the plane at distance 1; ortho: world area
+
+void main() {
+    vec2 uv = uBaseColorUvSet == 1 ? vUv1 : vUv0;
+    vec4 base = uBaseColorFactor;
+    if (uHasBaseColorTex != 0) base *= texture(uBaseColorTex, (uBaseColorUvXform * vec3(uv, 1.0)).xy);
+    if (uAlphaMask != 0 && base.a < uAlphaCutoff) discard;
+    vec3 albedo = uUnlit != 0 ? vec3(0.0) : clamp(base.rgb, 0.0, 1.0);
+
+    vec3 n = normalize(vNormal);
+    if (any(isnan(n))) n = vec3(0.0, 1.0, 0.0);
+    vec3 flux;
+    if (uLightType == LIGHT_DIRECTIONAL) {
+        if (dot(n, uLightDir) > 0.0) n = -n;
+        flux = albedo * uLightRadiantColor * uTexelArea;
+    } else {
+        vec3 v = vWorldPos - uLightPos;
+        float d = max(length(v), 1e-6);
+        vec3 w = v / d;
+        if (dot(n, w) > 0.0) n = -n;
+        float cosAxis = max(dot(w, uViewAxis), 1e-4);
+        float solidAngle = uTexelArea * cosAxis * cosAxis * cosAxis;
+        float atten = 1.0;
+        if (uLightRange > 0.0) {
+            float r = d / uLightRange;
+            atten = clamp(1.0 - r * r * r * r, 0.0, 1.0);
+        }
+        if (uLightType == LIGHT_SPOT) {
+            float s = clamp(dot(uLightDir, w) * uSpotScale + uSpotOffset, 0.0, 1.0);
+            atten *= s * s;
+        }
+        flux = albedo * uLightRadiantColor * (atten * solidAngle);
+    }
+    outPosition = vec4(vWorldPos, 1.0);
+    outNormal = vec4(n, 0.0);
+    outFlux = vec4(finiteOrZero(flux), 0.0);
+}

@@ -1,0 +1,55 @@
+// VPLs as the renderer uploads them (gpu/renderer.cpp GpuVpl, std430).
+struct GpuVpl {
+    vec4 positionLayer;  // xyz world, w = shadow-map layer (-1: no visibility)
+    vec4 normal;         // xyz
+    vec4 flux;           // rgb
+    vec4 tangent;        // xyz: the local frame the shadow map faces were rendered in
+    vec4 bitangent;
+};
+
+layout(std430, binding = 0) readonly buffer Vpls { GpuVpl vpls[]; };
+
+uniform int uVplCount;
+uniform float uClampDistSq;   // geometry term 1/d^2 stops growing below this distance^2
+uniform sampler2DArrayShadow uVplShadow;
+uniform float uVplShadowFar;
+uniform int uVplFaceSize;
+
+// Faces of a VPL's shadow atlas (3 x 2 tiles), in the VPL's local frame
+// (x = tangent, y = bitangent, z = normal): forward, side and up axes as
+// glm::lookAt builds them. The face behind the VPL (-z) is never rendered.
+const vec3 FACE_FWD[5] = vec3[](vec3(1, 0, 0), vec3(-1, 0, 0), vec3(0, 1, 0), vec3(0, -1, 0), vec3(0, 0, 1));
+const vec3 FACE_UP[5] = vec3[](vec3(0, -1, 0), vec3(0, -1, 0), vec3(0, 0, 1), vec3(0, 0, -1), vec3(0, -1, 0));
+
+float vplVisibility(GpuVpl v, vec3 x, vec3 nx) {
+    int layer = int(v.positionLayer.w);
+    if (layer < 0) return 1.0;
+    vec3 d = x - v.positionLayer.xyz;
+    float dist = length(d);
+    vec3 l = vec3(dot(d, v.tangent.xyz), dot(d, v.bitangent.xyz), dot(d, v.normal.xyz));
+    vec3 a = abs(l);
+    int face = a.z >= a.x && a.z >= a.y ? 4 : (a.x >= a.y ? (l.x > 0.0 ? 0 : 1) : (l.y > 0.0 ? 2 : 3));
+    vec3 f = FACE_FWD[face];
+    vec3 s = normalize(cross(f, FACE_UP[face]));
+    vec3 u = cross(s, f);
+    float fwd = dot(l, f);
+    vec2 ndc = vec2(dot(l, s), dot(l, u)) / fwd;
+    float texel = 1.0 / float(uVplFaceSize);
+    vec2 inTile = clamp(ndc * 0.5 + 0.5, vec2(texel), vec2(1.0 - texel));
+    vec2 tile = vec2(face % 3, face / 3);
+    vec2 uv = (tile + inTile) / vec2(3.0, 2.0);
+    // Bias grows with distance (texel footprint) and at grazing receivers.
+    float bias = dist * texel * 3.0 + 1e-4 * uVplShadowFar;
+    return texture(uVplShadow, vec4(uv, float(layer), (dist - bias) / uVplShadowFar));
+}
+
+// Irradiance at x (normal nx) from one VPL: Phi/pi * cos_p cos_x / max(d^2, clamp^2).
+vec3 vplIrradiance(GpuVpl v, vec3 x, vec3 nx) {
+    vec3 d = x - v.positionLayer.xyz;
+    float d2 = dot(d, d);
+    float cosP = dot(v.normal.xyz, d);
+    float cosX = -dot(nx, d);
+    if (cosP <= 0.0 || cosX <= 0.0) return vec3(0.0);
+    float g = cosP * cosX / (d2 * max(d2, uClampDistSq));
+    return v.flux.rgb * (g / PI) * vplVisibility(v, x, nx);
+}

@@ -1,0 +1,71 @@
+#include "common.glsl"
+#include "vpl_common.glsl"
+// Region (tiled) gathering: one 16x16 work group per screen tile. The group
+// finds its tile's world-space bounds, keeps only the VPLs whose hemisphere
+// reaches the tile, stages them in shared memory and shades from there.
+layout(local_size_x = 16, local_size_y = 16) in;
+layout(rgba32f, binding = 0) uniform image2D uReflected;
+uniform sampler2D uGPosition;
+uniform sampler2D uGNormal;
+uniform sampler2D uGAlbedo;
+uniform ivec2 uSize;
+
+shared uint sMin[3];
+shared uint sMax[3];
+shared uint sCount;
+shared GpuVpl sVpls[256];
+
+// Order-preserving float <-> uint mapping so atomicMin/Max work on floats.
+uint orderedBits(float f) {
+    uint u = floatBitsToUint(f);
+    return (u & 0x80000000u) != 0u ? ~u : u | 0x80000000u;
+}
+float fromOrdered(uint u) {
+    return uintBitsToFloat((u & 0x80000000u) != 0u ? u & 0x7fffffffu : ~u);
+}
+
+void main() {
+    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+    uint local = gl_LocalInvocationIndex;
+    if (local < 3u) {
+        sMin[local] = 0xffffffffu;
+        sMax[local] = 0u;
+    }
+    barrier();
+    bool inside = p.x < uSize.x && p.y < uSize.y;
+    vec4 pos = inside ? texelFetch(uGPosition, p, 0) : vec4(0.0);
+    vec3 albedo = inside ? texelFetch(uGAlbedo, p, 0).rgb : vec3(0.0);
+    bool shade = pos.w != 0.0 && albedo != vec3(0.0);
+    if (shade) {
+        for (int c = 0; c < 3; ++c) {
+            atomicMin(sMin[c], orderedBits(pos[c]));
+            atomicMax(sMax[c], orderedBits(pos[c]));
+        }
+    }
+    barrier();
+    vec3 lo = vec3(fromOrdered(sMin[0]), fromOrdered(sMin[1]), fromOrdered(sMin[2]));
+    vec3 hi = vec3(fromOrdered(sMax[0]), fromOrdered(sMax[1]), fromOrdered(sMax[2]));
+    bool empty = sMin[0] == 0xffffffffu;
+    vec3 n = shade ? texelFetch(uGNormal, p, 0).xyz : vec3(0.0);
+    vec3 e = vec3(0.0);
+    for (int base = 0; base < uVplCount && !empty; base += 256) {
+        if (local == 0u) sCount = 0u;
+        barrier();
+        int i = base + int(local);
+        if (i < uVplCount) {
+            GpuVpl v = vpls[i];
+            // The VPL lights only its front half-space: keep it if any corner of
+            // the tile's bounds lies in front of its plane.
+            vec3 far = mix(lo, hi, step(vec3(0.0), v.normal.xyz));
+            if (dot(v.normal.xyz, far - v.positionLayer.xyz) > 0.0) sVpls[atomicAdd(sCount, 1u)] = v;
+        }
+        barrier();
+        if (shade)
+            for (uint k = 0u; k < sCount; ++k) e += vplIrradiance(sVpls[k], pos.xyz, n);
+        barrier();
+    }
+    if (shade) {
+        vec4 prev = imageLoad(uReflected, p);
+        imageStore(uReflected, p, prev + vec4(finiteOrZero(albedo / PI * e), 0.0));
+    }
+}

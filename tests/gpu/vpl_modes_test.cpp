@@ -1,0 +1,163 @@
+// The VPL modes against each other at equal VPL count. Visibility is what
+// separates them: `rsm` shades VPLs without it (light leaks through walls),
+// `allsm` renders a shadow map for every VPL every frame (the accuracy
+// ceiling), `pooled` keeps shadowed VPLs across frames. The leak case is the
+// project's own two_rooms scene: the light and a red floor in the left room,
+// the camera in the right room, a wall with a door between them.
+#include "gpu/context.h"
+#include "gpu/renderer.h"
+#include "io/scene_source.h"
+#include "pipeline/frame.h"
+#include "test_util.h"
+
+#include <cmath>
+
+using namespace vpl;
+
+namespace {
+
+constexpr int kSize = 64;
+
+Config twoRoomsConfig(RenderMode mode) {
+    Config cfg;
+    cfg.width = cfg.height = kSize;
+    cfg.camera.kind = CameraSpec::Kind::Gltf;
+    cfg.camera.gltfName = "Camera";
+    LightSpec spot;
+    spot.name = "left_room_spot";
+    spot.type = LightType::Spot;
+    spot.position = glm::vec3(-1.5f, 2.4f, 0.f);
+    spot.direction = glm::vec3(0.f, -1.f, 0.f);
+    spot.intensity = 40.f;
+    spot.innerConeRad = glm::radians(30.f);
+    spot.outerConeRad = glm::radians(50.f);
+    cfg.lights.push_back(spot);
+    cfg.render.mode = mode;
+    cfg.render.vplCount = 128;
+    cfg.render.unpooledVpls = 16;
+    cfg.render.shadowMapSize = 256;
+    cfg.render.toneMap = ToneMap::Clamp;
+    return cfg;
+}
+
+struct Render {
+    std::vector<float> rgb;       // linear radiance
+    std::vector<float> position;  // world xyzw per pixel
+    gpu::RenderedFrame frame;
+};
+
+Render renderMode(const Scene& scene, Config cfg, RenderMode mode, int frames = 1) {
+    cfg.render.mode = mode;
+    gpu::Renderer r(scene, cfg.render, cfg.width, cfg.height);
+    Render out;
+    for (int f = 0; f < frames; ++f) out.frame = r.render(resolveFrame(scene, cfg, 0));
+    out.rgb = out.frame.linearRgb;
+    out.position = r.readWorldPositions();
+    return out;
+}
+
+// Mean red radiance over pixels that see the right room (x > 0.1, away from the door's wall).
+double rightRoomMean(const Render& r, int channel) {
+    double sum = 0;
+    int n = 0;
+    for (int i = 0; i < kSize * kSize; ++i) {
+        if (r.position[i * 4 + 3] == 0.f || r.position[i * 4] < 0.1f) continue;
+        sum += r.rgb[i * 3 + channel];
+        ++n;
+    }
+    return n ? sum / n : 0;
+}
+
+class VplModes : public ::testing::TestWithParam<Backend> {
+protected:
+    void SetUp() override {
+        try {
+            ctx_ = gpu::GlContext::create(GetParam());
+        } catch (const RuntimeFailure& e) {
+            GTEST_SKIP() << "back end unavailable: " << e.what();
+        }
+    }
+    std::unique_ptr<gpu::GlContext> ctx_;
+};
+
+TEST_P(VplModes, PooledStopsTheLeakThroughTheWallThatRsmShows) {
+    const Scene scene = loadScene("generated:two_rooms");
+    const Config cfg = twoRoomsConfig(RenderMode::Pooled);
+    const Render direct = renderMode(scene, cfg, RenderMode::Direct);
+    const Render rsm = renderMode(scene, cfg, RenderMode::Rsm);
+    const Render pooled = renderMode(scene, cfg, RenderMode::Pooled);
+    const Render allsm = renderMode(scene, cfg, RenderMode::AllSm);
+    for (const Render* r : {&direct, &rsm, &pooled, &allsm})
+        for (float v : r->rgb) ASSERT_TRUE(std::isfinite(v));
+    // Indirect red light in the right room (the direct light cannot reach it but through the door).
+    const double d = rightRoomMean(direct, 0);
+    const double leakRsm = rightRoomMean(rsm, 0) - d, leakPooled = rightRoomMean(pooled, 0) - d,
+                 leakAllsm = rightRoomMean(allsm, 0) - d;
+    std::printf("right-room indirect red: rsm %.5f pooled %.5f allsm %.5f (direct %.5f)\n", leakRsm, leakPooled,
+                leakAllsm, d);
+    EXPECT_GT(leakRsm, 0.0);
+    EXPECT_LT(leakPooled, 0.5 * leakRsm);
+    EXPECT_NEAR(leakPooled, leakAllsm, 0.25 * leakRsm + 1e-6);
+}
+
+TEST_P(VplModes, ShadowMapWorkMatchesEachMode) {
+    const Scene scene = loadScene("generated:two_rooms");
+    const Config cfg = twoRoomsConfig(RenderMode::Pooled);
+    const Render allsm = renderMode(scene, cfg, RenderMode::AllSm);
+    EXPECT_EQ(allsm.frame.shadowMapsRendered, cfg.render.vplCount);
+    const Render rsm = renderMode(scene, cfg, RenderMode::Rsm);
+    EXPECT_EQ(rsm.frame.shadowMapsRendered, 0);
+    EXPECT_EQ(rsm.frame.unpooledVpls, cfg.render.vplCount);
+    const Render pooled = renderMode(scene, cfg, RenderMode::Pooled);
+    EXPECT_EQ(pooled.frame.shadowMapsRendered, pooled.frame.vplAdded);
+    EXPECT_EQ(pooled.frame.poolSize, cfg.render.poolCapacity());  // filled before the first frame
+}
+
+TEST_P(VplModes, StaticLightCausesNoChurnAndIdenticalFrames) {
+    const Scene scene = loadScene("generated:two_rooms");
+    Config cfg = twoRoomsConfig(RenderMode::Pooled);
+    gpu::Renderer r(scene, cfg.render, cfg.width, cfg.height);
+    const FrameSetup f = resolveFrame(scene, cfg, 0);
+    const auto first = r.render(f);
+    const auto second = r.render(f);
+    const auto third = r.render(f);
+    EXPECT_EQ(second.vplAdded, 0);
+    EXPECT_EQ(second.vplRemovedOccluded + second.vplRemovedAged, 0);
+    EXPECT_EQ(second.linearRgb, third.linearRgb);
+    EXPECT_EQ(first.poolSize, third.poolSize);
+}
+
+// The pool's weights keep the image from drifting as it ages: after the light
+// moves away and back, pooled (whose VPLs were partly sampled at the other pose)
+// gives the same indirect light as a pool filled at the return pose.
+TEST_P(VplModes, MovingAwayAndBackKeepsTheEnergy) {
+    const Scene scene = loadScene("generated:two_rooms");
+    Config cfg = twoRoomsConfig(RenderMode::Pooled);
+    cfg.render.poolMinRemoved = 4;
+    cfg.render.poolMaxAdded = 16;
+    gpu::Renderer fresh(scene, cfg.render, cfg.width, cfg.height);
+    FrameSetup home = resolveFrame(scene, cfg, 0);
+    const auto reference = fresh.render(home);
+
+    gpu::Renderer aged(scene, cfg.render, cfg.width, cfg.height);
+    aged.render(home);
+    FrameSetup away = home;
+    for (int step = 1; step <= 6; ++step) {
+        away.lights[0].position = home.lights[0].position + glm::vec3(0.15f * float(step), 0.f, 0.1f * float(step));
+        aged.render(away);
+    }
+    const auto back = aged.render(home);
+    auto total = [](const gpu::RenderedFrame& f) {
+        double s = 0;
+        for (float v : f.linearRgb) s += v;
+        return s;
+    };
+    std::printf("image total: fresh %.4f after moving away and back %.4f (VPL flux %.4f vs %.4f)\n", total(reference),
+                total(back), reference.totalVplFlux, back.totalVplFlux);
+    EXPECT_NEAR(total(back), total(reference), 0.05 * total(reference));
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, VplModes, ::testing::Values(Backend::Egl, Backend::OSMesa),
+                         [](const auto& info) { return std::string(toString(info.param)); });
+
+}  // namespace
