@@ -36,7 +36,7 @@ frames: {start: 0, end: 35, fps: 24}   # 36 frames, 1.5 s
 resolution: [256, 256]
 
 render:
-  mode: direct
+  mode: pooled                   # the buffer-pool method (direct | rsm | pooled | allsm)
   backend: auto
   exposure_ev: 0
   tonemap: aces

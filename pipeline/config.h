@@ -62,7 +62,7 @@ struct FrameRange {
 };
 
 struct RenderSettings {
-    RenderMode mode = RenderMode::Direct;
+    RenderMode mode = RenderMode::Pooled;
     Backend backend = Backend::Auto;
     float exposureEv = 0.f;       // image = radiance * 2^exposureEv before tone mapping
     ToneMap toneMap = ToneMap::Aces;

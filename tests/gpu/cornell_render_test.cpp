@@ -59,6 +59,7 @@ TEST_P(CornellRender, LitFloorShadowBehindBlocksNoNaN) {
         cfg.width = cfg.height = 96;
         cfg.render.shadowMapSize = 512;
         cfg.render.toneMap = ToneMap::Clamp;
+        cfg.render.mode = RenderMode::Direct;  // direct light alone leaves shadows black
         const FrameSetup frame = resolveFrame(scene, cfg, 0);
         ASSERT_EQ(frame.lights.size(), 1u);
         const glm::vec3 lightPos = frame.lights[0].position;

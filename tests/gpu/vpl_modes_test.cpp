@@ -157,6 +157,48 @@ TEST_P(VplModes, MovingAwayAndBackKeepsTheEnergy) {
     EXPECT_NEAR(total(back), total(reference), 0.05 * total(reference));
 }
 
+// The Cornell box with its spot light: pooled stays close to allsm's indirect
+// light at equal VPL count, and rsm (no visibility) is further from it. The
+// floor pixels the blocks shadow from the light are the region compared for
+// leaks: they are lit only indirectly, by walls and block faces that the blocks
+// partly hide from them, which rsm ignores.
+TEST_P(VplModes, CornellPooledIsCloseToAllsm) {
+    VPL_REQUIRE_SCENES(scenes);
+    const Scene scene = loadScene(scenes + "/cornell_box/CornellBox_spot.glb");
+    Config cfg;
+    cfg.width = cfg.height = kSize;
+    cfg.render.vplCount = 128;
+    cfg.render.unpooledVpls = 16;
+    cfg.render.shadowMapSize = 256;
+    cfg.render.toneMap = ToneMap::Clamp;
+    const Render direct = renderMode(scene, cfg, RenderMode::Direct);
+    const Render rsm = renderMode(scene, cfg, RenderMode::Rsm);
+    const Render pooled = renderMode(scene, cfg, RenderMode::Pooled);
+    const Render allsm = renderMode(scene, cfg, RenderMode::AllSm);
+    double errPooled = 0, errRsm = 0, total = 0, shadowRsm = 0, shadowPooled = 0;
+    for (size_t i = 0; i < direct.rgb.size(); ++i) {
+        const double ref = allsm.rgb[i] - direct.rgb[i];
+        errPooled += std::abs(pooled.rgb[i] - allsm.rgb[i]);
+        errRsm += std::abs(rsm.rgb[i] - allsm.rgb[i]);
+        total += std::abs(ref);
+        const size_t px = i / 3;
+        const bool floor = direct.position[px * 4 + 3] != 0.f && std::abs(direct.position[px * 4 + 1]) < 1e-3f;
+        if (floor && direct.rgb[px * 3] == 0.f) {  // floor in the blocks' direct shadow
+            shadowRsm += rsm.rgb[i];
+            shadowPooled += pooled.rgb[i];
+        }
+    }
+    std::printf("Cornell: |pooled-allsm| %.4f, |rsm-allsm| %.4f of allsm's indirect; shadowed floor rsm %.3f pooled %.3f\n",
+                errPooled / total, errRsm / total, shadowRsm, shadowPooled);
+    // rsm and allsm draw the same VPLs (same seed, same RSM), so their difference
+    // is visibility alone, while pooled's VPLs were drawn differently: per-pixel
+    // distance to allsm is VPL noise here, not a ranking of the methods (that
+    // needs the reference renderer). The bound is from measurement: 0.21 at 128
+    // VPLs and 64x64 on both back ends.
+    EXPECT_LT(errPooled / total, 0.3);
+    EXPECT_LT(shadowPooled, shadowRsm);
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, VplModes, ::testing::Values(Backend::Egl, Backend::OSMesa),
                          [](const auto& info) { return std::string(toString(info.param)); });
 

@@ -173,7 +173,7 @@ TEST(Config, MinimalConfigKeepsDefaults) {
     EXPECT_EQ(c.frames.start, 0);
     EXPECT_EQ(c.frames.end, 0);
     EXPECT_EQ(c.width, d.width);
-    EXPECT_EQ(c.render.mode, RenderMode::Direct);
+    EXPECT_EQ(c.render.mode, RenderMode::Pooled);
     EXPECT_EQ(c.render.shadowMapSize, d.render.shadowMapSize);
     EXPECT_EQ(c.output.pattern, d.output.pattern);
     EXPECT_EQ(c.output.folder, "/cfg/out");
@@ -412,7 +412,7 @@ TEST(Config, ShippedDefaultConfig) {
     EXPECT_EQ(c.scenePath, "generated:relic_room");
     EXPECT_EQ(c.width, 256);
     EXPECT_EQ(c.height, 256);
-    EXPECT_EQ(c.render.mode, RenderMode::Direct);
+    EXPECT_EQ(c.render.mode, RenderMode::Pooled);
     EXPECT_TRUE(c.output.png);
     EXPECT_FALSE(c.output.exr);
     EXPECT_EQ(std::filesystem::path(c.output.folder), (src / "out" / "default").lexically_normal());
