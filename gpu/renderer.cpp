@@ -337,35 +337,18 @@ struct Renderer::Impl {
 
     // Renders the light's shadow map, or keeps last frame's when the light did not move.
     void updateShadow(ShadowMap& sm, const FrameLight& light) {
-        const bool wide = light.type == LightType::Point ||
-                          (light.type == LightType::Spot && light.outerConeRad > glm::radians(60.f));
-        const int kind = wide ? 2 : 1;
+        const int size = settings.shadowMapSize;
+        const LightViews views = lightViews(light, size);
+        const int kind = views.cube ? 2 : 1;
         if (sm.kind != kind) allocateShadow(sm, kind);
         if (sm.valid && samePose(sm.renderedFor, light)) return;
 
-        const int size = settings.shadowMapSize;
         glViewport(0, 0, size, size);
         glEnable(GL_DEPTH_TEST);
         glDepthFunc(GL_LESS);
         shadowProgram.use();
         if (kind == 1) {
-            glm::mat4 view, proj;
-            if (light.type == LightType::Directional) {
-                const float r = std::max(scene.bounds.radius(), 1e-4f) * 1.01f;
-                const glm::vec3 c = scene.bounds.center();
-                view = glm::lookAt(c - light.direction * r * 2.f, c, anyPerpendicular(light.direction));
-                proj = glm::ortho(-r, r, -r, r, r * 0.5f, r * 3.5f);
-                sm.texelAtUnitDist = 2.f * r / float(size);
-                sm.ortho = true;
-            } else {
-                const float fov = std::min(2.f * light.outerConeRad + glm::radians(4.f), glm::radians(150.f));
-                auto [n, f] = depthRange(light.position);
-                view = glm::lookAt(light.position, light.position + light.direction, anyPerpendicular(light.direction));
-                proj = glm::perspective(fov, 1.f, n, f);
-                sm.texelAtUnitDist = 2.f * std::tan(fov * 0.5f) / float(size);
-                sm.ortho = false;
-            }
-            sm.clipFromWorld = proj * view;
+            sm.clipFromWorld = views.clipFromWorld[0];
             glBindFramebuffer(GL_FRAMEBUFFER, sm.fbo.get());
             glClear(GL_DEPTH_BUFFER_BIT);
             glEnable(GL_POLYGON_OFFSET_FILL);
@@ -375,11 +358,6 @@ struct Renderer::Impl {
             drawScene(false);
             glDisable(GL_POLYGON_OFFSET_FILL);
         } else {
-            static const glm::vec3 kTargets[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-            static const glm::vec3 kUps[6] = {{0, -1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, {0, -1, 0}, {0, -1, 0}};
-            auto [n, f] = depthRange(light.position);
-            n = std::min(n, f * 1e-3f);  // faces look in every direction
-            const glm::mat4 proj = glm::perspective(glm::radians(90.f), 1.f, n, f);
             shadowProgram.set("uLightPos", light.position);
             shadowProgram.set("uWriteDistance", 1);
             for (int face = 0; face < 6; ++face) {
@@ -390,13 +368,12 @@ struct Renderer::Impl {
                 const float far = 3.4e38f;
                 glClearNamedFramebufferfv(sm.fbo.get(), GL_COLOR, 0, &far);
                 glClear(GL_DEPTH_BUFFER_BIT);
-                const glm::mat4 view = glm::lookAt(light.position, light.position + kTargets[face], kUps[face]);
-                shadowProgram.set("uClipFromWorld", proj * view);
+                shadowProgram.set("uClipFromWorld", views.clipFromWorld[face]);
                 drawScene(false);
             }
-            sm.texelAtUnitDist = 2.f / float(size);
-            sm.ortho = false;
         }
+        sm.texelAtUnitDist = views.texelAtUnitDist;
+        sm.ortho = views.ortho;
         sm.valid = true;
         sm.renderedFor = light;
     }
@@ -789,15 +766,7 @@ struct Renderer::Impl {
             const FrameLight& l = frame.lights[i];
             if (l.intensity <= 0.f) continue;
             const ShadowMap& sm = shadowMaps[i];
-            directProgram.set("uLightType", l.type == LightType::Point ? 0 : l.type == LightType::Spot ? 1 : 2);
-            directProgram.set("uLightPos", l.position);
-            directProgram.set("uLightDir", l.direction);
-            directProgram.set("uLightRadiantColor", l.color * l.intensity);
-            directProgram.set("uLightRange", l.range);
-            // glTF's spot falloff: scale = 1/max(1e-3, cos(inner) - cos(outer)), offset = -cos(outer) * scale.
-            const float scale = 1.f / std::max(1e-3f, std::cos(l.innerConeRad) - std::cos(l.outerConeRad));
-            directProgram.set("uSpotScale", scale);
-            directProgram.set("uSpotOffset", -std::cos(l.outerConeRad) * scale);
+            setLightUniforms(directProgram, l);
             directProgram.set("uShadowKind", sm.kind);
             directProgram.set("uShadowClipFromWorld", sm.clipFromWorld);
             directProgram.set("uShadowTexelAtUnitDist", sm.texelAtUnitDist);
