@@ -5,9 +5,8 @@
 // shadow maps, reads the RSM back, and shades what these rules decide.
 //
 // One frame of the pooled mode, in this order:
-//   texels  = rsmTexelsOf(rsm, pool.vpls());            // validate against the current RSM
-//   report  = pool.update(validFromTexels(texels),
-//                         sampleVpls(rsm, K, seed), moved); // retire, add (render addedSlots)
+//   valid   = validatePool(rsm, pool.vpls());           // vpl.texel := current texel or -1
+//   report  = pool.update(valid, sampleVpls(rsm, K, seed), moved);  // render addedSlots
 //   texels  = rsmTexelsOf(rsm, pool.vpls());            // survivors + the new ones
 //   holes   = reweightPool(rsm, pool.vpls(), texels, cells);  // current flux, stratified
 //   fresh   = sampleVpls(rsm, unpooled, seed2, holes);  // shaded without visibility
@@ -15,7 +14,7 @@
 //
 // Failures: every function here throws std::invalid_argument on inconsistent
 // input (a bug in the caller): RsmData vectors not of texelCount() entries,
-// mismatched vector sizes, negative settings. Nothing else throws.
+// mismatched vector sizes, negative settings. Nothing else is thrown on purpose.
 #include <glm/glm.hpp>
 
 #include <cstdint>
@@ -61,10 +60,18 @@ struct Vpl {
 // non-finite data or luminance <= 0 are never drawn. Returns no VPLs when
 // count <= 0 or the (allowed) total is 0; otherwise exactly `count`, a texel
 // drawn several times when its share exceeds total / count.
+// Order: the CDF's k-th point is returned at the position of k in
+// spreadOrder(count), so every prefix (what VplPool::update takes from its
+// candidates) is spread over the whole RSM, not bunched in its first rows.
 // Throws std::invalid_argument when allowedTexels is neither empty nor of
 // texelCount() entries, or the RSM's vectors do not hold texelCount() entries.
 std::vector<Vpl> sampleVpls(const RsmData& rsm, int count, std::uint64_t seed,
                             const std::vector<std::uint8_t>& allowedTexels = {});
+
+// 0 .. count-1 in bit-reversed (van der Corput) order, values >= count
+// skipped: for any prefix of length m, each of the m equal parts of the range
+// holds about one entry. count <= 0 gives an empty list.
+std::vector<int> spreadOrder(int count);
 
 struct PoolSettings {
     int capacity = 256;    // VPLs with their own shadow map
@@ -96,8 +103,8 @@ struct PoolFrameReport {
 //     gone this frame, occluded ones included (removedAged);
 //  3. survivors' ageFrames += 1;
 //  4. candidates are added in order, skipping any whose texel (>= 0) is
-//     already held by a pooled VPL (vpl.texel, so keep it current: see
-//     reweightPool), until capacity or maxAdded (first call: capacity only).
+//     already held by a pooled VPL (vpl.texel: validatePool makes it the
+//     current RSM's), until capacity or maxAdded (first call: capacity only).
 // Ages: a VPL added this frame has ageFrames 0 after the update; each later
 // update it survives adds 1, whether or not the light moved.
 // Slots: a VPL keeps its slot in [0, capacity) while resident; a new VPL takes
@@ -162,8 +169,15 @@ std::vector<int> rsmTexelsOf(const RsmData& rsm, const std::vector<PooledVpl>& p
 // valid[i] = texelOfVpl[i] >= 0, the input VplPool::update wants.
 std::vector<bool> validFromTexels(const std::vector<int>& texelOfVpl);
 
+// Validates the pool against the current RSM before VplPool::update: sets
+// every pool[i].vpl.texel = rsmTexelOf(rsm, its position, its normal) (so
+// update's duplicate check compares texels of the same RSM) and returns
+// valid[i] = that texel >= 0.
+std::vector<bool> validatePool(const RsmData& rsm, std::vector<PooledVpl>& pool);
+
 // Stratum of RSM texel `texel` for reweightPool: (layer * cells + sy) * cells
 // + sx with sx = x * cells / size, sy = y * cells / size (integer division).
+// Expects 0 <= texel < texelCount() and cells >= 1 (not checked: inner loop).
 int stratumOf(const RsmData& rsm, int texel, int cells);
 
 // Rewrites the pooled VPLs' flux for the current RSM so that the pool stays an
