@@ -664,8 +664,8 @@ struct Renderer::Impl {
                 const auto t0 = std::chrono::steady_clock::now();
                 const bool moved = !hasLastPrimary || !samePose(lastPrimary, *primary) ||
                                    lastPrimary.intensity != primary->intensity || lastPrimary.color != primary->color;
-                std::vector<bool> valid;
-                for (const auto& p : pool->vpls()) valid.push_back(rsmTexelOf(rsm, p.vpl.position, p.vpl.normal) >= 0);
+                // Also makes every pooled VPL's texel current, for the pool's duplicate check.
+                const std::vector<bool> valid = validatePool(rsm, pool->vpls());
                 // Fresh candidates differ from frame to frame so the pool can refresh.
                 const auto candidates = sampleVpls(rsm, pool->settings().capacity, seed + 0x9e3779b97f4a7c15ull * std::uint64_t(framesRendered + 1));
                 const PoolFrameReport report = pool->update(valid, candidates, moved);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -102,7 +103,7 @@ std::vector<Vpl> sampleVpls(const RsmData& rsm, int count, std::uint64_t seed,
         const double u = (double(k) + offset) * share;
         while (j + 1 < cdf.size() && cdf[j] <= u) ++j;
         const std::size_t t = texels[j];
-        const double lum = cdf[j] - (j ? cdf[j - 1] : 0.0);
+        const double lum = usableLuminance(rsm, t);
         Vpl v;
         v.position = glm::vec3(rsm.position[t]);
         glm::vec3 nrm(rsm.normal[t]);
@@ -365,8 +366,8 @@ int stratumOf(const RsmData& rsm, int texel, int cells) {
 // more strata to unpooled VPLs (no visibility). Measured in vpl_test's aging
 // setup (64^2 spot RSM circling for 60 frames, 96 pooled + 32 unpooled,
 // irradiance 0.6-0.9 above the lit floor, 100 runs), mean ratio to the exact
-// sum: 1.12 / 1.17 / 1.00 / 1.012 / 1.002 at 1 / 2 / 4 / 8 / 16 cells, single
-// probes up to 8% off at 4 cells, 4% at 8, 0.2% at 16.
+// sum: 1.12 / 1.16 / 1.00 / 1.012 / 1.004 at 1 / 2 / 4 / 8 / 16 cells, single
+// probes up to 8% off at 4 cells, 5% at 8, 0.5% at 16.
 std::vector<std::uint8_t> reweightPool(const RsmData& rsm, std::vector<PooledVpl>& pool,
                                        const std::vector<int>& texelOfVpl, int cells) {
     checkRsm(rsm, "reweightPool");

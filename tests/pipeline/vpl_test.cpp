@@ -943,12 +943,12 @@ double irradiance(const glm::dvec3& x, const glm::dvec3& n, const glm::dvec3& xp
 // above the floor stays close to the exact sum over all RSM texels as the
 // pool ages (the image does not brighten or darken), with an error within
 // twice that of drawing the same number of VPLs fresh each frame (measured:
-// rms 7.3% vs 4.7%, mean ratio 1.014; the pool trades some noise for its
+// rms 7.4% vs 4.7%, mean ratio 1.011; the pool trades some noise for its
 // VPLs' visibility). Probes sit 0.6-0.9 above
 // the floor, more than the VPL spacing (~0.35), so single VPLs passing under
 // a probe do not dominate; 8 independent runs average out the pool's
 // frame-to-frame correlation. Sensitivity (100 runs): cells 1 and 2 drift to
-// 1.12 and 1.17; 8 cells, 1.012; 16 cells, 1.002.
+// 1.12 and 1.16; 8 cells, 1.012; 16 cells, 1.004.
 TEST(ReweightPool, AgingPoolKeepsTheEnergyOfTheCurrentRsm) {
     const int size = 64, cells = 8, pooled = 96, unpooled = 32, frames = 60, runs = 8;
     const glm::dvec3 probes[] = {{0, 0, 0.6}, {0.5, -0.4, 0.7}, {-0.6, 0.5, 0.9}};
