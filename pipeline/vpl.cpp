@@ -432,4 +432,48 @@ std::vector<std::uint8_t> reweightPool(const RsmData& rsm, std::vector<PooledVpl
     return holes;
 }
 
+std::vector<std::uint8_t> uncoveredTexels(const RsmData& rsm, const std::vector<PooledVpl>& pool,
+                                          const std::vector<bool>& valid, int cells) {
+    checkRsm(rsm, "uncoveredTexels");
+    if (cells < 1) throw std::invalid_argument("uncoveredTexels: cells " + std::to_string(cells) + " must be >= 1");
+    if (valid.size() != pool.size())
+        throw std::invalid_argument("uncoveredTexels: valid has " + std::to_string(valid.size()) +
+                                    " entries, pool holds " + std::to_string(pool.size()));
+    const int n = rsm.texelCount();
+    std::vector<std::uint8_t> covered(std::size_t(rsm.layers) * cells * cells, 0);
+    for (std::size_t i = 0; i < pool.size(); ++i) {
+        const int t = pool[i].vpl.texel;
+        if (valid[i] && t >= 0 && t < n) covered[std::size_t(stratumOf(rsm, t, cells))] = 1;
+    }
+    std::vector<std::uint8_t> out(std::size_t(n), 0);
+    for (int t = 0; t < n; ++t)
+        out[std::size_t(t)] = !covered[std::size_t(stratumOf(rsm, t, cells))] && usableLuminance(rsm, std::size_t(t)) > 0.0;
+    return out;
+}
+
+PoolStep stepPool(VplPool& pool, const RsmData& rsm, bool lightMoved, int frame, const PoolStepSettings& settings) {
+    PoolStep step;
+    // Makes every pooled VPL's texel current, for the duplicate check and the weights.
+    const std::vector<bool> valid = validatePool(rsm, pool.vpls());
+
+    const std::uint64_t frameSeed = settings.seed + 0x9E3779B97F4A7C15ull * std::uint64_t(frame + 1);
+    const std::vector<std::uint8_t> uncovered = uncoveredTexels(rsm, pool.vpls(), valid, settings.cells);
+    std::vector<Vpl> candidates = sampleVpls(rsm, pool.settings().maxAdded, splitmix64(frameSeed), uncovered);
+    const std::vector<Vpl> anywhere = sampleVpls(rsm, pool.settings().capacity, frameSeed);
+    candidates.insert(candidates.end(), anywhere.begin(), anywhere.end());
+    step.report = pool.update(valid, candidates, lightMoved);
+
+    // Survivors hold their current texel (validatePool), new VPLs the texel
+    // they were drawn from in this RSM: both are what rsmTexelsOf would find.
+    std::vector<int> texels;
+    texels.reserve(pool.vpls().size());
+    for (const auto& p : pool.vpls()) texels.push_back(p.vpl.texel);
+    const std::vector<std::uint8_t> holes = reweightPool(rsm, pool.vpls(), texels, settings.cells);
+    step.unpooled = sampleVpls(rsm, settings.unpooled, settings.seed, holes);
+
+    for (const auto& p : pool.vpls()) step.pooledLuminance += luminance(p.vpl.flux);
+    for (int t = 0; t < rsm.texelCount(); ++t) step.totalLuminance += usableLuminance(rsm, std::size_t(t));
+    return step;
+}
+
 }  // namespace vpl

@@ -4,13 +4,11 @@
 // ../shared/docs/method.md). Plain C++: gpu/ renders the RSM and the VPL
 // shadow maps, reads the RSM back, and shades what these rules decide.
 //
-// One frame of the pooled mode, in this order:
-//   valid   = validatePool(rsm, pool.vpls());           // vpl.texel := current texel or -1
-//   report  = pool.update(valid, sampleVpls(rsm, K, seed), moved);  // render addedSlots
-//   texels  = rsmTexelsOf(rsm, pool.vpls());            // survivors + the new ones
-//   holes   = reweightPool(rsm, pool.vpls(), texels, cells);  // current flux, stratified
-//   fresh   = sampleVpls(rsm, unpooled, seed2, holes);  // shaded without visibility
-// The pooled VPLs' luminance plus the fresh ones' equals the RSM's total.
+// One frame of the pooled mode is stepPool() (at the end of this header):
+// validate the pool against the current RSM, draw candidates (strata the
+// pool no longer covers first), update the pool, re-weight it for the
+// current light, and draw unpooled VPLs where it leaves holes. The pooled
+// VPLs' luminance plus the unpooled ones' equals the RSM's total.
 //
 // Failures: every function here throws std::invalid_argument on inconsistent
 // input (a bug in the caller): RsmData vectors not of texelCount() entries,
@@ -198,5 +196,36 @@ int stratumOf(const RsmData& rsm, int texel, int cells);
 // an index is >= texelCount(), or the RSM's vectors are inconsistent.
 std::vector<std::uint8_t> reweightPool(const RsmData& rsm, std::vector<PooledVpl>& pool,
                                        const std::vector<int>& texelOfVpl, int cells);
+
+// Texels (1) of the strata, as stratumOf splits them, that hold no pooled
+// VPL with valid[i], among the texels sampleVpls would draw: where
+// candidates restore the pool's coverage. Throws std::invalid_argument when
+// valid.size() != pool.size() or the RSM is inconsistent.
+std::vector<std::uint8_t> uncoveredTexels(const RsmData& rsm, const std::vector<PooledVpl>& pool,
+                                          const std::vector<bool>& valid, int cells);
+
+struct PoolStepSettings {
+    int unpooled = 32;   // further VPLs shaded without visibility, drawn from the holes
+    int cells = 8;       // strata per side and layer, for the weights and for coverage
+    std::uint64_t seed = 0;
+};
+
+struct PoolStep {
+    PoolFrameReport report;       // what update() did; render shadow maps for addedSlots
+    std::vector<Vpl> unpooled;    // shaded without visibility
+    double pooledLuminance = 0;   // luminance the pooled VPLs carry after re-weighting
+    double totalLuminance = 0;    // the RSM's (pooled + unpooled carry all of it)
+};
+
+// One frame of the pooled mode. `frame` counts the frames stepped so far (it
+// varies the candidates so the pool refreshes; unpooled VPLs use the same
+// seed every frame, so a static light gives identical frames).
+// Candidates: first up to maxAdded drawn only from uncoveredTexels() (else,
+// while the light moves, retirement thins the pool where the light has been
+// longest and the unpooled VPLs, without visibility, end up carrying most of
+// the light), then `capacity` drawn from the whole RSM. Drawing a stratum
+// first does not change how VPLs are distributed inside it, so the weights'
+// bias (reweightPool) is unchanged. Throws what the functions it calls throw.
+PoolStep stepPool(VplPool& pool, const RsmData& rsm, bool lightMoved, int frame, const PoolStepSettings& settings);
 
 }  // namespace vpl

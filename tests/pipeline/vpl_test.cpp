@@ -995,4 +995,89 @@ TEST(ReweightPool, AgingPoolKeepsTheEnergyOfTheCurrentRsm) {
     EXPECT_LT(rmsPool, 2 * rmsFresh);
 }
 
+// ---------------------------------------------------------------------------
+// stepPool: one pooled frame as the renderer runs it
+
+TEST(StepPool, UncoveredTexelsAreTheStrataWithoutAValidPooledVpl) {
+    RsmData rsm = flatRsm(8, 1, [](int) { return glm::vec3(1.f); });
+    std::vector<PooledVpl> pool(2);
+    pool[0].vpl.texel = 0;           // stratum (0, 0) of 2 x 2
+    pool[1].vpl.texel = 8 * 8 - 1;   // stratum (1, 1), but invalid below
+    const auto mask = vpl::uncoveredTexels(rsm, pool, {true, false}, 2);
+    for (int t = 0; t < rsm.texelCount(); ++t)
+        EXPECT_EQ(mask[t], vpl::stratumOf(rsm, t, 2) == 0 ? 0 : 1) << "texel " << t;
+    EXPECT_THROW(vpl::uncoveredTexels(rsm, pool, {true}, 2), std::invalid_argument);
+    EXPECT_THROW(vpl::uncoveredTexels(rsm, pool, {true, true}, 0), std::invalid_argument);
+}
+
+TEST(StepPool, StaticLightGivesIdenticalFramesAndAllLightIsCarried) {
+    const glm::vec3 eye(0.3f, -0.2f, 2.f);
+    RsmData rsm = castRsm({spot(eye, {0, 0, 0}, 70.f)}, 32, {kFloor}, spotFlux(eye));
+    VplPool pool({64, 2, 8, false});
+    const vpl::PoolStepSettings settings{16, 4, 7};
+    vpl::PoolStep first = vpl::stepPool(pool, rsm, false, 0, settings);
+    EXPECT_EQ(int(first.report.addedSlots.size()), 64);
+    EXPECT_NEAR(first.pooledLuminance + totalLuminance(first.unpooled), totalLuminance(rsm), 1e-5 * totalLuminance(rsm));
+    const auto before = pool.vpls();
+    vpl::PoolStep second = vpl::stepPool(pool, rsm, false, 1, settings);
+    EXPECT_TRUE(second.report.addedSlots.empty());
+    EXPECT_EQ(second.report.removedAged + second.report.removedOccluded, 0);
+    ASSERT_EQ(pool.vpls().size(), before.size());
+    for (std::size_t i = 0; i < before.size(); ++i) {
+        EXPECT_EQ(pool.vpls()[i].id, before[i].id);
+        EXPECT_EQ(pool.vpls()[i].vpl.flux, before[i].vpl.flux);
+    }
+    ASSERT_EQ(second.unpooled.size(), first.unpooled.size());
+    for (std::size_t i = 0; i < first.unpooled.size(); ++i) EXPECT_EQ(second.unpooled[i].position, first.unpooled[i].position);
+}
+
+// The spot of the aging test above circles for 60 frames. Without drawing
+// candidates from uncovered strata first, retirement thins the pool where the
+// light has been longest and the unpooled VPLs (no visibility) carry a
+// growing share: measured here, the pooled VPLs' share of the light falls to
+// 0.66 by frame 59 with candidates drawn from the whole RSM, and stays above
+// 0.91 with stepPool (printed below). Energy is carried exactly either way,
+// and the irradiance at the aging test's probes stays unbiased (mean ratio
+// to the exact sum 1.007 here; drawing strata first does not change the
+// distribution inside a stratum).
+TEST(StepPool, MovingLightKeepsThePoolCoveringTheLight) {
+    const int size = 64, pooled = 96, unpooled = 32, frames = 60, cells = 8;
+    const glm::dvec3 probes[] = {{0, 0, 0.6}, {0.5, -0.4, 0.7}, {-0.6, 0.5, 0.9}};
+    VplPool pool({pooled, 2, 8, false});
+    VplPool plainPool({pooled, 2, 8, false});
+    double minShare = 1, plainLast = 0, meanRatio = 0;
+    for (int f = 0; f < frames; ++f) {
+        const float a = 0.05f * float(f);
+        glm::vec3 eye(0.8f * std::cos(a), 0.8f * std::sin(a), 2.2f);
+        RsmData rsm = castRsm({spot(eye, {0, 0, 0}, 80.f)}, size, {kFloor}, spotFlux(eye));
+        const vpl::PoolStep step = vpl::stepPool(pool, rsm, f > 0, f, {unpooled, cells, 11});
+        ASSERT_NEAR(step.pooledLuminance + totalLuminance(step.unpooled), totalLuminance(rsm), 1e-5 * totalLuminance(rsm));
+        ASSERT_LE(int(step.report.addedSlots.size()), f == 0 ? pooled : 8);
+        if (f >= 10) minShare = std::min(minShare, step.pooledLuminance / step.totalLuminance);
+        for (const auto& x : probes) {
+            double exact = 0, est = 0;
+            for (int t = 0; t < rsm.texelCount(); ++t)
+                if (rsm.position[t].w == 1.f)
+                    exact += irradiance(x, {0, 0, -1}, glm::vec3(rsm.position[t]), glm::vec3(rsm.normal[t]),
+                                        luminance(rsm.flux[t]));
+            for (const auto& p : pool.vpls()) est += irradiance(x, {0, 0, -1}, p.vpl.position, p.vpl.normal, luminance(p.vpl.flux));
+            for (const auto& v : step.unpooled) est += irradiance(x, {0, 0, -1}, v.position, v.normal, luminance(v.flux));
+            meanRatio += est / exact / (3.0 * frames);
+        }
+
+        // The same frame with candidates from the whole RSM only.
+        const auto valid = vpl::validatePool(rsm, plainPool.vpls());
+        plainPool.update(valid, vpl::sampleVpls(rsm, pooled, 11 + 1000 * std::uint64_t(f)), f > 0);
+        std::vector<int> texels;
+        for (const auto& p : plainPool.vpls()) texels.push_back(p.vpl.texel);
+        vpl::reweightPool(rsm, plainPool.vpls(), texels, cells);
+        plainLast = totalLuminance(plainPool.vpls()) / totalLuminance(rsm);
+    }
+    std::printf("pooled share of the light, frames 10-59: min %.3f (whole-RSM candidates at frame 59: %.3f); "
+                "probe irradiance mean ratio %.4f\n", minShare, plainLast, meanRatio);
+    EXPECT_NEAR(meanRatio, 1.0, 0.03);
+    EXPECT_GT(minShare, 0.85);
+    EXPECT_GT(minShare, plainLast + 0.2);
+}
+
 }  // namespace
