@@ -27,6 +27,7 @@ add_subdirectory(pipeline)
 add_subdirectory(io)
 add_subdirectory(gpu)
 add_subdirectory(cli)
+add_subdirectory(bench)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -1,0 +1,311 @@
+// vplpool-bench: frame times of the VPL modes side by side, in one process
+// and one GL context, so ratios compare like with like.
+//
+//   modes:  rsm, pooled and allsm at the same VPL count on each scene; the
+//           primary light moves every frame (a small circle across its beam,
+//           one turn per 36 frames), so the pool churns as in an animation:
+//           a static light would leave pooled with nothing to do.
+//   tiling: pooled with tiled against per-pixel gathering at a large
+//           resolution, and the largest difference between their images.
+//
+// Frames are interleaved (frame k of every variant, then frame k+1) so that
+// load from elsewhere on the machine hits every variant alike; warm-up frames
+// (shader compilation, the pool's initial fill) are dropped; the medians of
+// the rest are reported. Links gpu/, io/ (glTF + Draco) and pipeline/ only,
+// so it runs where the CLI's OpenImageIO and Embree are not installed.
+#include "gpu/context.h"
+#include "gpu/renderer.h"
+#include "io/scene_source.h"
+#include "pipeline/error.h"
+#include "pipeline/frame.h"
+
+#include <CLI/CLI.hpp>
+#include <glm/gtc/constants.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <string>
+#include <sys/utsname.h>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace vpl;
+
+struct Options {
+    std::vector<std::string> scenes;
+    std::string resolution = "512x512";
+    std::string tilingResolution = "1920x1080";
+    int vpls = 256;
+    int unpooled = 32;
+    int maxAdded = 8;
+    int minRemoved = 2;
+    int frames = 8;
+    int warmup = 2;
+    int tilingFrames = 3;
+    std::string backend = "auto";
+    std::string only;  // "", "modes" or "tiling"
+    std::string csv;
+};
+
+void parseResolution(const std::string& spec, int& w, int& h) {
+    if (std::sscanf(spec.c_str(), "%dx%d", &w, &h) != 2 || w < 1 || h < 1 || w > 16384 || h > 16384)
+        throw InputError(SourceLoc{"--resolution"}, "expected WxH, got '" + spec + "'");
+}
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The default scenes: the Cornell box with its spot light and the statue
+// scan, from $VPLPOOL_SCENES or the folder configured at build time.
+std::vector<std::string> defaultScenes() {
+    const char* env = std::getenv("VPLPOOL_SCENES");
+    const fs::path dir = env && *env ? fs::path(env) : fs::path(VPLPOOL_BENCH_SCENES);
+    const fs::path cornell = dir / "cornell_box" / "CornellBox_spot.glb";
+    const fs::path statue = dir / "statue_bust_man_wreath" / "BustManWreath.glb";
+    if (!fs::exists(cornell) || !fs::exists(statue))
+        throw InputError(SourceLoc{dir.string()},
+                         "the default scenes (cornell_box/CornellBox_spot.glb, statue_bust_man_wreath/BustManWreath.glb) "
+                         "are not there: set VPLPOOL_SCENES or pass --scene");
+    return {cornell.string(), statue.string()};
+}
+
+// Moves the first lit light on a small circle across its beam (radius 5% of
+// the scene's bounding radius; directional lights tilt by 2 degrees), one turn
+// per 36 frames.
+void moveLight(FrameSetup& frame, const Bounds& bounds, int index) {
+    for (auto& l : frame.lights) {
+        if (l.intensity <= 0.f) continue;
+        const glm::vec3 d = glm::normalize(l.direction);
+        const glm::vec3 a = std::abs(d.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+        const glm::vec3 u = glm::normalize(glm::cross(d, a)), v = glm::cross(d, u);
+        const float phase = glm::two_pi<float>() * float(index) / 36.f;
+        const glm::vec3 offset = u * std::cos(phase) + v * std::sin(phase);
+        if (l.type == LightType::Directional)
+            l.direction = glm::normalize(d + offset * std::tan(glm::radians(2.f)));
+        else
+            l.position += offset * (0.05f * bounds.radius());
+        return;
+    }
+}
+
+struct Variant {
+    std::string name;
+    RenderSettings settings;
+    std::unique_ptr<gpu::Renderer> renderer;
+    std::vector<double> frameMs;
+    std::map<std::string, std::vector<double>> passMs;
+    std::vector<double> shadowMaps;
+    gpu::RenderedFrame last;
+};
+
+// Renders warmup + frames frames of every variant, interleaved.
+void runInterleaved(std::vector<Variant>& variants, const Scene& scene, const Config& cfg, int warmup, int frames) {
+    for (int f = 0; f < warmup + frames; ++f) {
+        FrameSetup setup = resolveFrame(scene, cfg, 0);
+        setup.frame = f;
+        moveLight(setup, scene.bounds, f);
+        for (auto& v : variants) {
+            gpu::RenderedFrame out = v.renderer->render(setup);
+            if (f >= warmup) {
+                v.frameMs.push_back(out.frameMs);
+                for (const auto& [pass, ms] : out.passMs) v.passMs[pass].push_back(ms);
+                v.shadowMaps.push_back(out.shadowMapsRendered);
+            }
+            v.last = std::move(out);
+        }
+        std::fprintf(stderr, "\r  frame %d/%d", f + 1, warmup + frames);
+        std::fflush(stderr);
+    }
+    std::fputc('\n', stderr);
+}
+
+double passMedian(const Variant& v, const char* pass) {
+    auto it = v.passMs.find(pass);
+    return it == v.passMs.end() ? 0.0 : median(it->second);
+}
+
+struct Row {
+    std::string bench, scene, resolution, variant;
+    double frameMs, indirectMs, vplShadowMs, validationMs, rsmMs, shadowMaps;
+};
+
+Row rowOf(const std::string& bench, const std::string& scene, int w, int h, const Variant& v) {
+    return {bench, scene, std::to_string(w) + "x" + std::to_string(h), v.name, median(v.frameMs),
+            passMedian(v, "indirect"), passMedian(v, "vpl_shadow"), passMedian(v, "validation"),
+            passMedian(v, "rsm"), median(v.shadowMaps)};
+}
+
+std::string machine() {
+    utsname u{};
+    uname(&u);
+    std::string cpu;
+    std::ifstream in("/proc/cpuinfo");
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind("model name", 0) == 0) {
+            cpu = line.substr(line.find(':') + 2);
+            break;
+        }
+    return std::string(u.sysname) + " " + u.release + " " + u.machine + ", " + cpu;
+}
+
+int run(const Options& o) {
+    int w = 0, h = 0, tw = 0, th = 0;
+    parseResolution(o.resolution, w, h);
+    parseResolution(o.tilingResolution, tw, th);
+    if (o.vpls < 2 || o.unpooled < 0 || o.unpooled >= o.vpls)
+        throw InputError(SourceLoc{"--vpls"}, "need 2 <= VPLs and 0 <= unpooled < VPLs");
+    if (o.frames < 1 || o.warmup < 0 || o.tilingFrames < 1)
+        throw InputError(SourceLoc{"--frames"}, "need at least one measured frame");
+    Backend backend;
+    if (!parseBackend(o.backend, backend)) throw InputError(SourceLoc{"--backend"}, "auto, egl or osmesa");
+    const std::vector<std::string> scenes = o.scenes.empty() ? defaultScenes() : o.scenes;
+
+    const auto ctx = gpu::GlContext::create(backend);
+    const auto& info = ctx->info();
+    std::time_t now = std::time(nullptr);
+    char date[32];
+    std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
+    std::printf("vplpool-bench %s, %s\n", VPLPOOL_VERSION, date);
+    std::printf("machine: %s\n", machine().c_str());
+    std::printf("GL: %s (%s), GL_RENDERER %s, GL_VERSION %s\n", toString(info.backend), info.platform.c_str(),
+                info.glRenderer.c_str(), info.glVersion.c_str());
+    std::printf("VPLs per frame %d (pooled: pool %d + unpooled %d), U = %d, L = %d; %d warm-up + %d measured frames "
+                "(tiling: %d), medians\n\n",
+                o.vpls, o.vpls - o.unpooled, o.unpooled, o.maxAdded, o.minRemoved, o.warmup, o.frames, o.tilingFrames);
+
+    std::vector<Row> rows;
+    std::string summary;
+    char buf[512];
+    for (const auto& path : scenes) {
+        const Scene scene = loadScene(path);
+        Config cfg;
+        cfg.scenePath = path;
+        validateConfigAgainstScene(scene, cfg);
+        const std::string name = fs::path(path).filename().string();
+        RenderSettings base;
+        base.backend = backend;
+        base.vplCount = o.vpls;
+        base.unpooledVpls = o.unpooled;
+        base.poolMaxAdded = o.maxAdded;
+        base.poolMinRemoved = o.minRemoved;
+
+        if (o.only.empty() || o.only == "modes") {
+            std::fprintf(stderr, "vplpool-bench: %s, modes at %dx%d\n", name.c_str(), w, h);
+            std::vector<Variant> vs;
+            for (RenderMode m : {RenderMode::Rsm, RenderMode::Pooled, RenderMode::AllSm}) {
+                Variant v;
+                v.name = toString(m);
+                v.settings = base;
+                v.settings.mode = m;
+                v.renderer = std::make_unique<gpu::Renderer>(scene, v.settings, w, h);
+                vs.push_back(std::move(v));
+            }
+            cfg.width = w;
+            cfg.height = h;
+            runInterleaved(vs, scene, cfg, o.warmup, o.frames);
+            for (const auto& v : vs) rows.push_back(rowOf("modes", name, w, h, v));
+            const double rsm = median(vs[0].frameMs), pooled = median(vs[1].frameMs), allsm = median(vs[2].frameMs);
+            std::snprintf(buf, sizeof buf, "- %s %dx%d: allsm / pooled = %.2fx, pooled / rsm = %.2fx\n", name.c_str(),
+                          w, h, allsm / pooled, pooled / rsm);
+            summary += buf;
+        }
+        if (o.only.empty() || o.only == "tiling") {
+            std::fprintf(stderr, "vplpool-bench: %s, tiled vs per-pixel at %dx%d\n", name.c_str(), tw, th);
+            std::vector<Variant> vs;
+            for (bool tiled : {true, false}) {
+                Variant v;
+                v.name = tiled ? "pooled tiled" : "pooled per-pixel";
+                v.settings = base;
+                v.settings.mode = RenderMode::Pooled;
+                v.settings.tiled = tiled;
+                v.renderer = std::make_unique<gpu::Renderer>(scene, v.settings, tw, th);
+                vs.push_back(std::move(v));
+            }
+            cfg.width = tw;
+            cfg.height = th;
+            runInterleaved(vs, scene, cfg, 1, o.tilingFrames);
+            for (const auto& v : vs) rows.push_back(rowOf("tiling", name, tw, th, v));
+            // Same pool, same VPLs: the two gather orders must agree.
+            double maxDiff = 0, maxValue = 0;
+            for (std::size_t i = 0; i < vs[0].last.linearRgb.size(); ++i) {
+                maxDiff = std::max(maxDiff, double(std::abs(vs[0].last.linearRgb[i] - vs[1].last.linearRgb[i])));
+                maxValue = std::max(maxValue, double(vs[0].last.linearRgb[i]));
+            }
+            std::snprintf(buf, sizeof buf,
+                          "- %s %dx%d: per-pixel / tiled = %.2fx frame, %.2fx indirect pass; "
+                          "largest image difference %.3g (largest value %.3g)\n",
+                          name.c_str(), tw, th, median(vs[1].frameMs) / median(vs[0].frameMs),
+                          passMedian(vs[1], "indirect") / passMedian(vs[0], "indirect"), maxDiff, maxValue);
+            summary += buf;
+        }
+    }
+
+    std::printf("| bench | scene | resolution | variant | frame ms | indirect ms | vpl_shadow ms | validation ms | rsm ms | shadow maps/frame |\n");
+    std::printf("|---|---|---|---|---:|---:|---:|---:|---:|---:|\n");
+    for (const Row& r : rows)
+        std::printf("| %s | %s | %s | %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f |\n", r.bench.c_str(), r.scene.c_str(),
+                    r.resolution.c_str(), r.variant.c_str(), r.frameMs, r.indirectMs, r.vplShadowMs, r.validationMs,
+                    r.rsmMs, r.shadowMaps);
+    std::printf("\n%s", summary.c_str());
+
+    if (!o.csv.empty()) {
+        std::ofstream out(o.csv);
+        out << "bench,scene,resolution,variant,frame_ms,indirect_ms,vpl_shadow_ms,validation_ms,rsm_ms,shadow_maps\n";
+        for (const Row& r : rows)
+            out << r.bench << ',' << r.scene << ',' << r.resolution << ',' << r.variant << ',' << r.frameMs << ','
+                << r.indirectMs << ',' << r.vplShadowMs << ',' << r.validationMs << ',' << r.rsmMs << ','
+                << r.shadowMaps << '\n';
+        if (!out) throw RuntimeFailure("cannot write " + o.csv);
+    }
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options o;
+    CLI::App app{"vplpool-bench: frame time of rsm, pooled and allsm at equal VPL count, and tiled against per-pixel "
+                 "gathering, side by side in one run"};
+    app.add_option("--scene", o.scenes, "scene(s) (.gltf/.glb or generated:NAME); default: the Cornell box with its "
+                                        "spot and the statue scan from $VPLPOOL_SCENES");
+    app.add_option("--resolution", o.resolution, "WxH for the modes bench")->capture_default_str();
+    app.add_option("--tiling-resolution", o.tilingResolution, "WxH for tiled vs per-pixel")->capture_default_str();
+    app.add_option("--vpls", o.vpls, "VPLs shaded per frame in every mode")->capture_default_str();
+    app.add_option("--unpooled", o.unpooled, "pooled: of those, drawn fresh without visibility")->capture_default_str();
+    app.add_option("--max-added", o.maxAdded, "pooled: U, VPLs added per frame")->capture_default_str();
+    app.add_option("--min-removed", o.minRemoved, "pooled: L, VPLs retired per frame")->capture_default_str();
+    app.add_option("--frames", o.frames, "measured frames per variant (modes)")->capture_default_str();
+    app.add_option("--warmup", o.warmup, "frames rendered first and not measured (modes)")->capture_default_str();
+    app.add_option("--tiling-frames", o.tilingFrames, "measured frames per variant (tiling; one warm-up)")->capture_default_str();
+    app.add_option("--backend", o.backend, "auto | egl | osmesa")->capture_default_str();
+    app.add_option("--only", o.only, "modes | tiling")->check(CLI::IsMember({"modes", "tiling"}));
+    app.add_option("--csv", o.csv, "also write the table as CSV");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int rc = app.exit(e);
+        return rc == 0 ? 0 : 2;
+    }
+    try {
+        return run(o);
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "vplpool-bench: error: %s\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "vplpool-bench: failed: %s\n", e.what());
+        return 1;
+    }
+}
