@@ -46,6 +46,11 @@ struct Vpl {
     glm::vec3 flux{0.f};  // what this VPL emits into its hemisphere, Lambertian
     int texel = -1;       // RSM texel it was drawn from (current RSM for weights;
                           // reweightPool rewrites it to the current texel)
+    // Density per unit surface area of the draw that made this VPL, at its
+    // position: texel luminance / (texel area x the draw's total luminance).
+    // reweightPool divides by it (importance weights), so VPLs drawn where an
+    // earlier light pose was bright are not counted as bright twice. 0: unknown.
+    double birthDensity = 0;
 };
 
 // Draws `count` VPLs from the RSM by importance on flux luminance, stratified
@@ -54,7 +59,8 @@ struct Vpl {
 // `allowedTexels` (optional, may be empty) restricts sampling to those texels
 // marked nonzero; total flux is then that subset's flux.
 // Each VPL's flux = texel flux * total / (count * texel luminance): its
-// texel's colour, luminance total / count. Texels with position.w == 0,
+// texel's colour, luminance total / count; its birthDensity = texel luminance
+// / (texelArea * total). Texels with position.w == 0,
 // non-finite data or luminance <= 0 are never drawn. Returns no VPLs when
 // count <= 0 or the (allowed) total is 0; otherwise exactly `count`, a texel
 // drawn several times when its share exceeds total / count.
@@ -161,6 +167,12 @@ inline constexpr double kTexelTolerance = 3.0;
 // matrices or the RSM's vectors do not hold texelCount() entries.
 int rsmTexelOf(const RsmData& rsm, const glm::vec3& position, const glm::vec3& normal);
 
+// Area of the surface a texel sees: the texel's footprint at the depth of its
+// surface point (from clipFromWorld), divided by the cosine between the
+// light's ray and the texel's normal (at most 16x, as in rsmTexelOf). 0 for a
+// texel without a surface. Expects 0 <= texel < texelCount().
+double texelArea(const RsmData& rsm, int texel);
+
 // rsmTexelOf for every pooled VPL, in vpls() order.
 std::vector<int> rsmTexelsOf(const RsmData& rsm, const std::vector<PooledVpl>& pool);
 
@@ -181,17 +193,19 @@ int stratumOf(const RsmData& rsm, int texel, int cells);
 // Rewrites the pooled VPLs' flux for the current RSM so that the pool stays an
 // unbiased estimate of the current one-bounce light as it ages: the RSM is
 // split into `cells` x `cells` strata per layer; each stratum's total flux is
-// shared among the pooled VPLs inside it in proportion to their current texel
-// flux. Returns, per RSM texel, 1 where its stratum holds no pooled VPL (so
-// unpooled VPLs must carry it) and 0 elsewhere.
+// shared among the pooled VPLs inside it by importance weights: in proportion
+// to the current radiosity at the VPL (texel luminance / texelArea) over the
+// density it was drawn with (birthDensity). Returns, per RSM texel, 1 where
+// its stratum holds no pooled VPL (so unpooled VPLs must carry it) and 0
+// elsewhere.
 // Precisely: pool[i].vpl.texel = texelOfVpl[i]; a VPL with texelOfVpl[i] < 0
 // gets zero flux (it is about to be removed) and covers nothing; otherwise
-// flux = flux(texel) * lum(F_s) / sum over the stratum's VPLs of lum(flux(their
-// texel)), F_s the stratum's flux over the texels sampleVpls would draw. So the
-// pool's luminance equals the RSM's over covered strata, exactly. The mask is
-// 1 on every texel of strata with no pooled VPL and luminance > 0. What is
-// left biased (the within-stratum distribution of positions follows the pdf
-// of an older pose) is described in vpl.cpp.
+// flux = colour(texel) * lum(F_s) * r_i / sum over the stratum's VPLs of r_j,
+// r = lum(flux(texel)) / (texelArea(texel) * birthDensity) (birthDensity 0:
+// r = lum(flux(texel))), F_s the stratum's flux over the texels sampleVpls
+// would draw. So the pool's luminance equals the RSM's over covered strata,
+// exactly. The mask is 1 on every texel of strata with no pooled VPL and
+// luminance > 0. What is left biased is described in vpl.cpp.
 // Throws std::invalid_argument when cells < 1, texelOfVpl.size() != pool.size(),
 // an index is >= texelCount(), or the RSM's vectors are inconsistent.
 std::vector<std::uint8_t> reweightPool(const RsmData& rsm, std::vector<PooledVpl>& pool,

@@ -10,7 +10,9 @@
 #include "pipeline/frame.h"
 #include "test_util.h"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 using namespace vpl;
 
@@ -197,6 +199,137 @@ TEST_P(VplModes, CornellPooledIsCloseToAllsm) {
     // VPLs and 64x64 on both back ends.
     EXPECT_LT(errPooled / total, 0.3);
     EXPECT_LT(shadowPooled, shadowRsm);
+}
+
+double sum(const std::vector<float>& v, int channel) {
+    double s = 0;
+    for (std::size_t i = channel; i < v.size(); i += 3) s += v[i];
+    return s;
+}
+
+// A slow sweep: the spot slides 3 cm a frame across the left room for 16
+// frames. At every pose, pooled's indirect light (image minus direct) must
+// match allsm's at the same pose in each colour channel, with no drift as the
+// pool ages: VPLs sampled under earlier poses must not brighten, darken or
+// tint the image. allsm draws its VPLs afresh each frame with full
+// visibility, so it is the unbiased VPL estimate at that pose. Both are
+// noisy (a few VPLs near corners dominate), so the test sums four seeds and
+// uses a larger clamp (0.1 of the scene radius) than the default: the clamp
+// is applied to both alike and is linear in the VPL weights being tested.
+TEST_P(VplModes, SlowSweepTracksAllsmWithoutDrift) {
+    const Scene scene = loadScene("generated:two_rooms");
+    Config cfg = twoRoomsConfig(RenderMode::Pooled);
+    cfg.width = cfg.height = 32;
+    // The camera looks into the lit room so the indirect light is large.
+    cfg.camera.kind = CameraSpec::Kind::LookAt;
+    cfg.camera.position = glm::vec3(1.2f, 1.5f, 1.2f);
+    cfg.camera.target = glm::vec3(-1.5f, 0.3f, -0.3f);
+    cfg.camera.yfovRad = 1.2f;
+    cfg.render.indirectClamp = 0.1f;
+    const int frames = 16, seeds = 4;
+    std::vector<double> pooledSum(frames * 3, 0.0), allsmSum(frames * 3, 0.0);
+    const FrameSetup home = resolveFrame(scene, cfg, 0);
+    cfg.render.mode = RenderMode::Direct;
+    gpu::Renderer direct(scene, cfg.render, cfg.width, cfg.height);
+    for (int s = 0; s < seeds; ++s) {
+        cfg.render.seed = 1000 + std::uint64_t(s);
+        cfg.render.mode = RenderMode::Pooled;
+        gpu::Renderer pooled(scene, cfg.render, cfg.width, cfg.height);
+        cfg.render.mode = RenderMode::AllSm;
+        gpu::Renderer allsm(scene, cfg.render, cfg.width, cfg.height);
+        for (int f = 0; f < frames; ++f) {
+            FrameSetup at = home;
+            at.lights[0].position += glm::vec3(0.03f * float(f), 0.f, -0.015f * float(f));
+            const auto d = direct.render(at), p = pooled.render(at), a = allsm.render(at);
+            for (int c = 0; c < 3; ++c) {
+                pooledSum[f * 3 + c] += sum(p.linearRgb, c) - sum(d.linearRgb, c);
+                allsmSum[f * 3 + c] += sum(a.linearRgb, c) - sum(d.linearRgb, c);
+            }
+        }
+    }
+    double worst = 0, firstQuarter = 0, lastQuarter = 0;
+    for (int f = 0; f < frames; ++f)
+        for (int c = 0; c < 3; ++c) {
+            ASSERT_GT(allsmSum[f * 3 + c], 0.0);
+            const double ratio = pooledSum[f * 3 + c] / allsmSum[f * 3 + c];
+            worst = std::max(worst, std::abs(ratio - 1.0));
+            if (f < frames / 4) firstQuarter += ratio / (3.0 * frames / 4);
+            if (f >= frames - frames / 4) lastQuarter += ratio / (3.0 * frames / 4);
+        }
+    std::printf("slow sweep, pooled / allsm indirect per channel and frame: worst |ratio - 1| %.4f, "
+                "mean of the first quarter %.4f, of the last %.4f\n", worst, firstQuarter, lastQuarter);
+    // Measured on both back ends: worst 0.18, quarters 0.907 and 0.935. The
+    // level is noise-bound (each seed's allsm and pool err alike over all
+    // frames: 48 seeds bring fresh pools within 1.5% of allsm), the drift
+    // much less so.
+    EXPECT_LT(worst, 0.25);
+    EXPECT_NEAR(firstQuarter, 1.0, 0.15);
+    EXPECT_NEAR(lastQuarter, firstQuarter, 0.06) << "the pooled image drifts as the pool ages";
+}
+
+// The statue scan under the automatic key light: the only indirect light is
+// the bust's own, between the wreath, the face and the folds of the cloak,
+// where visibility matters. rsm (no visibility) adds light that the bust hides
+// from itself, so its indirect light exceeds allsm's; pooled's stays near allsm's.
+TEST_P(VplModes, StatuePooledKeepsTheSelfOcclusionThatRsmMisses) {
+    VPL_REQUIRE_SCENES(scenes);
+    const Scene scene = loadScene(scenes + "/statue_bust_man_wreath/BustManWreath.glb");
+    Config cfg;
+    cfg.width = cfg.height = kSize;
+    cfg.render.vplCount = 128;
+    cfg.render.unpooledVpls = 16;
+    cfg.render.toneMap = ToneMap::Clamp;
+    const Render direct = renderMode(scene, cfg, RenderMode::Direct);
+    const Render rsm = renderMode(scene, cfg, RenderMode::Rsm);
+    const Render pooled = renderMode(scene, cfg, RenderMode::Pooled);
+    const Render allsm = renderMode(scene, cfg, RenderMode::AllSm);
+    for (const Render* r : {&rsm, &pooled, &allsm})
+        for (float v : r->rgb) ASSERT_TRUE(std::isfinite(v));
+    double iRsm = 0, iPooled = 0, iAllsm = 0;
+    for (int c = 0; c < 3; ++c) {
+        iRsm += sum(rsm.rgb, c) - sum(direct.rgb, c);
+        iPooled += sum(pooled.rgb, c) - sum(direct.rgb, c);
+        iAllsm += sum(allsm.rgb, c) - sum(direct.rgb, c);
+    }
+    std::printf("statue indirect total: rsm %.3f pooled %.3f allsm %.3f\n", iRsm, iPooled, iAllsm);
+    ASSERT_GT(iAllsm, 0.0);
+    EXPECT_GT(iRsm, 1.1 * iAllsm);
+    EXPECT_NEAR(iPooled / iAllsm, 1.0, 0.1);
+}
+
+// Every shared scene renders in every mode with nothing non-finite, two frames
+// each with the light moved in between (so pooled validates, retires and adds).
+TEST_P(VplModes, EverySharedSceneRendersInEveryMode) {
+    VPL_REQUIRE_SCENES(scenes);
+    int scenesRendered = 0;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(scenes)) {
+        const auto ext = e.path().extension();
+        if (ext != ".glb" && ext != ".gltf") continue;
+        Scene scene;
+        try {
+            scene = loadScene(e.path().string());
+        } catch (const InputError&) {
+            continue;  // refused cleanly: tests/io covers which and why
+        }
+        Config cfg;
+        cfg.width = cfg.height = 32;
+        cfg.render.vplCount = 24;
+        cfg.render.unpooledVpls = 8;
+        for (RenderMode mode : {RenderMode::Direct, RenderMode::Rsm, RenderMode::Pooled, RenderMode::AllSm}) {
+            cfg.render.mode = mode;
+            gpu::Renderer r(scene, cfg.render, cfg.width, cfg.height);
+            FrameSetup f = resolveFrame(scene, cfg, 0);
+            for (int k = 0; k < 2; ++k) {
+                if (k == 1)
+                    for (auto& l : f.lights) l.position += glm::vec3(0.03f * scene.bounds.radius());
+                const auto out = r.render(f);
+                for (float v : out.linearRgb) ASSERT_TRUE(std::isfinite(v)) << e.path() << " " << toString(mode);
+                ASSERT_TRUE(std::isfinite(out.totalVplFlux)) << e.path() << " " << toString(mode);
+            }
+        }
+        ++scenesRendered;
+    }
+    EXPECT_GE(scenesRendered, 10);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, VplModes, ::testing::Values(Backend::Egl, Backend::OSMesa),

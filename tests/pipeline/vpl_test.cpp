@@ -1080,4 +1080,67 @@ TEST(StepPool, MovingLightKeepsThePoolCoveringTheLight) {
     EXPECT_GT(minShare, plainLast + 0.2);
 }
 
+// A spot sliding across the inside of a box with a red floor and grey walls:
+// probes near the walls and the floor see light from surfaces of both
+// colours and orientations, which a floor-only scene cannot show. Averaged
+// over 40 runs, pooled plus unpooled VPLs stay within 1% of the exact sum at
+// every frame (measured 0.991-1.003 at every 4th frame). Without birthDensity
+// (weights by current texel flux alone) this setup stays within 1% too; in a
+// paired GPU experiment on two_rooms (12 seeds) an aged pool's green and blue
+// fell to 0.91 of a fresh pool's after 20 frames without it and 0.94 with it,
+// both within that experiment's noise of a few percent.
+TEST(StepPool, SweepInsideAColouredBoxStaysUnbiased) {
+    const int size = 64, pooled = 112, unpooled = 16, frames = 40, runs = 40;
+    struct Probe {
+        glm::dvec3 x, n;
+    };
+    const Probe probes[] = {{{-0.9, 0.2, -0.3}, {1, 0, 0}}, {{0.9, -0.4, 0.1}, {-1, 0, 0}}, {{0.1, 0.9, -0.5}, {0, -1, 0}},
+                            {{0.3, -0.2, 0.9}, {0, 0, -1}}, {{-0.4, 0.3, -0.6}, {0, 0, 1}}};
+    auto boxFlux = [](const glm::vec3& eye) -> FluxFn {
+        return [eye](const glm::vec3& p, const glm::vec3& n, const glm::vec3&) {
+            const glm::vec3 toLight = eye - p;
+            const float cosine = std::max(0.f, glm::dot(n, glm::normalize(toLight)));
+            const glm::vec3 albedo = p.z < -0.999f ? glm::vec3(0.8f, 0.1f, 0.1f) : glm::vec3(0.6f);
+            return albedo * cosine / glm::dot(toLight, toLight);
+        };
+    };
+    std::vector<double> ratio(frames, 0.0);
+    for (int run = 0; run < runs; ++run) {
+        VplPool pool({pooled, 2, 8, false});
+        for (int f = 0; f < frames; ++f) {
+            const glm::vec3 eye(-0.5f + 0.025f * float(f), 0.1f, 0.9f);
+            RsmData rsm = castRsm({spot(eye, eye - glm::vec3(0, 0, 1), 110.f)}, size, boxWalls(), boxFlux(eye));
+            const vpl::PoolStep step = vpl::stepPool(pool, rsm, f > 0, f, {unpooled, 8, std::uint64_t(run) * 1000});
+            double exact = 0, est = 0;
+            for (const Probe& pr : probes) {
+                for (int t = 0; t < rsm.texelCount(); ++t)
+                    if (rsm.position[t].w == 1.f)
+                        exact += irradiance(pr.x, pr.n, glm::vec3(rsm.position[t]), glm::vec3(rsm.normal[t]),
+                                            luminance(rsm.flux[t]));
+                for (const auto& p : pool.vpls())
+                    est += irradiance(pr.x, pr.n, p.vpl.position, p.vpl.normal, luminance(p.vpl.flux));
+                for (const auto& v : step.unpooled) est += irradiance(pr.x, pr.n, v.position, v.normal, luminance(v.flux));
+            }
+            ratio[f] += est / exact / runs;
+        }
+    }
+    for (int f = 0; f < frames; ++f) EXPECT_NEAR(ratio[f], 1.0, 0.015) << "frame " << f;
+}
+
+// texelArea: a top-down orthographic view of the floor sees (2 / size)^2 per
+// texel; a perspective view at an angle sees footprint^2 / cos.
+TEST(RsmTexelOf, TexelAreaMatchesTheGeometry) {
+    RsmData ortho = castRsm({orthoTopDown()}, 16, {kFloor}, whiteFlux);
+    EXPECT_NEAR(vpl::texelArea(ortho, 5 * 16 + 7), (2.0 / 16) * (2.0 / 16), 1e-6);
+    const glm::vec3 eye(0, -2, 2);  // 45 degrees above the floor, looking at the origin
+    RsmData persp = castRsm({spot(eye, {0, 0, 0}, 20.f)}, 32, {kFloor}, whiteFlux);
+    const int centre = 16 * 32 + 16;
+    const double dist = glm::length(glm::vec3(persp.position[centre]) - eye);
+    const double footprint = 2.0 * dist * std::tan(glm::radians(10.0)) / 32;
+    EXPECT_NEAR(vpl::texelArea(persp, centre), footprint * footprint / std::cos(glm::radians(45.0)),
+                0.05 * footprint * footprint);
+    RsmData empty = castRsm({orthoTopDown()}, 4, {}, whiteFlux);
+    EXPECT_EQ(vpl::texelArea(empty, 3), 0.0);
+}
+
 }  // namespace
