@@ -3,9 +3,12 @@
 #include "pipeline/error.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <climits>
 #include <cstring>
 #include <filesystem>
 
@@ -17,47 +20,102 @@ namespace {
     throw RuntimeFailure("cannot " + what + " '" + path + "': " + std::strerror(err));
 }
 
+// Temporary files being written, readable from a signal handler: a slot's path
+// is complete before `state` says Live, and the handler only reads Live slots.
+// Slots for more writers at once than this are not tracked (files still stay
+// whole; only an abort at that moment could leave a temporary file).
+constexpr int kSlots = 8;
+enum SlotState : int { kFree, kClaimed, kLive };
+struct TempSlot {
+    std::atomic<int> state{kFree};
+    char path[PATH_MAX];
+};
+static_assert(std::atomic<int>::is_always_lock_free, "the signal handler reads the slots' states");
+TempSlot g_tempSlots[kSlots];
+
+class TrackedTemp {
+public:
+    explicit TrackedTemp(const std::string& path) {
+        if (path.size() >= PATH_MAX) return;
+        for (auto& s : g_tempSlots) {
+            int expected = kFree;
+            if (s.state.compare_exchange_strong(expected, kClaimed)) {
+                std::memcpy(s.path, path.c_str(), path.size() + 1);
+                s.state.store(kLive, std::memory_order_release);
+                slot_ = &s;
+                return;
+            }
+        }
+    }
+    ~TrackedTemp() {
+        if (slot_) slot_->state.store(kFree, std::memory_order_release);
+    }
+    TrackedTemp(const TrackedTemp&) = delete;
+    TrackedTemp& operator=(const TrackedTemp&) = delete;
+
+private:
+    TempSlot* slot_ = nullptr;
+};
+
+constexpr const char* kTempTag = ".tmp-";
+
 }  // namespace
 
+void removeTemporaryFilesNow() noexcept {
+    for (auto& s : g_tempSlots)
+        if (s.state.load(std::memory_order_acquire) == kLive) ::unlink(s.path);
+}
+
 void writeFileAtomic(const std::string& path, std::string_view bytes) {
-    const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-    int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) fail("create", tmp, errno);
+    const std::string tmp = path + kTempTag + std::to_string(::getpid());
+    // Tracked before it exists, so that no moment has an untracked temporary file.
+    const TrackedTemp tracked(tmp);
+    const auto failAndRemove = [&](int fd, const std::string& what, int err) {
+        if (fd >= 0) ::close(fd);
+        ::unlink(tmp.c_str());
+        fail(what, path, err);
+    };
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) fail("create a temporary file '" + tmp + "' for", path, errno);
     const char* p = bytes.data();
     size_t left = bytes.size();
     while (left > 0) {
-        ssize_t n = ::write(fd, p, left);
+        const ssize_t n = ::write(fd, p, left);
         if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) {
-            int err = n < 0 ? errno : ENOSPC;
-            ::close(fd);
-            ::unlink(tmp.c_str());
-            fail("write", path, err);
-        }
+        // write() returning 0 for a non-empty buffer means no room was left.
+        if (n <= 0) failAndRemove(fd, "write", n < 0 ? errno : ENOSPC);
         p += n;
         left -= size_t(n);
     }
-    // fdatasync reports a full disk on file systems that allocate late.
-    if (::fdatasync(fd) != 0 && errno != EINVAL) {
-        int err = errno;
-        ::close(fd);
-        ::unlink(tmp.c_str());
-        fail("write", path, err);
-    }
-    if (::close(fd) != 0) {
-        int err = errno;
-        ::unlink(tmp.c_str());
-        fail("write", path, err);
-    }
-    if (::rename(tmp.c_str(), path.c_str()) != 0) {
-        int err = errno;
-        ::unlink(tmp.c_str());
-        fail("rename a temporary file to", path, err);
-    }
+    // fdatasync reports a full disk on file systems that allocate late (and NFS).
+    int synced;
+    do synced = ::fdatasync(fd);
+    while (synced != 0 && errno == EINTR);
+    if (synced != 0 && errno != EINVAL) failAndRemove(fd, "write", errno);
+    // Linux releases the descriptor even when close() reports EINTR; the data is already synced.
+    if (::close(fd) != 0 && errno != EINTR) failAndRemove(-1, "write", errno);
+    if (::rename(tmp.c_str(), path.c_str()) != 0) failAndRemove(-1, "rename a temporary file to", errno);
 }
 
 void writeFileAtomic(const std::string& path, const std::vector<std::uint8_t>& bytes) {
     writeFileAtomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+int removeStaleTemporaryFiles(const std::string& folder) {
+    std::error_code ec;
+    int removed = 0;
+    for (const auto& e : std::filesystem::directory_iterator(folder, ec)) {
+        const std::string name = e.path().filename().string();
+        const auto tag = name.rfind(kTempTag);
+        if (tag == std::string::npos || tag == 0) continue;
+        const std::string pidText = name.substr(tag + std::strlen(kTempTag));
+        if (pidText.empty() || pidText.size() > 9 || pidText.find_first_not_of("0123456789") != std::string::npos) continue;
+        const pid_t pid = pid_t(std::stol(pidText));
+        // kill(pid, 0) fails with ESRCH only when no such process exists.
+        if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;
+        if (std::filesystem::remove(e.path(), ec)) ++removed;
+    }
+    return removed;
 }
 
 void ensureWritableFolder(const std::string& path) {

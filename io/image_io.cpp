@@ -12,6 +12,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <stdexcept>
 
 namespace vpl {
 
@@ -41,6 +42,15 @@ float halfToFloat(std::uint16_t h) {
     return sign ? -v : v;
 }
 
+// A buffer of the wrong size is a caller's bug; refusing it keeps the encoders from reading past its end.
+void checkPixels(const char* what, size_t have, int width, int height, int channels) {
+    const size_t want = size_t(width) * size_t(height) * size_t(channels);
+    if (width < 1 || height < 1 || have != want)
+        throw std::invalid_argument(std::string(what) + ": " + std::to_string(width) + "x" + std::to_string(height) + "x" +
+                                    std::to_string(channels) + " image needs " + std::to_string(want) + " values, got " +
+                                    std::to_string(have));
+}
+
 std::vector<std::uint8_t> readAll(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(SourceLoc{path}, "cannot open image file");
@@ -50,6 +60,7 @@ std::vector<std::uint8_t> readAll(const std::string& path) {
 }  // namespace
 
 std::vector<std::uint8_t> encodePng(const ImageRgba8& image) {
+    checkPixels("encodePng", image.rgba.size(), image.width, image.height, 4);
     std::vector<std::uint8_t> out;
     auto sink = [](void* ctx, void* data, int size) {
         auto* v = static_cast<std::vector<std::uint8_t>*>(ctx);
@@ -61,6 +72,7 @@ std::vector<std::uint8_t> encodePng(const ImageRgba8& image) {
 }
 
 std::vector<std::uint8_t> encodeExr(const ImageRgbF& image) {
+    checkPixels("encodeExr", image.rgb.size(), image.width, image.height, 3);
     const int w = image.width, h = image.height;
     std::vector<std::uint8_t> out;
     const std::uint8_t magic[4] = {0x76, 0x2f, 0x31, 0x01};

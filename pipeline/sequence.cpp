@@ -2,6 +2,8 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
+#include <stdexcept>
 
 namespace vpl {
 
@@ -13,6 +15,13 @@ bool parseInt(const std::string& s, int& out) {
         if (c < '0' || c > '9') return false;
     out = std::atoi(s.c_str());
     return true;
+}
+
+std::vector<std::string> splitCsv(const std::string& row) {
+    std::vector<std::string> cells;
+    std::stringstream in(row);
+    for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+    return cells;
 }
 
 }  // namespace
@@ -41,15 +50,76 @@ std::string frameFileStem(const OutputSettings& output, int frame) {
     return buf;
 }
 
-std::vector<FrameStats> runSequence(const Scene& scene, const Config& config, const SequenceHooks& hooks) {
-    std::vector<FrameStats> all;
+std::vector<std::string> frameFileNames(const OutputSettings& output, int frame) {
+    std::vector<std::string> names;
+    const std::string stem = frameFileStem(output, frame);
+    if (output.png) names.push_back(stem + ".png");
+    if (output.exr) names.push_back(stem + ".exr");
+    return names;
+}
+
+bool framesCarryState(RenderMode mode) { return mode == RenderMode::Pooled; }
+
+std::string statsDifference(const FrameStats& a, const FrameStats& b) {
+    std::vector<std::string> passesA, passesB;
+    for (const auto& p : a.passMs) passesA.push_back(p.first);
+    for (const auto& p : b.passMs) passesB.push_back(p.first);
+    if (passesA != passesB) return "pass columns " + statsCsvHeader(passesA) + " vs " + statsCsvHeader(passesB);
+    auto untimed = [](FrameStats s) {
+        s.frameMs = 0;
+        for (auto& p : s.passMs) p.second = 0;
+        return splitCsv(statsCsvRow(s));
+    };
+    const auto names = splitCsv(statsCsvHeader(passesA));
+    const auto cellsA = untimed(a), cellsB = untimed(b);
+    for (size_t i = 0; i < names.size() && i < cellsA.size() && i < cellsB.size(); ++i)
+        if (cellsA[i] != cellsB[i]) return names[i] + " " + cellsA[i] + " vs " + cellsB[i];
+    return "";
+}
+
+std::vector<FrameStats> runSequence(const Scene& scene, const Config& config, const SequenceHooks& hooks,
+                                    const std::vector<FrameStats>& completed) {
     const int total = config.frames.count();
-    for (int f = config.frames.start; f <= config.frames.end; ++f) {
-        const FrameSetup setup = resolveFrame(scene, config, f);
-        FrameStats s = hooks.renderFrame(setup);
-        s.frame = f;
+    if (int(completed.size()) > total)
+        throw std::invalid_argument("runSequence: " + std::to_string(completed.size()) + " completed frames for a range of " +
+                                    std::to_string(total));
+    for (size_t i = 0; i < completed.size(); ++i)
+        if (completed[i].frame != config.frames.start + int(i))
+            throw std::invalid_argument("runSequence: completed[" + std::to_string(i) + "] is frame " +
+                                        std::to_string(completed[i].frame) + ", expected " +
+                                        std::to_string(config.frames.start + int(i)));
+    const auto finish = [&](FrameStats& s, const FrameSetup& setup) {
+        s.frame = setup.frame;
         s.timeSec = setup.timeSec;
         s.mode = toString(config.render.mode);
+    };
+    std::vector<FrameStats> all;
+    for (int f = config.frames.start; f <= config.frames.end; ++f) {
+        const size_t index = size_t(f - config.frames.start);
+        if (hooks.stopRequested && hooks.stopRequested()) {
+            // Stopped while replaying: the completed frames are still on disk, whole.
+            if (all.size() < completed.size()) all = completed;
+            break;
+        }
+        if (index < completed.size()) {
+            const FrameStats& stored = completed[index];
+            if (hooks.replayFrame) {
+                const FrameSetup setup = resolveFrame(scene, config, f);
+                FrameStats s = hooks.replayFrame(setup);
+                finish(s, setup);
+                const std::string diff = statsDifference(s, stored);
+                if (!diff.empty())
+                    throw RuntimeFailure("replaying frame " + std::to_string(f) + " to resume gave different statistics than "
+                                         "the earlier run recorded (" + diff + "): the renderer would not continue where "
+                                         "that run stopped; render again without --resume");
+                if (hooks.progress) hooks.progress(int(index) + 1, total, stored);
+            }
+            all.push_back(stored);
+            continue;
+        }
+        const FrameSetup setup = resolveFrame(scene, config, f);
+        FrameStats s = hooks.renderFrame(setup);
+        finish(s, setup);
         all.push_back(s);
         if (hooks.statsChanged) hooks.statsChanged(all);
         if (hooks.progress) hooks.progress(int(all.size()), total, s);

@@ -1,8 +1,12 @@
-// Frame selection, output naming and the statistics file formats.
+// Frame selection, output naming, the frame loop's stop and resume, and the
+// statistics file formats.
 #include "pipeline/sequence.h"
 #include "pipeline/stats.h"
 
 #include <gtest/gtest.h>
+
+#include <limits>
+#include <stdexcept>
 
 using namespace vpl;
 
@@ -70,4 +74,157 @@ TEST(Stats, NonFiniteTimesNeverReachTheFiles) {
     const std::string row = statsCsvRow(s);
     EXPECT_EQ(row.find("nan"), std::string::npos);
     EXPECT_EQ(row.find("inf"), std::string::npos);
+}
+
+namespace {
+
+// A 2 m box: enough scene for resolveFrame (automatic camera and light).
+Scene boxScene() {
+    Scene scene;
+    scene.sourcePath = "test.glb";
+    scene.bounds.extend(glm::vec3(-1.f));
+    scene.bounds.extend(glm::vec3(1.f));
+    return scene;
+}
+
+Config fiveFrames() {
+    Config c;
+    c.frames = FrameRange{10, 14, 24.f};
+    c.render.mode = RenderMode::Pooled;
+    return c;
+}
+
+// Stand-in renderer whose statistics depend on how many frames it has seen,
+// as the VPL pool's do: a resumed run that skipped the replay would show it.
+struct CountingRenderer {
+    int framesSeen = 0;
+    std::vector<int> written, replayed;
+    FrameStats frame(const FrameSetup&) {
+        FrameStats s;
+        s.poolSize = ++framesSeen;
+        s.frameMs = 1000.0 + framesSeen;  // a timing: may differ between runs
+        s.passMs = {{"gbuffer", 0.5 * framesSeen}};
+        return s;
+    }
+    SequenceHooks hooks() {
+        SequenceHooks h;
+        h.renderFrame = [this](const FrameSetup& f) { written.push_back(f.frame); return frame(f); };
+        h.replayFrame = [this](const FrameSetup& f) { replayed.push_back(f.frame); return frame(f); };
+        return h;
+    }
+};
+
+}  // namespace
+
+TEST(RunSequence, StopRequestedEndsBetweenFrames) {
+    CountingRenderer r;
+    SequenceHooks h = r.hooks();
+    int statsWrites = 0;
+    h.statsChanged = [&](const std::vector<FrameStats>&) { ++statsWrites; };
+    h.stopRequested = [&] { return r.written.size() == 2; };
+    const auto stats = runSequence(boxScene(), fiveFrames(), h);
+    ASSERT_EQ(stats.size(), 2u);
+    EXPECT_EQ(stats[1].frame, 11);
+    EXPECT_EQ(r.written, (std::vector<int>{10, 11}));
+    EXPECT_EQ(statsWrites, 2);
+}
+
+TEST(RunSequence, ResumeReplaysCompletedFramesAndKeepsTheirStatistics) {
+    CountingRenderer whole;
+    const auto uninterrupted = runSequence(boxScene(), fiveFrames(), whole.hooks());
+    ASSERT_EQ(uninterrupted.size(), 5u);
+
+    std::vector<FrameStats> completed(uninterrupted.begin(), uninterrupted.begin() + 3);
+    completed[0].frameMs = 7.0;  // stored timings are kept, not re-measured
+    CountingRenderer resumed;
+    std::vector<std::vector<FrameStats>> statsWrites;
+    SequenceHooks h = resumed.hooks();
+    h.statsChanged = [&](const std::vector<FrameStats>& all) { statsWrites.push_back(all); };
+    const auto stats = runSequence(boxScene(), fiveFrames(), h, completed);
+    EXPECT_EQ(resumed.replayed, (std::vector<int>{10, 11, 12}));
+    EXPECT_EQ(resumed.written, (std::vector<int>{13, 14}));
+    ASSERT_EQ(stats.size(), 5u);
+    EXPECT_EQ(stats[0].frameMs, 7.0);
+    for (size_t i = 0; i < 5; ++i) EXPECT_EQ(statsDifference(stats[i], uninterrupted[i]), "") << i;
+    ASSERT_EQ(statsWrites.size(), 2u);  // only for the frames written
+    EXPECT_EQ(statsWrites[0].size(), 4u);
+}
+
+TEST(RunSequence, ResumeWithoutReplaySkipsCompletedFrames) {
+    CountingRenderer r;
+    SequenceHooks h = r.hooks();
+    h.replayFrame = nullptr;
+    Config c = fiveFrames();
+    c.render.mode = RenderMode::Direct;
+    std::vector<FrameStats> completed(2);
+    completed[0].frame = 10;
+    completed[1].frame = 11;
+    const auto stats = runSequence(boxScene(), c, h, completed);
+    EXPECT_EQ(r.written, (std::vector<int>{12, 13, 14}));
+    EXPECT_EQ(stats.size(), 5u);
+}
+
+// A replay that does not reproduce the stored statistics means the renderer
+// would not continue where the earlier run stopped: refuse rather than write.
+TEST(RunSequence, ReplayThatDivergesIsAFailure) {
+    CountingRenderer whole;
+    auto completed = runSequence(boxScene(), fiveFrames(), whole.hooks());
+    completed.resize(3);
+    completed[1].poolSize = 99;
+    CountingRenderer resumed;
+    try {
+        runSequence(boxScene(), fiveFrames(), resumed.hooks(), completed);
+        ADD_FAILURE() << "accepted a diverging replay";
+    } catch (const RuntimeFailure& e) {
+        EXPECT_NE(std::string(e.what()).find("frame 11"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("pool_size 2 vs 99"), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(resumed.written.empty());
+}
+
+TEST(RunSequence, StopDuringReplayReturnsTheCompletedFrames) {
+    CountingRenderer whole;
+    auto completed = runSequence(boxScene(), fiveFrames(), whole.hooks());
+    completed.resize(3);
+    CountingRenderer resumed;
+    SequenceHooks h = resumed.hooks();
+    h.stopRequested = [&] { return resumed.replayed.size() == 1; };
+    const auto stats = runSequence(boxScene(), fiveFrames(), h, completed);
+    EXPECT_EQ(stats.size(), 3u);
+    EXPECT_TRUE(resumed.written.empty());
+}
+
+TEST(RunSequence, CompletedFramesMustStartTheRange) {
+    CountingRenderer r;
+    std::vector<FrameStats> completed(1);
+    completed[0].frame = 11;
+    EXPECT_THROW(runSequence(boxScene(), fiveFrames(), r.hooks(), completed), std::invalid_argument);
+}
+
+TEST(StatsDifference, IgnoresTimingsOnly) {
+    FrameStats a;
+    a.mode = "pooled";
+    a.poolSize = 3;
+    a.frameMs = 1;
+    a.passMs = {{"gbuffer", 1.0}};
+    FrameStats b = a;
+    b.frameMs = 2;
+    b.passMs[0].second = 5.0;
+    EXPECT_EQ(statsDifference(a, b), "");
+    b.totalVplFlux = 0.5;
+    EXPECT_EQ(statsDifference(a, b), "vpl_flux_total 0.0000 vs 0.5000");
+    b = a;
+    b.passMs[0].first = "direct";
+    EXPECT_NE(statsDifference(a, b), "");
+}
+
+TEST(FrameFileNames, FollowTheOutputSettings) {
+    OutputSettings o;
+    EXPECT_EQ(frameFileNames(o, 3), (std::vector<std::string>{"frame_0003.png"}));
+    o.exr = true;
+    EXPECT_EQ(frameFileNames(o, 3), (std::vector<std::string>{"frame_0003.png", "frame_0003.exr"}));
+    o.png = false;
+    EXPECT_EQ(frameFileNames(o, 3), (std::vector<std::string>{"frame_0003.exr"}));
+    EXPECT_TRUE(framesCarryState(RenderMode::Pooled));
+    EXPECT_FALSE(framesCarryState(RenderMode::Direct));
 }

@@ -1,0 +1,235 @@
+#include "io/run_folder.h"
+
+#include "io/atomic_file.h"
+#include "pipeline/error.h"
+#include "pipeline/sequence.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace vpl {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// FNV-1a, 64 bit: a change detector, not a security measure.
+struct Fnv1a {
+    std::uint64_t h = 0xcbf29ce484222325ull;
+    void add(const void* p, size_t n) {
+        const auto* b = static_cast<const unsigned char*>(p);
+        for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ull;
+    }
+    void add(const std::string& s) { add(s.data(), s.size() + 1); }  // with the terminator, so fields stay apart
+    void addFile(const std::string& path) {
+        std::ifstream in(path, std::ios::binary);
+        if (!in) throw RuntimeFailure("cannot read '" + path + "': " + std::strerror(errno));
+        std::vector<char> buf(1 << 20);
+        while (in) {
+            in.read(buf.data(), std::streamsize(buf.size()));
+            add(buf.data(), size_t(in.gcount()));
+        }
+        if (in.bad()) throw RuntimeFailure("cannot read '" + path + "': " + std::strerror(errno));
+    }
+    std::string hex() const {
+        char buf[17];
+        std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+        return buf;
+    }
+};
+
+std::string percentDecode(const std::string& s) {
+    std::string out;
+    for (size_t i = 0; i < s.size(); ++i) {
+        if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
+            std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
+            out += char(std::stoi(s.substr(i + 1, 2), nullptr, 16));
+            i += 2;
+        } else {
+            out += s[i];
+        }
+    }
+    return out;
+}
+
+std::string readText(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw RuntimeFailure("cannot read '" + path + "': " + std::strerror(errno));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    if (in.bad()) throw RuntimeFailure("cannot read '" + path + "': " + std::strerror(errno));
+    return ss.str();
+}
+
+std::string shortJson(const nlohmann::json& j) {
+    std::string s = j.dump();
+    return s.size() > 80 ? s.substr(0, 77) + "..." : s;
+}
+
+// "/a/b" -> "a.b", as the messages name values.
+std::string dotted(const std::string& pointer) {
+    std::string s = pointer.substr(1);
+    std::replace(s.begin(), s.end(), '/', '.');
+    return s;
+}
+
+// Every leaf of `now` and `before` that differs, as "a.b.c is X now, Y in run.json".
+void collectDifferences(const nlohmann::json& now, const nlohmann::json& before, const std::string& pointer,
+                        const std::vector<std::string>& ignored, std::vector<std::string>& out) {
+    if (std::find(ignored.begin(), ignored.end(), pointer) != ignored.end()) return;
+    if (now.is_object() && before.is_object()) {
+        for (const auto& [key, value] : now.items()) {
+            const std::string child = pointer + "/" + key;
+            if (before.contains(key)) collectDifferences(value, before[key], child, ignored, out);
+            else if (std::find(ignored.begin(), ignored.end(), child) == ignored.end())
+                out.push_back(dotted(child) + " is " + shortJson(value) + " now, absent in run.json");
+        }
+        for (const auto& [key, value] : before.items()) {
+            const std::string child = pointer + "/" + key;
+            if (!now.contains(key) && std::find(ignored.begin(), ignored.end(), child) == ignored.end())
+                out.push_back(dotted(child) + " is absent now, " + shortJson(value) + " in run.json");
+        }
+        return;
+    }
+    if (now != before) out.push_back(dotted(pointer) + " is " + shortJson(now) + " now, " + shortJson(before) + " in run.json");
+}
+
+}  // namespace
+
+void writeStatsFiles(const std::string& folder, const std::vector<std::string>& passNames,
+                     const std::vector<FrameStats>& rows) {
+    std::string csv = statsCsvHeader(passNames) + "\n";
+    std::string jsonl;
+    for (const auto& s : rows) {
+        csv += statsCsvRow(s) + "\n";
+        jsonl += statsJsonLine(s) + "\n";
+    }
+    writeFileAtomic(folder + "/stats.csv", csv);
+    writeFileAtomic(folder + "/stats.jsonl", jsonl);
+}
+
+std::vector<FrameStats> readStatsJsonl(const std::string& path) {
+    std::stringstream in(readText(path));
+    std::vector<FrameStats> rows;
+    int lineNo = 0;
+    for (std::string line; std::getline(in, line);) {
+        ++lineNo;
+        if (line.empty()) continue;
+        const SourceLoc where{path, lineNo, 1, {}};
+        FrameStats s;
+        try {
+            // ordered_json keeps the ms_<pass> columns in the file's order.
+            const auto j = nlohmann::ordered_json::parse(line);
+            s.frame = j.at("frame").get<int>();
+            s.timeSec = j.at("time_s").get<double>();
+            s.mode = j.at("mode").get<std::string>();
+            s.poolSize = j.at("pool_size").get<int>();
+            s.vplAdded = j.at("vpl_added").get<int>();
+            s.vplRemovedOccluded = j.at("vpl_removed_occluded").get<int>();
+            s.vplRemovedAged = j.at("vpl_removed_aged").get<int>();
+            s.shadowMapsRendered = j.at("shadow_maps_rendered").get<int>();
+            s.unpooledVpls = j.at("unpooled_vpls").get<int>();
+            s.frameMs = j.at("frame_ms").get<double>();
+            s.meanVplAge = j.at("vpl_age_mean").get<double>();
+            s.maxVplAge = j.at("vpl_age_max").get<double>();
+            s.totalVplFlux = j.at("vpl_flux_total").get<double>();
+            for (const auto& [key, value] : j.items())
+                if (key.rfind("ms_", 0) == 0) s.passMs.emplace_back(key.substr(3), value.get<double>());
+        } catch (const nlohmann::json::exception& e) {
+            throw InputError(where, std::string("not a statistics row: ") + e.what());
+        }
+        if (statsJsonLine(s) != line)
+            throw InputError(where, "not a statistics row as this version writes them (columns or number format differ)");
+        rows.push_back(std::move(s));
+    }
+    return rows;
+}
+
+std::string sceneFingerprint(const std::string& scene) {
+    Fnv1a h;
+    h.add(scene);
+    if (scene.rfind("generated:", 0) == 0) return h.hex();
+    h.addFile(scene);
+    std::string ext = fs::path(scene).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    if (ext != ".gltf") return h.hex();
+    // A .gltf keeps geometry and textures in other files: they change the render too.
+    const auto json = nlohmann::json::parse(readText(scene), nullptr, /*allow_exceptions=*/false);
+    if (json.is_discarded()) return h.hex();  // the loader has already accepted or refused it
+    for (const char* array : {"buffers", "images"}) {
+        if (!json.contains(array) || !json[array].is_array()) continue;
+        for (const auto& item : json[array]) {
+            if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string()) continue;
+            const std::string uri = item["uri"].get<std::string>();
+            if (uri.rfind("data:", 0) == 0) continue;  // inside the .gltf, already hashed
+            const fs::path file = fs::path(scene).parent_path() / percentDecode(uri);
+            h.add(uri);
+            if (fs::is_regular_file(file)) h.addFile(file.string());
+        }
+    }
+    return h.hex();
+}
+
+ResumePoint findResumePoint(const std::string& folder, const std::string& identityJson,
+                            const std::vector<std::string>& ignored, const OutputSettings& output,
+                            const FrameRange& frames) {
+    ResumePoint point;
+    const std::string runPath = folder + "/run.json";
+    if (!fs::exists(runPath)) return point;
+    point.previousRun = true;
+    const SourceLoc where{runPath};
+    const auto before = nlohmann::json::parse(readText(runPath), nullptr, false);
+    if (!before.is_object()) throw InputError(where, "not a run report (invalid JSON); delete it or render without --resume");
+    if (before.contains("status") && before["status"].is_string()) point.previousStatus = before["status"].get<std::string>();
+
+    const auto now = nlohmann::json::parse(identityJson);
+    std::vector<std::string> differences;
+    for (const auto& [key, value] : now.items()) {
+        const std::string pointer = "/" + key;
+        if (!before.contains(key)) {
+            if (std::find(ignored.begin(), ignored.end(), pointer) == ignored.end())
+                differences.push_back(key + " is " + shortJson(value) + " now, absent in run.json");
+            continue;
+        }
+        collectDifferences(value, before[key], pointer, ignored, differences);
+    }
+    if (!differences.empty()) {
+        std::string msg = "cannot resume: this folder holds a different render (";
+        for (size_t i = 0; i < differences.size(); ++i) msg += (i ? "; " : "") + differences[i];
+        throw InputError(where, msg + "); render into another folder, or without --resume to replace it");
+    }
+
+    const std::string statsPath = folder + "/stats.jsonl";
+    if (!fs::exists(statsPath)) return point;
+    const auto rows = readStatsJsonl(statsPath);
+    int lastFrame = frames.start - 1;
+    for (const auto& row : rows) lastFrame = std::max(lastFrame, row.frame);
+    if (lastFrame > frames.end)
+        throw InputError(where, "cannot resume: the earlier run finished frame " + std::to_string(lastFrame) +
+                                    ", past the last frame asked for now (" + std::to_string(frames.end) +
+                                    "); resume with a range that ends at " + std::to_string(lastFrame) + " or later");
+    for (size_t i = 0; i < rows.size(); ++i) {
+        const int frame = frames.start + int(i);
+        if (rows[i].frame != frame) break;
+        bool filesThere = true;
+        for (const auto& name : frameFileNames(output, frame)) {
+            std::error_code ec;
+            const fs::path file = fs::path(folder) / name;
+            // Files are renamed into place whole, so one that exists with content is complete.
+            if (!fs::is_regular_file(file, ec) || fs::file_size(file, ec) == 0 || ec) filesThere = false;
+        }
+        if (!filesThere) break;
+        point.completed.push_back(rows[i]);
+    }
+    return point;
+}
+
+}  // namespace vpl

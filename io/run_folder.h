@@ -1,0 +1,53 @@
+#pragma once
+// A frame sequence's output folder as a run leaves it, shared by the commands
+// that write one: frame files, stats.csv and stats.jsonl (one row per finished
+// frame, rewritten after every frame), run.json (what ran, how, and how it
+// ended). --resume reads them back to continue where a run stopped.
+#include "pipeline/config.h"
+#include "pipeline/stats.h"
+
+#include <string>
+#include <vector>
+
+namespace vpl {
+
+// Rewrites folder/stats.csv and folder/stats.jsonl, each atomically, with every row.
+// Throws RuntimeFailure (writeFileAtomic) when they cannot be written.
+void writeStatsFiles(const std::string& folder, const std::vector<std::string>& passNames,
+                     const std::vector<FrameStats>& rows);
+
+// Reads a stats.jsonl back. Each line must be one statsJsonLine would write
+// for the row it holds (so rewriting the file keeps old rows byte for byte);
+// throws InputError naming the file and line of any other line, and
+// RuntimeFailure when the file exists but cannot be read.
+std::vector<FrameStats> readStatsJsonl(const std::string& path);
+
+// Hex digest of the bytes a scene renders from: the file and, for a .gltf,
+// every file its buffers and images name; for "generated:NAME", the name alone
+// (the generator is part of the program's version). Throws RuntimeFailure when
+// the scene file cannot be read.
+std::string sceneFingerprint(const std::string& scenePathOrGenerated);
+
+struct ResumePoint {
+    bool previousRun = false;           // folder/run.json existed
+    std::string previousStatus;         // its "status": running, interrupted, complete, failed
+    // The frames from the range's start on, in order, each with its stats.jsonl
+    // row and every file frameFileNames names; stops at the first frame lacking one.
+    std::vector<FrameStats> completed;
+};
+
+// Where a run into `folder` continues (--resume). `identityJson` is a JSON
+// object of everything the images and statistics depend on (resolved config,
+// version, back end, GL renderer, scene fingerprint); each of its members must
+// equal the previous run.json's member of the same name, apart from the values
+// at the JSON pointers in `ignored` (e.g. "/resolved_config/output/folder").
+// Without run.json there is nothing to resume: previousRun is false.
+// Throws InputError naming folder/run.json and every differing value when the
+// runs differ, when run.json is not JSON, or when the previous run completed
+// frames past frames.end (resuming must not drop rows); InputError or
+// RuntimeFailure from readStatsJsonl.
+ResumePoint findResumePoint(const std::string& folder, const std::string& identityJson,
+                            const std::vector<std::string>& ignored, const OutputSettings& output,
+                            const FrameRange& frames);
+
+}  // namespace vpl

@@ -1,0 +1,136 @@
+// What --resume reads back from an output folder: statistics rows, the run
+// report's identity, which frames are complete; and the scene fingerprint.
+#include "io/atomic_file.h"
+#include "io/run_folder.h"
+#include "pipeline/error.h"
+#include "test_util.h"
+
+#include <fstream>
+
+using namespace vpl;
+namespace fs = std::filesystem;
+
+namespace {
+
+FrameStats row(int frame, double frameMs = 12.25) {
+    FrameStats s;
+    s.frame = frame;
+    s.timeSec = frame / 24.0;
+    s.mode = "pooled";
+    s.poolSize = 10 + frame;
+    s.vplAdded = 3;
+    s.frameMs = frameMs;
+    s.meanVplAge = 1.5;
+    s.totalVplFlux = 0.125;
+    s.passMs = {{"gbuffer", 0.5}, {"direct", 1.75}};
+    return s;
+}
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+const std::string kIdentity = R"({"version":"1","resolved_config":{"mode":"pooled","folder":"/a","frames":{"start":0,"end":3}}})";
+
+// A folder as a finished run of frames 0-3 leaves it.
+fs::path finishedRun(const std::string& tag) {
+    const auto dir = vpltest::freshTempDir(tag);
+    write(dir / "run.json", R"({"status":"interrupted","version":"1","gl":"x",)"
+                            R"("resolved_config":{"mode":"pooled","folder":"/a","frames":{"start":0,"end":3}}})");
+    std::vector<FrameStats> rows;
+    for (int f = 0; f < 4; ++f) {
+        rows.push_back(row(f));
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%04d.png", f);
+        write(dir / name, "png");
+    }
+    writeStatsFiles(dir.string(), {"gbuffer", "direct"}, rows);
+    return dir;
+}
+
+FrameRange range(int start, int end) { return FrameRange{start, end, 24.f}; }
+
+}  // namespace
+
+TEST(StatsJsonl, RoundTripsRowsByteForByte) {
+    const auto dir = vpltest::freshTempDir("runfolder");
+    writeStatsFiles(dir.string(), {"gbuffer", "direct"}, {row(0), row(1, 3.0)});
+    const auto rows = readStatsJsonl((dir / "stats.jsonl").string());
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_EQ(statsJsonLine(rows[1]), statsJsonLine(row(1, 3.0)));
+    ASSERT_EQ(rows[0].passMs.size(), 2u);
+    EXPECT_EQ(rows[0].passMs[1].first, "direct");  // the file's column order, not sorted
+}
+
+TEST(StatsJsonl, BadLineIsAnInputErrorAtItsLine) {
+    const auto dir = vpltest::freshTempDir("runfolder");
+    for (const std::string& bad : std::vector<std::string>{"{\"frame\":1", "{\"frame\":1}", statsJsonLine(row(1)) + " "}) {
+        write(dir / "stats.jsonl", statsJsonLine(row(0)) + "\n" + bad + "\n");
+        try {
+            readStatsJsonl((dir / "stats.jsonl").string());
+            ADD_FAILURE() << "accepted " << bad;
+        } catch (const InputError& e) {
+            EXPECT_EQ(e.where().line, 2) << bad;
+            EXPECT_NE(e.where().file.find("stats.jsonl"), std::string::npos);
+        }
+    }
+}
+
+TEST(ResumePoint, NoRunReportMeansNothingToResume) {
+    const auto dir = vpltest::freshTempDir("runfolder");
+    const ResumePoint p = findResumePoint(dir.string(), kIdentity, {}, OutputSettings{}, range(0, 3));
+    EXPECT_FALSE(p.previousRun);
+    EXPECT_TRUE(p.completed.empty());
+}
+
+TEST(ResumePoint, CompleteFramesAreTheLeadingOnesWithFilesAndRows) {
+    const auto dir = finishedRun("runfolder");
+    ResumePoint p = findResumePoint(dir.string(), kIdentity, {}, OutputSettings{}, range(0, 3));
+    EXPECT_TRUE(p.previousRun);
+    EXPECT_EQ(p.previousStatus, "interrupted");
+    EXPECT_EQ(p.completed.size(), 4u);
+    fs::remove(dir / "frame_0002.png");
+    p = findResumePoint(dir.string(), kIdentity, {}, OutputSettings{}, range(0, 3));
+    ASSERT_EQ(p.completed.size(), 2u);
+    EXPECT_EQ(p.completed[1].frame, 1);
+    // An EXR the settings ask for is part of a complete frame too.
+    OutputSettings withExr;
+    withExr.exr = true;
+    EXPECT_TRUE(findResumePoint(dir.string(), kIdentity, {}, withExr, range(0, 3)).completed.empty());
+}
+
+TEST(ResumePoint, DifferentRunIsRefusedNamingEachValue) {
+    const auto dir = finishedRun("runfolder");
+    const std::string other = R"({"version":"2","resolved_config":{"mode":"direct","folder":"/b","frames":{"start":0,"end":3}}})";
+    try {
+        findResumePoint(dir.string(), other, {}, OutputSettings{}, range(0, 3));
+        ADD_FAILURE() << "accepted a different run";
+    } catch (const InputError& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(e.where().file.find("run.json"), std::string::npos);
+        EXPECT_NE(msg.find("version is \"2\" now, \"1\" in run.json"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("resolved_config.mode is \"direct\" now, \"pooled\" in run.json"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("resolved_config.folder"), std::string::npos) << msg;
+    }
+    // Values at ignored pointers may differ; members only run.json has ("gl", "status") are not compared.
+    const std::string moved = R"({"version":"1","resolved_config":{"mode":"pooled","folder":"/b","frames":{"start":0,"end":9}}})";
+    const auto p = findResumePoint(dir.string(), moved, {"/resolved_config/folder", "/resolved_config/frames/end"},
+                                   OutputSettings{}, range(0, 9));
+    EXPECT_EQ(p.completed.size(), 4u);
+}
+
+TEST(ResumePoint, RangeEndingBeforeFinishedFramesIsRefused) {
+    const auto dir = finishedRun("runfolder");
+    EXPECT_THROW(findResumePoint(dir.string(), kIdentity, {"/resolved_config/frames/end"}, OutputSettings{}, range(0, 2)),
+                 InputError);
+}
+
+TEST(SceneFingerprint, FollowsTheFilesAGltfNames) {
+    const auto dir = vpltest::freshTempDir("runfolder");
+    write(dir / "a.bin", "0123");
+    write(dir / "s.gltf", R"({"asset":{"version":"2.0"},"buffers":[{"uri":"a.bin","byteLength":4}]})");
+    const std::string first = sceneFingerprint((dir / "s.gltf").string());
+    EXPECT_EQ(sceneFingerprint((dir / "s.gltf").string()), first);
+    write(dir / "a.bin", "0124");
+    EXPECT_NE(sceneFingerprint((dir / "s.gltf").string()), first);
+    EXPECT_NE(sceneFingerprint("generated:relic_room"), sceneFingerprint("generated:two_rooms"));
+    EXPECT_THROW(sceneFingerprint((dir / "missing.glb").string()), RuntimeFailure);
+}
