@@ -1,0 +1,43 @@
+#include "pipeline/display.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vpl {
+
+glm::vec3 toneMap(const glm::vec3& x, ToneMap op) {
+    glm::vec3 m;
+    switch (op) {
+        case ToneMap::Aces: m = (x * (2.51f * x + 0.03f)) / (x * (2.43f * x + 0.59f) + 0.14f); break;
+        case ToneMap::Reinhard: m = x / (1.f + x); break;
+        case ToneMap::Clamp: m = x; break;
+    }
+    return glm::clamp(m, 0.f, 1.f);
+}
+
+float srgbEncode(float c) {
+    c = std::clamp(c, 0.f, 1.f);
+    return c < 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.f / 2.4f) - 0.055f;
+}
+
+float srgbDecode(float c) {
+    c = std::clamp(c, 0.f, 1.f);
+    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+
+std::vector<std::uint8_t> displayRgba8(const std::vector<float>& linearRgb, float exposureEv, ToneMap op) {
+    const float exposure = std::exp2(exposureEv);
+    const std::size_t n = linearRgb.size() / 3;
+    std::vector<std::uint8_t> out(n * 4, 255);
+    for (std::size_t i = 0; i < n; ++i) {
+        glm::vec3 r(linearRgb[i * 3], linearRgb[i * 3 + 1], linearRgb[i * 3 + 2]);
+        for (int c = 0; c < 3; ++c)
+            if (!std::isfinite(r[c])) r[c] = 0.f;
+        const glm::vec3 mapped = toneMap(r * exposure, op);
+        // GL converts a float to UNORM8 by rounding c * 255 to the nearest integer.
+        for (int c = 0; c < 3; ++c) out[i * 4 + c] = std::uint8_t(std::lround(srgbEncode(mapped[c]) * 255.f));
+    }
+    return out;
+}
+
+}  // namespace vpl

@@ -1,0 +1,28 @@
+#pragma once
+// From scene-linear radiance to the 8-bit image a viewer sees, exactly as
+// gpu/shaders/resolve.frag.glsl does it (exposure 2^EV, tone map, sRGB
+// encode, round to 8 bits), so CPU renders (the reference) and GPU renders
+// give the same PNG for the same radiance. Also the sRGB decode used for
+// colour textures.
+#include "pipeline/config.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace vpl {
+
+// The tone map of resolve.frag.glsl applied to exposed radiance x (>= 0):
+// ACES is Narkowicz's 2015 fit, Reinhard x / (1 + x), Clamp min(x, 1). The
+// result is clamped to [0, 1].
+glm::vec3 toneMap(const glm::vec3& x, ToneMap op);
+
+// IEC 61966-2-1 sRGB transfer functions on [0, 1] (inputs are clamped).
+float srgbEncode(float linear);
+float srgbDecode(float encoded);
+
+// Linear RGB (3 floats per pixel) -> RGBA8 (alpha 255): non-finite values
+// become 0 (as the shader's finiteOrZero), then radiance * 2^exposureEv is
+// tone mapped, sRGB encoded and rounded to the nearest 8-bit level.
+std::vector<std::uint8_t> displayRgba8(const std::vector<float>& linearRgb, float exposureEv, ToneMap op);
+
+}  // namespace vpl

@@ -1,0 +1,630 @@
+#include "reference/reference_renderer.h"
+
+#include "pipeline/display.h"
+#include "pipeline/error.h"
+
+#include <embree3/rtcore.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace vpl::ref {
+
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// glTF sampler wrap modes (GL enums).
+constexpr int kRepeat = 10497, kClampToEdge = 33071, kMirroredRepeat = 33648;
+constexpr int kNearest = 9728;
+
+// SplitMix64 (Steele, Lea, Flood 2014): one stream per pixel, seeded from the
+// run's seed, the frame and the pixel index, so a pixel's samples do not
+// depend on which thread renders it or in which order.
+struct Rng {
+    std::uint64_t state;
+    static std::uint64_t mix(std::uint64_t z) {
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        return z ^ (z >> 31);
+    }
+    Rng(std::uint64_t seed, int frame, std::uint64_t pixel)
+        : state(mix(mix(mix(seed + 0x9e3779b97f4a7c15ull) ^ std::uint64_t(std::uint32_t(frame))) ^ pixel)) {}
+    std::uint64_t next() { return mix(state += 0x9e3779b97f4a7c15ull); }
+    float uniform() { return float(next() >> 40) * 0x1p-24f; }  // [0, 1)
+};
+
+// Orthonormal basis around unit n (Duff et al. 2017, "Building an
+// orthonormal basis, revisited").
+void basisAround(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
+    const float sign = std::copysign(1.f, n.z);
+    const float a = -1.f / (sign + n.z);
+    const float c = n.x * n.y * a;
+    t = glm::vec3(1.f + sign * n.x * n.x * a, sign * c, -sign * n.x);
+    b = glm::vec3(c, sign + n.y * n.y * a, -n.y);
+}
+
+glm::vec3 finiteOrZero(glm::vec3 v) {
+    for (int c = 0; c < 3; ++c)
+        if (!std::isfinite(v[c])) v[c] = 0.f;
+    return v;
+}
+
+// A texture decoded to linear floats: colour textures through the sRGB curve
+// (GL_SRGB8_ALPHA8 decodes before filtering, so this filters the same
+// values), data textures (normal maps) as value / 255. Alpha is never decoded.
+struct FloatTexture {
+    int width = 0, height = 0;
+    int wrapS = kRepeat, wrapT = kRepeat;
+    bool nearest = false;
+    std::vector<glm::vec4> texels;
+
+    static int wrap(int i, int n, int mode) {
+        if (mode == kClampToEdge) return std::clamp(i, 0, n - 1);
+        if (mode == kMirroredRepeat) {
+            const int m = ((i % (2 * n)) + 2 * n) % (2 * n);
+            return m < n ? m : 2 * n - 1 - m;
+        }
+        return ((i % n) + n) % n;
+    }
+    glm::vec4 texel(int x, int y) const {
+        return texels[std::size_t(wrap(y, height, wrapT)) * width + wrap(x, width, wrapS)];
+    }
+    // Level 0 only: no mip maps (the GPU's trilinear minification is a
+    // pre-filter; the reference's jittered pixel samples average instead).
+    glm::vec4 sample(glm::vec2 uv) const {
+        if (texels.empty()) return glm::vec4(0.f);
+        if (!std::isfinite(uv.x)) uv.x = 0.f;
+        if (!std::isfinite(uv.y)) uv.y = 0.f;
+        // Keep the coordinates small so the integer conversions below cannot overflow.
+        uv = glm::clamp(uv, glm::vec2(-1e6f), glm::vec2(1e6f));
+        const float x = uv.x * float(width), y = uv.y * float(height);
+        if (nearest) return texel(int(std::floor(x)), int(std::floor(y)));
+        const float fx = x - 0.5f, fy = y - 0.5f;
+        const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
+        const float tx = fx - float(x0), ty = fy - float(y0);
+        const glm::vec4 a = glm::mix(texel(x0, y0), texel(x0 + 1, y0), tx);
+        const glm::vec4 b = glm::mix(texel(x0, y0 + 1), texel(x0 + 1, y0 + 1), tx);
+        return glm::mix(a, b, ty);
+    }
+};
+
+FloatTexture decodeTexture(const Texture& tex, bool srgb) {
+    FloatTexture t;
+    if (tex.width <= 0 || tex.height <= 0 || tex.rgba8.size() != std::size_t(tex.width) * tex.height * 4) return t;
+    t.width = tex.width;
+    t.height = tex.height;
+    t.wrapS = tex.wrapS;
+    t.wrapT = tex.wrapT;
+    t.nearest = tex.magFilter == kNearest;
+    float lut[256];
+    for (int i = 0; i < 256; ++i) lut[i] = srgb ? srgbDecode(float(i) / 255.f) : float(i) / 255.f;
+    t.texels.resize(std::size_t(tex.width) * tex.height);
+    for (std::size_t i = 0; i < t.texels.size(); ++i) {
+        const std::uint8_t* p = &tex.rgba8[i * 4];
+        t.texels[i] = glm::vec4(lut[p[0]], lut[p[1]], lut[p[2]], float(p[3]) / 255.f);
+    }
+    return t;
+}
+
+// The visible side of a surface point and what it reflects and emits.
+struct Surface {
+    glm::vec3 position{0.f};
+    glm::vec3 geometricNormal{0.f};  // unit, on the viewer's side
+    glm::vec3 normal{0.f};           // shading normal (normal map applied), on the viewer's side
+    glm::vec3 albedo{0.f};           // linear diffuse albedo, 0 for unlit
+    glm::vec3 emission{0.f};
+    int primitive = -1;
+};
+
+// A punctual light's parameters in the form the shaders use (setLightUniforms).
+struct LightParams {
+    LightType type;
+    glm::vec3 position, direction, radiantColor;
+    float range, spotScale, spotOffset;
+    bool on;
+};
+
+LightParams lightParams(const FrameLight& l) {
+    LightParams p;
+    p.type = l.type;
+    p.position = l.position;
+    p.direction = l.direction;
+    p.radiantColor = l.color * l.intensity;
+    p.range = l.range;
+    p.spotScale = 1.f / std::max(1e-3f, std::cos(l.innerConeRad) - std::cos(l.outerConeRad));
+    p.spotOffset = -std::cos(l.outerConeRad) * p.spotScale;
+    p.on = l.intensity > 0.f;
+    return p;
+}
+
+struct Geometry {
+    const Primitive* primitive = nullptr;
+    const Material* material = nullptr;
+    int primitiveIndex = -1;
+    std::vector<std::uint32_t> indices;  // triangles with in-range indices, as given to Embree
+    const FloatTexture* baseColor = nullptr;
+    const FloatTexture* emissive = nullptr;
+    const FloatTexture* normalMap = nullptr;
+
+    glm::vec2 uvAt(const TextureRef& ref, unsigned tri, float u, float v) const {
+        const auto& set = ref.texCoord == 1 ? primitive->uv1 : primitive->uv0;
+        if (set.empty()) return (ref.uvFromTexCoord * glm::vec3(0.f, 0.f, 1.f));
+        const std::uint32_t* i = &indices[std::size_t(tri) * 3];
+        const glm::vec2 uv = set[i[0]] * (1.f - u - v) + set[i[1]] * u + set[i[2]] * v;
+        return glm::vec2(ref.uvFromTexCoord * glm::vec3(uv, 1.f));
+    }
+    glm::vec4 baseColorAt(unsigned tri, float u, float v) const {
+        glm::vec4 base = material->baseColorFactor;
+        if (baseColor) base *= baseColor->sample(uvAt(material->baseColorTexture, tri, u, v));
+        return base;
+    }
+};
+
+// Alpha mask: a hit whose base colour alpha is below the cut-off is no hit,
+// for camera, bounce and shadow rays alike.
+void alphaMaskFilter(const RTCFilterFunctionNArguments* args) {
+    const auto* g = static_cast<const Geometry*>(args->geometryUserPtr);
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        const unsigned tri = RTCHitN_primID(args->hit, args->N, i);
+        const float u = RTCHitN_u(args->hit, args->N, i), v = RTCHitN_v(args->hit, args->N, i);
+        if (g->baseColorAt(tri, u, v).w < g->material->alphaCutoff) args->valid[i] = 0;
+    }
+}
+
+void recordEmbreeError(void* user, RTCError, const char* message) {
+    auto* out = static_cast<std::string*>(user);
+    if (out->empty()) *out = message ? message : "unknown Embree error";
+}
+
+}  // namespace
+
+struct ReferenceRenderer::Impl {
+    const Scene& scene;
+    RenderSettings display;
+    ReferenceSettings settings;
+    int width, height;
+    RTCDevice device = nullptr;
+    RTCScene rtcScene = nullptr;
+    std::string embreeError;
+    std::vector<Geometry> geometries;     // by Embree geometry ID
+    std::vector<FloatTexture> srgbTextures, linearTextures;
+    Material defaultMaterial;
+    float offsetFloor = 1e-6f;            // smallest ray-origin offset, from the scene's size
+
+    Impl(const Scene& s, const RenderSettings& d, const ReferenceSettings& rs, int w, int h)
+        : scene(s), display(d), settings(rs), width(w), height(h) {}
+
+    ~Impl() {
+        if (rtcScene) rtcReleaseScene(rtcScene);
+        if (device) rtcReleaseDevice(device);
+    }
+
+    void check(const char* what) {
+        if (!embreeError.empty() || rtcGetDeviceError(device) != RTC_ERROR_NONE)
+            throw RuntimeFailure(std::string("Embree failed while ") + what + ": " +
+                                 (embreeError.empty() ? "unknown error" : embreeError));
+    }
+
+    void build() {
+        device = rtcNewDevice(nullptr);
+        if (!device) throw RuntimeFailure("cannot create an Embree device (error " +
+                                          std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+        rtcSetDeviceErrorFunction(device, recordEmbreeError, &embreeError);
+
+        srgbTextures.resize(scene.textures.size());
+        linearTextures.resize(scene.textures.size());
+        for (const auto& m : scene.materials) {
+            for (const TextureRef* r : {&m.baseColorTexture, &m.emissiveTexture})
+                if (r->valid() && r->texture < int(scene.textures.size()) && srgbTextures[r->texture].texels.empty())
+                    srgbTextures[r->texture] = decodeTexture(scene.textures[r->texture], true);
+            const TextureRef& n = m.normalTexture;
+            if (n.valid() && n.texture < int(scene.textures.size()) && linearTextures[n.texture].texels.empty())
+                linearTextures[n.texture] = decodeTexture(scene.textures[n.texture], false);
+        }
+        auto texture = [](std::vector<FloatTexture>& set, const TextureRef& r) -> const FloatTexture* {
+            return r.valid() && r.texture < int(set.size()) && !set[r.texture].texels.empty() ? &set[r.texture] : nullptr;
+        };
+
+        offsetFloor = std::max(scene.bounds.radius(), 1e-3f) * 1e-6f;
+        rtcScene = rtcNewScene(device);
+        rtcSetSceneFlags(rtcScene, RTC_SCENE_FLAG_ROBUST);  // watertight: no light through shared edges
+        rtcSetSceneBuildQuality(rtcScene, RTC_BUILD_QUALITY_HIGH);
+        // Pointers into `geometries` go to Embree, so it must not reallocate.
+        geometries.reserve(scene.primitives.size());
+        for (std::size_t pi = 0; pi < scene.primitives.size(); ++pi) {
+            const Primitive& p = scene.primitives[pi];
+            Geometry g;
+            g.primitive = &p;
+            g.primitiveIndex = int(pi);
+            g.material = p.material >= 0 && p.material < int(scene.materials.size()) ? &scene.materials[p.material]
+                                                                                     : &defaultMaterial;
+            for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3) {
+                const std::uint32_t* i = &p.indices[t];
+                if (i[0] < p.positions.size() && i[1] < p.positions.size() && i[2] < p.positions.size())
+                    g.indices.insert(g.indices.end(), i, i + 3);
+            }
+            if (g.indices.empty() || p.positions.empty()) continue;
+            g.baseColor = texture(srgbTextures, g.material->baseColorTexture);
+            g.emissive = texture(srgbTextures, g.material->emissiveTexture);
+            g.normalMap = texture(linearTextures, g.material->normalTexture);
+
+            RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+            auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+                geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), p.positions.size()));
+            auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+                geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), g.indices.size() / 3));
+            check("allocating geometry buffers");
+            for (std::size_t v = 0; v < p.positions.size(); ++v)
+                for (int c = 0; c < 3; ++c) vertices[v * 3 + c] = p.positions[v][c];
+            std::copy(g.indices.begin(), g.indices.end(), indices);
+            geometries.push_back(std::move(g));
+            rtcSetGeometryUserData(geom, &geometries.back());
+            if (geometries.back().material->alphaMode == AlphaMode::Mask) {
+                rtcSetGeometryIntersectFilterFunction(geom, alphaMaskFilter);
+                rtcSetGeometryOccludedFilterFunction(geom, alphaMaskFilter);
+            }
+            rtcCommitGeometry(geom);
+            const unsigned id = rtcAttachGeometry(rtcScene, geom);
+            rtcReleaseGeometry(geom);
+            if (id != geometries.size() - 1) throw RuntimeFailure("Embree numbered geometries out of order");
+        }
+        rtcCommitScene(rtcScene);
+        check("building the scene's BVH");
+    }
+
+    // Ray origins leave the surface by a distance that grows with the
+    // coordinates' magnitude, so float rounding cannot put them back behind it.
+    float offsetAt(const glm::vec3& p) const {
+        const float m = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+        return std::max(m * 1e-5f, offsetFloor);
+    }
+
+    // Nearest hit along the ray in (0, tfar]; returns the Embree geometry ID or -1.
+    int intersect(const glm::vec3& origin, const glm::vec3& dir, float tfar, unsigned& tri, float& u, float& v,
+                  float& t) const {
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        RTCRayHit rh{};
+        rh.ray.org_x = origin.x, rh.ray.org_y = origin.y, rh.ray.org_z = origin.z;
+        rh.ray.dir_x = dir.x, rh.ray.dir_y = dir.y, rh.ray.dir_z = dir.z;
+        rh.ray.tnear = 0.f;
+        rh.ray.tfar = tfar;
+        rh.ray.mask = ~0u;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(rtcScene, &ctx, &rh);
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return -1;
+        tri = rh.hit.primID;
+        u = rh.hit.u;
+        v = rh.hit.v;
+        t = rh.ray.tfar;
+        return int(rh.hit.geomID);
+    }
+
+    bool occluded(const glm::vec3& origin, const glm::vec3& dir, float tfar) const {
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        RTCRay ray{};
+        ray.org_x = origin.x, ray.org_y = origin.y, ray.org_z = origin.z;
+        ray.dir_x = dir.x, ray.dir_y = dir.y, ray.dir_z = dir.z;
+        ray.tnear = 0.f;
+        ray.tfar = tfar;
+        ray.mask = ~0u;
+        rtcOccluded1(rtcScene, &ctx, &ray);
+        return ray.tfar == -kInf;
+    }
+
+    // The surface at a hit as gbuffer.frag.glsl builds it, seen from `viewer`
+    // (the camera position for camera rays, as the shader flips by it; the
+    // ray origin for bounce rays).
+    Surface surfaceAt(int geomId, unsigned tri, float u, float v, const glm::vec3& viewer) const {
+        const Geometry& g = geometries[std::size_t(geomId)];
+        const Primitive& p = *g.primitive;
+        const Material& m = *g.material;
+        const std::uint32_t* i = &g.indices[std::size_t(tri) * 3];
+        const float w = 1.f - u - v;
+        Surface s;
+        s.primitive = g.primitiveIndex;
+        const glm::vec3 a = p.positions[i[0]], b = p.positions[i[1]], c = p.positions[i[2]];
+        s.position = a * w + b * u + c * v;
+        glm::vec3 ng = glm::cross(b - a, c - a);
+        const float ngLen = glm::length(ng);
+        ng = ngLen > 0.f && std::isfinite(ngLen) ? ng / ngLen : glm::vec3(0.f, 1.f, 0.f);
+
+        glm::vec3 n = ng;
+        if (p.normals.size() == p.positions.size()) {
+            n = p.normals[i[0]] * w + p.normals[i[1]] * u + p.normals[i[2]] * v;
+            n = glm::normalize(n);
+            if (!std::isfinite(n.x) || !std::isfinite(n.y) || !std::isfinite(n.z)) n = glm::vec3(0.f, 1.f, 0.f);
+        }
+        if (g.normalMap && p.tangents.size() == p.positions.size()) {
+            const glm::vec4 t4 = p.tangents[i[0]] * w + p.tangents[i[1]] * u + p.tangents[i[2]] * v;
+            const glm::vec3 tv(t4);
+            if (glm::dot(tv, tv) > 0.f) {
+                const glm::vec3 t = glm::normalize(tv - n * glm::dot(n, tv));
+                const glm::vec3 bt = glm::cross(n, t) * (t4.w < 0.f ? -1.f : 1.f);
+                glm::vec3 mn = glm::vec3(g.normalMap->sample(g.uvAt(m.normalTexture, tri, u, v))) * 2.f - 1.f;
+                mn.x *= m.normalTexture.scale;
+                mn.y *= m.normalTexture.scale;
+                const glm::vec3 mapped = t * mn.x + bt * mn.y + n * mn.z;
+                if (glm::dot(mapped, mapped) > 1e-12f && std::isfinite(mapped.x) && std::isfinite(mapped.y) &&
+                    std::isfinite(mapped.z))
+                    n = glm::normalize(mapped);
+            }
+        }
+        const glm::vec3 toViewer = viewer - s.position;
+        if (glm::dot(n, toViewer) < 0.f) n = -n;
+        if (glm::dot(ng, toViewer) < 0.f) ng = -ng;
+        s.normal = n;
+        s.geometricNormal = ng;
+
+        const glm::vec4 base = g.baseColorAt(tri, u, v);
+        if (m.unlit) {
+            s.emission = finiteOrZero(glm::vec3(base));
+        } else {
+            s.albedo = glm::clamp(glm::vec3(base), 0.f, 1.f);
+            glm::vec3 e = m.emissiveFactor;
+            if (g.emissive) e *= glm::vec3(g.emissive->sample(g.uvAt(m.emissiveTexture, tri, u, v)));
+            s.emission = finiteOrZero(e);
+        }
+        return s;
+    }
+
+    // Irradiance-weighted reflected radiance albedo/pi * sum of E from the
+    // lights in [first, last], as direct_light.frag.glsl computes it per
+    // light, with a shadow ray in place of the shadow map.
+    glm::vec3 directLight(const Surface& s, const std::vector<LightParams>& lights, std::size_t first,
+                          std::size_t last, std::uint64_t& rays, std::uint32_t* litBy = nullptr) const {
+        glm::vec3 e(0.f);
+        if (!litBy && s.albedo == glm::vec3(0.f)) return e;  // unlit or black: reflects nothing
+        for (std::size_t li = first; li <= last && li < lights.size(); ++li) {
+            const LightParams& l = lights[li];
+            if (!l.on) continue;
+            glm::vec3 toLight;
+            float dist, atten;
+            if (l.type == LightType::Directional) {
+                toLight = -l.direction;
+                dist = kInf;
+                atten = 1.f;
+            } else {
+                const glm::vec3 d = l.position - s.position;
+                dist = std::max(glm::length(d), 1e-6f);
+                toLight = d / dist;
+                atten = 1.f / (dist * dist);
+                if (l.range > 0.f) {
+                    const float r = dist / l.range;
+                    atten *= std::clamp(1.f - r * r * r * r, 0.f, 1.f);
+                }
+                if (l.type == LightType::Spot) {
+                    const float sp = std::clamp(glm::dot(l.direction, -toLight) * l.spotScale + l.spotOffset, 0.f, 1.f);
+                    atten *= sp * sp;
+                }
+            }
+            const float cosTheta = glm::dot(s.normal, toLight);
+            if (cosTheta <= 0.f || atten <= 0.f) continue;
+            // Leave on the light's side of the geometric surface.
+            const float eps = offsetAt(s.position);
+            const glm::vec3 side = glm::dot(s.geometricNormal, toLight) >= 0.f ? s.geometricNormal : -s.geometricNormal;
+            const glm::vec3 origin = s.position + side * eps;
+            const float tfar = std::isinf(dist) ? kInf : dist - 2.f * eps;
+            ++rays;
+            if (tfar > 0.f && occluded(origin, toLight, tfar)) continue;
+            if (litBy && li < 32) *litBy |= 1u << li;
+            e += l.radiantColor * (cosTheta * atten);
+        }
+        return finiteOrZero(s.albedo / kPi * e);
+    }
+
+    // One path's estimate of the light reaching the eye from `x` after
+    // settings.bounces diffuse bounces (cosine-sampled, so each bounce
+    // weighs by the albedo only).
+    glm::vec3 indirect(const Surface& x, const std::vector<LightParams>& lights, std::size_t firstBounced,
+                       std::size_t lastBounced, Rng& rng, std::uint64_t& rays) const {
+        glm::vec3 sum(0.f);
+        glm::vec3 throughput = x.albedo;
+        Surface cur = x;
+        for (int bounce = 0; bounce < settings.bounces; ++bounce) {
+            if (throughput.x <= 0.f && throughput.y <= 0.f && throughput.z <= 0.f) break;
+            glm::vec3 t, b;
+            basisAround(cur.normal, t, b);
+            const float u1 = rng.uniform(), u2 = rng.uniform();
+            const float r = std::sqrt(u1), phi = 2.f * kPi * u2;
+            const glm::vec3 dir = glm::normalize(t * (r * std::cos(phi)) + b * (r * std::sin(phi)) +
+                                                 cur.normal * std::sqrt(std::max(0.f, 1.f - u1)));
+            // A shading normal can tilt the lobe below the real surface; those
+            // directions carry nothing rather than passing through it.
+            if (glm::dot(dir, cur.geometricNormal) <= 0.f) break;
+            const glm::vec3 origin = cur.position + cur.geometricNormal * offsetAt(cur.position);
+            unsigned tri;
+            float u, v, dist;
+            ++rays;
+            const int id = intersect(origin, dir, kInf, tri, u, v, dist);
+            if (id < 0) break;
+            const Surface y = surfaceAt(id, tri, u, v, origin);
+            sum += throughput * directLight(y, lights, firstBounced, lastBounced, rays);
+            throughput *= y.albedo;
+            cur = y;
+        }
+        return sum;
+    }
+
+    // Camera ray through normalized device coordinates (x right, y up):
+    // from the near plane to the far plane, so the visible surface is the
+    // rasteriser's, near and far clipping included.
+    void cameraRay(const glm::dmat4& worldFromClip, double ndcX, double ndcY, glm::vec3& origin, glm::vec3& dir,
+                   float& tfar) const {
+        const glm::dvec4 a = worldFromClip * glm::dvec4(ndcX, ndcY, -1.0, 1.0);
+        const glm::dvec4 b = worldFromClip * glm::dvec4(ndcX, ndcY, 1.0, 1.0);
+        const glm::dvec3 p0 = glm::dvec3(a) / a.w, p1 = glm::dvec3(b) / b.w;
+        const glm::dvec3 d = p1 - p0;
+        const double len = glm::length(d);
+        origin = glm::vec3(p0);
+        dir = glm::vec3(d / len);
+        tfar = float(len);
+    }
+
+    struct FrameContext {
+        std::vector<LightParams> lights;
+        std::size_t firstBounced = 0, lastBounced = 0;  // lights the bounces carry (inclusive)
+        glm::dmat4 worldFromClip{1.0};
+        glm::vec3 cameraPos{0.f};
+    };
+
+    FrameContext frameContext(const FrameSetup& frame) const {
+        FrameContext fc;
+        for (const auto& l : frame.lights) fc.lights.push_back(lightParams(l));
+        fc.lastBounced = fc.lights.empty() ? 0 : fc.lights.size() - 1;
+        if (!settings.indirectFromAllLights) {
+            // The GPU's VPLs come from the first light with intensity > 0 only.
+            fc.firstBounced = fc.lights.size();
+            for (std::size_t i = 0; i < fc.lights.size(); ++i)
+                if (fc.lights[i].on) {
+                    fc.firstBounced = fc.lastBounced = i;
+                    break;
+                }
+        }
+        fc.worldFromClip = glm::inverse(glm::dmat4(frame.camera.clipFromView) * glm::dmat4(frame.camera.viewFromWorld));
+        fc.cameraPos = frame.camera.position;
+        return fc;
+    }
+
+    glm::vec3 pixelRadiance(const FrameContext& fc, int px, int py, Rng& rng, std::uint64_t& rays) const {
+        const int spp = settings.samplesPerPixel;
+        auto ndc = [&](float sx, float sy) {
+            return glm::dvec2((double(px) + sx) / width * 2.0 - 1.0, 1.0 - (double(py) + sy) / height * 2.0);
+        };
+        glm::dvec3 sum(0.0);
+        auto visible = [&](glm::dvec2 c, glm::vec3& radiance) -> bool {
+            glm::vec3 origin, dir;
+            float tfar;
+            cameraRay(fc.worldFromClip, c.x, c.y, origin, dir, tfar);
+            unsigned tri;
+            float u, v, t;
+            ++rays;
+            const int id = intersect(origin, dir, tfar, tri, u, v, t);
+            if (id < 0) {
+                radiance = display.background;
+                return false;
+            }
+            const Surface s = surfaceAt(id, tri, u, v, fc.cameraPos);
+            radiance = s.emission + directLight(s, fc.lights, 0, fc.lights.size() - 1, rays);
+            if (settings.bounces > 0 && (s.albedo.x > 0.f || s.albedo.y > 0.f || s.albedo.z > 0.f)) {
+                // Without jitter the visible surface is the same for every
+                // sample: trace it once, then average spp indirect paths.
+                const int paths = settings.jitter ? 1 : spp;
+                glm::dvec3 ind(0.0);
+                for (int k = 0; k < paths; ++k)
+                    ind += glm::dvec3(indirect(s, fc.lights, fc.firstBounced, fc.lastBounced, rng, rays));
+                radiance += glm::vec3(ind / double(paths));
+            }
+            return true;
+        };
+        if (!settings.jitter) {
+            glm::vec3 r;
+            visible(ndc(0.5f, 0.5f), r);
+            return finiteOrZero(r);
+        }
+        for (int k = 0; k < spp; ++k) {
+            const float sx = rng.uniform(), sy = rng.uniform();
+            glm::vec3 r;
+            visible(ndc(sx, sy), r);
+            sum += glm::dvec3(finiteOrZero(r));
+        }
+        return glm::vec3(sum / double(spp));
+    }
+
+    template <class RowFn>
+    int forEachRow(RowFn&& fn) const {
+        tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
+        arena.execute([&] {
+            tbb::parallel_for(tbb::blocked_range<int>(0, height, 1), [&](const tbb::blocked_range<int>& rows) {
+                for (int y = rows.begin(); y < rows.end(); ++y) fn(y);
+            });
+        });
+        return arena.max_concurrency();
+    }
+};
+
+ReferenceRenderer::ReferenceRenderer(const Scene& scene, const RenderSettings& display,
+                                     const ReferenceSettings& settings, int width, int height)
+    : impl_(std::make_unique<Impl>(scene, display, settings, width, height)) {
+    if (settings.samplesPerPixel < 1)
+        throw InputError(SourceLoc{"--spp"}, "samples per pixel must be >= 1, got " + std::to_string(settings.samplesPerPixel));
+    if (settings.bounces < 0)
+        throw InputError(SourceLoc{"--bounces"}, "bounces must be >= 0, got " + std::to_string(settings.bounces));
+    if (width < 1 || height < 1) throw InputError(SourceLoc{"--resolution"}, "image size must be at least 1x1");
+    impl_->build();
+}
+
+ReferenceRenderer::~ReferenceRenderer() = default;
+
+ReferenceImage ReferenceRenderer::render(const FrameSetup& frame) const {
+    const Impl& m = *impl_;
+    const auto t0 = std::chrono::steady_clock::now();
+    const Impl::FrameContext fc = m.frameContext(frame);
+    ReferenceImage out;
+    out.width = m.width;
+    out.height = m.height;
+    out.linearRgb.assign(std::size_t(m.width) * m.height * 3, 0.f);
+    std::vector<std::uint64_t> rowRays(std::size_t(m.height), 0);
+    out.threads = m.forEachRow([&](int y) {
+        std::uint64_t rays = 0;
+        for (int x = 0; x < m.width; ++x) {
+            const std::uint64_t pixel = std::uint64_t(y) * std::uint64_t(m.width) + std::uint64_t(x);
+            Rng rng(m.settings.seed, frame.frame, pixel);
+            const glm::vec3 r = m.pixelRadiance(fc, x, y, rng, rays);
+            for (int c = 0; c < 3; ++c) out.linearRgb[pixel * 3 + c] = r[c];
+        }
+        rowRays[std::size_t(y)] = rays;
+    });
+    for (auto r : rowRays) out.rays += r;
+    out.displayRgba8 = displayRgba8(out.linearRgb, m.display.exposureEv, m.display.toneMap);
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+}
+
+std::vector<PixelProbe> ReferenceRenderer::probe(const FrameSetup& frame) const {
+    const Impl& m = *impl_;
+    const Impl::FrameContext fc = m.frameContext(frame);
+    std::vector<PixelProbe> out(std::size_t(m.width) * m.height);
+    m.forEachRow([&](int y) {
+        std::uint64_t rays = 0;
+        for (int x = 0; x < m.width; ++x) {
+            glm::vec3 origin, dir;
+            float tfar;
+            m.cameraRay(fc.worldFromClip, (x + 0.5) / m.width * 2.0 - 1.0, 1.0 - (y + 0.5) / m.height * 2.0, origin,
+                        dir, tfar);
+            unsigned tri;
+            float u, v, t;
+            const int id = m.intersect(origin, dir, tfar, tri, u, v, t);
+            if (id < 0) continue;
+            const Surface s = m.surfaceAt(id, tri, u, v, fc.cameraPos);
+            PixelProbe& p = out[std::size_t(y) * m.width + x];
+            p.primitive = s.primitive;
+            p.position = s.position;
+            p.normal = s.normal;
+            Surface white = s;
+            white.albedo = glm::vec3(1.f);  // visibility even on black or unlit surfaces
+            m.directLight(white, fc.lights, 0, fc.lights.size() - 1, rays, &p.litBy);
+        }
+    });
+    return out;
+}
+
+std::string ReferenceRenderer::embreeVersion() {
+    RTCDevice d = rtcNewDevice(nullptr);
+    if (!d) return "Embree (no device)";
+    const ssize_t v = rtcGetDeviceProperty(d, RTC_DEVICE_PROPERTY_VERSION);
+    rtcReleaseDevice(d);
+    return "Embree " + std::to_string(v / 10000) + "." + std::to_string((v / 100) % 100) + "." + std::to_string(v % 100);
+}
+
+}  // namespace vpl::ref
