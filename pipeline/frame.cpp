@@ -261,13 +261,34 @@ void applySpec(FrameLight& fl, const LightSpec& spec, float timeSec) {
 // The key light used when nothing else lights the scene: a spot above and in
 // front of the bounds, aimed at the centre, its cone just covering the bounding
 // sphere, giving kAutoLightLux at the centre (E = I / d^2 at normal incidence).
-FrameLight autoLight(const Scene& scene) {
-    glm::vec3 centre = scene.bounds.center();
-    float radius = scene.bounds.radius() > 0.f ? scene.bounds.radius() : 1.f;
-    float distance = 2.f * radius;
+// A camera inside the bounds is taken for an interior (a room, a closed
+// vitrine), where a light outside would only light the walls' backs: the spot
+// then sits just above the camera and looks where it looks, with
+// kAutoLightLux at the bounds' centre, or one radius ahead when the centre is
+// behind the camera.
+FrameLight autoLight(const Scene& scene, const FrameCamera& camera) {
+    const glm::vec3 centre = scene.bounds.center();
+    const float radius = scene.bounds.radius() > 0.f ? scene.bounds.radius() : 1.f;
     FrameLight fl;
     fl.name = "auto_key";
     fl.type = LightType::Spot;
+    const glm::vec3 inset = scene.bounds.size() * 0.01f;
+    const bool interior = !scene.bounds.empty() && glm::all(glm::greaterThan(camera.position, scene.bounds.min + inset)) &&
+                          glm::all(glm::lessThan(camera.position, scene.bounds.max - inset));
+    if (interior) {
+        const glm::mat4 worldFromView = glm::inverse(camera.viewFromWorld);
+        const glm::vec3 forward = glm::normalize(glm::vec3(worldFromView * glm::vec4(0, 0, -1, 0)));
+        const glm::vec3 up = glm::normalize(glm::vec3(worldFromView * glm::vec4(0, 1, 0, 0)));
+        fl.position = camera.position + up * (0.05f * radius);
+        fl.direction = forward;
+        const float ahead = glm::dot(centre - fl.position, forward);
+        const float distance = ahead > 0.05f * radius ? glm::distance(centre, fl.position) : radius;
+        fl.intensity = kAutoLightLux * distance * distance;
+        fl.outerConeRad = glm::radians(50.f);
+        fl.innerConeRad = glm::radians(35.f);
+        return fl;
+    }
+    const float distance = 2.f * radius;
     fl.position = centre + glm::normalize(glm::vec3(0.35f, 1.f, 0.8f)) * distance;
     fl.direction = glm::normalize(centre - fl.position);
     fl.intensity = kAutoLightLux * distance * distance;
@@ -276,7 +297,8 @@ FrameLight autoLight(const Scene& scene) {
     return fl;
 }
 
-std::vector<FrameLight> resolveLights(const Scene& scene, const Config& config, float timeSec) {
+std::vector<FrameLight> resolveLights(const Scene& scene, const Config& config, float timeSec,
+                                      const FrameCamera& camera) {
     // Which config spec overrides which glTF light (by index).
     std::vector<const LightSpec*> overrideOf(scene.lights.size(), nullptr);
     for (const LightSpec& spec : config.lights) {
@@ -310,7 +332,7 @@ std::vector<FrameLight> resolveLights(const Scene& scene, const Config& config, 
         applySpec(fl, spec, timeSec);
         lights.push_back(fl);
     }
-    if (lights.empty()) lights.push_back(autoLight(scene));
+    if (lights.empty()) lights.push_back(autoLight(scene, camera));
     return lights;
 }
 
@@ -321,7 +343,7 @@ FrameSetup resolveFrame(const Scene& scene, const Config& config, int frame) {
     setup.frame = frame;
     setup.timeSec = config.frames.fps > 0.f ? config.frames.timeSec(frame) : 0.f;
     setup.camera = resolveCamera(scene, config, setup.timeSec);
-    setup.lights = resolveLights(scene, config, setup.timeSec);
+    setup.lights = resolveLights(scene, config, setup.timeSec, setup.camera);
     return setup;
 }
 

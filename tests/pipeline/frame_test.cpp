@@ -442,5 +442,25 @@ TEST(Frame, AutomaticKeyLightWhenNothingLights) {
     EXPECT_LE(l.innerConeRad, l.outerConeRad);
 }
 
+// A camera inside the bounds (a room): the automatic light comes from just
+// above the camera and looks where it looks, so it lights what the camera
+// sees instead of the outside of the walls.
+TEST(Frame, AutomaticKeyLightInsideARoomRidesWithTheCamera) {
+    Scene scene = boxScene();
+    Config config;
+    config.camera.kind = CameraSpec::Kind::LookAt;
+    config.camera.position = scene.bounds.center() + glm::vec3(0.f, 0.f, 0.3f) * scene.bounds.size();
+    config.camera.target = scene.bounds.center();
+    FrameSetup f = resolveFrame(scene, config, 0);
+    ASSERT_EQ(f.lights.size(), 1u);
+    const FrameLight& l = f.lights[0];
+    EXPECT_EQ(l.name, "auto_key");
+    EXPECT_LT(glm::distance(l.position, f.camera.position), 0.1f * scene.bounds.radius());
+    EXPECT_GT(l.position.y, f.camera.position.y);
+    EXPECT_NEAR(glm::distance(l.direction, glm::normalize(config.camera.target - config.camera.position)), 0.f, 1e-4f);
+    const float d = glm::distance(l.position, scene.bounds.center());
+    EXPECT_NEAR(l.intensity / (d * d), 3.14159265f, 1e-3f);
+}
+
 }  // namespace
 }  // namespace vpl
