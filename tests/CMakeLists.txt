@@ -1,5 +1,5 @@
 # Every tests/<area>/*_test.cpp is one GoogleTest executable. The folder gives
-# the label: pipeline -> unit, io -> io, gpu -> gpu, cli -> cli. Tests find the
+# the label: pipeline -> unit, io -> io, gpu -> gpu, cli -> cli, reference -> golden. Tests find the
 # shared scenes through $VPLPOOL_SCENES (default: the configured VPLPOOL_SCENES)
 # and skip with a message where it is absent; the binary through $VPLPOOL_BIN.
 include(GoogleTest)
@@ -21,4 +21,6 @@ endfunction()
 vplpool_add_tests(pipeline unit vplpool_pipeline)
 vplpool_add_tests(io io vplpool_io vplpool_pipeline)
 vplpool_add_tests(gpu gpu vplpool_gpu vplpool_io vplpool_pipeline)
+vplpool_add_tests(hard hard vplpool_gpu vplpool_io vplpool_pipeline)
 vplpool_add_tests(cli cli vplpool_pipeline)
+vplpool_add_tests(reference golden vplpool_reference vplpool_gpu vplpool_io vplpool_pipeline)

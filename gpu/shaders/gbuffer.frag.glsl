@@ -11,18 +11,10 @@ layout(location = 1) out vec4 outNormal;    // xyz unit shading normal facing th
 layout(location = 2) out vec4 outAlbedo;    // rgb linear diffuse albedo (0 for unlit)
 layout(location = 3) out vec4 outEmission;  // rgb emitted radiance (unlit: the base colour)
 
-uniform vec3 uCameraPos;
-uniform vec4 uBaseColorFactor;
-uniform vec3 uEmissiveFactor;
-uniform int uUnlit;
-uniform int uAlphaMask;
-uniform float uAlphaCutoff;
+#include "material.glsl"
 
-// Texture slots: enabled flag, which UV set, KHR_texture_transform matrix.
-uniform sampler2D uBaseColorTex;
-uniform int uHasBaseColorTex;
-uniform int uBaseColorUvSet;
-uniform mat3 uBaseColorUvXform;
+uniform vec3 uCameraPos;
+uniform vec3 uEmissiveFactor;
 uniform sampler2D uEmissiveTex;
 uniform int uHasEmissiveTex;
 uniform int uEmissiveUvSet;
@@ -33,18 +25,9 @@ uniform int uNormalUvSet;
 uniform mat3 uNormalUvXform;
 uniform float uNormalScale;
 
-vec2 uvFor(int set, mat3 xform) {
-    vec2 uv = set == 1 ? vUv1 : vUv0;
-    return (xform * vec3(uv, 1.0)).xy;
-}
-
 void main() {
-    vec4 base = uBaseColorFactor;
-    if (uHasBaseColorTex != 0) base *= texture(uBaseColorTex, uvFor(uBaseColorUvSet, uBaseColorUvXform));
-    if (uAlphaMask != 0 && base.a < uAlphaCutoff) discard;
-
-    vec3 n = normalize(vNormal);
-    if (any(isnan(n))) n = vec3(0.0, 1.0, 0.0);
+    vec3 n = surfaceNormal(vNormal, vWorldPos);  // before any discard: it takes derivatives
+    vec4 base = materialBaseColor();
     if (uHasNormalTex != 0 && dot(vTangent.xyz, vTangent.xyz) > 0.0) {
         vec3 t = normalize(vTangent.xyz - n * dot(n, vTangent.xyz));
         vec3 b = cross(n, t) * (vTangent.w < 0.0 ? -1.0 : 1.0);
@@ -65,7 +48,7 @@ void main() {
         outAlbedo = vec4(0.0);
         outEmission = vec4(finiteOrZero(base.rgb), 1.0);
     } else {
-        outAlbedo = vec4(clamp(base.rgb, 0.0, 1.0), 1.0);
+        outAlbedo = vec4(materialAlbedo(base), 1.0);
         outEmission = vec4(finiteOrZero(emission), 0.0);
     }
 }

@@ -31,7 +31,10 @@ void main() {
     }
     radiance = finiteOrZero(radiance);
     outLinear = vec4(radiance, 1.0);
-    vec3 x = radiance * uExposure;
+    // Bounded before tone mapping: ACES squares x (x^2 overflows above 1.8e19,
+    // then Inf/Inf is NaN) and is already 1 from x = 7.3 on; Reinhard is 1
+    // to float precision long before 1e30.
+    vec3 x = min(radiance * uExposure, vec3(uToneMap == 0 ? 64.0 : 1e30));
     vec3 mapped = uToneMap == 0 ? acesFitted(x) : (uToneMap == 1 ? x / (1.0 + x) : clamp(x, 0.0, 1.0));
     outDisplay = vec4(srgbEncode(mapped), 1.0);
 }

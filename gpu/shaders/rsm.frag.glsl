@@ -14,14 +14,7 @@ layout(location = 0) out vec4 outPosition;  // xyz world, w = 1
 layout(location = 1) out vec4 outNormal;
 layout(location = 2) out vec4 outFlux;
 
-uniform vec4 uBaseColorFactor;
-uniform int uUnlit;
-uniform int uAlphaMask;
-uniform float uAlphaCutoff;
-uniform sampler2D uBaseColorTex;
-uniform int uHasBaseColorTex;
-uniform int uBaseColorUvSet;
-uniform mat3 uBaseColorUvXform;
+#include "material.glsl"
 
 uniform int uLightType;
 uniform vec3 uLightPos;
@@ -34,14 +27,8 @@ uniform vec3 uViewAxis;           // this layer's forward axis (perspective view
 uniform float uTexelArea;         // perspective: texel area on the plane at distance 1; ortho: world area
 
 void main() {
-    vec2 uv = uBaseColorUvSet == 1 ? vUv1 : vUv0;
-    vec4 base = uBaseColorFactor;
-    if (uHasBaseColorTex != 0) base *= texture(uBaseColorTex, (uBaseColorUvXform * vec3(uv, 1.0)).xy);
-    if (uAlphaMask != 0 && base.a < uAlphaCutoff) discard;
-    vec3 albedo = uUnlit != 0 ? vec3(0.0) : clamp(base.rgb, 0.0, 1.0);
-
-    vec3 n = normalize(vNormal);
-    if (any(isnan(n))) n = vec3(0.0, 1.0, 0.0);
+    vec3 n = surfaceNormal(vNormal, vWorldPos);  // before any discard: it takes derivatives
+    vec3 albedo = materialAlbedo(materialBaseColor());
     vec3 flux;
     if (uLightType == LIGHT_DIRECTIONAL) {
         if (dot(n, uLightDir) > 0.0) n = -n;

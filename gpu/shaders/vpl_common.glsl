@@ -21,10 +21,20 @@ uniform int uVplFaceSize;
 const vec3 FACE_FWD[5] = vec3[](vec3(1, 0, 0), vec3(-1, 0, 0), vec3(0, 1, 0), vec3(0, -1, 0), vec3(0, 0, 1));
 const vec3 FACE_UP[5] = vec3[](vec3(0, -1, 0), vec3(0, -1, 0), vec3(0, 0, 1), vec3(0, 0, -1), vec3(0, -1, 0));
 
+// Visibility of receiver x (unit normal nx, facing the VPL) from a shadowed VPL.
 float vplVisibility(GpuVpl v, vec3 x, vec3 nx) {
     int layer = int(v.positionLayer.w);
     if (layer < 0) return 1.0;
-    vec3 d = x - v.positionLayer.xyz;
+    vec3 toX = x - v.positionLayer.xyz;
+    float distX = length(toX);
+    // World size of a shadow-map texel at the receiver (a face spans 90 degrees).
+    float footprint = distX * 2.0 / float(uVplFaceSize);
+    // Normal offset, more at grazing angles, so the receiver's own surface does
+    // not shadow it within a bilinear footprint; the bias along the ray then
+    // stays small, and so does the light leaking past occluders close to the
+    // receiver (walls thinner than the bias, contact edges).
+    float cosR = clamp(-dot(nx, toX) / max(distX, 1e-30), 0.0, 1.0);
+    vec3 d = toX + nx * (footprint * (0.5 + sqrt(1.0 - cosR * cosR)));
     float dist = length(d);
     vec3 l = vec3(dot(d, v.tangent.xyz), dot(d, v.bitangent.xyz), dot(d, v.normal.xyz));
     vec3 a = abs(l);
@@ -38,8 +48,7 @@ float vplVisibility(GpuVpl v, vec3 x, vec3 nx) {
     vec2 inTile = clamp(ndc * 0.5 + 0.5, vec2(texel), vec2(1.0 - texel));
     vec2 tile = vec2(face % 3, face / 3);
     vec2 uv = (tile + inTile) / vec2(3.0, 2.0);
-    // Bias grows with distance (texel footprint) and at grazing receivers.
-    float bias = dist * texel * 3.0 + 1e-4 * uVplShadowFar;
+    float bias = 0.5 * footprint + 1e-4 * uVplShadowFar;
     return texture(uVplShadow, vec4(uv, float(layer), (dist - bias) / uVplShadowFar));
 }
 

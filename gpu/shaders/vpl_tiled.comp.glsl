@@ -1,8 +1,10 @@
 #include "common.glsl"
 #include "vpl_common.glsl"
 // Region (tiled) gathering: one 16x16 work group per screen tile. The group
-// finds its tile's world-space bounds, keeps only the VPLs whose hemisphere
-// reaches the tile, stages them in shared memory and shades from there.
+// finds its tile's world-space bounds, marks the VPLs whose hemisphere
+// reaches the tile, stages them in shared memory and shades from there, in
+// VPL order: the sum is the same on every run and every GPU (an atomic
+// counter would order the staged VPLs by thread timing).
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(rgba32f, binding = 0) uniform image2D uReflected;
 uniform sampler2D uGPosition;
@@ -12,8 +14,8 @@ uniform ivec2 uSize;
 
 shared uint sMin[3];
 shared uint sMax[3];
-shared uint sCount;
 shared GpuVpl sVpls[256];
+shared uint sKeep[256];
 
 // Order-preserving float <-> uint mapping so atomicMin/Max work on floats.
 uint orderedBits(float f) {
@@ -49,19 +51,22 @@ void main() {
     vec3 n = shade ? texelFetch(uGNormal, p, 0).xyz : vec3(0.0);
     vec3 e = vec3(0.0);
     for (int base = 0; base < uVplCount && !empty; base += 256) {
-        if (local == 0u) sCount = 0u;
-        barrier();
         int i = base + int(local);
+        bool keep = false;
         if (i < uVplCount) {
             GpuVpl v = vpls[i];
             // The VPL lights only its front half-space: keep it if any corner of
             // the tile's bounds lies in front of its plane.
             vec3 far = mix(lo, hi, step(vec3(0.0), v.normal.xyz));
-            if (dot(v.normal.xyz, far - v.positionLayer.xyz) > 0.0) sVpls[atomicAdd(sCount, 1u)] = v;
+            keep = dot(v.normal.xyz, far - v.positionLayer.xyz) > 0.0;
+            sVpls[local] = v;
         }
+        sKeep[local] = keep ? 1u : 0u;
         barrier();
+        int staged = min(256, uVplCount - base);
         if (shade)
-            for (uint k = 0u; k < sCount; ++k) e += vplIrradiance(sVpls[k], pos.xyz, n);
+            for (int k = 0; k < staged; ++k)
+                if (sKeep[k] != 0u) e += vplIrradiance(sVpls[k], pos.xyz, n);
         barrier();
     }
     if (shade) {

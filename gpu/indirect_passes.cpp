@@ -1,0 +1,275 @@
+// Indirect light: the primary light's reflective shadow map, VPLs drawn from
+// it per mode (rsm: fresh, no visibility; allsm: fresh, each with a shadow
+// map; pooled: the buffer pool of pipeline/vpl.h plus fresh unpooled ones),
+// the VPLs' hemisphere shadow atlases, and gathering (per pixel or tiled).
+#include "gpu/renderer_impl.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace vpl::gpu {
+
+using Impl = Renderer::Impl;
+
+void Impl::createIndirectResources() {
+    rsmProgram = Program("gbuffer.vert.glsl", "rsm.frag.glsl");
+    vplShadowProgram = Program("shadow.vert.glsl", "vpl_shadow.frag.glsl");
+    gatherProgram = Program("fullscreen.vert.glsl", "vpl_gather.frag.glsl");
+    tiledProgram = Program("vpl_tiled.comp.glsl");
+    const int r = settings.rsmSize;
+    rsmPosition = makeArray(GL_RGBA32F, r, r, 6, GL_NEAREST);
+    rsmNormal = makeArray(GL_RGBA16F, r, r, 6, GL_NEAREST);
+    rsmFlux = makeArray(GL_RGBA32F, r, r, 6, GL_NEAREST);
+    rsmDepth = makeArray(GL_DEPTH_COMPONENT32F, r, r, 6, GL_NEAREST);
+    rsmFbo = makeFbo();
+    const GLenum bufs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+    glNamedFramebufferDrawBuffers(rsmFbo.get(), 3, bufs);
+
+    // Shadowed VPLs: the pool's capacity, or every VPL in allsm mode.
+    vplShadowLayers = settings.mode == RenderMode::Pooled ? settings.poolCapacity()
+                      : settings.mode == RenderMode::AllSm ? settings.vplCount
+                                                           : 0;
+    if (vplShadowLayers > 0) {
+        const int f = settings.vplShadowMapSize;
+        vplShadow = makeArray(GL_DEPTH_COMPONENT32F, 3 * f, 2 * f, vplShadowLayers, GL_LINEAR);
+        glTextureParameteri(vplShadow.get(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+        glTextureParameteri(vplShadow.get(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+        vplShadowFbo = makeFbo();
+        glNamedFramebufferDrawBuffer(vplShadowFbo.get(), GL_NONE);
+    }
+    if (settings.mode == RenderMode::Pooled) {
+        PoolSettings ps;
+        ps.capacity = settings.poolCapacity();
+        ps.minRemoved = settings.poolMinRemoved;
+        ps.maxAdded = settings.poolMaxAdded;
+        pool = std::make_unique<VplPool>(ps);
+    }
+    checkGlError("indirect-light resources");
+}
+
+RsmData Impl::renderRsm(const FrameLight& light) {
+    const int size = settings.rsmSize;
+    const LightViews views = lightViews(light, size);
+    RsmData rsm;
+    rsm.size = size;
+    rsm.layers = int(views.clipFromWorld.size());
+    rsm.clipFromWorld = views.clipFromWorld;
+    glViewport(0, 0, size, size);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    rsmProgram.use();
+    setLightUniforms(rsmProgram, light);
+    rsmProgram.set("uTexelArea", views.planeTexelArea);
+    rsmProgram.set("uBaseColorTex", 0);
+    // bindMaterial drives the G-buffer program; the RSM needs base colour only.
+    for (int layer = 0; layer < rsm.layers; ++layer) {
+        glNamedFramebufferTextureLayer(rsmFbo.get(), GL_COLOR_ATTACHMENT0, rsmPosition.get(), 0, layer);
+        glNamedFramebufferTextureLayer(rsmFbo.get(), GL_COLOR_ATTACHMENT1, rsmNormal.get(), 0, layer);
+        glNamedFramebufferTextureLayer(rsmFbo.get(), GL_COLOR_ATTACHMENT2, rsmFlux.get(), 0, layer);
+        glNamedFramebufferTextureLayer(rsmFbo.get(), GL_DEPTH_ATTACHMENT, rsmDepth.get(), 0, layer);
+        checkFramebuffer(rsmFbo.get(), "the RSM");
+        glBindFramebuffer(GL_FRAMEBUFFER, rsmFbo.get());
+        const float zero[4] = {0, 0, 0, 0};
+        for (int a = 0; a < 3; ++a) glClearBufferfv(GL_COLOR, a, zero);
+        glClear(GL_DEPTH_BUFFER_BIT);
+        rsmProgram.set("uClipFromWorld", views.clipFromWorld[layer]);
+        rsmProgram.set("uViewAxis", views.axis[layer]);
+        for (const auto& g : primitives) {
+            if (g.indexCount == 0) continue;
+            static const Material kDefault;
+            const Material& m = g.material >= 0 && g.material < int(scene.materials.size())
+                                    ? scene.materials[g.material] : kDefault;
+            rsmProgram.set("uBaseColorFactor", m.baseColorFactor);
+            rsmProgram.set("uUnlit", m.unlit ? 1 : 0);
+            rsmProgram.set("uAlphaMask", m.alphaMode == AlphaMode::Mask ? 1 : 0);
+            rsmProgram.set("uAlphaCutoff", m.alphaCutoff);
+            const TextureRef& ref = m.baseColorTexture;
+            const GLuint id = ref.valid() && ref.texture < int(textures.size()) ? textures[ref.texture].get() : 0;
+            rsmProgram.set("uHasBaseColorTex", id ? 1 : 0);
+            rsmProgram.set("uBaseColorUvSet", ref.texCoord);
+            rsmProgram.set("uBaseColorUvXform", ref.uvFromTexCoord);
+            glBindTextureUnit(0, id);
+            glBindVertexArray(g.vao.get());
+            glDrawElements(GL_TRIANGLES, g.indexCount, GL_UNSIGNED_INT, nullptr);
+        }
+    }
+    const size_t layerTexels = size_t(size) * size;
+    const size_t n = layerTexels * rsm.layers;
+    std::vector<float> raw(n * 4);
+    auto readLayers = [&](const Texture& t) {
+        glGetTextureSubImage(t.get(), 0, 0, 0, 0, size, size, rsm.layers, GL_RGBA, GL_FLOAT,
+                             GLsizei(raw.size() * sizeof(float)), raw.data());
+    };
+    readLayers(rsmPosition);
+    rsm.position.resize(n);
+    for (size_t i = 0; i < n; ++i) rsm.position[i] = glm::vec4(raw[i * 4], raw[i * 4 + 1], raw[i * 4 + 2], raw[i * 4 + 3]);
+    readLayers(rsmNormal);
+    rsm.normal.resize(n);
+    for (size_t i = 0; i < n; ++i) rsm.normal[i] = glm::vec4(raw[i * 4], raw[i * 4 + 1], raw[i * 4 + 2], 0.f);
+    readLayers(rsmFlux);
+    rsm.flux.resize(n);
+    for (size_t i = 0; i < n; ++i) rsm.flux[i] = glm::vec3(raw[i * 4], raw[i * 4 + 1], raw[i * 4 + 2]);
+    checkGlError("the RSM pass");
+    return rsm;
+}
+
+void Impl::renderVplShadow(const Vpl& v, int layer) {
+    const int f = settings.vplShadowMapSize;
+    const float far = radius * 2.02f;
+    glm::vec3 t, b;
+    vplFrame(v.normal, t, b);
+    const glm::mat3 worldFromLocal(t, b, v.normal);
+    glNamedFramebufferTextureLayer(vplShadowFbo.get(), GL_DEPTH_ATTACHMENT, vplShadow.get(), 0, layer);
+    glBindFramebuffer(GL_FRAMEBUFFER, vplShadowFbo.get());
+    glViewport(0, 0, 3 * f, 2 * f);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    // The atlas stores distances from this VPL (vpl_shadow.frag.glsl).
+    vplShadowProgram.set("uVplPos", v.position);
+    const glm::mat4 proj = glm::perspective(glm::radians(90.f), 1.f, far * 1e-4f, far);
+    for (int face = 0; face < 5; ++face) {
+        glViewport((face % 3) * f, (face / 3) * f, f, f);
+        const glm::mat4 view = glm::lookAt(v.position, v.position + worldFromLocal * kCubeTargets[face],
+                                           worldFromLocal * kCubeUps[face]);
+        vplShadowProgram.set("uClipFromWorld", proj * view);
+        drawScene(false);
+    }
+}
+
+void Impl::beginVplShadows() {
+    const float far = radius * 2.02f;
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    vplShadowProgram.use();
+    vplShadowProgram.set("uFar", far);
+}
+
+void Impl::uploadVpls(const std::vector<GpuVpl>& vpls) {
+    if (vpls.size() > vplBufferCapacity || !vplBuffer) {
+        GLuint id = 0;
+        glCreateBuffers(1, &id);
+        vplBuffer = Buffer(id);
+        vplBufferCapacity = std::max<std::size_t>(vpls.size(), 64);
+        glNamedBufferStorage(id, GLsizeiptr(vplBufferCapacity * sizeof(GpuVpl)), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    }
+    if (!vpls.empty())
+        glNamedBufferSubData(vplBuffer.get(), 0, GLsizeiptr(vpls.size() * sizeof(GpuVpl)), vpls.data());
+}
+
+GpuVpl Impl::toGpu(const Vpl& v, int layer) {
+    glm::vec3 t, b;
+    vplFrame(v.normal, t, b);
+    return {glm::vec4(v.position, float(layer)), glm::vec4(v.normal, 0), glm::vec4(v.flux, 0), glm::vec4(t, 0),
+            glm::vec4(b, 0)};
+}
+
+void Impl::setGatherUniforms(const Program& p, int count) const {
+    const float clamp = settings.indirectClamp * radius;
+    p.set("uVplCount", count);
+    p.set("uClampDistSq", clamp * clamp);
+    p.set("uVplShadowFar", radius * 2.02f);
+    p.set("uVplFaceSize", settings.vplShadowMapSize);
+    p.set("uGPosition", 0);
+    p.set("uGNormal", 1);
+    p.set("uGAlbedo", 2);
+    p.set("uVplShadow", 3);
+}
+
+void Impl::gatherIndirect(int count) {
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, vplBuffer.get());
+    glBindTextureUnit(0, gPosition.get());
+    glBindTextureUnit(1, gNormal.get());
+    glBindTextureUnit(2, gAlbedo.get());
+    glBindTextureUnit(3, vplShadow ? vplShadow.get() : 0);
+    if (settings.tiled) {
+        setGatherUniforms(tiledProgram, count);
+        tiledProgram.set("uSize", glm::ivec2(width, height));
+        tiledProgram.use();
+        glBindImageTexture(0, reflected.get(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_RGBA32F);
+        glDispatchCompute(GLuint((width + 15) / 16), GLuint((height + 15) / 16), 1);
+        glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+    } else {
+        setGatherUniforms(gatherProgram, count);
+        glBindFramebuffer(GL_FRAMEBUFFER, reflectedFbo.get());
+        glViewport(0, 0, width, height);
+        glDisable(GL_DEPTH_TEST);
+        glEnable(GL_BLEND);
+        glBlendFunc(GL_ONE, GL_ONE);
+        glBindVertexArray(emptyVao.get());
+        gatherProgram.use();
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        glDisable(GL_BLEND);
+    }
+}
+
+IndirectStats Impl::renderIndirectSources(const FrameSetup& frame) {
+    IndirectStats st;
+    const FrameLight* primary = nullptr;
+    for (const auto& l : frame.lights)
+        if (l.intensity > 0.f) { primary = &l; break; }
+    std::vector<GpuVpl> gpu;
+    if (primary) {
+        begin(kPassRsm);
+        const RsmData rsm = renderRsm(*primary);
+        end();
+        const std::uint64_t seed = settings.seed;
+        if (settings.mode == RenderMode::Rsm) {
+            for (const auto& v : sampleVpls(rsm, settings.vplCount, seed)) gpu.push_back(toGpu(v, -1));
+            st.unpooled = int(gpu.size());
+        } else if (settings.mode == RenderMode::AllSm) {
+            const auto vpls = sampleVpls(rsm, settings.vplCount, seed);
+            begin(kPassVplShadow);
+            beginVplShadows();
+            for (size_t i = 0; i < vpls.size(); ++i) {
+                renderVplShadow(vpls[i], int(i));
+                gpu.push_back(toGpu(vpls[i], int(i)));
+            }
+            end();
+            st.shadowMaps = int(vpls.size());
+        } else {
+            const auto t0 = std::chrono::steady_clock::now();
+            const bool moved = !hasLastPrimary || !samePose(lastPrimary, *primary) ||
+                               lastPrimary.intensity != primary->intensity || lastPrimary.color != primary->color;
+            // The pool's rules (pipeline/vpl.h): validate, add, retire, re-weight, unpooled VPLs.
+            const PoolStep step = stepPool(*pool, rsm, moved, framesRendered,
+                                           {settings.unpooledVpls, settings.reweightCells, seed});
+            const PoolFrameReport& report = step.report;
+            const std::vector<Vpl>& unpooled = step.unpooled;
+            st.validationMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+            begin(kPassVplShadow);
+            beginVplShadows();
+            for (int slot : report.addedSlots)
+                for (const auto& p : pool->vpls())
+                    if (p.slot == slot) renderVplShadow(p.vpl, slot);
+            end();
+            for (const auto& p : pool->vpls()) gpu.push_back(toGpu(p.vpl, p.slot));
+            for (const auto& v : unpooled) gpu.push_back(toGpu(v, -1));
+            st.poolSize = report.size;
+            st.added = int(report.addedSlots.size());
+            st.shadowMaps = st.added;
+            st.removedOccluded = report.removedOccluded;
+            st.removedAged = report.removedAged;
+            st.unpooled = int(unpooled.size());
+            st.meanAge = report.meanAge;
+            st.maxAge = report.maxAge;
+        }
+        lastPrimary = *primary;
+        hasLastPrimary = true;
+    } else if (pool && !pool->vpls().empty()) {
+        // No light is on, so no pooled VPL's surface is lit: all are invalid
+        // (rule 1) and the pool drains, as it would for an RSM without flux.
+        const PoolFrameReport report = pool->update(std::vector<bool>(pool->vpls().size(), false), {}, true);
+        st.poolSize = report.size;
+        st.removedOccluded = report.removedOccluded;
+        st.removedAged = report.removedAged;
+        hasLastPrimary = false;
+    }
+    for (const auto& v : gpu) st.totalFlux += 0.2126 * v.flux.x + 0.7152 * v.flux.y + 0.0722 * v.flux.z;
+    uploadVpls(gpu);
+    vplCountThisFrame = int(gpu.size());
+    return st;
+}
+
+}  // namespace vpl::gpu

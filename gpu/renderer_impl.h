@@ -1,0 +1,204 @@
+#pragma once
+// Internals of gpu::Renderer, shared by its translation units (not installed,
+// not included outside gpu/):
+//   renderer.cpp          frame orchestration: pass order, timing, read-back
+//   render_resources.cpp  render targets, scene upload, drawing with materials
+//   direct_passes.cpp     light views, light shadow maps, G-buffer, direct light
+//   indirect_passes.cpp   RSM, VPL sampling and the pool, VPL shadow maps, gathering
+#include "gpu/gl_util.h"
+#include "gpu/renderer.h"
+#include "pipeline/error.h"
+#include "pipeline/vpl.h"
+
+#include <array>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace vpl::gpu {
+
+inline constexpr int kVertexFloats = 14;  // position 3, normal 3, tangent 4, uv0 2, uv1 2
+
+// Pass order for timings; the stats columns follow it. Validation runs on the
+// CPU (wall time); every other pass is timed on the GPU.
+enum Pass { kPassShadow, kPassRsm, kPassValidation, kPassVplShadow, kPassGBuffer, kPassDirect, kPassIndirect,
+            kPassResolve, kPassCount };
+inline constexpr const char* kPassNames[kPassCount] = {"shadow", "rsm", "validation", "vpl_shadow", "gbuffer",
+                                                       "direct", "indirect", "resolve"};
+
+// One VPL as the shaders read it (gpu/shaders/vpl_common.glsl, std430).
+struct GpuVpl {
+    glm::vec4 positionLayer;
+    glm::vec4 normal;
+    glm::vec4 flux;
+    glm::vec4 tangent;
+    glm::vec4 bitangent;
+};
+static_assert(sizeof(GpuVpl) == 80, "GpuVpl must match vpl_common.glsl's std430 layout");
+
+// The views a light is rendered from: one perspective or orthographic view,
+// or six cube faces for point lights and spots too wide for one frustum.
+struct LightViews {
+    std::vector<glm::mat4> clipFromWorld;
+    std::vector<glm::vec3> axis;   // forward axis per view
+    bool cube = false;
+    bool ortho = false;
+    float texelAtUnitDist = 0.f;   // per texel of `size`; ortho: absolute
+    float planeTexelArea = 0.f;    // area of one texel on the plane at distance 1 (ortho: world area)
+};
+
+// Cube faces as glm::lookAt targets and ups (+X, -X, +Y, -Y, +Z, -Z), the GL
+// cube-map face order; VPL shadow atlases use the first five in a VPL's frame.
+inline constexpr glm::vec3 kCubeTargets[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+inline constexpr glm::vec3 kCubeUps[6] = {{0, -1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, {0, -1, 0}, {0, -1, 0}};
+
+struct GpuPrimitive {
+    VertexArray vao;
+    Buffer vertices, indices;
+    GLsizei indexCount = 0;
+    int material = -1;
+};
+
+// A light's shadow map; kept across frames and re-rendered only when the light moves.
+struct ShadowMap {
+    int kind = 0;  // SHADOW_2D or SHADOW_CUBE (common.glsl)
+    Texture depth;        // 2D depth, or cube depth used while rendering the cube
+    Texture distance;     // cube only: R32F distance to the light
+    Framebuffer fbo;
+    glm::mat4 clipFromWorld{1.f};
+    float texelAtUnitDist = 0.f;
+    bool ortho = false;
+    bool valid = false;
+    FrameLight renderedFor;
+};
+
+// What the VPL stages did this frame, for the statistics.
+struct IndirectStats {
+    int poolSize = 0, added = 0, removedOccluded = 0, removedAged = 0, shadowMaps = 0, unpooled = 0;
+    double meanAge = 0, maxAge = 0, totalFlux = 0;
+    double validationMs = 0;
+};
+
+inline bool samePose(const FrameLight& a, const FrameLight& b) {
+    return a.type == b.type && a.position == b.position && a.direction == b.direction &&
+           a.outerConeRad == b.outerConeRad;
+}
+
+inline glm::vec3 anyPerpendicular(const glm::vec3& d) {
+    return std::abs(d.y) < 0.99f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+}
+
+// Orthonormal frame (tangent, bitangent) around a VPL normal; the shadow-map
+// faces are rendered in it and vpl_common.glsl samples in it.
+inline void vplFrame(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
+    const glm::vec3 a = std::abs(n.y) < 0.99f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+    t = glm::normalize(glm::cross(a, n));
+    b = glm::cross(n, t);
+}
+
+// Throw RuntimeFailure naming `what` / `where`.
+void checkFramebuffer(GLuint fbo, const char* what);
+void checkGlError(const char* where);
+Framebuffer makeFbo();
+
+struct Renderer::Impl {
+    const Scene& scene;
+    RenderSettings settings;
+    int width, height;
+
+    // Render space: world minus `origin`, the multiple of a power of two of
+    // at least 4x the scene's radius nearest to the bounds' centre (0 for a
+    // scene around the world origin, exact to subtract). Vertices, lights,
+    // cameras, the G-buffer, the RSM and the VPLs are all in it, so floats
+    // keep their precision for a scene far from the world origin.
+    glm::dvec3 origin{0.0};
+    Bounds bounds;       // the scene's bounds in render space
+    float radius = 1.f;  // their radius (1 for an empty scene): what planes, biases and the clamp scale with
+    void chooseRenderSpace();
+    FrameSetup toRenderSpace(const FrameSetup& worldFrame) const;
+
+    // --- render_resources.cpp: targets, scene upload, drawing -------------
+    std::vector<GpuPrimitive> primitives;
+    std::vector<Texture> textures;        // index as Scene::textures; colour textures in sRGB
+    std::vector<Texture> linearTextures;  // same images uploaded as linear (normal maps)
+    VertexArray emptyVao;
+    Framebuffer gbufferFbo;
+    Texture gPosition, gNormal, gAlbedo, gEmission, gDepth;
+    Framebuffer reflectedFbo;
+    Texture reflected;
+    Framebuffer resolveFbo;
+    Texture linearOut, displayOut;
+
+    Texture makeTarget(GLenum format);
+    static Texture makeArray(GLenum format, int w, int h, int layers, GLenum filter);
+    void createTargets();
+    void uploadTextures();
+    void uploadGeometry();
+    void drawScene(bool withMaterials);
+    // Material uniforms and texture units of the G-buffer program.
+    void bindMaterial(int index);
+    void bindTextureSlot(const char* prefix, int unit, const TextureRef& ref, bool linear);
+    // Near and far planes that enclose the scene as seen from `eye`.
+    std::pair<float, float> depthRange(const glm::vec3& eye) const;
+
+    // --- direct_passes.cpp: shadow maps, G-buffer, direct light -----------
+    Program gbufferProgram, shadowProgram, directProgram;
+    std::vector<ShadowMap> shadowMaps;  // one per frame light
+
+    LightViews lightViews(const FrameLight& light, int size) const;
+    void setLightUniforms(const Program& p, const FrameLight& l) const;
+    void allocateShadow(ShadowMap& sm, int kind);
+    // Renders the light's shadow map, or keeps last frame's when the light did not move.
+    void updateShadow(ShadowMap& sm, const FrameLight& light);
+    void renderShadowMaps(const FrameSetup& frame);
+    void renderGBuffer(const FrameSetup& frame);
+    // Clears the reflected-light buffer and adds every light's direct light.
+    void renderDirect(const FrameSetup& frame);
+
+    // --- indirect_passes.cpp: RSM, VPLs, pool, gathering -------------------
+    Program rsmProgram, vplShadowProgram, gatherProgram, tiledProgram;
+    Framebuffer rsmFbo;
+    Texture rsmPosition, rsmNormal, rsmFlux, rsmDepth;  // 2D arrays, one layer per light view
+    Framebuffer vplShadowFbo;
+    Texture vplShadow;  // 2D array of 3x2-face atlases, one layer per shadowed VPL
+    int vplShadowLayers = 0;
+    Buffer vplBuffer;
+    std::size_t vplBufferCapacity = 0;
+    std::unique_ptr<VplPool> pool;
+    FrameLight lastPrimary;
+    bool hasLastPrimary = false;
+    int vplCountThisFrame = 0;
+
+    void createIndirectResources();
+    // Renders the primary light's RSM and reads it back.
+    RsmData renderRsm(const FrameLight& light);
+    void beginVplShadows();
+    // Renders the five hemisphere faces of a VPL's shadow atlas into `layer`.
+    void renderVplShadow(const Vpl& v, int layer);
+    void uploadVpls(const std::vector<GpuVpl>& vpls);
+    static GpuVpl toGpu(const Vpl& v, int layer);
+    void setGatherUniforms(const Program& p, int count) const;
+    // RSM, VPL selection (per mode) and VPL shadow maps; uploads this frame's VPLs.
+    IndirectStats renderIndirectSources(const FrameSetup& frame);
+    // Adds albedo/pi * VPL irradiance to the reflected-light buffer.
+    void gatherIndirect(int count);
+
+    // --- renderer.cpp: orchestration ---------------------------------------
+    Program resolveProgram;
+    // Two GL_TIMESTAMP queries per pass (start, end): llvmpipe reports a bogus
+    // GL_TIME_ELAPSED for the first pass of a context.
+    std::array<Query, 2 * kPassCount> queries;
+    std::array<bool, kPassCount> passUsed{};
+    Pass openPass = kPassCount;
+    int framesRendered = 0;
+
+    Impl(const Scene& s, const RenderSettings& rs, int w, int h) : scene(s), settings(rs), width(w), height(h) {}
+    void begin(Pass p);
+    void end();
+    void resolve();
+    RenderedFrame render(const FrameSetup& worldFrame);
+};
+
+}  // namespace vpl::gpu
