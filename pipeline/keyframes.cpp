@@ -186,7 +186,10 @@ glm::vec4 evalSampler(const AnimationSampler& sampler, float timeSec, bool isRot
 glm::mat4 localFromNodeRest(const Node& node) {
     if (node.hasMatrix) return node.matrix;
     glm::mat4 m = glm::translate(glm::mat4(1.f), node.translation);
-    m = m * glm::mat4_cast(node.rotation);
+    // A hand-built or corrupt node may carry a non-unit quaternion: mat4_cast
+    // would then scale and shear. Normalise it; a zero one means no rotation.
+    const float len = glm::length(node.rotation);
+    if (len > 0.f && std::isfinite(len)) m = m * glm::mat4_cast(node.rotation / len);
     return glm::scale(m, node.scale);
 }
 

@@ -148,8 +148,10 @@ PoolFrameReport VplPool::update(const std::vector<bool>& valid, const std::vecto
         throw std::invalid_argument("VplPool::update: valid has " + std::to_string(valid.size()) +
                                     " entries, pool holds " + std::to_string(vpls_.size()) + " VPLs");
     PoolFrameReport report;
+    // The complete fill waits for the first frame that offers candidates (a
+    // sequence may start with the light off).
     const bool firstCall = !filled_;
-    filled_ = true;
+    if (!candidates.empty()) filled_ = true;
 
     // 1. Validate: drop VPLs the light no longer reaches (order of the rest kept).
     std::size_t kept = 0;

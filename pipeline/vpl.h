@@ -108,7 +108,8 @@ struct PoolFrameReport {
 //  3. survivors' ageFrames += 1;
 //  4. candidates are added in order, skipping any whose texel (>= 0) is
 //     already held by a pooled VPL (vpl.texel: validatePool makes it the
-//     current RSM's), until capacity or maxAdded (first call: capacity only).
+//     current RSM's), until capacity or maxAdded (until the first call that
+//     has candidates: capacity only).
 // Ages: a VPL added this frame has ageFrames 0 after the update; each later
 // update it survives adds 1, whether or not the light moved.
 // Slots: a VPL keeps its slot in [0, capacity) while resident; a new VPL takes
@@ -125,8 +126,8 @@ public:
     // One frame. `valid[i]` says whether pooled VPL i (in `vpls()` order) is
     // still lit by the light at its current pose; `candidates` are fresh VPLs
     // from the current RSM in preference order; `lightMoved` says whether the
-    // light's pose differs from the last frame. On the first call the pool is
-    // filled completely (up to capacity), ignoring maxAdded.
+    // light's pose differs from the last frame. On the first call with
+    // candidates the pool is filled completely (up to capacity), ignoring maxAdded.
     // Throws std::invalid_argument when valid.size() != vpls().size().
     PoolFrameReport update(const std::vector<bool>& valid, const std::vector<Vpl>& candidates, bool lightMoved);
 

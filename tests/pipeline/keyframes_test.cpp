@@ -250,6 +250,19 @@ TEST(Keyframes, LocalFromNodeRestIsTrs) {
 
 // A parent animated in translation and a child animated in rotation by two
 // separate animations of different lengths: both play, each clamped to its own range.
+// A non-unit quaternion (hand-built scenes; the glTF loader normalises) is a
+// rotation, not a rotation times a scale; a zero one is no rotation.
+TEST(Keyframes, LocalFromNodeRestNormalisesTheRotation) {
+    Node unit, tripled, zero;
+    unit.rotation = glm::normalize(glm::quat(0.9f, 0.3f, 0.1f, -0.2f));
+    tripled.rotation = unit.rotation * 3.f;
+    zero.rotation = glm::quat(0.f, 0.f, 0.f, 0.f);
+    const glm::mat4 a = localFromNodeRest(unit), b = localFromNodeRest(tripled);
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) EXPECT_NEAR(a[c][r], b[c][r], 1e-5f) << c << "," << r;
+    EXPECT_EQ(localFromNodeRest(zero), glm::mat4(1.f));
+}
+
 TEST(Keyframes, WorldFromNodeAppliesAllAnimationsToAncestors) {
     Scene scene;
     scene.nodes.resize(2);

@@ -394,6 +394,21 @@ TEST(VplPool, FirstCallFillsCompletelyIgnoringMaxAdded) {
 
 // Too few candidates on the first frame (the light sees little): later frames
 // refill at U per frame like after any sudden change.
+// A sequence that starts with the light off: the complete fill happens on the
+// first frame that has light, not at U per frame from then on.
+TEST(VplPool, FirstFillWaitsForTheFirstFrameWithCandidates) {
+    VplPool pool({16, 2, 4, false});
+    EXPECT_EQ(pool.update({}, {}, false).size, 0);
+    EXPECT_EQ(pool.update({}, {}, true).size, 0);
+    std::vector<Vpl> candidates;
+    for (int i = 0; i < 20; ++i) {
+        Vpl v;
+        v.texel = i;
+        candidates.push_back(v);
+    }
+    EXPECT_EQ(pool.update({}, candidates, true).size, 16);
+}
+
 TEST(VplPool, FirstCallWithFewCandidatesThenRefillsAtMaxAdded) {
     VplPool pool({20, 1, 3, false});
     EXPECT_EQ(pool.update({}, candidates(5, 0), true).size, 5);
