@@ -20,12 +20,25 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# The CPU reference renderer (reference/) and image reading for `compare` (io/image_any).
+find_package(TBB CONFIG REQUIRED)
+find_package(embree 3 CONFIG REQUIRED)
+find_package(OpenImageIO CONFIG REQUIRED)
+# OIIO's exported target names /usr/include/opencv4, which Debian does not ship.
+foreach(prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
+  get_target_property(dirs OpenImageIO::OpenImageIO ${prop})
+  if(dirs)
+    list(FILTER dirs EXCLUDE REGEX "opencv4")
+    set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${prop} "${dirs}")
+  endif()
+endforeach()
 
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 
 add_subdirectory(pipeline)
 add_subdirectory(io)
 add_subdirectory(gpu)
+add_subdirectory(reference)
 add_subdirectory(cli)
 add_subdirectory(bench)
 

@@ -47,7 +47,9 @@ struct Options {
     int vpls = 256;
     int unpooled = 32;
     int maxAdded = 8;
-    int minRemoved = 2;
+    // L = U: with a full pool a frame adds only as many VPLs as it removes, so
+    // U = 8 renders 8 new shadow maps a frame only when 8 are retired.
+    int minRemoved = 8;
     int frames = 8;
     int warmup = 2;
     int tilingFrames = 3;

@@ -9,7 +9,9 @@ add_custom_command(
   COMMENT "Embedding configs" VERBATIM)
 
 add_executable(vplpool main.cpp commands.cpp render_command.cpp ${CONFIGS_CPP})
+target_sources(vplpool PRIVATE config_overrides.cpp reference_command.cpp compare_command.cpp sweep_command.cpp)
 target_link_libraries(vplpool PRIVATE vplpool_gpu vplpool_io vplpool_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(vplpool PRIVATE vplpool_reference vplpool_io_oiio)
 target_compile_definitions(vplpool PRIVATE
   VPLPOOL_VERSION="${PROJECT_VERSION}" VPLPOOL_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 set_target_properties(vplpool PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -2,6 +2,7 @@
 // Sub-commands of the vplpool binary. Each returns the process exit code:
 // 0 success, 2 bad input or usage, 1 any other failure. Errors are thrown as
 // vpl::InputError / vpl::RuntimeFailure and turned into messages in main.cpp.
+#include "cli/config_overrides.h"
 #include "pipeline/config.h"
 
 #include <optional>
@@ -12,21 +13,69 @@ namespace vpl::cli {
 
 struct RenderOptions {
     std::vector<std::string> configs;  // empty: --scene alone, or the embedded default config
-    std::string scene;
-    std::string frames;
-    std::string resolution;
-    std::string mode;
-    std::string backend;
-    std::string out;
-    std::optional<std::uint64_t> seed;
-    std::optional<int> vpls;
-    bool exr = false;
+    ConfigOverrides overrides;         // --scene --frames --resolution --mode --backend --out --seed --vpls --exr
+    bool resume = false;  // continue the sequence already in the output folder (docs/cli.md)
 };
 
+// Ends with the interrupting signal itself (a shell's $? is 128 + signal:
+// 130 for SIGINT, 143 for SIGTERM) when SIGINT or SIGTERM stopped it.
 int runRender(const RenderOptions& options);
 int runInspect(const std::string& scenePath);
+
+// `vplpool reference`: the CPU path-traced ground truth (docs/reference.md).
+struct ReferenceOptions {
+    std::vector<std::string> configs;  // as for render
+    ConfigOverrides overrides;         // --scene --frames --resolution --out --seed --exr
+    int spp = 64;                      // indirect paths (and, with aa, camera rays) per pixel
+    int bounces = 1;                   // diffuse bounces; 0 = direct light only
+    bool aa = false;                   // jitter camera rays within the pixel
+    std::string indirectLights = "all";  // all | primary (the GPU's choice)
+    int threads = 0;                   // 0 = every core
+};
+int runReference(const ReferenceOptions& options);
+
+// `vplpool compare A B`: image metrics between two images or two folders of
+// frames (docs/reference.md). Returns 0 within the thresholds, 3 past one,
+// 2 for bad input (missing file, size mismatch).
+struct CompareOptions {
+    std::string image, reference;
+    std::optional<double> maxRelMse;  // per frame, on the EXRs
+    std::optional<double> maxDe00;    // per frame mean CIEDE2000, on the PNGs
+    std::string diff;                 // false-colour difference image (file) or folder of them
+};
+inline constexpr int kExitPastThreshold = 3;
+int runCompare(const CompareOptions& options);
+// `vplpool sweep CONFIG`: every mode across the grid of the config's sweep
+// section, timed and measured against the reference (docs/accuracy.md).
+struct SweepOptions {
+    std::string config;
+    ConfigOverrides overrides;  // --frames --resolution --backend --out --seed
+    std::optional<int> spp;     // replaces sweep.reference_spp
+};
+int runSweep(const SweepOptions& options);
 int runGenerate(const std::string& name, const std::string& outPath);
 int printVersion();
+
+// SIGINT and SIGTERM for commands that write frame sequences. While a
+// SignalStop lives, the first signal only sets a flag (the command finishes
+// the frame in progress, writes its statistics and run.json, then stops:
+// pass stopRequested() to runSequence and check it between batch items); a
+// second one removes the temporary files being written and ends the process
+// at once. A signal ignored when the scope opened (nohup) stays ignored.
+class SignalStop {
+public:
+    SignalStop();   // installs the handlers; resets the flag
+    ~SignalStop();  // restores the previous handlers
+    SignalStop(const SignalStop&) = delete;
+    SignalStop& operator=(const SignalStop&) = delete;
+
+    static bool stopRequested();  // async-signal-safe flag read
+    static int signal();          // 0, or the first signal received
+    // Ends the process by `sig` with its default action, as a shell expects of
+    // a program stopped by Ctrl-C (so a shell loop around it stops too).
+    // Returns 128 + sig only when the process survives that.
+    static int endBySignal(int sig);
+};
 
 // The default config a bare `vplpool render` uses, embedded at build time.
 Config embeddedDefaultConfig();

@@ -18,15 +18,56 @@ int main(int argc, char** argv) {
     RenderOptions render;
     CLI::App* renderCmd = app.add_subcommand("render", "Render a config (or --scene alone) to an image sequence");
     renderCmd->add_option("config", render.configs, "YAML config file(s); none = the embedded configs/default.yaml");
-    renderCmd->add_option("--scene", render.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
-    renderCmd->add_option("--frames", render.frames, "N (first N frames) or A-B (frames A..B)");
-    renderCmd->add_option("--resolution", render.resolution, "WxH, e.g. 640x480");
-    renderCmd->add_option("--mode", render.mode, "direct | rsm | pooled | allsm");
-    renderCmd->add_option("--backend", render.backend, "auto | egl | osmesa");
-    renderCmd->add_option("--out", render.out, "output folder");
-    renderCmd->add_option("--seed", render.seed, "random seed");
-    renderCmd->add_option("--vpls", render.vpls, "VPLs shaded per frame in every mode (pooled: pool + unpooled)");
-    renderCmd->add_flag("--exr", render.exr, "also write linear OpenEXR frames beside the PNGs");
+    renderCmd->add_option("--scene", render.overrides.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
+    renderCmd->add_option("--frames", render.overrides.frames, "N (first N frames) or A-B (frames A..B)");
+    renderCmd->add_option("--resolution", render.overrides.resolution, "WxH, e.g. 640x480");
+    renderCmd->add_option("--mode", render.overrides.mode, "direct | rsm | pooled | allsm");
+    renderCmd->add_option("--backend", render.overrides.backend, "auto | egl | osmesa");
+    renderCmd->add_option("--out", render.overrides.out, "output folder");
+    renderCmd->add_option("--seed", render.overrides.seed, "random seed");
+    renderCmd->add_option("--vpls", render.overrides.vpls, "VPLs shaded per frame in every mode (pooled: pool + unpooled)");
+    renderCmd->add_flag("--exr", render.overrides.exr, "also write linear OpenEXR frames beside the PNGs");
+    renderCmd->add_flag("--resume", render.resume,
+                        "continue the sequence in the output folder: keep its complete frames, render the rest");
+
+    ReferenceOptions reference;
+    CLI::App* referenceCmd =
+        app.add_subcommand("reference", "Path-trace the CPU ground truth of a config (Embree): PNG + EXR frames");
+    referenceCmd->add_option("config", reference.configs, "YAML config file(s); none = the embedded configs/default.yaml");
+    referenceCmd->add_option("--scene", reference.overrides.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
+    referenceCmd->add_option("--frames", reference.overrides.frames, "N (first N frames) or A-B (frames A..B)");
+    referenceCmd->add_option("--resolution", reference.overrides.resolution, "WxH, e.g. 640x480");
+    referenceCmd->add_option("--out", reference.overrides.out, "output folder (default: the config's folder + _reference)");
+    referenceCmd->add_option("--seed", reference.overrides.seed, "random seed");
+    referenceCmd->add_flag("--exr", reference.overrides.exr, "accepted for symmetry with render: EXRs are always written");
+    referenceCmd->add_option("--spp", reference.spp, "indirect paths per pixel (with --aa: camera rays per pixel)")
+        ->default_val(64);
+    referenceCmd->add_option("--bounces", reference.bounces, "diffuse bounces (0 = direct light only)")->default_val(1);
+    referenceCmd->add_flag("--aa", reference.aa, "jitter camera rays within each pixel (default: pixel centres)");
+    referenceCmd->add_option("--indirect-lights", reference.indirectLights,
+                             "all | primary: lights the bounces carry (primary = the GPU's first lit light)")
+        ->default_val("all");
+    referenceCmd->add_option("--threads", reference.threads, "worker threads (0 = every core)")->default_val(0);
+
+    SweepOptions sweep;
+    CLI::App* sweepCmd = app.add_subcommand(
+        "sweep", "Every mode across the config's sweep grid: times, errors against the reference, Pareto plot");
+    sweepCmd->add_option("config", sweep.config, "YAML config with a sweep: section")->required();
+    sweepCmd->add_option("--frames", sweep.overrides.frames, "N (first N frames) or A-B (frames A..B)");
+    sweepCmd->add_option("--resolution", sweep.overrides.resolution, "WxH, e.g. 128x128");
+    sweepCmd->add_option("--backend", sweep.overrides.backend, "auto | egl | osmesa");
+    sweepCmd->add_option("--out", sweep.overrides.out, "output folder (default: the config's output folder)");
+    sweepCmd->add_option("--seed", sweep.overrides.seed, "random seed");
+    sweepCmd->add_option("--spp", sweep.spp, "reference samples per pixel (replaces sweep.reference_spp)");
+
+    CompareOptions compare;
+    CLI::App* compareCmd = app.add_subcommand(
+        "compare", "Image metrics between two images or two folders of frames (exit 3 past a threshold)");
+    compareCmd->add_option("A", compare.image, "image or folder under test")->required();
+    compareCmd->add_option("B", compare.reference, "reference image or folder")->required();
+    compareCmd->add_option("--max-relmse", compare.maxRelMse, "fail (exit 3) when a frame's relative MSE exceeds this");
+    compareCmd->add_option("--max-de00", compare.maxDe00, "fail (exit 3) when a frame's mean CIEDE2000 exceeds this");
+    compareCmd->add_option("--diff", compare.diff, "write false-colour difference image(s): a .png for two images, a folder for two folders");
 
     std::string inspectScene;
     CLI::App* inspectCmd = app.add_subcommand("inspect", "Describe a glTF scene: nodes, meshes, lights, bounds");
@@ -53,6 +94,9 @@ int main(int argc, char** argv) {
     try {
         if (version) return printVersion();
         if (*renderCmd) return runRender(render);
+        if (*referenceCmd) return runReference(reference);
+        if (*compareCmd) return runCompare(compare);
+        if (*sweepCmd) return runSweep(sweep);
         if (*inspectCmd) return runInspect(inspectScene);
         if (*genCmd) return runGenerate(genName, genOut);
         if (*testCmd) {

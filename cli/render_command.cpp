@@ -6,16 +6,22 @@
 #include "io/atomic_file.h"
 #include "io/config_yaml.h"
 #include "io/image_io.h"
+#include "io/run_folder.h"
 #include "io/scene_source.h"
 #include "pipeline/sequence.h"
 
 #include <nlohmann/json.hpp>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <optional>
+#include <type_traits>
 
 namespace vpl::cli {
 
@@ -23,77 +29,85 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void parseResolution(const std::string& spec, int& w, int& h) {
-    const auto x = spec.find('x');
-    char* end = nullptr;
-    long a = -1, b = -1;
-    if (x != std::string::npos) {
-        a = std::strtol(spec.c_str(), &end, 10);
-        if (end != spec.c_str() + x) a = -1;
-        b = std::strtol(spec.c_str() + x + 1, &end, 10);
-        if (*end != '\0') b = -1;
-    }
-    if (a < 1 || b < 1 || a > 16384 || b > 16384)
-        throw InputError(SourceLoc{"--resolution"}, "expected WxH with 1 <= W, H <= 16384 (e.g. 640x480), got '" + spec + "'");
-    w = int(a);
-    h = int(b);
-}
-
-// The config for one render: a file, --scene alone, or the embedded default; then overrides.
-Config buildConfig(const std::string& configPath, const RenderOptions& o) {
-    Config cfg;
-    if (!configPath.empty()) {
-        cfg = loadConfigFile(configPath);
-    } else if (o.scene.empty()) {
-        cfg = embeddedDefaultConfig();
-    } else {
-        cfg.output.folder = (fs::current_path() / "out" / fs::path(o.scene).stem()).string();
-    }
-    if (!o.scene.empty()) {
-        const bool generated = o.scene.rfind("generated:", 0) == 0;
-        cfg.scenePath = generated ? o.scene : fs::absolute(o.scene).string();
-        cfg.sceneWhere = SourceLoc{"--scene"};
-    }
-    if (!o.frames.empty()) cfg.frames = selectFrames(cfg.frames, o.frames);
-    if (!o.resolution.empty()) parseResolution(o.resolution, cfg.width, cfg.height);
-    if (!o.mode.empty() && !parseRenderMode(o.mode, cfg.render.mode))
-        throw InputError(SourceLoc{"--mode"}, "unknown mode '" + o.mode + "' (direct, rsm, pooled, allsm)");
-    if (!o.backend.empty() && !parseBackend(o.backend, cfg.render.backend))
-        throw InputError(SourceLoc{"--backend"}, "unknown back end '" + o.backend + "' (auto, egl, osmesa)");
-    if (!o.out.empty()) cfg.output.folder = fs::absolute(o.out).string();
-    if (o.seed) cfg.render.seed = *o.seed;
-    if (o.vpls) {
-        if (*o.vpls < 2 || *o.vpls > 4096) throw InputError(SourceLoc{"--vpls"}, "expected 2..4096 VPLs");
-        // Keep the config's split between pooled and unpooled VPLs.
-        const double unpooledShare = double(cfg.render.unpooledVpls) / cfg.render.vplCount;
-        cfg.render.vplCount = *o.vpls;
-        cfg.render.unpooledVpls = std::min(*o.vpls - 1, int(unpooledShare * *o.vpls + 0.5));
-    }
-    if (o.exr) cfg.output.exr = true;
-    if (cfg.scenePath.empty())
-        throw InputError(SourceLoc{configPath.empty() ? "--scene" : configPath}, "no scene given (set `scene:` or --scene)");
-    return cfg;
-}
-
 nlohmann::json vec(const glm::vec3& v) { return {v.x, v.y, v.z}; }
 
+template <class T>
+nlohmann::json optional(const std::optional<T>& v) {
+    if (!v) return nullptr;
+    if constexpr (std::is_same_v<T, glm::vec3>) return vec(*v);
+    else return *v;
+}
+
+const char* interpolationName(Interpolation i) {
+    switch (i) {
+        case Interpolation::Step: return "step";
+        case Interpolation::Linear: return "linear";
+        case Interpolation::CatmullRom: return "catmull_rom";
+        case Interpolation::CubicSpline: return "cubic_spline";
+    }
+    return "?";
+}
+
+const char* lightTypeName(LightType t) {
+    switch (t) {
+        case LightType::Point: return "point";
+        case LightType::Spot: return "spot";
+        case LightType::Directional: return "directional";
+    }
+    return "?";
+}
+
+template <class T>
+nlohmann::json track(const Track<T>& t) {
+    if (t.empty()) return nullptr;
+    nlohmann::json values = nlohmann::json::array();
+    for (const auto& v : t.values) {
+        if constexpr (std::is_same_v<T, glm::vec3>) values.push_back(vec(v));
+        else values.push_back(v);
+    }
+    return {{"interpolation", interpolationName(t.interpolation)}, {"times_s", t.timesSec}, {"values", values}};
+}
+
+// Every value of the config that reaches the images or statistics, exactly
+// (radians as stored), so that --resume can tell whether two runs are the same render.
 nlohmann::json configJson(const Config& c) {
     nlohmann::json lights = nlohmann::json::array();
     for (const auto& l : c.lights) {
         nlohmann::json j = {{"name", l.name}, {"overrides_gltf", l.overridesGltf}};
-        if (l.intensity) j["intensity"] = *l.intensity;
-        if (l.color) j["color"] = vec(*l.color);
-        if (l.position) j["position"] = vec(*l.position);
+        if (l.type) j["type"] = lightTypeName(*l.type);
+        j["intensity"] = optional(l.intensity);
+        j["color"] = optional(l.color);
+        j["position"] = optional(l.position);
+        j["target"] = optional(l.target);
+        j["direction"] = optional(l.direction);
+        j["range"] = optional(l.range);
+        j["inner_cone_rad"] = optional(l.innerConeRad);
+        j["outer_cone_rad"] = optional(l.outerConeRad);
         j["keyframed"] = !l.path.position.empty() || !l.path.target.empty() || !l.path.direction.empty() ||
                          !l.path.color.empty() || !l.path.intensity.empty();
+        j["path"] = {{"position", track(l.path.position)},
+                     {"target", track(l.path.target)},
+                     {"direction", track(l.path.direction)},
+                     {"color", track(l.path.color)},
+                     {"intensity", track(l.path.intensity)}};
         lights.push_back(j);
     }
+    const CameraSpec& cam = c.camera;
+    nlohmann::json camera = {
+        {"kind", cam.kind == CameraSpec::Kind::Auto ? "auto" : cam.kind == CameraSpec::Kind::Gltf ? "gltf" : "look_at"}};
+    if (cam.kind == CameraSpec::Kind::Gltf) camera["gltf"] = cam.gltfName;
+    if (cam.kind == CameraSpec::Kind::LookAt) {
+        camera["position"] = vec(cam.position);
+        camera["target"] = vec(cam.target);
+        camera["up"] = vec(cam.up);
+        camera["yfov_rad"] = cam.yfovRad;
+    }
+    camera["near"] = optional(cam.znear);
+    camera["far"] = optional(cam.zfar);
     return {
         {"config", c.sourcePath},
         {"scene", c.scenePath},
-        {"camera", c.camera.kind == CameraSpec::Kind::Auto ? "auto"
-                   : c.camera.kind == CameraSpec::Kind::Gltf ? "gltf:" + c.camera.gltfName
-                                                             : "look_at"},
+        {"camera", camera},
         {"gltf_lights", c.gltfLights},
         {"lights", lights},
         {"frames", {{"start", c.frames.start}, {"end", c.frames.end}, {"fps", c.frames.fps}}},
@@ -121,16 +135,13 @@ nlohmann::json configJson(const Config& c) {
     };
 }
 
-void writeStats(const std::string& folder, const std::vector<FrameStats>& all) {
-    std::string csv = statsCsvHeader(gpu::Renderer::passNames()) + "\n";
-    std::string jsonl;
-    for (const auto& s : all) {
-        csv += statsCsvRow(s) + "\n";
-        jsonl += statsJsonLine(s) + "\n";
-    }
-    writeFileAtomic(folder + "/stats.csv", csv);
-    writeFileAtomic(folder + "/stats.jsonl", jsonl);
-}
+// What may differ between a run and the one it resumes: where the files and the
+// config are (not what they say), the back end asked for (the one used is
+// compared), and the last frame (a resumed run may go further).
+const std::vector<std::string> kResumeIgnores = {"/resolved_config/config", "/resolved_config/output/folder",
+                                                 "/resolved_config/render/backend", "/resolved_config/frames/end"};
+
+const char* signalName(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal"; }
 
 void showProgress(int done, int total, const FrameStats& s, bool tty) {
     if (tty) {
@@ -144,7 +155,28 @@ void showProgress(int done, int total, const FrameStats& s, bool tty) {
     std::fflush(stderr);
 }
 
-void renderOne(const Config& cfg) {
+FrameStats statsOf(const gpu::RenderedFrame& img) {
+    FrameStats s;
+    s.frameMs = img.frameMs;
+    s.passMs = img.passMs;
+    s.poolSize = img.poolSize;
+    s.vplAdded = img.vplAdded;
+    s.vplRemovedOccluded = img.vplRemovedOccluded;
+    s.vplRemovedAged = img.vplRemovedAged;
+    s.shadowMapsRendered = img.shadowMapsRendered;
+    s.unpooledVpls = img.unpooledVpls;
+    s.meanVplAge = img.meanVplAge;
+    s.maxVplAge = img.maxVplAge;
+    s.totalVplFlux = img.totalVplFlux;
+    return s;
+}
+
+std::string frameSpan(int first, int last) {
+    return first == last ? "frame " + std::to_string(first) : "frames " + std::to_string(first) + "-" + std::to_string(last);
+}
+
+// Renders one config. Returns false when a signal stopped it before its last frame.
+bool renderOne(const Config& cfg, bool resume) {
     // Everything that can be wrong with the input is found before any output exists.
     const Scene scene = loadScene(cfg.scenePath);
     validateConfigAgainstScene(scene, cfg);
@@ -158,83 +190,227 @@ void renderOne(const Config& cfg) {
 
     const std::string& folder = cfg.output.folder;
     ensureWritableFolder(folder);
+    if (const int stale = removeStaleTemporaryFiles(folder))
+        std::fprintf(stderr, "vplpool: removed %d temporary file(s) that a killed run left in %s\n", stale, folder.c_str());
+
+    // Everything the images and statistics depend on; --resume compares it with the earlier run's.
     nlohmann::json run = {
         {"vplpool_version", VPLPOOL_VERSION},
         {"build_type", VPLPOOL_BUILD_TYPE},
         {"backend", toString(info.backend)},
-        {"platform", info.platform},
         {"gl_renderer", info.glRenderer},
-        {"gl_vendor", info.glVendor},
         {"gl_version", info.glVersion},
+        {"scene_fingerprint", sceneFingerprint(cfg.scenePath)},
         {"resolved_config", configJson(cfg)},
-        {"scene_triangles", scene.triangleCount()},
-        {"status", "running"},
     };
-    writeFileAtomic(folder + "/run.json", run.dump(2) + "\n");
+    ResumePoint resumeAt;
+    if (resume) resumeAt = findResumePoint(folder, run.dump(), kResumeIgnores, cfg.output, cfg.frames);
+    const int done = int(resumeAt.completed.size()), total = cfg.frames.count();
+    const bool replay = done > 0 && done < total && framesCarryState(cfg.render.mode);
+    if (resume) {
+        if (!resumeAt.previousRun)
+            std::fprintf(stderr, "vplpool: nothing to resume in %s (no run.json): rendering from frame %d\n", folder.c_str(),
+                         cfg.frames.start);
+        else if (done == total)
+            std::fprintf(stderr, "vplpool: all %d frames in %s are already complete\n", total, folder.c_str());
+        else if (done == 0)
+            std::fprintf(stderr, "vplpool: no frame in %s is complete: rendering from frame %d\n", folder.c_str(),
+                         cfg.frames.start);
+        else
+            std::fprintf(stderr, "vplpool: resuming at frame %d: %s complete%s\n", cfg.frames.start + done,
+                         frameSpan(cfg.frames.start, cfg.frames.start + done - 1).c_str(),
+                         replay ? " (rendering them again, unwritten, to rebuild the VPL pool)" : "");
+    }
+    // A finished sequence stays as it is, its report included.
+    if (done == total && resumeAt.previousStatus == "complete") return true;
+    run["platform"] = info.platform;
+    run["gl_vendor"] = info.glVendor;
+    run["scene_triangles"] = scene.triangleCount();
+    run["status"] = "running";
+    if (resume) {
+        run["resumed_frames"] = done;
+        run["replayed_frames"] = replay ? done : 0;
+    }
+    // The statistics files list exactly the complete frames from now on, before run.json names
+    // this run: rows another render left there must never pass for this one's on --resume.
+    const std::vector<std::string> passNames = gpu::Renderer::passNames();
+    writeStatsFiles(folder, passNames, resumeAt.completed);
+    const std::string runPath = folder + "/run.json";
+    writeFileAtomic(runPath, run.dump(2) + "\n");
 
     const bool tty = ::isatty(STDERR_FILENO);
+    size_t framesOnDisk = size_t(done);
     SequenceHooks hooks;
     hooks.renderFrame = [&](const FrameSetup& setup) {
         gpu::RenderedFrame img = renderer.render(setup);
         const std::string stem = folder + "/" + frameFileStem(cfg.output, setup.frame);
+        FrameStats s = statsOf(img);
         if (cfg.output.png) writePng(stem + ".png", ImageRgba8{img.width, img.height, std::move(img.displayRgba8)});
         if (cfg.output.exr) writeExr(stem + ".exr", ImageRgbF{img.width, img.height, std::move(img.linearRgb)});
-        FrameStats s;
-        s.frameMs = img.frameMs;
-        s.passMs = std::move(img.passMs);
-        s.poolSize = img.poolSize;
-        s.vplAdded = img.vplAdded;
-        s.vplRemovedOccluded = img.vplRemovedOccluded;
-        s.vplRemovedAged = img.vplRemovedAged;
-        s.shadowMapsRendered = img.shadowMapsRendered;
-        s.unpooledVpls = img.unpooledVpls;
-        s.meanVplAge = img.meanVplAge;
-        s.maxVplAge = img.maxVplAge;
-        s.totalVplFlux = img.totalVplFlux;
         return s;
     };
-    hooks.statsChanged = [&](const std::vector<FrameStats>& all) { writeStats(folder, all); };
-    hooks.progress = [&](int done, int total, const FrameStats& s) { showProgress(done, total, s, tty); };
+    double replaySeconds = 0;
+    if (replay)
+        hooks.replayFrame = [&](const FrameSetup& setup) {
+            const auto t0 = std::chrono::steady_clock::now();
+            FrameStats s = statsOf(renderer.render(setup));
+            replaySeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            return s;
+        };
+    hooks.stopRequested = &SignalStop::stopRequested;
+    // Statistics are rewritten after every frame, so a stop at any point leaves them matching the frames on disk.
+    hooks.statsChanged = [&](const std::vector<FrameStats>& all) {
+        writeStatsFiles(folder, passNames, all);
+        framesOnDisk = all.size();
+    };
+    hooks.progress = [&](int n, int of, const FrameStats& s) { showProgress(n, of, s, tty); };
     const auto t0 = std::chrono::steady_clock::now();
-    const auto stats = runSequence(scene, cfg, hooks);
+    std::vector<FrameStats> stats;
+    try {
+        stats = runSequence(scene, cfg, hooks, resumeAt.completed);
+    } catch (const std::exception& e) {
+        if (tty) std::fputc('\n', stderr);
+        // Best effort: the run report says how the run ended, unless the disk refuses that too.
+        run["status"] = "failed";
+        run["error"] = e.what();
+        run["frames_written"] = framesOnDisk;
+        try {
+            writeFileAtomic(runPath, run.dump(2) + "\n");
+        } catch (const RuntimeFailure&) {
+        }
+        throw;
+    }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-    run["status"] = "complete";
+    const bool stopped = int(stats.size()) < total;
+    if (stopped && tty) std::fputc('\n', stderr);
+    run["status"] = stopped ? "interrupted" : "complete";
     run["frames_written"] = stats.size();
     run["wall_seconds"] = seconds;
-    writeFileAtomic(folder + "/run.json", run.dump(2) + "\n");
-    std::fprintf(stderr, "vplpool: wrote %zu frames to %s (%.2f s, %.1f ms per frame)\n", stats.size(), folder.c_str(),
-                 seconds, stats.empty() ? 0.0 : seconds * 1000.0 / double(stats.size()));
+    if (replay) run["replay_seconds"] = replaySeconds;
+    if (stopped) run["signal"] = signalName(SignalStop::signal());
+    writeFileAtomic(runPath, run.dump(2) + "\n");
+    const int rendered = int(stats.size()) - done;
+    if (stopped)
+        std::fprintf(stderr, "vplpool: interrupted by %s: %s complete in %s; continue with --resume\n",
+                     signalName(SignalStop::signal()),
+                     stats.empty() ? "no frame" : frameSpan(cfg.frames.start, stats.back().frame).c_str(), folder.c_str());
+    else if (rendered > 0 && replay)
+        std::fprintf(stderr, "vplpool: wrote %d frames to %s (%.2f s: %.2f s replaying %d frames, %.1f ms per new frame)\n",
+                     rendered, folder.c_str(), seconds, replaySeconds, done, (seconds - replaySeconds) * 1000.0 / rendered);
+    else if (rendered > 0)
+        std::fprintf(stderr, "vplpool: wrote %d frames to %s (%.2f s, %.1f ms per frame)\n", rendered, folder.c_str(),
+                     seconds, seconds * 1000.0 / rendered);
+    return !stopped;
+}
+
+// The signal that stopped the run, written by the handler; 0 while none.
+std::atomic<int> g_stopSignal{0};
+static_assert(std::atomic<int>::is_always_lock_free, "read and written in a signal handler");
+struct sigaction g_previousInt, g_previousTerm;
+bool g_installedInt = false, g_installedTerm = false;
+bool g_stderrIsTty = false;
+
+void onStopSignal(int sig) {
+    int none = 0;
+    if (g_stopSignal.compare_exchange_strong(none, sig)) {
+        // On a terminal the progress bar holds the line: start a new one.
+        static const char msg[] = "\nvplpool: stopping after this frame (interrupt again to stop now)\n";
+        const int skip = g_stderrIsTty ? 0 : 1;
+        [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, msg + skip, sizeof msg - 1 - skip);
+        return;
+    }
+    // A second signal: no half-written file may stay behind, then end as the signal would.
+    removeTemporaryFilesNow();
+    ::signal(sig, SIG_DFL);
+    ::raise(sig);  // delivered (and fatal) as soon as this handler returns
+}
+
+bool install(int sig, struct sigaction& previous) {
+    struct sigaction sa {};
+    sa.sa_handler = onStopSignal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESTART;
+    if (::sigaction(sig, nullptr, &previous) != 0 || previous.sa_handler == SIG_IGN) return false;
+    return ::sigaction(sig, &sa, nullptr) == 0;
 }
 
 }  // namespace
 
+SignalStop::SignalStop() {
+    g_stopSignal.store(0);
+    g_stderrIsTty = ::isatty(STDERR_FILENO);
+    g_installedInt = install(SIGINT, g_previousInt);
+    g_installedTerm = install(SIGTERM, g_previousTerm);
+}
+
+SignalStop::~SignalStop() {
+    if (g_installedInt) ::sigaction(SIGINT, &g_previousInt, nullptr);
+    if (g_installedTerm) ::sigaction(SIGTERM, &g_previousTerm, nullptr);
+    g_installedInt = g_installedTerm = false;
+}
+
+bool SignalStop::stopRequested() { return g_stopSignal.load() != 0; }
+int SignalStop::signal() { return g_stopSignal.load(); }
+
+int SignalStop::endBySignal(int sig) {
+    std::fflush(stdout);
+    std::fflush(stderr);
+    ::signal(sig, SIG_DFL);
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, sig);
+    ::pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
+    ::raise(sig);
+    return 128 + sig;
+}
+
 int runRender(const RenderOptions& options) {
     std::vector<std::string> configs = options.configs;
     if (configs.empty()) configs.push_back("");
-    if (configs.size() > 1 && !options.out.empty())
+    if (configs.size() > 1 && !options.overrides.out.empty())
         throw InputError(SourceLoc{"--out"}, "--out names one folder; with several configs, set output.folder in each");
-    // A batch keeps going past a failing config and reports every failure at the end.
-    std::vector<std::string> failures;
-    bool anyRuntimeFailure = false;
-    for (const auto& path : configs) {
-        try {
-            renderOne(buildConfig(path, options));
-        } catch (const InputError& e) {
-            if (configs.size() == 1) throw;
-            std::fprintf(stderr, "vplpool: error: %s\n", e.what());
-            failures.push_back(e.what());
-        } catch (const RuntimeFailure& e) {
-            if (configs.size() == 1) throw;
-            std::fprintf(stderr, "vplpool: failed: %s\n", e.what());
-            failures.push_back(e.what());
-            anyRuntimeFailure = true;
+    int stopSignal = 0;
+    {
+        const SignalStop signals;
+        // A batch keeps going past a failing config and reports every failure at the end; a signal stops it.
+        std::vector<std::string> failures, notStarted;
+        bool anyRuntimeFailure = false;
+        std::string stoppedIn;
+        for (const auto& path : configs) {
+            const std::string name = path.empty() ? std::string("(default config)") : path;
+            if (SignalStop::stopRequested()) {
+                notStarted.push_back(name);
+                continue;
+            }
+            try {
+                if (!renderOne(configFromCommandLine(path, options.overrides), options.resume)) stoppedIn = name;
+            } catch (const InputError& e) {
+                if (configs.size() == 1) throw;
+                std::fprintf(stderr, "vplpool: error: %s\n", e.what());
+                failures.push_back(e.what());
+            } catch (const RuntimeFailure& e) {
+                if (configs.size() == 1) throw;
+                std::fprintf(stderr, "vplpool: failed: %s\n", e.what());
+                failures.push_back(e.what());
+                anyRuntimeFailure = true;
+            }
         }
+        stopSignal = SignalStop::signal();
+        if (configs.size() > 1 && stopSignal) {
+            std::fprintf(stderr, "vplpool: batch interrupted by %s: %zu of %zu configs not started\n", signalName(stopSignal),
+                         notStarted.size(), configs.size());
+            if (!stoppedIn.empty()) std::fprintf(stderr, "  stopped early: %s\n", stoppedIn.c_str());
+            for (const auto& n : notStarted) std::fprintf(stderr, "  not started: %s\n", n.c_str());
+        }
+        if (!failures.empty()) {
+            std::fprintf(stderr, "vplpool: %zu of %zu renders failed:\n", failures.size(), configs.size());
+            for (const auto& f : failures) std::fprintf(stderr, "  %s\n", f.c_str());
+        }
+        if (!stopSignal && !failures.empty()) return anyRuntimeFailure ? 1 : 2;
     }
-    if (failures.empty()) return 0;
-    std::fprintf(stderr, "vplpool: %zu of %zu renders failed:\n", failures.size(), configs.size());
-    for (const auto& f : failures) std::fprintf(stderr, "  %s\n", f.c_str());
-    return anyRuntimeFailure ? 1 : 2;
+    // The handlers are restored by now, so the signal ends the process as it would have.
+    return stopSignal ? SignalStop::endBySignal(stopSignal) : 0;
 }
 
 }  // namespace vpl::cli

@@ -1,5 +1,7 @@
 #include "io/config_yaml.h"
 
+#include "io/scene_gen.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -12,6 +14,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 namespace vpl {
@@ -126,8 +129,48 @@ private:
     void parseResolution(const Val& v, Config& config) const;
     void parseRender(const Val& v, RenderSettings& render) const;
     void parseOutput(const Val& v, OutputSettings& output) const;
+    void parseSweep(const Val& v, SweepSpec& sweep) const;
+    // A list of values, or one value standing for a list of one.
+    template <typename T, typename F>
+    std::vector<T> listOf(const Val& v, F one) const {
+        std::vector<T> out;
+        if (!v.node.IsSequence()) {
+            out.push_back(one(v));
+            return out;
+        }
+        if (v.node.size() == 0) fail(v, "expected at least one value");
+        for (std::size_t i = 0; i < v.node.size(); ++i) out.push_back(one(element(v, i)));
+        return out;
+    }
     void checkPattern(const Val& v, const std::string& pattern) const;
 };
+
+void Parser::parseSweep(const Val& v, SweepSpec& sweep) const {
+    Fields f = fields(v, {"modes", "vpls", "unpooled_vpls", "pool_min_removed", "pool_max_added",
+                          "vpl_shadow_map_size", "rsm_size", "indirect_clamp", "tiled", "reference_spp",
+                          "reference_bounces"});
+    auto ints = [&](const char* key, long long lo, long long hi, std::vector<int>& out) {
+        if (const Val* p = f.get(key)) out = listOf<int>(*p, [&](const Val& e) { return intIn(e, lo, hi); });
+    };
+    if (const Val* p = f.get("modes"))
+        sweep.modes = listOf<RenderMode>(*p, [&](const Val& e) {
+            RenderMode m;
+            const std::string s = string(e);
+            if (!parseRenderMode(s, m)) fail(e, "unknown mode '" + s + "'; expected direct | rsm | pooled | allsm");
+            return m;
+        });
+    ints("vpls", 1, 4096, sweep.vpls);
+    ints("unpooled_vpls", 0, 4096, sweep.unpooledVpls);
+    ints("pool_min_removed", 0, 4096, sweep.poolMinRemoved);
+    ints("pool_max_added", 1, 4096, sweep.poolMaxAdded);
+    ints("vpl_shadow_map_size", 4, 1024, sweep.vplShadowMapSize);
+    ints("rsm_size", 8, 2048, sweep.rsmSize);
+    if (const Val* p = f.get("indirect_clamp"))
+        sweep.indirectClamp = listOf<float>(*p, [&](const Val& e) { return floatIn(e, 0.0, 1.0); });
+    if (const Val* p = f.get("tiled")) sweep.tiled = listOf<bool>(*p, [&](const Val& e) { return boolean(e); });
+    if (const Val* p = f.get("reference_spp")) sweep.referenceSpp = intIn(*p, 1, 1 << 20);
+    if (const Val* p = f.get("reference_bounces")) sweep.referenceBounces = intIn(*p, 0, 64);
+}
 
 Fields Parser::fields(const Val& v, std::initializer_list<const char*> allowed) const {
     std::string allowedList = join(allowed, ", ");
@@ -331,7 +374,9 @@ void Parser::parsePath(const Val& v, LightSpec& spec) const {
         t->interpolation = interp;
     path.intensity.interpolation = interp;
 
-    const Val* firstAim = nullptr;  // the first key setting target or direction
+    // The first key setting target or direction, copied: each key's Fields
+    // (which its Vals live in) is gone by the next key.
+    std::optional<Val> firstAim;
     std::string firstAimKind;
     float previousTime = -std::numeric_limits<float>::infinity();
     for (std::size_t k = 0; k < keysVal->node.size(); ++k) {
@@ -354,7 +399,7 @@ void Parser::parsePath(const Val& v, LightSpec& spec) const {
             const Val* a = kf.get(aim);
             if (!a) continue;
             if (!firstAim) {
-                firstAim = a;
+                firstAim = *a;
                 firstAimKind = aim;
             } else if (firstAimKind != aim) {
                 fail(*a, "a path aims with either target or direction in every key; " + firstAim->path +
@@ -588,7 +633,8 @@ Config Parser::parse(const std::string& text) {
     if (root.IsNull()) fail(fileLoc, "the config is empty; it needs at least `scene:`");
     Val rootVal{root, loc(root, SourceLoc{file_, 1, 1, {}}), ""};
     if (!root.IsMap()) fail(rootVal.where, "expected a map of settings at the top level, got " + describe(root));
-    Fields f = fields(rootVal, {"scene", "camera", "gltf_lights", "lights", "frames", "resolution", "render", "output"});
+    Fields f = fields(rootVal,
+                      {"scene", "camera", "gltf_lights", "lights", "frames", "resolution", "render", "output", "sweep"});
 
     Config config;
     config.sourcePath = file_;
@@ -598,6 +644,16 @@ Config Parser::parse(const std::string& text) {
     if (scenePath.empty()) fail(*scene, "must not be empty");
     if (scenePath == kGeneratedPrefix)
         fail(*scene, "needs a generator name after 'generated:', e.g. generated:relic_room");
+    if (scenePath.rfind(kGeneratedPrefix, 0) == 0) {
+        // The generators are known now: name a wrong one at its line rather than at render time.
+        const std::string name = scenePath.substr(std::strlen(kGeneratedPrefix));
+        const auto known = generatedSceneNames();
+        if (std::find(known.begin(), known.end(), name) == known.end()) {
+            std::string list;
+            for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+            fail(*scene, "unknown generated scene '" + name + "'; known: " + list);
+        }
+    }
     config.scenePath = resolvePath(scenePath);
     config.sceneWhere = scene->where;
 
@@ -625,6 +681,11 @@ Config Parser::parse(const std::string& text) {
     // A section written with nothing under it (`render:`) keeps its defaults, like `camera:`.
     if (const Val* p = f.get("render"); p && !p->node.IsNull()) parseRender(*p, config.render);
     if (const Val* p = f.get("output"); p && !p->node.IsNull()) parseOutput(*p, config.output);
+    if (const Val* p = f.get("sweep")) {
+        config.sweep.present = true;
+        config.sweep.where = p->where;
+        if (!p->node.IsNull()) parseSweep(*p, config.sweep);
+    }
     config.output.folder = resolvePath(config.output.folder);
     return config;
 }

@@ -92,6 +92,19 @@ struct OutputSettings {
     bool exr = false;
 };
 
+// The grid, from the config's `sweep:` section (docs/config.md). Every list
+// holds the values to try; an empty list means "the render section's value".
+struct SweepSpec {
+    std::vector<RenderMode> modes;  // empty: rsm, pooled, allsm
+    std::vector<int> vpls, unpooledVpls, poolMinRemoved, poolMaxAdded, vplShadowMapSize, rsmSize;
+    std::vector<float> indirectClamp;
+    std::vector<bool> tiled;
+    int referenceSpp = 256;       // samples per pixel of the ground truth
+    int referenceBounces = 1;     // the transport the VPL modes approximate
+    bool present = false;         // the config had a sweep section
+    SourceLoc where;
+};
+
 struct Config {
     std::string sourcePath;   // the YAML file, empty when built from the command line alone
     std::string scenePath;    // resolved against the config's folder, or "generated:NAME"
@@ -103,6 +116,7 @@ struct Config {
     int width = 256, height = 256;
     RenderSettings render;
     OutputSettings output;
+    SweepSpec sweep;          // only `vplpool sweep` reads it
 };
 
 }  // namespace vpl

@@ -1,0 +1,65 @@
+#include "cli/config_overrides.h"
+
+#include "cli/commands.h"
+#include "io/config_yaml.h"
+#include "pipeline/sequence.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+
+namespace vpl::cli {
+
+namespace fs = std::filesystem;
+
+void parseResolutionSpec(const std::string& spec, int& width, int& height) {
+    long w = -1, h = -1;
+    const auto x = spec.find('x');
+    if (x != std::string::npos && x > 0 && x + 1 < spec.size()) {
+        char* end = nullptr;
+        w = std::strtol(spec.c_str(), &end, 10);
+        if (end != spec.c_str() + x) w = -1;
+        h = std::strtol(spec.c_str() + x + 1, &end, 10);
+        if (*end != '\0') h = -1;
+    }
+    if (w < 1 || h < 1 || w > 16384 || h > 16384)
+        throw InputError(SourceLoc{"--resolution"},
+                         "expected WxH with 1 <= W, H <= 16384 (e.g. 640x480), got '" + spec + "'");
+    width = int(w);
+    height = int(h);
+}
+
+Config configFromCommandLine(const std::string& configPath, const ConfigOverrides& o) {
+    Config cfg;
+    if (!configPath.empty()) cfg = loadConfigFile(configPath);
+    else if (o.scene.empty()) cfg = embeddedDefaultConfig();
+    else cfg.output.folder = (fs::current_path() / "out" / fs::path(o.scene).stem()).string();
+
+    if (!o.scene.empty()) {
+        const bool generated = o.scene.rfind("generated:", 0) == 0;
+        cfg.scenePath = generated ? o.scene : fs::absolute(o.scene).string();
+        cfg.sceneWhere = SourceLoc{"--scene"};
+    }
+    if (!o.frames.empty()) cfg.frames = selectFrames(cfg.frames, o.frames);
+    if (!o.resolution.empty()) parseResolutionSpec(o.resolution, cfg.width, cfg.height);
+    if (!o.mode.empty() && !parseRenderMode(o.mode, cfg.render.mode))
+        throw InputError(SourceLoc{"--mode"}, "unknown mode '" + o.mode + "' (direct, rsm, pooled, allsm)");
+    if (!o.backend.empty() && !parseBackend(o.backend, cfg.render.backend))
+        throw InputError(SourceLoc{"--backend"}, "unknown back end '" + o.backend + "' (auto, egl, osmesa)");
+    if (!o.out.empty()) cfg.output.folder = fs::absolute(o.out).string();
+    if (o.seed) cfg.render.seed = *o.seed;
+    if (o.vpls) {
+        if (*o.vpls < 2 || *o.vpls > 4096) throw InputError(SourceLoc{"--vpls"}, "expected 2..4096 VPLs");
+        // The config's share of unpooled VPLs carries over to the new count.
+        const double unpooledShare = double(cfg.render.unpooledVpls) / cfg.render.vplCount;
+        cfg.render.vplCount = *o.vpls;
+        cfg.render.unpooledVpls = std::min(*o.vpls - 1, int(unpooledShare * *o.vpls + 0.5));
+    }
+    if (o.exr) cfg.output.exr = true;
+    if (cfg.scenePath.empty())
+        throw InputError(SourceLoc{configPath.empty() ? "--scene" : configPath},
+                         "no scene given (set `scene:` or --scene)");
+    return cfg;
+}
+
+}  // namespace vpl::cli

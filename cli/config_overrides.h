@@ -1,0 +1,34 @@
+#pragma once
+// The command-line overrides that commands rendering a config share (a config
+// file, --scene alone or the embedded default, then --scene, --frames,
+// --resolution, --mode, --backend, --out, --seed, --vpls, --exr on top).
+// Used by `vplpool render`, `reference` and `sweep`, so they read configs alike.
+#include "pipeline/config.h"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace vpl::cli {
+
+struct ConfigOverrides {
+    std::string scene;       // "" = the config's; "generated:NAME" or a path (made absolute)
+    std::string frames;      // "N" or "A-B"
+    std::string resolution;  // "WxH"
+    std::string mode;
+    std::string backend;
+    std::string out;         // output folder (made absolute)
+    std::optional<std::uint64_t> seed;
+    std::optional<int> vpls;
+    bool exr = false;
+};
+
+// "WxH" with 1 <= W, H <= 16384. Throws InputError naming --resolution.
+void parseResolutionSpec(const std::string& spec, int& width, int& height);
+
+// The config for one run: configPath (when not empty), else --scene alone
+// (output in ./out/<scene stem>), else the embedded configs/default.yaml; then
+// the overrides. Throws InputError naming the option or the config's place.
+Config configFromCommandLine(const std::string& configPath, const ConfigOverrides& overrides);
+
+}  // namespace vpl::cli

@@ -1,0 +1,184 @@
+// `vplpool reference`: the CPU ground truth for a config, in the folder layout
+// `vplpool render` writes (frame PNGs and linear EXRs, run.json), so that
+// `vplpool compare` can pair the two folders frame by frame.
+#include "cli/commands.h"
+
+#include "io/atomic_file.h"
+#include "io/image_io.h"
+#include "io/scene_source.h"
+#include "pipeline/sequence.h"
+#include "reference/reference_renderer.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+
+namespace vpl::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+nlohmann::json vec(const glm::vec3& v) { return {v.x, v.y, v.z}; }
+
+// Everything in the config the reference's images depend on.
+nlohmann::json referenceConfigJson(const Config& c) {
+    return {
+        {"config", c.sourcePath},
+        {"scene", c.scenePath},
+        {"camera", c.camera.kind == CameraSpec::Kind::Auto   ? "auto"
+                   : c.camera.kind == CameraSpec::Kind::Gltf ? "gltf:" + c.camera.gltfName
+                                                             : "look_at"},
+        {"gltf_lights", c.gltfLights},
+        {"lights", c.lights.size()},
+        {"frames", {{"start", c.frames.start}, {"end", c.frames.end}, {"fps", c.frames.fps}}},
+        {"resolution", {c.width, c.height}},
+        {"exposure_ev", c.render.exposureEv},
+        {"tonemap", toString(c.render.toneMap)},
+        {"background", vec(c.render.background)},
+        {"seed", c.render.seed},
+        {"output", {{"folder", c.output.folder}, {"pattern", c.output.pattern}, {"png", c.output.png}, {"exr", true}}},
+    };
+}
+
+// Returns false when a signal stopped it before its last frame.
+bool referenceOne(Config cfg, const ReferenceOptions& o) {
+    const Scene scene = loadScene(cfg.scenePath);
+    validateConfigAgainstScene(scene, cfg);
+    for (const auto& w : scene.warnings) std::fprintf(stderr, "vplpool: warning: %s: %s\n", cfg.scenePath.c_str(), w.c_str());
+    // The metrics need radiance, so the EXR is always written.
+    cfg.output.exr = true;
+
+    ref::ReferenceSettings rs;
+    rs.samplesPerPixel = o.spp;
+    rs.bounces = o.bounces;
+    rs.jitter = o.aa;
+    rs.threads = o.threads;
+    rs.seed = cfg.render.seed;
+    if (o.indirectLights == "all") rs.indirectFromAllLights = true;
+    else if (o.indirectLights == "primary") rs.indirectFromAllLights = false;
+    else throw InputError(SourceLoc{"--indirect-lights"}, "expected all or primary, got '" + o.indirectLights + "'");
+    if (o.threads < 0) throw InputError(SourceLoc{"--threads"}, "expected 0 (all cores) or more threads");
+    const ref::ReferenceRenderer renderer(scene, cfg.render, rs, cfg.width, cfg.height);
+
+    const std::string& folder = cfg.output.folder;
+    ensureWritableFolder(folder);
+    nlohmann::json run = {
+        {"vplpool_version", VPLPOOL_VERSION},
+        {"build_type", VPLPOOL_BUILD_TYPE},
+        {"renderer", "reference"},
+        {"ray_tracer", ref::ReferenceRenderer::embreeVersion()},
+        {"resolved_config", referenceConfigJson(cfg)},
+        {"spp", rs.samplesPerPixel},
+        {"bounces", rs.bounces},
+        {"primary_rays", rs.jitter ? "jittered" : "pixel_centre"},
+        {"indirect_lights", rs.indirectFromAllLights ? "all" : "primary"},
+        {"scene_triangles", scene.triangleCount()},
+        {"frames", nlohmann::json::array()},
+        {"status", "running"},
+    };
+    const std::string runPath = folder + "/run.json";
+    writeFileAtomic(runPath, run.dump(2) + "\n");
+
+    double renderSeconds = 0;
+    std::uint64_t totalRays = 0;
+    SequenceHooks hooks;
+    hooks.renderFrame = [&](const FrameSetup& setup) {
+        ref::ReferenceImage img = renderer.render(setup);
+        const std::string stem = folder + "/" + frameFileStem(cfg.output, setup.frame);
+        if (cfg.output.png) writePng(stem + ".png", ImageRgba8{img.width, img.height, std::move(img.displayRgba8)});
+        writeExr(stem + ".exr", ImageRgbF{img.width, img.height, std::move(img.linearRgb)});
+        renderSeconds += img.seconds;
+        totalRays += img.rays;
+        run["threads"] = img.threads;
+        run["frames"].push_back({{"frame", setup.frame},
+                                 {"seconds", img.seconds},
+                                 {"rays", img.rays},
+                                 {"rays_per_second", img.seconds > 0 ? double(img.rays) / img.seconds : 0.0}});
+        writeFileAtomic(runPath, run.dump(2) + "\n");
+        FrameStats s;
+        s.frameMs = img.seconds * 1000.0;
+        return s;
+    };
+    hooks.stopRequested = &SignalStop::stopRequested;
+    hooks.progress = [&](int n, int of, const FrameStats& s) {
+        const auto& last = run["frames"].back();
+        std::fprintf(stderr, "vplpool: reference frame %d (%d/%d) %.2f s, %.2f M rays/s\n", s.frame, n, of,
+                     last["seconds"].get<double>(), last["rays_per_second"].get<double>() * 1e-6);
+    };
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<FrameStats> stats;
+    try {
+        stats = runSequence(scene, cfg, hooks);
+    } catch (const std::exception& e) {
+        run["status"] = "failed";
+        run["error"] = e.what();
+        try {
+            writeFileAtomic(runPath, run.dump(2) + "\n");
+        } catch (const RuntimeFailure&) {
+        }
+        throw;
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const bool stopped = int(stats.size()) < cfg.frames.count();
+    run["status"] = stopped ? "interrupted" : "complete";
+    run["frames_written"] = stats.size();
+    run["wall_seconds"] = seconds;
+    run["render_seconds"] = renderSeconds;
+    run["rays"] = totalRays;
+    run["rays_per_second"] = renderSeconds > 0 ? double(totalRays) / renderSeconds : 0.0;
+    const int sig = SignalStop::signal();
+    if (stopped) run["signal"] = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : std::to_string(sig);
+    writeFileAtomic(runPath, run.dump(2) + "\n");
+    std::fprintf(stderr, "vplpool: %s %zu of %d reference frames to %s (%.2f s, %d spp, %d bounce%s, %.2f M rays/s)\n",
+                 stopped ? "interrupted: wrote" : "wrote", stats.size(), cfg.frames.count(), folder.c_str(), seconds,
+                 rs.samplesPerPixel, rs.bounces, rs.bounces == 1 ? "" : "s",
+                 renderSeconds > 0 ? double(totalRays) / renderSeconds * 1e-6 : 0.0);
+    return !stopped;
+}
+
+}  // namespace
+
+int runReference(const ReferenceOptions& options) {
+    std::vector<std::string> configs = options.configs;
+    if (configs.empty()) configs.push_back("");
+    if (configs.size() > 1 && !options.overrides.out.empty())
+        throw InputError(SourceLoc{"--out"}, "--out names one folder; with several configs, each goes to its own");
+    int stopSignal = 0;
+    {
+        const SignalStop signals;
+        // A batch keeps going past a failing config, as `render` does; a signal stops it.
+        std::vector<std::string> failures;
+        bool anyRuntimeFailure = false;
+        for (const auto& path : configs) {
+            if (SignalStop::stopRequested()) break;
+            try {
+                Config cfg = configFromCommandLine(path, options.overrides);
+                // Beside the GPU render's folder, never in it: the file names are the same.
+                if (options.overrides.out.empty()) cfg.output.folder += "_reference";
+                referenceOne(cfg, options);
+            } catch (const InputError& e) {
+                if (configs.size() == 1) throw;
+                std::fprintf(stderr, "vplpool: error: %s\n", e.what());
+                failures.push_back(e.what());
+            } catch (const RuntimeFailure& e) {
+                if (configs.size() == 1) throw;
+                std::fprintf(stderr, "vplpool: failed: %s\n", e.what());
+                failures.push_back(e.what());
+                anyRuntimeFailure = true;
+            }
+        }
+        stopSignal = SignalStop::signal();
+        if (!failures.empty()) {
+            std::fprintf(stderr, "vplpool: %zu of %zu references failed:\n", failures.size(), configs.size());
+            for (const auto& f : failures) std::fprintf(stderr, "  %s\n", f.c_str());
+        }
+        if (!stopSignal && !failures.empty()) return anyRuntimeFailure ? 1 : 2;
+    }
+    return stopSignal ? SignalStop::endBySignal(stopSignal) : 0;
+}
+
+}  // namespace vpl::cli

@@ -1,0 +1,226 @@
+// `vplpool sweep CONFIG`: the same frames in every mode across the grid of
+// the config's `sweep:` section, each timed and measured against the CPU
+// reference; a CSV, a Markdown table and an SVG plot of error against time
+// with the Pareto front (docs/accuracy.md shows what it says).
+#include "cli/commands.h"
+
+#include "gpu/context.h"
+#include "gpu/renderer.h"
+#include "io/atomic_file.h"
+#include "io/image_io.h"
+#include "io/scene_source.h"
+#include "io/sweep_report.h"
+#include "pipeline/metrics.h"
+#include "pipeline/sequence.h"
+#include "pipeline/sweep.h"
+#include "reference/reference_renderer.h"
+
+#include <sys/utsname.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace vpl::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string machineDescription() {
+    utsname u{};
+    uname(&u);
+    std::string cpu;
+    std::ifstream in("/proc/cpuinfo");
+    int cores = 0;
+    for (std::string line; std::getline(in, line);) {
+        if (line.rfind("model name", 0) == 0 && cpu.empty()) cpu = line.substr(line.find(':') + 2);
+        if (line.rfind("processor", 0) == 0) ++cores;
+    }
+    return cpu + " (" + std::to_string(cores) + " threads), " + u.sysname + " " + u.release;
+}
+
+struct Frame {
+    std::vector<float> rgb;
+    std::vector<std::uint8_t> rgba;
+};
+
+// Frame-to-frame change that the reference does not have, over pixels whose
+// reference changes by less than 2%: flicker of a moving-light animation on
+// surfaces that should stay steady.
+double flickerOf(const std::vector<Frame>& img, const std::vector<Frame>& ref) {
+    double sum = 0;
+    std::uint64_t n = 0;
+    for (std::size_t f = 1; f < img.size(); ++f)
+        for (std::size_t i = 0; i + 2 < ref[f].rgb.size(); i += 3) {
+            double refNow = 0, refBefore = 0, change = 0;
+            for (int c = 0; c < 3; ++c) {
+                refNow += ref[f].rgb[i + c];
+                refBefore += ref[f - 1].rgb[i + c];
+                change += (img[f].rgb[i + c] - img[f - 1].rgb[i + c]) - (ref[f].rgb[i + c] - ref[f - 1].rgb[i + c]);
+            }
+            if (!std::isfinite(change) || std::abs(refNow - refBefore) >= 0.02 * (refNow + 0.01)) continue;
+            sum += std::abs(change) / (refNow + 0.01);
+            ++n;
+        }
+    return n ? sum / double(n) : 0.0;
+}
+
+}  // namespace
+
+int runSweep(const SweepOptions& o) {
+    Config cfg = configFromCommandLine(o.config, o.overrides);
+    if (!cfg.sweep.present)
+        throw InputError(SourceLoc{o.config}, "has no `sweep:` section (docs/config.md lists its keys)");
+    if (o.spp) {
+        if (*o.spp < 1) throw InputError(SourceLoc{"--spp"}, "expected at least 1 sample per pixel");
+        cfg.sweep.referenceSpp = *o.spp;
+    }
+    const Scene scene = loadScene(cfg.scenePath);
+    validateConfigAgainstScene(scene, cfg);
+    const std::vector<SweepRun> runs = expandSweep(cfg.render, cfg.sweep);
+    if (runs.empty()) throw InputError(cfg.sweep.where, "the sweep grid is empty (every combination is invalid)");
+    const std::string folder = cfg.output.folder;
+    ensureWritableFolder(folder);
+    const SignalStop signals;  // Ctrl-C ends the sweep after the run in progress, with a report of those done
+    std::vector<FrameSetup> frames;
+    for (int f = cfg.frames.start; f <= cfg.frames.end; ++f) frames.push_back(resolveFrame(scene, cfg, f));
+    std::fprintf(stderr, "vplpool: sweep of %zu runs over %zu frames at %dx%d into %s\n", runs.size(), frames.size(),
+                 cfg.width, cfg.height, folder.c_str());
+
+    // The ground truth, once per frame, written beside the runs for inspection.
+    ref::ReferenceSettings rs;
+    rs.samplesPerPixel = cfg.sweep.referenceSpp;
+    rs.bounces = cfg.sweep.referenceBounces;
+    rs.seed = cfg.render.seed;
+    std::vector<Frame> reference;
+    std::vector<std::vector<float>> referenceIndirect;  // reference minus its direct light
+    {
+        const ref::ReferenceRenderer tracer(scene, cfg.render, rs, cfg.width, cfg.height);
+        ref::ReferenceSettings directOnly = rs;
+        directOnly.bounces = 0;
+        directOnly.samplesPerPixel = 1;  // direct light from punctual lights is exact: no sampling
+        const ref::ReferenceRenderer directTracer(scene, cfg.render, directOnly, cfg.width, cfg.height);
+        ensureWritableFolder(folder + "/reference");
+        for (const FrameSetup& setup : frames) {
+            ref::ReferenceImage img = tracer.render(setup);
+            const std::string stem = folder + "/reference/" + frameFileStem(cfg.output, setup.frame);
+            writeExr(stem + ".exr", ImageRgbF{img.width, img.height, img.linearRgb});
+            writePng(stem + ".png", ImageRgba8{img.width, img.height, img.displayRgba8});
+            std::fprintf(stderr, "vplpool: reference frame %d: %.2f s (%d spp)\n", setup.frame, img.seconds,
+                         rs.samplesPerPixel);
+            std::vector<float> indirect = img.linearRgb;
+            const ref::ReferenceImage direct = directTracer.render(setup);
+            for (std::size_t i = 0; i < indirect.size(); ++i) indirect[i] -= direct.linearRgb[i];
+            referenceIndirect.push_back(std::move(indirect));
+            reference.push_back({std::move(img.linearRgb), std::move(img.displayRgba8)});
+            if (SignalStop::stopRequested()) return 1;
+        }
+    }
+
+    const auto ctx = gpu::GlContext::create(cfg.render.backend);
+    SweepReportInfo info;
+    info.title = fs::path(o.config).filename().string() + " (" + fs::path(cfg.scenePath).filename().string() + ")";
+    info.machine = machineDescription();
+    info.glRenderer = ctx->info().glRenderer + " via " + ctx->info().platform;
+    info.reference = "vplpool reference, " + std::to_string(rs.samplesPerPixel) + " spp, " +
+                     std::to_string(rs.bounces) + " bounce(s), all lights, pixel-centre primary rays (" +
+                     ref::ReferenceRenderer::embreeVersion() + ")";
+    info.command = "vplpool sweep " + o.config;
+    info.frames = int(frames.size());
+    info.timedFrames = std::max(1, int(frames.size()) - 1);
+    info.width = cfg.width;
+    info.height = cfg.height;
+
+    // The GPU's direct light at every frame, to take the indirect light out of each run's images.
+    std::vector<std::vector<float>> gpuDirect;
+    {
+        RenderSettings direct = cfg.render;
+        direct.mode = RenderMode::Direct;
+        gpu::Renderer renderer(scene, direct, cfg.width, cfg.height);
+        for (const FrameSetup& setup : frames) gpuDirect.push_back(renderer.render(setup).linearRgb);
+    }
+
+    std::vector<SweepResult> results;
+    for (std::size_t k = 0; k < runs.size() && !SignalStop::stopRequested(); ++k) {
+        const SweepRun& run = runs[k];
+        gpu::Renderer renderer(scene, run.settings, cfg.width, cfg.height);
+        std::vector<double> wall, gpu;
+        std::vector<Frame> images;
+        const std::string runFolder = folder + "/runs/" + std::to_string(k);
+        ensureWritableFolder(runFolder);
+        RadianceErrors errors, indirectErrors;
+        double indirectSum = 0, referenceIndirectSum = 0;
+        std::vector<float> de;
+        double imageSum[3] = {0, 0, 0}, refSum[3] = {0, 0, 0};
+        for (std::size_t f = 0; f < frames.size(); ++f) {
+            gpu::RenderedFrame out = renderer.render(frames[f]);
+            // The first frame fills the pool (capacity shadow maps): not what a frame costs.
+            if (f > 0 || frames.size() == 1) {
+                wall.push_back(out.frameMs);
+                double passes = 0;
+                for (const auto& [name, ms] : out.passMs) passes += ms;
+                gpu.push_back(passes);
+            }
+            errors.add(out.linearRgb, reference[f].rgb);
+            std::vector<float> indirect = out.linearRgb;
+            for (std::size_t i = 0; i < indirect.size(); ++i) indirect[i] -= gpuDirect[f][i];
+            indirectErrors.add(indirect, referenceIndirect[f]);
+            for (std::size_t i = 0; i < indirect.size(); ++i) {
+                const double w = i % 3 == 0 ? 0.2126 : i % 3 == 1 ? 0.7152 : 0.0722;
+                if (std::isfinite(indirect[i])) indirectSum += w * indirect[i];
+                referenceIndirectSum += w * referenceIndirect[f][i];
+            }
+            const auto d = deltaE00PerPixel(out.displayRgba8, reference[f].rgba);
+            de.insert(de.end(), d.begin(), d.end());
+            for (std::size_t i = 0; i < out.linearRgb.size(); ++i) {
+                if (std::isfinite(out.linearRgb[i])) imageSum[i % 3] += out.linearRgb[i];
+                refSum[i % 3] += reference[f].rgb[i];
+            }
+            writePng(runFolder + "/" + frameFileStem(cfg.output, frames[f].frame) + ".png",
+                     ImageRgba8{out.width, out.height, out.displayRgba8});
+            images.push_back({std::move(out.linearRgb), {}});
+        }
+        SweepResult r;
+        r.label = run.label;
+        r.settings = run.settings;
+        r.wallMs = median(wall);
+        r.gpuMs = median(gpu);
+        r.relMse = errors.relMse();
+        r.indirectRelMse = indirectErrors.relMse();
+        r.indirectEnergyRatio = referenceIndirectSum > 0 ? indirectSum / referenceIndirectSum : 0.0;
+        r.rmse = errors.rmse();
+        r.maxAbs = errors.maxAbs;
+        const Distribution dist = distributionOf(de);
+        r.de00Mean = dist.mean;
+        r.de00P95 = dist.p95;
+        for (int c = 0; c < 3; ++c) r.channelRatio[c] = refSum[c] > 0 ? imageSum[c] / refSum[c] : 0.0;
+        r.flicker = flickerOf(images, reference);
+        writeFileAtomic(runFolder + "/label.txt", run.label + "\n");
+        std::fprintf(stderr, "vplpool: [%zu/%zu] %s: %.1f ms, rel. MSE %.4g (indirect %.4g, energy %.3f), mean dE00 %.2f\n",
+                     k + 1, runs.size(), run.label.c_str(), r.wallMs, r.relMse, r.indirectRelMse, r.indirectEnergyRatio,
+                     r.de00Mean);
+        results.push_back(r);
+    }
+
+    std::vector<SweepPoint> points;
+    for (const auto& r : results) points.push_back({r.wallMs, r.relMse});
+    const std::vector<bool> front = paretoFront(points);
+    for (std::size_t i = 0; i < results.size(); ++i) results[i].pareto = front[i];
+    writeSweepReport(folder, info, results);
+    std::fprintf(stderr, "vplpool: wrote %s/sweep.csv, sweep.md and sweep.svg (%zu of %zu runs)\n", folder.c_str(),
+                 results.size(), runs.size());
+    if (SignalStop::stopRequested()) return SignalStop::endBySignal(SignalStop::signal());
+    return 0;
+}
+
+}  // namespace vpl::cli

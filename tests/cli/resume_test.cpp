@@ -1,0 +1,174 @@
+// `vplpool render --resume`: a sequence continued in its output folder gives
+// the same images (byte for byte, PNG and EXR) and statistics (timings aside)
+// as one uninterrupted run. Pooled mode is the one that matters: its VPL pool
+// carries state from frame to frame, so resuming must rebuild it. 64x64 with
+// 64 VPLs keeps a pooled frame near 60 ms on llvmpipe.
+#include "process_util.h"
+
+using namespace vpltest;
+
+namespace {
+
+// The embedded default config: its spot light sweeps, so the pool retires and
+// adds VPLs every frame and frames after a resume depend on the pool's history.
+std::vector<std::string> pooled(const std::string& frames, const fs::path& out) {
+    return words("render --frames " + frames +
+                 " --resolution 64x64 --vpls 64 --mode pooled --exr --out " + out.string());
+}
+
+// Every frame file and the statistics of `a` equal `b`'s.
+void expectSameSequence(const fs::path& a, const fs::path& b, int frames) {
+    for (int f = 0; f < frames; ++f)
+        for (const char* ext : {".png", ".exr"}) {
+            char name[32];
+            std::snprintf(name, sizeof name, "frame_%04d%s", f, ext);
+            ASSERT_TRUE(fs::exists(a / name)) << name;
+            EXPECT_EQ(slurp(a / name), slurp(b / name)) << name << " differs";
+        }
+    EXPECT_EQ(int(filesContaining(a, ".png").size()), frames);
+    EXPECT_EQ(statsWithoutTimes(a / "stats.csv"), statsWithoutTimes(b / "stats.csv"));
+    EXPECT_EQ(lines(slurp(a / "stats.jsonl")).size(), size_t(frames));
+    EXPECT_TRUE(filesContaining(a, ".tmp").empty());
+}
+
+}  // namespace
+
+// A run of frames 0-3, then --resume with 0-7: the first four frames are kept
+// (their files and stats rows untouched), replayed to rebuild the pool, and
+// frames 4-7 match an uninterrupted 0-7 run.
+TEST(Resume, PooledContinuationMatchesAnUninterruptedRun) {
+    const auto dir = freshTempDir("resume");
+    ASSERT_EQ(runVplpool(pooled("0-7", dir / "whole"), dir / "whole.log").exitCode, 0) << slurp(dir / "whole.log");
+    ASSERT_EQ(runVplpool(pooled("0-3", dir / "parts"), dir / "first.log").exitCode, 0) << slurp(dir / "first.log");
+    const std::string firstRows = slurp(dir / "parts" / "stats.jsonl");
+    const std::string firstPng = slurp(dir / "parts" / "frame_0002.png");
+    const auto firstTime = fs::last_write_time(dir / "parts" / "frame_0002.png");
+
+    const Ended e = runVplpool(pooled("0-7", dir / "parts") + std::vector<std::string>{"--resume"}, dir / "resume.log");
+    ASSERT_EQ(e.exitCode, 0) << e.output;
+    EXPECT_NE(e.output.find("resuming at frame 4: frames 0-3 complete (rendering them again, unwritten"), std::string::npos)
+        << e.output;
+    expectSameSequence(dir / "parts", dir / "whole", 8);
+    // The kept rows are the first run's, timings included; the kept frames were not rewritten.
+    EXPECT_EQ(slurp(dir / "parts" / "stats.jsonl").rfind(firstRows, 0), 0u);
+    EXPECT_EQ(fs::last_write_time(dir / "parts" / "frame_0002.png"), firstTime);
+    EXPECT_EQ(slurp(dir / "parts" / "frame_0002.png"), firstPng);
+    EXPECT_EQ(runJsonValue(dir / "parts" / "run.json", "status"), "\"complete\"");
+    EXPECT_EQ(runJsonValue(dir / "parts" / "run.json", "resumed_frames"), "4");
+    EXPECT_EQ(runJsonValue(dir / "parts" / "run.json", "replayed_frames"), "4");
+    EXPECT_EQ(runJsonValue(dir / "parts" / "run.json", "frames_written"), "8");
+}
+
+// The real case: Ctrl-C somewhere in the sequence, then the same command with --resume.
+TEST(Resume, AfterSigintMatchesAnUninterruptedRun) {
+    const auto dir = freshTempDir("resume");
+    const int frames = 16;
+    const std::string range = "0-" + std::to_string(frames - 1);
+    ASSERT_EQ(runVplpool(pooled(range, dir / "whole"), dir / "whole.log").exitCode, 0) << slurp(dir / "whole.log");
+    {
+        Child child(pooled(range, dir / "parts"), dir / "first.log");
+        ASSERT_TRUE(child.waitForFile(dir / "parts" / "frame_0001.png")) << child.wait().output;
+        child.signal(SIGINT);
+        const Ended e = child.wait();
+        ASSERT_EQ(e.signal, SIGINT) << e.output;
+    }
+    const int written = std::stoi(runJsonValue(dir / "parts" / "run.json", "frames_written"));
+    ASSERT_LT(written, frames) << "the run ended before the signal came: nothing left to resume";
+    const Ended e = runVplpool(pooled(range, dir / "parts") + std::vector<std::string>{"--resume"}, dir / "resume.log");
+    ASSERT_EQ(e.exitCode, 0) << e.output;
+    EXPECT_NE(e.output.find("resuming at frame " + std::to_string(written)), std::string::npos) << e.output;
+    expectSameSequence(dir / "parts", dir / "whole", frames);
+}
+
+// "Complete" is per frame, in order: every file and the stats row. A frame whose
+// file is gone is rendered again, and so is every frame after it.
+TEST(Resume, MissingFrameFileIsRenderedAgainFromThere) {
+    const auto dir = freshTempDir("resume");
+    ASSERT_EQ(runVplpool(pooled("0-3", dir / "whole"), dir / "whole.log").exitCode, 0) << slurp(dir / "whole.log");
+    ASSERT_EQ(runVplpool(pooled("0-3", dir / "parts"), dir / "first.log").exitCode, 0) << slurp(dir / "first.log");
+    fs::remove(dir / "parts" / "frame_0001.exr");
+    const Ended e = runVplpool(pooled("0-3", dir / "parts") + std::vector<std::string>{"--resume"}, dir / "resume.log");
+    ASSERT_EQ(e.exitCode, 0) << e.output;
+    EXPECT_NE(e.output.find("resuming at frame 1: frame 0 complete"), std::string::npos) << e.output;
+    expectSameSequence(dir / "parts", dir / "whole", 4);
+}
+
+// Direct frames depend on no earlier frame: resuming skips the complete ones
+// without rendering them, and still matches.
+TEST(Resume, DirectModeSkipsCompleteFramesWithoutReplay) {
+    const auto dir = freshTempDir("resume");
+    const std::string args = "render --scene generated:relic_room --resolution 64x64 --mode direct --exr --frames ";
+    ASSERT_EQ(runVplpool(words(args + "0-5 --out " + (dir / "whole").string()), dir / "whole.log").exitCode, 0);
+    ASSERT_EQ(runVplpool(words(args + "0-2 --out " + (dir / "parts").string()), dir / "first.log").exitCode, 0);
+    const Ended e = runVplpool(words(args + "0-5 --resume --out " + (dir / "parts").string()), dir / "resume.log");
+    ASSERT_EQ(e.exitCode, 0) << e.output;
+    EXPECT_NE(e.output.find("resuming at frame 3: frames 0-2 complete\n"), std::string::npos) << e.output;
+    EXPECT_EQ(runJsonValue(dir / "parts" / "run.json", "replayed_frames"), "0");
+    expectSameSequence(dir / "parts", dir / "whole", 6);
+}
+
+// A folder that holds a different render is refused before anything is
+// written, naming run.json and each value that differs; so is a range that
+// would drop frames already finished. A finished sequence is left as it is.
+TEST(Resume, RefusesADifferentRenderAndKeepsAFinishedOne) {
+    const auto dir = freshTempDir("resume");
+    const auto out = dir / "out";
+    ASSERT_EQ(runVplpool(pooled("0-3", out), dir / "first.log").exitCode, 0) << slurp(dir / "first.log");
+    const std::string runBefore = slurp(out / "run.json");
+
+    Ended e = runVplpool(words("render --frames 0-3 --resolution 32x32 --vpls 64 --mode direct "
+                               "--exr --resume --out " + out.string()),
+                         dir / "changed.log");
+    EXPECT_EQ(e.exitCode, 2) << e.output;
+    EXPECT_NE(e.output.find((out / "run.json").string()), std::string::npos) << e.output;
+    EXPECT_NE(e.output.find("resolved_config.render.mode is \"direct\" now, \"pooled\" in run.json"), std::string::npos)
+        << e.output;
+    EXPECT_NE(e.output.find("resolved_config.resolution is [32,32] now, [64,64] in run.json"), std::string::npos)
+        << e.output;
+    EXPECT_EQ(slurp(out / "run.json"), runBefore);
+
+    e = runVplpool(pooled("0-1", out) + std::vector<std::string>{"--resume"}, dir / "shorter.log");
+    EXPECT_EQ(e.exitCode, 2) << e.output;
+    EXPECT_NE(e.output.find("finished frame 3, past the last frame asked for now (1)"), std::string::npos) << e.output;
+
+    e = runVplpool(pooled("0-3", out) + std::vector<std::string>{"--resume"}, dir / "again.log");
+    EXPECT_EQ(e.exitCode, 0) << e.output;
+    EXPECT_NE(e.output.find("all 4 frames in " + out.string() + " are already complete"), std::string::npos) << e.output;
+    EXPECT_EQ(lines(slurp(out / "stats.jsonl")).size(), 4u);
+    EXPECT_EQ(slurp(out / "run.json"), runBefore);
+}
+
+// A render without --resume replaces what the folder held: if it is stopped
+// before its first frame, the earlier render's frames must not count as its own.
+TEST(Resume, AnotherRenderInTheFolderDoesNotInheritItsFrames) {
+    const auto dir = freshTempDir("resume");
+    const auto out = dir / "out";
+    ASSERT_EQ(runVplpool(pooled("0-3", out), dir / "first.log").exitCode, 0) << slurp(dir / "first.log");
+    // SIGINT before the first frame: the flag is set while the scene loads, the loop stops at once.
+    {
+        Child child(words("render --frames 0-3 --resolution 64x64 --vpls 64 --mode direct --exr --out " + out.string()),
+                    dir / "second.log");
+        ASSERT_TRUE(child.waitForOutput("GL_RENDERER")) << child.wait().output;
+        child.signal(SIGINT);
+        ASSERT_EQ(child.wait().signal, SIGINT);
+    }
+    const int written = std::stoi(runJsonValue(out / "run.json", "frames_written"));
+    EXPECT_EQ(int(lines(slurp(out / "stats.jsonl")).size()), written);
+    const Ended e = runVplpool(words("render --frames 0-3 --resolution 64x64 --vpls 64 --mode direct --exr --resume --out " +
+                                     out.string()),
+                               dir / "resume.log");
+    ASSERT_EQ(e.exitCode, 0) << e.output;
+    EXPECT_EQ(e.output.find("resuming at frame 4"), std::string::npos) << e.output;
+    for (const auto& row : lines(slurp(out / "stats.jsonl"))) EXPECT_NE(row.find("\"mode\":\"direct\""), std::string::npos);
+}
+
+// --resume in a folder with no earlier run simply renders: scripts can always pass it.
+TEST(Resume, WithNothingToResumeRendersFromTheStart) {
+    const auto dir = freshTempDir("resume");
+    const Ended e = runVplpool(words("render --scene generated:relic_room --frames 2 --resolution 16x16 --mode direct "
+                                     "--resume --out " + (dir / "out").string()),
+                               dir / "log.txt");
+    ASSERT_EQ(e.exitCode, 0) << e.output;
+    EXPECT_NE(e.output.find("nothing to resume"), std::string::npos) << e.output;
+    EXPECT_TRUE(fs::exists(dir / "out" / "frame_0001.png"));
+}

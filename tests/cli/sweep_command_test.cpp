@@ -1,0 +1,73 @@
+// `vplpool sweep` as a user runs it, on a tiny grid of the two_rooms leak
+// scene: the report files appear, one row per run, and the numbers say what
+// the method is about (pooled leaks far less red light through the wall
+// than rsm). 48x36 pixels, two frames, a 16-spp reference: a few seconds.
+#include "process_util.h"
+
+#include <gtest/gtest.h>
+
+using namespace vpltest;
+
+namespace {
+
+const char* kSweep =
+    "scene: generated:two_rooms\n"
+    "camera: {gltf: Camera}\n"
+    "gltf_lights: false\n"
+    "lights:\n"
+    "  - {name: spot, type: spot, position: [-1.5, 2.4, 0], direction: [0, -1, 0], intensity: 40,\n"
+    "     inner_cone_deg: 30, outer_cone_deg: 50,\n"
+    "     path: {keys: [{time: 0, position: [-1.6, 2.4, 0.2]}, {time: 1, position: [-1.0, 2.4, -0.4]}]}}\n"
+    "frames: {start: 0, end: 1}\n"
+    "resolution: [48, 36]\n"
+    "render: {vpls: 64, unpooled_vpls: 16, exposure_ev: 1}\n"
+    "output: {folder: out}\n"
+    "sweep: {modes: [rsm, pooled], vpls: [64], reference_spp: 16}\n";
+
+std::vector<std::vector<std::string>> csvRows(const std::string& text) {
+    std::vector<std::vector<std::string>> rows;
+    std::stringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+        std::vector<std::string> cells;
+        std::stringstream cs(line);
+        for (std::string c; std::getline(cs, c, ',');) cells.push_back(c);
+        rows.push_back(cells);
+    }
+    return rows;
+}
+
+}  // namespace
+
+TEST(Sweep, WritesTheReportAndPooledLeaksLessThanRsm) {
+    const auto dir = freshTempDir("sweep");
+    writeText(dir / "sweep.yaml", kSweep);
+    const Ended r = runVplpool({"sweep", (dir / "sweep.yaml").string()}, dir / "sweep.log");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    for (const char* f : {"sweep.csv", "sweep.md", "sweep.svg", "reference/frame_0001.exr", "runs/0/frame_0000.png",
+                          "runs/1/label.txt"})
+        EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+    const auto rows = csvRows(slurp(dir / "out" / "sweep.csv"));
+    ASSERT_EQ(rows.size(), 3u) << "header and one row per run";
+    const auto& header = rows[0];
+    const auto col = [&](const char* name) {
+        return std::size_t(std::find(header.begin(), header.end(), name) - header.begin());
+    };
+    ASSERT_LT(col("rel_mse"), header.size());
+    EXPECT_EQ(rows[1][col("mode")], "rsm");
+    EXPECT_EQ(rows[2][col("mode")], "pooled");
+    const double rsmError = std::stod(rows[1][col("rel_mse")]), pooledError = std::stod(rows[2][col("rel_mse")]);
+    EXPECT_LT(pooledError, 0.5 * rsmError) << "rsm's light through the wall should dominate its error";
+    const std::string svg = slurp(dir / "out" / "sweep.svg");
+    EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+    EXPECT_NE(svg.find("</svg>"), std::string::npos);
+    EXPECT_NE(slurp(dir / "out" / "sweep.md").find("GL_RENDERER"), std::string::npos);
+}
+
+TEST(Sweep, AConfigWithoutASweepSectionIsBadInput) {
+    const auto dir = freshTempDir("sweep");
+    writeText(dir / "plain.yaml", "scene: generated:two_rooms\noutput: {folder: out}\n");
+    const Ended r = runVplpool({"sweep", (dir / "plain.yaml").string()}, dir / "plain.log");
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_NE(r.output.find("no `sweep:` section"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out" / "sweep.csv"));
+}
