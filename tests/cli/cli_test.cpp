@@ -110,12 +110,18 @@ TEST(Cli, EveryModeReportsItsShadowMapWork) {
             for (size_t i = 0; i < names.size(); ++i) std::getline(ls, row[names[i]], ',');
             EXPECT_EQ(row["mode"], mode);
             const int shadowMaps = std::stoi(row["shadow_maps_rendered"]);
-            if (std::string(mode) == "allsm") EXPECT_EQ(shadowMaps, 64);
-            if (std::string(mode) == "rsm") EXPECT_EQ(shadowMaps, 0);
+            if (std::string(mode) == "allsm") {
+                EXPECT_EQ(shadowMaps, 64);
+            }
+            if (std::string(mode) == "rsm") {
+                EXPECT_EQ(shadowMaps, 0);
+            }
             if (std::string(mode) == "pooled") {
                 EXPECT_EQ(shadowMaps, std::stoi(row["vpl_added"]));
                 EXPECT_LE(std::stoi(row["pool_size"]), 64 - std::stoi(row["unpooled_vpls"]));
-                if (frame == 0) EXPECT_EQ(shadowMaps, std::stoi(row["pool_size"]));  // filled before frame 0
+                if (frame == 0) {
+                    EXPECT_EQ(shadowMaps, std::stoi(row["pool_size"]));  // filled before frame 0
+                }
             }
         }
     }

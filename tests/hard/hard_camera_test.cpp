@@ -40,7 +40,9 @@ void expectDarkInside(const Scene& scene, const Config& cfg, const Bounds& insid
         SCOPED_TRACE(toString(modes[m]));
         const auto frames = renderChecked(scene, withMode(cfg.render, modes[m]), {setup});
         const Frame& f = frames[0];
-        if (modes[m] != RenderMode::Direct) EXPECT_GT(f.img.totalVplFlux, 0.0) << "the room outside should be lit";
+        if (modes[m] != RenderMode::Direct) {
+            EXPECT_GT(f.img.totalVplFlux, 0.0) << "the room outside should be lit";
+        }
         int outside = 0, uncovered = 0, litBeyondEdges = 0;
         for (int i = 0; i < kSize * kSize; ++i) {
             const float* p = &f.positions[std::size_t(i) * 4];

@@ -48,7 +48,9 @@ TEST_P(HardIntensity, ZeroIntensityAndBlackLightLeaveBlackAndAConsistentPool) {
             EXPECT_EQ(f.poolSize, 0) << "a pool nobody can see counted as resident";
             EXPECT_EQ(f.unpooledVpls, 0);
         }
-        if (mode != RenderMode::Direct) EXPECT_GT(frames[2].img.totalVplFlux, 0.0);
+        if (mode != RenderMode::Direct) {
+            EXPECT_GT(frames[2].img.totalVplFlux, 0.0);
+        }
         // Relit at the first pose: the RSM, and so the VPLs' total flux, are the first frame's.
         EXPECT_NEAR(frames[2].img.totalVplFlux, frames[0].img.totalVplFlux, 1e-5 * frames[0].img.totalVplFlux);
         EXPECT_NEAR(frames[5].img.totalVplFlux, frames[0].img.totalVplFlux, 1e-5 * frames[0].img.totalVplFlux);

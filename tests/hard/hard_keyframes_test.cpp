@@ -76,7 +76,9 @@ TEST_P(HardKeyframes, DuplicateTimesSingleKeysAndHeldEndsThroughThePool) {
             // A full pool stays as it is; one still refilling after the jump grows by U.
             if (prev.poolSize == rs.poolCapacity()) {
                 EXPECT_EQ(img.vplAdded, 0);
-                if (f != 9) EXPECT_TRUE(img.linearRgb == prev.linearRgb) << "a still light changed the image";
+                if (f != 9) {
+                    EXPECT_TRUE(img.linearRgb == prev.linearRgb) << "a still light changed the image";
+                }
             } else {
                 EXPECT_EQ(img.vplAdded, std::min(rs.poolMaxAdded, rs.poolCapacity() - prev.poolSize));
             }

@@ -219,7 +219,9 @@ inline void expectPoolInvariants(const std::vector<Frame>& frames, const RenderS
                 // U bounds the additions after the pre-process fill of the first frame that has VPLs.
                 bool filledBefore = false;
                 for (std::size_t j = 0; j < k; ++j) filledBefore |= frames[j].img.vplAdded > 0;
-                if (filledBefore) EXPECT_LE(f.vplAdded, rs.poolMaxAdded);
+                if (filledBefore) {
+                    EXPECT_LE(f.vplAdded, rs.poolMaxAdded);
+                }
                 break;
             }
         }

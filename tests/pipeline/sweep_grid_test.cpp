@@ -20,8 +20,12 @@ TEST(Sweep, EachModeGetsOnlyTheSettingsThatApplyToIt) {
     int rsm = 0, pooled = 0, allsm = 0;
     for (const auto& r : runs) {
         (r.settings.mode == RenderMode::Rsm ? rsm : r.settings.mode == RenderMode::Pooled ? pooled : allsm)++;
-        if (r.settings.mode != RenderMode::Pooled) EXPECT_EQ(r.settings.poolMaxAdded, base.poolMaxAdded) << r.label;
-        if (r.settings.mode == RenderMode::Rsm) EXPECT_EQ(r.settings.vplShadowMapSize, base.vplShadowMapSize) << r.label;
+        if (r.settings.mode != RenderMode::Pooled) {
+            EXPECT_EQ(r.settings.poolMaxAdded, base.poolMaxAdded) << r.label;
+        }
+        if (r.settings.mode == RenderMode::Rsm) {
+            EXPECT_EQ(r.settings.vplShadowMapSize, base.vplShadowMapSize) << r.label;
+        }
     }
     EXPECT_EQ(rsm, 2);         // vpls only
     EXPECT_EQ(allsm, 2 * 2);   // vpls x shadow-map size

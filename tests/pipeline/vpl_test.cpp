@@ -915,7 +915,9 @@ TEST(ReweightPool, PoolCarriesExactlyTheCoveredStrataAndTheMaskIsTheRest) {
         EXPECT_NEAR(totalLuminance(s.pool) + totalLuminance(fresh), total, 1e-5 * total) << cells;
         for (std::size_t i = 0; i < s.pool.size(); ++i) {
             EXPECT_EQ(s.pool[i].vpl.texel, texels[i]);
-            if (texels[i] < 0) EXPECT_EQ(s.pool[i].vpl.flux, glm::vec3(0.f));
+            if (texels[i] < 0) {
+                EXPECT_EQ(s.pool[i].vpl.flux, glm::vec3(0.f));
+            }
             else expectSameColour(s.pool[i].vpl.flux, s.b.flux[texels[i]]);
         }
     }
