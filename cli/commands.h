@@ -5,6 +5,7 @@
 #include "cli/config_overrides.h"
 #include "pipeline/config.h"
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -76,6 +77,19 @@ public:
     // Returns 128 + sig only when the process survives that.
     static int endBySignal(int sig);
 };
+
+// "SIGINT", "SIGTERM" or "a signal", for messages and run.json.
+const char* signalName(int sig);
+
+// Runs `one` for each config of a batch (an empty list: one run with the
+// default config) while a SignalStop is held: keeps going past a config that
+// fails and lists every failure at the end (a single config's error is thrown
+// instead); after SIGINT/SIGTERM starts no further config and says which were
+// not started. `one` returns false when a signal stopped it part way; `what`
+// names the runs in messages ("renders"). Returns the exit code: 0, 2 when
+// every failure was bad input, 1 otherwise; a signal ends the process by it.
+int runBatch(const std::vector<std::string>& configs, const char* what,
+             const std::function<bool(const std::string& configPath)>& one);
 
 // The default config a bare `vplpool render` uses, embedded at build time.
 Config embeddedDefaultConfig();

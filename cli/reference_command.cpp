@@ -131,7 +131,7 @@ bool referenceOne(Config cfg, const ReferenceOptions& o) {
     run["rays"] = totalRays;
     run["rays_per_second"] = renderSeconds > 0 ? double(totalRays) / renderSeconds : 0.0;
     const int sig = SignalStop::signal();
-    if (stopped) run["signal"] = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : std::to_string(sig);
+    if (stopped) run["signal"] = signalName(sig);
     writeFileAtomic(runPath, run.dump(2) + "\n");
     std::fprintf(stderr, "vplpool: %s %zu of %d reference frames to %s (%.2f s, %d spp, %d bounce%s, %.2f M rays/s)\n",
                  stopped ? "interrupted: wrote" : "wrote", stats.size(), cfg.frames.count(), folder.c_str(), seconds,
@@ -143,42 +143,14 @@ bool referenceOne(Config cfg, const ReferenceOptions& o) {
 }  // namespace
 
 int runReference(const ReferenceOptions& options) {
-    std::vector<std::string> configs = options.configs;
-    if (configs.empty()) configs.push_back("");
-    if (configs.size() > 1 && !options.overrides.out.empty())
+    if (options.configs.size() > 1 && !options.overrides.out.empty())
         throw InputError(SourceLoc{"--out"}, "--out names one folder; with several configs, each goes to its own");
-    int stopSignal = 0;
-    {
-        const SignalStop signals;
-        // A batch keeps going past a failing config, as `render` does; a signal stops it.
-        std::vector<std::string> failures;
-        bool anyRuntimeFailure = false;
-        for (const auto& path : configs) {
-            if (SignalStop::stopRequested()) break;
-            try {
-                Config cfg = configFromCommandLine(path, options.overrides);
-                // Beside the GPU render's folder, never in it: the file names are the same.
-                if (options.overrides.out.empty()) cfg.output.folder += "_reference";
-                referenceOne(cfg, options);
-            } catch (const InputError& e) {
-                if (configs.size() == 1) throw;
-                std::fprintf(stderr, "vplpool: error: %s\n", e.what());
-                failures.push_back(e.what());
-            } catch (const RuntimeFailure& e) {
-                if (configs.size() == 1) throw;
-                std::fprintf(stderr, "vplpool: failed: %s\n", e.what());
-                failures.push_back(e.what());
-                anyRuntimeFailure = true;
-            }
-        }
-        stopSignal = SignalStop::signal();
-        if (!failures.empty()) {
-            std::fprintf(stderr, "vplpool: %zu of %zu references failed:\n", failures.size(), configs.size());
-            for (const auto& f : failures) std::fprintf(stderr, "  %s\n", f.c_str());
-        }
-        if (!stopSignal && !failures.empty()) return anyRuntimeFailure ? 1 : 2;
-    }
-    return stopSignal ? SignalStop::endBySignal(stopSignal) : 0;
+    return runBatch(options.configs, "references", [&](const std::string& path) {
+        Config cfg = configFromCommandLine(path, options.overrides);
+        // Beside the GPU render's folder, never in it: the file names are the same.
+        if (options.overrides.out.empty()) cfg.output.folder += "_reference";
+        return referenceOne(cfg, options);
+    });
 }
 
 }  // namespace vpl::cli
