@@ -246,11 +246,13 @@ int run(const Options& o) {
                 maxDiff = std::max(maxDiff, double(std::abs(vs[0].last.linearRgb[i] - vs[1].last.linearRgb[i])));
                 maxValue = std::max(maxValue, double(vs[0].last.linearRgb[i]));
             }
+            // Frame times only: llvmpipe rasterises a draw when it is flushed, after
+            // the pass's closing timestamp, so per-pixel gathering's GPU timer
+            // reads near zero there while the compute pass's is right.
             std::snprintf(buf, sizeof buf,
-                          "- %s %dx%d: per-pixel / tiled = %.2fx frame, %.2fx indirect pass; "
+                          "- %s %dx%d: per-pixel / tiled = %.2fx frame time; "
                           "largest image difference %.3g (largest value %.3g)\n",
-                          name.c_str(), tw, th, median(vs[1].frameMs) / median(vs[0].frameMs),
-                          passMedian(vs[1], "indirect") / passMedian(vs[0], "indirect"), maxDiff, maxValue);
+                          name.c_str(), tw, th, median(vs[1].frameMs) / median(vs[0].frameMs), maxDiff, maxValue);
             summary += buf;
         }
     }

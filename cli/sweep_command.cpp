@@ -213,7 +213,10 @@ int runSweep(const SweepOptions& o) {
     }
 
     std::vector<SweepPoint> points;
-    for (const auto& r : results) points.push_back({r.wallMs, r.relMse});
+    // The front is on the indirect light's error: the whole image's includes the
+    // direct light and its shadow edges, the same in every mode (on a
+    // normal-mapped scan it is mostly the reference's unfiltered normal map).
+    for (const auto& r : results) points.push_back({r.wallMs, r.indirectRelMse});
     const std::vector<bool> front = paretoFront(points);
     for (std::size_t i = 0; i < results.size(); ++i) results[i].pareto = front[i];
     writeSweepReport(folder, info, results);

@@ -82,6 +82,7 @@ std::string sweepMarkdown(const SweepReportInfo& info, const std::vector<SweepRe
            "the indirect light alone; indirect energy: its sum over the reference's (luminance), the clamp's "
            "energy loss or a leak's gain\n";
     out += "- colour shift: the image's radiance over the reference's, per channel (1 = no shift)\n";
+    out += "- Pareto: on the front of wall time against indirect relative MSE (sweep.svg plots the same)\n";
     out += "- flicker: mean |change from the previous frame - the reference's change| / (reference + 0.01), "
            "over pixels whose reference changes by less than 2%\n\n";
     out += "| # | run | wall ms | GPU ms | rel. MSE | indirect rel. MSE | indirect energy | RMSE | mean ΔE00 | p95 ΔE00 | colour shift R/G/B | flicker | Pareto |\n";
@@ -104,7 +105,8 @@ std::string sweepSvg(const SweepReportInfo& info, const std::vector<SweepResult>
     double tMin = 1e300, tMax = 0, eMin = 1e300, eMax = 0;
     for (const auto& r : results) {
         if (r.wallMs > 0 && std::isfinite(r.wallMs)) tMin = std::min(tMin, r.wallMs), tMax = std::max(tMax, r.wallMs);
-        if (r.relMse > 0 && std::isfinite(r.relMse)) eMin = std::min(eMin, r.relMse), eMax = std::max(eMax, r.relMse);
+        if (r.indirectRelMse > 0 && std::isfinite(r.indirectRelMse))
+            eMin = std::min(eMin, r.indirectRelMse), eMax = std::max(eMax, r.indirectRelMse);
     }
     if (tMax <= 0) tMin = 1, tMax = 10;
     if (eMax <= 0) eMin = 1e-3, eMax = 1;
@@ -137,22 +139,23 @@ std::string sweepSvg(const SweepReportInfo& info, const std::vector<SweepResult>
     s += "<text x=\"" + fmt("%.0f", (left + W - right) / 2) + "\" y=\"" + fmt("%.0f", H - 20) +
          "\" text-anchor=\"middle\">frame time, ms (median, log scale)</text>\n";
     s += "<text transform=\"translate(22 " + fmt("%.0f", (top + H - bottom) / 2) +
-         ") rotate(-90)\" text-anchor=\"middle\">relative MSE against the reference (log scale)</text>\n";
+         ") rotate(-90)\" text-anchor=\"middle\">indirect light's relative MSE against the reference (log scale)</text>\n";
 
     // The front, in order of time.
     std::vector<std::size_t> front;
     for (std::size_t k = 0; k < results.size(); ++k)
-        if (results[k].pareto && results[k].wallMs > 0 && results[k].relMse > 0) front.push_back(k);
+        if (results[k].pareto && results[k].wallMs > 0 && results[k].indirectRelMse > 0) front.push_back(k);
     std::sort(front.begin(), front.end(),
               [&](std::size_t a, std::size_t b) { return results[a].wallMs < results[b].wallMs; });
     if (front.size() > 1) {
         std::string pts;
-        for (std::size_t k : front) pts += fmt("%.1f", x(results[k].wallMs)) + "," + fmt("%.1f", y(results[k].relMse)) + " ";
+        for (std::size_t k : front)
+            pts += fmt("%.1f", x(results[k].wallMs)) + "," + fmt("%.1f", y(results[k].indirectRelMse)) + " ";
         s += "<polyline points=\"" + pts + "\" fill=\"none\" stroke=\"#333\" stroke-dasharray=\"5 3\"/>\n";
     }
     for (const auto& r : results) {
-        if (!(r.wallMs > 0) || !(r.relMse > 0)) continue;
-        s += "<circle cx=\"" + fmt("%.1f", x(r.wallMs)) + "\" cy=\"" + fmt("%.1f", y(r.relMse)) + "\" r=\"" +
+        if (!(r.wallMs > 0) || !(r.indirectRelMse > 0)) continue;
+        s += "<circle cx=\"" + fmt("%.1f", x(r.wallMs)) + "\" cy=\"" + fmt("%.1f", y(r.indirectRelMse)) + "\" r=\"" +
              (r.pareto ? "6" : "4") + "\" fill=\"" + modeColour(r.settings.mode) + "\"" +
              (r.pareto ? " stroke=\"black\" stroke-width=\"1.5\"" : " fill-opacity=\"0.7\"") + "><title>" +
              xmlEscape(r.label) + "</title></circle>\n";
@@ -160,7 +163,7 @@ std::string sweepSvg(const SweepReportInfo& info, const std::vector<SweepResult>
     // Front points get "#k mode vpls"; the table (sweep.md) has the full settings of run k.
     for (std::size_t k : front) {
         const SweepResult& r = results[k];
-        s += "<text x=\"" + fmt("%.1f", x(r.wallMs) + 8) + "\" y=\"" + fmt("%.1f", y(r.relMse) - 6) +
+        s += "<text x=\"" + fmt("%.1f", x(r.wallMs) + 8) + "\" y=\"" + fmt("%.1f", y(r.indirectRelMse) - 6) +
              "\" font-size=\"11\">#" + std::to_string(k) + " " + toString(r.settings.mode) + " " +
              std::to_string(r.settings.vplCount) + "</text>\n";
     }

@@ -20,7 +20,7 @@ struct SweepReportInfo {
 
 std::string sweepCsv(const std::vector<SweepResult>& results);
 std::string sweepMarkdown(const SweepReportInfo& info, const std::vector<SweepResult>& results);
-// Log-log scatter of wall time (x) against relative MSE (y), one colour per
+// Log-log scatter of wall time (x) against the indirect light's relative MSE (y), one colour per
 // mode, the Pareto front joined by a line and its points labelled.
 std::string sweepSvg(const SweepReportInfo& info, const std::vector<SweepResult>& results);
 

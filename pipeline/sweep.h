@@ -45,7 +45,7 @@ struct SweepResult {
     double de00Mean = 0, de00P95 = 0;
     double channelRatio[3] = {1, 1, 1};  // colour shift: image / reference radiance per channel, summed
     double flicker = 0;          // frame-to-frame change the reference does not have (sweep_command.cpp)
-    bool pareto = false;         // on the front of wall time against relative MSE
+    bool pareto = false;         // on the front of wall time against indirect relative MSE
 };
 
 // out[i] = no other point is at least as good in both and better in one
