@@ -50,7 +50,7 @@ int runCompare(const CompareOptions& options);
 // section, timed and measured against the reference (docs/accuracy.md).
 struct SweepOptions {
     std::string config;
-    ConfigOverrides overrides;  // --frames --resolution --backend --out --seed
+    ConfigOverrides overrides;  // --scene --frames --resolution --backend --out --seed
     std::optional<int> spp;     // replaces sweep.reference_spp
 };
 int runSweep(const SweepOptions& options);

@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
     CLI::App* sweepCmd = app.add_subcommand(
         "sweep", "Every mode across the config's sweep grid: times, errors against the reference, Pareto plot");
     sweepCmd->add_option("config", sweep.config, "YAML config with a sweep: section")->required();
+    sweepCmd->add_option("--scene", sweep.overrides.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
     sweepCmd->add_option("--frames", sweep.overrides.frames, "N (first N frames) or A-B (frames A..B)");
     sweepCmd->add_option("--resolution", sweep.overrides.resolution, "WxH, e.g. 128x128");
     sweepCmd->add_option("--backend", sweep.overrides.backend, "auto | egl | osmesa");

@@ -71,3 +71,33 @@ TEST(Sweep, AConfigWithoutASweepSectionIsBadInput) {
     EXPECT_NE(r.output.find("no `sweep:` section"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(dir / "out" / "sweep.csv"));
 }
+
+// Every shared scene goes through the whole sweep (reference, GPU direct, one
+// pooled run, metrics, report) at 16x16 with a 1-spp reference: a scene the
+// loader refuses is refused cleanly (exit 2), never a crash.
+TEST(Sweep, RunsOnEverySharedScene) {
+    VPL_REQUIRE_SCENES(scenes);
+    const auto dir = freshTempDir("sweep");
+    writeText(dir / "tiny.yaml",
+              "scene: generated:two_rooms\nframes: {start: 0, end: 1}\nresolution: [16, 16]\n"
+              "render: {vpls: 16, unpooled_vpls: 4}\noutput: {folder: out}\n"
+              "sweep: {modes: [pooled], reference_spp: 1}\n");
+    int swept = 0, files = 0;
+    for (const auto& e : fs::recursive_directory_iterator(scenes)) {
+        const auto ext = e.path().extension();
+        if (ext != ".glb" && ext != ".gltf") continue;
+        ++files;
+        const auto out = dir / e.path().stem();
+        const Ended r = runVplpool({"sweep", (dir / "tiny.yaml").string(), "--scene", e.path().string(), "--out",
+                                    out.string()},
+                                   dir / (e.path().stem().string() + ".log"));
+        EXPECT_TRUE(r.exitCode == 0 || r.exitCode == 2) << e.path() << "\n" << r.output;
+        if (r.exitCode == 0) {
+            EXPECT_TRUE(fs::exists(out / "sweep.csv")) << e.path();
+            ++swept;
+        }
+    }
+    // lights_sphere's README entry marks it broken (wrong accessor min/max); the
+    // loader may refuse it, so one file may drop out.
+    EXPECT_GE(swept, files - 1);
+}
