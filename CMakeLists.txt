@@ -34,6 +34,7 @@ foreach(prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
 endforeach()
 
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
+include(cmake/Sanitizers.cmake)
 
 add_subdirectory(pipeline)
 add_subdirectory(io)
@@ -41,6 +42,9 @@ add_subdirectory(gpu)
 add_subdirectory(reference)
 add_subdirectory(cli)
 add_subdirectory(bench)
+if(VPLPOOL_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

@@ -49,6 +49,10 @@
 #pragma GCC diagnostic ignored "-Wtype-limits"
 #define STB_IMAGE_STATIC
 #define STB_IMAGE_IMPLEMENTATION
+// glTF images are PNG or JPEG; stb_image's other decoders (PSD, HDR, PIC, ...)
+// are left out so that bytes from a file can never reach them.
+#define STBI_ONLY_PNG
+#define STBI_ONLY_JPEG
 #include <stb/stb_image.h>
 #define TINYGLTF_IMPLEMENTATION
 #define TINYGLTF_NO_STB_IMAGE_WRITE
@@ -72,6 +76,7 @@ constexpr std::uint64_t kMaxZeroAccessorElements = 1ull << 24;
 // OpenGL's MAX_TEXTURE_SIZE on llvmpipe is 16384.
 constexpr std::uint64_t kMaxImageSide = 16384;
 constexpr double kPi = 3.14159265358979323846;
+constexpr std::size_t kMaxJsonDepth = 64;
 
 const std::vector<std::string>& supportedRequiredExtensions() {
     static const std::vector<std::string> names = {
@@ -91,6 +96,9 @@ std::string idx(const std::string& base, const char* array, std::size_t i) {
 }
 
 std::string inQuotes(const std::string& s) { return "'" + s + "'"; }
+
+// "path.key", or "key" at the root.
+std::string field(const std::string& path, const char* key) { return path.empty() ? key : path + "." + key; }
 
 std::uint32_t readU32(const std::uint8_t* p) {
     return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 | std::uint32_t(p[3]) << 24;
@@ -188,9 +196,45 @@ std::vector<std::uint8_t> buildGlb(const std::string& json, const Container& c) 
     return out;
 }
 
+// The JSON is parsed without recursion, but nlohmann's copy and dump and
+// tinygltf's conversion of extras and extensions recurse once per level: bound
+// the nesting so that no file can overflow the stack. Real files nest about 8 deep.
+void checkNesting(const Container& c, const Json& doc) {
+    struct Frame {
+        const Json* value;
+        Json::const_iterator it;
+        std::size_t index;
+        std::string label;  // this value's step in the JSON path
+    };
+    if (!doc.is_structured()) return;
+    std::vector<Frame> stack;
+    stack.push_back(Frame{&doc, doc.cbegin(), 0, ""});
+    while (!stack.empty()) {
+        Frame& f = stack.back();
+        if (f.it == f.value->cend()) {
+            stack.pop_back();
+            continue;
+        }
+        const Json& child = *f.it;
+        std::string label = f.value->is_object() ? (stack.size() > 1 ? "." : "") + f.it.key()
+                                                 : "[" + std::to_string(f.index) + "]";
+        ++f.it;
+        ++f.index;
+        if (!child.is_structured()) continue;
+        if (stack.size() >= kMaxJsonDepth) {
+            std::string path;
+            for (std::size_t i = 1; i < stack.size(); ++i) path += stack[i].label;
+            fail(c.file, path + label, "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+        }
+        stack.push_back(Frame{&child, child.cbegin(), 0, std::move(label)});
+    }
+}
+
 Json parseJson(const Container& c) {
     try {
-        return Json::parse(c.json.begin(), c.json.end());
+        Json doc = Json::parse(c.json.begin(), c.json.end());
+        checkNesting(c, doc);
+        return doc;
     } catch (const Json::parse_error& e) {
         // e.byte is the 1-based offset of the offending character.
         int line = 1, column = 1;
@@ -208,6 +252,12 @@ Json parseJson(const Container& c) {
         std::string detail = colon == std::string::npos ? what : what.substr(colon + 2);
         std::string where = c.binary ? " in the GLB JSON chunk" : "";
         throw InputError(SourceLoc{c.file, line, column, ""}, "JSON syntax error" + where + ": " + detail);
+    } catch (const Json::exception& e) {
+        // Not a syntax error but a value nlohmann cannot hold (a number overflowing a double).
+        std::string what = e.what();
+        auto bracket = what.find("] ");
+        throw InputError(SourceLoc{c.file, 0, 0, ""},
+                         "invalid JSON: " + (bracket == std::string::npos ? what : what.substr(bracket + 2)));
     }
 }
 
@@ -381,7 +431,7 @@ private:
         static const Json empty = Json::array();
         const Json* a = member(o, key);
         if (!a) return empty;
-        std::string p = path.empty() ? key : path + "." + key;
+        std::string p = field(path, key);
         if (!a->is_array()) failAt(p, "must be an array");
         for (std::size_t i = 0; i < a->size(); ++i)
             if (!(*a)[i].is_object()) failAt(p + "[" + std::to_string(i) + "]", "must be an object");
@@ -390,7 +440,7 @@ private:
 
     const Json* object(const Json& o, const char* key, const std::string& path) const {
         const Json* v = member(o, key);
-        if (v && !v->is_object()) failAt(path + "." + key, "must be an object");
+        if (v && !v->is_object()) failAt(field(path, key), "must be an object");
         return v;
     }
 
@@ -402,10 +452,10 @@ private:
                                            bool required = false) const {
         const Json* v = member(o, key);
         if (!v) {
-            if (required) failAt(path + "." + key, "is required");
+            if (required) failAt(field(path, key), "is required");
             return std::nullopt;
         }
-        if (!isUInt(*v)) failAt(path + "." + key, "must be a non-negative integer");
+        if (!isUInt(*v)) failAt(field(path, key), "must be a non-negative integer");
         return v->get<std::uint64_t>();
     }
 
@@ -415,33 +465,38 @@ private:
         auto v = uintField(o, key, path, required);
         if (!v) return -1;
         if (*v >= n)
-            failAt(path + "." + key, "index " + std::to_string(*v) + " is out of range (" + std::to_string(n) +
+            failAt(field(path, key), "index " + std::to_string(*v) + " is out of range (" + std::to_string(n) +
                                          " " + target + ")");
         return int(*v);
     }
 
+    // Numbers the scene keeps as floats: a double beyond float range would not
+    // convert (undefined behaviour), so it is refused like infinity.
+    static bool isFloat(const Json& v) {
+        return v.is_number() && std::fabs(v.get<double>()) <= double(std::numeric_limits<float>::max());
+    }
+
     void numberField(const Json& o, const char* key, const std::string& path) const {
         const Json* v = member(o, key);
-        if (v && (!v->is_number() || !std::isfinite(v->get<double>())))
-            failAt(path + "." + key, "must be a finite number");
+        if (v && !isFloat(*v)) failAt(field(path, key), "must be a finite number in float range");
     }
 
     void numberArray(const Json& o, const char* key, std::size_t len, const std::string& path) const {
         const Json* v = member(o, key);
         if (!v) return;
-        std::string p = path + "." + key;
+        std::string p = field(path, key);
         if (!v->is_array() || v->size() != len) failAt(p, "must be an array of " + std::to_string(len) + " numbers");
         for (const Json& x : *v)
-            if (!x.is_number() || !std::isfinite(x.get<double>())) failAt(p, "must hold finite numbers");
+            if (!isFloat(x)) failAt(p, "must hold finite numbers in float range");
     }
 
     std::string stringField(const Json& o, const char* key, const std::string& path, bool required = false) const {
         const Json* v = member(o, key);
         if (!v) {
-            if (required) failAt(path + "." + key, "is required");
+            if (required) failAt(field(path, key), "is required");
             return {};
         }
-        if (!v->is_string()) failAt(path + "." + key, "must be a string");
+        if (!v->is_string()) failAt(field(path, key), "must be a string");
         return v->get<std::string>();
     }
 
@@ -677,7 +732,7 @@ private:
     void checkTextureInfo(const Json& holder, const char* key, const std::string& path, bool needed) {
         const Json* t = object(holder, key, path);
         if (!t) return;
-        std::string p = path + "." + key;
+        std::string p = field(path, key);
         int tex = indexField(*t, "index", count("textures"), p, "textures", true);
         uintField(*t, "texCoord", p);
         numberField(*t, "scale", p);
@@ -965,6 +1020,15 @@ bool decodeImageRgba8(tinygltf::Image* image, const int index, std::string* err,
                       " (PNG or JPEG expected)");
     if (w <= 0 || h <= 0 || std::uint64_t(w) > kMaxImageSide || std::uint64_t(h) > kMaxImageSide)
         return reject(std::to_string(w) + "x" + std::to_string(h) + " is outside 1.." + std::to_string(kMaxImageSide));
+    // stb_image allocates for the declared size before it inflates: a PNG header
+    // claiming 16384^2 pixels over a few bytes would cost a gigabyte. Deflate
+    // shrinks at most 1032:1, and no PNG stores less than 1 bit per pixel plus a
+    // filter byte per row, so fewer bytes than that cannot be a whole image.
+    static const std::uint8_t pngMagic[4] = {0x89, 'P', 'N', 'G'};
+    const std::uint64_t minRawBytes = std::uint64_t(h) * (1 + (std::uint64_t(w) + 7) / 8);
+    if (size >= 4 && std::memcmp(bytes, pngMagic, 4) == 0 && std::uint64_t(size) * 1032 < minRawBytes)
+        return reject("the PNG declares " + std::to_string(w) + "x" + std::to_string(h) + " pixels, more than its " +
+                      std::to_string(size) + " bytes can hold (corrupt or truncated)");
     // Asking for 4 channels expands grey/grey-alpha/RGB; 16-bit data comes back as 8-bit.
     stbi_uc* px = stbi_load_from_memory(bytes, size, &w, &h, &comp, 4);
     if (!px) return reject(stbi_failure_reason() ? stbi_failure_reason() : "decode failed");
@@ -1182,7 +1246,10 @@ private:
         } else {
             // Sparse or zero-initialised index data is rare: go through floats (exact below 2^24).
             std::vector<float> f = readFloats(accessor);
-            for (std::size_t i = 0; i < out.size(); ++i) out[i] = std::uint32_t(f[i]);
+            // Saturated: float(UINT32_MAX) rounds to 2^32, which does not convert;
+            // any such index is out of range and refused by the caller.
+            for (std::size_t i = 0; i < out.size(); ++i)
+                out[i] = f[i] >= 4294967295.f ? std::numeric_limits<std::uint32_t>::max() : std::uint32_t(f[i]);
         }
         return out;
     }
@@ -1977,6 +2044,17 @@ Scene loadGlbFromMemory(const std::vector<std::uint8_t>& glb, const std::string&
     Container c = parseGlb(glb, name);
     c.baseDir = baseDirOf(name);
     return loadContainer(glb, c);
+}
+
+Scene loadGltfFromMemory(const std::vector<std::uint8_t>& bytes, const std::string& name) {
+    if (bytes.size() > std::numeric_limits<std::uint32_t>::max()) fail(name, "", "input is larger than 4 GiB");
+    if (bytes.size() >= 4 && readU32(bytes.data()) == kGlbMagic) return loadGlbFromMemory(bytes, name);
+    Container c;
+    c.file = name;
+    c.json = std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    if (c.json.empty()) fail(name, "", "the input is empty");
+    c.baseDir = baseDirOf(name);
+    return loadContainer(bytes, c);
 }
 
 // ---------------------------------------------------------------------------

@@ -17,6 +17,11 @@ Scene loadGltfFile(const std::string& path);
 // Loads GLB bytes held in memory; `name` is used in messages and as sourcePath.
 Scene loadGlbFromMemory(const std::vector<std::uint8_t>& glb, const std::string& name);
 
+// Loads .gltf JSON or GLB bytes held in memory (GLB when they start with the
+// GLB magic); `name` is used in messages and as sourcePath, and external URIs
+// resolve against its folder.
+Scene loadGltfFromMemory(const std::vector<std::uint8_t>& bytes, const std::string& name);
+
 // Human-readable summary for `vplpool inspect`: nodes, meshes, triangles,
 // materials, textures, lights, cameras, animations, extensions, bounds.
 std::string describeScene(const Scene& scene);

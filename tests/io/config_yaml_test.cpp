@@ -3,6 +3,7 @@
 // relative paths resolve against the config's folder.
 #include "io/config_yaml.h"
 
+#include "io/scene_source.h"
 #include "pipeline/frame.h"
 
 #include "test_util.h"
@@ -343,6 +344,49 @@ const BadCase kBadCases[] = {
     // follow inside the unclosed flow map / after the tab.
     {"syntax error", "scene: a.glb\nrender: {mode: direct\nseed: 1\n", ": 1", "YAML syntax error"},
     {"tab indentation", "scene: a.glb\nrender:\n\tmode: direct\n", ": direct", "YAML syntax error"},
+    // Every render setting out of its range, and values of the wrong kind.
+    {"vpls zero", "scene: a.glb\nrender: {vpls: 0}\n", "0}", "render.vpls: must be in 1..4096, got 0"},
+    {"vpls too many", "scene: a.glb\nrender: {vpls: 5000}\n", "5000", "render.vpls: must be in 1..4096"},
+    {"unpooled not below vpls", "scene: a.glb\nrender: {vpls: 8, unpooled_vpls: 8}\n", "8}", "must be below vpls (8)"},
+    {"unpooled negative", "scene: a.glb\nrender: {unpooled_vpls: -1}\n", "-1", "render.unpooled_vpls: must be in 0..4096"},
+    {"pool_min_removed negative", "scene: a.glb\nrender: {pool_min_removed: -2}\n", "-2", "render.pool_min_removed"},
+    {"pool_max_added zero", "scene: a.glb\nrender: {pool_max_added: 0}\n", "0}", "render.pool_max_added: must be in 1..4096"},
+    {"rsm_size too small", "scene: a.glb\nrender: {rsm_size: 4}\n", "4}", "render.rsm_size: must be in 8..2048"},
+    {"vpl shadow map too big", "scene: a.glb\nrender: {vpl_shadow_map_size: 2048}\n", "2048", "must be in 4..1024"},
+    {"indirect_clamp above 1", "scene: a.glb\nrender: {indirect_clamp: 1.5}\n", "1.5", "render.indirect_clamp: must be in [0, 1]"},
+    {"reweight_cells zero", "scene: a.glb\nrender: {reweight_cells: 0}\n", "0}", "render.reweight_cells: must be in 1..256"},
+    {"tiled not a bool", "scene: a.glb\nrender: {tiled: 2}\n", "2}", "render.tiled: expected true or false, got '2'"},
+    {"quoted bool", "scene: a.glb\ngltf_lights: \"false\"\n", "\"false\"", "expected true or false, got the string"},
+    {"exposure out of range", "scene: a.glb\nrender: {exposure_ev: 65}\n", "65", "render.exposure_ev: must be in [-64, 64]"},
+    {"filter radius negative", "scene: a.glb\nrender: {shadow_filter_radius: -1}\n", "-1", "render.shadow_filter_radius"},
+    {"integer overflow", "scene: a.glb\nrender: {shadow_map_size: 99999999999999999999}\n", "9999", "is out of range"},
+    {"seed fraction", "scene: a.glb\nrender: {seed: 1.5}\n", "1.5", "render.seed: expected a non-negative integer"},
+    {"seed above 2^64", "scene: a.glb\nrender: {seed: 18446744073709551616}\n", "1844", "render.seed: is out of range"},
+    {"float too big for float", "scene: a.glb\nlights:\n  - {name: a, type: point, position: [1e39, 0, 0]}\n", "1e39",
+     "lights[0].position[0]: is too large"},
+    {"section not a map", "scene: a.glb\nrender: 5\n", "5", "render: expected a map with keys mode, backend"},
+    {"output not a map", "scene: a.glb\noutput: [a, b]\n", "[a", "output: expected a map with keys folder"},
+    {"camera not a map", "scene: a.glb\ncamera: [0, 0, 1]\n", "[0", "camera: expected a map"},
+    {"light not a map", "scene: a.glb\nlights: [5]\n", "5]", "lights[0]: expected a map"},
+    {"path not a map", "scene: a.glb\nlights:\n  - {name: a, type: point, path: [1]}\n", "[1]}", "lights[0].path: expected a map"},
+    {"key not a map", "scene: a.glb\nlights:\n  - {name: a, type: point, path: {keys: [3]}}\n", "3]", "lights[0].path.keys[0]: expected a map"},
+    {"keys not a list", "scene: a.glb\nlights:\n  - {name: a, type: point, path: {keys: {time: 0}}}\n", "{time",
+     "expected a non-empty list of keys"},
+    {"key time not a number", "scene: a.glb\nlights:\n  - {name: a, type: point, path: {keys: [{time: soon, intensity: 1}]}}\n",
+     "soon", "keys[0].time: expected a number"},
+    {"frames as a list", "scene: a.glb\nframes: [0, 10]\n", "[0", "frames: expected a frame count or {start, end, fps}"},
+    {"frames negative start", "scene: a.glb\nframes: {start: -1}\n", "-1", "frames.start: must be in 0.."},
+    {"resolution as a map", "scene: a.glb\nresolution: {w: 64}\n", "{w", "expected [width, height]"},
+    {"scene as a list", "scene: [a.glb]\n", "[a", "scene: expected a string, got a list of 1"},
+    {"empty scene", "scene: \"\"\n", "\"\"", "scene: must not be empty"},
+    {"empty folder", "scene: a.glb\noutput: {folder: \"\"}\n", "\"\"", "output.folder: must not be empty"},
+    {"map key not a name", "scene: a.glb\n[1, 2]: x\n", "[1", "map keys must be plain names"},
+    {"merge key", "scene: a.glb\nrender:\n  <<: {mode: direct}\n", "<<", "YAML merge keys are not supported"},
+    {"fov negative", "scene: a.glb\ncamera: {position: [0, 0, 1], target: [0, 0, 0], fov_deg: -10}\n", "-10", "(0, 179]"},
+    {"near zero", "scene: a.glb\ncamera: {near: 0}\n", "0}", "camera.near: must be in (0"},
+    // A name that refers to something the program knows at parse time.
+    {"unknown generated scene", "scene: generated:cathedral\n", "generated:cathedral",
+     "unknown generated scene 'cathedral'; known: relic_room"},
 };
 
 TEST(Config, EveryErrorKindHasItsLineAndColumn) {
@@ -360,6 +404,39 @@ TEST(Config, EveryErrorKindHasItsLineAndColumn) {
                 << c.what << ": message \"" << e.message() << "\" lacks \"" << c.message << "\"";
         }
     }
+}
+
+// Names the config gives to things in the scene (a glTF camera, a glTF light)
+// are checked against the loaded scene before anything renders, and the error
+// points at the name in the config.
+TEST(Config, ReferenceErrorsPointAtTheName) {
+    const Scene room = loadScene("generated:relic_room");  // one camera, "Camera"; no lights
+    struct RefCase {
+        const char* what;
+        std::string yaml, at, message;
+    };
+    const RefCase cases[] = {
+        {"no such camera", "scene: generated:relic_room\ncamera:\n  gltf: Showcase\n", "Showcase",
+         "the scene has no camera named 'Showcase'; its cameras: 'Camera'"},
+        {"no such light", "scene: generated:relic_room\nlights:\n  - {name: key, type: point, position: [0, 2, 0]}\n"
+                          "  - gltf: Sun\n    intensity: 3\n",
+         "Sun", "the scene has no light named 'Sun'"},
+    };
+    for (const RefCase& c : cases) {
+        const Config config = parse(c.yaml);  // valid on its own
+        auto [line, column] = posOf(c.yaml, c.at);
+        try {
+            validateConfigAgainstScene(room, config);
+            ADD_FAILURE() << c.what << ": validated without error";
+        } catch (const InputError& e) {
+            EXPECT_EQ(e.where().file, "test.yaml") << c.what;
+            EXPECT_EQ(e.where().line, line) << c.what << ": " << e.what();
+            EXPECT_EQ(e.where().column, column) << c.what << ": " << e.what();
+            EXPECT_NE(e.message().find(c.message), std::string::npos) << c.what << ": " << e.message();
+        }
+    }
+    // The camera that exists resolves.
+    EXPECT_NO_THROW(validateConfigAgainstScene(room, parse("scene: generated:relic_room\ncamera: {gltf: Camera}\n")));
 }
 
 // The position convention spelled out once without the helper: 1-based line and column.

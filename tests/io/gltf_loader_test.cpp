@@ -1,9 +1,14 @@
 // The glTF loader against (a) every shared third-party scene, whose counts the
 // scenes README documents, and (b) broken files built in a temp dir, one defect
 // each, checking that the InputError names the file and the JSON path.
+#include "io/glb_writer.h"
 #include "io/gltf_loader.h"
+#include "io/scene_gen.h"
 #include "pipeline/error.h"
+#include "pipeline/procedural.h"
 #include "test_util.h"
+
+#include <sys/resource.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -15,6 +20,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <tuple>
 
 namespace {
 
@@ -517,9 +523,16 @@ TEST(GltfLoaderErrors, AccessorBeyondItsBufferView) {
     EXPECT_INPUT_ERROR(vpl::loadGltfFile(v.writeGltf(tmp).string()), "bufferViews[0]", "exceeds");
 }
 
+// The process's peak resident memory so far.
+std::size_t peakRssBytes() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return std::size_t(u.ru_maxrss) * 1024;  // KiB on Linux
+}
+
 TEST(GltfLoaderErrors, HugeDeclaredCountsFailBeforeAllocating) {
     auto tmp = vpltest::freshTempDir("gltf");
-    auto t0 = std::chrono::steady_clock::now();
+    const std::size_t rssBefore = peakRssBytes();
     Mini m = Mini::triangle();
     m.doc["accessors"][0]["count"] = 1ull << 31;
     EXPECT_INPUT_ERROR(vpl::loadGltfFile(m.writeGltf(tmp).string()), "accessors[0]", "exceed");
@@ -541,8 +554,8 @@ TEST(GltfLoaderErrors, HugeDeclaredCountsFailBeforeAllocating) {
     doc["buffers"][0]["byteLength"] = 1ull << 40;
     writeText(path, doc.dump());
     EXPECT_INPUT_ERROR(vpl::loadGltfFile(path.string()), "buffers[0].byteLength", "has");
-    double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_LT(sec, 1.0);  // nothing was allocated or touched at the declared sizes
+    // Nothing was allocated or touched at the declared sizes (each would be gigabytes).
+    EXPECT_LT(peakRssBytes() - rssBefore, std::size_t(64) << 20);
 }
 
 TEST(GltfLoaderErrors, IndexOutOfRange) {
@@ -970,6 +983,483 @@ TEST(GltfLoader, GlbJsonChunkPaddedWithNuls) {
     out.insert(out.end(), m.bin.begin(), m.bin.end());
     vpl::Scene s = vpl::loadGlbFromMemory(out, "nul-padded.glb");
     EXPECT_EQ(s.triangleCount(), 1u);
+}
+
+
+// ---------------------------------------------------------------------------
+// Broken files derived from the project's own scenes, so that every kind of
+// defect is covered without the shared scenes: relic_room (a Draco GLB with
+// eight meshes and a camera) and a plain GLB of a box (float accessors, uint32
+// indices) with a light.
+
+const std::vector<std::uint8_t>& relicRoom() {
+    static const std::vector<std::uint8_t> bytes = vpl::generateSceneGlb("relic_room");
+    return bytes;
+}
+
+const std::vector<std::uint8_t>& plainBox() {
+    static const std::vector<std::uint8_t> bytes = [] {
+        vpl::GlbScene s;
+        s.meshes.push_back(vpl::GlbMesh{"box", vpl::makeBox(glm::vec3(-1.f), glm::vec3(1.f)), -1});
+        vpl::GlbLight light;
+        light.name = "Lamp";
+        s.lights.push_back(light);
+        vpl::GlbNode box, lamp;
+        box.mesh = 0;
+        lamp.light = 0;
+        lamp.translation = glm::vec3(0.f, 3.f, 0.f);
+        s.nodes = {box, lamp};
+        vpl::GlbWriteOptions options;
+        options.draco = false;
+        return vpl::writeGlb(s, options);
+    }();
+    return bytes;
+}
+
+// A GLB whose JSON chunk is `text` verbatim, with the given BIN payload.
+std::vector<std::uint8_t> glbWithJsonText(std::string text, const std::vector<std::uint8_t>& bin) {
+    while (text.size() % 4) text += ' ';
+    std::vector<std::uint8_t> out;
+    putU32(out, 0x46546C67);
+    putU32(out, 2);
+    putU32(out, std::uint32_t(12 + 8 + text.size() + (bin.empty() ? 0 : 8 + bin.size())));
+    putU32(out, std::uint32_t(text.size()));
+    putU32(out, 0x4E4F534A);
+    out.insert(out.end(), text.begin(), text.end());
+    if (!bin.empty()) {
+        putU32(out, std::uint32_t(bin.size()));
+        putU32(out, 0x004E4942);
+        out.insert(out.end(), bin.begin(), bin.end());
+    }
+    return out;
+}
+
+TEST(GltfLoaderErrors, GeneratedScenesLoad) {
+    // The baseline every derived defect starts from.
+    EXPECT_GT(vpl::loadGlbFromMemory(relicRoom(), "relic_room.glb").triangleCount(), 100u);
+    EXPECT_EQ(vpl::loadGlbFromMemory(plainBox(), "box.glb").triangleCount(), 12u);
+}
+
+// Cut anywhere: the header's length no longer matches, and with the length
+// patched to the cut the chunk that runs past the end is named instead.
+TEST(GltfLoaderErrors, GeneratedGlbTruncatedAnywhere) {
+    const auto& whole = relicRoom();
+    const std::size_t jsonEnd = 20 + u32(&whole[12]);
+    const std::vector<std::size_t> cuts = {0, 3, 4, 11, 12, 16, 19, 20, 21, 100, jsonEnd - 1, jsonEnd, jsonEnd + 4,
+                                           jsonEnd + 8, jsonEnd + 9, whole.size() / 2, whole.size() - 4,
+                                           whole.size() - 1};
+    for (std::size_t keep : cuts) {
+        SCOPED_TRACE("cut at " + std::to_string(keep) + " of " + std::to_string(whole.size()));
+        std::vector<std::uint8_t> cut(whole.begin(), whole.begin() + std::ptrdiff_t(keep));
+        EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(cut, "cut.glb"), "", "truncated");
+        if (keep < 12) continue;
+        std::uint32_t length = std::uint32_t(keep);
+        std::memcpy(&cut[8], &length, 4);
+        auto err = errorOf([&] { vpl::loadGlbFromMemory(cut, "cut.glb"); });
+        ASSERT_TRUE(err);
+        EXPECT_EQ(err->where().file, "cut.glb");
+        const std::string what = err->what();
+        // A cut exactly after the JSON chunk leaves a valid GLB without BIN chunk.
+        if (keep == jsonEnd) {
+            EXPECT_EQ(err->where().jsonPath, "buffers[0]") << what;
+        }
+        else EXPECT_NE(what.find("GLB"), std::string::npos) << what;
+    }
+    // The file form names the file.
+    auto tmp = vpltest::freshTempDir("gltf");
+    writeBytes(tmp / "cut.glb", std::vector<std::uint8_t>(whole.begin(), whole.begin() + 100));
+    auto err = errorOf([&] { vpl::loadGltfFile((tmp / "cut.glb").string()); });
+    ASSERT_TRUE(err);
+    EXPECT_EQ(err->where().file, (tmp / "cut.glb").string());
+}
+
+TEST(GltfLoaderErrors, GeneratedGlbBadHeaderAndChunks) {
+    const auto& whole = relicRoom();
+    const std::size_t jsonEnd = 20 + u32(&whole[12]);
+    auto patched = [&](std::size_t at, std::uint32_t v) {
+        auto b = whole;
+        std::memcpy(&b[at], &v, 4);
+        return b;
+    };
+    EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(patched(0, 0x46546C68), "m.glb"), "", "bad magic");
+    EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(patched(4, 3), "m.glb"), "", "version 3");
+    EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(patched(8, std::uint32_t(whole.size() + 4)), "m.glb"), "", "truncated");
+    EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(patched(8, std::uint32_t(whole.size() - 4)), "m.glb"), "",
+                       "length mismatch");
+    EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(patched(12, 0), "m.glb"), "", "empty");
+    EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(patched(16, 0x004E4942), "m.glb"), "", "first GLB chunk is not JSON");
+    EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(patched(jsonEnd + 4, 0x4E4F534A), "m.glb"), "", "not BIN");
+    EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(patched(jsonEnd, 0xFFFFFFF0u), "m.glb"), "", "BIN chunk declares");
+    // A .glb file that is not a GLB at all, and GLB bytes read as a .gltf.
+    auto tmp = vpltest::freshTempDir("gltf");
+    writeText(tmp / "text.glb", "{\"asset\": {\"version\": \"2.0\"}}");
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile((tmp / "text.glb").string()), "", "bad magic");
+    EXPECT_INPUT_ERROR(vpl::loadGltfFromMemory({}, "empty.gltf"), "", "empty");
+    std::vector<std::uint8_t> binary = {0x00, 0xFF, 0x10, 0x80, 0x7F};
+    auto err = errorOf([&] { vpl::loadGltfFromMemory(binary, "binary.gltf"); });
+    ASSERT_TRUE(err);
+    EXPECT_EQ(err->where().line, 1);
+    EXPECT_EQ(err->where().column, 1);
+    EXPECT_NE(std::string(err->what()).find("JSON syntax error"), std::string::npos) << err->what();
+}
+
+// The GLB JSON chunk is reported with the line and column inside the chunk.
+TEST(GltfLoaderErrors, GeneratedGlbJsonSyntaxErrorHasLineAndColumn) {
+    Glb g = Glb::parse(relicRoom());
+    std::string text = g.json.dump(1);
+    // Break line 3: an unquoted word where a key belongs.
+    std::size_t line3 = text.find('\n', text.find('\n') + 1) + 1;
+    text.insert(line3 + 1, "oops ");
+    auto err = errorOf([&] { vpl::loadGlbFromMemory(glbWithJsonText(text, g.bin), "syntax.glb"); });
+    ASSERT_TRUE(err);
+    EXPECT_EQ(err->where().file, "syntax.glb");
+    EXPECT_EQ(err->where().line, 3) << err->what();
+    EXPECT_EQ(err->where().column, 2) << err->what();
+    EXPECT_NE(std::string(err->what()).find("JSON syntax error in the GLB JSON chunk"), std::string::npos) << err->what();
+    // Unterminated: the error sits at the end of the text.
+    std::string open = g.json.dump();
+    open.pop_back();
+    err = errorOf([&] { vpl::loadGlbFromMemory(glbWithJsonText(open, g.bin), "open.glb"); });
+    ASSERT_TRUE(err);
+    EXPECT_EQ(err->where().line, 1);
+    EXPECT_GT(err->where().column, int(open.size()) - 4) << err->what();
+    // A number no double can hold is not a syntax error, but still bad input.
+    std::string huge = g.json.dump();
+    huge.insert(huge.size() - 1, ",\"extras\":1e400");
+    EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(glbWithJsonText(huge, g.bin), "huge.glb"), "", "1e400");
+}
+
+// Every index into another array, out of range in a scene that is otherwise whole.
+TEST(GltfLoaderErrors, GeneratedGlbIndicesOutOfRange) {
+    const std::string draco = "meshes[0].primitives[0].extensions.KHR_draco_mesh_compression";
+    const std::vector<std::tuple<std::function<void(Json&)>, std::string, std::string>> cases = {
+        {[](Json& j) { j["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 999; },
+         "meshes[0].primitives[0].attributes.POSITION", "accessor index below"},
+        {[](Json& j) { j["meshes"][0]["primitives"][0]["indices"] = 999; }, "meshes[0].primitives[0].indices",
+         "out of range"},
+        {[](Json& j) { j["meshes"][0]["primitives"][0]["material"] = 999; }, "meshes[0].primitives[0].material",
+         "out of range"},
+        {[](Json& j) { j["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["bufferView"] = 999; },
+         draco + ".bufferView", "out of range"},
+        {[](Json& j) { j["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"]["POSITION"] = -1; },
+         draco + ".attributes.POSITION", "Draco attribute id"},
+        {[](Json& j) { j["bufferViews"][0]["buffer"] = 1; }, "bufferViews[0].buffer", "out of range"},
+        {[](Json& j) { j["bufferViews"][0]["byteLength"] = 1u << 30; }, "bufferViews[0]", "exceeds"},
+        {[](Json& j) { j["bufferViews"][0]["byteOffset"] = 4294967295u; }, "bufferViews[0]", "exceeds"},
+        {[](Json& j) { j["accessors"][0]["bufferView"] = 999; }, "accessors[0].bufferView", "out of range"},
+        {[](Json& j) { j["accessors"][0]["componentType"] = 5124; }, "accessors[0].componentType", "unknown"},
+        {[](Json& j) { j["accessors"][0]["type"] = "VEC5"; }, "accessors[0].type", "VEC5"},
+        {[](Json& j) { j["accessors"][0]["count"] = -3; }, "accessors[0].count", "non-negative integer"},
+        {[](Json& j) { j["nodes"][0]["mesh"] = 999; }, "nodes[0].mesh", "out of range"},
+        {[](Json& j) { j["nodes"][0]["children"] = {999}; }, "nodes[0].children[0]", "below"},
+        {[](Json& j) { j["scenes"][0]["nodes"] = {999}; }, "scenes[0].nodes[0]", "below"},
+        {[](Json& j) { j["scene"] = 3; }, "scene", "out of range"},
+        {[](Json& j) { j["meshes"][0]["primitives"] = Json::array(); }, "meshes[0].primitives", "non-empty"},
+        {[](Json& j) { j["asset"]["version"] = "1.0"; }, "asset.version", "not supported"},
+        {[](Json& j) { j.erase("asset"); }, "asset", "required"},
+    };
+    const Glb base = Glb::parse(relicRoom());
+    for (const auto& [edit, path, message] : cases) {
+        SCOPED_TRACE(path);
+        Glb g = base;
+        edit(g.json);
+        auto err = errorOf([&] { vpl::loadGlbFromMemory(g.bytes(), "range.glb"); });
+        ASSERT_TRUE(err);
+        EXPECT_EQ(err->where().jsonPath, path) << err->what();
+        EXPECT_NE(std::string(err->what()).find(message), std::string::npos) << err->what();
+        EXPECT_EQ(err->where().file, "range.glb");
+    }
+}
+
+// Plain accessors: an index past the vertex count, an accessor past its view,
+// an index accessor of floats.
+TEST(GltfLoaderErrors, PlainGlbAccessorsAndIndicesOutOfRange) {
+    const Glb base = Glb::parse(plainBox());
+    const int indices = base.json["meshes"][0]["primitives"][0]["indices"];
+    const int position = base.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
+    {
+        Glb g = base;
+        const std::size_t view = g.json["accessors"][std::size_t(indices)]["bufferView"];
+        const std::size_t off = g.json["bufferViews"][view].value("byteOffset", 0);
+        std::uint32_t big = 24;  // the box has 24 vertices: one past the end
+        std::memcpy(&g.bin[off + 4 * 5], &big, 4);
+        EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(g.bytes(), "idx.glb"), "meshes[0].primitives[0].indices",
+                           "index 24 at position 5");
+    }
+    {
+        Glb g = base;
+        g.json["accessors"][std::size_t(position)]["byteOffset"] = 12;
+        EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(g.bytes(), "acc.glb"), "accessors[" + std::to_string(position) + "]",
+                           "exceed");
+    }
+    {
+        Glb g = base;
+        g.json["accessors"][std::size_t(indices)]["componentType"] = 5126;
+        EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(g.bytes(), "float.glb"), "meshes[0].primitives[0].indices",
+                           "expected SCALAR of UNSIGNED_BYTE");
+    }
+    {
+        Glb g = base;
+        g.json["accessors"][std::size_t(position)]["count"] = 23;
+        EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(g.bytes(), "count.glb"), "meshes[0].primitives[0].attributes.NORMAL",
+                           "24 elements but POSITION has 23");
+    }
+    {
+        Glb g = base;
+        g.json["nodes"][1]["extensions"]["KHR_lights_punctual"]["light"] = 4;
+        EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(g.bytes(), "light.glb"), "nodes[1].extensions.KHR_lights_punctual.light",
+                           "out of range");
+    }
+}
+
+// Draco payloads overwritten, garbled after their header, or cut short: each
+// is refused at its primitive's Draco path or loads whole; never a crash.
+TEST(GltfLoaderErrors, GeneratedGlbCorruptDraco) {
+    const Glb base = Glb::parse(relicRoom());
+    const Json& meshes = base.json["meshes"];
+    for (std::size_t m = 0; m < meshes.size(); ++m) {
+        const std::string path = "meshes[" + std::to_string(m) + "].primitives[0].extensions.KHR_draco_mesh_compression";
+        SCOPED_TRACE(path);
+        const std::size_t view = meshes[m]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["bufferView"];
+        const std::size_t off = base.json["bufferViews"][view].value("byteOffset", 0);
+        const std::size_t len = base.json["bufferViews"][view]["byteLength"];
+        Glb wiped = base;
+        for (std::size_t i = 0; i < len; ++i) wiped.bin[off + i] = std::uint8_t(0xA5 ^ i);
+        EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(wiped.bytes(), "wiped.glb"), path, "Draco");
+        Glb cut = base;
+        cut.json["bufferViews"][view]["byteLength"] = len / 2;
+        EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(cut.bytes(), "cut.glb"), path, "Draco");
+        for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+            Glb g = base;
+            std::uint32_t x = seed * 2654435761u + std::uint32_t(m);
+            for (std::size_t i = 12 + seed; i < len; i += 1 + (x >> 28)) {
+                x = x * 1664525u + 1013904223u;
+                g.bin[off + i] = std::uint8_t(x >> 24);
+            }
+            try {
+                expectSaneScene(vpl::loadGlbFromMemory(g.bytes(), "garbled.glb"), "garbled");
+            } catch (const vpl::InputError& e) {
+                EXPECT_EQ(e.where().jsonPath.rfind(path, 0), 0u) << e.what();
+            }
+        }
+    }
+}
+
+// Counts claiming billions: refused from the JSON alone, without allocating.
+TEST(GltfLoaderErrors, GeneratedGlbAbsurdCountsAllocateNothing) {
+    const std::size_t rssBefore = peakRssBytes();
+    const Glb draco = Glb::parse(relicRoom());
+    const int position = draco.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
+    const int indices = draco.json["meshes"][0]["primitives"][0]["indices"];
+    const std::string dracoPath = "meshes[0].primitives[0].extensions.KHR_draco_mesh_compression";
+    {
+        Glb g = draco;
+        g.json["accessors"][std::size_t(position)]["count"] = 4000000000ull;
+        EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(g.bytes(), "verts.glb"), dracoPath + ".attributes.POSITION",
+                           "4000000000");
+    }
+    {
+        Glb g = draco;
+        g.json["accessors"][std::size_t(indices)]["count"] = 3000000000ull;
+        EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(g.bytes(), "faces.glb"), dracoPath, "3000000000");
+    }
+    {
+        Glb g = draco;
+        g.json["accessors"][std::size_t(position)]["count"] = 1ull << 62;
+        EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(g.bytes(), "huge.glb"), dracoPath + ".attributes.POSITION", "Draco");
+    }
+    {
+        Glb g = draco;
+        g.json["buffers"][0]["byteLength"] = 4000000000ull;
+        EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(g.bytes(), "buffer.glb"), "buffers[0].byteLength", "BIN chunk");
+    }
+    const Glb plain = Glb::parse(plainBox());
+    const int plainPosition = plain.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
+    {
+        Glb g = plain;
+        g.json["accessors"][std::size_t(plainPosition)]["count"] = 3000000000ull;
+        EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(g.bytes(), "plain.glb"), "accessors[", "exceed");
+    }
+    {
+        // Without a bufferView an accessor is zeros: a huge count is refused outright.
+        Glb g = plain;
+        g.json["accessors"][std::size_t(plainPosition)].erase("bufferView");
+        g.json["accessors"][std::size_t(plainPosition)]["count"] = 3000000000ull;
+        EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(g.bytes(), "zeros.glb"), "accessors[", "no bufferView");
+    }
+    {
+        Glb g = plain;
+        g.json["accessors"][std::size_t(plainPosition)]["sparse"] = {
+            {"count", 3000000000ull}, {"indices", {{"bufferView", 0}, {"componentType", 5125}}},
+            {"values", {{"bufferView", 0}}}};
+        EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(g.bytes(), "sparse.glb"), "accessors[", "too large");
+    }
+    EXPECT_LT(peakRssBytes() - rssBefore, std::size_t(64) << 20);
+}
+
+TEST(GltfLoaderErrors, GeneratedGlbUnsupportedRequiredExtension) {
+    Glb g = Glb::parse(relicRoom());
+    g.json["extensionsUsed"].push_back("EXT_meshopt_compression");
+    g.json["extensionsRequired"].push_back("EXT_meshopt_compression");
+    const std::string at = "extensionsRequired[" + std::to_string(g.json["extensionsRequired"].size() - 1) + "]";
+    EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(g.bytes(), "ext.glb"), at, "'EXT_meshopt_compression' is not supported");
+    // Draco itself is required by the generated scenes and supported.
+    EXPECT_EQ(Glb::parse(relicRoom()).json["extensionsRequired"], Json::array({"KHR_draco_mesh_compression"}));
+}
+
+// Numbers the scene stores as 32-bit floats must fit one: a double such as
+// 1e39 has no float value (converting it is undefined behaviour).
+TEST(GltfLoaderErrors, NumbersBeyondFloatRange) {
+    {
+        Glb g = Glb::parse(plainBox());
+        g.json["nodes"][0]["translation"] = {1e39, 0, 0};
+        EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(g.bytes(), "far.glb"), "nodes[0].translation", "float range");
+    }
+    {
+        Glb g = Glb::parse(plainBox());
+        g.json["extensions"]["KHR_lights_punctual"]["lights"][0]["intensity"] = -1e300;
+        EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(g.bytes(), "bright.glb"),
+                           "extensions.KHR_lights_punctual.lights[0].intensity", "float range");
+    }
+    {
+        Glb g = Glb::parse(relicRoom());
+        g.json["cameras"][0]["perspective"]["aspectRatio"] = 3.5e38;
+        EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(g.bytes(), "aspect.glb"), "cameras[0].perspective.aspectRatio",
+                           "float range");
+    }
+    // The largest float itself is fine where the loader accepts any value.
+    Glb ok = Glb::parse(plainBox());
+    ok.json["extensions"]["KHR_lights_punctual"]["lights"][0]["range"] = 3.4028234e38;
+    EXPECT_EQ(vpl::loadGlbFromMemory(ok.bytes(), "max.glb").lights.size(), 1u);
+}
+
+// A sparse index of UINT32_MAX: read through floats it rounds to 2^32, which
+// must come back as an out-of-range index, not as whatever the cast gives.
+TEST(GltfLoaderErrors, SparseIndexAtUint32Max) {
+    Mini m;
+    int pos = m.addPositions({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
+    std::vector<std::uint32_t> idx = {0, 1, 2};
+    int ia = m.addAccessor(idx.data(), 12, 5125, 3, "SCALAR");
+    std::vector<std::uint8_t> where = {2};
+    std::uint32_t value = 0xFFFFFFFFu;
+    int wv = m.addView(where.data(), 1);
+    int vv = m.addView(&value, 4);
+    m.doc["accessors"][std::size_t(ia)]["sparse"] = {{"count", 1},
+                                                     {"indices", {{"bufferView", wv}, {"componentType", 5121}}},
+                                                     {"values", {{"bufferView", vv}}}};
+    m.addPrimitive({{"POSITION", pos}}, ia);
+    EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(m.glb(), "sparse.glb"), "meshes[0].primitives[0].indices",
+                       "index 4294967295 at position 2");
+}
+
+// Nesting deep enough to overflow a recursive walker is refused with the path to it.
+TEST(GltfLoaderErrors, DeeplyNestedJsonIsRefused) {
+    Glb g = Glb::parse(plainBox());
+    std::string text = g.json.dump();
+    text.pop_back();
+    const int depth = 100000;
+    text += ",\"extras\":" + std::string(depth, '[') + std::string(depth, ']') + "}";
+    auto err = errorOf([&] { vpl::loadGlbFromMemory(glbWithJsonText(text, g.bin), "deep.glb"); });
+    ASSERT_TRUE(err);
+    EXPECT_EQ(err->where().jsonPath.rfind("extras[0][0][0]", 0), 0u) << err->where().jsonPath;
+    EXPECT_NE(std::string(err->what()).find("nested deeper than"), std::string::npos) << err->what();
+    // Modest nesting in extras is fine.
+    Glb ok = Glb::parse(plainBox());
+    Json nested = 1;
+    for (int i = 0; i < 20; ++i) nested = Json::array({nested});
+    ok.json["extras"] = {{"deep", nested}};
+    EXPECT_EQ(vpl::loadGlbFromMemory(ok.bytes(), "nested.glb").triangleCount(), 12u);
+}
+
+// Missing and broken external files, named by the URI and the JSON path.
+TEST(GltfLoaderErrors, MissingOrBrokenExternalFiles) {
+    auto tmp = vpltest::freshTempDir("gltf");
+    {
+        Mini m = Mini::triangle();
+        auto path = m.writeGltf(tmp, "nobin");
+        fs::remove(tmp / "nobin.bin");
+        auto err = errorOf([&] { vpl::loadGltfFile(path.string()); });
+        ASSERT_TRUE(err);
+        EXPECT_EQ(err->where().jsonPath, "buffers[0].uri");
+        EXPECT_EQ(err->where().file, path.string());
+        EXPECT_NE(std::string(err->what()).find("'nobin.bin' not found"), std::string::npos) << err->what();
+    }
+    {
+        // A buffer file shorter than its byteLength.
+        Mini m = Mini::triangle();
+        auto path = m.writeGltf(tmp, "short");
+        std::vector<std::uint8_t> bin = readBytes(tmp / "short.bin");
+        bin.resize(bin.size() - 4);
+        writeBytes(tmp / "short.bin", bin);
+        EXPECT_INPUT_ERROR(vpl::loadGltfFile(path.string()), "buffers[0].byteLength", "short.bin");
+    }
+    auto textured = [&](const std::string& image) {
+        Mini m = Mini::triangle();
+        m.doc["meshes"][0]["primitives"][0]["material"] = 0;
+        m.doc["images"] = {{{"uri", image}}};
+        m.doc["textures"] = {{{"source", 0}}};
+        m.doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+        return m.writeGltf(tmp, "textured");
+    };
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile(textured("missing.png").string()), "images[0].uri", "'missing.png' not found");
+    writeText(tmp / "empty.png", "");
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile(textured("empty.png").string()), "images[0].uri", "empty");
+    writeText(tmp / "text.png", "not a PNG at all");
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile(textured("text.png").string()), "images[0]", "cannot decode");
+    // PNG headers alone (IHDR, no pixel data) claiming too many pixels: refused
+    // before anything is allocated for them.
+    auto pngHeader = [](std::uint32_t w, std::uint32_t h) {
+        std::vector<std::uint8_t> b = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A, 0, 0, 0, 13, 'I', 'H', 'D', 'R'};
+        for (std::uint32_t v : {w, h})
+            for (int i = 3; i >= 0; --i) b.push_back(std::uint8_t(v >> (8 * i)));
+        b.insert(b.end(), {8, 6, 0, 0, 0, 0, 0, 0, 0});  // 8-bit RGBA, CRC not checked
+        return b;
+    };
+    writeBytes(tmp / "wide.png", pngHeader(16385, 1));
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile(textured("wide.png").string()), "images[0]", "16385x1 is outside 1..16384");
+    writeBytes(tmp / "big.png", pngHeader(16384, 16384));
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile(textured("big.png").string()), "images[0]",
+                       "declares 16384x16384 pixels, more than its 33 bytes can hold");
+    // Formats stb_image could read but glTF does not allow are refused.
+    // A 1x1 24-bit BMP: file header, BITMAPINFOHEADER, one padded row.
+    std::vector<std::uint8_t> bmp = {'B', 'M'};
+    for (std::uint32_t v : {58u, 0u, 54u, 40u, 1u, 1u}) putU32(bmp, v);
+    bmp.insert(bmp.end(), {1, 0, 24, 0});  // planes, bits per pixel
+    for (std::uint32_t v : {0u, 4u, 0u, 0u, 0u, 0u}) putU32(bmp, v);
+    bmp.insert(bmp.end(), {0, 0, 255, 0});
+    writeBytes(tmp / "one.bmp", bmp);
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile(textured("one.bmp").string()), "images[0]", "PNG or JPEG expected");
+    // A data URI buffer whose payload does not match its byteLength.
+    Mini d = Mini::triangle();
+    d.finishBuffer("data:application/octet-stream;base64,AAAA");
+    writeText(tmp / "datauri.gltf", d.doc.dump());
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile((tmp / "datauri.gltf").string()), "buffers[0].uri", "data URI holds 3 bytes");
+}
+
+// The .gltf JSON path from memory gives the same answers as from a file.
+TEST(GltfLoader, GltfJsonFromMemory) {
+    Mini m = Mini::triangle();
+    m.finishBuffer("");
+    std::string b64;
+    {
+        static const char* abc = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        const auto& b = m.bin;
+        for (std::size_t i = 0; i < b.size(); i += 3) {
+            std::uint32_t v = std::uint32_t(b[i]) << 16 | (i + 1 < b.size() ? std::uint32_t(b[i + 1]) << 8 : 0) |
+                              (i + 2 < b.size() ? b[i + 2] : 0);
+            b64 += abc[v >> 18 & 63];
+            b64 += abc[v >> 12 & 63];
+            b64 += i + 1 < b.size() ? abc[v >> 6 & 63] : '=';
+            b64 += i + 2 < b.size() ? abc[v & 63] : '=';
+        }
+    }
+    m.doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + b64;
+    std::string text = m.doc.dump(2);
+    vpl::Scene s = vpl::loadGltfFromMemory(std::vector<std::uint8_t>(text.begin(), text.end()), "mem.gltf");
+    EXPECT_EQ(s.sourcePath, "mem.gltf");
+    EXPECT_EQ(s.triangleCount(), 1u);
+    // GLB bytes are recognised by their magic.
+    EXPECT_EQ(vpl::loadGltfFromMemory(plainBox(), "box.gltf").triangleCount(), 12u);
 }
 
 }  // namespace

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Fuzzes the glTF loader and the YAML config parser with libFuzzer (clang, ASan
+# + UBSan, assertions on). Configures and builds build-fuzz, makes the seed
+# corpora in a temp folder (the project's generated scenes and configs, the
+# YAML examples of docs/config.md, and ../shared/scenes when present), runs each
+# fuzzer for SECONDS and prints how many inputs it ran. A crash, sanitizer
+# report, leak, timeout or out-of-memory stops with exit 1 and leaves the input
+# in build-fuzz/findings/ (reproduce: build-fuzz/fuzz/NAME FILE).
+#   fuzz/run.sh [SECONDS] [gltf_fuzzer|config_fuzzer ...]     SECONDS default 60 ($FUZZ_SECONDS)
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${VPLPOOL_FUZZ_BUILD_DIR:-$root/build-fuzz}"
+scenes="${VPLPOOL_SCENES:-$root/../shared/scenes}"
+seconds="${1:-${FUZZ_SECONDS:-60}}"
+shift $(($# > 0 ? 1 : 0))
+fuzzers=("$@")
+((${#fuzzers[@]})) || fuzzers=(gltf_fuzzer config_fuzzer)
+
+if [[ ! -f "$build/build.ninja" ]]; then
+  mkdir -p "$build"
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DVPLPOOL_FUZZ=ON -DBUILD_TESTING=OFF \
+    >"$build/configure.log" 2>&1 || { cat "$build/configure.log" >&2; exit 1; }
+fi
+if ! cmake --build "$build" --target "${fuzzers[@]}" fuzz_seeds >"$build/build.log" 2>&1; then
+  tail -n 60 "$build/build.log" >&2
+  echo "fuzz: build failed; full log in $build/build.log" >&2
+  exit 1
+fi
+
+work="$(mktemp -d "${TMPDIR:-/tmp}/vplpool-fuzz.XXXXXX")"
+trap 'rm -rf "$work"' EXIT
+mkdir -p "$work/gltf" "$work/config" "$work/cwd" "$build/findings"
+
+# glTF seeds: generated scenes, a plain GLB, shared scenes (external files embedded).
+shared=()
+[[ -d "$scenes" ]] && mapfile -t shared < <(find "$scenes" -name '*.glb' -o -name '*.gltf' | sort)
+"$build/fuzz/fuzz_seeds" "$work/gltf" --max-bytes 262144 "${shared[@]}" >&2
+# Config seeds: the shipped configs and every YAML example of the user reference.
+cp "$root"/configs/*.yaml "$work/config/"
+awk -v out="$work/config/doc_" '/^```yaml$/ { n++; on = 1; next } /^```$/ { on = 0 } on { print > (out n ".yaml") }' \
+  "$root/docs/config.md"
+
+# Leaks are findings too. Allocations above 1 GiB count as out-of-memory: no
+# input of this size should make the loader ask for that much.
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:${ASAN_OPTIONS:-}"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:${UBSAN_OPTIONS:-}"
+status=0
+for f in "${fuzzers[@]}"; do
+  corpus="$work/${f%_fuzzer}"
+  log="$build/findings/$f.log"
+  echo "fuzz: $f for ${seconds} s, $(ls "$corpus" | wc -l) seeds" >&2
+  rc=0
+  (cd "$work/cwd" && "$build/fuzz/$f" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    -malloc_limit_mb=1024 -dict="$root/fuzz/${f%_fuzzer}.dict" -print_final_stats=1 \
+    -artifact_prefix="$build/findings/$f-" "$corpus") >"$log" 2>&1 || rc=$?
+  runs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)"
+  echo "fuzz: $f ran ${runs:-?} inputs in ${seconds} s (exit $rc); log $log" >&2
+  if ((rc != 0)); then
+    status=1
+    grep -m 3 -E "ERROR: |SUMMARY: |runtime error:|Test unit written" "$log" >&2 || tail -n 20 "$log" >&2
+  fi
+done
+exit $status

@@ -1,0 +1,153 @@
+// Bad input through the real binary: every case exits with 2, the message names
+// the file and the place (line:column in a config or .gltf, the JSON path in a
+// glTF), and the output folder is left without a single file. The broken
+// scenes are derived here from `vplpool generate`, so no shared data is needed.
+#include "test_util.h"
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+    int code;
+    std::string output;
+};
+
+Result run(const std::string& args) {
+    const std::string cmd = vpltest::binaryPath() + " " + args + " 2>&1";
+    FILE* p = ::popen(cmd.c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buf;
+    size_t n;
+    while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+    const int status = ::pclose(p);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::vector<char> readBytes(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::vector<char>(std::istreambuf_iterator<char>(in), {});
+}
+
+void writeBytes(const fs::path& p, const std::vector<char>& b) {
+    std::ofstream(p, std::ios::binary).write(b.data(), std::streamsize(b.size()));
+}
+
+void writeText(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+// Regular files anywhere under `dir` (0 when it does not exist).
+int filesUnder(const fs::path& dir) {
+    if (!fs::exists(dir)) return 0;
+    int n = 0;
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+        if (e.is_regular_file()) ++n;
+    return n;
+}
+
+class BadInput : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir_ = vpltest::freshTempDir("bad_input");
+        const Result g = run("generate relic_room " + (dir_ / "room.glb").string());
+        ASSERT_EQ(g.code, 0) << g.output;
+        room_ = readBytes(dir_ / "room.glb");
+        ASSERT_GT(room_.size(), 100u);
+    }
+
+    // Renders `args` into a fresh output folder (half the cases have it
+    // already, empty) and checks exit code 2, every expected part of the
+    // message, and that the folder holds no file afterwards.
+    void expectRefused(const std::string& args, const std::vector<std::string>& parts) {
+        const fs::path out = dir_ / ("out" + std::to_string(++runs_));
+        if (runs_ % 2) fs::create_directories(out);
+        const Result r = run("render " + args + " --frames 2 --resolution 16x16 --out " + out.string());
+        EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+        EXPECT_NE(r.output.find("vplpool: error: "), std::string::npos) << r.output;
+        for (const auto& part : parts) EXPECT_NE(r.output.find(part), std::string::npos) << "lacks '" << part << "':\n" << r.output;
+        EXPECT_EQ(filesUnder(out), 0) << args << " left files in " << out;
+    }
+
+    fs::path dir_;
+    std::vector<char> room_;
+    int runs_ = 0;
+};
+
+TEST_F(BadInput, BrokenGlbFiles) {
+    const fs::path cut = dir_ / "cut.glb";
+    writeBytes(cut, std::vector<char>(room_.begin(), room_.begin() + std::ptrdiff_t(room_.size() / 2)));
+    expectRefused("--scene " + cut.string(), {cut.string() + ": truncated GLB"});
+
+    std::vector<char> magic = room_;
+    magic[0] = 'x';
+    writeBytes(dir_ / "magic.glb", magic);
+    expectRefused("--scene " + (dir_ / "magic.glb").string(), {"magic.glb: not a GLB file: bad magic"});
+
+    // The Draco payload of the first mesh overwritten: the JSON path of its primitive.
+    std::vector<char> draco = room_;
+    std::uint32_t jsonLen;
+    std::memcpy(&jsonLen, &draco[12], 4);
+    const std::size_t bin = 20 + jsonLen + 8;
+    for (std::size_t i = bin; i < bin + 64 && i < draco.size(); ++i) draco[i] = char(0xA5 ^ i);
+    writeBytes(dir_ / "draco.glb", draco);
+    expectRefused("--scene " + (dir_ / "draco.glb").string(),
+                  {"draco.glb: meshes[", "].extensions.KHR_draco_mesh_compression", "Draco"});
+
+    // inspect refuses the same way.
+    const Result r = run("inspect " + cut.string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("truncated GLB"), std::string::npos) << r.output;
+}
+
+TEST_F(BadInput, BrokenGltfJson) {
+    writeText(dir_ / "syntax.gltf", "{\n  \"asset\": {\"version\": \"2.0\"},\n  \"nodes\": [{\"mesh\": 0]\n}\n");
+    expectRefused("--scene " + (dir_ / "syntax.gltf").string(), {"syntax.gltf:3:", "JSON syntax error"});
+    writeText(dir_ / "range.gltf",
+              "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": [{\"mesh\": 3}], \"scenes\": [{\"nodes\": [0]}]}");
+    expectRefused("--scene " + (dir_ / "range.gltf").string(), {"range.gltf: nodes[0].mesh: index 3 is out of range"});
+    writeText(dir_ / "ext.gltf",
+              "{\"asset\": {\"version\": \"2.0\"}, \"extensionsRequired\": [\"KHR_gaussian_splatting\"]}");
+    expectRefused("--scene " + (dir_ / "ext.gltf").string(),
+                  {"ext.gltf: extensionsRequired[0]: required extension 'KHR_gaussian_splatting' is not supported"});
+    writeText(dir_ / "nobin.gltf",
+              "{\"asset\": {\"version\": \"2.0\"}, \"buffers\": [{\"byteLength\": 8, \"uri\": \"gone.bin\"}]}");
+    expectRefused("--scene " + (dir_ / "nobin.gltf").string(), {"nobin.gltf: buffers[0].uri: buffer file 'gone.bin' not found"});
+}
+
+TEST_F(BadInput, BrokenConfigs) {
+    // A type error, a range error, a reference to a generator and to a glTF camera that do not exist.
+    const fs::path type = dir_ / "type.yaml";
+    writeText(type, "scene: generated:relic_room\nresolution: [64, wide]\n");
+    expectRefused(type.string(), {type.string() + ":2:18: resolution[1]: expected an integer"});
+    const fs::path range = dir_ / "range.yaml";
+    writeText(range, "scene: generated:relic_room\nrender:\n  vpls: 0\n");
+    expectRefused(range.string(), {range.string() + ":3:9: render.vpls: must be in 1..4096"});
+    const fs::path gen = dir_ / "gen.yaml";
+    writeText(gen, "scene: generated:cathedral\n");
+    expectRefused(gen.string(), {gen.string() + ":1:8:", "unknown generated scene 'cathedral'"});
+    const fs::path cam = dir_ / "cam.yaml";
+    writeText(cam, "scene: generated:relic_room\ncamera:\n  gltf: Showcase\n");
+    expectRefused(cam.string(), {cam.string() + ":3:9:", "no camera named 'Showcase'"});
+    // A config whose scene is broken: the scene file is named.
+    writeBytes(dir_ / "cut.glb", std::vector<char>(room_.begin(), room_.begin() + 40));
+    const fs::path broken = dir_ / "broken_scene.yaml";
+    writeText(broken, "scene: cut.glb\n");
+    expectRefused(broken.string(), {(dir_ / "cut.glb").string() + ": truncated GLB"});
+    // The config's own output folder stays empty too.
+    const fs::path own = dir_ / "own.yaml";
+    writeText(own, "scene: generated:relic_room\noutput: {folder: own_out}\nlights:\n  - {gltf: Sun}\n");
+    const Result r = run("render " + own.string() + " --frames 1 --resolution 16x16");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(own.string() + ":4:12: the scene has no light named 'Sun'"), std::string::npos) << r.output;
+    EXPECT_EQ(filesUnder(dir_ / "own_out"), 0);
+}
+
+}  // namespace
