@@ -1,6 +1,6 @@
 // The real binary, run as a user would: exit codes (0 ok, 2 bad input or
 // usage, 1 other failure), their messages, and the files a render leaves.
-#include "test_util.h"
+#include "process_util.h"
 
 #include <sys/wait.h>
 
@@ -13,6 +13,10 @@
 namespace fs = std::filesystem;
 
 namespace {
+
+using vpltest::slurp;
+using vpltest::statsWithoutTimes;
+using vpltest::writeText;
 
 struct Result {
     int code;
@@ -30,37 +34,6 @@ Result run(const std::string& args) {
     while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
     const int status = ::pclose(p);
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
-// stats.csv without the timing columns (frame_ms and ms_*), which differ run to run.
-std::string statsWithoutTimes(const fs::path& csv) {
-    std::stringstream in(slurp(csv)), out;
-    std::string line;
-    std::vector<bool> keep;
-    while (std::getline(in, line)) {
-        std::stringstream cells(line);
-        std::string cell;
-        int i = 0;
-        bool header = keep.empty();
-        while (std::getline(cells, cell, ',')) {
-            if (header) keep.push_back(cell != "frame_ms" && cell.rfind("ms_", 0) != 0);
-            if (i < int(keep.size()) && keep[i]) out << cell << ',';
-            ++i;
-        }
-        out << '\n';
-    }
-    return out.str();
-}
-
-void writeText(const fs::path& p, const std::string& text) {
-    std::ofstream(p) << text;
 }
 
 }  // namespace
