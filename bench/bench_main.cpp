@@ -15,9 +15,11 @@
 // so it runs where the CLI's OpenImageIO and Embree are not installed.
 #include "gpu/context.h"
 #include "gpu/renderer.h"
+#include "io/host_info.h"
 #include "io/scene_source.h"
 #include "pipeline/error.h"
 #include "pipeline/frame.h"
+#include "pipeline/metrics.h"
 
 #include <CLI/CLI.hpp>
 #include <glm/gtc/constants.hpp>
@@ -32,7 +34,6 @@
 #include <map>
 #include <memory>
 #include <string>
-#include <sys/utsname.h>
 #include <vector>
 
 namespace {
@@ -61,13 +62,6 @@ struct Options {
 void parseResolution(const std::string& spec, int& w, int& h) {
     if (std::sscanf(spec.c_str(), "%dx%d", &w, &h) != 2 || w < 1 || h < 1 || w > 16384 || h > 16384)
         throw InputError(SourceLoc{"--resolution"}, "expected WxH, got '" + spec + "'");
-}
-
-double median(std::vector<double> v) {
-    if (v.empty()) return 0;
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 // The default scenes: the Cornell box with its spot light and the statue
@@ -150,19 +144,6 @@ Row rowOf(const std::string& bench, const std::string& scene, int w, int h, cons
             passMedian(v, "rsm"), median(v.shadowMaps)};
 }
 
-std::string machine() {
-    utsname u{};
-    uname(&u);
-    std::string cpu;
-    std::ifstream in("/proc/cpuinfo");
-    for (std::string line; std::getline(in, line);)
-        if (line.rfind("model name", 0) == 0) {
-            cpu = line.substr(line.find(':') + 2);
-            break;
-        }
-    return std::string(u.sysname) + " " + u.release + " " + u.machine + ", " + cpu;
-}
-
 int run(const Options& o) {
     int w = 0, h = 0, tw = 0, th = 0;
     parseResolution(o.resolution, w, h);
@@ -181,7 +162,7 @@ int run(const Options& o) {
     char date[32];
     std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
     std::printf("vplpool-bench %s, %s\n", VPLPOOL_VERSION, date);
-    std::printf("machine: %s\n", machine().c_str());
+    std::printf("machine: %s\n", hostDescription().c_str());
     std::printf("GL: %s (%s), GL_RENDERER %s, GL_VERSION %s\n", toString(info.backend), info.platform.c_str(),
                 info.glRenderer.c_str(), info.glVersion.c_str());
     std::printf("VPLs per frame %d (pooled: pool %d + unpooled %d), U = %d, L = %d; %d warm-up + %d measured frames "

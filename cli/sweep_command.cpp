@@ -8,14 +8,13 @@
 #include "gpu/renderer.h"
 #include "io/atomic_file.h"
 #include "io/image_io.h"
+#include "io/host_info.h"
 #include "io/scene_source.h"
 #include "io/sweep_report.h"
 #include "pipeline/metrics.h"
 #include "pipeline/sequence.h"
 #include "pipeline/sweep.h"
 #include "reference/reference_renderer.h"
-
-#include <sys/utsname.h>
 
 #include <algorithm>
 #include <cmath>
@@ -28,26 +27,6 @@ namespace vpl::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-double median(std::vector<double> v) {
-    if (v.empty()) return 0;
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-std::string machineDescription() {
-    utsname u{};
-    uname(&u);
-    std::string cpu;
-    std::ifstream in("/proc/cpuinfo");
-    int cores = 0;
-    for (std::string line; std::getline(in, line);) {
-        if (line.rfind("model name", 0) == 0 && cpu.empty()) cpu = line.substr(line.find(':') + 2);
-        if (line.rfind("processor", 0) == 0) ++cores;
-    }
-    return cpu + " (" + std::to_string(cores) + " threads), " + u.sysname + " " + u.release;
-}
 
 struct Frame {
     std::vector<float> rgb;
@@ -130,7 +109,7 @@ int runSweep(const SweepOptions& o) {
     const auto ctx = gpu::GlContext::create(cfg.render.backend);
     SweepReportInfo info;
     info.title = fs::path(o.config).filename().string() + " (" + fs::path(cfg.scenePath).filename().string() + ")";
-    info.machine = machineDescription();
+    info.machine = hostDescription();
     info.glRenderer = ctx->info().glRenderer + " via " + ctx->info().platform;
     info.reference = "vplpool reference, " + std::to_string(rs.samplesPerPixel) + " spp, " +
                      std::to_string(rs.bounces) + " bounce(s), all lights, pixel-centre primary rays (" +

@@ -220,4 +220,11 @@ std::vector<std::uint8_t> falseColourImage(const std::vector<float>& values, dou
     return out;
 }
 
+double median(std::vector<double> values) {
+    if (values.empty()) return 0;
+    std::sort(values.begin(), values.end());
+    const std::size_t n = values.size();
+    return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
 }  // namespace vpl

@@ -64,6 +64,10 @@ struct Distribution {
 };
 Distribution distributionOf(std::vector<float> values);
 
+// The median (the mean of the two middle values for an even count); 0 for an
+// empty list. Frame-time summaries of the bench and the sweep.
+double median(std::vector<double> values);
+
 // Per-pixel relative error for a difference image: the mean over the three
 // channels of |v - r| / (|r| + 0.01), 0 where a value is not finite.
 std::vector<float> relativeErrorPerPixel(const std::vector<float>& image, const std::vector<float>& reference);

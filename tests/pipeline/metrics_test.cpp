@@ -226,3 +226,9 @@ TEST(Display, ResolveShaderToneMapsAndEncodes) {
     // sRGB round trip.
     for (float v : {0.f, 0.002f, 0.1f, 0.5f, 1.f}) EXPECT_NEAR(srgbDecode(srgbEncode(v)), v, 1e-6f);
 }
+
+TEST(Metrics, MedianOfOddEvenAndEmptyLists) {
+    EXPECT_EQ(vpl::median({3, 1, 2}), 2.0);
+    EXPECT_EQ(vpl::median({4, 1, 3, 2}), 2.5);
+    EXPECT_EQ(vpl::median({}), 0.0);
+}
