@@ -13,7 +13,7 @@ function(vplpool_add_tests area label)
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(${name} PRIVATE
       VPLPOOL_TEST_SCENES="${VPLPOOL_SCENES}" VPLPOOL_TEST_BIN="${CMAKE_BINARY_DIR}/vplpool"
-      VPLPOOL_TEST_SOURCE="${CMAKE_SOURCE_DIR}")
+      VPLPOOL_TEST_SOURCE="${CMAKE_SOURCE_DIR}" VPLPOOL_TEST_TMP="${CMAKE_BINARY_DIR}/test_tmp")
     gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
   endforeach()
 endfunction()

@@ -26,11 +26,12 @@ inline std::string binaryPath() { return setting("VPLPOOL_BIN", VPLPOOL_TEST_BIN
 // The repository's root.
 inline std::string sourceDir() { return setting("VPLPOOL_SOURCE", VPLPOOL_TEST_SOURCE); }
 
-// A fresh empty folder under the system temp dir, unique per test.
+// A fresh empty folder, unique per test, under this build's test_tmp/ (so two
+// build folders running the same test at once do not share it).
 inline std::filesystem::path freshTempDir(const std::string& tag) {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     std::string name = tag + "_" + (info ? std::string(info->test_suite_name()) + "_" + info->name() : "x");
-    auto dir = std::filesystem::temp_directory_path() / "vplpool_tests" / name;
+    auto dir = std::filesystem::path(VPLPOOL_TEST_TMP) / name;
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir;
