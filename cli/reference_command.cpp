@@ -46,7 +46,7 @@ nlohmann::json referenceConfigJson(const Config& c) {
 
 // Returns false when a signal stopped it before its last frame.
 bool referenceOne(Config cfg, const ReferenceOptions& o) {
-    const Scene scene = loadScene(cfg.scenePath);
+    const Scene scene = loadScene(cfg);
     validateConfigAgainstScene(scene, cfg);
     for (const auto& w : scene.warnings) std::fprintf(stderr, "vplpool: warning: %s: %s\n", cfg.scenePath.c_str(), w.c_str());
     // The metrics need radiance, so the EXR is always written.

@@ -175,7 +175,7 @@ std::string frameSpan(int first, int last) {
 // Renders one config. Returns false when a signal stopped it before its last frame.
 bool renderOne(const Config& cfg, bool resume) {
     // Everything that can be wrong with the input is found before any output exists.
-    const Scene scene = loadScene(cfg.scenePath);
+    const Scene scene = loadScene(cfg);
     validateConfigAgainstScene(scene, cfg);
     for (const auto& w : scene.warnings) std::fprintf(stderr, "vplpool: warning: %s: %s\n", cfg.scenePath.c_str(), w.c_str());
 

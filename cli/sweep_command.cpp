@@ -64,7 +64,7 @@ int runSweep(const SweepOptions& o) {
         if (*o.spp < 1) throw InputError(SourceLoc{"--spp"}, "expected at least 1 sample per pixel");
         cfg.sweep.referenceSpp = *o.spp;
     }
-    const Scene scene = loadScene(cfg.scenePath);
+    const Scene scene = loadScene(cfg);
     validateConfigAgainstScene(scene, cfg);
     const std::vector<SweepRun> runs = expandSweep(cfg.render, cfg.sweep);
     if (runs.empty()) throw InputError(cfg.sweep.where, "the sweep grid is empty (every combination is invalid)");

@@ -2,14 +2,31 @@
 
 #include "io/gltf_loader.h"
 #include "io/scene_gen.h"
+#include "pipeline/error.h"
+
+#include <filesystem>
 
 namespace vpl {
+namespace {
+
+const std::string kGenerated = "generated:";
+
+bool isGenerated(const std::string& path) { return path.rfind(kGenerated, 0) == 0; }
+
+}  // namespace
 
 Scene loadScene(const std::string& pathOrGenerated) {
-    static const std::string kPrefix = "generated:";
-    if (pathOrGenerated.rfind(kPrefix, 0) == 0)
-        return loadGlbFromMemory(generateSceneGlb(pathOrGenerated.substr(kPrefix.size())), pathOrGenerated);
+    if (isGenerated(pathOrGenerated))
+        return loadGlbFromMemory(generateSceneGlb(pathOrGenerated.substr(kGenerated.size())), pathOrGenerated);
     return loadGltfFile(pathOrGenerated);
+}
+
+Scene loadScene(const Config& config) {
+    const std::string& path = config.scenePath;
+    std::error_code ec;
+    if (!isGenerated(path) && !config.sceneWhere.file.empty() && !std::filesystem::exists(path, ec))
+        throw InputError(config.sceneWhere, "scene file not found: " + path);
+    return loadScene(path);
 }
 
 }  // namespace vpl

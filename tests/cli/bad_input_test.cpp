@@ -2,12 +2,8 @@
 // the file and the place (line:column in a config or .gltf, the JSON path in a
 // glTF), and the output folder is left without a single file. The broken
 // scenes are derived here from `vplpool generate`, so no shared data is needed.
-#include "test_util.h"
+#include "process_util.h"
 
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -17,21 +13,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-    int code;
-    std::string output;
-};
-
-Result run(const std::string& args) {
-    const std::string cmd = vpltest::binaryPath() + " " + args + " 2>&1";
-    FILE* p = ::popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf;
-    size_t n;
-    while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-    const int status = ::pclose(p);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using vpltest::Result;
+using vpltest::run;
+using vpltest::writeText;
 
 std::vector<char> readBytes(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
@@ -41,8 +25,6 @@ std::vector<char> readBytes(const fs::path& p) {
 void writeBytes(const fs::path& p, const std::vector<char>& b) {
     std::ofstream(p, std::ios::binary).write(b.data(), std::streamsize(b.size()));
 }
-
-void writeText(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
 // Regular files anywhere under `dir` (0 when it does not exist).
 int filesUnder(const fs::path& dir) {
@@ -141,6 +123,12 @@ TEST_F(BadInput, BrokenConfigs) {
     const fs::path broken = dir_ / "broken_scene.yaml";
     writeText(broken, "scene: cut.glb\n");
     expectRefused(broken.string(), {(dir_ / "cut.glb").string() + ": truncated GLB"});
+    // A scene that is not there: the config line that names it, and the path it resolved to.
+    const fs::path missing = dir_ / "missing_scene.yaml";
+    writeText(missing, "# a scan not copied yet\nscene: scans/amphora.glb\n");
+    expectRefused(missing.string(),
+                  {missing.string() + ":2:8: scene file not found: " + (dir_ / "scans/amphora.glb").string()});
+    expectRefused("--scene " + (dir_ / "gone.glb").string(), {"--scene: scene file not found: "});
     // The config's own output folder stays empty too.
     const fs::path own = dir_ / "own.yaml";
     writeText(own, "scene: generated:relic_room\noutput: {folder: own_out}\nlights:\n  - {gltf: Sun}\n");

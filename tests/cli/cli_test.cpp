@@ -2,10 +2,6 @@
 // usage, 1 other failure), their messages, and the files a render leaves.
 #include "process_util.h"
 
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -14,27 +10,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using vpltest::Result;
+using vpltest::run;
 using vpltest::slurp;
 using vpltest::statsWithoutTimes;
 using vpltest::writeText;
-
-struct Result {
-    int code;
-    std::string output;
-};
-
-std::string bin() { return vpltest::binaryPath(); }
-
-Result run(const std::string& args) {
-    const std::string cmd = bin() + " " + args + " 2>&1";
-    FILE* p = ::popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf;
-    size_t n;
-    while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-    const int status = ::pclose(p);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
 
 }  // namespace
 

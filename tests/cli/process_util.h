@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -136,6 +137,25 @@ private:
 inline Ended runVplpool(const std::vector<std::string>& args, const fs::path& logPath, const ChildOptions& options = {}) {
     Child c(args, logPath, options);
     return c.wait();
+}
+
+// `vplpool ARGS` run to its end through the shell (so ARGS is split by it, and
+// may redirect): the exit code (-1 when a signal ended it) and stdout + stderr.
+struct Result {
+    int code;
+    std::string output;
+};
+
+inline Result run(const std::string& args) {
+    const std::string cmd = binaryPath() + " " + args + " 2>&1";
+    FILE* p = ::popen(cmd.c_str(), "r");
+    if (!p) return {-1, "popen failed"};
+    std::string out;
+    char buf[4096];
+    std::size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+    const int status = ::pclose(p);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
 // Splits "a b c" at spaces (arguments in these tests hold none).
