@@ -25,6 +25,7 @@
 #include <glm/gtc/constants.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -173,7 +174,10 @@ int run(const Options& o) {
     std::string summary;
     char buf[512];
     for (const auto& path : scenes) {
+        const auto loadStart = std::chrono::steady_clock::now();
         const Scene scene = loadScene(path);
+        std::fprintf(stderr, "vplpool-bench: %s loaded in %.0f ms\n", path.c_str(),
+                     std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loadStart).count());
         Config cfg;
         cfg.scenePath = path;
         validateConfigAgainstScene(scene, cfg);

@@ -216,8 +216,16 @@ void checkNesting(const Container& c, const Json& doc) {
             continue;
         }
         const Json& child = *f.it;
-        std::string label = f.value->is_object() ? (stack.size() > 1 ? "." : "") + f.it.key()
-                                                 : "[" + std::to_string(f.index) + "]";
+        // Appended piece by piece: `"[" + std::to_string(i)` trips a GCC 12 -Wrestrict false positive.
+        std::string label;
+        if (f.value->is_object()) {
+            if (stack.size() > 1) label = ".";
+            label += f.it.key();
+        } else {
+            label = "[";
+            label += std::to_string(f.index);
+            label += "]";
+        }
         ++f.it;
         ++f.index;
         if (!child.is_structured()) continue;
@@ -1020,15 +1028,22 @@ bool decodeImageRgba8(tinygltf::Image* image, const int index, std::string* err,
                       " (PNG or JPEG expected)");
     if (w <= 0 || h <= 0 || std::uint64_t(w) > kMaxImageSide || std::uint64_t(h) > kMaxImageSide)
         return reject(std::to_string(w) + "x" + std::to_string(h) + " is outside 1.." + std::to_string(kMaxImageSide));
-    // stb_image allocates for the declared size before it inflates: a PNG header
-    // claiming 16384^2 pixels over a few bytes would cost a gigabyte. Deflate
-    // shrinks at most 1032:1, and no PNG stores less than 1 bit per pixel plus a
-    // filter byte per row, so fewer bytes than that cannot be a whole image.
+    // stb_image allocates for the declared size before it decodes, and fills
+    // what a truncated file lacks: a header claiming 16384^2 pixels over a few
+    // bytes would cost a gigabyte. So a file too small to hold the image it
+    // declares is refused first. PNG: deflate shrinks at most 1032:1, and no PNG
+    // stores less than 1 bit per pixel plus a filter byte per row. JPEG (the
+    // Huffman-coded kinds stb_image reads): every 8x8 block of the full-resolution
+    // component codes its DC coefficient in at least one bit.
     static const std::uint8_t pngMagic[4] = {0x89, 'P', 'N', 'G'};
-    const std::uint64_t minRawBytes = std::uint64_t(h) * (1 + (std::uint64_t(w) + 7) / 8);
-    if (size >= 4 && std::memcmp(bytes, pngMagic, 4) == 0 && std::uint64_t(size) * 1032 < minRawBytes)
-        return reject("the PNG declares " + std::to_string(w) + "x" + std::to_string(h) + " pixels, more than its " +
-                      std::to_string(size) + " bytes can hold (corrupt or truncated)");
+    static const std::uint8_t jpegMagic[3] = {0xFF, 0xD8, 0xFF};
+    const std::uint64_t W = std::uint64_t(w), H = std::uint64_t(h), bits = std::uint64_t(size) * 8;
+    const char* kind = nullptr;
+    if (size >= 4 && std::memcmp(bytes, pngMagic, 4) == 0 && bits * 1032 < H * (1 + (W + 7) / 8) * 8) kind = "PNG";
+    if (size >= 3 && std::memcmp(bytes, jpegMagic, 3) == 0 && bits < ((W + 7) / 8) * ((H + 7) / 8)) kind = "JPEG";
+    if (kind)
+        return reject(std::string("the ") + kind + " declares " + std::to_string(w) + "x" + std::to_string(h) +
+                      " pixels, more than its " + std::to_string(size) + " bytes can hold (corrupt or truncated)");
     // Asking for 4 channels expands grey/grey-alpha/RGB; 16-bit data comes back as 8-bit.
     stbi_uc* px = stbi_load_from_memory(bytes, size, &w, &h, &comp, 4);
     if (!px) return reject(stbi_failure_reason() ? stbi_failure_reason() : "decode failed");

@@ -12,8 +12,8 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <stb/stb_image_write.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -369,14 +369,11 @@ TEST(GltfLoader, DracoAndPlainVariantsHaveMatchingBounds) {
 }
 
 // The scan has a normal map and no TANGENT: tangents must be generated. It is
-// also the performance reference (31k triangles, a 2048^2 PNG).
-TEST(GltfLoader, StatueGetsTangentsAndLoadsQuickly) {
+// the heaviest shared scan (31k triangles, a 2048^2 PNG); `vplpool bench`
+// prints how long it takes to load.
+TEST(GltfLoader, StatueGetsTangents) {
     VPL_REQUIRE_SCENES(dir);
-    auto t0 = std::chrono::steady_clock::now();
     vpl::Scene s = vpl::loadGltfFile(dir + "/statue_bust_man_wreath/BustManWreath.glb");
-    double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    RecordProperty("load_seconds", std::to_string(sec));
-    std::printf("statue load: %.3f s\n", sec);
     ASSERT_EQ(s.primitives.size(), 1u);
     const auto& p = s.primitives[0];
     ASSERT_EQ(s.materials.size(), 1u);
@@ -391,8 +388,6 @@ TEST(GltfLoader, StatueGetsTangentsAndLoadsQuickly) {
     ASSERT_EQ(p.uv0.size(), p.positions.size());
     // The occlusion map is not drawn, so it is not decoded either.
     EXPECT_EQ(s.textures.size(), 1u);
-    // Generous bound: the machine is shared; the target is well under a second in Release.
-    EXPECT_LT(sec, 3.0);
 }
 
 TEST(GltfLoader, LightsSphereLightsAndDefaults) {
@@ -1389,7 +1384,8 @@ TEST(GltfLoaderErrors, MissingOrBrokenExternalFiles) {
         Mini m = Mini::triangle();
         auto path = m.writeGltf(tmp, "short");
         std::vector<std::uint8_t> bin = readBytes(tmp / "short.bin");
-        bin.resize(bin.size() - 4);
+        ASSERT_GT(bin.size(), 4u);
+        bin.erase(bin.end() - 4, bin.end());
         writeBytes(tmp / "short.bin", bin);
         EXPECT_INPUT_ERROR(vpl::loadGltfFile(path.string()), "buffers[0].byteLength", "short.bin");
     }
@@ -1420,6 +1416,30 @@ TEST(GltfLoaderErrors, MissingOrBrokenExternalFiles) {
     writeBytes(tmp / "big.png", pngHeader(16384, 16384));
     EXPECT_INPUT_ERROR(vpl::loadGltfFile(textured("big.png").string()), "images[0]",
                        "declares 16384x16384 pixels, more than its 33 bytes can hold");
+    // The same for a JPEG: SOI and a baseline frame header (one 8-bit component), no scan.
+    auto jpegHeader = [](std::uint16_t w, std::uint16_t h) {
+        return std::vector<std::uint8_t>{0xFF, 0xD8, 0xFF, 0xC0, 0, 11, 8, std::uint8_t(h >> 8), std::uint8_t(h),
+                                         std::uint8_t(w >> 8), std::uint8_t(w), 1, 1, 0x11, 0};
+    };
+    writeBytes(tmp / "big.jpg", jpegHeader(16384, 16384));
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile(textured("big.jpg").string()), "images[0]",
+                       "the JPEG declares 16384x16384 pixels, more than its 15 bytes can hold");
+    // ...while a real JPEG, flat grey so that it compresses as far as JPEG can, loads.
+    {
+        const int w = 512, h = 256;
+        std::vector<std::uint8_t> grey(std::size_t(w * h * 3), 128), jpeg;
+        auto append = [](void* ctx, void* data, int n) {
+            auto* out = static_cast<std::vector<std::uint8_t>*>(ctx);
+            out->insert(out->end(), static_cast<std::uint8_t*>(data), static_cast<std::uint8_t*>(data) + n);
+        };
+        ASSERT_NE(stbi_write_jpg_to_func(append, &jpeg, w, h, 3, grey.data(), 50), 0);
+        writeBytes(tmp / "flat.jpg", jpeg);
+        const vpl::Scene scene = vpl::loadGltfFile(textured("flat.jpg").string());
+        ASSERT_EQ(scene.textures.size(), 1u);
+        EXPECT_EQ(scene.textures[0].width, w);
+        EXPECT_EQ(scene.textures[0].height, h);
+        EXPECT_NEAR(scene.textures[0].rgba8[4 * (w * h / 2)], 128, 2);
+    }
     // Formats stb_image could read but glTF does not allow are refused.
     // A 1x1 24-bit BMP: file header, BITMAPINFOHEADER, one padded row.
     std::vector<std::uint8_t> bmp = {'B', 'M'};
