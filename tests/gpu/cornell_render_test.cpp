@@ -7,6 +7,7 @@
 #include "gpu/renderer.h"
 #include "io/gltf_loader.h"
 #include "pipeline/frame.h"
+#include "gl_fixture.h"
 #include "test_util.h"
 
 #include <cmath>
@@ -42,16 +43,10 @@ bool occluded(const Scene& scene, const glm::vec3& from, const glm::vec3& to) {
     return false;
 }
 
-class CornellRender : public ::testing::TestWithParam<Backend> {};
+class CornellRender : public vpltest::GlBackendTest {};
 
 TEST_P(CornellRender, LitFloorShadowBehindBlocksNoNaN) {
     VPL_REQUIRE_SCENES(scenes);
-    std::unique_ptr<gpu::GlContext> ctx;
-    try {
-        ctx = gpu::GlContext::create(GetParam());
-    } catch (const RuntimeFailure& e) {
-        GTEST_SKIP() << "back end unavailable: " << e.what();
-    }
     for (const char* file : {"CornellBox_spot.glb", "CornellBox_spot_draco.glb"}) {
         SCOPED_TRACE(file);
         const Scene scene = loadGltfFile(scenes + "/cornell_box/" + file);
@@ -96,7 +91,6 @@ TEST_P(CornellRender, LitFloorShadowBehindBlocksNoNaN) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, CornellRender, ::testing::Values(Backend::Egl, Backend::OSMesa),
-                         [](const auto& info) { return std::string(toString(info.param)); });
+VPL_ON_BOTH_BACKENDS(CornellRender);
 
 }  // namespace

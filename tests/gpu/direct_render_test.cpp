@@ -4,6 +4,8 @@
 // by hand so that every pixel's expected value is known.
 #include "gpu/context.h"
 #include "gpu/renderer.h"
+#include "gl_fixture.h"
+#include "plane_view.h"
 #include "test_util.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -11,6 +13,8 @@
 #include <cmath>
 
 using namespace vpl;
+using vpltest::planePointAt;
+using vpltest::topCamera;
 
 namespace {
 
@@ -36,27 +40,6 @@ Scene planeScene(float half, float rho) {
     return s;
 }
 
-// A camera 3 units above the origin looking straight down.
-FrameCamera topCamera() {
-    FrameCamera c;
-    c.position = {0, 3, 0};
-    c.viewFromWorld = glm::lookAt(c.position, glm::vec3(0), glm::vec3(0, 0, -1));
-    c.znear = 0.5f;
-    c.zfar = 10.f;
-    c.clipFromView = glm::perspective(glm::radians(60.f), 1.f, c.znear, c.zfar);
-    return c;
-}
-
-// World point on y = 0 seen through pixel (x, y) (top row first).
-glm::vec3 planePointAt(const FrameCamera& cam, int x, int y) {
-    const glm::mat4 worldFromClip = glm::inverse(cam.clipFromView * cam.viewFromWorld);
-    const glm::vec2 ndc((x + 0.5f) / kSize * 2 - 1, 1 - (y + 0.5f) / kSize * 2);
-    glm::vec4 a = worldFromClip * glm::vec4(ndc, -1, 1), b = worldFromClip * glm::vec4(ndc, 1, 1);
-    glm::vec3 p0 = glm::vec3(a) / a.w, p1 = glm::vec3(b) / b.w;
-    const float t = p0.y / (p0.y - p1.y);
-    return p0 + (p1 - p0) * t;
-}
-
 RenderSettings settingsFor(Backend b) {
     RenderSettings rs;
     rs.backend = b;
@@ -65,15 +48,8 @@ RenderSettings settingsFor(Backend b) {
     return rs;
 }
 
-class DirectRender : public ::testing::TestWithParam<Backend> {
+class DirectRender : public vpltest::GlBackendTest {
 protected:
-    void SetUp() override {
-        try {
-            ctx_ = gpu::GlContext::create(GetParam());
-        } catch (const RuntimeFailure& e) {
-            GTEST_SKIP() << "back end unavailable: " << e.what();
-        }
-    }
     // Max relative error of the red channel against `expected` over pixels
     // where the expected radiance is above `floor`.
     template <class F>
@@ -81,14 +57,13 @@ protected:
         double worst = 0;
         for (int y = 2; y < kSize - 2; ++y)
             for (int x = 2; x < kSize - 2; ++x) {
-                const float want = expected(planePointAt(cam, x, y));
+                const float want = expected(planePointAt(cam, x, y, kSize));
                 const float got = img.linearRgb[(size_t(y) * kSize + x) * 3];
                 EXPECT_TRUE(std::isfinite(got));
                 if (want > floor) worst = std::max(worst, double(std::abs(got - want) / want));
             }
         return worst;
     }
-    std::unique_ptr<gpu::GlContext> ctx_;
 };
 
 TEST_P(DirectRender, PointLightMatchesInverseSquareLaw) {
@@ -131,7 +106,7 @@ TEST_P(DirectRender, SpotLightFollowsGltfConeFalloff) {
     }, 0.05f);  // away from the outer edge, where a pixel straddles the cut-off
     EXPECT_LT(err, 0.01);
     // Outside the outer cone there is no light at all.
-    const glm::vec3 corner = planePointAt(f.camera, 3, 3);
+    const glm::vec3 corner = planePointAt(f.camera, 3, 3, kSize);
     ASSERT_GT(std::acos(1.f / glm::length(lightPos - corner)), outer);
     EXPECT_EQ(img.linearRgb[(3 * kSize + 3) * 3], 0.f);
 }
@@ -182,7 +157,6 @@ TEST_P(DirectRender, OccluderCastsShadowAndOutputIsDeterministic) {
     EXPECT_EQ(a.displayRgba8, b.displayRgba8);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, DirectRender, ::testing::Values(Backend::Egl, Backend::OSMesa),
-                         [](const auto& info) { return std::string(toString(info.param)); });
+VPL_ON_BOTH_BACKENDS(DirectRender);
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "gpu/renderer.h"
 #include "io/scene_source.h"
 #include "pipeline/frame.h"
+#include "gl_fixture.h"
 #include "test_util.h"
 
 #include <algorithm>
@@ -70,17 +71,7 @@ double rightRoomMean(const Render& r, int channel) {
     return n ? sum / n : 0;
 }
 
-class VplModes : public ::testing::TestWithParam<Backend> {
-protected:
-    void SetUp() override {
-        try {
-            ctx_ = gpu::GlContext::create(GetParam());
-        } catch (const RuntimeFailure& e) {
-            GTEST_SKIP() << "back end unavailable: " << e.what();
-        }
-    }
-    std::unique_ptr<gpu::GlContext> ctx_;
-};
+class VplModes : public vpltest::GlBackendTest {};
 
 TEST_P(VplModes, PooledStopsTheLeakThroughTheWallThatRsmShows) {
     const Scene scene = loadScene("generated:two_rooms");
@@ -332,7 +323,6 @@ TEST_P(VplModes, EverySharedSceneRendersInEveryMode) {
     EXPECT_GE(scenesRendered, 10);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, VplModes, ::testing::Values(Backend::Egl, Backend::OSMesa),
-                         [](const auto& info) { return std::string(toString(info.param)); });
+VPL_ON_BOTH_BACKENDS(VplModes);
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include "gpu/renderer.h"
 #include "pipeline/frame.h"
 #include "pipeline/procedural.h"
+#include "gl_fixture.h"
 #include "test_util.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -274,25 +275,10 @@ inline RenderSettings withMode(RenderSettings rs, RenderMode mode) {
 }
 
 // One context per test; a back end that cannot open skips the test.
-class HardTest : public ::testing::TestWithParam<Backend> {
-protected:
-    void SetUp() override {
-        try {
-            ctx_ = gpu::GlContext::create(GetParam());
-        } catch (const RuntimeFailure& e) {
-            GTEST_SKIP() << "back end unavailable: " << e.what();
-        }
-    }
-    std::unique_ptr<gpu::GlContext> ctx_;
-};
-
-inline std::string backendName(const ::testing::TestParamInfo<Backend>& info) { return toString(info.param); }
+using HardTest = vpltest::GlBackendTest;
 
 }  // namespace vplhard
 
 // Both back ends where a case is cheap; the default (auto) alone otherwise.
-#define VPL_HARD_BOTH_BACKENDS(Suite)                                                                 \
-    INSTANTIATE_TEST_SUITE_P(Backends, Suite, ::testing::Values(vpl::Backend::Egl, vpl::Backend::OSMesa), \
-                             vplhard::backendName)
-#define VPL_HARD_DEFAULT_BACKEND(Suite) \
-    INSTANTIATE_TEST_SUITE_P(Backends, Suite, ::testing::Values(vpl::Backend::Auto), vplhard::backendName)
+#define VPL_HARD_BOTH_BACKENDS(Suite) VPL_ON_BOTH_BACKENDS(Suite)
+#define VPL_HARD_DEFAULT_BACKEND(Suite) VPL_ON_DEFAULT_BACKEND(Suite)

@@ -5,6 +5,7 @@
 // a wall equals a numerically integrated form factor. Scenes are a few
 // triangles so that every expected value is known at every pixel.
 #include "reference/reference_renderer.h"
+#include "plane_view.h"
 #include "test_util.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -12,6 +13,8 @@
 #include <cmath>
 
 using namespace vpl;
+using vpltest::planePointAt;
+using vpltest::topCamera;
 
 namespace {
 
@@ -46,27 +49,6 @@ Scene planeScene(float half, float rho) {
     return s;
 }
 
-// 3 units above the origin looking straight down.
-FrameCamera topCamera() {
-    FrameCamera c;
-    c.position = {0, 3, 0};
-    c.viewFromWorld = glm::lookAt(c.position, glm::vec3(0), glm::vec3(0, 0, -1));
-    c.znear = 0.5f;
-    c.zfar = 10.f;
-    c.clipFromView = glm::perspective(glm::radians(60.f), 1.f, c.znear, c.zfar);
-    return c;
-}
-
-// The point of y = 0 seen through pixel (x, y), found independently of the
-// renderer's own ray set-up.
-glm::vec3 planePointAt(const FrameCamera& cam, int x, int y, int size = kSize) {
-    const glm::mat4 worldFromClip = glm::inverse(cam.clipFromView * cam.viewFromWorld);
-    const glm::vec2 ndc((x + 0.5f) / size * 2 - 1, 1 - (y + 0.5f) / size * 2);
-    glm::vec4 a = worldFromClip * glm::vec4(ndc, -1, 1), b = worldFromClip * glm::vec4(ndc, 1, 1);
-    glm::vec3 p0 = glm::vec3(a) / a.w, p1 = glm::vec3(b) / b.w;
-    return p0 + (p1 - p0) * (p0.y / (p0.y - p1.y));
-}
-
 RenderSettings clampDisplay() {
     RenderSettings rs;
     rs.toneMap = ToneMap::Clamp;
@@ -97,7 +79,7 @@ double maxRelError(const ref::ReferenceImage& img, const FrameCamera& cam, F exp
     double worst = 0;
     for (int y = 0; y < kSize; ++y)
         for (int x = 0; x < kSize; ++x) {
-            const float want = expected(planePointAt(cam, x, y));
+            const float want = expected(planePointAt(cam, x, y, kSize));
             const float got = red(img, x, y);
             if (want > floor) worst = std::max(worst, double(std::abs(got - want) / want));
             else EXPECT_LT(got, 1e-6f) << x << "," << y;
@@ -129,7 +111,7 @@ TEST(ReferenceAnalytic, PointLightFollowsInverseSquareLaw) {
         for (int x = 0; x < kSize; x += 5) {
             const auto& p = probe[std::size_t(y) * kSize + x];
             EXPECT_EQ(p.primitive, 0);
-            EXPECT_LT(glm::length(p.position - planePointAt(f.camera, x, y)), 1e-4f);
+            EXPECT_LT(glm::length(p.position - planePointAt(f.camera, x, y, kSize)), 1e-4f);
             EXPECT_NEAR(p.normal.y, 1.f, 1e-6f);
         }
 }
@@ -196,7 +178,7 @@ TEST(ReferenceAnalytic, OccluderShadowsExactlyAndAlphaMaskLetsLightThrough) {
         int shadowed = 0, lit = 0;
         for (int y = 0; y < kSize; ++y)
             for (int x = 0; x < kSize; ++x) {
-                const glm::vec3 p = planePointAt(f.camera, x, y);
+                const glm::vec3 p = planePointAt(f.camera, x, y, kSize);
                 const auto& pr = probe[std::size_t(y) * kSize + x];
                 // Where the camera's ray crosses the opaque blocker, the camera sees the blocker.
                 const glm::vec3 q = f.camera.position + (p - f.camera.position) * ((3.f - 0.75f) / 3.f);
