@@ -1,10 +1,21 @@
 # Sanitizer and fuzzing builds. Both apply to every target, so this is
 # included before any add_subdirectory.
-#   -DVPLPOOL_SANITIZE=address,undefined   the whole build and test suite under
-#                                          ASan/UBSan (.ci/sanitize, build-asan)
+#   -DCMAKE_BUILD_TYPE=Sanitize            -O1 -g, assertions on, ASan + UBSan: the
+#                                          whole build and test suite under the
+#                                          sanitizers (.ci/sanitize, build-asan)
+#   -DVPLPOOL_SANITIZE=address,undefined   the same sanitizers on any build type
 #   -DVPLPOOL_FUZZ=ON (clang only)         coverage for libFuzzer plus ASan/UBSan
 #                                          everywhere, and the fuzz/ targets (fuzz/run.sh)
-set(VPLPOOL_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target, e.g. address,undefined")
+if(CMAKE_BUILD_TYPE STREQUAL "Sanitize")
+  # A build type of our own: CMake gives it empty CMAKE_<LANG>_FLAGS_SANITIZE
+  # (no NDEBUG, so assertions stay on), and the flags come from here.
+  add_compile_options(-O1 -g)
+  set(vplpool_default_sanitize "address,undefined")
+else()
+  set(vplpool_default_sanitize "")
+endif()
+set(VPLPOOL_SANITIZE "${vplpool_default_sanitize}" CACHE STRING
+    "Comma-separated -fsanitize= list for every target, e.g. address,undefined")
 option(VPLPOOL_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 if(VPLPOOL_FUZZ)

@@ -19,8 +19,7 @@ fuzzers=("$@")
 if [[ ! -f "$build/build.ninja" ]]; then
   mkdir -p "$build"
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DVPLPOOL_FUZZ=ON -DBUILD_TESTING=OFF \
+    -DCMAKE_BUILD_TYPE=Sanitize -DVPLPOOL_FUZZ=ON -DBUILD_TESTING=OFF \
     >"$build/configure.log" 2>&1 || { cat "$build/configure.log" >&2; exit 1; }
 fi
 if ! cmake --build "$build" --target "${fuzzers[@]}" fuzz_seeds >"$build/build.log" 2>&1; then
