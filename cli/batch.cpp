@@ -3,11 +3,13 @@
 #include "cli/commands.h"
 
 #include "io/atomic_file.h"
+#include "io/run_folder.h"
 
 #include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <filesystem>
 #include <cstdio>
 
 namespace vpl::cli {
@@ -73,6 +75,34 @@ int SignalStop::endBySignal(int sig) {
     ::pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
     ::raise(sig);
     return 128 + sig;
+}
+
+void OutputFolders::open(const Config& cfg, const std::string& configPath) {
+    const OutputSettings& output = cfg.output;
+    // One spelling per folder: symbolic links and "." / ".." resolved, no trailing separator.
+    std::error_code ec;
+    std::filesystem::path canonical = std::filesystem::weakly_canonical(std::filesystem::absolute(output.folder), ec);
+    if (ec) canonical = std::filesystem::absolute(output.folder).lexically_normal();
+    if (canonical.has_relative_path() && !canonical.has_filename()) canonical = canonical.parent_path();
+    const std::string folder = canonical.string();
+    const std::string name = configPath.empty() ? "the default config" : configPath;
+    const auto [at, added] = owners_.emplace(folder, name);
+    if (!added)
+        throw InputError(output.folderWhere, "output folder " + folder + " is where " + at->second +
+                                                 ", earlier in this batch, writes its frames; this config would "
+                                                 "overwrite them: give it an output.folder of its own");
+
+    ensureWritableFolder(output.folder);
+    if (const int stale = removeStaleTemporaryFiles(output.folder))
+        std::fprintf(stderr, "vplpool: removed %d temporary file(s) that a killed run left in %s\n", stale,
+                     output.folder.c_str());
+    const auto others = framesOfOtherRuns(output.folder, output, cfg.frames);
+    if (!others.empty())
+        std::fprintf(stderr,
+                     "vplpool: warning: %s holds %zu frame file(s) of an earlier run that this run does not write "
+                     "(%s%s); they stay, but run.json and the statistics describe this run alone\n",
+                     output.folder.c_str(), others.size(), others.front().c_str(),
+                     others.size() > 1 ? (" ... " + others.back()).c_str() : "");
 }
 
 const char* signalName(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal"; }

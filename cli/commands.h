@@ -6,6 +6,7 @@
 #include "pipeline/config.h"
 
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -90,6 +91,25 @@ const char* signalName(int sig);
 // every failure was bad input, 1 otherwise; a signal ends the process by it.
 int runBatch(const std::vector<std::string>& configs, const char* what,
              const std::function<bool(const std::string& configPath)>& one);
+
+// The output folders of a batch. open() readies one config's folder right
+// before its first file is written (a config that failed earlier wrote
+// nothing and holds no folder):
+// - a folder an earlier config of the batch writes into is refused, since
+//   this config would overwrite that one's frames: InputError at what chose
+//   the folder (the config's output.folder, --scene, or the file), and the
+//   batch goes on with the next config;
+// - the folder is made and checked writable (RuntimeFailure otherwise);
+// - temporary files that a killed run left are removed;
+// - frame files of an earlier run that this one will not overwrite are named
+//   in a warning: they stay, but run.json and the statistics describe this run.
+class OutputFolders {
+public:
+    void open(const Config& cfg, const std::string& configPath);
+
+private:
+    std::map<std::string, std::string> owners_;  // folder (canonical) -> the config that writes there
+};
 
 // The default config a bare `vplpool render` uses, embedded at build time.
 Config embeddedDefaultConfig();

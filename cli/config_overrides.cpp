@@ -5,6 +5,7 @@
 #include "pipeline/sequence.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 
@@ -29,11 +30,32 @@ void parseResolutionSpec(const std::string& spec, int& width, int& height) {
     height = int(h);
 }
 
+bool isSceneFile(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return ext == ".gltf" || ext == ".glb";
+}
+
 Config configFromCommandLine(const std::string& configPath, const ConfigOverrides& o) {
+    // A scene in place of a config: rendered as with --scene alone.
+    if (isSceneFile(configPath)) {
+        if (!o.scene.empty())
+            throw InputError(SourceLoc{"--scene"}, "'" + configPath + "' is a scene already: give scenes either as "
+                                                   "arguments or with --scene, not both");
+        ConfigOverrides withScene = o;
+        withScene.scene = configPath;
+        Config cfg = configFromCommandLine("", withScene);
+        cfg.sceneWhere = SourceLoc{configPath};
+        if (o.out.empty()) cfg.output.folderWhere = SourceLoc{configPath};
+        return cfg;
+    }
     Config cfg;
     if (!configPath.empty()) cfg = loadConfigFile(configPath);
     else if (o.scene.empty()) cfg = embeddedDefaultConfig();
-    else cfg.output.folder = (fs::current_path() / "out" / fs::path(o.scene).stem()).string();
+    else {
+        cfg.output.folder = (fs::current_path() / "out" / fs::path(o.scene).stem()).string();
+        cfg.output.folderWhere = SourceLoc{"--scene"};
+    }
 
     if (!o.scene.empty()) {
         const bool generated = o.scene.rfind("generated:", 0) == 0;
@@ -46,7 +68,11 @@ Config configFromCommandLine(const std::string& configPath, const ConfigOverride
         throw InputError(SourceLoc{"--mode"}, "unknown mode '" + o.mode + "' (direct, rsm, pooled, allsm)");
     if (!o.backend.empty() && !parseBackend(o.backend, cfg.render.backend))
         throw InputError(SourceLoc{"--backend"}, "unknown back end '" + o.backend + "' (auto, egl, osmesa)");
-    if (!o.out.empty()) cfg.output.folder = fs::absolute(o.out).string();
+    if (!o.out.empty()) {
+        cfg.output.folder = fs::absolute(o.out).string();
+        cfg.output.folderWhere = SourceLoc{"--out"};
+    }
+    if (cfg.output.folderWhere.file.empty()) cfg.output.folderWhere = SourceLoc{configPath.empty() ? "(default config)" : configPath};
     if (o.seed) cfg.render.seed = *o.seed;
     if (o.vpls) {
         if (*o.vpls < 2 || *o.vpls > 4096) throw InputError(SourceLoc{"--vpls"}, "expected 2..4096 VPLs");

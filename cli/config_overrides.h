@@ -26,9 +26,10 @@ struct ConfigOverrides {
 // "WxH" with 1 <= W, H <= 16384. Throws InputError naming --resolution.
 void parseResolutionSpec(const std::string& spec, int& width, int& height);
 
-// The config for one run: configPath (when not empty), else --scene alone
-// (output in ./out/<scene stem>), else the embedded configs/default.yaml; then
-// the overrides. Throws InputError naming the option or the config's place.
+// The config for one run: configPath (a YAML config, or a .gltf/.glb scene
+// taken as --scene), else --scene alone (output in ./out/<scene stem>), else
+// the embedded configs/default.yaml; then the overrides. Throws InputError
+// naming the option or the config's place.
 Config configFromCommandLine(const std::string& configPath, const ConfigOverrides& overrides);
 
 }  // namespace vpl::cli

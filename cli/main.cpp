@@ -17,7 +17,9 @@ int main(int argc, char** argv) {
 
     RenderOptions render;
     CLI::App* renderCmd = app.add_subcommand("render", "Render a config (or --scene alone) to an image sequence");
-    renderCmd->add_option("config", render.configs, "YAML config file(s); none = the embedded configs/default.yaml");
+    renderCmd->add_option("config", render.configs,
+                          "YAML config file(s), or glTF scenes (.gltf/.glb) rendered as with --scene; "
+                          "none = the embedded configs/default.yaml");
     renderCmd->add_option("--scene", render.overrides.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
     renderCmd->add_option("--frames", render.overrides.frames, "N (first N frames) or A-B (frames A..B)");
     renderCmd->add_option("--resolution", render.overrides.resolution, "WxH, e.g. 640x480");
@@ -33,7 +35,9 @@ int main(int argc, char** argv) {
     ReferenceOptions reference;
     CLI::App* referenceCmd =
         app.add_subcommand("reference", "Path-trace the CPU ground truth of a config (Embree): PNG + EXR frames");
-    referenceCmd->add_option("config", reference.configs, "YAML config file(s); none = the embedded configs/default.yaml");
+    referenceCmd->add_option("config", reference.configs,
+                             "YAML config file(s), or glTF scenes (.gltf/.glb) as with --scene; "
+                             "none = the embedded configs/default.yaml");
     referenceCmd->add_option("--scene", reference.overrides.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
     referenceCmd->add_option("--frames", reference.overrides.frames, "N (first N frames) or A-B (frames A..B)");
     referenceCmd->add_option("--resolution", reference.overrides.resolution, "WxH, e.g. 640x480");

@@ -45,7 +45,7 @@ nlohmann::json referenceConfigJson(const Config& c) {
 }
 
 // Returns false when a signal stopped it before its last frame.
-bool referenceOne(Config cfg, const ReferenceOptions& o) {
+bool referenceOne(Config cfg, const ReferenceOptions& o, OutputFolders& folders, const std::string& configPath) {
     const Scene scene = loadScene(cfg);
     validateConfigAgainstScene(scene, cfg);
     for (const auto& w : scene.warnings) std::fprintf(stderr, "vplpool: warning: %s: %s\n", cfg.scenePath.c_str(), w.c_str());
@@ -65,7 +65,7 @@ bool referenceOne(Config cfg, const ReferenceOptions& o) {
     const ref::ReferenceRenderer renderer(scene, cfg.render, rs, cfg.width, cfg.height);
 
     const std::string& folder = cfg.output.folder;
-    ensureWritableFolder(folder);
+    folders.open(cfg, configPath);
     nlohmann::json run = {
         {"vplpool_version", VPLPOOL_VERSION},
         {"build_type", VPLPOOL_BUILD_TYPE},
@@ -145,11 +145,12 @@ bool referenceOne(Config cfg, const ReferenceOptions& o) {
 int runReference(const ReferenceOptions& options) {
     if (options.configs.size() > 1 && !options.overrides.out.empty())
         throw InputError(SourceLoc{"--out"}, "--out names one folder; with several configs, each goes to its own");
+    OutputFolders folders;
     return runBatch(options.configs, "references", [&](const std::string& path) {
         Config cfg = configFromCommandLine(path, options.overrides);
         // Beside the GPU render's folder, never in it: the file names are the same.
         if (options.overrides.out.empty()) cfg.output.folder += "_reference";
-        return referenceOne(cfg, options);
+        return referenceOne(cfg, options, folders, path);
     });
 }
 

@@ -173,7 +173,7 @@ std::string frameSpan(int first, int last) {
 }
 
 // Renders one config. Returns false when a signal stopped it before its last frame.
-bool renderOne(const Config& cfg, bool resume) {
+bool renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std::string& configPath) {
     // Everything that can be wrong with the input is found before any output exists.
     const Scene scene = loadScene(cfg);
     validateConfigAgainstScene(scene, cfg);
@@ -186,9 +186,7 @@ bool renderOne(const Config& cfg, bool resume) {
     gpu::Renderer renderer(scene, cfg.render, cfg.width, cfg.height);
 
     const std::string& folder = cfg.output.folder;
-    ensureWritableFolder(folder);
-    if (const int stale = removeStaleTemporaryFiles(folder))
-        std::fprintf(stderr, "vplpool: removed %d temporary file(s) that a killed run left in %s\n", stale, folder.c_str());
+    folders.open(cfg, configPath);
 
     // Everything the images and statistics depend on; --resume compares it with the earlier run's.
     nlohmann::json run = {
@@ -306,8 +304,9 @@ bool renderOne(const Config& cfg, bool resume) {
 int runRender(const RenderOptions& options) {
     if (options.configs.size() > 1 && !options.overrides.out.empty())
         throw InputError(SourceLoc{"--out"}, "--out names one folder; with several configs, set output.folder in each");
+    OutputFolders folders;
     return runBatch(options.configs, "renders", [&](const std::string& path) {
-        return renderOne(configFromCommandLine(path, options.overrides), options.resume);
+        return renderOne(configFromCommandLine(path, options.overrides), options.resume, folders, path);
     });
 }
 

@@ -609,6 +609,7 @@ void Parser::parseOutput(const Val& v, OutputSettings& output) const {
         std::string folder = string(*p);
         if (folder.empty()) fail(*p, "must not be empty");
         output.folder = folder;
+        output.folderWhere = p->where;
     }
     if (const Val* p = f.get("pattern")) {
         output.pattern = string(*p);

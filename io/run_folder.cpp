@@ -178,6 +178,22 @@ std::string sceneFingerprint(const std::string& scene) {
     return h.hex();
 }
 
+std::vector<std::string> framesOfOtherRuns(const std::string& folder, const OutputSettings& output,
+                                           const FrameRange& frames) {
+    std::vector<std::string> out;
+    std::error_code ec;
+    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        const int frame = frameOfFileName(output, name);
+        if (frame < 0) continue;
+        const bool png = name.compare(name.size() - 4, 4, ".png") == 0;
+        const bool written = frame >= frames.start && frame <= frames.end && (png ? output.png : output.exr);
+        if (!written) out.push_back(name);
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
 ResumePoint findResumePoint(const std::string& folder, const std::string& identityJson,
                             const std::vector<std::string>& ignored, const OutputSettings& output,
                             const FrameRange& frames) {

@@ -28,6 +28,13 @@ std::vector<FrameStats> readStatsJsonl(const std::string& path);
 // the scene file cannot be read.
 std::string sceneFingerprint(const std::string& scenePathOrGenerated);
 
+// The frame files in `folder` that the output pattern names but a run of
+// `frames` with these settings does not write: an earlier run's, which the
+// new run.json and statistics will not describe. Sorted; empty when the
+// folder does not exist.
+std::vector<std::string> framesOfOtherRuns(const std::string& folder, const OutputSettings& output,
+                                           const FrameRange& frames);
+
 struct ResumePoint {
     bool previousRun = false;           // folder/run.json existed
     std::string previousStatus;         // its "status": running, interrupted, complete, failed

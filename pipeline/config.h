@@ -87,6 +87,7 @@ struct RenderSettings {
 
 struct OutputSettings {
     std::string folder = "out";
+    SourceLoc folderWhere;  // what chose the folder: the config's output.folder, --out, --scene, or the config file
     std::string pattern = "frame_%04d";  // printf pattern taking the frame index
     bool png = true;
     bool exr = false;

@@ -1,5 +1,7 @@
 #include "pipeline/sequence.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -56,6 +58,36 @@ std::vector<std::string> frameFileNames(const OutputSettings& output, int frame)
     if (output.png) names.push_back(stem + ".png");
     if (output.exr) names.push_back(stem + ".exr");
     return names;
+}
+
+int frameOfFileName(const OutputSettings& output, const std::string& name) {
+    // The pattern's literal text around its one integer conversion (validated by the parser).
+    std::string prefix, suffix;
+    std::string* part = &prefix;
+    const std::string& p = output.pattern;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p[i] != '%') {
+            *part += p[i];
+        } else if (i + 1 < p.size() && p[i + 1] == '%') {
+            *part += '%';
+            ++i;
+        } else {
+            while (i + 1 < p.size() && std::isdigit(static_cast<unsigned char>(p[i + 1]))) ++i;
+            ++i;  // the d or i
+            part = &suffix;
+        }
+    }
+    if (name.size() < 4) return -1;
+    const std::string ext = name.substr(name.size() - 4), stem = name.substr(0, name.size() - 4);
+    if (ext != ".png" && ext != ".exr") return -1;
+    if (stem.size() <= prefix.size() + suffix.size() || stem.compare(0, prefix.size(), prefix) != 0 ||
+        stem.compare(stem.size() - suffix.size(), suffix.size(), suffix) != 0)
+        return -1;
+    const std::string digits = stem.substr(prefix.size(), stem.size() - prefix.size() - suffix.size());
+    if (digits.size() > 9 || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        return -1;
+    const int frame = std::stoi(digits);
+    return frameFileStem(output, frame) == stem ? frame : -1;
 }
 
 bool framesCarryState(RenderMode mode) { return mode == RenderMode::Pooled; }

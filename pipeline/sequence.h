@@ -70,4 +70,9 @@ std::string frameFileStem(const OutputSettings& output, int frame);
 // the stem with ".png" and/or ".exr" as the settings ask.
 std::vector<std::string> frameFileNames(const OutputSettings& output, int frame);
 
+// The frame a file name stands for under the output pattern: "frame_0012.png"
+// is 12 for "frame_%04d" (either extension, whatever png/exr ask); -1 when
+// the name is not one the pattern makes (other text, padding or extension).
+int frameOfFileName(const OutputSettings& output, const std::string& name);
+
 }  // namespace vpl

@@ -146,6 +146,74 @@ TEST(Cli, BatchKeepsGoingPastAFailingConfigAndReportsIt) {
     EXPECT_FALSE(fs::exists(dir / "bad"));
 }
 
+// Scenes given in place of configs render as with --scene, each into ./out/<stem>.
+TEST(Cli, ScenesAsArgumentsRenderEachIntoItsOwnFolder) {
+    const auto dir = vpltest::freshTempDir("cli");
+    ASSERT_EQ(run("generate relic_room " + (dir / "room.glb").string()).code, 0);
+    ASSERT_EQ(run("generate two_rooms " + (dir / "Rooms.GLB").string()).code, 0);
+    const Result r = run("render room.glb Rooms.GLB --frames 1 --resolution 16x16", dir);
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_TRUE(fs::exists(dir / "out" / "room" / "frame_0000.png")) << r.output;
+    EXPECT_TRUE(fs::exists(dir / "out" / "Rooms" / "frame_0000.png")) << r.output;
+    EXPECT_NE(slurp(dir / "out" / "Rooms" / "run.json").find("Rooms.GLB"), std::string::npos);
+
+    const Result both = run("render room.glb --scene Rooms.GLB --frames 1 --resolution 16x16", dir);
+    EXPECT_EQ(both.code, 2) << both.output;
+    EXPECT_NE(both.output.find("--scene: 'room.glb' is a scene already"), std::string::npos) << both.output;
+}
+
+// Two configs of one batch writing into one folder: the later one would
+// overwrite the earlier one's frames, so it is refused; the batch goes on.
+TEST(Cli, BatchRefusesASecondConfigWritingIntoTheSameFolder) {
+    const auto dir = vpltest::freshTempDir("cli");
+    const std::string body = "resolution: [16, 16]\nframes: 2\n";
+    writeText(dir / "a.yaml", "scene: generated:relic_room\n" + body + "output: {folder: shared}\n");
+    writeText(dir / "b.yaml", "scene: generated:two_rooms\n" + body + "output:\n  folder: ./shared/\n");
+    writeText(dir / "c.yaml", "scene: generated:two_rooms\n" + body + "output: {folder: own}\n");
+    const Result r = run("render a.yaml b.yaml c.yaml", dir);
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("b.yaml:5:11: output folder " + (dir / "shared").string() +
+                            " is where a.yaml, earlier in this batch, writes its frames"),
+              std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("1 of 3 renders failed"), std::string::npos) << r.output;
+    // a.yaml's sequence is whole and still a.yaml's; c.yaml rendered.
+    EXPECT_NE(slurp(dir / "shared" / "run.json").find("relic_room"), std::string::npos);
+    EXPECT_TRUE(fs::exists(dir / "shared" / "frame_0001.png"));
+    EXPECT_TRUE(fs::exists(dir / "own" / "frame_0001.png"));
+
+    // Scenes with one name from two folders would share ./out/<stem>: the same.
+    fs::create_directories(dir / "x");
+    fs::create_directories(dir / "y");
+    ASSERT_EQ(run("generate relic_room " + (dir / "x" / "scan.glb").string()).code, 0);
+    ASSERT_EQ(run("generate two_rooms " + (dir / "y" / "scan.glb").string()).code, 0);
+    const Result s = run("render x/scan.glb y/scan.glb --frames 1 --resolution 16x16", dir);
+    EXPECT_EQ(s.code, 2) << s.output;
+    EXPECT_NE(s.output.find("y/scan.glb: output folder " + (dir / "out" / "scan").string() +
+                            " is where x/scan.glb, earlier in this batch"),
+              std::string::npos)
+        << s.output;
+}
+
+// A shorter run into a folder that holds a longer one: the new run writes its
+// frames, leaves the others where they are and says that they are not its own.
+TEST(Cli, RenderingAgainNamesTheFramesOfTheEarlierRunItLeaves) {
+    const auto dir = vpltest::freshTempDir("cli");
+    const std::string args = "render --scene generated:relic_room --resolution 16x16 --out " + (dir / "o").string();
+    ASSERT_EQ(run(args + " --frames 4").code, 0);
+    const Result again = run(args + " --frames 1");
+    ASSERT_EQ(again.code, 0) << again.output;
+    EXPECT_NE(again.output.find("holds 3 frame file(s) of an earlier run that this run does not write "
+                                "(frame_0001.png ... frame_0003.png)"),
+              std::string::npos)
+        << again.output;
+    EXPECT_TRUE(fs::exists(dir / "o" / "frame_0003.png"));
+    EXPECT_EQ(vpltest::lines(slurp(dir / "o" / "stats.jsonl")).size(), 1u);
+    const Result same = run(args + " --frames 4");
+    ASSERT_EQ(same.code, 0) << same.output;
+    EXPECT_EQ(same.output.find("earlier run"), std::string::npos) << same.output;
+}
+
 TEST(Cli, EverySharedSceneRendersOnBothBackends) {
     VPL_REQUIRE_SCENES(scenes);
     const auto dir = vpltest::freshTempDir("cli");

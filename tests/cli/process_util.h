@@ -140,14 +140,16 @@ inline Ended runVplpool(const std::vector<std::string>& args, const fs::path& lo
 }
 
 // `vplpool ARGS` run to its end through the shell (so ARGS is split by it, and
-// may redirect): the exit code (-1 when a signal ended it) and stdout + stderr.
+// may redirect), in folder `cwd` when given: the exit code (-1 when a signal
+// ended it) and stdout + stderr.
 struct Result {
     int code;
     std::string output;
 };
 
-inline Result run(const std::string& args) {
-    const std::string cmd = binaryPath() + " " + args + " 2>&1";
+inline Result run(const std::string& args, const fs::path& cwd = {}) {
+    const std::string cd = cwd.empty() ? "" : "cd '" + cwd.string() + "' && ";
+    const std::string cmd = cd + binaryPath() + " " + args + " 2>&1";
     FILE* p = ::popen(cmd.c_str(), "r");
     if (!p) return {-1, "popen failed"};
     std::string out;

@@ -43,6 +43,23 @@ TEST(FrameFileStem, AppliesThePattern) {
     EXPECT_EQ(frameFileStem(o, 123), "shot_123");
 }
 
+TEST(FrameOfFileName, ReadsBackWhatThePatternWrites) {
+    OutputSettings o;  // frame_%04d
+    EXPECT_EQ(frameOfFileName(o, "frame_0012.png"), 12);
+    EXPECT_EQ(frameOfFileName(o, "frame_0012.exr"), 12);
+    EXPECT_EQ(frameOfFileName(o, frameFileStem(o, 123456) + ".png"), 123456);
+    for (const char* other : {"frame_12.png", "frame_0012.jpg", "frame_0012", "frame_.png", "frame_00a2.png",
+                              "xframe_0012.png", "frame_0012x.png", "run.json", "stats.csv", ".png"})
+        EXPECT_EQ(frameOfFileName(o, other), -1) << other;
+    o.pattern = "shot%%_%d_v2";
+    EXPECT_EQ(frameOfFileName(o, "shot%_7_v2.png"), 7);
+    EXPECT_EQ(frameOfFileName(o, "shot%_07_v2.png"), -1);  // %d does not pad
+    EXPECT_EQ(frameOfFileName(o, "shot%_7_v3.png"), -1);
+    o.pattern = "%03i";
+    EXPECT_EQ(frameOfFileName(o, "004.exr"), 4);
+    EXPECT_EQ(frameOfFileName(o, "1234.exr"), 1234);
+}
+
 TEST(Stats, CsvHeaderHasTheRequiredColumnsThenOnePerPass) {
     EXPECT_EQ(statsCsvHeader({"gbuffer", "direct"}),
               "frame,time_s,mode,pool_size,vpl_added,vpl_removed_occluded,vpl_removed_aged,"
