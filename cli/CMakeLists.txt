@@ -9,7 +9,7 @@ add_custom_command(
   COMMENT "Embedding configs" VERBATIM)
 
 add_executable(vplpool main.cpp commands.cpp render_command.cpp ${CONFIGS_CPP})
-target_sources(vplpool PRIVATE batch.cpp config_overrides.cpp reference_command.cpp compare_command.cpp sweep_command.cpp)
+target_sources(vplpool PRIVATE batch.cpp config_json.cpp config_overrides.cpp reference_command.cpp compare_command.cpp sweep_command.cpp)
 target_link_libraries(vplpool PRIVATE vplpool_gpu vplpool_io vplpool_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_link_libraries(vplpool PRIVATE vplpool_reference vplpool_io_oiio)
 target_compile_definitions(vplpool PRIVATE

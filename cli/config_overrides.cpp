@@ -62,6 +62,17 @@ Config configFromCommandLine(const std::string& configPath, const ConfigOverride
         cfg.scenePath = generated ? o.scene : fs::absolute(o.scene).string();
         cfg.sceneWhere = SourceLoc{"--scene"};
     }
+    if (o.turntable) {
+        if (*o.turntable < 1 || *o.turntable > 100000)
+            throw InputError(SourceLoc{"--turntable"}, "expected 1..100000 frames per revolution");
+        // The config's turntable keys (start, axis, pivot) stay; the range becomes one revolution.
+        cfg.frames.start = 0;
+        cfg.frames.end = *o.turntable - 1;
+        cfg.turntable.enabled = true;
+        cfg.turntable.startFrame = 0;
+        cfg.turntable.periodFrames = *o.turntable;
+        if (cfg.turntable.where.file.empty()) cfg.turntable.where = SourceLoc{"--turntable"};
+    }
     if (!o.frames.empty()) cfg.frames = selectFrames(cfg.frames, o.frames);
     if (!o.resolution.empty()) parseResolutionSpec(o.resolution, cfg.width, cfg.height);
     if (!o.mode.empty() && !parseRenderMode(o.mode, cfg.render.mode))

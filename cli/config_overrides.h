@@ -1,6 +1,6 @@
 #pragma once
 // The command-line overrides that commands rendering a config share (a config
-// file, --scene alone or the embedded default, then --scene, --frames,
+// file, --scene alone or the embedded default, then --scene, --turntable, --frames,
 // --resolution, --mode, --backend, --out, --seed, --vpls, --exr on top).
 // Used by `vplpool render`, `reference` and `sweep`, so they read configs alike.
 #include "pipeline/config.h"
@@ -13,6 +13,7 @@ namespace vpl::cli {
 
 struct ConfigOverrides {
     std::string scene;       // "" = the config's; "generated:NAME" or a path (made absolute)
+    std::optional<int> turntable;  // N frames of one revolution of the object (before --frames picks from them)
     std::string frames;      // "N" or "A-B"
     std::string resolution;  // "WxH"
     std::string mode;

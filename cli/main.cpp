@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
                           "YAML config file(s), or glTF scenes (.gltf/.glb) rendered as with --scene; "
                           "none = the embedded configs/default.yaml");
     renderCmd->add_option("--scene", render.overrides.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
+    renderCmd->add_option("--turntable", render.overrides.turntable,
+                          "N: the object turns once under the camera and lights over N frames (0..N-1)");
     renderCmd->add_option("--frames", render.overrides.frames, "N (first N frames) or A-B (frames A..B)");
     renderCmd->add_option("--resolution", render.overrides.resolution, "WxH, e.g. 640x480");
     renderCmd->add_option("--mode", render.overrides.mode, "direct | rsm | pooled | allsm");
@@ -39,6 +41,8 @@ int main(int argc, char** argv) {
                              "YAML config file(s), or glTF scenes (.gltf/.glb) as with --scene; "
                              "none = the embedded configs/default.yaml");
     referenceCmd->add_option("--scene", reference.overrides.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
+    referenceCmd->add_option("--turntable", reference.overrides.turntable,
+                          "N: the object turns once under the camera and lights over N frames (0..N-1)");
     referenceCmd->add_option("--frames", reference.overrides.frames, "N (first N frames) or A-B (frames A..B)");
     referenceCmd->add_option("--resolution", reference.overrides.resolution, "WxH, e.g. 640x480");
     referenceCmd->add_option("--out", reference.overrides.out, "output folder (default: the config's folder + _reference)");

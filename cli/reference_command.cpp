@@ -2,6 +2,7 @@
 // `vplpool render` writes (frame PNGs and linear EXRs, run.json), so that
 // `vplpool compare` can pair the two folders frame by frame.
 #include "cli/commands.h"
+#include "cli/config_json.h"
 
 #include "io/atomic_file.h"
 #include "io/image_io.h"
@@ -21,28 +22,6 @@ namespace vpl::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-nlohmann::json vec(const glm::vec3& v) { return {v.x, v.y, v.z}; }
-
-// Everything in the config the reference's images depend on.
-nlohmann::json referenceConfigJson(const Config& c) {
-    return {
-        {"config", c.sourcePath},
-        {"scene", c.scenePath},
-        {"camera", c.camera.kind == CameraSpec::Kind::Auto   ? "auto"
-                   : c.camera.kind == CameraSpec::Kind::Gltf ? "gltf:" + c.camera.gltfName
-                                                             : "look_at"},
-        {"gltf_lights", c.gltfLights},
-        {"lights", c.lights.size()},
-        {"frames", {{"start", c.frames.start}, {"end", c.frames.end}, {"fps", c.frames.fps}}},
-        {"resolution", {c.width, c.height}},
-        {"exposure_ev", c.render.exposureEv},
-        {"tonemap", toString(c.render.toneMap)},
-        {"background", vec(c.render.background)},
-        {"seed", c.render.seed},
-        {"output", {{"folder", c.output.folder}, {"pattern", c.output.pattern}, {"png", c.output.png}, {"exr", true}}},
-    };
-}
 
 // Returns false when a signal stopped it before its last frame.
 bool referenceOne(Config cfg, const ReferenceOptions& o, OutputFolders& folders, const std::string& configPath) {

@@ -1,5 +1,6 @@
 // `vplpool render`: config and overrides in, frames and statistics out.
 #include "cli/commands.h"
+#include "cli/config_json.h"
 
 #include "gpu/context.h"
 #include "gpu/renderer.h"
@@ -18,120 +19,12 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <optional>
-#include <type_traits>
 
 namespace vpl::cli {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-nlohmann::json vec(const glm::vec3& v) { return {v.x, v.y, v.z}; }
-
-template <class T>
-nlohmann::json optional(const std::optional<T>& v) {
-    if (!v) return nullptr;
-    if constexpr (std::is_same_v<T, glm::vec3>) return vec(*v);
-    else return *v;
-}
-
-const char* interpolationName(Interpolation i) {
-    switch (i) {
-        case Interpolation::Step: return "step";
-        case Interpolation::Linear: return "linear";
-        case Interpolation::CatmullRom: return "catmull_rom";
-        case Interpolation::CubicSpline: return "cubic_spline";
-    }
-    return "?";
-}
-
-const char* lightTypeName(LightType t) {
-    switch (t) {
-        case LightType::Point: return "point";
-        case LightType::Spot: return "spot";
-        case LightType::Directional: return "directional";
-    }
-    return "?";
-}
-
-template <class T>
-nlohmann::json track(const Track<T>& t) {
-    if (t.empty()) return nullptr;
-    nlohmann::json values = nlohmann::json::array();
-    for (const auto& v : t.values) {
-        if constexpr (std::is_same_v<T, glm::vec3>) values.push_back(vec(v));
-        else values.push_back(v);
-    }
-    return {{"interpolation", interpolationName(t.interpolation)}, {"times_s", t.timesSec}, {"values", values}};
-}
-
-// Every value of the config that reaches the images or statistics, exactly
-// (radians as stored), so that --resume can tell whether two runs are the same render.
-nlohmann::json configJson(const Config& c) {
-    nlohmann::json lights = nlohmann::json::array();
-    for (const auto& l : c.lights) {
-        nlohmann::json j = {{"name", l.name}, {"overrides_gltf", l.overridesGltf}};
-        if (l.type) j["type"] = lightTypeName(*l.type);
-        j["intensity"] = optional(l.intensity);
-        j["color"] = optional(l.color);
-        j["position"] = optional(l.position);
-        j["target"] = optional(l.target);
-        j["direction"] = optional(l.direction);
-        j["range"] = optional(l.range);
-        j["inner_cone_rad"] = optional(l.innerConeRad);
-        j["outer_cone_rad"] = optional(l.outerConeRad);
-        j["keyframed"] = !l.path.position.empty() || !l.path.target.empty() || !l.path.direction.empty() ||
-                         !l.path.color.empty() || !l.path.intensity.empty();
-        j["path"] = {{"position", track(l.path.position)},
-                     {"target", track(l.path.target)},
-                     {"direction", track(l.path.direction)},
-                     {"color", track(l.path.color)},
-                     {"intensity", track(l.path.intensity)}};
-        lights.push_back(j);
-    }
-    const CameraSpec& cam = c.camera;
-    nlohmann::json camera = {
-        {"kind", cam.kind == CameraSpec::Kind::Auto ? "auto" : cam.kind == CameraSpec::Kind::Gltf ? "gltf" : "look_at"}};
-    if (cam.kind == CameraSpec::Kind::Gltf) camera["gltf"] = cam.gltfName;
-    if (cam.kind == CameraSpec::Kind::LookAt) {
-        camera["position"] = vec(cam.position);
-        camera["target"] = vec(cam.target);
-        camera["up"] = vec(cam.up);
-        camera["yfov_rad"] = cam.yfovRad;
-    }
-    camera["near"] = optional(cam.znear);
-    camera["far"] = optional(cam.zfar);
-    return {
-        {"config", c.sourcePath},
-        {"scene", c.scenePath},
-        {"camera", camera},
-        {"gltf_lights", c.gltfLights},
-        {"lights", lights},
-        {"frames", {{"start", c.frames.start}, {"end", c.frames.end}, {"fps", c.frames.fps}}},
-        {"resolution", {c.width, c.height}},
-        {"render",
-         {{"mode", toString(c.render.mode)},
-          {"backend", toString(c.render.backend)},
-          {"exposure_ev", c.render.exposureEv},
-          {"tonemap", toString(c.render.toneMap)},
-          {"shadow_map_size", c.render.shadowMapSize},
-          {"shadow_filter_radius", c.render.shadowFilterRadius},
-          {"background", vec(c.render.background)},
-          {"seed", c.render.seed},
-          {"vpls", c.render.vplCount},
-          {"unpooled_vpls", c.render.unpooledVpls},
-          {"pool_min_removed", c.render.poolMinRemoved},
-          {"pool_max_added", c.render.poolMaxAdded},
-          {"rsm_size", c.render.rsmSize},
-          {"vpl_shadow_map_size", c.render.vplShadowMapSize},
-          {"indirect_clamp", c.render.indirectClamp},
-          {"reweight_cells", c.render.reweightCells},
-          {"tiled", c.render.tiled}}},
-        {"output",
-         {{"folder", c.output.folder}, {"pattern", c.output.pattern}, {"png", c.output.png}, {"exr", c.output.exr}}},
-    };
-}
 
 // What may differ between a run and the one it resumes: where the files and the
 // config are (not what they say), the back end asked for (the one used is

@@ -126,6 +126,7 @@ private:
     LightSpec parseLight(const Val& v, std::size_t index) const;
     void parsePath(const Val& v, LightSpec& spec) const;
     void parseFrames(const Val& v, FrameRange& frames) const;
+    void parseTurntable(const Val& v, const FrameRange& frames, TurntableSpec& turntable) const;
     void parseResolution(const Val& v, Config& config) const;
     void parseRender(const Val& v, RenderSettings& render) const;
     void parseOutput(const Val& v, OutputSettings& output) const;
@@ -603,6 +604,21 @@ void Parser::checkPattern(const Val& v, const std::string& pattern) const {
                     std::to_string(conversions));
 }
 
+void Parser::parseTurntable(const Val& v, const FrameRange& frames, TurntableSpec& t) const {
+    t.enabled = true;
+    t.where = v.where;
+    // One revolution over the config's frame range unless period_s says otherwise:
+    // the frame after the last would repeat the first, so the sequence loops.
+    t.startFrame = frames.start;
+    t.periodFrames = frames.count();
+    if (v.node.IsNull()) return;  // `turntable:` alone: every default
+    Fields f = fields(v, {"period_s", "start_deg", "axis", "pivot"});
+    if (const Val* p = f.get("period_s")) t.periodFrames = double(floatIn(*p, 0.0, 1e9, true)) * frames.fps;
+    if (const Val* p = f.get("start_deg")) t.startRad = floatIn(*p, -360.0, 360.0) * kDegToRad;
+    if (const Val* p = f.get("axis")) t.axis = glm::normalize(nonZeroVec3(*p));
+    if (const Val* p = f.get("pivot")) t.pivot = vec3(*p);
+}
+
 void Parser::parseOutput(const Val& v, OutputSettings& output) const {
     Fields f = fields(v, {"folder", "pattern", "png", "exr"});
     if (const Val* p = f.get("folder")) {
@@ -635,7 +651,8 @@ Config Parser::parse(const std::string& text) {
     Val rootVal{root, loc(root, SourceLoc{file_, 1, 1, {}}), ""};
     if (!root.IsMap()) fail(rootVal.where, "expected a map of settings at the top level, got " + describe(root));
     Fields f = fields(rootVal,
-                      {"scene", "camera", "gltf_lights", "lights", "frames", "resolution", "render", "output", "sweep"});
+                      {"scene", "camera", "gltf_lights", "lights", "frames", "turntable", "resolution", "render", "output",
+                       "sweep"});
 
     Config config;
     config.sourcePath = file_;
@@ -678,6 +695,7 @@ Config Parser::parse(const std::string& text) {
         }
     }
     if (const Val* p = f.get("frames")) parseFrames(*p, config.frames);
+    if (const Val* p = f.get("turntable")) parseTurntable(*p, config.frames, config.turntable);
     if (const Val* p = f.get("resolution")) parseResolution(*p, config);
     // A section written with nothing under it (`render:`) keeps its defaults, like `camera:`.
     if (const Val* p = f.get("render"); p && !p->node.IsNull()) parseRender(*p, config.render);

@@ -1,5 +1,7 @@
 #include "pipeline/config.h"
 
+#include <cmath>
+
 namespace vpl {
 
 const char* toString(RenderMode m) {
@@ -59,6 +61,14 @@ bool parseBackend(const std::string& s, Backend& out) {
 bool parseToneMap(const std::string& s, ToneMap& out) {
     static const ToneMap all[] = {ToneMap::Aces, ToneMap::Reinhard, ToneMap::Clamp};
     return parseByName(s, all, out);
+}
+
+double TurntableSpec::angleRad(int frame) const {
+    constexpr double kTwoPi = 6.283185307179586;
+    const double turns = double(frame - startFrame) / periodFrames;
+    double a = double(startRad) + kTwoPi * (turns - std::floor(turns));
+    a -= kTwoPi * std::floor(a / kTwoPi);
+    return a;
 }
 
 }  // namespace vpl

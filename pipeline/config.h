@@ -35,6 +35,24 @@ struct CameraSpec {
     SourceLoc where;
 };
 
+// The object turning under a still camera and still lights, as on a
+// turntable (docs/config.md#turntable). Rendered by revolving the camera and
+// every light together the other way about `axis` through `pivot`.
+struct TurntableSpec {
+    bool enabled = false;
+    double periodFrames = 1.0;  // frames per revolution (> 0); period_s x fps, or the range's length
+    int startFrame = 0;         // the frame at which the object stands at startRad
+    float startRad = 0.f;
+    glm::vec3 axis{0.f, 1.f, 0.f};   // unit; the object turns counter-clockwise seen from its tip
+    std::optional<glm::vec3> pivot;  // default: the centre of the scene's bounds
+    SourceLoc where;
+
+    // The object's angle at a frame, in [0, 2 pi). Counted in frames, not
+    // seconds, so that a frame a whole number of periods later stands exactly
+    // where this one does (a turntable loops without a seam).
+    double angleRad(int frame) const;
+};
+
 // Keyframed light properties; each track may be empty (then the static value holds).
 struct LightPath {
     Track<glm::vec3> position, target, direction, color;
@@ -114,6 +132,7 @@ struct Config {
     bool gltfLights = true;   // keep the glTF's lights that are not overridden
     std::vector<LightSpec> lights;
     FrameRange frames;
+    TurntableSpec turntable;
     int width = 256, height = 256;
     RenderSettings render;
     OutputSettings output;

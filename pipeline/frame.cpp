@@ -101,8 +101,23 @@ int findLight(const Scene& scene, const std::string& name) {
     return -1;
 }
 
-FrameCamera lookAtCamera(const glm::vec3& eye, const glm::vec3& target, const glm::vec3& up, float yfovRad,
-                         float aspect, const Scene& scene, const CameraSpec& spec) {
+// Where the camera and lights stand at a frame: the turntable's rotation (the
+// object turning one way is the studio turning the other), else identity.
+glm::mat4 studioRig(const Scene& scene, const TurntableSpec& turntable, int frame) {
+    if (!turntable.enabled) return glm::mat4(1.f);
+    const glm::vec3 pivot = turntable.pivot.value_or(scene.bounds.empty() ? glm::vec3(0.f) : scene.bounds.center());
+    const float angle = -float(turntable.angleRad(frame));
+    return glm::translate(glm::mat4(1.f), pivot) * glm::rotate(glm::mat4(1.f), angle, turntable.axis) *
+           glm::translate(glm::mat4(1.f), -pivot);
+}
+
+glm::vec3 movePoint(const glm::mat4& rig, const glm::vec3& p) { return glm::vec3(rig * glm::vec4(p, 1.f)); }
+glm::vec3 moveVector(const glm::mat4& rig, const glm::vec3& v) { return glm::mat3(rig) * v; }
+
+// A look-at camera; eye, target and up are given before the rig moves them.
+FrameCamera lookAtCamera(const glm::vec3& eyeBefore, const glm::vec3& targetBefore, const glm::vec3& upBefore,
+                         float yfovRad, float aspect, const Scene& scene, const CameraSpec& spec, const glm::mat4& rig) {
+    const glm::vec3 eye = movePoint(rig, eyeBefore), target = movePoint(rig, targetBefore), up = moveVector(rig, upBefore);
     FrameCamera cam;
     cam.position = eye;
     cam.perspective = true;
@@ -116,10 +131,11 @@ FrameCamera lookAtCamera(const glm::vec3& eye, const glm::vec3& target, const gl
 // A glTF camera at its node's (animated) world transform. The output's aspect
 // replaces the camera's aspectRatio so pixels stay square (no letterbox);
 // orthographic cameras keep ymag and widen xmag to the output's aspect.
-FrameCamera gltfCamera(const Scene& scene, const Camera& c, const CameraSpec& spec, float aspect, float timeSec) {
-    glm::mat4 world = c.node >= 0 && std::size_t(c.node) < scene.nodes.size()
-                          ? worldFromNode(scene, c.node, timeSec)
-                          : glm::mat4(1.f);
+FrameCamera gltfCamera(const Scene& scene, const Camera& c, const CameraSpec& spec, float aspect, float timeSec,
+                       const glm::mat4& rig) {
+    glm::mat4 world = rig * (c.node >= 0 && std::size_t(c.node) < scene.nodes.size()
+                                 ? worldFromNode(scene, c.node, timeSec)
+                                 : glm::mat4(1.f));
     glm::vec3 eye(world[3]);
     glm::vec3 forward = -glm::vec3(world[2]);
     glm::vec3 up(world[1]);
@@ -153,7 +169,7 @@ FrameCamera gltfCamera(const Scene& scene, const Camera& c, const CameraSpec& sp
 }
 
 // Frames the bounding sphere from the front (+Z) and above, looking at its centre.
-FrameCamera autoCamera(const Scene& scene, const CameraSpec& spec, float aspect) {
+FrameCamera autoCamera(const Scene& scene, const CameraSpec& spec, float aspect, const glm::mat4& rig) {
     glm::vec3 centre = scene.bounds.center();
     float radius = scene.bounds.radius() > 0.f ? scene.bounds.radius() : 1.f;
     float yfov = spec.yfovRad;
@@ -161,10 +177,10 @@ FrameCamera autoCamera(const Scene& scene, const CameraSpec& spec, float aspect)
     float fov = std::min(yfov, hfov);
     float distance = radius / std::sin(fov * 0.5f);
     glm::vec3 fromCentre = glm::normalize(glm::vec3(0.f, 0.4f, 1.f));
-    return lookAtCamera(centre + fromCentre * distance, centre, {0.f, 1.f, 0.f}, yfov, aspect, scene, spec);
+    return lookAtCamera(centre + fromCentre * distance, centre, {0.f, 1.f, 0.f}, yfov, aspect, scene, spec, rig);
 }
 
-FrameCamera resolveCamera(const Scene& scene, const Config& config, float timeSec) {
+FrameCamera resolveCamera(const Scene& scene, const Config& config, float timeSec, const glm::mat4& rig) {
     const CameraSpec& spec = config.camera;
     float aspect = outputAspect(config);
     switch (spec.kind) {
@@ -173,17 +189,17 @@ FrameCamera resolveCamera(const Scene& scene, const Config& config, float timeSe
             if (!c)
                 throw InputError(spec.where, "the scene has no camera named '" + spec.gltfName +
                                                  "'; its cameras: " + nameList(scene.cameras));
-            return gltfCamera(scene, *c, spec, aspect, timeSec);
+            return gltfCamera(scene, *c, spec, aspect, timeSec, rig);
         }
         case CameraSpec::Kind::LookAt:
             if (!finite(spec.position) || !finite(spec.target) || glm::length(spec.target - spec.position) < kTinyLength)
                 throw InputError(spec.where, "camera target must differ from its position");
-            return lookAtCamera(spec.position, spec.target, spec.up, spec.yfovRad, aspect, scene, spec);
+            return lookAtCamera(spec.position, spec.target, spec.up, spec.yfovRad, aspect, scene, spec, rig);
         case CameraSpec::Kind::Auto:
-            if (!scene.cameras.empty()) return gltfCamera(scene, scene.cameras.front(), spec, aspect, timeSec);
-            return autoCamera(scene, spec, aspect);
+            if (!scene.cameras.empty()) return gltfCamera(scene, scene.cameras.front(), spec, aspect, timeSec, rig);
+            return autoCamera(scene, spec, aspect, rig);
     }
-    return autoCamera(scene, spec, aspect);
+    return autoCamera(scene, spec, aspect, rig);
 }
 
 FrameLight lightFromGltf(const Scene& scene, const Light& light, float timeSec) {
@@ -266,7 +282,7 @@ void applySpec(FrameLight& fl, const LightSpec& spec, float timeSec) {
 // then sits just above the camera and looks where it looks, with
 // kAutoLightLux at the bounds' centre, or one radius ahead when the centre is
 // behind the camera.
-FrameLight autoLight(const Scene& scene, const FrameCamera& camera) {
+FrameLight autoLight(const Scene& scene, const FrameCamera& camera, const glm::mat4& rig) {
     const glm::vec3 centre = scene.bounds.center();
     const float radius = scene.bounds.radius() > 0.f ? scene.bounds.radius() : 1.f;
     FrameLight fl;
@@ -289,8 +305,8 @@ FrameLight autoLight(const Scene& scene, const FrameCamera& camera) {
         return fl;
     }
     const float distance = 2.f * radius;
-    fl.position = centre + glm::normalize(glm::vec3(0.35f, 1.f, 0.8f)) * distance;
-    fl.direction = glm::normalize(centre - fl.position);
+    fl.position = movePoint(rig, centre + glm::normalize(glm::vec3(0.35f, 1.f, 0.8f)) * distance);
+    fl.direction = glm::normalize(movePoint(rig, centre) - fl.position);
     fl.intensity = kAutoLightLux * distance * distance;
     fl.outerConeRad = std::asin(radius / distance) + 0.1f;  // 30 degrees + margin
     fl.innerConeRad = fl.outerConeRad * 0.75f;
@@ -298,7 +314,7 @@ FrameLight autoLight(const Scene& scene, const FrameCamera& camera) {
 }
 
 std::vector<FrameLight> resolveLights(const Scene& scene, const Config& config, float timeSec,
-                                      const FrameCamera& camera) {
+                                      const FrameCamera& camera, const glm::mat4& rig) {
     // Which config spec overrides which glTF light (by index).
     std::vector<const LightSpec*> overrideOf(scene.lights.size(), nullptr);
     for (const LightSpec& spec : config.lights) {
@@ -332,7 +348,11 @@ std::vector<FrameLight> resolveLights(const Scene& scene, const Config& config, 
         applySpec(fl, spec, timeSec);
         lights.push_back(fl);
     }
-    if (lights.empty()) lights.push_back(autoLight(scene, camera));
+    for (FrameLight& fl : lights) {
+        fl.position = movePoint(rig, fl.position);
+        fl.direction = moveVector(rig, fl.direction);  // a rotation: stays unit
+    }
+    if (lights.empty()) lights.push_back(autoLight(scene, camera, rig));
     return lights;
 }
 
@@ -342,8 +362,9 @@ FrameSetup resolveFrame(const Scene& scene, const Config& config, int frame) {
     FrameSetup setup;
     setup.frame = frame;
     setup.timeSec = config.frames.fps > 0.f ? config.frames.timeSec(frame) : 0.f;
-    setup.camera = resolveCamera(scene, config, setup.timeSec);
-    setup.lights = resolveLights(scene, config, setup.timeSec, setup.camera);
+    const glm::mat4 rig = studioRig(scene, config.turntable, frame);
+    setup.camera = resolveCamera(scene, config, setup.timeSec, rig);
+    setup.lights = resolveLights(scene, config, setup.timeSec, setup.camera, rig);
     return setup;
 }
 

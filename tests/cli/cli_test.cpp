@@ -214,6 +214,28 @@ TEST(Cli, RenderingAgainNamesTheFramesOfTheEarlierRunItLeaves) {
     EXPECT_EQ(same.output.find("earlier run"), std::string::npos) << same.output;
 }
 
+// --turntable N: N frames of one revolution; with a shorter period the
+// sequence repeats exactly, frame for frame.
+TEST(Cli, TurntableRevolvesAndRepeatsAfterItsPeriod) {
+    const auto dir = vpltest::freshTempDir("cli");
+    const Result r = run("render --scene generated:relic_room --turntable 3 --mode direct --resolution 32x32 --out " +
+                         (dir / "t").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_TRUE(fs::exists(dir / "t" / "frame_0002.png"));
+    EXPECT_FALSE(fs::exists(dir / "t" / "frame_0003.png"));
+    EXPECT_NE(slurp(dir / "t" / "frame_0000.png"), slurp(dir / "t" / "frame_0001.png"));
+    EXPECT_NE(slurp(dir / "t" / "run.json").find("\"turntable\": {"), std::string::npos);
+
+    writeText(dir / "loop.yaml",
+              "scene: generated:relic_room\nframes: {start: 0, end: 3, fps: 2}\nturntable: {period_s: 1, start_deg: 30}\n"
+              "render: {mode: direct}\nresolution: [32, 32]\noutput: {folder: loop}\n");
+    const Result loop = run("render loop.yaml", dir);
+    ASSERT_EQ(loop.code, 0) << loop.output;
+    EXPECT_EQ(slurp(dir / "loop" / "frame_0000.png"), slurp(dir / "loop" / "frame_0002.png"));
+    EXPECT_EQ(slurp(dir / "loop" / "frame_0001.png"), slurp(dir / "loop" / "frame_0003.png"));
+    EXPECT_NE(slurp(dir / "loop" / "frame_0000.png"), slurp(dir / "loop" / "frame_0001.png"));
+}
+
 TEST(Cli, EverySharedSceneRendersOnBothBackends) {
     VPL_REQUIRE_SCENES(scenes);
     const auto dir = vpltest::freshTempDir("cli");

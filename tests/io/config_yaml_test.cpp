@@ -207,6 +207,25 @@ TEST(Config, FrameCountAndOtherShortForms) {
     EXPECT_EQ(jump.lights[0].path.intensity.interpolation, Interpolation::Step);
 }
 
+TEST(Config, TurntableDefaultsToOneRevolutionOverTheRange) {
+    // frames 10..33 at 12 fps: one revolution over the 24 frames, starting at frame 10.
+    const Config c = parse("scene: a.glb\nturntable:\nframes: {start: 10, end: 33, fps: 12}\n");
+    EXPECT_TRUE(c.turntable.enabled);
+    EXPECT_EQ(c.turntable.periodFrames, 24.0);
+    EXPECT_EQ(c.turntable.startFrame, 10);
+    EXPECT_EQ(c.turntable.axis, glm::vec3(0, 1, 0));
+    EXPECT_FALSE(c.turntable.pivot);
+    EXPECT_EQ(c.turntable.angleRad(10), 0.0);
+    EXPECT_EQ(c.turntable.angleRad(34), 0.0);  // the frame after the last: the loop closes
+    EXPECT_NEAR(c.turntable.angleRad(16), 3.14159265358979 / 2, 1e-12);
+    const Config d = parse("scene: a.glb\nturntable: {period_s: 4, start_deg: 90, axis: [0, 0, 2], pivot: [1, 2, 3]}\n");
+    EXPECT_EQ(d.turntable.periodFrames, 96.0);  // 4 s at the default 24 fps
+    EXPECT_FLOAT_EQ(d.turntable.startRad, 90.f * kDeg);
+    EXPECT_EQ(d.turntable.axis, glm::vec3(0, 0, 1));
+    EXPECT_EQ(d.turntable.pivot.value(), glm::vec3(1, 2, 3));
+    EXPECT_FALSE(parse("scene: a.glb\n").turntable.enabled);
+}
+
 TEST(Config, RelativePathsResolveAgainstConfigFolder) {
     EXPECT_EQ(parse("scene: ../scenes/a.glb\noutput: {folder: ../out/x}\n", "/repo/configs").scenePath,
               "/repo/scenes/a.glb");
@@ -244,6 +263,9 @@ struct BadCase {
 // One case per kind of error. Each wraps the problem in otherwise valid
 // config so that only the named fault can fail it.
 const BadCase kBadCases[] = {
+    {"turntable period", "scene: a.glb\nturntable:\n  period_s: 0\n", "0\n", "turntable.period_s: must be in (0"},
+    {"turntable axis", "scene: a.glb\nturntable: {axis: [0, 0, 0]}\n", "[0, 0, 0]", "turntable.axis"},
+    {"turntable key", "scene: a.glb\nturntable: {speed: 2}\n", "speed", "allowed keys: period_s, start_deg, axis, pivot"},
     {"unknown top-level key", "scene: a.glb\nscenes: b.glb\n", "scenes:", "allowed keys: scene, camera"},
     {"unknown nested key", "scene: a.glb\nrender:\n  mode: direct\n  exposure: 1\n", "exposure:",
      "unknown key 'exposure' in render; allowed keys: mode, backend, exposure_ev"},

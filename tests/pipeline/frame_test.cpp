@@ -462,5 +462,103 @@ TEST(Frame, AutomaticKeyLightInsideARoomRidesWithTheCamera) {
     EXPECT_NEAR(l.intensity / (d * d), 3.14159265f, 1e-3f);
 }
 
+// A turntable: the object turns under a still camera and still lights, which is
+// rendered as the camera and every light revolving together the other way.
+Config turntableConfig(int frames) {
+    Config config;
+    config.frames = FrameRange{0, frames - 1, 24.f};
+    config.turntable.enabled = true;
+    config.turntable.periodFrames = frames;  // one revolution over the range
+    return config;
+}
+
+// The object-space view: where the camera and a light stand relative to the
+// object once the object's turn is undone (rotated back by the angle).
+glm::vec3 inObjectFrame(const glm::vec3& p, const glm::vec3& pivot, float objectAngle) {
+    return pivot + glm::vec3(glm::rotate(glm::mat4(1.f), objectAngle, glm::vec3(0, 1, 0)) * glm::vec4(p - pivot, 0.f));
+}
+
+TEST(Turntable, CameraAndLightsRevolveTogetherAboutTheBoundsCentre) {
+    Scene scene = boxScene();
+    addSpot(scene, "Spot", addNode(scene, "s", {3.f, 5.f, 1.f}, glm::angleAxis(-kPi / 2.f, glm::vec3(1, 0, 0))), 30.f);
+    const Config config = turntableConfig(8);
+    const glm::vec3 pivot = scene.bounds.center();
+    const FrameSetup f0 = resolveFrame(scene, config, 0);
+    for (int frame = 1; frame < 8; ++frame) {
+        const FrameSetup f = resolveFrame(scene, config, frame);
+        const float objectAngle = 2.f * kPi * float(frame) / 8.f;  // counter-clockwise about +Y
+        // Undoing the object's turn brings camera and light back to where they stood at frame 0.
+        EXPECT_NEAR(glm::distance(inObjectFrame(f.camera.position, pivot, objectAngle), f0.camera.position), 0.f, 1e-4f)
+            << frame;
+        ASSERT_EQ(f.lights.size(), 1u);
+        EXPECT_NEAR(glm::distance(inObjectFrame(f.lights[0].position, pivot, objectAngle), f0.lights[0].position), 0.f,
+                    1e-4f)
+            << frame;
+        // Height and distance from the axis stay; the light's aim turns with it and stays unit.
+        EXPECT_NEAR(f.camera.position.y, f0.camera.position.y, 1e-4f);
+        EXPECT_NEAR(glm::length(f.lights[0].direction), 1.f, 1e-5f);
+        // The object's centre stays at the image centre, and the light still sees the
+        // centre under the same angle: the studio moves as one.
+        const glm::vec3 c = ndcOf(f.camera, pivot);
+        EXPECT_NEAR(c.x, 0.f, 1e-4f);
+        EXPECT_NEAR(c.y, 0.f, 1e-4f);
+        EXPECT_NEAR(glm::dot(f.lights[0].direction, glm::normalize(pivot - f.lights[0].position)),
+                    glm::dot(f0.lights[0].direction, glm::normalize(pivot - f0.lights[0].position)), 1e-5f);
+    }
+    // Seen from above (+Y), the camera goes round clockwise while the object turns counter-clockwise.
+    const FrameSetup f2 = resolveFrame(scene, config, 2);  // a quarter turn
+    const glm::vec3 a = f0.camera.position - pivot, b = f2.camera.position - pivot;
+    EXPECT_LT(glm::cross(a, b).y, 0.f);
+}
+
+TEST(Turntable, OnePeriodLaterTheFrameRepeatsExactly) {
+    Scene scene = boxScene();
+    Config config = turntableConfig(12);
+    config.turntable.startRad = 0.3f;
+    const FrameSetup a = resolveFrame(scene, config, 3), b = resolveFrame(scene, config, 15);
+    EXPECT_EQ(a.camera.position, b.camera.position);
+    EXPECT_EQ(a.camera.viewFromWorld, b.camera.viewFromWorld);
+    ASSERT_EQ(a.lights.size(), 1u);  // the automatic key light
+    EXPECT_EQ(a.lights[0].position, b.lights[0].position);
+    EXPECT_EQ(a.lights[0].direction, b.lights[0].direction);
+    // Frame 0 stands at start_deg: the same as no turntable with the object turned by it.
+    EXPECT_NEAR(config.turntable.angleRad(0), 0.3, 1e-7);
+    EXPECT_NEAR(config.turntable.angleRad(6), 0.3 + 3.14159265358979, 1e-6);
+    EXPECT_NEAR(config.turntable.angleRad(-6), 0.3 + 3.14159265358979, 1e-6);
+}
+
+TEST(Turntable, DepthPlanesFollowTheCameraRoundALongObject) {
+    // 20 m long and thin: the far plane chosen for the front view would clip the
+    // object seen end-on, so planes are chosen where the camera is at each frame.
+    Scene scene;
+    scene.bounds.extend(glm::vec3(-10.f, 0.f, -0.5f));
+    scene.bounds.extend(glm::vec3(10.f, 1.f, 0.5f));
+    Config config = turntableConfig(16);
+    config.camera.kind = CameraSpec::Kind::LookAt;
+    config.camera.position = {0.f, 1.f, 12.f};
+    config.camera.target = {0.f, 0.5f, 0.f};
+    for (int frame = 0; frame < 16; ++frame) {
+        const FrameSetup f = resolveFrame(scene, config, frame);
+        for (int i = 0; i < 8; ++i) {
+            const glm::vec3 corner((i & 1) ? 10.f : -10.f, (i & 2) ? 1.f : 0.f, (i & 4) ? 0.5f : -0.5f);
+            const float depth = -(f.camera.viewFromWorld * glm::vec4(corner, 1.f)).z;
+            EXPECT_LE(depth, f.camera.zfar) << "frame " << frame << " corner " << i;
+        }
+    }
+}
+
+TEST(Turntable, AxisAndPivotAreTheConfigs) {
+    Scene scene = boxScene();
+    Config config = turntableConfig(4);
+    config.turntable.axis = {1.f, 0.f, 0.f};
+    config.turntable.pivot = glm::vec3(0.f);
+    const FrameSetup f0 = resolveFrame(scene, config, 0), f1 = resolveFrame(scene, config, 1);
+    // About X through the origin: x and the distance from the axis stay.
+    EXPECT_NEAR(f1.camera.position.x, f0.camera.position.x, 1e-4f);
+    EXPECT_NEAR(glm::length(glm::vec2(f1.camera.position.y, f1.camera.position.z)),
+                glm::length(glm::vec2(f0.camera.position.y, f0.camera.position.z)), 1e-4f);
+    EXPECT_GT(glm::distance(f1.camera.position, f0.camera.position), 1.f);
+}
+
 }  // namespace
 }  // namespace vpl
