@@ -9,8 +9,8 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
 
 namespace vpl::cli {
 

@@ -83,7 +83,8 @@ Config configFromCommandLine(const std::string& configPath, const ConfigOverride
         cfg.output.folder = fs::absolute(o.out).string();
         cfg.output.folderWhere = SourceLoc{"--out"};
     }
-    if (cfg.output.folderWhere.file.empty()) cfg.output.folderWhere = SourceLoc{configPath.empty() ? "(default config)" : configPath};
+    if (cfg.output.folderWhere.file.empty())
+        cfg.output.folderWhere = SourceLoc{configPath.empty() ? "(default config)" : configPath};
     if (o.seed) cfg.render.seed = *o.seed;
     if (o.vpls) {
         if (*o.vpls < 2 || *o.vpls > 4096) throw InputError(SourceLoc{"--vpls"}, "expected 2..4096 VPLs");
