@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
     app.add_flag("--version", version, "Print the version, build type and the GL back ends that can be opened");
 
     RenderOptions render;
-    CLI::App* renderCmd = app.add_subcommand("render", "Render a config (or --scene alone) to an image sequence");
+    CLI::App* renderCmd =
+        app.add_subcommand("render", "Render configs or glTF scenes (or --scene alone) to image sequences");
     renderCmd->add_option("config", render.configs,
                           "YAML config file(s), or glTF scenes (.gltf/.glb) rendered as with --scene; "
                           "none = the embedded configs/default.yaml");
