@@ -2024,6 +2024,22 @@ std::string baseDirOf(const std::string& path) {
     return parent.string();
 }
 
+// .gltf JSON or GLB bytes, read as GLB when they start with its magic or
+// `glb` says they must be one; `name` is used in messages, and external URIs
+// resolve against its folder.
+Scene loadBytes(const std::vector<std::uint8_t>& bytes, const std::string& name, bool glb) {
+    Container c;
+    if (glb || (bytes.size() >= 4 && readU32(bytes.data()) == kGlbMagic)) {
+        c = parseGlb(bytes, name);
+    } else {
+        c.file = name;
+        c.json = std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+        if (c.json.empty()) fail(name, "", "the file is empty");
+    }
+    c.baseDir = baseDirOf(name);
+    return loadContainer(bytes, c);
+}
+
 }  // namespace
 
 Scene loadGltfFile(const std::string& path) {
@@ -2039,37 +2055,19 @@ Scene loadGltfFile(const std::string& path) {
     if (!in || !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size)))
         fail(path, "", "cannot read the file");
 
-    bool glbMagic = bytes.size() >= 4 && readU32(bytes.data()) == kGlbMagic;
     std::string ext = fs::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
-    Container c;
-    if (glbMagic || ext == ".glb") {
-        c = parseGlb(bytes, path);  // a .glb without the magic fails here
-    } else {
-        c.file = path;
-        c.json = std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-        if (c.json.empty()) fail(path, "", "the file is empty");
-    }
-    c.baseDir = baseDirOf(path);
-    return loadContainer(bytes, c);
+    return loadBytes(bytes, path, ext == ".glb");  // a .glb without the magic fails there
 }
 
 Scene loadGlbFromMemory(const std::vector<std::uint8_t>& glb, const std::string& name) {
     if (glb.size() > std::numeric_limits<std::uint32_t>::max()) fail(name, "", "GLB is larger than 4 GiB");
-    Container c = parseGlb(glb, name);
-    c.baseDir = baseDirOf(name);
-    return loadContainer(glb, c);
+    return loadBytes(glb, name, true);
 }
 
 Scene loadGltfFromMemory(const std::vector<std::uint8_t>& bytes, const std::string& name) {
     if (bytes.size() > std::numeric_limits<std::uint32_t>::max()) fail(name, "", "input is larger than 4 GiB");
-    if (bytes.size() >= 4 && readU32(bytes.data()) == kGlbMagic) return loadGlbFromMemory(bytes, name);
-    Container c;
-    c.file = name;
-    c.json = std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-    if (c.json.empty()) fail(name, "", "the input is empty");
-    c.baseDir = baseDirOf(name);
-    return loadContainer(bytes, c);
+    return loadBytes(bytes, name, false);
 }
 
 // ---------------------------------------------------------------------------
