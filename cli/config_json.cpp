@@ -26,15 +26,6 @@ const char* interpolationName(Interpolation i) {
     return "?";
 }
 
-const char* lightTypeName(LightType t) {
-    switch (t) {
-        case LightType::Point: return "point";
-        case LightType::Spot: return "spot";
-        case LightType::Directional: return "directional";
-    }
-    return "?";
-}
-
 template <class T>
 nlohmann::json track(const Track<T>& t) {
     if (t.empty()) return nullptr;
@@ -58,7 +49,7 @@ nlohmann::json configJson(const Config& c) {
     nlohmann::json lights = nlohmann::json::array();
     for (const auto& l : c.lights) {
         nlohmann::json j = {{"name", l.name}, {"overrides_gltf", l.overridesGltf}};
-        if (l.type) j["type"] = lightTypeName(*l.type);
+        if (l.type) j["type"] = toString(*l.type);
         j["intensity"] = optional(l.intensity);
         j["color"] = optional(l.color);
         j["position"] = optional(l.position);
@@ -122,10 +113,9 @@ nlohmann::json configJson(const Config& c) {
 
 nlohmann::json referenceConfigJson(const Config& c) {
     nlohmann::json j = configJson(c);
-    j["render"] = {{"exposure_ev", c.render.exposureEv},
-                   {"tonemap", toString(c.render.toneMap)},
-                   {"background", vec(c.render.background)},
-                   {"seed", c.render.seed}};
+    nlohmann::json render;
+    for (const char* key : {"exposure_ev", "tonemap", "background", "seed"}) render[key] = j["render"][key];
+    j["render"] = render;
     j["output"]["exr"] = true;
     return j;
 }

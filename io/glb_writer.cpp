@@ -1,5 +1,6 @@
 #include "io/glb_writer.h"
 
+#include "pipeline/config.h"
 #include "pipeline/error.h"
 
 #include <draco/compression/decode.h>
@@ -244,15 +245,6 @@ void appendU32(std::vector<std::uint8_t>& out, std::uint32_t v) {
     for (int i = 0; i < 4; ++i) out.push_back(std::uint8_t(v >> (8 * i)));
 }
 
-const char* lightTypeName(LightType t) {
-    switch (t) {
-        case LightType::Point: return "point";
-        case LightType::Spot: return "spot";
-        case LightType::Directional: return "directional";
-    }
-    return "point";
-}
-
 }  // namespace
 
 std::vector<std::uint8_t> writeGlb(const GlbScene& scene, const GlbWriteOptions& options) {
@@ -349,7 +341,7 @@ std::vector<std::uint8_t> writeGlb(const GlbScene& scene, const GlbWriteOptions&
     if (!scene.lights.empty()) {
         json lights = json::array();
         for (const GlbLight& l : scene.lights) {
-            json light = {{"type", lightTypeName(l.type)},
+            json light = {{"type", toString(l.type)},
                           {"color", jsonVec(l.color)},
                           {"intensity", jsonNumber(l.intensity)}};
             if (!l.name.empty()) light["name"] = l.name;

@@ -32,6 +32,15 @@ const char* toString(ToneMap t) {
     return "?";
 }
 
+const char* toString(LightType t) {
+    switch (t) {
+        case LightType::Point: return "point";
+        case LightType::Spot: return "spot";
+        case LightType::Directional: return "directional";
+    }
+    return "?";
+}
+
 namespace {
 
 // Looks `s` up among every value of an enum by its toString name (exact, lower case).

@@ -19,6 +19,7 @@ enum class ToneMap { Aces, Reinhard, Clamp };
 const char* toString(RenderMode m);
 const char* toString(Backend b);
 const char* toString(ToneMap t);
+const char* toString(LightType t);  // "point", "spot", "directional" (KHR_lights_punctual's names)
 // Parse the names above ("direct", "rsm", "pooled", "allsm"; "auto", "egl",
 // "osmesa"; "aces", "reinhard", "clamp"). Return false on an unknown name.
 bool parseRenderMode(const std::string& s, RenderMode& out);
