@@ -20,18 +20,29 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
-# The CPU reference renderer (reference/) and image reading for `compare` (io/image_any).
-find_package(TBB CONFIG REQUIRED)
-find_package(embree 3 CONFIG REQUIRED)
-find_package(OpenImageIO CONFIG REQUIRED)
-# OIIO's exported target names /usr/include/opencv4, which Debian does not ship.
-foreach(prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
-  get_target_property(dirs OpenImageIO::OpenImageIO ${prop})
-  if(dirs)
-    list(FILTER dirs EXCLUDE REGEX "opencv4")
-    set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${prop} "${dirs}")
-  endif()
-endforeach()
+# The CPU reference (reference/: Embree, TBB) and reading any image format
+# (io/image_any: OpenImageIO) serve `reference`, `compare`, `sweep` and the
+# tests, not rendering: a build without them renders, and those commands say
+# what to install. VPLPOOL_FULL=ON (what `./vplpool test` configures) makes
+# them required. OpenImageIO is found through pkg-config: its CMake package
+# refuses to configure unless the openimageio-tools binaries exist, which
+# nothing here runs.
+option(VPLPOOL_FULL "Require the reference renderer, compare and sweep (Embree, TBB, OpenImageIO)" OFF)
+if(VPLPOOL_FULL)
+  set(vplpool_optional REQUIRED)
+else()
+  set(vplpool_optional QUIET)
+endif()
+find_package(TBB CONFIG ${vplpool_optional})
+find_package(embree 3 CONFIG ${vplpool_optional})
+pkg_check_modules(OIIO ${vplpool_optional} IMPORTED_TARGET OpenImageIO)
+if(TBB_FOUND AND embree_FOUND AND OIIO_FOUND)
+  set(VPLPOOL_HAVE_REFERENCE ON)
+else()
+  set(VPLPOOL_HAVE_REFERENCE OFF)
+  message(STATUS "vplpool: Embree, TBB or OpenImageIO not found: building without `reference`, `compare`, "
+                 "`sweep` and the tests (Debian: libembree-dev libtbb-dev libopenimageio-dev)")
+endif()
 
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 include(cmake/Sanitizers.cmake)
@@ -39,7 +50,9 @@ include(cmake/Sanitizers.cmake)
 add_subdirectory(pipeline)
 add_subdirectory(io)
 add_subdirectory(gpu)
-add_subdirectory(reference)
+if(VPLPOOL_HAVE_REFERENCE)
+  add_subdirectory(reference)
+endif()
 add_subdirectory(cli)
 add_subdirectory(bench)
 if(VPLPOOL_FUZZ)
@@ -47,7 +60,10 @@ if(VPLPOOL_FUZZ)
 endif()
 
 include(CTest)
-if(BUILD_TESTING)
+# The suite checks every mode against the reference, so it needs the full build.
+if(BUILD_TESTING AND NOT VPLPOOL_HAVE_REFERENCE)
+  message(STATUS "vplpool: tests not built (they need the reference renderer: configure with -DVPLPOOL_FULL=ON)")
+elseif(BUILD_TESTING)
   find_package(GTest CONFIG REQUIRED)
   add_subdirectory(tests)
 endif()

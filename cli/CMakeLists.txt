@@ -9,9 +9,17 @@ add_custom_command(
   COMMENT "Embedding configs" VERBATIM)
 
 add_executable(vplpool main.cpp commands.cpp render_command.cpp ${CONFIGS_CPP})
-target_sources(vplpool PRIVATE batch.cpp config_json.cpp config_overrides.cpp reference_command.cpp compare_command.cpp sweep_command.cpp)
+target_sources(vplpool PRIVATE batch.cpp config_json.cpp config_overrides.cpp)
 target_link_libraries(vplpool PRIVATE vplpool_gpu vplpool_io vplpool_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_link_libraries(vplpool PRIVATE vplpool_reference vplpool_io_oiio)
+# reference, compare and sweep need Embree, TBB and OpenImageIO (see the top
+# CMakeLists.txt); without them those commands say what to install.
+if(VPLPOOL_HAVE_REFERENCE)
+  target_sources(vplpool PRIVATE reference_command.cpp compare_command.cpp sweep_command.cpp)
+  target_link_libraries(vplpool PRIVATE vplpool_reference vplpool_io_oiio)
+else()
+  target_sources(vplpool PRIVATE without_reference.cpp)
+endif()
 target_compile_definitions(vplpool PRIVATE
-  VPLPOOL_VERSION="${PROJECT_VERSION}" VPLPOOL_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+  VPLPOOL_VERSION="${PROJECT_VERSION}" VPLPOOL_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  VPLPOOL_HAVE_REFERENCE=$<BOOL:${VPLPOOL_HAVE_REFERENCE}>)
 set_target_properties(vplpool PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -33,7 +33,8 @@ Config embeddedDefaultConfig() {
 }
 
 int printVersion() {
-    std::printf("vplpool %s (%s build)\n", VPLPOOL_VERSION, VPLPOOL_BUILD_TYPE);
+    std::printf("vplpool %s (%s build%s)\n", VPLPOOL_VERSION, VPLPOOL_BUILD_TYPE,
+                VPLPOOL_HAVE_REFERENCE ? "" : ", without reference, compare and sweep");
     for (const auto& line : gpu::probeBackends()) std::printf("  %s\n", line.c_str());
     return 0;
 }

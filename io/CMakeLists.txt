@@ -12,5 +12,7 @@ target_link_libraries(vplpool_io
 # prebuilt libtinygltf is not linked); Draco primitives are decoded there with
 # draco::draco directly rather than through tinygltf's unchecked Draco path.
 
-add_library(vplpool_io_oiio STATIC image_any.cpp)
-target_link_libraries(vplpool_io_oiio PUBLIC vplpool_pipeline PRIVATE OpenImageIO::OpenImageIO)
+if(VPLPOOL_HAVE_REFERENCE)
+  add_library(vplpool_io_oiio STATIC image_any.cpp)
+  target_link_libraries(vplpool_io_oiio PUBLIC vplpool_pipeline PRIVATE PkgConfig::OIIO)
+endif()
