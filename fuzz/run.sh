@@ -16,6 +16,7 @@ shift $(($# > 0 ? 1 : 0))
 fuzzers=("$@")
 ((${#fuzzers[@]})) || fuzzers=(gltf_fuzzer config_fuzzer)
 
+"$root/vplpool" deps fuzz  # clang, libFuzzer and the libraries, when missing
 if [[ ! -f "$build/build.ninja" ]]; then
   mkdir -p "$build"
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
