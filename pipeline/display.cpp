@@ -5,7 +5,11 @@
 
 namespace vpl {
 
-glm::vec3 toneMap(const glm::vec3& x, ToneMap op) {
+glm::vec3 toneMap(const glm::vec3& exposed, ToneMap op) {
+    // Bounded first, as resolve.frag.glsl does: ACES squares x, which
+    // overflows above 1.8e19 (then Inf / Inf is NaN, and NaN clamps to 0);
+    // ACES is already 1 from x = 7.3 on.
+    const glm::vec3 x = glm::min(exposed, glm::vec3(op == ToneMap::Aces ? 64.f : 1e30f));
     glm::vec3 m;
     switch (op) {
         case ToneMap::Aces: m = (x * (2.51f * x + 0.03f)) / (x * (2.43f * x + 0.59f) + 0.14f); break;

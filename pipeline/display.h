@@ -13,7 +13,8 @@ namespace vpl {
 
 // The tone map of resolve.frag.glsl applied to exposed radiance x (>= 0):
 // ACES is Narkowicz's 2015 fit, Reinhard x / (1 + x), Clamp min(x, 1). The
-// result is clamped to [0, 1].
+// result is clamped to [0, 1]. x is bounded first as the shader bounds it
+// (64 for ACES, 1e30 otherwise), so huge radiance displays as white, not black.
 glm::vec3 toneMap(const glm::vec3& x, ToneMap op);
 
 // IEC 61966-2-1 sRGB transfer functions on [0, 1] (inputs are clamped).

@@ -223,6 +223,10 @@ TEST(Display, ResolveShaderToneMapsAndEncodes) {
     EXPECT_NEAR(toneMap(glm::vec3(1.f), ToneMap::Aces).x, 2.54f / 3.16f, 1e-6f);
     // Non-finite radiance shows as black, as the shader's finiteOrZero makes it.
     EXPECT_EQ(displayRgba8({std::numeric_limits<float>::quiet_NaN(), 0.f, 0.f}, 0.f, ToneMap::Aces)[0], 0);
+    // Huge radiance is white under every tone map, as in the shader, which
+    // bounds x before ACES squares it (1e20^2 overflows: Inf / Inf is NaN).
+    for (ToneMap op : {ToneMap::Aces, ToneMap::Reinhard, ToneMap::Clamp})
+        for (float big : {1e19f, 1e20f, 3e38f}) EXPECT_EQ(displayRgba8({big, 0.f, 0.f}, 0.f, op)[0], 255) << big;
     // sRGB round trip.
     for (float v : {0.f, 0.002f, 0.1f, 0.5f, 1.f}) EXPECT_NEAR(srgbDecode(srgbEncode(v)), v, 1e-6f);
 }
