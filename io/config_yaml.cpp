@@ -8,6 +8,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -574,6 +575,17 @@ void Parser::parseRender(const Val& v, RenderSettings& render) const {
 
 void Parser::checkPattern(const Val& v, const std::string& pattern) const {
     if (pattern.empty()) fail(v, "must not be empty");
+    // A NUL would end the name where printf stops (every frame into one file); other
+    // control characters make names no shell or listing shows faithfully.
+    for (std::size_t i = 0; i < pattern.size(); ++i) {
+        const unsigned char c = static_cast<unsigned char>(pattern[i]);
+        if (c < 0x20 || c == 0x7f) {
+            char code[8];
+            std::snprintf(code, sizeof code, "0x%02x", c);
+            fail(v, std::string("must not hold control characters (") + code + " at character " + std::to_string(i + 1) +
+                        "): frame file names are printable text");
+        }
+    }
     if (pattern.find('/') != std::string::npos || pattern.find('\\') != std::string::npos)
         fail(v, "must be a file name without folders (put folders in output.folder), got \"" + pattern + "\"");
     std::string l = lower(pattern);

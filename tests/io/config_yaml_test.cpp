@@ -334,6 +334,9 @@ const BadCase kBadCases[] = {
     {"pattern with string conversion", "scene: a.glb\noutput:\n  pattern: \"f%s\"\n", "\"f%s", "exactly one integer conversion"},
     {"pattern with folder", "scene: a.glb\noutput:\n  pattern: \"a/f%d\"\n", "\"a/f", "without folders"},
     {"pattern with extension", "scene: a.glb\noutput:\n  pattern: \"f%04d.png\"\n", "\"f%04d", "extension"},
+    // printf stops at a NUL: "a\0b%d" named every frame a.png, one file overwritten per frame.
+    {"pattern with NUL", "scene: a.glb\noutput:\n  pattern: \"a\\0b%d\"\n", "\"a\\0", "control characters (0x00 at character 2)"},
+    {"pattern with newline", "scene: a.glb\noutput:\n  pattern: \"f\\n%d\"\n", "\"f\\n", "control characters (0x0a"},
     {"bool wrong", "scene: a.glb\noutput:\n  exr: maybe\n", "maybe", "output.exr: expected true or false"},
     {"missing scene", "resolution: 64\n", "resolution", "missing key 'scene'"},
     {"scene without value", "scene:\nresolution: 64\n", "scene:", "scene: has no value"},
