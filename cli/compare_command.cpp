@@ -117,6 +117,35 @@ std::string fmt(double v) {
     return buf;
 }
 
+// Absolute, symbolic links of the part that exists resolved, "." and ".." gone.
+fs::path canonicalOf(const std::string& p) {
+    std::error_code ec;
+    fs::path c = fs::weakly_canonical(fs::absolute(p), ec);
+    if (ec) c = fs::absolute(p).lexically_normal();
+    if (c.has_relative_path() && !c.has_filename()) c = c.parent_path();
+    return c;
+}
+
+bool isWithin(const fs::path& path, const fs::path& folder) {
+    const auto rel = path.lexically_relative(folder);
+    return !rel.empty() && *rel.begin() != "..";
+}
+
+// The difference images must not land on an input (it would be replaced) or in an
+// input folder (the next compare of that folder would find them among its frames).
+void checkDiffTarget(const std::string& diff, const std::string& a, const std::string& b, bool folders) {
+    const fs::path target = canonicalOf(diff);
+    for (const auto& input : {a, b}) {
+        const fs::path in = canonicalOf(input);
+        if (target == in)
+            throw InputError(SourceLoc{"--diff"}, "'" + diff + "' is the input " + input +
+                                                      ": difference images go to a path of their own");
+        if (folders && isWithin(target, in))
+            throw InputError(SourceLoc{"--diff"}, "'" + diff + "' is inside the input folder " + input +
+                                                      ": difference images go to a folder outside both inputs");
+    }
+}
+
 void printRow(const std::string& name, bool radiance, const RadianceErrors& e, bool display, const Distribution& d) {
     std::printf("%-24s %12s %12s %12s %10s %10s\n", name.c_str(), radiance ? fmt(e.relMse()).c_str() : "-",
                 radiance ? fmt(e.rmse()).c_str() : "-", radiance ? fmt(e.maxAbs).c_str() : "-",
@@ -136,6 +165,8 @@ int runCompare(const CompareOptions& o) {
         throw InputError(SourceLoc{dirA ? o.reference : o.image},
                          "is " + std::string(dirA ? "a file" : "a folder") + " but " + (dirA ? o.image : o.reference) +
                              " is " + (dirA ? "a folder" : "a file") + ": compare two images or two folders");
+
+    if (!o.diff.empty()) checkDiffTarget(o.diff, o.image, o.reference, dirA);
 
     Comparison all;
     std::vector<std::string> notes;
