@@ -5,11 +5,17 @@
 #include "io/atomic_file.h"
 #include "io/run_folder.h"
 
+#include "pipeline/sequence.h"
+
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 namespace vpl::cli {
@@ -77,23 +83,84 @@ int SignalStop::endBySignal(int sig) {
     return 128 + sig;
 }
 
-void OutputFolders::open(const Config& cfg, const std::string& configPath) {
-    const OutputSettings& output = cfg.output;
-    // One spelling per folder: symbolic links and "." / ".." resolved, no trailing separator.
+namespace {
+
+namespace fs = std::filesystem;
+
+// One spelling per folder: symbolic links and "." / ".." resolved, no trailing separator.
+fs::path canonicalFolder(const std::string& path) {
     std::error_code ec;
-    std::filesystem::path canonical = std::filesystem::weakly_canonical(std::filesystem::absolute(output.folder), ec);
-    if (ec) canonical = std::filesystem::absolute(output.folder).lexically_normal();
+    fs::path canonical = fs::weakly_canonical(fs::absolute(path), ec);
+    if (ec) canonical = fs::absolute(path).lexically_normal();
     if (canonical.has_relative_path() && !canonical.has_filename()) canonical = canonical.parent_path();
+    return canonical;
+}
+
+// Takes the folder's lock for as long as the returned descriptor stays open;
+// throws InputError at `where` naming the PID of the process holding it.
+int lockFolder(const std::string& folder, const SourceLoc& where) {
+    const std::string path = folder + "/" + kOutputLockName;
+    // O_NOFOLLOW: a symbolic link planted under the lock's name is not followed to truncate its target.
+    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+    if (fd < 0) throw RuntimeFailure("cannot open the lock file '" + path + "': " + std::strerror(errno));
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+        const int err = errno;
+        char buf[32] = {};
+        const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+        ::close(fd);
+        if (err != EWOULDBLOCK) throw RuntimeFailure("cannot lock '" + path + "': " + std::strerror(err));
+        std::string pid = n > 0 ? std::string(buf, size_t(n)) : "";
+        while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
+        if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) pid = "unknown";
+        throw InputError(where, "output folder " + folder + " is in use by another vplpool process (pid " + pid +
+                                    ", holding " + kOutputLockName + "); two runs into one folder would mix their "
+                                    "frames: wait for it to end, or give this run another folder");
+    }
+    const std::string pid = std::to_string(::getpid()) + "\n";
+    if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) != ssize_t(pid.size())) {
+        // The lock holds without the PID; only the message of a refused second writer lacks it.
+    }
+    return fd;
+}
+
+}  // namespace
+
+OutputFolders::~OutputFolders() {
+    for (const int fd : locks_) ::close(fd);  // the lock files stay: deleting one would race a waiting writer
+}
+
+void OutputFolders::open(const Config& cfg, const std::string& configPath, const std::vector<std::string>& sceneFiles) {
+    const OutputSettings& output = cfg.output;
+    const fs::path canonical = canonicalFolder(output.folder);
     const std::string folder = canonical.string();
     const std::string name = configPath.empty() ? "the default config" : configPath;
-    const auto [at, added] = owners_.emplace(folder, name);
-    if (!added)
+    if (const auto at = owners_.find(folder); at != owners_.end())
         throw InputError(output.folderWhere, "output folder " + folder + " is where " + at->second +
                                                  ", earlier in this batch, writes its frames; this config would "
                                                  "overwrite them: give it an output.folder of its own");
+    // The outputs' names (frames, statistics, run.json) could be the scene's own files, and a
+    // scene's folder is no place for renders anyway: the folder must hold none of them.
+    std::string held;
+    int heldCount = 0;
+    for (const auto& file : sceneFiles) {
+        if (canonicalFolder(fs::path(file).parent_path().string()) != canonical) continue;
+        if (++heldCount <= 3) held += (held.empty() ? "" : ", ") + fs::path(file).filename().string();
+    }
+    if (heldCount > 3) held += " and " + std::to_string(heldCount - 3) + " more";
+    if (heldCount)
+        throw InputError(output.folderWhere, "output folder " + folder + " holds " + held + ", which the scene " +
+                                                 cfg.scenePath + " reads; a render there could overwrite " +
+                                                 (heldCount > 1 ? "them" : "it") +
+                                                 ": give the output a folder that holds none of the scene's files");
 
     ensureWritableFolder(output.folder);
-    if (const int stale = removeStaleTemporaryFiles(output.folder))
+    locks_.push_back(lockFolder(output.folder, output.folderWhere));
+    owners_.emplace(folder, name);
+    const auto ours = [&](const std::string& target) {
+        return target == "run.json" || target == "stats.csv" || target == "stats.jsonl" ||
+               frameOfFileName(output, target) >= 0;
+    };
+    if (const int stale = removeStaleTemporaryFiles(output.folder, ours))
         std::fprintf(stderr, "vplpool: removed %d temporary file(s) that a killed run left in %s\n", stale,
                      output.folder.c_str());
     const auto others = framesOfOtherRuns(output.folder, output, cfg.frames);

@@ -39,8 +39,8 @@ int printVersion() {
     return 0;
 }
 
-int runInspect(const std::string& scenePath) {
-    const Scene scene = loadScene(scenePath);
+int runInspect(const std::string& scenePath, const std::vector<std::string>& allowFolders) {
+    const Scene scene = loadScene(scenePath, UriPolicy{allowedFoldersFromCommandLine(allowFolders)});
     std::fputs(describeScene(scene).c_str(), stdout);
     return 0;
 }

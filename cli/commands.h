@@ -22,7 +22,8 @@ struct RenderOptions {
 // Ends with the interrupting signal itself (a shell's $? is 128 + signal:
 // 130 for SIGINT, 143 for SIGTERM) when SIGINT or SIGTERM stopped it.
 int runRender(const RenderOptions& options);
-int runInspect(const std::string& scenePath);
+// allowFolders: --allow-folder, folders besides the scene's own that its URIs may reach.
+int runInspect(const std::string& scenePath, const std::vector<std::string>& allowFolders = {});
 
 // `vplpool reference`: the CPU path-traced ground truth (docs/reference.md).
 struct ReferenceOptions {
@@ -94,22 +95,36 @@ int runBatch(const std::vector<std::string>& configs, const char* what,
 
 // The output folders of a batch. open() readies one config's folder right
 // before its first file is written (a config that failed earlier wrote
-// nothing and holds no folder):
-// - a folder an earlier config of the batch writes into is refused, since
-//   this config would overwrite that one's frames: InputError at what chose
-//   the folder (the config's output.folder, --scene, or the file), and the
-//   batch goes on with the next config;
-// - the folder is made and checked writable (RuntimeFailure otherwise);
-// - temporary files that a killed run left are removed;
-// - frame files of an earlier run that this one will not overwrite are named
-//   in a warning: they stay, but run.json and the statistics describe this run.
+// nothing and holds no folder), and refuses with an InputError at what chose
+// the folder (the config's output.folder, --out, --scene, or the file), the
+// batch going on with the next config:
+// - a folder an earlier config of the batch writes into, since this config
+//   would overwrite that one's frames;
+// - a folder that holds a file the scene reads (`sceneFiles`: the glTF, its
+//   buffers and images), which the run's outputs could overwrite;
+// - a folder another vplpool process is writing into: each folder is locked
+//   (flock on its .vplpool.lock, which holds the writer's PID) until this
+//   OutputFolders ends, so a second render or reference into it is refused.
+// Then the folder is made and checked writable (RuntimeFailure otherwise);
+// temporary files of this program's outputs that a killed run left are
+// removed; frame files of an earlier run that this one will not overwrite are
+// named in a warning: they stay, but run.json and the statistics describe this run.
 class OutputFolders {
 public:
-    void open(const Config& cfg, const std::string& configPath);
+    OutputFolders() = default;
+    ~OutputFolders();  // releases the locks
+    OutputFolders(const OutputFolders&) = delete;
+    OutputFolders& operator=(const OutputFolders&) = delete;
+
+    void open(const Config& cfg, const std::string& configPath, const std::vector<std::string>& sceneFiles);
 
 private:
     std::map<std::string, std::string> owners_;  // folder (canonical) -> the config that writes there
+    std::vector<int> locks_;                     // open descriptors of the folders' lock files
 };
+
+// The name of the lock file in every output folder of render and reference.
+inline constexpr const char* kOutputLockName = ".vplpool.lock";
 
 // The default config a bare `vplpool render` uses, embedded at build time.
 Config embeddedDefaultConfig();

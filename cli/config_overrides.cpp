@@ -30,6 +30,30 @@ void parseResolutionSpec(const std::string& spec, int& width, int& height) {
     height = int(h);
 }
 
+std::vector<std::string> allowedFoldersFromCommandLine(const std::vector<std::string>& folders) {
+    std::vector<std::string> out;
+    for (const auto& f : folders) {
+        std::error_code ec;
+        if (!fs::is_directory(f, ec))
+            throw InputError(SourceLoc{"--allow-folder"}, "'" + f + "' is not a folder");
+        out.push_back(fs::absolute(f).string());
+    }
+    return out;
+}
+
+std::string outputNameOfScene(const std::string& scenePath) {
+    std::string name = fs::path(scenePath).stem().string();
+    // A control character would hide in listings and messages.
+    for (char& c : name)
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '_';
+    // "..glb" and "...glb" have the stems "." and "..": out/. and out/.. are not folders of their own.
+    for (char& c : name) {
+        if (c != '.') break;
+        c = '_';
+    }
+    return name.empty() ? "_" : name;
+}
+
 bool isSceneFile(const std::string& path) {
     std::string ext = fs::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
@@ -53,7 +77,7 @@ Config configFromCommandLine(const std::string& configPath, const ConfigOverride
     if (!configPath.empty()) cfg = loadConfigFile(configPath);
     else if (o.scene.empty()) cfg = embeddedDefaultConfig();
     else {
-        cfg.output.folder = (fs::current_path() / "out" / fs::path(o.scene).stem()).string();
+        cfg.output.folder = (fs::current_path() / "out" / outputNameOfScene(o.scene)).string();
         cfg.output.folderWhere = SourceLoc{"--scene"};
     }
 
@@ -94,6 +118,7 @@ Config configFromCommandLine(const std::string& configPath, const ConfigOverride
         cfg.render.unpooledVpls = std::min(*o.vpls - 1, int(unpooledShare * *o.vpls + 0.5));
     }
     if (o.exr) cfg.output.exr = true;
+    cfg.sceneAllowFolders = allowedFoldersFromCommandLine(o.allowFolders);
     if (cfg.scenePath.empty())
         throw InputError(SourceLoc{configPath.empty() ? "--scene" : configPath},
                          "no scene given (set `scene:` or --scene)");

@@ -1,13 +1,14 @@
 #pragma once
 // The command-line overrides that commands rendering a config share (a config
 // file, --scene alone or the embedded default, then --scene, --turntable, --frames,
-// --resolution, --mode, --backend, --out, --seed, --vpls, --exr on top).
+// --resolution, --mode, --backend, --out, --seed, --vpls, --exr, --allow-folder on top).
 // Used by `vplpool render`, `reference` and `sweep`, so they read configs alike.
 #include "pipeline/config.h"
 
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace vpl::cli {
 
@@ -22,13 +23,23 @@ struct ConfigOverrides {
     std::optional<std::uint64_t> seed;
     std::optional<int> vpls;
     bool exr = false;
+    std::vector<std::string> allowFolders;  // --allow-folder: more folders the scene's URIs may reach (made absolute)
 };
+
+// The --allow-folder folders, absolute; throws InputError naming --allow-folder
+// for one that is not an existing folder.
+std::vector<std::string> allowedFoldersFromCommandLine(const std::vector<std::string>& folders);
+
+// The folder under ./out that a scene given alone renders into: its file name
+// without the extension, as one visible component: control characters become
+// '_', and so do leading dots ("..glb" renders into out/_, not into out/..).
+std::string outputNameOfScene(const std::string& scenePath);
 
 // "WxH" with 1 <= W, H <= 16384. Throws InputError naming --resolution.
 void parseResolutionSpec(const std::string& spec, int& width, int& height);
 
 // The config for one run: configPath (a YAML config, or a .gltf/.glb scene
-// taken as --scene), else --scene alone (output in ./out/<scene stem>), else
+// taken as --scene), else --scene alone (output in ./out/<outputNameOfScene>), else
 // the embedded configs/default.yaml; then the overrides. Throws InputError
 // naming the option or the config's place.
 Config configFromCommandLine(const std::string& configPath, const ConfigOverrides& overrides);

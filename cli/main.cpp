@@ -32,6 +32,9 @@ int main(int argc, char** argv) {
     renderCmd->add_option("--seed", render.overrides.seed, "random seed");
     renderCmd->add_option("--vpls", render.overrides.vpls, "VPLs shaded per frame in every mode (pooled: pool + unpooled)");
     renderCmd->add_flag("--exr", render.overrides.exr, "also write linear OpenEXR frames beside the PNGs");
+    const char* allowHelp =
+        "DIR: a folder besides the scene's own that its buffer and image URIs may lead into (repeatable)";
+    renderCmd->add_option("--allow-folder", render.overrides.allowFolders, allowHelp);
     renderCmd->add_flag("--resume", render.resume,
                         "continue the sequence in the output folder: keep its complete frames, render the rest");
 
@@ -56,6 +59,7 @@ int main(int argc, char** argv) {
     referenceCmd->add_option("--indirect-lights", reference.indirectLights,
                              "all | primary: lights the bounces carry (primary = the GPU's first lit light)")
         ->default_val("all");
+    referenceCmd->add_option("--allow-folder", reference.overrides.allowFolders, allowHelp);
     referenceCmd->add_option("--threads", reference.threads, "worker threads (0 = every core)")->default_val(0);
 
     SweepOptions sweep;
@@ -82,6 +86,8 @@ int main(int argc, char** argv) {
     std::string inspectScene;
     CLI::App* inspectCmd = app.add_subcommand("inspect", "Describe a glTF scene: nodes, meshes, lights, bounds");
     inspectCmd->add_option("scene", inspectScene, "glTF scene (.gltf/.glb) or generated:NAME")->required();
+    std::vector<std::string> inspectAllow;
+    inspectCmd->add_option("--allow-folder", inspectAllow, allowHelp);
 
     std::string genName, genOut;
     CLI::App* genCmd = app.add_subcommand("generate", "Write one of the project's generated scenes as a Draco .glb");
@@ -107,7 +113,7 @@ int main(int argc, char** argv) {
         if (*referenceCmd) return runReference(reference);
         if (*compareCmd) return runCompare(compare);
         if (*sweepCmd) return runSweep(sweep);
-        if (*inspectCmd) return runInspect(inspectScene);
+        if (*inspectCmd) return runInspect(inspectScene, inspectAllow);
         if (*genCmd) return runGenerate(genName, genOut);
         if (*testCmd) {
             std::fprintf(stderr, "vplpool: run the tests with the ./vplpool script at the repository root: ./vplpool test\n");

@@ -44,7 +44,7 @@ bool referenceOne(Config cfg, const ReferenceOptions& o, OutputFolders& folders,
     const ref::ReferenceRenderer renderer(scene, cfg.render, rs, cfg.width, cfg.height);
 
     const std::string& folder = cfg.output.folder;
-    folders.open(cfg, configPath);
+    folders.open(cfg, configPath, scene.sourceFiles);
     nlohmann::json run = {
         {"vplpool_version", VPLPOOL_VERSION},
         {"build_type", VPLPOOL_BUILD_TYPE},

@@ -79,7 +79,7 @@ bool renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std
     gpu::Renderer renderer(scene, cfg.render, cfg.width, cfg.height);
 
     const std::string& folder = cfg.output.folder;
-    folders.open(cfg, configPath);
+    folders.open(cfg, configPath, scene.sourceFiles);
 
     // Everything the images and statistics depend on; --resume compares it with the earlier run's.
     nlohmann::json run = {
@@ -88,7 +88,7 @@ bool renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std
         {"backend", toString(info.backend)},
         {"gl_renderer", info.glRenderer},
         {"gl_version", info.glVersion},
-        {"scene_fingerprint", sceneFingerprint(cfg.scenePath)},
+        {"scene_fingerprint", sceneFingerprint(cfg.scenePath, scene.sourceFiles)},
         {"resolved_config", configJson(cfg)},
     };
     ResumePoint resumeAt;

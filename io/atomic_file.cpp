@@ -4,6 +4,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -59,6 +60,17 @@ private:
 
 constexpr const char* kTempTag = ".tmp-";
 
+// What a non-regular file is, for the message refusing to replace it.
+const char* kindOf(mode_t mode) {
+    if (S_ISLNK(mode)) return "a symbolic link";
+    if (S_ISDIR(mode)) return "a folder";
+    if (S_ISCHR(mode)) return "a character device";
+    if (S_ISBLK(mode)) return "a block device";
+    if (S_ISFIFO(mode)) return "a FIFO";
+    if (S_ISSOCK(mode)) return "a socket";
+    return "not a regular file";
+}
+
 }  // namespace
 
 void removeTemporaryFilesNow() noexcept {
@@ -67,6 +79,12 @@ void removeTemporaryFilesNow() noexcept {
 }
 
 void writeFileAtomic(const std::string& path, std::string_view bytes) {
+    // rename() would replace whatever is there: a device node (as root), a FIFO another program
+    // reads, a symbolic link. Only a regular file (or nothing) is ours to replace.
+    struct stat st {};
+    if (::lstat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+        throw RuntimeFailure("cannot write '" + path + "': it is " + kindOf(st.st_mode) +
+                             ", and vplpool replaces only regular files (remove it, or write to another path)");
     const std::string tmp = path + kTempTag + std::to_string(::getpid());
     // Tracked before it exists, so that no moment has an untracked temporary file.
     const TrackedTemp tracked(tmp);
@@ -75,7 +93,7 @@ void writeFileAtomic(const std::string& path, std::string_view bytes) {
         ::unlink(tmp.c_str());
         fail(what, path, err);
     };
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
     if (fd < 0) fail("create a temporary file '" + tmp + "' for", path, errno);
     const char* p = bytes.data();
     size_t left = bytes.size();
@@ -101,7 +119,7 @@ void writeFileAtomic(const std::string& path, const std::vector<std::uint8_t>& b
     writeFileAtomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
-int removeStaleTemporaryFiles(const std::string& folder) {
+int removeStaleTemporaryFiles(const std::string& folder, const std::function<bool(const std::string& target)>& ours) {
     std::error_code ec;
     int removed = 0;
     for (const auto& e : std::filesystem::directory_iterator(folder, ec)) {
@@ -110,6 +128,9 @@ int removeStaleTemporaryFiles(const std::string& folder) {
         if (tag == std::string::npos || tag == 0) continue;
         const std::string pidText = name.substr(tag + std::strlen(kTempTag));
         if (pidText.empty() || pidText.size() > 9 || pidText.find_first_not_of("0123456789") != std::string::npos) continue;
+        if (!ours(name.substr(0, tag))) continue;  // another program's file that only looks like ours
+        std::error_code typeEc;
+        if (!std::filesystem::is_regular_file(e.symlink_status(typeEc)) || typeEc) continue;  // we write regular files only
         const pid_t pid = pid_t(std::stol(pidText));
         // kill(pid, 0) fails with ESRCH only when no such process exists.
         if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;

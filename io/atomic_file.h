@@ -4,7 +4,11 @@
 // target. A failure (full disk, file too large, read-only folder, a folder in
 // the way) throws RuntimeFailure naming the target file and the system's
 // reason, and removes the temporary file; the target keeps its old content.
+// Only regular files are replaced: a target that exists as anything else (a
+// device such as /dev/full, a FIFO, a folder, a socket, a symbolic link, even
+// one to a regular file) is refused before anything is written.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -20,9 +24,12 @@ void writeFileAtomic(const std::string& path, const std::vector<std::uint8_t>& b
 void removeTemporaryFilesNow() noexcept;
 
 // Removes the temporary files that processes which no longer run (killed,
-// crashed) left in a folder; returns how many. Other processes' live
-// temporary files are kept.
-int removeStaleTemporaryFiles(const std::string& folder);
+// crashed) left in a folder; returns how many. Only names writeFileAtomic
+// makes for a target this program writes there are candidates:
+// "<target>.tmp-<pid>" with ours(target) true, a regular file (not a symbolic
+// link), and no process <pid> running. Everything else stays: other
+// programs' files that look alike, other processes' live temporary files.
+int removeStaleTemporaryFiles(const std::string& folder, const std::function<bool(const std::string& target)>& ours);
 
 // Creates a folder and its parents; throws RuntimeFailure when it cannot, or
 // when the folder exists but is not writable.

@@ -10,6 +10,8 @@
 //     baked into world space at the rest pose.
 #include "io/gltf_loader.h"
 
+#include "io/uri_policy.h"
+
 #include "pipeline/error.h"
 #include "pipeline/geometry.h"
 #include "pipeline/keyframes.h"
@@ -114,6 +116,7 @@ void appendU32(std::vector<std::uint8_t>& out, std::uint32_t v) {
 struct Container {
     std::string file;     // for messages
     std::string baseDir;  // where external URIs are resolved
+    const UriPolicy* uriPolicy = nullptr;  // which files they may reach (io/uri_policy.h)
     bool binary = false;
     std::string_view json;
     const std::uint8_t* bin = nullptr;  // GLB BIN chunk payload
@@ -330,27 +333,6 @@ std::uint64_t elementSize(const std::string& type, int componentType) {
     return cs * std::uint64_t(componentsOf(type));
 }
 
-std::string urlDecode(const std::string& s) {  // as tinygltf's dlib::urldecode
-    auto hex = [](char ch) -> int {
-        if (ch >= '0' && ch <= '9') return ch - '0';
-        if (ch >= 'a' && ch <= 'f') return ch - 'a' + 10;
-        if (ch >= 'A' && ch <= 'F') return ch - 'A' + 10;
-        return 0;
-    };
-    std::string out;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        if (s[i] == '+') {
-            out += ' ';
-        } else if (s[i] == '%' && s.size() > i + 2) {
-            out += char(hex(s[i + 1]) << 4 | hex(s[i + 2]));
-            i += 2;
-        } else {
-            out += s[i];
-        }
-    }
-    return out;
-}
-
 // The data URI prefixes tinygltf decodes, and the payload size in bytes; nullopt
 // when `uri` is not a data URI tinygltf understands.
 std::optional<std::uint64_t> dataUriPayloadSize(const std::string& uri) {
@@ -387,6 +369,7 @@ struct Prepared {
     std::vector<std::vector<std::optional<DracoPrimitive>>> draco;  // [mesh][primitive]
     std::vector<char> imageNeeded;                                  // images decoded to pixels
     std::vector<std::uint64_t> bufferSizes;                         // declared byteLength
+    std::vector<std::string> filesRead;                             // buffer and image files, canonical, each once
     bool quantization = false;                                      // KHR_mesh_quantization in use
     bool hasDraco = false;
 };
@@ -541,9 +524,15 @@ private:
         }
     }
 
-    std::string resolve(const std::string& uri) const {
-        std::string decoded = urlDecode(uri);
-        return c_.baseDir.empty() ? decoded : (fs::path(c_.baseDir) / decoded).string();
+    // The file a URI names, as tinygltf will open it; refused (at `path`.uri) when the
+    // URI policy does not let the scene read it.
+    std::string resolve(const std::string& uri, const std::string& path) {
+        static const UriPolicy kNoExtraFolders;
+        const ResolvedUri r = resolveSceneUri(uri, c_.baseDir, c_.uriPolicy ? *c_.uriPolicy : kNoExtraFolders);
+        if (!r.error.empty()) failAt(path + ".uri", r.error);
+        if (std::find(prep_.filesRead.begin(), prep_.filesRead.end(), r.canonical) == prep_.filesRead.end())
+            prep_.filesRead.push_back(r.canonical);
+        return r.path;
     }
 
     void checkBuffers() {
@@ -572,7 +561,7 @@ private:
                                            std::to_string(len));
                 continue;
             }
-            std::string path = resolve(uri);
+            std::string path = resolve(uri, p);
             std::error_code ec;
             if (!fs::is_regular_file(path, ec))
                 failAt(p + ".uri", "buffer file " + inQuotes(uri) + " not found (looked for " + path + ")");
@@ -718,7 +707,7 @@ private:
                 if (!dataUriPayloadSize(uri)) failAt(p + ".uri", "unsupported data URI (base64 PNG or JPEG expected)");
                 continue;
             }
-            std::string path = resolve(uri);
+            std::string path = resolve(uri, p);
             std::error_code ec;
             if (!fs::is_regular_file(path, ec))
                 failAt(p + ".uri", "texture file " + inQuotes(uri) + " not found (looked for " + path + ")");
@@ -2016,6 +2005,7 @@ Scene loadContainer(const std::vector<std::uint8_t>& bytes, Container c) {
 
     Scene scene;
     SceneBuilder(c.file, prep, model, scene).build();
+    scene.sourceFiles.insert(scene.sourceFiles.end(), prep.filesRead.begin(), prep.filesRead.end());
     return scene;
 }
 
@@ -2027,7 +2017,8 @@ std::string baseDirOf(const std::string& path) {
 // .gltf JSON or GLB bytes, read as GLB when they start with its magic or
 // `glb` says they must be one; `name` is used in messages, and external URIs
 // resolve against its folder.
-Scene loadBytes(const std::vector<std::uint8_t>& bytes, const std::string& name, bool glb) {
+Scene loadBytes(const std::vector<std::uint8_t>& bytes, const std::string& name, bool glb, const UriPolicy& policy,
+                std::vector<std::string> sceneFiles) {
     Container c;
     if (glb || (bytes.size() >= 4 && readU32(bytes.data()) == kGlbMagic)) {
         c = parseGlb(bytes, name);
@@ -2037,12 +2028,16 @@ Scene loadBytes(const std::vector<std::uint8_t>& bytes, const std::string& name,
         if (c.json.empty()) fail(name, "", "the file is empty");
     }
     c.baseDir = baseDirOf(name);
-    return loadContainer(bytes, c);
+    c.uriPolicy = &policy;
+    Scene scene = loadContainer(bytes, c);
+    sceneFiles.insert(sceneFiles.end(), scene.sourceFiles.begin(), scene.sourceFiles.end());
+    scene.sourceFiles = std::move(sceneFiles);
+    return scene;
 }
 
 }  // namespace
 
-Scene loadGltfFile(const std::string& path) {
+Scene loadGltfFile(const std::string& path, const UriPolicy& policy) {
     std::error_code ec;
     if (!fs::exists(path, ec)) fail(path, "", "file not found");
     if (!fs::is_regular_file(path, ec)) fail(path, "", "not a regular file");
@@ -2057,17 +2052,19 @@ Scene loadGltfFile(const std::string& path) {
 
     std::string ext = fs::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
-    return loadBytes(bytes, path, ext == ".glb");  // a .glb without the magic fails there
+    std::string canonical = fs::weakly_canonical(fs::absolute(path, ec), ec).string();
+    if (ec) canonical = fs::absolute(path).lexically_normal().string();
+    return loadBytes(bytes, path, ext == ".glb", policy, {canonical});  // a .glb without the magic fails there
 }
 
-Scene loadGlbFromMemory(const std::vector<std::uint8_t>& glb, const std::string& name) {
+Scene loadGlbFromMemory(const std::vector<std::uint8_t>& glb, const std::string& name, const UriPolicy& policy) {
     if (glb.size() > std::numeric_limits<std::uint32_t>::max()) fail(name, "", "GLB is larger than 4 GiB");
-    return loadBytes(glb, name, true);
+    return loadBytes(glb, name, true, policy, {});
 }
 
-Scene loadGltfFromMemory(const std::vector<std::uint8_t>& bytes, const std::string& name) {
+Scene loadGltfFromMemory(const std::vector<std::uint8_t>& bytes, const std::string& name, const UriPolicy& policy) {
     if (bytes.size() > std::numeric_limits<std::uint32_t>::max()) fail(name, "", "input is larger than 4 GiB");
-    return loadBytes(bytes, name, false);
+    return loadBytes(bytes, name, false, policy, {});
 }
 
 // ---------------------------------------------------------------------------

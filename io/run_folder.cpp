@@ -46,20 +46,6 @@ struct Fnv1a {
     }
 };
 
-std::string percentDecode(const std::string& s) {
-    std::string out;
-    for (size_t i = 0; i < s.size(); ++i) {
-        if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
-            std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
-            out += char(std::stoi(s.substr(i + 1, 2), nullptr, 16));
-            i += 2;
-        } else {
-            out += s[i];
-        }
-    }
-    return out;
-}
-
 std::string readText(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw RuntimeFailure("cannot read '" + path + "': " + std::strerror(errno));
@@ -153,27 +139,15 @@ std::vector<FrameStats> readStatsJsonl(const std::string& path) {
     return rows;
 }
 
-std::string sceneFingerprint(const std::string& scene) {
+std::string sceneFingerprint(const std::string& scene, const std::vector<std::string>& filesRead) {
     Fnv1a h;
     h.add(scene);
     if (scene.rfind("generated:", 0) == 0) return h.hex();
-    h.addFile(scene);
-    std::string ext = fs::path(scene).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    if (ext != ".gltf") return h.hex();
-    // A .gltf keeps geometry and textures in other files: they change the render too.
-    const auto json = nlohmann::json::parse(readText(scene), nullptr, /*allow_exceptions=*/false);
-    if (json.is_discarded()) return h.hex();  // the loader has already accepted or refused it
-    for (const char* array : {"buffers", "images"}) {
-        if (!json.contains(array) || !json[array].is_array()) continue;
-        for (const auto& item : json[array]) {
-            if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string()) continue;
-            const std::string uri = item["uri"].get<std::string>();
-            if (uri.rfind("data:", 0) == 0) continue;  // inside the .gltf, already hashed
-            const fs::path file = fs::path(scene).parent_path() / percentDecode(uri);
-            h.add(uri);
-            if (fs::is_regular_file(file)) h.addFile(file.string());
-        }
+    // Exactly what the loader read, so that a file it decodes a URI to differently than a
+    // second parser would (a '+' is a space to it) cannot change unseen.
+    for (const auto& file : filesRead) {
+        h.add(file);
+        h.addFile(file);
     }
     return h.hex();
 }

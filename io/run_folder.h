@@ -22,11 +22,12 @@ void writeStatsFiles(const std::string& folder, const std::vector<std::string>& 
 // RuntimeFailure when the file exists but cannot be read.
 std::vector<FrameStats> readStatsJsonl(const std::string& path);
 
-// Hex digest of the bytes a scene renders from: the file and, for a .gltf,
-// every file its buffers and images name; for "generated:NAME", the name alone
-// (the generator is part of the program's version). Throws RuntimeFailure when
-// the scene file cannot be read.
-std::string sceneFingerprint(const std::string& scenePathOrGenerated);
+// Hex digest of the bytes a scene renders from: its name, and every file the
+// loader read for it (`filesRead`, Scene::sourceFiles: the glTF file, then the
+// buffers and images its URIs name), names and bytes; for "generated:NAME",
+// the name alone (the generator is part of the program's version). Throws
+// RuntimeFailure when one of the files cannot be read.
+std::string sceneFingerprint(const std::string& scenePathOrGenerated, const std::vector<std::string>& filesRead);
 
 // The frame files in `folder` that the output pattern names but a run of
 // `frames` with these settings does not write: an earlier run's, which the

@@ -15,10 +15,10 @@ bool isGenerated(const std::string& path) { return path.rfind(kGenerated, 0) == 
 
 }  // namespace
 
-Scene loadScene(const std::string& pathOrGenerated) {
+Scene loadScene(const std::string& pathOrGenerated, const UriPolicy& policy) {
     if (isGenerated(pathOrGenerated))
         return loadGlbFromMemory(generateSceneGlb(pathOrGenerated.substr(kGenerated.size())), pathOrGenerated);
-    return loadGltfFile(pathOrGenerated);
+    return loadGltfFile(pathOrGenerated, policy);
 }
 
 Scene loadScene(const Config& config) {
@@ -26,7 +26,7 @@ Scene loadScene(const Config& config) {
     std::error_code ec;
     if (!isGenerated(path) && !config.sceneWhere.file.empty() && !std::filesystem::exists(path, ec))
         throw InputError(config.sceneWhere, "scene file not found: " + path);
-    return loadScene(path);
+    return loadScene(path, UriPolicy{config.sceneAllowFolders});
 }
 
 }  // namespace vpl

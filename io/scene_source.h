@@ -2,6 +2,7 @@
 // One entry point for "where does the scene come from": a glTF file, or
 // "generated:NAME" for the project's own scenes (made in memory as Draco GLB
 // and read back through the same loader).
+#include "io/uri_policy.h"
 #include "pipeline/config.h"
 #include "pipeline/scene.h"
 
@@ -9,11 +10,12 @@
 
 namespace vpl {
 
-Scene loadScene(const std::string& pathOrGenerated);
+// `policy`: what a file's URIs may reach (io/uri_policy.h).
+Scene loadScene(const std::string& pathOrGenerated, const UriPolicy& policy = {});
 
 // The config's scene. A file that is not there is reported at the place that
 // named it (the config's `scene:` line, or --scene); errors inside the scene
-// name the scene file.
+// name the scene file. Its URIs may reach config.sceneAllowFolders too.
 Scene loadScene(const Config& config);
 
 }  // namespace vpl

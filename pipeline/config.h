@@ -129,6 +129,9 @@ struct Config {
     std::string sourcePath;   // the YAML file, empty when built from the command line alone
     std::string scenePath;    // resolved against the config's folder, or "generated:NAME"
     SourceLoc sceneWhere;
+    // --allow-folder: folders besides the scene's own that its buffer and image
+    // URIs may lead into (absolute); not a config key, and not part of the render.
+    std::vector<std::string> sceneAllowFolders;
     CameraSpec camera;
     bool gltfLights = true;   // keep the glTF's lights that are not overridden
     std::vector<LightSpec> lights;

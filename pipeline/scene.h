@@ -141,6 +141,10 @@ struct Animation {
 
 struct Scene {
     std::string sourcePath;  // file it came from, or "generated:NAME"
+    // Every file the loader read, canonical and absolute, each once: the scene
+    // file (none when loaded from memory), then the buffers and images its URIs
+    // name. Data URIs and GLB chunks are inside the scene file.
+    std::vector<std::string> sourceFiles;
     std::vector<Node> nodes;
     std::vector<int> rootNodes;  // nodes of the displayed glTF scene
     std::vector<Primitive> primitives;

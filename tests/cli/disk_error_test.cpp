@@ -107,7 +107,7 @@ TEST(DiskError, UnreplaceableFrameFileNamesItAndKeepsEarlierFrames) {
     const Ended e = runVplpool(words(kDirect + "0-4 --out " + out.string()), dir / "log.txt");
     EXPECT_EQ(e.exitCode, 1) << e.output;
     const std::string blocked = (out / "frame_0002.png").string();
-    EXPECT_NE(e.output.find(std::string("'").append(blocked).append("': Is a directory")), std::string::npos) << e.output;
+    EXPECT_NE(e.output.find(std::string("'").append(blocked).append("': it is a folder")), std::string::npos) << e.output;
     expectNoTemporaryFiles(out);
     EXPECT_EQ(lines(slurp(out / "stats.jsonl")).size(), 2u);
     EXPECT_TRUE(isWholePng(out / "frame_0000.png"));

@@ -172,3 +172,32 @@ TEST(Resume, WithNothingToResumeRendersFromTheStart) {
     EXPECT_NE(e.output.find("nothing to resume"), std::string::npos) << e.output;
     EXPECT_TRUE(fs::exists(dir / "out" / "frame_0001.png"));
 }
+
+// The fingerprint hashes the files the loader read. A '+' in a URI is a space
+// to the loader (as to tinygltf), so the buffer "a+b.bin" is the file
+// "a b.bin": a second URI parser that kept the '+' hashed nothing and let a
+// changed buffer pass for the same render.
+TEST(Resume, AChangedBufferOfTheSceneIsADifferentRender) {
+    VPL_REQUIRE_SCENES(scenes);
+    const auto dir = freshTempDir("resume");
+    std::string gltf = slurp(fs::path(scenes) / "animated_cube" / "03_animated_cube.gltf");
+    const std::string bin = "03_animated_cube.bin";
+    const auto at = gltf.find(bin);
+    ASSERT_NE(at, std::string::npos);
+    gltf.replace(at, bin.size(), "a+b.bin");
+    fs::create_directories(dir / "scene");
+    writeText(dir / "scene" / "cube.gltf", gltf);
+    std::string bytes = slurp(fs::path(scenes) / "animated_cube" / bin);
+    writeText(dir / "scene" / "a b.bin", bytes);
+    const std::string args = "render " + (dir / "scene" / "cube.gltf").string() +
+                             " --frames 2 --resolution 16x16 --mode direct --out " + (dir / "out").string();
+    ASSERT_EQ(run(args).code, 0);
+    // Byte 0 is the first index of the cube's first triangle (unsigned byte, 0..23): another valid index.
+    bytes[0] = char((static_cast<unsigned char>(bytes[0]) + 1) % 24);
+    writeText(dir / "scene" / "a b.bin", bytes);
+    const Result r = run(args + " --resume");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("cannot resume: this folder holds a different render (scene_fingerprint is"),
+              std::string::npos)
+        << r.output;
+}

@@ -75,11 +75,50 @@ TEST(AtomicFile, StaleTemporaryFilesOfDeadProcessesAreRemoved) {
     touch("c.png.tmp-" + std::to_string(::getppid()));          // a live process
     touch("d.png.tmp-notapid");                                 // not ours
     touch("e.png");
-    EXPECT_EQ(removeStaleTemporaryFiles(dir.string()), 1);
+    touch("notes.txt.tmp-4999999");                             // another program's target name
+    touch("target.png");
+    fs::create_symlink(dir / "target.png", dir / "f.png.tmp-4999999");  // a link: never written by us
+    const auto ours = [](const std::string& target) { return target.size() > 4 && target.substr(target.size() - 4) == ".png"; };
+    EXPECT_EQ(removeStaleTemporaryFiles(dir.string(), ours), 1);
     EXPECT_FALSE(fs::exists(dir / "a.png.tmp-4999999"));
+    EXPECT_TRUE(fs::exists(dir / "notes.txt.tmp-4999999"));
+    EXPECT_TRUE(fs::is_symlink(dir / "f.png.tmp-4999999"));
     int left = 0;
     for (const auto& e : fs::directory_iterator(dir)) (void)e, ++left;
-    EXPECT_EQ(left, 4);
+    EXPECT_EQ(left, 7);
+}
+
+// rename() replaces whatever is at the target: only regular files may be.
+TEST(AtomicFile, TargetsThatAreNotRegularFilesAreRefusedUntouched) {
+    const auto dir = vpltest::freshTempDir("atomic");
+    ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0644), 0);
+    std::ofstream(dir / "real") << "old";
+    fs::create_symlink(dir / "real", dir / "link");
+    fs::create_directories(dir / "folder");
+    for (const auto& [name, kind] : std::vector<std::pair<std::string, std::string>>{
+             {"fifo", "a FIFO"}, {"link", "a symbolic link"}, {"folder", "a folder"}}) {
+        const std::string target = (dir / name).string();
+        try {
+            writeFileAtomic(target, std::string_view("new"));
+            ADD_FAILURE() << name << " was written";
+        } catch (const RuntimeFailure& e) {
+            EXPECT_NE(std::string(e.what()).find("cannot write '" + target + "': it is " + kind), std::string::npos)
+                << e.what();
+        }
+        EXPECT_FALSE(fs::exists(target + ".tmp-" + std::to_string(::getpid())));
+    }
+    EXPECT_TRUE(fs::is_fifo(fs::symlink_status(dir / "fifo")));
+    EXPECT_TRUE(fs::is_symlink(dir / "link"));
+    std::ifstream in(dir / "real");
+    std::string content;
+    in >> content;
+    EXPECT_EQ(content, "old");
+    // A symbolic link planted at the temporary name is not followed either.
+    fs::create_symlink(dir / "real", dir / ("x.tmp-" + std::to_string(::getpid())));
+    EXPECT_THROW(writeFileAtomic((dir / "x").string(), std::string_view("new")), RuntimeFailure);
+    std::ifstream again(dir / "real");
+    again >> content;
+    EXPECT_EQ(content, "old");
 }
 
 TEST(AtomicFile, FailedWriteNamesTheTargetAndKeepsItsContent) {

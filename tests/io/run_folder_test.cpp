@@ -123,14 +123,15 @@ TEST(ResumePoint, RangeEndingBeforeFinishedFramesIsRefused) {
                  InputError);
 }
 
-TEST(SceneFingerprint, FollowsTheFilesAGltfNames) {
+TEST(SceneFingerprint, FollowsTheFilesTheLoaderRead) {
     const auto dir = vpltest::freshTempDir("runfolder");
+    write(dir / "s.gltf", "{}");
     write(dir / "a.bin", "0123");
-    write(dir / "s.gltf", R"({"asset":{"version":"2.0"},"buffers":[{"uri":"a.bin","byteLength":4}]})");
-    const std::string first = sceneFingerprint((dir / "s.gltf").string());
-    EXPECT_EQ(sceneFingerprint((dir / "s.gltf").string()), first);
+    const std::vector<std::string> files = {(dir / "s.gltf").string(), (dir / "a.bin").string()};
+    const std::string first = sceneFingerprint((dir / "s.gltf").string(), files);
+    EXPECT_EQ(sceneFingerprint((dir / "s.gltf").string(), files), first);
     write(dir / "a.bin", "0124");
-    EXPECT_NE(sceneFingerprint((dir / "s.gltf").string()), first);
-    EXPECT_NE(sceneFingerprint("generated:relic_room"), sceneFingerprint("generated:two_rooms"));
-    EXPECT_THROW(sceneFingerprint((dir / "missing.glb").string()), RuntimeFailure);
+    EXPECT_NE(sceneFingerprint((dir / "s.gltf").string(), files), first);
+    EXPECT_NE(sceneFingerprint("generated:relic_room", {}), sceneFingerprint("generated:two_rooms", {}));
+    EXPECT_THROW(sceneFingerprint((dir / "missing.glb").string(), {(dir / "missing.glb").string()}), RuntimeFailure);
 }
