@@ -118,9 +118,12 @@ std::string fmt(double v) {
 }
 
 void printRow(const std::string& name, bool radiance, const RadianceErrors& e, bool display, const Distribution& d) {
-    std::printf("%-24s %12s %12s %12s %10s %10s\n", name.c_str(), radiance ? fmt(e.relMse()).c_str() : "-",
+    const std::string nonFinite = radiance ? std::to_string(e.nonFiniteImagePixels) + "/" +
+                                                 std::to_string(e.nonFiniteReferencePixels)
+                                           : "-";
+    std::printf("%-24s %12s %12s %12s %10s %10s %14s\n", name.c_str(), radiance ? fmt(e.relMse()).c_str() : "-",
                 radiance ? fmt(e.rmse()).c_str() : "-", radiance ? fmt(e.maxAbs).c_str() : "-",
-                display ? fmt(d.mean).c_str() : "-", display ? fmt(d.p95).c_str() : "-");
+                display ? fmt(d.mean).c_str() : "-", display ? fmt(d.p95).c_str() : "-", nonFinite.c_str());
 }
 
 }  // namespace
@@ -190,7 +193,8 @@ int runCompare(const CompareOptions& o) {
     if (o.maxDe00 && all.displayFrames == 0)
         throw InputError(SourceLoc{"--max-de00"}, "needs display images (.png) on both sides; none were paired");
 
-    std::printf("%-24s %12s %12s %12s %10s %10s\n", "frame", "relMSE", "RMSE", "max|d|", "dE00 mean", "dE00 p95");
+    std::printf("%-24s %12s %12s %12s %10s %10s %14s\n", "frame", "relMSE", "RMSE", "max|d|", "dE00 mean", "dE00 p95",
+                "non-finite A/B");
     for (const auto& f : all.frames) printRow(f.name, f.hasRadiance, f.radiance, f.hasDisplay, f.de00);
     if (all.frames.size() > 1)
         printRow("all (" + std::to_string(all.frames.size()) + " frames)", all.radianceFrames > 0, all.allRadiance,
@@ -199,12 +203,28 @@ int runCompare(const CompareOptions& o) {
     if (all.allRadiance.skipped)
         std::fprintf(stderr, "vplpool: note: %llu non-finite radiance values skipped\n",
                      static_cast<unsigned long long>(all.allRadiance.skipped));
+    for (const auto& [count, side] : {std::pair{all.allRadiance.nonFiniteImagePixels, o.image.c_str()},
+                                      std::pair{all.allRadiance.nonFiniteReferencePixels, o.reference.c_str()}})
+        if (count)
+            std::fprintf(stderr, "vplpool: warning: %llu pixel(s) of %s are NaN or Inf%s\n",
+                         static_cast<unsigned long long>(count), side,
+                         o.maxRelMse || o.maxDe00 ? ": their frames fail the thresholds" : "");
     if (!o.diff.empty())
         std::fprintf(stderr, "vplpool: difference images in %s: CIEDE2000 0..%g (ramp top) where PNGs exist, "
                              "else relative error 0..%g\n", o.diff.c_str(), kDiffMaxDe00, kDiffMaxRelative);
 
     int failed = 0;
     for (const auto& f : all.frames) {
+        // Metrics skip non-finite values, so they alone would pass an all-NaN image.
+        if ((o.maxRelMse || o.maxDe00) && f.hasRadiance) {
+            const std::uint64_t bad[2] = {f.radiance.nonFiniteImagePixels, f.radiance.nonFiniteReferencePixels};
+            for (int side = 0; side < 2; ++side)
+                if (bad[side]) {
+                    std::printf("FAIL %s: %llu non-finite pixel(s) (NaN or Inf) in the %s\n", f.name.c_str(),
+                                static_cast<unsigned long long>(bad[side]), side == 0 ? "image" : "reference");
+                    ++failed;
+                }
+        }
         if (o.maxRelMse && f.hasRadiance && f.radiance.relMse() > *o.maxRelMse) {
             std::printf("FAIL %s: relMSE %s > %s\n", f.name.c_str(), fmt(f.radiance.relMse()).c_str(), fmt(*o.maxRelMse).c_str());
             ++failed;

@@ -71,6 +71,15 @@ void RadianceErrors::add(const std::vector<float>& image, const std::vector<floa
         maxAbs = std::max(maxAbs, std::abs(d));
         ++count;
     }
+    for (std::size_t p = 0; p < n; p += 3) {
+        bool imageBad = false, referenceBad = false;
+        for (std::size_t i = p; i < std::min(p + 3, n); ++i) {
+            imageBad |= !std::isfinite(image[i]);
+            referenceBad |= !std::isfinite(reference[i]);
+        }
+        nonFiniteImagePixels += imageBad;
+        nonFiniteReferencePixels += referenceBad;
+    }
 }
 
 void RadianceErrors::merge(const RadianceErrors& o) {
@@ -79,6 +88,8 @@ void RadianceErrors::merge(const RadianceErrors& o) {
     maxAbs = std::max(maxAbs, o.maxAbs);
     count += o.count;
     skipped += o.skipped;
+    nonFiniteImagePixels += o.nonFiniteImagePixels;
+    nonFiniteReferencePixels += o.nonFiniteReferencePixels;
 }
 
 double RadianceErrors::rmse() const { return count ? std::sqrt(sumSq / double(count)) : 0.0; }

@@ -30,6 +30,10 @@ struct RadianceErrors {
     double maxAbs = 0;
     std::uint64_t count = 0;    // terms summed
     std::uint64_t skipped = 0;  // terms not finite
+    // Pixels (3 values each) with a NaN or Inf value, in the image and in the
+    // reference: a frame with any cannot pass a threshold, however small its
+    // metrics over the rest (an all-NaN image has no finite term at all).
+    std::uint64_t nonFiniteImagePixels = 0, nonFiniteReferencePixels = 0;
 
     static constexpr double kRelEpsilon = 0.01;
 

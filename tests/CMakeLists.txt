@@ -22,5 +22,6 @@ vplpool_add_tests(pipeline unit vplpool_pipeline)
 vplpool_add_tests(io io vplpool_io vplpool_pipeline)
 vplpool_add_tests(gpu gpu vplpool_gpu vplpool_io vplpool_pipeline)
 vplpool_add_tests(hard hard vplpool_gpu vplpool_io vplpool_pipeline)
-vplpool_add_tests(cli cli vplpool_pipeline)
+# cli tests drive the binary; vplpool_io writes the odd images they feed it (NaN EXRs).
+vplpool_add_tests(cli cli vplpool_io vplpool_pipeline)
 vplpool_add_tests(reference golden vplpool_reference vplpool_gpu vplpool_io vplpool_pipeline)

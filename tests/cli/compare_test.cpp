@@ -4,7 +4,11 @@
 // itself at 16x16, so every case is a few tenths of a second.
 #include "process_util.h"
 
+#include "io/image_io.h"
+
 #include <gtest/gtest.h>
+
+#include <limits>
 
 using namespace vpltest;
 
@@ -120,4 +124,45 @@ TEST(Compare, UnreadableOrMismatchedFilesAreBadInput) {
     const Ended garbage = compare((dir / "text.exr").string() + " " + exr, dir / "garbage.log");
     EXPECT_EQ(garbage.exitCode, 2) << garbage.output;
     EXPECT_NE(garbage.output.find("text.exr"), std::string::npos) << garbage.output;
+}
+
+// relMSE skips non-finite values, so an all-NaN or all-Inf image scored 0 and
+// passed any threshold. Now a frame with a NaN or Inf pixel fails every
+// threshold given, on either side, and the table and the summary count them.
+TEST(Compare, NonFinitePixelsFailTheThresholds) {
+    const auto dir = freshTempDir("compare");
+    const int w = 4, h = 4;
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    auto exr = [&](const std::string& name, float value, int badPixels) {
+        vpl::ImageRgbF img{w, h, std::vector<float>(std::size_t(w) * h * 3, 0.5f)};
+        for (int p = 0; p < badPixels; ++p) img.rgb[std::size_t(p) * 3 + 1] = value;
+        vpl::writeExr((dir / name).string(), img);
+        return (dir / name).string();
+    };
+    const std::string good = exr("good.exr", 0.5f, 0), allNan = exr("nan.exr", nan, w * h),
+                      someInf = exr("inf.exr", inf, 3);
+    // The same image passes a zero threshold.
+    EXPECT_EQ(compare(good + " " + good + " --max-relmse 0", dir / "same.log").exitCode, 0);
+
+    const Ended n = compare(allNan + " " + good + " --max-relmse 0.01", dir / "nan.log");
+    EXPECT_EQ(n.exitCode, 3) << n.output;
+    EXPECT_NE(n.output.find("FAIL nan.exr: 16 non-finite pixel(s) (NaN or Inf) in the image"), std::string::npos)
+        << n.output;
+    EXPECT_NE(n.output.find("16/0"), std::string::npos) << n.output;  // the table's column
+    EXPECT_NE(n.output.find("16 pixel(s) of " + allNan + " are NaN or Inf"), std::string::npos) << n.output;
+
+    const Ended i = compare(someInf + " " + good + " --max-relmse 1e9", dir / "inf.log");
+    EXPECT_EQ(i.exitCode, 3) << i.output;
+    EXPECT_NE(i.output.find("3 non-finite pixel(s) (NaN or Inf) in the image"), std::string::npos) << i.output;
+
+    // In the reference: reported and failed the same way.
+    const Ended r = compare(good + " " + someInf + " --max-relmse 1e9", dir / "ref.log");
+    EXPECT_EQ(r.exitCode, 3) << r.output;
+    EXPECT_NE(r.output.find("3 non-finite pixel(s) (NaN or Inf) in the reference"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("0/3"), std::string::npos) << r.output;
+
+    // Without a threshold nothing fails, but the count is still reported.
+    const Ended plain = compare(allNan + " " + good, dir / "plain.log");
+    EXPECT_EQ(plain.exitCode, 0) << plain.output;
+    EXPECT_NE(plain.output.find("are NaN or Inf"), std::string::npos) << plain.output;
 }

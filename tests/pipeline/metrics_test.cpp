@@ -134,6 +134,23 @@ TEST(RadianceErrors, NonFiniteTermsAreSkippedAndCounted) {
     EXPECT_NEAR(e.rmse(), std::sqrt(1.0 / 4.0), 1e-9);
 }
 
+// Pixels, not values: two bad channels of one pixel count once; each side on its own.
+TEST(RadianceErrors, NonFinitePixelsAreCountedPerSide) {
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    const std::vector<float> img = {nan, inf, 1.f, 1.f, 1.f, 1.f, 1.f, 1.f, -inf};
+    const std::vector<float> ref = {1.f, 1.f, 1.f, nan, 1.f, 1.f, 1.f, 1.f, 1.f};
+    RadianceErrors e = radianceErrors(img, ref);
+    EXPECT_EQ(e.nonFiniteImagePixels, 2u);
+    EXPECT_EQ(e.nonFiniteReferencePixels, 1u);
+    e.merge(radianceErrors(ref, ref));  // its one NaN pixel on both sides
+    EXPECT_EQ(e.nonFiniteImagePixels, 3u);
+    EXPECT_EQ(e.nonFiniteReferencePixels, 2u);
+    // An all-NaN image has no finite term: its relMSE alone (0) would pass any threshold.
+    const RadianceErrors allNan = radianceErrors(std::vector<float>(12, nan), std::vector<float>(12, 1.f));
+    EXPECT_EQ(allNan.relMse(), 0.0);
+    EXPECT_EQ(allNan.nonFiniteImagePixels, 4u);
+}
+
 TEST(RadianceErrors, MergingFramesEqualsOneLongImage) {
     const std::vector<float> a = {0.f, 1.f, 2.f}, b = {0.5f, 1.f, 1.f};
     const std::vector<float> c = {4.f, 4.f, 4.f}, d = {3.f, 3.f, 6.f};
