@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <new>
 #include <exception>
 
 int main(int argc, char** argv) {
@@ -30,7 +31,7 @@ int main(int argc, char** argv) {
     renderCmd->add_option("--backend", render.overrides.backend, "auto | egl | osmesa");
     renderCmd->add_option("--out", render.overrides.out, "output folder");
     renderCmd->add_option("--seed", render.overrides.seed, "random seed");
-    renderCmd->add_option("--vpls", render.overrides.vpls, "VPLs shaded per frame in every mode (pooled: pool + unpooled)");
+    renderCmd->add_option("--vpls", render.overrides.vpls, "VPLs shaded per frame in every mode (pooled: pool + unpooled), 1..4096");
     renderCmd->add_flag("--exr", render.overrides.exr, "also write linear OpenEXR frames beside the PNGs");
     renderCmd->add_flag("--resume", render.resume,
                         "continue the sequence in the output folder: keep its complete frames, render the rest");
@@ -120,6 +121,12 @@ int main(int argc, char** argv) {
         return 2;
     } catch (const vpl::RuntimeFailure& e) {
         std::fprintf(stderr, "vplpool: failed: %s\n", e.what());
+        return 1;
+    } catch (const std::bad_alloc&) {
+        // A last resort: the inputs' sizes are checked against stated limits before allocating.
+        const auto used = app.get_subcommands();
+        std::fprintf(stderr, "vplpool: failed: out of memory while running `vplpool %s`\n",
+                     used.empty() ? "" : used.front()->get_name().c_str());
         return 1;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "vplpool: internal error: %s\n", e.what());

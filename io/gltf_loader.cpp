@@ -9,6 +9,7 @@
 //     types and values checked, Draco primitives are decoded here, geometry is
 //     baked into world space at the rest pose.
 #include "io/gltf_loader.h"
+#include "io/file_sniff.h"
 
 #include "pipeline/error.h"
 #include "pipeline/geometry.h"
@@ -75,6 +76,9 @@ constexpr std::uint32_t kChunkBin = 0x004E4942;   // "BIN\0"
 constexpr std::uint64_t kMaxZeroAccessorElements = 1ull << 24;
 // OpenGL's MAX_TEXTURE_SIZE on llvmpipe is 16384.
 constexpr std::uint64_t kMaxImageSide = 16384;
+// Every buffer is read into memory (and copied once), all together at most this.
+constexpr std::uint64_t kMaxBufferBytes = std::uint64_t(1) << 31;
+constexpr const char* kNotGltf = "not a glTF file (.gltf JSON or .glb)";
 constexpr double kPi = 3.14159265358979323846;
 constexpr std::size_t kMaxJsonDepth = 64;
 
@@ -258,6 +262,8 @@ Json parseJson(const Container& c) {
         std::string what = e.what();
         auto colon = what.find(": ");
         std::string detail = colon == std::string::npos ? what : what.substr(colon + 2);
+        // nlohmann quotes the bytes it last read: a binary file's would go to the terminal as they are.
+        if (auto quoted = detail.find("; last read:"); quoted != std::string::npos) detail.erase(quoted);
         std::string where = c.binary ? " in the GLB JSON chunk" : "";
         throw InputError(SourceLoc{c.file, line, column, ""}, "JSON syntax error" + where + ": " + detail);
     } catch (const Json::exception& e) {
@@ -581,6 +587,18 @@ private:
             if (size != len)
                 failAt(p + ".byteLength", "is " + std::to_string(len) + " but buffer file " + inQuotes(uri) + " has " +
                                               std::to_string(size) + " bytes");
+        }
+        // Every buffer is read into memory: after the checks against what backs
+        // each one (which say more), their sum against the cap.
+        std::uint64_t bufferBytes = 0;
+        for (std::size_t i = 0; i < prep_.bufferSizes.size(); ++i) {
+            const std::uint64_t len = prep_.bufferSizes[i];
+            if (len > kMaxBufferBytes - bufferBytes)
+                failAt(idx("", "buffers", i) + ".byteLength",
+                       "is " + std::to_string(len) + " bytes, past what a scene's buffers may hold: " +
+                           std::to_string(kMaxBufferBytes) + " bytes (2 GiB) in all" +
+                           (i ? ", and the buffers before it hold " + std::to_string(bufferBytes) : ""));
+            bufferBytes += len;
         }
     }
 
@@ -1022,6 +1040,14 @@ bool decodeImageRgba8(tinygltf::Image* image, const int index, std::string* err,
         if (err) *err += ctx->errorMessage;
         return false;
     };
+    // The header's size first: stb_image reports an image past its own limits
+    // as "unknown image type", and decoding allocates before it reads.
+    const std::optional<ImageHeader> header = readImageHeader(bytes, size < 0 ? 0 : std::size_t(size));
+    if (!header) return reject("no PNG or JPEG header found (PNG or JPEG expected)");
+    if (header->width == 0 || header->height == 0 || header->width > kMaxImageSide || header->height > kMaxImageSide)
+        return reject("the " + std::string(header->kind) + "'s " + std::to_string(header->width) + "x" +
+                      std::to_string(header->height) + " is outside 1.." + std::to_string(kMaxImageSide) +
+                      " pixels per side");
     int w = 0, h = 0, comp = 0;
     if (!stbi_info_from_memory(bytes, size, &w, &h, &comp))
         return reject(std::string(stbi_failure_reason() ? stbi_failure_reason() : "unknown format") +
@@ -2035,6 +2061,7 @@ Scene loadBytes(const std::vector<std::uint8_t>& bytes, const std::string& name,
         c.file = name;
         c.json = std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size());
         if (c.json.empty()) fail(name, "", "the file is empty");
+        if (!looksLikeJsonObject(bytes)) fail(name, "", kNotGltf);
     }
     c.baseDir = baseDirOf(name);
     return loadContainer(bytes, c);

@@ -1,6 +1,7 @@
 #include "io/image_io.h"
 
 #include "io/atomic_file.h"
+#include "io/file_sniff.h"
 #include "pipeline/error.h"
 
 #define STB_IMAGE_WRITE_IMPLEMENTATION
@@ -17,6 +18,9 @@
 namespace vpl {
 
 namespace {
+
+// readPng's limit: 16384x16384 RGBA8.
+constexpr std::uint64_t kMaxPngRgbaBytes = std::uint64_t(1) << 30;
 
 void append(std::vector<std::uint8_t>& out, const void* p, size_t n) {
     const auto* b = static_cast<const std::uint8_t*>(p);
@@ -125,6 +129,14 @@ void writeExr(const std::string& path, const ImageRgbF& image) { writeFileAtomic
 
 ImageRgba8 readPng(const std::string& path) {
     const auto bytes = readAll(path);
+    // Sized from the header before decoding: stb_image allocates first, and
+    // calls what is past its own limits an "unknown image type".
+    const auto header = readImageHeader(bytes.data(), bytes.size());
+    if (!header || std::string(header->kind) != "PNG") throw InputError(SourceLoc{path}, "not a PNG file");
+    if (std::uint64_t(header->width) * header->height * 4 > kMaxPngRgbaBytes)
+        throw InputError(SourceLoc{path}, "the PNG is " + std::to_string(header->width) + "x" +
+                                              std::to_string(header->height) + ": more than " +
+                                              std::to_string(kMaxPngRgbaBytes) + " bytes (1 GiB) of RGBA pixels");
     int w = 0, h = 0, n = 0;
     stbi_uc* data = stbi_load_from_memory(bytes.data(), int(bytes.size()), &w, &h, &n, 4);
     if (!data) throw InputError(SourceLoc{path}, std::string("not a readable PNG: ") + stbi_failure_reason());

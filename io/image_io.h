@@ -26,7 +26,8 @@ std::vector<std::uint8_t> encodeExr(const ImageRgbF& image);
 
 // Readers. readExr understands the files writeExr writes (uncompressed
 // scanline, FLOAT or HALF channels named R, G, B, optional A) and throws
-// InputError for anything else; readPng takes any PNG stb_image decodes.
+// InputError for anything else; readPng takes any PNG stb_image decodes of
+// at most 2^28 pixels (16384x16384), and refuses a larger one before decoding.
 ImageRgbF readExr(const std::string& path);
 ImageRgba8 readPng(const std::string& path);
 

@@ -1090,12 +1090,19 @@ TEST(GltfLoaderErrors, GeneratedGlbBadHeaderAndChunks) {
     writeText(tmp / "text.glb", "{\"asset\": {\"version\": \"2.0\"}}");
     EXPECT_INPUT_ERROR(vpl::loadGltfFile((tmp / "text.glb").string()), "", "bad magic");
     EXPECT_INPUT_ERROR(vpl::loadGltfFromMemory({}, "empty.gltf"), "", "empty");
-    std::vector<std::uint8_t> binary = {0x00, 0xFF, 0x10, 0x80, 0x7F};
+    // Bytes that do not open a JSON object are not a glTF, said without quoting them.
+    std::vector<std::uint8_t> binary = {'V', 'D', 'B', 0x00, 0xFF, 0x10, 0x80, 0x7F};
+    EXPECT_INPUT_ERROR(vpl::loadGltfFromMemory(binary, "binary.gltf"), "", "not a glTF file (.gltf JSON or .glb)");
     auto err = errorOf([&] { vpl::loadGltfFromMemory(binary, "binary.gltf"); });
     ASSERT_TRUE(err);
-    EXPECT_EQ(err->where().line, 1);
-    EXPECT_EQ(err->where().column, 1);
+    EXPECT_EQ(std::string(err->what()).find("VDB"), std::string::npos) << err->what();
+    // A JSON syntax error gives its line and column, not the bytes nlohmann last read.
+    const std::string garbled = "{\"asset\": \x01\x02SECRET}";
+    err = errorOf([&] { vpl::loadGltfFromMemory({garbled.begin(), garbled.end()}, "garbled.gltf"); });
+    ASSERT_TRUE(err);
     EXPECT_NE(std::string(err->what()).find("JSON syntax error"), std::string::npos) << err->what();
+    EXPECT_EQ(std::string(err->what()).find("last read"), std::string::npos) << err->what();
+    EXPECT_EQ(std::string(err->what()).find("SECRET"), std::string::npos) << err->what();
 }
 
 // The GLB JSON chunk is reported with the line and column inside the chunk.
@@ -1389,6 +1396,33 @@ TEST(GltfLoaderErrors, MissingOrBrokenExternalFiles) {
         writeBytes(tmp / "short.bin", bin);
         EXPECT_INPUT_ERROR(vpl::loadGltfFile(path.string()), "buffers[0].byteLength", "short.bin");
     }
+    {
+        // A 9e9-byte buffer file whose size matches its byteLength (sparse: it
+        // takes no disk) is refused by the cap, before a byte of it is read:
+        // reading it was a std::bad_alloc.
+        Mini m = Mini::triangle();
+        auto path = m.writeGltf(tmp, "huge");
+        const std::uint64_t huge = 9000000000ull;
+        m.doc["buffers"][0]["byteLength"] = huge;
+        writeText(path, m.doc.dump(1));
+        fs::resize_file(tmp / "huge.bin", huge);
+        EXPECT_INPUT_ERROR(vpl::loadGltfFile(path.string()), "buffers[0].byteLength",
+                           "is 9000000000 bytes, past what a scene's buffers may hold: 2147483648 bytes (2 GiB) in all");
+        fs::remove(tmp / "huge.bin");
+        // The cap is on all buffers together: two of 1.5 GiB (sparse files again).
+        Mini two = Mini::triangle();
+        for (const char* name : {"a.bin", "b.bin"}) {
+            writeText(tmp / name, "");
+            fs::resize_file(tmp / name, 3ull << 29);
+        }
+        two.doc["buffers"] = Json::array({{{"byteLength", 3ull << 29}, {"uri", "a.bin"}},
+                                          {{"byteLength", 3ull << 29}, {"uri", "b.bin"}}});
+        writeText(tmp / "two.gltf", two.doc.dump(1));
+        EXPECT_INPUT_ERROR(vpl::loadGltfFile((tmp / "two.gltf").string()), "buffers[1].byteLength",
+                           "and the buffers before it hold 1610612736");
+        fs::remove(tmp / "a.bin");
+        fs::remove(tmp / "b.bin");
+    }
     auto textured = [&](const std::string& image) {
         Mini m = Mini::triangle();
         m.doc["meshes"][0]["primitives"][0]["material"] = 0;
@@ -1421,6 +1455,14 @@ TEST(GltfLoaderErrors, MissingOrBrokenExternalFiles) {
         return std::vector<std::uint8_t>{0xFF, 0xD8, 0xFF, 0xC0, 0, 11, 8, std::uint8_t(h >> 8), std::uint8_t(h),
                                          std::uint8_t(w >> 8), std::uint8_t(w), 1, 1, 0x11, 0};
     };
+    // Past stb_image's own limit (RGB: 18918 per side), which it reports as
+    // "unknown image type": the loader reads the size from the header first.
+    writeBytes(tmp / "vast.png", pngHeader(20000, 20000));
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile(textured("vast.png").string()), "images[0]",
+                       "cannot decode 'vast.png': the PNG's 20000x20000 is outside 1..16384 pixels per side");
+    writeBytes(tmp / "vast.jpg", jpegHeader(20000, 20));
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile(textured("vast.jpg").string()), "images[0]",
+                       "the JPEG's 20000x20 is outside 1..16384 pixels per side");
     writeBytes(tmp / "big.jpg", jpegHeader(16384, 16384));
     EXPECT_INPUT_ERROR(vpl::loadGltfFile(textured("big.jpg").string()), "images[0]",
                        "the JPEG declares 16384x16384 pixels, more than its 15 bytes can hold");

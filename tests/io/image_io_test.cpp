@@ -67,6 +67,36 @@ TEST(Png, RoundTripIsExact) {
     EXPECT_EQ(back.rgba, img.rgba);
 }
 
+// A PNG header claiming more pixels than readPng decodes: refused from the
+// header, before stb_image allocates (past its own limit, 18918x18918 RGB,
+// stb says only "unknown image type").
+TEST(Png, TooLargeIsRefusedFromItsHeader) {
+    const auto dir = vpltest::freshTempDir("png");
+    std::vector<std::uint8_t> b = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A, 0, 0, 0, 13, 'I', 'H', 'D', 'R'};
+    for (std::uint32_t v : {20000u, 20000u})
+        for (int i = 3; i >= 0; --i) b.push_back(std::uint8_t(v >> (8 * i)));
+    b.insert(b.end(), {8, 2, 0, 0, 0, 0, 0, 0, 0});  // 8-bit RGB, CRC not checked
+    const std::string path = (dir / "vast.png").string();
+    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
+    try {
+        readPng(path);
+        ADD_FAILURE() << "read a 20000x20000 PNG";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.where().file, path);
+        EXPECT_NE(std::string(e.what()).find("the PNG is 20000x20000: more than 1073741824 bytes (1 GiB) of RGBA pixels"),
+                  std::string::npos)
+            << e.what();
+    }
+    // Not a PNG at all.
+    std::ofstream(path, std::ios::binary) << "GIF89a";
+    try {
+        readPng(path);
+        ADD_FAILURE() << "read a GIF";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("not a PNG file"), std::string::npos) << e.what();
+    }
+}
+
 TEST(AtomicFile, LeavesNoTemporaryBehind) {
     const auto dir = vpltest::freshTempDir("atomic");
     writeFileAtomic((dir / "x.txt").string(), std::string_view("hello"));
