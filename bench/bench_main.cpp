@@ -20,6 +20,7 @@
 #include "pipeline/error.h"
 #include "pipeline/frame.h"
 #include "pipeline/metrics.h"
+#include "pipeline/render_limits.h"
 
 #include <CLI/CLI.hpp>
 #include <glm/gtc/constants.hpp>
@@ -149,8 +150,14 @@ int run(const Options& o) {
     int w = 0, h = 0, tw = 0, th = 0;
     parseResolution(o.resolution, w, h);
     parseResolution(o.tilingResolution, tw, th);
-    if (o.vpls < 2 || o.unpooled < 0 || o.unpooled >= o.vpls)
-        throw InputError(SourceLoc{"--vpls"}, "need 2 <= VPLs and 0 <= unpooled < VPLs");
+    RenderSettings counts;  // the VPL counts every mode is run with, pooled included
+    counts.mode = RenderMode::Pooled;
+    counts.vplCount = o.vpls;
+    counts.vplCountWhere = SourceLoc{"--vpls"};
+    counts.unpooledVpls = o.unpooled;
+    counts.unpooledVplsWhere = SourceLoc{"--unpooled"};
+    counts.unpooledVplsSet = true;
+    checkVplCounts(counts);
     if (o.frames < 1 || o.warmup < 0 || o.tilingFrames < 1)
         throw InputError(SourceLoc{"--frames"}, "need at least one measured frame");
     Backend backend;
@@ -159,6 +166,15 @@ int run(const Options& o) {
 
     const auto ctx = gpu::GlContext::create(backend);
     const auto& info = ctx->info();
+    for (RenderMode m : {RenderMode::Rsm, RenderMode::Pooled, RenderMode::AllSm}) {
+        Config fits;
+        fits.render = counts;
+        fits.render.mode = m;
+        fits.width = w, fits.height = h, fits.resolutionWhere = SourceLoc{"--resolution"};
+        checkRenderFits(fits, info.limits);
+        fits.width = tw, fits.height = th, fits.resolutionWhere = SourceLoc{"--tiling-resolution"};
+        checkRenderFits(fits, info.limits);
+    }
     std::time_t now = std::time(nullptr);
     char date[32];
     std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));

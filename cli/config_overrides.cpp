@@ -2,6 +2,7 @@
 
 #include "cli/commands.h"
 #include "io/config_yaml.h"
+#include "pipeline/render_limits.h"
 #include "pipeline/sequence.h"
 
 #include <algorithm>
@@ -74,7 +75,10 @@ Config configFromCommandLine(const std::string& configPath, const ConfigOverride
         if (cfg.turntable.where.file.empty()) cfg.turntable.where = SourceLoc{"--turntable"};
     }
     if (!o.frames.empty()) cfg.frames = selectFrames(cfg.frames, o.frames);
-    if (!o.resolution.empty()) parseResolutionSpec(o.resolution, cfg.width, cfg.height);
+    if (!o.resolution.empty()) {
+        parseResolutionSpec(o.resolution, cfg.width, cfg.height);
+        cfg.resolutionWhere = SourceLoc{"--resolution"};
+    }
     if (!o.mode.empty() && !parseRenderMode(o.mode, cfg.render.mode))
         throw InputError(SourceLoc{"--mode"}, "unknown mode '" + o.mode + "' (direct, rsm, pooled, allsm)");
     if (!o.backend.empty() && !parseBackend(o.backend, cfg.render.backend))
@@ -87,12 +91,17 @@ Config configFromCommandLine(const std::string& configPath, const ConfigOverride
         cfg.output.folderWhere = SourceLoc{configPath.empty() ? "(default config)" : configPath};
     if (o.seed) cfg.render.seed = *o.seed;
     if (o.vpls) {
-        if (*o.vpls < 2 || *o.vpls > 4096) throw InputError(SourceLoc{"--vpls"}, "expected 2..4096 VPLs");
-        // The config's share of unpooled VPLs carries over to the new count.
+        // The config's share of unpooled VPLs carries over to the new count, leaving the pool room.
         const double unpooledShare = double(cfg.render.unpooledVpls) / cfg.render.vplCount;
+        const int n = std::clamp(*o.vpls, kMinVpls, kMaxVpls);  // out of range: refused below, as --vpls
+        cfg.render.unpooledVpls = std::clamp(int(unpooledShare * n + 0.5), 0, n - 1);
+        cfg.render.unpooledVplsSet = false;
         cfg.render.vplCount = *o.vpls;
-        cfg.render.unpooledVpls = std::min(*o.vpls - 1, int(unpooledShare * *o.vpls + 0.5));
+        cfg.render.vplCountWhere = SourceLoc{"--vpls"};
     }
+    // The config's rules again, over the overrides: --mode pooled may need a pool
+    // that the config's counts leave no room for.
+    checkVplCounts(cfg.render);
     if (o.exr) cfg.output.exr = true;
     if (cfg.scenePath.empty())
         throw InputError(SourceLoc{configPath.empty() ? "--scene" : configPath},

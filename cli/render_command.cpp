@@ -9,6 +9,7 @@
 #include "io/image_io.h"
 #include "io/run_folder.h"
 #include "io/scene_source.h"
+#include "pipeline/render_limits.h"
 #include "pipeline/sequence.h"
 
 #include <nlohmann/json.hpp>
@@ -76,6 +77,7 @@ bool renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std
     const auto& info = ctx->info();
     std::fprintf(stderr, "vplpool: back end %s (%s), GL_RENDERER %s\n", toString(info.backend), info.platform.c_str(),
                  info.glRenderer.c_str());
+    checkRenderFits(cfg, info.limits);  // before the renderer allocates anything
     gpu::Renderer renderer(scene, cfg.render, cfg.width, cfg.height);
 
     const std::string& folder = cfg.output.folder;

@@ -12,6 +12,7 @@
 #include "io/scene_source.h"
 #include "io/sweep_report.h"
 #include "pipeline/metrics.h"
+#include "pipeline/render_limits.h"
 #include "pipeline/sequence.h"
 #include "pipeline/sweep.h"
 #include "reference/reference_renderer.h"
@@ -68,6 +69,17 @@ int runSweep(const SweepOptions& o) {
     validateConfigAgainstScene(scene, cfg);
     const std::vector<SweepRun> runs = expandSweep(cfg.render, cfg.sweep);
     if (runs.empty()) throw InputError(cfg.sweep.where, "the sweep grid is empty (every combination is invalid)");
+    // Every run must fit the GL device before the reference takes its time.
+    const auto ctx = gpu::GlContext::create(cfg.render.backend);
+    checkRenderFits(cfg, ctx->info().limits);
+    for (const SweepRun& run : runs) {
+        Config c = cfg;
+        c.render = run.settings;
+        if (!cfg.sweep.vpls.empty() || !cfg.sweep.unpooledVpls.empty())
+            c.render.vplCountWhere = SourceLoc{cfg.sweep.where.file, cfg.sweep.where.line, cfg.sweep.where.column,
+                                               "sweep run '" + run.label + "'"};
+        checkRenderFits(c, ctx->info().limits);
+    }
     const std::string folder = cfg.output.folder;
     ensureWritableFolder(folder);
     const SignalStop signals;  // Ctrl-C ends the sweep after the run in progress, with a report of those done
@@ -106,7 +118,6 @@ int runSweep(const SweepOptions& o) {
         }
     }
 
-    const auto ctx = gpu::GlContext::create(cfg.render.backend);
     SweepReportInfo info;
     info.title = fs::path(o.config).filename().string() + " (" + fs::path(cfg.scenePath).filename().string() + ")";
     info.machine = hostDescription();

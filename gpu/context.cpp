@@ -261,6 +261,14 @@ std::unique_ptr<GlContext> GlContext::create(Backend requested) {
     glGetIntegerv(GL_MINOR_VERSION, &minor);
     if (major * 10 + minor < 45)
         throw RuntimeFailure("OpenGL " + ctx->info_.glVersion + " is older than the 4.5 core profile required");
+    DeviceLimits& lim = ctx->info_.limits;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &lim.maxTextureSize);
+    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &lim.maxRenderbufferSize);
+    GLint viewport[2] = {0, 0};
+    glGetIntegerv(GL_MAX_VIEWPORT_DIMS, viewport);
+    lim.maxViewportWidth = viewport[0];
+    lim.maxViewportHeight = viewport[1];
+    glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &lim.maxArrayTextureLayers);
     return ctx;
 }
 

@@ -5,6 +5,7 @@
 // missing; GL entry points are loaded through glad from the chosen back end.
 // Only one context exists at a time (glad's function pointers are global).
 #include "pipeline/config.h"
+#include "pipeline/render_limits.h"
 
 #include <memory>
 #include <string>
@@ -16,6 +17,7 @@ struct ContextInfo {
     Backend backend = Backend::Auto;  // the one actually used (Egl or OSMesa)
     std::string platform;             // "EGL device 0 (NVIDIA)", "EGL surfaceless", "OSMesa"
     std::string glRenderer, glVendor, glVersion;
+    DeviceLimits limits;              // what a render must fit (checkRenderFits)
 };
 
 class GlContext {

@@ -3,6 +3,7 @@
 // map; pooled: the buffer pool of pipeline/vpl.h plus fresh unpooled ones),
 // the VPLs' hemisphere shadow atlases, and gathering (per pixel or tiled).
 #include "gpu/renderer_impl.h"
+#include "pipeline/render_limits.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -29,9 +30,14 @@ void Impl::createIndirectResources() {
     glNamedFramebufferDrawBuffers(rsmFbo.get(), 3, bufs);
 
     // Shadowed VPLs: the pool's capacity, or every VPL in allsm mode.
-    vplShadowLayers = settings.mode == RenderMode::Pooled ? settings.poolCapacity()
-                      : settings.mode == RenderMode::AllSm ? settings.vplCount
-                                                           : 0;
+    vplShadowLayers = vpl::vplShadowLayers(settings);
+    // Commands refuse this as input first (checkRenderFits); this names it for any other caller.
+    GLint maxLayers = 0;
+    glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
+    if (vplShadowLayers > maxLayers)
+        throw RuntimeFailure(std::string(toString(settings.mode)) + " mode needs " + std::to_string(vplShadowLayers) +
+                             " VPL shadow-map layers, more than GL_MAX_ARRAY_TEXTURE_LAYERS (" +
+                             std::to_string(maxLayers) + ")");
     if (vplShadowLayers > 0) {
         const int f = settings.vplShadowMapSize;
         vplShadow = makeArray(GL_DEPTH_COMPONENT32F, 3 * f, 2 * f, vplShadowLayers, GL_LINEAR);

@@ -75,6 +75,12 @@ Texture Impl::makeArray(GLenum format, int w, int h, int layers, GLenum filter) 
 }
 
 void Impl::createTargets() {
+    // Commands refuse this as input first (checkRenderFits); this names it for any other caller.
+    GLint maxSize = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSize);
+    if (width < 1 || height < 1 || std::max(width, height) > maxSize)
+        throw RuntimeFailure("a " + std::to_string(width) + "x" + std::to_string(height) +
+                             " frame is outside what GL_MAX_TEXTURE_SIZE (" + std::to_string(maxSize) + ") allows");
     // Half floats only where values are bounded: unit normals, albedo in [0, 1].
     // Emission (KHR_materials_emissive_strength) and every flux or radiance
     // target can exceed half-float range (65504), so they are 32-bit.

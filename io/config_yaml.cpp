@@ -1,6 +1,7 @@
 #include "io/config_yaml.h"
 
 #include "io/scene_gen.h"
+#include "pipeline/render_limits.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -160,7 +161,7 @@ void Parser::parseSweep(const Val& v, SweepSpec& sweep) const {
             if (!parseRenderMode(s, m)) fail(e, "unknown mode '" + s + "'; expected direct | rsm | pooled | allsm");
             return m;
         });
-    ints("vpls", 1, 4096, sweep.vpls);
+    ints("vpls", kMinVpls, kMaxVpls, sweep.vpls);
     ints("unpooled_vpls", 0, 4096, sweep.unpooledVpls);
     ints("pool_min_removed", 0, 4096, sweep.poolMinRemoved);
     ints("pool_max_added", 1, 4096, sweep.poolMaxAdded);
@@ -516,6 +517,7 @@ void Parser::parseFrames(const Val& v, FrameRange& frames) const {
 }
 
 void Parser::parseResolution(const Val& v, Config& config) const {
+    config.resolutionWhere = SourceLoc{v.where.file, v.where.line, v.where.column, v.path};
     if (v.node.IsScalar()) {
         config.width = config.height = intIn(v, 1, kMaxResolution);
         return;
@@ -547,8 +549,15 @@ void Parser::parseRender(const Val& v, RenderSettings& render) const {
     if (const Val* p = f.get("shadow_map_size")) render.shadowMapSize = intIn(*p, 16, 8192);
     if (const Val* p = f.get("shadow_filter_radius")) render.shadowFilterRadius = floatIn(*p, 0.0, 64.0);
     if (const Val* p = f.get("background")) render.background = nonNegativeVec3(*p);
-    if (const Val* p = f.get("vpls")) render.vplCount = intIn(*p, 1, 4096);
-    if (const Val* p = f.get("unpooled_vpls")) render.unpooledVpls = intIn(*p, 0, 4096);
+    if (const Val* p = f.get("vpls")) {
+        render.vplCount = intIn(*p, kMinVpls, kMaxVpls);
+        render.vplCountWhere = SourceLoc{p->where.file, p->where.line, p->where.column, p->path};
+    }
+    if (const Val* p = f.get("unpooled_vpls")) {
+        render.unpooledVpls = intIn(*p, 0, kMaxUnpooledVpls);
+        render.unpooledVplsWhere = SourceLoc{p->where.file, p->where.line, p->where.column, p->path};
+        render.unpooledVplsSet = true;
+    }
     if (const Val* p = f.get("pool_min_removed")) render.poolMinRemoved = intIn(*p, 0, 4096);
     if (const Val* p = f.get("pool_max_added")) render.poolMaxAdded = intIn(*p, 1, 4096);
     if (const Val* p = f.get("rsm_size")) render.rsmSize = intIn(*p, 8, 2048);
@@ -556,8 +565,7 @@ void Parser::parseRender(const Val& v, RenderSettings& render) const {
     if (const Val* p = f.get("indirect_clamp")) render.indirectClamp = floatIn(*p, 0.0, 1.0);
     if (const Val* p = f.get("reweight_cells")) render.reweightCells = intIn(*p, 1, 256);
     if (const Val* p = f.get("tiled")) render.tiled = boolean(*p);
-    if (const Val* p = f.get("unpooled_vpls"); p && render.unpooledVpls >= render.vplCount)
-        fail(*p, "must be below vpls (" + std::to_string(render.vplCount) + ") so the pool holds at least one VPL");
+    checkVplCounts(render);
     if (const Val* p = f.get("seed")) {
         std::string s = scalar(*p, "a non-negative integer");
         const char* begin = s.c_str();
@@ -656,6 +664,10 @@ Config Parser::parse(const std::string& text) {
 
     Config config;
     config.sourcePath = file_;
+    // Defaults are reported at the file with the key's name; given values at their line.
+    config.resolutionWhere = SourceLoc{file_, 0, 0, "resolution"};
+    config.render.vplCountWhere = SourceLoc{file_, 0, 0, "render.vpls"};
+    config.render.unpooledVplsWhere = SourceLoc{file_, 0, 0, "render.unpooled_vpls"};
     const Val* scene = f.get("scene");
     if (!scene) fail(rootVal.where, "missing key 'scene' (a .glb/.gltf path or generated:NAME)");
     std::string scenePath = string(*scene);

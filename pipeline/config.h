@@ -102,6 +102,14 @@ struct RenderSettings {
     int reweightCells = 8;        // pooled: strata per RSM side for the VPL weights
     bool tiled = true;            // tiled (region) gathering; false = per pixel
     int poolCapacity() const { return vplCount - unpooledVpls; }
+
+    // Where vplCount and unpooledVpls come from, for messages
+    // (pipeline/render_limits.h): the config's line and key, or the option; a
+    // default names the config file and the key. unpooledVplsSet: given in the
+    // config (a default or a share carried over by --vpls is not).
+    SourceLoc vplCountWhere{"(default config)", 0, 0, "render.vpls"};
+    SourceLoc unpooledVplsWhere{"(default config)", 0, 0, "render.unpooled_vpls"};
+    bool unpooledVplsSet = false;
 };
 
 struct OutputSettings {
@@ -135,6 +143,7 @@ struct Config {
     FrameRange frames;
     TurntableSpec turntable;
     int width = 256, height = 256;
+    SourceLoc resolutionWhere{"(default config)", 0, 0, "resolution"};  // the config's line, or --resolution
     RenderSettings render;
     OutputSettings output;
     SweepSpec sweep;          // only `vplpool sweep` reads it

@@ -138,4 +138,65 @@ TEST_F(BadInput, BrokenConfigs) {
     EXPECT_EQ(filesUnder(dir_ / "own_out"), 0);
 }
 
+// The VPL counts: one range (1..4096) for the config and --vpls, and a pooled
+// render needs room for its pool whichever way the mode was chosen (both were
+// `internal error: VplPool: capacity -16` at run time).
+TEST_F(BadInput, VplCountsFollowTheConfigsRules) {
+    const fs::path pooled = dir_ / "pooled16.yaml";
+    writeText(pooled, "scene: generated:relic_room\nrender:\n  vpls: 16\n");
+    expectRefused(pooled.string(), {pooled.string() + ":3:9: render.vpls: 16 VPLs leave the pool no room in pooled mode"});
+    const fs::path rsm = dir_ / "rsm16.yaml";
+    writeText(rsm, "scene: generated:relic_room\nrender:\n  mode: rsm\n  vpls: 16\n");
+    expectRefused(rsm.string() + " --mode pooled",
+                  {rsm.string() + ":4:9: render.vpls: 16 VPLs leave the pool no room in pooled mode"});
+    expectRefused("--scene generated:relic_room --vpls 0", {"--vpls: must be in 1..4096, got 0"});
+    expectRefused("--scene generated:relic_room --vpls 4097", {"--vpls: must be in 1..4096, got 4097"});
+    // One VPL is in the range (the CLI refused it); it renders, pooled, 8x8.
+    const Result one = run("render --scene generated:relic_room --vpls 1 --frames 1 --resolution 8x8 --out " +
+                           (dir_ / "one").string());
+    EXPECT_EQ(one.code, 0) << one.output;
+    EXPECT_TRUE(fs::exists(dir_ / "one" / "frame_0000.png")) << one.output;
+}
+
+// Past a GL limit: refused with exit 2, naming the option or config line and
+// the limit, before the renderer allocates (so these runs take well under a
+// second). 3000 VPLs need more texture-array layers than llvmpipe's (and
+// NVIDIA's) GL_MAX_ARRAY_TEXTURE_LAYERS of 2048: allsm one per VPL, pooled one
+// per pooled VPL (3000 - the default share of 375 unpooled).
+TEST_F(BadInput, SettingsPastTheDeviceLimitsAreRefusedUpFront) {
+    expectRefused("--scene generated:relic_room --vpls 3000 --mode allsm",
+                  {"--vpls: 3000 VPLs in allsm mode need a shadow-map layer each", "GL_MAX_ARRAY_TEXTURE_LAYERS"});
+    expectRefused("--scene generated:relic_room --vpls 3000",
+                  {"--vpls: 3000 VPLs in pooled mode keep a pool of 2625", "GL_MAX_ARRAY_TEXTURE_LAYERS"});
+    // A 16384x16384 frame (an incomplete framebuffer, status 36054, before) and
+    // 8192x8192 (std::bad_alloc): past the frame-buffer budget.
+    for (const char* res : {"16384x16384", "8192x8192"}) {
+        const Result r = run("render --scene generated:relic_room --mode direct --frames 1 --resolution " +
+                             std::string(res) + " --out " + (dir_ / "huge").string());
+        EXPECT_EQ(r.code, 2) << r.output;
+        EXPECT_NE(r.output.find("vplpool: error: --resolution: " + std::string(res) + " needs "), std::string::npos)
+            << r.output;
+        EXPECT_NE(r.output.find("more than the budget of 4.0 GiB"), std::string::npos) << r.output;
+        EXPECT_EQ(filesUnder(dir_ / "huge"), 0);
+    }
+    const fs::path big = dir_ / "big.yaml";
+    writeText(big, "scene: generated:relic_room\nresolution: [16384, 16384]\nrender: {mode: direct}\n");
+    const Result r = run("render " + big.string() + " --frames 1 --out " + (dir_ / "huge").string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(big.string() + ":2:13: resolution: 16384x16384 needs"), std::string::npos) << r.output;
+}
+
+// inspect of a file that is neither .gltf JSON nor a GLB: said so, without
+// echoing its bytes (a JSON syntax error quoting them, before).
+TEST_F(BadInput, InspectOfANonGltfFileSaysSo) {
+    for (const char* name : {"cloud.vdb", "photo.png"}) {
+        const fs::path p = dir_ / name;
+        writeBytes(p, {'\x89', 'P', 'N', 'G', 'R', 'A', 'W', 'B', 'Y', 'T', 'E', 'S', '\x01', '\x02'});
+        const Result r = run("inspect " + p.string());
+        EXPECT_EQ(r.code, 2) << r.output;
+        EXPECT_NE(r.output.find(p.string() + ": not a glTF file (.gltf JSON or .glb)"), std::string::npos) << r.output;
+        EXPECT_EQ(r.output.find("RAWBYTES"), std::string::npos) << r.output;
+    }
+}
+
 }  // namespace

@@ -198,6 +198,12 @@ TEST(Config, FrameCountAndOtherShortForms) {
     // Mode names the renderer does not implement yet still parse.
     EXPECT_EQ(parse("scene: a.glb\nrender: {mode: allsm}\n").render.mode, RenderMode::AllSm);
     EXPECT_EQ(parse("scene: a.glb\nrender: {mode: rsm}\n").render.mode, RenderMode::Rsm);
+    // One VPL is in the range; without a pool (rsm) the default unpooled count does not matter.
+    EXPECT_EQ(parse("scene: a.glb\nrender: {vpls: 1, unpooled_vpls: 0}\n").render.poolCapacity(), 1);
+    const Config rsm16 = parse("scene: a.glb\nrender: {mode: rsm, vpls: 16}\n");
+    EXPECT_EQ(rsm16.render.vplCount, 16);
+    EXPECT_EQ(rsm16.render.vplCountWhere.line, 2);  // for --mode pooled on top
+    EXPECT_EQ(rsm16.render.vplCountWhere.column, 27);
     EXPECT_EQ(parse("scene: a.glb\noutput: {pattern: \"f%d_100%%\"}\n").output.pattern, "f%d_100%%");
     // A duplicated key time in a path is allowed: it makes a jump.
     Config jump = parse(
@@ -370,6 +376,9 @@ const BadCase kBadCases[] = {
     {"vpls zero", "scene: a.glb\nrender: {vpls: 0}\n", "0}", "render.vpls: must be in 1..4096, got 0"},
     {"vpls too many", "scene: a.glb\nrender: {vpls: 5000}\n", "5000", "render.vpls: must be in 1..4096"},
     {"unpooled not below vpls", "scene: a.glb\nrender: {vpls: 8, unpooled_vpls: 8}\n", "8}", "must be below vpls (8)"},
+    // The default unpooled_vpls (32) leaves no pool: an internal error at run time before.
+    {"vpls below the default unpooled", "scene: a.glb\nrender: {vpls: 16}\n", "16}",
+     "render.vpls: 16 VPLs leave the pool no room in pooled mode: unpooled_vpls is 32 (the default)"},
     {"unpooled negative", "scene: a.glb\nrender: {unpooled_vpls: -1}\n", "-1", "render.unpooled_vpls: must be in 0..4096"},
     {"pool_min_removed negative", "scene: a.glb\nrender: {pool_min_removed: -2}\n", "-2", "render.pool_min_removed"},
     {"pool_max_added zero", "scene: a.glb\nrender: {pool_max_added: 0}\n", "0}", "render.pool_max_added: must be in 1..4096"},
