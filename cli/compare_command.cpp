@@ -214,7 +214,7 @@ int runCompare(const CompareOptions& o) {
             ++failed;
         }
     }
-    std::fflush(stdout);
+    // main flushes stdout and checks it: the table and the verdict are the result.
     return failed ? kExitPastThreshold : 0;
 }
 

@@ -5,11 +5,39 @@
 
 #include <CLI/CLI.hpp>
 
+#include <signal.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
+
+namespace {
+
+// What a command printed on stdout is its result: a result that could not be
+// written (a full disk, a closed pipe) is a failure, exit code 1, said on stderr.
+int finishStdout(int code) {
+    errno = 0;
+    const bool flushFailed = std::fflush(stdout) != 0;
+    const int err = errno;
+    if (!flushFailed && !std::ferror(stdout)) return code;
+    if (flushFailed && err != 0)
+        std::fprintf(stderr, "vplpool: failed: cannot write standard output: %s\n", std::strerror(err));
+    else
+        std::fprintf(stderr, "vplpool: failed: cannot write standard output (a write to it failed)\n");
+    return 1;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     using namespace vpl::cli;
+    // A file size limit (ulimit -f) and a closed pipe would otherwise end the
+    // process by SIGXFSZ or SIGPIPE with no word and a temporary file left: the
+    // write fails with EFBIG or EPIPE instead, which the writers report (a lost
+    // message on stderr is only lost; a lost result on stdout is a failure).
+    ::signal(SIGXFSZ, SIG_IGN);
+    ::signal(SIGPIPE, SIG_IGN);
     CLI::App app{"vplpool: physically lit glTF renders with one-bounce indirect light (RSM VPLs with a buffer pool)"};
     app.require_subcommand(0, 1);
     bool version = false;
@@ -93,36 +121,39 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
+        return finishStdout(app.exit(e));
     } catch (const CLI::CallForAllHelp& e) {
-        return app.exit(e);
+        return finishStdout(app.exit(e));
     } catch (const CLI::ParseError& e) {
         app.exit(e);
-        return 2;
+        return finishStdout(2);
     }
-
-    try {
-        if (version) return printVersion();
-        if (*renderCmd) return runRender(render);
-        if (*referenceCmd) return runReference(reference);
-        if (*compareCmd) return runCompare(compare);
-        if (*sweepCmd) return runSweep(sweep);
-        if (*inspectCmd) return runInspect(inspectScene);
-        if (*genCmd) return runGenerate(genName, genOut);
-        if (*testCmd) {
-            std::fprintf(stderr, "vplpool: run the tests with the ./vplpool script at the repository root: ./vplpool test\n");
+    const auto runCommand = [&]() -> int {
+        try {
+            if (version) return printVersion();
+            if (*renderCmd) return runRender(render);
+            if (*referenceCmd) return runReference(reference);
+            if (*compareCmd) return runCompare(compare);
+            if (*sweepCmd) return runSweep(sweep);
+            if (*inspectCmd) return runInspect(inspectScene);
+            if (*genCmd) return runGenerate(genName, genOut);
+            if (*testCmd) {
+                std::fprintf(stderr,
+                             "vplpool: run the tests with the ./vplpool script at the repository root: ./vplpool test\n");
+                return 2;
+            }
+            std::fputs(app.help().c_str(), stdout);
             return 2;
+        } catch (const vpl::InputError& e) {
+            std::fprintf(stderr, "vplpool: error: %s\n", e.what());
+            return 2;
+        } catch (const vpl::RuntimeFailure& e) {
+            std::fprintf(stderr, "vplpool: failed: %s\n", e.what());
+            return 1;
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "vplpool: internal error: %s\n", e.what());
+            return 1;
         }
-        std::fputs(app.help().c_str(), stdout);
-        return 2;
-    } catch (const vpl::InputError& e) {
-        std::fprintf(stderr, "vplpool: error: %s\n", e.what());
-        return 2;
-    } catch (const vpl::RuntimeFailure& e) {
-        std::fprintf(stderr, "vplpool: failed: %s\n", e.what());
-        return 1;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "vplpool: internal error: %s\n", e.what());
-        return 1;
-    }
+    };
+    return finishStdout(runCommand());
 }

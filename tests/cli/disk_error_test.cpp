@@ -67,6 +67,31 @@ TEST(DiskError, FullDiskMidRunNamesTheFileAndKeepsEarlierFrames) {
     EXPECT_EQ(statsWithoutTimes(out / "stats.csv"), statsWithoutTimes(dir / "free" / "stats.csv"));
 }
 
+// `ulimit -f` in a shell sets the same limit but leaves SIGXFSZ at its default
+// action, which ends a process silently (exit 153) with a temporary file left.
+// vplpool ignores the signal itself, so the write fails with EFBIG and is
+// reported as above. The limit lets run.json and the 16x16 images through and
+// stops stats.jsonl within the 20 frames (~300 bytes a row).
+TEST(DiskError, FileSizeLimitFromAShellIsReportedNotFatal) {
+    const auto dir = freshTempDir("diskerr");
+    const auto out = dir / "out";
+    ChildOptions limit{rlim_t(4096)};
+    limit.ignoreFileSizeSignal = false;
+    const Ended e = runVplpool(words(kDirect + "0-19 --out " + out.string()), dir / "log.txt", limit);
+    EXPECT_EQ(e.signal, 0) << "ended by signal " << e.signal << "\n" << e.output;
+    EXPECT_EQ(e.exitCode, 1) << e.output;
+    EXPECT_NE(e.output.find("cannot write '" + (out / "stats.jsonl").string() + "': File too large"), std::string::npos)
+        << e.output;
+    expectNoTemporaryFiles(out);
+    const auto rows = lines(slurp(out / "stats.jsonl"));
+    EXPECT_GE(rows.size(), 1u);
+    EXPECT_LT(rows.size(), 20u);
+    for (const auto& row : rows) EXPECT_EQ(row.back(), '}') << "a whole row: " << row;
+    EXPECT_EQ(lines(slurp(out / "stats.csv")).size(), rows.size() + 1) << "the CSV lists the same frames";
+    EXPECT_EQ(runJsonValue(out / "run.json", "status"), "\"failed\"");
+    EXPECT_EQ(runJsonValue(out / "run.json", "frames_written"), std::to_string(rows.size()));
+}
+
 // A real full disk where the test can make one: a 64 KiB tmpfs, which needs
 // root (containers that refuse the mount skip too; the RLIMIT_FSIZE test above
 // takes the same code path with EFBIG instead of ENOSPC).

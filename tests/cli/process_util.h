@@ -40,6 +40,11 @@ struct Ended {
 
 struct ChildOptions {
     std::optional<rlim_t> fileSizeLimitBytes;  // RLIMIT_FSIZE, with SIGXFSZ ignored so write() fails with EFBIG
+    // false: SIGXFSZ at its default action, as after `ulimit -f` in a shell (vplpool must ignore it itself)
+    bool ignoreFileSizeSignal = true;
+    std::optional<std::string> stdoutPath;  // stdout to this file (e.g. /dev/full) instead of the log
+    // stdout and stderr into a pipe whose reader is gone (`... 2>&1 | head -0`), SIGPIPE at its default action
+    bool outputToClosedPipe = false;
 };
 
 class Child {
@@ -57,10 +62,24 @@ public:
             if (fd < 0) ::_exit(120);
             ::dup2(fd, 1);
             ::dup2(fd, 2);
+            if (options.stdoutPath) {
+                const int out = ::open(options.stdoutPath->c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+                if (out < 0) ::_exit(123);
+                ::dup2(out, 1);
+            }
+            if (options.outputToClosedPipe) {
+                int ends[2];
+                if (::pipe(ends) != 0) ::_exit(124);
+                ::close(ends[0]);  // no reader: writes fail with EPIPE (and raise SIGPIPE)
+                ::dup2(ends[1], 1);
+                ::dup2(ends[1], 2);
+            }
             ::signal(SIGINT, SIG_DFL);
             ::signal(SIGTERM, SIG_DFL);
+            ::signal(SIGPIPE, SIG_DFL);
+            ::signal(SIGXFSZ, SIG_DFL);
             if (options.fileSizeLimitBytes) {
-                ::signal(SIGXFSZ, SIG_IGN);  // inherited through exec
+                if (options.ignoreFileSizeSignal) ::signal(SIGXFSZ, SIG_IGN);  // inherited through exec
                 const rlimit limit{*options.fileSizeLimitBytes, *options.fileSizeLimitBytes};
                 if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) ::_exit(121);
             }
