@@ -121,8 +121,7 @@ bool renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std
     }
     // The statistics files list exactly the complete frames from now on, before run.json names
     // this run: rows another render left there must never pass for this one's on --resume.
-    const std::vector<std::string> passNames = gpu::Renderer::passNames();
-    writeStatsFiles(folder, passNames, resumeAt.completed);
+    StatsFiles statsFiles(folder, gpu::Renderer::passNames(), resumeAt.completed);
     const std::string runPath = folder + "/run.json";
     writeFileAtomic(runPath, run.dump(2) + "\n");
 
@@ -146,9 +145,9 @@ bool renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std
             return s;
         };
     hooks.stopRequested = &SignalStop::stopRequested;
-    // Statistics are rewritten after every frame, so a stop at any point leaves them matching the frames on disk.
+    // A row is appended after every frame, so a stop at any point leaves the statistics matching the frames on disk.
     hooks.statsChanged = [&](const std::vector<FrameStats>& all) {
-        writeStatsFiles(folder, passNames, all);
+        statsFiles.append(all.back());
         framesOnDisk = all.size();
     };
     hooks.progress = [&](int n, int of, const FrameStats& s) { showProgress(n, of, s, tty); };

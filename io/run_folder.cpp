@@ -116,8 +116,30 @@ void writeStatsFiles(const std::string& folder, const std::vector<std::string>& 
     writeFileAtomic(folder + "/stats.jsonl", jsonl);
 }
 
+StatsFiles::StatsFiles(const std::string& folder, const std::vector<std::string>& passNames,
+                       const std::vector<FrameStats>& rows) {
+    writeStatsFiles(folder, passNames, rows);
+    csv_ = std::make_unique<AppendFile>(folder + "/stats.csv");
+    jsonl_ = std::make_unique<AppendFile>(folder + "/stats.jsonl");
+}
+
+void StatsFiles::append(const FrameStats& row) {
+    const std::uint64_t csvBefore = csv_->sizeBytes();
+    csv_->append(statsCsvRow(row) + "\n");
+    try {
+        jsonl_->append(statsJsonLine(row) + "\n");
+    } catch (const RuntimeFailure&) {
+        // The frame is not complete: stats.csv must not list it either.
+        csv_->cutBackTo(csvBefore);
+        throw;
+    }
+}
+
 std::vector<FrameStats> readStatsJsonl(const std::string& path) {
-    std::stringstream in(readText(path));
+    std::string text = readText(path);
+    // Rows are appended whole with their newline; a tail without one was cut short by a kill.
+    text.erase(text.find_last_of('\n') == std::string::npos ? 0 : text.find_last_of('\n') + 1);
+    std::stringstream in(text);
     std::vector<FrameStats> rows;
     int lineNo = 0;
     for (std::string line; std::getline(in, line);) {

@@ -1,11 +1,13 @@
 #pragma once
 // A frame sequence's output folder as a run leaves it, shared by the commands
 // that write one: frame files, stats.csv and stats.jsonl (one row per finished
-// frame, rewritten after every frame), run.json (what ran, how, and how it
+// frame, appended as each frame finishes), run.json (what ran, how, and how it
 // ended). --resume reads them back to continue where a run stopped.
+#include "io/append_file.h"
 #include "pipeline/config.h"
 #include "pipeline/stats.h"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,10 +18,31 @@ namespace vpl {
 void writeStatsFiles(const std::string& folder, const std::vector<std::string>& passNames,
                      const std::vector<FrameStats>& rows);
 
+// The statistics files of a run as it goes: written whole with the rows it
+// starts from (writeStatsFiles), then one row appended to each per finished
+// frame, stats.csv first and stats.jsonl last (its row marks the frame as
+// complete), each flushed to disk before append() returns. So a frame costs
+// the same however many came before it, and a run stopped at any point leaves
+// both files listing its finished frames; only a process killed during an
+// append can leave a last line cut short, which readStatsJsonl drops.
+class StatsFiles {
+public:
+    // Throws RuntimeFailure naming the file that cannot be written.
+    StatsFiles(const std::string& folder, const std::vector<std::string>& passNames,
+               const std::vector<FrameStats>& rows);
+    // Throws RuntimeFailure naming the file; both files then end where they did
+    // before the call (the frame is not listed in either).
+    void append(const FrameStats& row);
+
+private:
+    std::unique_ptr<AppendFile> csv_, jsonl_;
+};
+
 // Reads a stats.jsonl back. Each line must be one statsJsonLine would write
 // for the row it holds (so rewriting the file keeps old rows byte for byte);
-// throws InputError naming the file and line of any other line, and
-// RuntimeFailure when the file exists but cannot be read.
+// a last line without its newline is a row a killed process left cut short,
+// and is dropped. Throws InputError naming the file and line of any other
+// line, and RuntimeFailure when the file exists but cannot be read.
 std::vector<FrameStats> readStatsJsonl(const std::string& path);
 
 // Hex digest of the bytes a scene renders from: the file and, for a .gltf,

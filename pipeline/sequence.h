@@ -33,7 +33,8 @@ struct SequenceHooks {
     // (SIGINT). A frame already started always completes.
     std::function<bool()> stopRequested;
     // Called after every rendered frame with all statistics so far, completed
-    // frames first (to rewrite the files). Not called for replayed frames.
+    // frames first; the last is the frame just rendered (to append its row).
+    // Not called for replayed frames.
     std::function<void(const std::vector<FrameStats>&)> statsChanged;
     // Progress after each replayed or rendered frame: frames done, frames in total.
     std::function<void(int, int, const FrameStats&)> progress;

@@ -80,6 +80,34 @@ TEST(Resume, AfterSigintMatchesAnUninterruptedRun) {
     expectSameSequence(dir / "parts", dir / "whole", frames);
 }
 
+// A process killed while appending a frame's rows (SIGKILL, power loss) leaves
+// them cut short, without their newline. --resume drops the partial row (the
+// frame is not complete), renders that frame again, and the sequence matches
+// an uninterrupted run. Before rows were appended, such a line was an error.
+TEST(Resume, RowsCutShortByAKillAreDroppedAndRenderedAgain) {
+    const auto dir = freshTempDir("resume");
+    ASSERT_EQ(runVplpool(pooled("0-5", dir / "whole"), dir / "whole.log").exitCode, 0) << slurp(dir / "whole.log");
+    ASSERT_EQ(runVplpool(pooled("0-3", dir / "parts"), dir / "first.log").exitCode, 0) << slurp(dir / "first.log");
+    // Frame 3's rows as a kill in the middle of appending them leaves them, and run.json as a killed run's.
+    const auto cutLastRow = [&](const char* file) {
+        std::string text = slurp(dir / "parts" / file);
+        const auto start = text.rfind('\n', text.size() - 2) + 1;
+        text.resize(start + (text.size() - start) / 2);
+        writeText(dir / "parts" / file, text);
+    };
+    cutLastRow("stats.jsonl");
+    cutLastRow("stats.csv");
+    std::string run = slurp(dir / "parts" / "run.json");
+    const std::string complete = "\"status\": \"complete\"";
+    ASSERT_NE(run.find(complete), std::string::npos) << run;
+    run.replace(run.find(complete), complete.size(), "\"status\": \"running\"");
+    writeText(dir / "parts" / "run.json", run);
+    const Ended e = runVplpool(pooled("0-5", dir / "parts") + std::vector<std::string>{"--resume"}, dir / "resume.log");
+    ASSERT_EQ(e.exitCode, 0) << e.output;
+    EXPECT_NE(e.output.find("resuming at frame 3: frames 0-2 complete"), std::string::npos) << e.output;
+    expectSameSequence(dir / "parts", dir / "whole", 6);
+}
+
 // "Complete" is per frame, in order: every file and the stats row. A frame whose
 // file is gone is rendered again, and so is every frame after it.
 TEST(Resume, MissingFrameFileIsRenderedAgainFromThere) {

@@ -5,7 +5,10 @@
 #include "pipeline/error.h"
 #include "test_util.h"
 
+#include <sys/stat.h>
+
 #include <fstream>
+#include <iterator>
 
 using namespace vpl;
 namespace fs = std::filesystem;
@@ -27,6 +30,11 @@ FrameStats row(int frame, double frameMs = 12.25) {
 }
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+std::string read(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
 
 const std::string kIdentity = R"({"version":"1","resolved_config":{"mode":"pooled","folder":"/a","frames":{"start":0,"end":3}}})";
 
@@ -72,6 +80,42 @@ TEST(StatsJsonl, BadLineIsAnInputErrorAtItsLine) {
             EXPECT_NE(e.where().file.find("stats.jsonl"), std::string::npos);
         }
     }
+}
+
+// A row is appended with its newline in one write; a process killed part way
+// leaves a prefix of it, with no newline, at the end: not a row, and no error.
+TEST(StatsJsonl, LastLineCutShortIsDropped) {
+    const auto dir = vpltest::freshTempDir("runfolder");
+    const std::string whole = statsJsonLine(row(0)) + "\n" + statsJsonLine(row(1)) + "\n";
+    const std::string next = statsJsonLine(row(2));
+    for (const size_t cut : {size_t(1), size_t(20), next.size() - 1, next.size()}) {
+        write(dir / "stats.jsonl", whole + next.substr(0, cut));
+        const auto rows = readStatsJsonl((dir / "stats.jsonl").string());
+        ASSERT_EQ(rows.size(), 2u) << "cut at " << cut;
+        EXPECT_EQ(rows[1].frame, 1);
+    }
+    // A bad line that ends with its newline is still an error.
+    write(dir / "stats.jsonl", whole + next.substr(0, 20) + "\n");
+    EXPECT_THROW(readStatsJsonl((dir / "stats.jsonl").string()), InputError);
+}
+
+// The statistics files grow in place, a row per frame: earlier rows are not
+// written again (rewriting every row after every frame made long runs
+// quadratic), and the files are the same bytes writeStatsFiles writes.
+TEST(StatsFiles, AppendsARowPerFrameInPlace) {
+    const auto dir = vpltest::freshTempDir("runfolder");
+    StatsFiles files(dir.string(), {"gbuffer", "direct"}, {row(0)});
+    struct stat before {}, after {};
+    ASSERT_EQ(::stat((dir / "stats.jsonl").c_str(), &before), 0);
+    files.append(row(1));
+    files.append(row(2, 3.0));
+    ASSERT_EQ(::stat((dir / "stats.jsonl").c_str(), &after), 0);
+    EXPECT_EQ(before.st_ino, after.st_ino) << "stats.jsonl was replaced, not appended to";
+    const std::string csv = read(dir / "stats.csv"), jsonl = read(dir / "stats.jsonl");
+    const auto fresh = vpltest::freshTempDir("runfolder_whole");
+    writeStatsFiles(fresh.string(), {"gbuffer", "direct"}, {row(0), row(1), row(2, 3.0)});
+    EXPECT_EQ(csv, read(fresh / "stats.csv"));
+    EXPECT_EQ(jsonl, read(fresh / "stats.jsonl"));
 }
 
 TEST(ResumePoint, NoRunReportMeansNothingToResume) {
