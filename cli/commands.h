@@ -79,6 +79,10 @@ public:
     static int endBySignal(int sig);
 };
 
+// Ranges from this many frames on take a noticeable time to check before the
+// first render (validateConfigAgainstScene): render and reference say so.
+inline constexpr int kFramesWorthSayingChecked = 200000;
+
 // "SIGINT", "SIGTERM" or "a signal", for messages and run.json.
 const char* signalName(int sig);
 

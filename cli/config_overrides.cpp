@@ -85,7 +85,9 @@ Config configFromCommandLine(const std::string& configPath, const ConfigOverride
     }
     if (cfg.output.folderWhere.file.empty())
         cfg.output.folderWhere = SourceLoc{configPath.empty() ? "(default config)" : configPath};
-    if (o.seed) cfg.render.seed = *o.seed;
+    if (o.seed && !parseSeed(*o.seed, cfg.render.seed))
+        throw InputError(SourceLoc{"--seed"}, std::string("expected an integer ") + kSeedRange +
+                                                  ", the range of the config's render.seed, got '" + *o.seed + "'");
     if (o.vpls) {
         if (*o.vpls < 2 || *o.vpls > 4096) throw InputError(SourceLoc{"--vpls"}, "expected 2..4096 VPLs");
         // The config's share of unpooled VPLs carries over to the new count.

@@ -19,7 +19,7 @@ struct ConfigOverrides {
     std::string mode;
     std::string backend;
     std::string out;         // output folder (made absolute)
-    std::optional<std::uint64_t> seed;
+    std::optional<std::string> seed;  // checked as the config's render.seed (parseSeed)
     std::optional<int> vpls;
     bool exr = false;
 };

@@ -69,7 +69,13 @@ std::string frameSpan(int first, int last) {
 bool renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std::string& configPath) {
     // Everything that can be wrong with the input is found before any output exists.
     const Scene scene = loadScene(cfg);
-    validateConfigAgainstScene(scene, cfg);
+    if (cfg.frames.count() >= kFramesWorthSayingChecked)
+        std::fprintf(stderr, "vplpool: checking the %d frames before the first render (Ctrl-C stops)\n", cfg.frames.count());
+    if (!validateConfigAgainstScene(scene, cfg, &SignalStop::stopRequested)) {
+        std::fprintf(stderr, "vplpool: interrupted by %s while checking the %d frames, before writing anything\n",
+                     signalName(SignalStop::signal()), cfg.frames.count());
+        return false;
+    }
     for (const auto& w : scene.warnings) std::fprintf(stderr, "vplpool: warning: %s: %s\n", cfg.scenePath.c_str(), w.c_str());
 
     const auto ctx = gpu::GlContext::create(cfg.render.backend);

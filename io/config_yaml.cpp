@@ -24,6 +24,8 @@ namespace fs = std::filesystem;
 
 constexpr float kDegToRad = 0.017453292519943295f;
 constexpr int kMaxResolution = 16384;
+// Frames per second: from one frame per ~2.8 hours (time-lapse of a sun path) to 1e6.
+constexpr double kMinFps = 1e-4, kMaxFps = 1e6;
 constexpr const char* kGeneratedPrefix = "generated:";
 
 // One YAML node with what messages need: where it sits and its dotted path
@@ -245,6 +247,9 @@ float Parser::floatIn(const Val& v, double lo, double hi, bool loOpen) const {
         msg << "must be in " << (loOpen ? "(" : "[") << lo << ", " << hi << "], got " << v.node.Scalar();
         fail(v, msg.str());
     }
+    // Above an open bound of 0 but too small for a float (1e-45): it would become 0 or a denormal.
+    if (loOpen && d != 0 && std::fabs(float(d)) < std::numeric_limits<float>::min())
+        fail(v, "is too small, got " + v.node.Scalar() + " (the smallest value taken is about 1.2e-38)");
     return float(d);
 }
 
@@ -497,7 +502,7 @@ LightSpec Parser::parseLight(const Val& v, std::size_t index) const {
 
 void Parser::parseFrames(const Val& v, FrameRange& frames) const {
     if (v.node.IsScalar()) {
-        int count = intIn(v, 1, 10000000);
+        int count = intIn(v, 1, kMaxFramesPerRun);
         frames.start = 0;
         frames.end = count - 1;
         return;
@@ -511,8 +516,11 @@ void Parser::parseFrames(const Val& v, FrameRange& frames) const {
         if (frames.end < frames.start)
             fail(*e, "must not be before frames.start (" + std::to_string(frames.start) + "), got " +
                          std::to_string(frames.end));
+        if (frames.count() > kMaxFramesPerRun)
+            fail(*e, "makes " + std::to_string(frames.count()) + " frames; a run renders at most " +
+                         std::to_string(kMaxFramesPerRun));
     }
-    if (const Val* fps = f.get("fps")) frames.fps = floatIn(*fps, 0.0, 1e6, true);
+    if (const Val* fps = f.get("fps")) frames.fps = floatIn(*fps, kMinFps, kMaxFps);
 }
 
 void Parser::parseResolution(const Val& v, Config& config) const {
@@ -718,14 +726,27 @@ Config parseConfigText(const std::string& text, const std::string& name, const s
 Config loadConfigFile(const std::string& path) {
     SourceLoc where{path, 0, 0, {}};
     std::error_code ec;
-    if (!fs::exists(path, ec)) throw InputError(where, "config file not found");
-    if (fs::is_directory(path, ec)) throw InputError(where, "is a folder, not a config file");
+    const fs::file_status status = fs::status(path, ec);
+    if (!fs::exists(status)) throw InputError(where, "config file not found");
+    if (fs::is_directory(status)) throw InputError(where, "is a folder, not a config file");
+    // A device, pipe or socket could be endless (/dev/zero) or block (a FIFO with no writer).
+    if (!fs::is_regular_file(status)) throw InputError(where, "is not a regular file; a config must be a YAML file");
+    const auto tooLarge = [&](const std::string& size) {
+        return InputError(where, "the config is " + size + "; a config may be at most " +
+                                     std::to_string(kMaxConfigBytes / (1024 * 1024)) + " MiB (" +
+                                     std::to_string(kMaxConfigBytes) + " bytes)");
+    };
+    const auto size = fs::file_size(path, ec);
+    if (!ec && size > kMaxConfigBytes) throw tooLarge(std::to_string(size) + " bytes");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(where, std::string("cannot open config file: ") + std::strerror(errno));
-    std::ostringstream text;
-    text << in.rdbuf();
+    // Read at most one byte past the limit, whatever the size said (a file still growing).
+    std::string text(kMaxConfigBytes + 1, '\0');
+    in.read(text.data(), std::streamsize(text.size()));
     if (in.bad()) throw InputError(where, "cannot read config file");
-    return parseConfigText(text.str(), path, fs::path(path).parent_path().string());
+    text.resize(size_t(in.gcount()));
+    if (text.size() > kMaxConfigBytes) throw tooLarge("over the limit");
+    return parseConfigText(text, path, fs::path(path).parent_path().string());
 }
 
 }  // namespace vpl

@@ -24,8 +24,14 @@ Scene loadScene(const std::string& pathOrGenerated) {
 Scene loadScene(const Config& config) {
     const std::string& path = config.scenePath;
     std::error_code ec;
-    if (!isGenerated(path) && !config.sceneWhere.file.empty() && !std::filesystem::exists(path, ec))
-        throw InputError(config.sceneWhere, "scene file not found: " + path);
+    if (!isGenerated(path) && !config.sceneWhere.file.empty()) {
+        const auto status = std::filesystem::status(path, ec);
+        if (!std::filesystem::exists(status)) throw InputError(config.sceneWhere, "scene file not found: " + path);
+        if (std::filesystem::is_directory(status))
+            throw InputError(config.sceneWhere, "scene " + path + " is a folder, not a glTF file (.gltf/.glb)");
+        if (!std::filesystem::is_regular_file(status))
+            throw InputError(config.sceneWhere, "scene " + path + " is not a regular file; a scene must be a .gltf/.glb file");
+    }
     return loadScene(path);
 }
 

@@ -11,9 +11,9 @@ namespace vpl {
 
 Scene loadScene(const std::string& pathOrGenerated);
 
-// The config's scene. A file that is not there is reported at the place that
-// named it (the config's `scene:` line, or --scene); errors inside the scene
-// name the scene file.
+// The config's scene. A file that is not there, a folder or anything else that
+// is not a regular file is reported at the place that named it (the config's
+// `scene:` line, or --scene); errors inside the scene name the scene file.
 Scene loadScene(const Config& config);
 
 }  // namespace vpl

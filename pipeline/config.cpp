@@ -1,6 +1,7 @@
 #include "pipeline/config.h"
 
 #include <cmath>
+#include <cstdint>
 
 namespace vpl {
 
@@ -70,6 +71,19 @@ bool parseBackend(const std::string& s, Backend& out) {
 bool parseToneMap(const std::string& s, ToneMap& out) {
     static const ToneMap all[] = {ToneMap::Aces, ToneMap::Reinhard, ToneMap::Clamp};
     return parseByName(s, all, out);
+}
+
+bool parseSeed(const std::string& s, std::uint64_t& out) {
+    if (s.empty() || s.size() > 20) return false;
+    std::uint64_t n = 0;
+    for (char c : s) {
+        if (c < '0' || c > '9') return false;
+        const std::uint64_t digit = std::uint64_t(c - '0');
+        if (n > (UINT64_MAX - digit) / 10) return false;  // past 2^64-1
+        n = n * 10 + digit;
+    }
+    out = n;
+    return true;
 }
 
 double TurntableSpec::angleRad(int frame) const {

@@ -25,6 +25,10 @@ const char* toString(LightType t);  // "point", "spot", "directional" (KHR_light
 bool parseRenderMode(const std::string& s, RenderMode& out);
 bool parseBackend(const std::string& s, Backend& out);
 bool parseToneMap(const std::string& s, ToneMap& out);
+// A random seed as the config and --seed take it: decimal digits only (no
+// sign, no spaces), 0..2^64-1. Returns false for anything else.
+bool parseSeed(const std::string& s, std::uint64_t& out);
+inline constexpr const char* kSeedRange = "0..18446744073709551615 (2^64-1)";
 
 struct CameraSpec {
     enum class Kind { Auto, Gltf, LookAt };
@@ -71,6 +75,10 @@ struct LightSpec {
     LightPath path;
     SourceLoc where;
 };
+
+// The most frames one run renders (a range's count, from the config or --frames):
+// 115 hours at 24 fps; resolving each frame up front takes seconds at this size.
+inline constexpr int kMaxFramesPerRun = 10000000;
 
 struct FrameRange {
     int start = 0;

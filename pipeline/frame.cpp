@@ -368,12 +368,17 @@ FrameSetup resolveFrame(const Scene& scene, const Config& config, int frame) {
     return setup;
 }
 
-void validateConfigAgainstScene(const Scene& scene, const Config& config) {
+bool validateConfigAgainstScene(const Scene& scene, const Config& config, const std::function<bool()>& stopRequested) {
     // Every frame is resolved once: names, overrides and per-time problems (a
     // light path passing through its target) all surface before any output.
-    // Resolving is microseconds per frame, so even long ranges are cheap.
-    for (int f = config.frames.start; f <= config.frames.end; ++f) resolveFrame(scene, config, f);
+    // Resolving is about a microsecond per frame: seconds for the longest ranges.
+    constexpr int kFramesBetweenStopChecks = 4096;
+    for (int f = config.frames.start; f <= config.frames.end; ++f) {
+        if (stopRequested && (f - config.frames.start) % kFramesBetweenStopChecks == 0 && stopRequested()) return false;
+        resolveFrame(scene, config, f);
+    }
     if (config.frames.end < config.frames.start) resolveFrame(scene, config, config.frames.start);
+    return true;
 }
 
 }  // namespace vpl

@@ -4,6 +4,7 @@
 #include "pipeline/config.h"
 #include "pipeline/scene.h"
 
+#include <functional>
 #include <vector>
 
 namespace vpl {
@@ -46,6 +47,10 @@ FrameSetup resolveFrame(const Scene& scene, const Config& config, int frame);
 
 // Checks the config against the scene once before rendering (names exist,
 // overrides make sense) so that errors come before any output is written.
-void validateConfigAgainstScene(const Scene& scene, const Config& config);
+// Every frame is resolved, which takes a few seconds for the longest ranges
+// (kMaxFramesPerRun), so `stopRequested` (SIGINT) is asked every few thousand
+// frames: returns false when it stopped the check, true when every frame passed.
+bool validateConfigAgainstScene(const Scene& scene, const Config& config,
+                                const std::function<bool()>& stopRequested = {});
 
 }  // namespace vpl

@@ -43,6 +43,10 @@ FrameRange selectFrames(const FrameRange& configured, const std::string& spec) {
         r.start = a;
         r.end = b;
     }
+    const long long count = static_cast<long long>(r.end) - r.start + 1;
+    if (count > kMaxFramesPerRun)
+        throw InputError(where, "'" + spec + "' makes " + std::to_string(count) + " frames; a run renders at most " +
+                                    std::to_string(kMaxFramesPerRun));
     return r;
 }
 

@@ -17,7 +17,8 @@ namespace vpl {
 
 // Frame selection from the command line: "N" (the first N frames of the
 // config's range) or "A-B" (frames A..B inclusive). Throws InputError naming
-// `--frames` for anything else or for an empty range.
+// `--frames` for anything else, for an empty range, or for one of more than
+// kMaxFramesPerRun frames.
 FrameRange selectFrames(const FrameRange& configured, const std::string& spec);
 
 struct SequenceHooks {

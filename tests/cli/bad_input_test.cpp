@@ -139,3 +139,65 @@ TEST_F(BadInput, BrokenConfigs) {
 }
 
 }  // namespace
+
+namespace {
+
+// Probes of the limits: what CLI11 or a plain read would take silently (a
+// seed that wraps, an endless "config", a folder for a scene, a range that
+// takes minutes to check) is refused at the option or the config's line.
+TEST_F(BadInput, OutOfRangeSeedsAreRefusedAsTheConfigRefusesThem) {
+    // CLI11 wrapped both to 18446744073709551615.
+    for (const char* seed : {"-1", "18446744073709551616", "1e3"})
+        expectRefused(std::string("--scene generated:relic_room --mode direct --seed ") + seed,
+                      {"--seed: expected an integer 0..18446744073709551615"});
+    // The largest seed is a seed.
+    const Result r = run("render --scene generated:relic_room --mode direct --frames 1 --resolution 8x8 --seed "
+                         "18446744073709551615 --out " + (dir_ / "top").string());
+    EXPECT_EQ(r.code, 0) << r.output;
+}
+
+TEST_F(BadInput, ConfigsThatAreNotRegularFilesOrTooLargeAreRefusedBeforeReading) {
+    // Read to the end before, 4 GB of zeros later it failed.
+    if (fs::exists("/dev/zero")) expectRefused("/dev/zero", {"/dev/zero: is not a regular file"});
+    const fs::path big = dir_ / "big.yaml";
+    {
+        std::ofstream out(big);
+        out << "scene: generated:relic_room\n";
+        for (int i = 0; out.tellp() <= std::streamoff(1024 * 1024); ++i) out << "# padding line " << i << "\n";
+    }
+    expectRefused(big.string(), {big.string() + ": the config is ", "at most 1 MiB"});
+    // The same text within the limit is a config.
+    writeText(dir_ / "small.yaml", "scene: generated:relic_room\n# padding\n");
+    const Result r = run("render " + (dir_ / "small.yaml").string() + " --mode direct --frames 1 --resolution 8x8 --out " +
+                         (dir_ / "small_out").string());
+    EXPECT_EQ(r.code, 0) << r.output;
+}
+
+TEST_F(BadInput, AFolderAsTheSceneIsReportedWhereItIsNamed) {
+    fs::create_directories(dir_ / "scans");
+    const fs::path cfg = dir_ / "folder_scene.yaml";
+    writeText(cfg, "# the folder, not the scan in it\nscene: scans\n");
+    expectRefused(cfg.string(), {cfg.string() + ":2:8: scene " + (dir_ / "scans").string() + " is a folder, not a glTF file"});
+    expectRefused("--scene " + (dir_ / "scans").string(), {"--scene: scene ", "is a folder, not a glTF file"});
+}
+
+TEST_F(BadInput, FrameRangesPastTheLimitAreRefusedAtOnce) {
+    // Before, each of the 100 million frames was resolved (about 25 s) before the first render.
+    const fs::path log = dir_ / "frames.log";
+    vpltest::Child child(vpltest::words("render --scene generated:relic_room --mode direct --resolution 8x8 --frames "
+                                        "0-100000000 --out " + (dir_ / "frames_out").string()),
+                         log);
+    ASSERT_TRUE(child.waitForOutput("vplpool: error: ", 10)) << "still running after 10 s";
+    const vpltest::Ended e = child.wait();
+    EXPECT_EQ(e.exitCode, 2) << e.output;
+    EXPECT_NE(e.output.find("--frames: '0-100000000' makes 100000001 frames; a run renders at most 10000000"),
+              std::string::npos)
+        << e.output;
+    const fs::path cfg = dir_ / "long.yaml";
+    writeText(cfg, "scene: generated:relic_room\nframes: {start: 0, end: 100000000}\n");
+    const Result r = run("render " + cfg.string() + " --resolution 8x8 --out " + (dir_ / "long_out").string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(cfg.string() + ":2:25: frames.end: makes 100000001 frames"), std::string::npos) << r.output;
+}
+
+}  // namespace

@@ -83,6 +83,25 @@ TEST(Interrupt, SecondSigintStopsAtOnceLeavingOnlyWholeFiles) {
     for (const auto& png : filesContaining(out, ".png")) EXPECT_TRUE(isWholePng(out / png)) << png;
 }
 
+// The longest ranges take seconds to check before the first render; the first
+// Ctrl-C stops that check too (it was ignored for the 25 s that 100 million
+// frames took), ending by the signal with nothing written.
+TEST(Interrupt, SigintWhileCheckingALongRangeStopsBeforeAnythingIsWritten) {
+    const auto dir = freshTempDir("interrupt");
+    const auto out = dir / "out";
+    Child child(words("render --scene generated:relic_room --frames 10000000 --resolution 8x8 --mode direct --out " +
+                      out.string()),
+                dir / "log.txt");
+    ASSERT_TRUE(child.waitForOutput("checking the 10000000 frames", 30)) << slurp(dir / "log.txt");  // the child is killed
+    child.signal(SIGINT);
+    const Ended e = child.wait();
+    EXPECT_EQ(e.signal, SIGINT) << "exit code " << e.exitCode << "\n" << e.output;
+    EXPECT_NE(e.output.find("interrupted by SIGINT while checking the 10000000 frames, before writing anything"),
+              std::string::npos)
+        << e.output;
+    EXPECT_FALSE(fs::exists(out));
+}
+
 // An interrupt stops a batch: the config being rendered stops after its frame,
 // later configs do not start, and the summary says so.
 TEST(Interrupt, StopsABatchAndPrintsTheSummary) {

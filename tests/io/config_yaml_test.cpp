@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -287,7 +289,7 @@ const BadCase kBadCases[] = {
     {"resolution 0", "scene: a.glb\nresolution: [0, 256]\n", "0, 256", "resolution[0]: must be in 1..16384, got 0"},
     {"resolution too big", "scene: a.glb\nresolution: [256, 16385]\n", "16385", "must be in 1..16384"},
     {"resolution wrong length", "scene: a.glb\nresolution: [256, 256, 3]\n", "[256", "expected [width, height]"},
-    {"fps zero", "scene: a.glb\nframes: {start: 0, end: 4, fps: 0}\n", "0}", "frames.fps: must be in (0"},
+    {"fps zero", "scene: a.glb\nframes: {start: 0, end: 4, fps: 0}\n", "0}", "frames.fps: must be in [0.0001, 1e+06], got 0"},
     {"fps negative", "scene: a.glb\nframes:\n  fps: -24\n", "-24", "frames.fps"},
     {"end before start", "scene: a.glb\nframes: {start: 10, end: 5}\n", "5}", "must not be before frames.start (10)"},
     {"frame count zero", "scene: a.glb\nframes: 0\n", "0", "frames: must be in 1.."},
@@ -398,6 +400,14 @@ const BadCase kBadCases[] = {
      "soon", "keys[0].time: expected a number"},
     {"frames as a list", "scene: a.glb\nframes: [0, 10]\n", "[0", "frames: expected a frame count or {start, end, fps}"},
     {"frames negative start", "scene: a.glb\nframes: {start: -1}\n", "-1", "frames.start: must be in 0.."},
+    // fps: a denormal made time_s 0 for every frame; 1e7 fps is no frame rate.
+    {"fps denormal", "scene: a.glb\nframes: {end: 9, fps: 1e-45}\n", "1e-45", "frames.fps: must be in [0.0001, 1e+06]"},
+    {"fps tiny", "scene: a.glb\nframes: {fps: 0.00001}\n", "0.00001", "frames.fps: must be in [0.0001, 1e+06]"},
+    {"fps absurd", "scene: a.glb\nframes: {fps: 1e7}\n", "1e7", "frames.fps: must be in [0.0001, 1e+06]"},
+    // Any open lower bound: a value a float cannot hold is not above 0 once converted.
+    {"period denormal", "scene: a.glb\nturntable: {period_s: 1e-40}\n", "1e-40", "turntable.period_s: is too small"},
+    {"too many frames", "scene: a.glb\nframes: {start: 0, end: 100000000}\n", "100000000",
+     "frames.end: makes 100000001 frames; a run renders at most 10000000"},
     {"resolution as a map", "scene: a.glb\nresolution: {w: 64}\n", "{w", "expected [width, height]"},
     {"scene as a list", "scene: [a.glb]\n", "[a", "scene: expected a string, got a list of 1"},
     {"empty scene", "scene: \"\"\n", "\"\"", "scene: must not be empty"},
@@ -489,6 +499,56 @@ TEST(Config, MissingFileNamesIt) {
         EXPECT_NE(std::string(e.what()).find("nope.yaml"), std::string::npos);
     }
     EXPECT_THROW(loadConfigFile(dir.string()), InputError);  // a folder
+}
+
+// Only a regular file is read, and only up to kMaxConfigBytes: /dev/zero was
+// read for 4 GB before failing, a FIFO without a writer would block forever,
+// and a 49 MB config peaked at 4 GB in the YAML reader.
+TEST(Config, NonRegularAndOversizedFilesAreRefusedBeforeReading) {
+    auto dir = vpltest::freshTempDir("config");
+    const auto refusal = [](const std::string& path) {
+        try {
+            loadConfigFile(path);
+        } catch (const InputError& e) {
+            EXPECT_EQ(e.where().file, path);
+            return e.message();
+        }
+        ADD_FAILURE() << path << ": read without error";
+        return std::string();
+    };
+    if (std::filesystem::exists("/dev/zero")) EXPECT_NE(refusal("/dev/zero").find("is not a regular file"), std::string::npos);
+    const std::string fifo = (dir / "fifo.yaml").string();
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    EXPECT_NE(refusal(fifo).find("is not a regular file"), std::string::npos);
+
+    const std::string big = (dir / "big.yaml").string();
+    std::string text = "scene: a.glb\n";
+    while (text.size() <= kMaxConfigBytes) text += "# a comment line that pads the file\n";
+    std::ofstream(big) << text;
+    const std::string message = refusal(big);
+    EXPECT_NE(message.find(std::to_string(text.size()) + " bytes"), std::string::npos) << message;
+    EXPECT_NE(message.find("at most 1 MiB (1048576 bytes)"), std::string::npos) << message;
+    // A file of exactly the limit is read.
+    text.resize(kMaxConfigBytes);
+    text.back() = '\n';
+    std::ofstream(big, std::ios::trunc) << text;
+    EXPECT_NO_THROW(loadConfigFile(big));
+}
+
+// A folder named as the scene is reported at the config line that names it,
+// not as an unreadable glTF file.
+TEST(Config, AFolderAsTheSceneIsReportedAtItsLine) {
+    auto dir = vpltest::freshTempDir("config");
+    std::filesystem::create_directories(dir / "scans");
+    const Config c = parse("# scans are in here\nscene: scans\n", dir.string());
+    try {
+        loadScene(c);
+        FAIL() << "loaded a folder";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.where().line, 2);
+        EXPECT_EQ(e.where().column, 8);
+        EXPECT_NE(e.message().find("is a folder, not a glTF file"), std::string::npos) << e.message();
+    }
 }
 
 TEST(Config, LoadFileResolvesAgainstItsFolder) {

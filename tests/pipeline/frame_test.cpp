@@ -410,6 +410,29 @@ TEST(Frame, ValidateCatchesPathThroughTarget) {
     }
 }
 
+// The longest ranges take seconds to check, so Ctrl-C is heard meanwhile: a
+// stop asked for part way ends the check there, with the rest unchecked (the
+// bad light at the last frame is never reached).
+TEST(Frame, ValidateStopsWhenAStopIsRequested) {
+    Scene scene = boxScene();
+    LightSpec spot;
+    spot.name = "bad";
+    spot.type = LightType::Spot;
+    spot.target = glm::vec3(0.f);
+    spot.path.position.timesSec = {0.f, 1000.f};
+    spot.path.position.values = {glm::vec3(-1, 0, 0), glm::vec3(0, 0, 0)};  // on its target at the last frame
+    Config config;
+    config.frames = {0, 1000000, 1000.f};
+    config.lights = {spot};
+    int asked = 0;
+    EXPECT_FALSE(validateConfigAgainstScene(scene, config, [&] { return ++asked > 2; }));
+    EXPECT_EQ(asked, 3);
+    // Without a stop the whole range is checked.
+    EXPECT_THROW(validateConfigAgainstScene(scene, config, [] { return false; }), InputError);
+    config.frames = {0, 100, 1000.f};
+    EXPECT_TRUE(validateConfigAgainstScene(scene, config, [] { return false; }));
+}
+
 TEST(Frame, OverrideConeBeyondGltfOuterIsInputError) {
     Scene scene = boxScene();
     addSpot(scene, "Spot", addNode(scene, "s", {0.f, 3.f, 0.f}), 30.f);  // outer 0.5 rad

@@ -36,6 +36,22 @@ TEST(SelectFrames, BadSpecsNameTheOption) {
     }
 }
 
+// A range is resolved frame by frame before rendering: 100 million frames took
+// 25 s of that, so a run is bounded (kMaxFramesPerRun).
+TEST(SelectFrames, RangesPastTheLimitAreRefused) {
+    EXPECT_EQ(selectFrames(FrameRange{}, "0-9999999").count(), kMaxFramesPerRun);
+    EXPECT_EQ(selectFrames(FrameRange{}, "10000000").count(), kMaxFramesPerRun);
+    for (const char* bad : {"0-10000000", "10000001", "0-100000000", "5-999999999"}) {
+        try {
+            selectFrames(FrameRange{}, bad);
+            ADD_FAILURE() << "accepted '" << bad << "'";
+        } catch (const InputError& e) {
+            EXPECT_EQ(e.where().file, "--frames") << bad;
+            EXPECT_NE(e.message().find("a run renders at most 10000000"), std::string::npos) << e.message();
+        }
+    }
+}
+
 TEST(FrameFileStem, AppliesThePattern) {
     OutputSettings o;
     EXPECT_EQ(frameFileStem(o, 7), "frame_0007");
