@@ -113,7 +113,9 @@ Config configFromCommandLine(const std::string& configPath, const ConfigOverride
     }
     if (cfg.output.folderWhere.file.empty())
         cfg.output.folderWhere = SourceLoc{configPath.empty() ? "(default config)" : configPath};
-    if (o.seed) cfg.render.seed = *o.seed;
+    if (o.seed && !parseSeed(*o.seed, cfg.render.seed))
+        throw InputError(SourceLoc{"--seed"}, std::string("expected an integer ") + kSeedRange +
+                                                  ", the range of the config's render.seed, got '" + *o.seed + "'");
     if (o.vpls) {
         // The config's share of unpooled VPLs carries over to the new count, leaving the pool room.
         const double unpooledShare = double(cfg.render.unpooledVpls) / cfg.render.vplCount;

@@ -70,7 +70,13 @@ std::string frameSpan(int first, int last) {
 bool renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std::string& configPath) {
     // Everything that can be wrong with the input is found before any output exists.
     const Scene scene = loadScene(cfg);
-    validateConfigAgainstScene(scene, cfg);
+    if (cfg.frames.count() >= kFramesWorthSayingChecked)
+        std::fprintf(stderr, "vplpool: checking the %d frames before the first render (Ctrl-C stops)\n", cfg.frames.count());
+    if (!validateConfigAgainstScene(scene, cfg, &SignalStop::stopRequested)) {
+        std::fprintf(stderr, "vplpool: interrupted by %s while checking the %d frames, before writing anything\n",
+                     signalName(SignalStop::signal()), cfg.frames.count());
+        return false;
+    }
     for (const auto& w : scene.warnings) std::fprintf(stderr, "vplpool: warning: %s: %s\n", cfg.scenePath.c_str(), w.c_str());
 
     const auto ctx = gpu::GlContext::create(cfg.render.backend);
@@ -123,8 +129,7 @@ bool renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std
     }
     // The statistics files list exactly the complete frames from now on, before run.json names
     // this run: rows another render left there must never pass for this one's on --resume.
-    const std::vector<std::string> passNames = gpu::Renderer::passNames();
-    writeStatsFiles(folder, passNames, resumeAt.completed);
+    StatsFiles statsFiles(folder, gpu::Renderer::passNames(), resumeAt.completed);
     const std::string runPath = folder + "/run.json";
     writeFileAtomic(runPath, run.dump(2) + "\n");
 
@@ -148,9 +153,9 @@ bool renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std
             return s;
         };
     hooks.stopRequested = &SignalStop::stopRequested;
-    // Statistics are rewritten after every frame, so a stop at any point leaves them matching the frames on disk.
+    // A row is appended after every frame, so a stop at any point leaves the statistics matching the frames on disk.
     hooks.statsChanged = [&](const std::vector<FrameStats>& all) {
-        writeStatsFiles(folder, passNames, all);
+        statsFiles.append(all.back());
         framesOnDisk = all.size();
     };
     hooks.progress = [&](int n, int of, const FrameStats& s) { showProgress(n, of, s, tty); };

@@ -13,9 +13,10 @@ namespace vpl {
 // `policy`: what a file's URIs may reach (io/uri_policy.h).
 Scene loadScene(const std::string& pathOrGenerated, const UriPolicy& policy = {});
 
-// The config's scene. A file that is not there is reported at the place that
-// named it (the config's `scene:` line, or --scene); errors inside the scene
-// name the scene file. Its URIs may reach config.sceneAllowFolders too.
+// The config's scene. A file that is not there, a folder or anything else that
+// is not a regular file is reported at the place that named it (the config's
+// `scene:` line, or --scene); errors inside the scene name the scene file. Its
+// URIs may reach config.sceneAllowFolders too.
 Scene loadScene(const Config& config);
 
 }  // namespace vpl

@@ -17,7 +17,8 @@ namespace vpl {
 
 // Frame selection from the command line: "N" (the first N frames of the
 // config's range) or "A-B" (frames A..B inclusive). Throws InputError naming
-// `--frames` for anything else or for an empty range.
+// `--frames` for anything else, for an empty range, or for one of more than
+// kMaxFramesPerRun frames.
 FrameRange selectFrames(const FrameRange& configured, const std::string& spec);
 
 struct SequenceHooks {
@@ -33,7 +34,8 @@ struct SequenceHooks {
     // (SIGINT). A frame already started always completes.
     std::function<bool()> stopRequested;
     // Called after every rendered frame with all statistics so far, completed
-    // frames first (to rewrite the files). Not called for replayed frames.
+    // frames first; the last is the frame just rendered (to append its row).
+    // Not called for replayed frames.
     std::function<void(const std::vector<FrameStats>&)> statsChanged;
     // Progress after each replayed or rendered frame: frames done, frames in total.
     std::function<void(int, int, const FrameStats&)> progress;
