@@ -528,7 +528,9 @@ TEST(Config, NonRegularAndOversizedFilesAreRefusedBeforeReading) {
         ADD_FAILURE() << path << ": read without error";
         return std::string();
     };
-    if (std::filesystem::exists("/dev/zero")) EXPECT_NE(refusal("/dev/zero").find("is not a regular file"), std::string::npos);
+    if (std::filesystem::exists("/dev/zero")) {
+        EXPECT_NE(refusal("/dev/zero").find("is not a regular file"), std::string::npos);
+    }
     const std::string fifo = (dir / "fifo.yaml").string();
     ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
     EXPECT_NE(refusal(fifo).find("is not a regular file"), std::string::npos);
