@@ -4,6 +4,7 @@
 
 #include "io/atomic_file.h"
 #include "io/run_folder.h"
+#include "io/scene_source.h"
 
 #include "pipeline/sequence.h"
 
@@ -217,6 +218,21 @@ int runBatch(const std::vector<std::string>& configs, const char* what,
     }
     // The handlers are restored by now, so the signal ends the process as it would have.
     return stopSignal ? SignalStop::endBySignal(stopSignal) : 0;
+}
+
+std::optional<Scene> loadCheckedScene(const Config& cfg) {
+    // Ranges from this many frames on take a noticeable time to check.
+    constexpr int kFramesWorthSayingChecked = 200000;
+    Scene scene = loadScene(cfg);
+    if (cfg.frames.count() >= kFramesWorthSayingChecked)
+        std::fprintf(stderr, "vplpool: checking the %d frames before the first render (Ctrl-C stops)\n", cfg.frames.count());
+    if (!validateConfigAgainstScene(scene, cfg, &SignalStop::stopRequested)) {
+        std::fprintf(stderr, "vplpool: interrupted by %s while checking the %d frames, before writing anything\n",
+                     signalName(SignalStop::signal()), cfg.frames.count());
+        return std::nullopt;
+    }
+    for (const auto& w : scene.warnings) std::fprintf(stderr, "vplpool: warning: %s: %s\n", cfg.scenePath.c_str(), w.c_str());
+    return scene;
 }
 
 }  // namespace vpl::cli

@@ -80,9 +80,11 @@ public:
     static int endBySignal(int sig);
 };
 
-// Ranges from this many frames on take a noticeable time to check before the
-// first render (validateConfigAgainstScene): render and reference say so.
-inline constexpr int kFramesWorthSayingChecked = 200000;
+// The config's scene, loaded and checked against the config's frames
+// (validateConfigAgainstScene) before any output exists, its warnings
+// printed. A long range says it is being checked (from 200,000 frames on);
+// a SIGINT/SIGTERM while checking gives nullopt, having said so.
+std::optional<Scene> loadCheckedScene(const Config& cfg);
 
 // "SIGINT", "SIGTERM" or "a signal", for messages and run.json.
 const char* signalName(int sig);

@@ -25,15 +25,9 @@ namespace fs = std::filesystem;
 
 // Returns false when a signal stopped it before its last frame.
 bool referenceOne(Config cfg, const ReferenceOptions& o, OutputFolders& folders, const std::string& configPath) {
-    const Scene scene = loadScene(cfg);
-    if (cfg.frames.count() >= kFramesWorthSayingChecked)
-        std::fprintf(stderr, "vplpool: checking the %d frames before the first render (Ctrl-C stops)\n", cfg.frames.count());
-    if (!validateConfigAgainstScene(scene, cfg, &SignalStop::stopRequested)) {
-        std::fprintf(stderr, "vplpool: interrupted by %s while checking the %d frames, before writing anything\n",
-                     signalName(SignalStop::signal()), cfg.frames.count());
-        return false;
-    }
-    for (const auto& w : scene.warnings) std::fprintf(stderr, "vplpool: warning: %s: %s\n", cfg.scenePath.c_str(), w.c_str());
+    const std::optional<Scene> checked = loadCheckedScene(cfg);
+    if (!checked) return false;
+    const Scene& scene = *checked;
     // The metrics need radiance, so the EXR is always written.
     cfg.output.exr = true;
 

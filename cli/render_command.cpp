@@ -69,15 +69,9 @@ std::string frameSpan(int first, int last) {
 // Renders one config. Returns false when a signal stopped it before its last frame.
 bool renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std::string& configPath) {
     // Everything that can be wrong with the input is found before any output exists.
-    const Scene scene = loadScene(cfg);
-    if (cfg.frames.count() >= kFramesWorthSayingChecked)
-        std::fprintf(stderr, "vplpool: checking the %d frames before the first render (Ctrl-C stops)\n", cfg.frames.count());
-    if (!validateConfigAgainstScene(scene, cfg, &SignalStop::stopRequested)) {
-        std::fprintf(stderr, "vplpool: interrupted by %s while checking the %d frames, before writing anything\n",
-                     signalName(SignalStop::signal()), cfg.frames.count());
-        return false;
-    }
-    for (const auto& w : scene.warnings) std::fprintf(stderr, "vplpool: warning: %s: %s\n", cfg.scenePath.c_str(), w.c_str());
+    const std::optional<Scene> checked = loadCheckedScene(cfg);
+    if (!checked) return false;
+    const Scene& scene = *checked;
 
     const auto ctx = gpu::GlContext::create(cfg.render.backend);
     const auto& info = ctx->info();
