@@ -114,7 +114,14 @@ int runSweep(const SweepOptions& o) {
             for (std::size_t i = 0; i < indirect.size(); ++i) indirect[i] -= direct.linearRgb[i];
             referenceIndirect.push_back(std::move(indirect));
             reference.push_back({std::move(img.linearRgb), std::move(img.displayRgba8)});
-            if (SignalStop::stopRequested()) return 1;
+            if (SignalStop::stopRequested()) {
+                // No run has been timed yet, so there is nothing to report; the reference frames stay.
+                std::fprintf(stderr,
+                             "vplpool: interrupted by %s during the reference, after %zu of %zu frames "
+                             "(in %s/reference); no run was measured, so no report was written\n",
+                             signalName(SignalStop::signal()), reference.size(), frames.size(), folder.c_str());
+                return SignalStop::endBySignal(SignalStop::signal());
+            }
         }
     }
 

@@ -72,6 +72,26 @@ TEST(Sweep, AConfigWithoutASweepSectionIsBadInput) {
     EXPECT_FALSE(fs::exists(dir / "out" / "sweep.csv"));
 }
 
+// Ctrl-C while the reference is being traced (the sweep's first and longest
+// phase) ends the process by the signal and says what was done, as a render
+// does; it used to end with exit 1 and no word. 200 reference frames: the
+// signal lands after the first one, long before the last.
+TEST(Sweep, SigintDuringTheReferenceEndsByTheSignalAndSaysSo) {
+    const auto dir = freshTempDir("sweep");
+    std::string config = kSweep;
+    config.replace(config.find("frames: {start: 0, end: 1}"), std::string("frames: {start: 0, end: 1}").size(),
+                   "frames: {start: 0, end: 199}");
+    writeText(dir / "long.yaml", config);
+    Child child({"sweep", (dir / "long.yaml").string()}, dir / "long.log");
+    ASSERT_TRUE(child.waitForOutput("reference frame 0:", 60)) << slurp(dir / "long.log");
+    child.signal(SIGINT);
+    const Ended e = child.wait();
+    EXPECT_EQ(e.signal, SIGINT) << "exit code " << e.exitCode << "\n" << e.output;
+    EXPECT_NE(e.output.find("interrupted by SIGINT during the reference"), std::string::npos) << e.output;
+    EXPECT_FALSE(fs::exists(dir / "out" / "sweep.csv"));
+    EXPECT_TRUE(fs::exists(dir / "out" / "reference" / "frame_0000.exr"));
+}
+
 // Every shared scene goes through the whole sweep (reference, GPU direct, one
 // pooled run, metrics, report) at 16x16 with a 1-spp reference: a scene the
 // loader refuses is refused cleanly (exit 2), never a crash.
