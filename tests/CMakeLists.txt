@@ -2,9 +2,12 @@
 # the label: pipeline -> unit, io -> io, gpu -> gpu, cli -> cli, reference -> golden. Tests find the
 # shared scenes through $VPLPOOL_SCENES (default: the configured VPLPOOL_SCENES)
 # and skip with a message where it is absent; the binary through $VPLPOOL_BIN.
+# Each test gets its area's TIMEOUT in seconds: several times the slowest
+# test's time in the sanitizer build (.ci/sanitize), where tests run 2-4x
+# slower than in Release, so a hang fails the run instead of stalling CI.
 include(GoogleTest)
 
-function(vplpool_add_tests area label)
+function(vplpool_add_tests area label timeout)
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_test.cpp)
   foreach(src ${tests})
     get_filename_component(name ${src} NAME_WE)
@@ -14,14 +17,18 @@ function(vplpool_add_tests area label)
     target_compile_definitions(${name} PRIVATE
       VPLPOOL_TEST_SCENES="${VPLPOOL_SCENES}" VPLPOOL_TEST_BIN="${CMAKE_BINARY_DIR}/vplpool"
       VPLPOOL_TEST_SOURCE="${CMAKE_SOURCE_DIR}" VPLPOOL_TEST_TMP="${CMAKE_BINARY_DIR}/test_tmp")
-    gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout} DISCOVERY_TIMEOUT 60)
+    # The cli tests run the binary: building them builds it, so they never test a stale one.
+    if(label STREQUAL "cli")
+      add_dependencies(${name} vplpool)
+    endif()
   endforeach()
 endfunction()
 
-vplpool_add_tests(pipeline unit vplpool_pipeline)
-vplpool_add_tests(io io vplpool_io vplpool_pipeline)
-vplpool_add_tests(gpu gpu vplpool_gpu vplpool_io vplpool_pipeline)
-vplpool_add_tests(hard hard vplpool_gpu vplpool_io vplpool_pipeline)
+vplpool_add_tests(pipeline unit 60 vplpool_pipeline)
+vplpool_add_tests(io io 120 vplpool_io vplpool_pipeline)
+vplpool_add_tests(gpu gpu 300 vplpool_gpu vplpool_io vplpool_pipeline)
+vplpool_add_tests(hard hard 300 vplpool_gpu vplpool_io vplpool_pipeline)
 # cli tests drive the binary; vplpool_io writes the odd images they feed it (NaN EXRs).
-vplpool_add_tests(cli cli vplpool_io vplpool_pipeline)
-vplpool_add_tests(reference golden vplpool_reference vplpool_gpu vplpool_io vplpool_pipeline)
+vplpool_add_tests(cli cli 300 vplpool_io vplpool_pipeline)
+vplpool_add_tests(reference golden 300 vplpool_reference vplpool_gpu vplpool_io vplpool_pipeline)

@@ -1,6 +1,7 @@
 // The real binary, run as a user would: exit codes (0 ok, 2 bad input or
 // usage, 1 other failure), their messages, and the files a render leaves.
 #include "process_util.h"
+#include "shared_scenes.h"
 
 #include <fstream>
 #include <map>
@@ -236,27 +237,34 @@ TEST(Cli, TurntableRevolvesAndRepeatsAfterItsPeriod) {
     EXPECT_NE(slurp(dir / "loop" / "frame_0000.png"), slurp(dir / "loop" / "frame_0001.png"));
 }
 
-TEST(Cli, EverySharedSceneRendersOnBothBackends) {
+// Every shared scene renders through the CLI, three frames so that the pool
+// fills and then refreshes; the heavy images on the default back end, and
+// Cli.RendersOnEachBackend below runs one Draco scene on each.
+class CliSharedScene : public ::testing::TestWithParam<vpltest::SharedScene> {};
+
+TEST_P(CliSharedScene, RendersThreeFrames) {
     VPL_REQUIRE_SCENES(scenes);
     const auto dir = vpltest::freshTempDir("cli");
-    int rendered = 0, files = 0;
-    for (const auto& e : fs::recursive_directory_iterator(scenes)) {
-        const auto ext = e.path().extension();
-        if (ext != ".glb" && ext != ".gltf") continue;
-        ++files;
-        for (const char* backend : {"egl", "osmesa"}) {
-            const auto out = dir / (e.path().stem().string() + "_" + backend);
-            const Result r = run("render --scene " + e.path().string() + " --frames 3 --resolution 96x96 --backend " +
-                                 backend + " --out " + out.string());
-            // A scene the loader refuses must be refused cleanly (exit 2), never crash.
-            EXPECT_TRUE(r.code == 0 || r.code == 2) << e.path() << "\n" << r.output;
-            if (r.code == 0) {
-                EXPECT_TRUE(fs::exists(out / "frame_0002.png")) << e.path();
-                ++rendered;
-            }
-        }
+    const Result r = run("render --scene " + scenes + "/" + GetParam().path + " --frames 3 --resolution 96x96 --out " +
+                         (dir / "out").string());
+    ASSERT_EQ(r.code, 0) << GetParam().path << " (" << GetParam().what << ")\n" << r.output;
+    EXPECT_TRUE(fs::exists(dir / "out" / "frame_0002.png"));
+    EXPECT_EQ(vpltest::lines(slurp(dir / "out" / "stats.jsonl")).size(), 3u);
+    EXPECT_NE(slurp(dir / "out" / "run.json").find("\"status\": \"complete\""), std::string::npos);
+}
+
+VPL_ON_EVERY_SHARED_SCENE(CliSharedScene);
+
+TEST(Cli, RendersOnEachBackend) {
+    VPL_REQUIRE_SCENES(scenes);
+    const auto dir = vpltest::freshTempDir("cli");
+    for (const char* backend : {"egl", "osmesa"}) {
+        const auto out = dir / backend;
+        const Result r = run("render --scene " + scenes + "/draco_box/Box_Draco.glb --frames 2 --resolution 64x64 --backend " +
+                             backend + " --out " + out.string());
+        ASSERT_EQ(r.code, 0) << backend << "\n" << r.output;
+        EXPECT_TRUE(fs::exists(out / "frame_0001.png")) << backend;
+        EXPECT_NE(slurp(out / "run.json").find(std::string("\"backend\": \"") + backend), std::string::npos)
+            << slurp(out / "run.json");
     }
-    // Every scene renders; lights_sphere's README entry marks it broken (wrong accessor
-    // min/max), which the loader may refuse, so one file may drop out.
-    EXPECT_GE(rendered, 2 * (files - 1));
 }

@@ -3,6 +3,7 @@
 // the method is about (pooled leaks far less red light through the wall
 // than rsm). 48x36 pixels, two frames, a 16-spp reference: a few seconds.
 #include "process_util.h"
+#include "shared_scenes.h"
 
 #include <gtest/gtest.h>
 
@@ -95,29 +96,22 @@ TEST(Sweep, SigintDuringTheReferenceEndsByTheSignalAndSaysSo) {
 // Every shared scene goes through the whole sweep (reference, GPU direct, one
 // pooled run, metrics, report) at 16x16 with a 1-spp reference: a scene the
 // loader refuses is refused cleanly (exit 2), never a crash.
-TEST(Sweep, RunsOnEverySharedScene) {
+// A tiny sweep (one mode, one reference sample) over every shared scene: the
+// reference's Embree scene and the GPU's agree on what they load.
+class SweepSharedScene : public ::testing::TestWithParam<vpltest::SharedScene> {};
+
+TEST_P(SweepSharedScene, Runs) {
     VPL_REQUIRE_SCENES(scenes);
     const auto dir = freshTempDir("sweep");
     writeText(dir / "tiny.yaml",
               "scene: generated:two_rooms\nframes: {start: 0, end: 1}\nresolution: [16, 16]\n"
               "render: {vpls: 16, unpooled_vpls: 4}\noutput: {folder: out}\n"
               "sweep: {modes: [pooled], reference_spp: 1}\n");
-    int swept = 0, files = 0;
-    for (const auto& e : fs::recursive_directory_iterator(scenes)) {
-        const auto ext = e.path().extension();
-        if (ext != ".glb" && ext != ".gltf") continue;
-        ++files;
-        const auto out = dir / e.path().stem();
-        const Ended r = runVplpool({"sweep", (dir / "tiny.yaml").string(), "--scene", e.path().string(), "--out",
-                                    out.string()},
-                                   dir / (e.path().stem().string() + ".log"));
-        EXPECT_TRUE(r.exitCode == 0 || r.exitCode == 2) << e.path() << "\n" << r.output;
-        if (r.exitCode == 0) {
-            EXPECT_TRUE(fs::exists(out / "sweep.csv")) << e.path();
-            ++swept;
-        }
-    }
-    // lights_sphere's README entry marks it broken (wrong accessor min/max); the
-    // loader may refuse it, so one file may drop out.
-    EXPECT_GE(swept, files - 1);
+    const Ended r = runVplpool({"sweep", (dir / "tiny.yaml").string(), "--scene", scenes + "/" + GetParam().path,
+                                "--out", (dir / "out").string()},
+                               dir / "sweep.log");
+    ASSERT_EQ(r.exitCode, 0) << GetParam().path << " (" << GetParam().what << ")\n" << r.output;
+    EXPECT_TRUE(fs::exists(dir / "out" / "sweep.csv"));
 }
+
+VPL_ON_EVERY_SHARED_SCENE(SweepSharedScene);

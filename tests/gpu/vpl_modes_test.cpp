@@ -9,11 +9,13 @@
 #include "io/scene_source.h"
 #include "pipeline/frame.h"
 #include "gl_fixture.h"
+#include "shared_scenes.h"
 #include "test_util.h"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 
 using namespace vpl;
 
@@ -72,6 +74,8 @@ double rightRoomMean(const Render& r, int channel) {
 }
 
 class VplModes : public vpltest::GlBackendTest {};
+// The costly cases (many frames, or a 31k-triangle scan) on the default back end alone.
+class VplModesCostly : public vpltest::GlBackendTest {};
 
 TEST_P(VplModes, PooledStopsTheLeakThroughTheWallThatRsmShows) {
     const Scene scene = loadScene("generated:two_rooms");
@@ -207,7 +211,7 @@ double sum(const std::vector<float>& v, int channel) {
 // noisy (a few VPLs near corners dominate), so the test sums four seeds and
 // uses a larger clamp (0.1 of the scene radius) than the default: the clamp
 // is applied to both alike and is linear in the VPL weights being tested.
-TEST_P(VplModes, SlowSweepTracksAllsmWithoutDrift) {
+TEST_P(VplModesCostly, SlowSweepTracksAllsmWithoutDrift) {
     const Scene scene = loadScene("generated:two_rooms");
     Config cfg = twoRoomsConfig(RenderMode::Pooled);
     cfg.width = cfg.height = 32;
@@ -249,7 +253,7 @@ TEST_P(VplModes, SlowSweepTracksAllsmWithoutDrift) {
         }
     std::printf("slow sweep, pooled / allsm indirect per channel and frame: worst |ratio - 1| %.4f, "
                 "mean of the first quarter %.4f, of the last %.4f\n", worst, firstQuarter, lastQuarter);
-    // Measured on both back ends: worst 0.18, quarters 0.907 and 0.935. The
+    // Measured on both back ends (llvmpipe): worst 0.18, quarters 0.907 and 0.935. The
     // level is noise-bound (each seed's allsm and pool err alike over all
     // frames: 48 seeds bring fresh pools within 1.5% of allsm), the drift
     // much less so.
@@ -262,7 +266,7 @@ TEST_P(VplModes, SlowSweepTracksAllsmWithoutDrift) {
 // the bust's own, between the wreath, the face and the folds of the cloak,
 // where visibility matters. rsm (no visibility) adds light that the bust hides
 // from itself, so its indirect light exceeds allsm's; pooled's stays near allsm's.
-TEST_P(VplModes, StatuePooledKeepsTheSelfOcclusionThatRsmMisses) {
+TEST_P(VplModesCostly, StatuePooledKeepsTheSelfOcclusionThatRsmMisses) {
     VPL_REQUIRE_SCENES(scenes);
     const Scene scene = loadScene(scenes + "/statue_bust_man_wreath/BustManWreath.glb");
     Config cfg;
@@ -290,39 +294,44 @@ TEST_P(VplModes, StatuePooledKeepsTheSelfOcclusionThatRsmMisses) {
 
 // Every shared scene renders in every mode with nothing non-finite, two frames
 // each with the light moved in between (so pooled validates, retires and adds).
-TEST_P(VplModes, EverySharedSceneRendersInEveryMode) {
-    VPL_REQUIRE_SCENES(scenes);
-    int scenesRendered = 0;
-    for (const auto& e : std::filesystem::recursive_directory_iterator(scenes)) {
-        const auto ext = e.path().extension();
-        if (ext != ".glb" && ext != ".gltf") continue;
-        Scene scene;
+// On the default back end: VplModes' cheaper cases cover both.
+class VplModesSharedScene : public ::testing::TestWithParam<vpltest::SharedScene> {
+protected:
+    void SetUp() override {
         try {
-            scene = loadScene(e.path().string());
-        } catch (const InputError&) {
-            continue;  // refused cleanly: tests/io covers which and why
+            ctx_ = gpu::GlContext::create(Backend::Auto);
+        } catch (const RuntimeFailure& e) {
+            GTEST_SKIP() << "no GL back end: " << e.what();
         }
-        Config cfg;
-        cfg.width = cfg.height = 32;
-        cfg.render.vplCount = 24;
-        cfg.render.unpooledVpls = 8;
-        for (RenderMode mode : {RenderMode::Direct, RenderMode::Rsm, RenderMode::Pooled, RenderMode::AllSm}) {
-            cfg.render.mode = mode;
-            gpu::Renderer r(scene, cfg.render, cfg.width, cfg.height);
-            FrameSetup f = resolveFrame(scene, cfg, 0);
-            for (int k = 0; k < 2; ++k) {
-                if (k == 1)
-                    for (auto& l : f.lights) l.position += glm::vec3(0.03f * scene.bounds.radius());
-                const auto out = r.render(f);
-                for (float v : out.linearRgb) ASSERT_TRUE(std::isfinite(v)) << e.path() << " " << toString(mode);
-                ASSERT_TRUE(std::isfinite(out.totalVplFlux)) << e.path() << " " << toString(mode);
-            }
-        }
-        ++scenesRendered;
     }
-    EXPECT_GE(scenesRendered, 10);
+    std::unique_ptr<gpu::GlContext> ctx_;
+};
+
+TEST_P(VplModesSharedScene, RendersInEveryModeWithNothingNonFinite) {
+    VPL_REQUIRE_SCENES(scenes);
+    const std::string path = scenes + "/" + GetParam().path;
+    const Scene scene = loadScene(path);
+    Config cfg;
+    cfg.width = cfg.height = 32;
+    cfg.render.vplCount = 24;
+    cfg.render.unpooledVpls = 8;
+    for (RenderMode mode : {RenderMode::Direct, RenderMode::Rsm, RenderMode::Pooled, RenderMode::AllSm}) {
+        cfg.render.mode = mode;
+        gpu::Renderer r(scene, cfg.render, cfg.width, cfg.height);
+        FrameSetup f = resolveFrame(scene, cfg, 0);
+        for (int k = 0; k < 2; ++k) {
+            if (k == 1)
+                for (auto& l : f.lights) l.position += glm::vec3(0.03f * scene.bounds.radius());
+            const auto out = r.render(f);
+            for (float v : out.linearRgb) ASSERT_TRUE(std::isfinite(v)) << path << " " << toString(mode);
+            ASSERT_TRUE(std::isfinite(out.totalVplFlux)) << path << " " << toString(mode);
+        }
+    }
 }
 
+VPL_ON_EVERY_SHARED_SCENE(VplModesSharedScene);
+
 VPL_ON_BOTH_BACKENDS(VplModes);
+VPL_ON_DEFAULT_BACKEND(VplModesCostly);
 
 }  // namespace

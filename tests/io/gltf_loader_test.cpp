@@ -286,14 +286,9 @@ TEST(GltfLoader, LoadsEverySharedScene) {
         std::string name = entry.path().filename().string();
         SCOPED_TRACE(entry.path().string());
         ++files;
-        vpl::Scene s;
-        try {
-            s = vpl::loadGltfFile(entry.path().string());
-        } catch (const vpl::InputError& e) {
-            // Only lights_sphere (wrong accessor min/max) may be refused, and only cleanly.
-            EXPECT_EQ(name, "sphere_lights.gltf") << e.what();
-            continue;
-        }
+        // Every one loads, lights_sphere too (its accessor min/max are wrong; the
+        // loader reads the data): tests/shared_scenes.h states it for all tests.
+        const vpl::Scene s = vpl::loadGltfFile(entry.path().string());
         expectSaneScene(s, name);
         EXPECT_EQ(s.sourcePath, entry.path().string());
         auto it = expectations().find(name);
