@@ -8,9 +8,14 @@ add_custom_command(
   DEPENDS ${CONFIG_FILES} ${CMAKE_SOURCE_DIR}/cmake/EmbedFiles.cmake
   COMMENT "Embedding configs" VERBATIM)
 
-add_executable(vplpool main.cpp commands.cpp render_command.cpp ${CONFIGS_CPP})
-target_sources(vplpool PRIVATE batch.cpp config_json.cpp config_overrides.cpp)
-target_link_libraries(vplpool PRIVATE vplpool_gpu vplpool_io vplpool_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The config a command line asks for (a config, a scene or the embedded default,
+# then the options on top): no GL, so the config fuzzer and unit tests use it too.
+add_library(vplpool_cli_config STATIC config_overrides.cpp ${CONFIGS_CPP})
+target_link_libraries(vplpool_cli_config PUBLIC vplpool_io vplpool_pipeline)
+
+add_executable(vplpool main.cpp commands.cpp render_command.cpp batch.cpp config_json.cpp)
+target_link_libraries(vplpool PRIVATE vplpool_cli_config vplpool_gpu vplpool_io vplpool_pipeline CLI11::CLI11
+                                      nlohmann_json::nlohmann_json)
 # reference, compare and sweep need Embree, TBB and OpenImageIO (see the top
 # CMakeLists.txt); without them those commands say what to install.
 if(VPLPOOL_HAVE_REFERENCE)

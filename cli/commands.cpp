@@ -12,25 +12,7 @@
 #include <string_view>
 #include <utility>
 
-namespace vpl {
-extern const std::pair<std::string_view, std::string_view> kEmbeddedConfigs[];
-extern const int kEmbeddedConfigsCount;
-}  // namespace vpl
-
 namespace vpl::cli {
-
-Config embeddedDefaultConfig() {
-    for (int i = 0; i < kEmbeddedConfigsCount; ++i) {
-        if (kEmbeddedConfigs[i].first == "default.yaml") {
-            // Paths in it resolve as if configs/default.yaml were read from the
-            // current folder: its output lands in ./out/default.
-            const auto base = std::filesystem::current_path() / "configs";
-            return parseConfigText(std::string(kEmbeddedConfigs[i].second), "configs/default.yaml (embedded)",
-                                   base.string());
-        }
-    }
-    throw RuntimeFailure("this binary was built without configs/default.yaml");
-}
 
 int printVersion() {
     std::printf("vplpool %s (%s build%s)\n", VPLPOOL_VERSION, VPLPOOL_BUILD_TYPE,

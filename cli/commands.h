@@ -132,7 +132,4 @@ private:
 // The name of the lock file in every output folder of render and reference.
 inline constexpr const char* kOutputLockName = ".vplpool.lock";
 
-// The default config a bare `vplpool render` uses, embedded at build time.
-Config embeddedDefaultConfig();
-
 }  // namespace vpl::cli

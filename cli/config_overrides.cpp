@@ -1,6 +1,5 @@
 #include "cli/config_overrides.h"
 
-#include "cli/commands.h"
 #include "io/config_yaml.h"
 #include "pipeline/render_limits.h"
 #include "pipeline/sequence.h"
@@ -9,6 +8,13 @@
 #include <cctype>
 #include <cstdlib>
 #include <filesystem>
+#include <string_view>
+#include <utility>
+
+namespace vpl {
+extern const std::pair<std::string_view, std::string_view> kEmbeddedConfigs[];
+extern const int kEmbeddedConfigsCount;
+}  // namespace vpl
 
 namespace vpl::cli {
 
@@ -55,11 +61,28 @@ std::string outputNameOfScene(const std::string& scenePath) {
     return name.empty() ? "_" : name;
 }
 
+Config embeddedDefaultConfig() {
+    for (int i = 0; i < kEmbeddedConfigsCount; ++i) {
+        if (kEmbeddedConfigs[i].first == "default.yaml") {
+            // Paths in it resolve as if configs/default.yaml were read from the
+            // current folder: its output lands in ./out/default.
+            const auto base = fs::current_path() / "configs";
+            return parseConfigText(std::string(kEmbeddedConfigs[i].second), "configs/default.yaml (embedded)",
+                                   base.string());
+        }
+    }
+    throw RuntimeFailure("this binary was built without configs/default.yaml");
+}
+
+namespace {
+
 bool isSceneFile(const std::string& path) {
     std::string ext = fs::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
     return ext == ".gltf" || ext == ".glb";
 }
+
+}  // namespace
 
 Config configFromCommandLine(const std::string& configPath, const ConfigOverrides& o) {
     // A scene in place of a config: rendered as with --scene alone.
@@ -81,7 +104,11 @@ Config configFromCommandLine(const std::string& configPath, const ConfigOverride
         cfg.output.folder = (fs::current_path() / "out" / outputNameOfScene(o.scene)).string();
         cfg.output.folderWhere = SourceLoc{"--scene"};
     }
+    applyOverrides(cfg, o, configPath);
+    return cfg;
+}
 
+void applyOverrides(Config& cfg, const ConfigOverrides& o, const std::string& configPath) {
     if (!o.scene.empty()) {
         const bool generated = o.scene.rfind("generated:", 0) == 0;
         cfg.scenePath = generated ? o.scene : fs::absolute(o.scene).string();
@@ -133,7 +160,6 @@ Config configFromCommandLine(const std::string& configPath, const ConfigOverride
     if (cfg.scenePath.empty())
         throw InputError(SourceLoc{configPath.empty() ? "--scene" : configPath},
                          "no scene given (set `scene:` or --scene)");
-    return cfg;
 }
 
 }  // namespace vpl::cli

@@ -44,4 +44,13 @@ void parseResolutionSpec(const std::string& spec, int& width, int& height);
 // naming the option or the config's place.
 Config configFromCommandLine(const std::string& configPath, const ConfigOverrides& overrides);
 
+// The overrides on top of a config read from configPath ("" for none), and the
+// config's rules checked again over them (--mode pooled may need a pool that
+// the config's VPL counts leave no room for). Throws InputError naming the
+// option or the config's place; what it leaves in cfg is checked as a config is.
+void applyOverrides(Config& cfg, const ConfigOverrides& overrides, const std::string& configPath);
+
+// The default config a bare `vplpool render` uses, embedded at build time.
+Config embeddedDefaultConfig();
+
 }  // namespace vpl::cli

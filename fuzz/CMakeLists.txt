@@ -6,6 +6,8 @@ foreach(name gltf_fuzzer config_fuzzer)
   target_link_libraries(${name} PRIVATE vplpool_io vplpool_pipeline)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# The config fuzzer applies command-line overrides as `vplpool render` does.
+target_link_libraries(config_fuzzer PRIVATE vplpool_cli_config)
 
 # Writes the seed corpora: the project's generated scenes, a plain (non-Draco)
 # GLB, and given .glb/.gltf files with external buffers and images embedded.

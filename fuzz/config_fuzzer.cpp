@@ -1,17 +1,25 @@
 // libFuzzer target: any text through the YAML config parser and, when it
 // parses, through the checks and frame resolution a render runs first, against
 // a small scene that has a spot light "Spot" and a camera "ShowcaseCam" (the
-// names docs/config.md uses), so overrides can resolve. Bad input must be an
-// InputError; anything else is a finding.
+// names docs/config.md uses), so overrides can resolve. A first line
+// "# overrides: --mode pooled --vpls 16 ..." (a YAML comment, so the config's
+// lines and columns stay as they are) applies command-line options on top, as
+// `vplpool render CONFIG --mode ...` does, and the pool that the settings ask
+// for is built. Bad input must be an InputError; anything else is a finding.
+#include "cli/config_overrides.h"
 #include "io/config_yaml.h"
 #include "io/glb_writer.h"
 #include "io/gltf_loader.h"
 #include "pipeline/error.h"
 #include "pipeline/frame.h"
 #include "pipeline/procedural.h"
+#include "pipeline/vpl.h"
 
+#include <climits>
 #include <cstddef>
+#include <cstdlib>
 #include <cstdint>
+#include <sstream>
 #include <string>
 
 namespace {
@@ -46,13 +54,47 @@ const vpl::Scene& fuzzScene() {
     return scene;
 }
 
+// The options of a first line "# overrides: --OPTION VALUE ...": those that do
+// not touch the file system. An unknown option or a missing value ends the list.
+vpl::cli::ConfigOverrides overridesOf(const std::string& text) {
+    vpl::cli::ConfigOverrides o;
+    static const std::string kPrefix = "# overrides:";
+    if (text.compare(0, kPrefix.size(), kPrefix) != 0) return o;
+    std::istringstream line(text.substr(kPrefix.size(), text.find('\n') - kPrefix.size()));
+    std::string option, value;
+    while (line >> option >> value) {
+        if (option == "--mode") o.mode = value;
+        else if (option == "--frames") o.frames = value;
+        else if (option == "--resolution") o.resolution = value;
+        else if (option == "--seed") o.seed = value;
+        else if (option == "--backend") o.backend = value;
+        else if (option == "--vpls" || option == "--turntable") {
+            // CLI11 reads these as int: a value that is not one is its usage error, not ours.
+            char* end = nullptr;
+            const long n = std::strtol(value.c_str(), &end, 10);
+            if (*end != '\0' || n < INT_MIN || n > INT_MAX) break;
+            (option == "--vpls" ? o.vpls : o.turntable) = int(n);
+        } else break;
+    }
+    return o;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const vpl::Scene& scene = fuzzScene();
     const std::string text(reinterpret_cast<const char*>(data), size);
     try {
-        const vpl::Config config = vpl::parseConfigText(text, "fuzz.yaml", "/fuzz");
+        vpl::Config config = vpl::parseConfigText(text, "fuzz.yaml", "/fuzz");
+        vpl::cli::applyOverrides(config, overridesOf(text), "fuzz.yaml");
+        if (config.render.mode == vpl::RenderMode::Pooled) {
+            // What the renderer builds from the settings (gpu/indirect_passes.cpp).
+            vpl::PoolSettings pool;
+            pool.capacity = config.render.poolCapacity();
+            pool.minRemoved = config.render.poolMinRemoved;
+            pool.maxAdded = config.render.poolMaxAdded;
+            vpl::VplPool check(pool);
+        }
         // A few frames rather than validateConfigAgainstScene, which resolves
         // every frame: a valid config may ask for millions.
         const vpl::FrameRange& f = config.frames;

@@ -41,6 +41,15 @@ shared=()
 cp "$root"/configs/*.yaml "$work/config/"
 awk -v out="$work/config/doc_" '/^```yaml$/ { n++; on = 1; next } /^```$/ { on = 0 } on { print > (out n ".yaml") }' \
   "$root/docs/config.md"
+# And the shipped configs under command-line overrides (config_fuzzer.cpp reads a
+# first line "# overrides: ..."), among them the combinations issue 16 found.
+i=0
+for o in "--mode pooled" "--mode rsm --vpls 1" "--vpls 16 --mode pooled" "--vpls 4097" "--turntable 3 --frames 1-2" \
+         "--resolution 8x8 --seed 7 --frames 0" "--mode allsm --vpls 2"; do
+  for c in "$root"/configs/*.yaml; do
+    { echo "# overrides: $o"; cat "$c"; } >"$work/config/override_$((i++)).yaml"
+  done
+done
 
 # Leaks are findings too. Allocations above 1 GiB count as out-of-memory: no
 # input of this size should make the loader ask for that much.

@@ -29,6 +29,7 @@ vplpool_add_tests(pipeline unit 60 vplpool_pipeline)
 vplpool_add_tests(io io 120 vplpool_io vplpool_pipeline)
 vplpool_add_tests(gpu gpu 300 vplpool_gpu vplpool_io vplpool_pipeline)
 vplpool_add_tests(hard hard 300 vplpool_gpu vplpool_io vplpool_pipeline)
-# cli tests drive the binary; vplpool_io writes the odd images they feed it (NaN EXRs).
-vplpool_add_tests(cli cli 300 vplpool_io vplpool_pipeline)
+# cli tests drive the binary; vplpool_io writes the odd images they feed it (NaN EXRs);
+# vplpool_cli_config lets them apply command-line overrides in process.
+vplpool_add_tests(cli cli 300 vplpool_cli_config vplpool_io vplpool_pipeline)
 vplpool_add_tests(reference golden 300 vplpool_reference vplpool_gpu vplpool_io vplpool_pipeline)
