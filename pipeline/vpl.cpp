@@ -153,7 +153,7 @@ PoolFrameReport VplPool::update(const std::vector<bool>& valid, const std::vecto
     const bool firstCall = !filled_;
     if (!candidates.empty()) filled_ = true;
 
-    // 1. Validate: drop VPLs the light no longer reaches (order of the rest kept).
+    // Rule 1 (vpl.h). Validate: drop VPLs the light no longer reaches (order of the rest kept).
     std::size_t kept = 0;
     for (std::size_t i = 0; i < vpls_.size(); ++i) {
         if (valid[i]) {
@@ -166,7 +166,7 @@ PoolFrameReport VplPool::update(const std::vector<bool>& valid, const std::vecto
     }
     vpls_.resize(kept);
 
-    // 2. Retire the longest-resident until L are gone this frame (occluded count).
+    // Rule 2. Retire the longest-resident until L are gone this frame (occluded count).
     // Only while the light moves: a static light keeps its VPLs (no jitter).
     if (lightMoved || settings_.churnWhenStatic) {
         int need = settings_.minRemoved - report.removedOccluded;
@@ -194,11 +194,11 @@ PoolFrameReport VplPool::update(const std::vector<bool>& valid, const std::vecto
         }
     }
 
-    // 4 (before 3, same result). Survivors age by one frame; VPLs added below
-    // start at 0, so ageFrames = frames survived after the frame of addition.
+    // Rule 3. Survivors age by one frame; VPLs added below start at 0, so
+    // ageFrames = frames survived after the frame of addition.
     for (auto& p : vpls_) ++p.ageFrames;
 
-    // 3. Add candidates in order, one VPL per RSM texel, up to capacity and U.
+    // Rule 4. Add candidates in order, one VPL per RSM texel, up to capacity and U.
     std::unordered_set<int> texelsInPool;
     for (const auto& p : vpls_)
         if (p.vpl.texel >= 0) texelsInPool.insert(p.vpl.texel);
