@@ -18,7 +18,6 @@
 #include "reference/reference_renderer.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -33,27 +32,6 @@ struct Frame {
     std::vector<float> rgb;
     std::vector<std::uint8_t> rgba;
 };
-
-// Frame-to-frame change that the reference does not have, over pixels whose
-// reference changes by less than 2%: flicker of a moving-light animation on
-// surfaces that should stay steady.
-double flickerOf(const std::vector<Frame>& img, const std::vector<Frame>& ref) {
-    double sum = 0;
-    std::uint64_t n = 0;
-    for (std::size_t f = 1; f < img.size(); ++f)
-        for (std::size_t i = 0; i + 2 < ref[f].rgb.size(); i += 3) {
-            double refNow = 0, refBefore = 0, change = 0;
-            for (int c = 0; c < 3; ++c) {
-                refNow += ref[f].rgb[i + c];
-                refBefore += ref[f - 1].rgb[i + c];
-                change += (img[f].rgb[i + c] - img[f - 1].rgb[i + c]) - (ref[f].rgb[i + c] - ref[f - 1].rgb[i + c]);
-            }
-            if (!std::isfinite(change) || std::abs(refNow - refBefore) >= 0.02 * (refNow + 0.01)) continue;
-            sum += std::abs(change) / (refNow + 0.01);
-            ++n;
-        }
-    return n ? sum / double(n) : 0.0;
-}
 
 }  // namespace
 
@@ -152,13 +130,13 @@ int runSweep(const SweepOptions& o) {
         const SweepRun& run = runs[k];
         gpu::Renderer renderer(scene, run.settings, cfg.width, cfg.height);
         std::vector<double> wall, gpu;
-        std::vector<Frame> images;
+        std::vector<float> previousImage;
+        FlickerSum flicker;
         const std::string runFolder = folder + "/runs/" + std::to_string(k);
         ensureWritableFolder(runFolder);
         RadianceErrors errors, indirectErrors;
-        double indirectSum = 0, referenceIndirectSum = 0;
+        RadianceSums indirectSums, referenceIndirectSums, imageSums, referenceSums;
         std::vector<float> de;
-        double imageSum[3] = {0, 0, 0}, refSum[3] = {0, 0, 0};
         for (std::size_t f = 0; f < frames.size(); ++f) {
             gpu::RenderedFrame out = renderer.render(frames[f]);
             // The first frame fills the pool (capacity shadow maps): not what a frame costs.
@@ -172,20 +150,16 @@ int runSweep(const SweepOptions& o) {
             std::vector<float> indirect = out.linearRgb;
             for (std::size_t i = 0; i < indirect.size(); ++i) indirect[i] -= gpuDirect[f][i];
             indirectErrors.add(indirect, referenceIndirect[f]);
-            for (std::size_t i = 0; i < indirect.size(); ++i) {
-                const double w = i % 3 == 0 ? 0.2126 : i % 3 == 1 ? 0.7152 : 0.0722;
-                if (std::isfinite(indirect[i])) indirectSum += w * indirect[i];
-                referenceIndirectSum += w * referenceIndirect[f][i];
-            }
+            indirectSums.add(indirect);
+            referenceIndirectSums.add(referenceIndirect[f]);
             const auto d = deltaE00PerPixel(out.displayRgba8, reference[f].rgba);
             de.insert(de.end(), d.begin(), d.end());
-            for (std::size_t i = 0; i < out.linearRgb.size(); ++i) {
-                if (std::isfinite(out.linearRgb[i])) imageSum[i % 3] += out.linearRgb[i];
-                refSum[i % 3] += reference[f].rgb[i];
-            }
+            imageSums.add(out.linearRgb);
+            referenceSums.add(reference[f].rgb);
+            if (f > 0) flicker.add(previousImage, out.linearRgb, reference[f - 1].rgb, reference[f].rgb);
             writePng(runFolder + "/" + frameFileStem(cfg.output, frames[f].frame) + ".png",
                      ImageRgba8{out.width, out.height, out.displayRgba8});
-            images.push_back({std::move(out.linearRgb), {}});
+            previousImage = std::move(out.linearRgb);
         }
         SweepResult r;
         r.label = run.label;
@@ -194,14 +168,17 @@ int runSweep(const SweepOptions& o) {
         r.gpuMs = median(gpu);
         r.relMse = errors.relMse();
         r.indirectRelMse = indirectErrors.relMse();
-        r.indirectEnergyRatio = referenceIndirectSum > 0 ? indirectSum / referenceIndirectSum : 0.0;
+        r.indirectEnergyRatio = referenceIndirectSums.luminance > 0
+                                    ? indirectSums.luminance / referenceIndirectSums.luminance
+                                    : 0.0;
         r.rmse = errors.rmse();
         r.maxAbs = errors.maxAbs;
         const Distribution dist = distributionOf(de);
         r.de00Mean = dist.mean;
         r.de00P95 = dist.p95;
-        for (int c = 0; c < 3; ++c) r.channelRatio[c] = refSum[c] > 0 ? imageSum[c] / refSum[c] : 0.0;
-        r.flicker = flickerOf(images, reference);
+        for (int c = 0; c < 3; ++c)
+            r.channelRatio[c] = referenceSums.rgb[c] > 0 ? imageSums.rgb[c] / referenceSums.rgb[c] : 0.0;
+        r.flicker = flicker.mean();
         writeFileAtomic(runFolder + "/label.txt", run.label + "\n");
         std::fprintf(stderr, "vplpool: [%zu/%zu] %s: %.1f ms, rel. MSE %.4g (indirect %.4g, energy %.3f), mean dE00 %.2f\n",
                      k + 1, runs.size(), run.label.c_str(), r.wallMs, r.relMse, r.indirectRelMse, r.indirectEnergyRatio,

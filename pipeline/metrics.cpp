@@ -231,6 +231,30 @@ std::vector<std::uint8_t> falseColourImage(const std::vector<float>& values, dou
     return out;
 }
 
+void RadianceSums::add(const std::vector<float>& linearRgb) {
+    static constexpr double kWeight[3] = {0.2126, 0.7152, 0.0722};
+    for (std::size_t i = 0; i < linearRgb.size(); ++i) {
+        if (!std::isfinite(linearRgb[i])) continue;
+        rgb[i % 3] += linearRgb[i];
+        luminance += kWeight[i % 3] * linearRgb[i];
+    }
+}
+
+void FlickerSum::add(const std::vector<float>& imageBefore, const std::vector<float>& image,
+                     const std::vector<float>& referenceBefore, const std::vector<float>& reference) {
+    for (std::size_t i = 0; i + 2 < reference.size(); i += 3) {
+        double refNow = 0, refBefore = 0, change = 0;
+        for (int c = 0; c < 3; ++c) {
+            refNow += reference[i + c];
+            refBefore += referenceBefore[i + c];
+            change += (image[i + c] - imageBefore[i + c]) - (reference[i + c] - referenceBefore[i + c]);
+        }
+        if (!std::isfinite(change) || std::abs(refNow - refBefore) >= 0.02 * (refNow + 0.01)) continue;
+        sum += std::abs(change) / (refNow + 0.01);
+        ++pixels;
+    }
+}
+
 double median(std::vector<double> values) {
     if (values.empty()) return 0;
     std::sort(values.begin(), values.end());

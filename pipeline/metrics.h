@@ -72,6 +72,29 @@ Distribution distributionOf(std::vector<float> values);
 // empty list. Frame-time summaries of the bench and the sweep.
 double median(std::vector<double> values);
 
+// Sums over scene-linear RGB images (3 floats per pixel), skipping values
+// that are not finite: per channel, and Rec. 709 luminance-weighted. The
+// sweep's energy ratios (an image's sums over its reference's).
+struct RadianceSums {
+    double rgb[3] = {0, 0, 0};
+    double luminance = 0;  // sum of 0.2126 r + 0.7152 g + 0.0722 b
+    void add(const std::vector<float>& linearRgb);
+};
+
+// Flicker: frame-to-frame change that the reference does not have, relative
+// to the reference, over pixels whose reference changes by less than 2%
+// (surfaces that should stay steady under a moving light). add() each pair of
+// consecutive frames (all four images the same length); mean() is the mean
+// of |(v1 - v0) - (r1 - r0)| / (r1 + 0.01), channels summed per pixel, 0 when
+// no pixel counted.
+struct FlickerSum {
+    double sum = 0;
+    std::uint64_t pixels = 0;
+    void add(const std::vector<float>& imageBefore, const std::vector<float>& image,
+             const std::vector<float>& referenceBefore, const std::vector<float>& reference);
+    double mean() const { return pixels ? sum / double(pixels) : 0.0; }
+};
+
 // Per-pixel relative error for a difference image: the mean over the three
 // channels of |v - r| / (|r| + 0.01), 0 where a value is not finite.
 std::vector<float> relativeErrorPerPixel(const std::vector<float>& image, const std::vector<float>& reference);

@@ -253,3 +253,29 @@ TEST(Metrics, MedianOfOddEvenAndEmptyLists) {
     EXPECT_EQ(vpl::median({4, 1, 3, 2}), 2.5);
     EXPECT_EQ(vpl::median({}), 0.0);
 }
+
+TEST(Metrics, RadianceSumsWeighLuminanceAndSkipNonFinite) {
+    RadianceSums s;
+    s.add({1.f, 2.f, 4.f, std::numeric_limits<float>::quiet_NaN(), 1.f, std::numeric_limits<float>::infinity()});
+    EXPECT_DOUBLE_EQ(s.rgb[0], 1.0);
+    EXPECT_DOUBLE_EQ(s.rgb[1], 3.0);
+    EXPECT_DOUBLE_EQ(s.rgb[2], 4.0);
+    EXPECT_DOUBLE_EQ(s.luminance, 0.2126 + 0.7152 * 3 + 0.0722 * 4);
+}
+
+// Two pixels: one lit by a light that moves (the reference changes a lot,
+// not counted), one that should stay steady; the image flickers there by 0.1
+// against the reference's 1.0 (+ 0.01).
+TEST(Metrics, FlickerCountsOnlyChangeTheReferenceDoesNotHave) {
+    const std::vector<float> ref0 = {1, 0, 0, 0.5f, 0.25f, 0.25f}, ref1 = {3, 0, 0, 0.5f, 0.25f, 0.25f};
+    FlickerSum steady;
+    steady.add(ref0, ref1, ref0, ref1);  // the image follows the reference exactly
+    EXPECT_EQ(steady.pixels, 1u);
+    EXPECT_DOUBLE_EQ(steady.mean(), 0.0);
+    std::vector<float> img1 = ref1;
+    img1[3] += 0.1f;
+    FlickerSum flicker;
+    flicker.add(ref0, img1, ref0, ref1);
+    EXPECT_NEAR(flicker.mean(), 0.1 / 1.01, 1e-6);
+    EXPECT_EQ(FlickerSum{}.mean(), 0.0);
+}
