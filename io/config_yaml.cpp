@@ -1,6 +1,7 @@
 #include "io/config_yaml.h"
 
 #include "io/scene_gen.h"
+#include "io/yaml_reader.h"
 #include "pipeline/render_limits.h"
 
 #include <yaml-cpp/yaml.h>
@@ -23,6 +24,10 @@ namespace vpl {
 namespace {
 
 namespace fs = std::filesystem;
+using yaml::describe;
+using yaml::Fields;
+using yaml::lower;
+using yaml::Val;
 
 constexpr float kDegToRad = 0.017453292519943295f;
 constexpr int kMaxResolution = 16384;
@@ -30,100 +35,16 @@ constexpr int kMaxResolution = 16384;
 constexpr double kMinFps = 1e-4, kMaxFps = 1e6;
 constexpr const char* kGeneratedPrefix = "generated:";
 
-// One YAML node with what messages need: where it sits and its dotted path
-// ("lights[0].path.keys[2].time").
-struct Val {
-    YAML::Node node;
-    SourceLoc where;
-    std::string path;
-};
-
-// A map's entries in file order, after checking keys against the allowed set.
-struct Fields {
-    SourceLoc where;
-    std::string path;
-    std::vector<std::pair<std::string, Val>> entries;
-    std::vector<SourceLoc> keyWhere;  // per entry: where its key sits
-
-    const Val* get(const std::string& name) const {
-        for (const auto& e : entries)
-            if (e.first == name) return &e.second;
-        return nullptr;
-    }
-    const SourceLoc& keyLoc(const std::string& name) const {
-        for (std::size_t i = 0; i < entries.size(); ++i)
-            if (entries[i].first == name) return keyWhere[i];
-        return where;
-    }
-    bool has(const std::string& name) const { return get(name) != nullptr; }
-};
-
-std::string describe(const YAML::Node& n) {
-    switch (n.Type()) {
-        case YAML::NodeType::Null: return "nothing";
-        case YAML::NodeType::Scalar: {
-            bool quoted = n.Tag() == "!";
-            std::string s = n.Scalar();
-            if (s.size() > 40) s = s.substr(0, 37) + "...";
-            return quoted ? "the string \"" + s + "\"" : "'" + s + "'";
-        }
-        case YAML::NodeType::Sequence: return "a list of " + std::to_string(n.size());
-        case YAML::NodeType::Map: return "a map";
-        default: return "an undefined value";
-    }
-}
-
-std::string lower(std::string s) {
-    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-}
-
-std::string join(std::initializer_list<const char*> names, const char* sep) {
-    std::string s;
-    for (const char* n : names) {
-        if (!s.empty()) s += sep;
-        s += n;
-    }
-    return s;
-}
-
-class Parser {
+class Parser : public yaml::Reader {
 public:
-    Parser(std::string file, std::string baseDir) : file_(std::move(file)), baseDir_(std::move(baseDir)) {}
+    Parser(std::string file, std::string baseDir) : Reader(std::move(file)), baseDir_(std::move(baseDir)) {}
 
     Config parse(const std::string& text);
 
 private:
-    std::string file_;
     std::string baseDir_;
 
-    SourceLoc loc(const YAML::Node& n, const SourceLoc& fallback) const {
-        YAML::Mark m = n.Mark();
-        if (m.line < 0 || m.column < 0) return fallback;
-        return SourceLoc{file_, m.line + 1, m.column + 1, {}};
-    }
-
-    [[noreturn]] void fail(const SourceLoc& where, const std::string& message) const { throw InputError(where, message); }
-    [[noreturn]] void fail(const Val& v, const std::string& message) const { throw InputError(v.where, v.path + ": " + message); }
-
-    Val element(const Val& seq, std::size_t i) const {
-        YAML::Node n = seq.node[i];
-        return Val{n, loc(n, seq.where), seq.path + "[" + std::to_string(i) + "]"};
-    }
-
-    Fields fields(const Val& v, std::initializer_list<const char*> allowed) const;
-    std::string scalar(const Val& v, const char* what) const;
-    double number(const Val& v) const;
-    float finiteFloat(const Val& v) const;
-    float floatIn(const Val& v, double lo, double hi, bool loOpen = false) const;
-    long long integer(const Val& v) const;
-    int intIn(const Val& v, long long lo, long long hi) const;
-    bool boolean(const Val& v) const;
-    std::string string(const Val& v) const;
-    glm::vec3 vec3(const Val& v) const;
-    glm::vec3 nonNegativeVec3(const Val& v) const;
-    glm::vec3 nonZeroVec3(const Val& v) const;
-
+    // Relative to the config's folder; "generated:NAME" as it is.
     std::string resolvePath(const std::string& p) const;
 
     void parseCamera(const Val& v, CameraSpec& cam) const;
@@ -135,18 +56,6 @@ private:
     void parseRender(const Val& v, RenderSettings& render) const;
     void parseOutput(const Val& v, OutputSettings& output) const;
     void parseSweep(const Val& v, SweepSpec& sweep) const;
-    // A list of values, or one value standing for a list of one.
-    template <typename T, typename F>
-    std::vector<T> listOf(const Val& v, F one) const {
-        std::vector<T> out;
-        if (!v.node.IsSequence()) {
-            out.push_back(one(v));
-            return out;
-        }
-        if (v.node.size() == 0) fail(v, "expected at least one value");
-        for (std::size_t i = 0; i < v.node.size(); ++i) out.push_back(one(element(v, i)));
-        return out;
-    }
     void checkPattern(const Val& v, const std::string& pattern) const;
 };
 
@@ -175,145 +84,6 @@ void Parser::parseSweep(const Val& v, SweepSpec& sweep) const {
     if (const Val* p = f.get("tiled")) sweep.tiled = listOf<bool>(*p, [&](const Val& e) { return boolean(e); });
     if (const Val* p = f.get("reference_spp")) sweep.referenceSpp = intIn(*p, 1, 1 << 20);
     if (const Val* p = f.get("reference_bounces")) sweep.referenceBounces = intIn(*p, 0, 64);
-}
-
-Fields Parser::fields(const Val& v, std::initializer_list<const char*> allowed) const {
-    std::string allowedList = join(allowed, ", ");
-    if (!v.node.IsMap())
-        fail(v, "expected a map with keys " + allowedList + ", got " + describe(v.node));
-    Fields f;
-    f.where = v.where;
-    f.path = v.path;
-    for (auto it = v.node.begin(); it != v.node.end(); ++it) {
-        YAML::Node key = it->first;
-        SourceLoc keyWhere = loc(key, v.where);
-        if (!key.IsScalar()) fail(keyWhere, (v.path.empty() ? "" : v.path + ": ") + "map keys must be plain names");
-        std::string name = key.Scalar();
-        std::string fullPath = v.path.empty() ? name : v.path + "." + name;
-        bool known = std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return name == a; });
-        if (!known) {
-            std::string inside = v.path.empty() ? "at the top level" : "in " + v.path;
-            std::string hint = name == "<<" ? " (YAML merge keys are not supported)" : "";
-            fail(keyWhere, "unknown key '" + name + "' " + inside + hint + "; allowed keys: " + allowedList);
-        }
-        for (std::size_t i = 0; i < f.entries.size(); ++i) {
-            if (f.entries[i].first == name)
-                fail(keyWhere, "duplicate key '" + fullPath + "' (first at line " +
-                                   std::to_string(f.keyWhere[i].line) + ")");
-        }
-        YAML::Node value = it->second;
-        // A key with nothing after it is a null whose mark points past the line: blame the key.
-        SourceLoc valueWhere = value.IsNull() ? keyWhere : loc(value, keyWhere);
-        f.entries.push_back({name, Val{value, valueWhere, fullPath}});
-        f.keyWhere.push_back(keyWhere);
-    }
-    return f;
-}
-
-std::string Parser::scalar(const Val& v, const char* what) const {
-    if (v.node.IsNull()) fail(v, std::string("has no value; expected ") + what);
-    if (!v.node.IsScalar()) fail(v, std::string("expected ") + what + ", got " + describe(v.node));
-    return v.node.Scalar();
-}
-
-double Parser::number(const Val& v) const {
-    std::string s = scalar(v, "a number");
-    const std::string& tag = v.node.Tag();
-    if (tag == "!" || (tag.size() >= 4 && tag.compare(tag.size() - 4, 4, ":str") == 0))
-        fail(v, "expected a number, got " + describe(v.node));
-    std::string l = lower(s);
-    if (l == ".nan" || l == ".inf" || l == "-.inf" || l == "+.inf")
-        fail(v, "must be a finite number, got " + s);
-    const char* begin = s.c_str();
-    char* end = nullptr;
-    errno = 0;
-    double d = std::strtod(begin, &end);
-    if (end == begin || *end != '\0' || std::isspace(static_cast<unsigned char>(s[0])))
-        fail(v, "expected a number, got " + describe(v.node));
-    if (!std::isfinite(d) || (errno == ERANGE && std::fabs(d) > 1.0))
-        fail(v, "must be a finite number, got " + s);
-    return d;
-}
-
-float Parser::finiteFloat(const Val& v) const {
-    double d = number(v);
-    if (std::fabs(d) > double(std::numeric_limits<float>::max())) fail(v, "is too large: " + v.node.Scalar());
-    return float(d);
-}
-
-float Parser::floatIn(const Val& v, double lo, double hi, bool loOpen) const {
-    double d = number(v);
-    bool ok = (loOpen ? d > lo : d >= lo) && d <= hi;
-    if (!ok) {
-        std::ostringstream msg;
-        msg << "must be in " << (loOpen ? "(" : "[") << lo << ", " << hi << "], got " << v.node.Scalar();
-        fail(v, msg.str());
-    }
-    // Above an open bound of 0 but too small for a float (1e-45): it would become 0 or a denormal.
-    if (loOpen && d != 0 && std::fabs(float(d)) < std::numeric_limits<float>::min())
-        fail(v, "is too small, got " + v.node.Scalar() + " (the smallest value taken is about 1.2e-38)");
-    return float(d);
-}
-
-long long Parser::integer(const Val& v) const {
-    std::string s = scalar(v, "an integer");
-    if (v.node.Tag() == "!") fail(v, "expected an integer, got " + describe(v.node));
-    const char* begin = s.c_str();
-    char* end = nullptr;
-    errno = 0;
-    long long n = std::strtoll(begin, &end, 10);
-    if (end == begin || *end != '\0' || std::isspace(static_cast<unsigned char>(s[0]))) {
-        std::string l = lower(s);
-        if (l == ".nan" || l == ".inf" || l == "-.inf" || l == "+.inf") fail(v, "must be a finite integer, got " + s);
-        fail(v, "expected an integer, got " + describe(v.node));
-    }
-    if (errno == ERANGE) fail(v, "is out of range: " + s);
-    return n;
-}
-
-int Parser::intIn(const Val& v, long long lo, long long hi) const {
-    long long n = integer(v);
-    if (n < lo || n > hi)
-        fail(v, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + std::to_string(n));
-    return int(n);
-}
-
-bool Parser::boolean(const Val& v) const {
-    std::string s = scalar(v, "true or false");
-    std::string l = lower(s);
-    if (v.node.Tag() != "!") {
-        if (l == "true" || l == "yes" || l == "on") return true;
-        if (l == "false" || l == "no" || l == "off") return false;
-    }
-    fail(v, "expected true or false, got " + describe(v.node));
-}
-
-std::string Parser::string(const Val& v) const { return scalar(v, "a string"); }
-
-glm::vec3 Parser::vec3(const Val& v) const {
-    if (!v.node.IsSequence() || v.node.size() != 3)
-        fail(v, "expected [x, y, z] (3 numbers), got " + describe(v.node));
-    glm::vec3 out;
-    for (std::size_t i = 0; i < 3; ++i) out[int(i)] = finiteFloat(element(v, i));
-    return out;
-}
-
-glm::vec3 Parser::nonNegativeVec3(const Val& v) const {
-    if (!v.node.IsSequence() || v.node.size() != 3)
-        fail(v, "expected [r, g, b] (3 numbers), got " + describe(v.node));
-    glm::vec3 out;
-    for (std::size_t i = 0; i < 3; ++i) {
-        Val e = element(v, i);
-        out[int(i)] = finiteFloat(e);
-        if (out[int(i)] < 0.f) fail(e, "must be >= 0, got " + e.node.Scalar());
-    }
-    return out;
-}
-
-glm::vec3 Parser::nonZeroVec3(const Val& v) const {
-    glm::vec3 d = vec3(v);
-    if (glm::length(d) < 1e-6f) fail(v, "must not be the zero vector");
-    return d;
 }
 
 std::string Parser::resolvePath(const std::string& p) const {
