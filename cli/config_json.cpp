@@ -76,6 +76,12 @@ nlohmann::json configJson(const Config& c) {
         camera["target"] = vec(cam.target);
         camera["up"] = vec(cam.up);
         camera["yfov_rad"] = cam.yfovRad;
+        // Keyed values replace the static ones; both are here, so --resume sees a changed path.
+        if (!cam.path.empty())
+            camera["path"] = {{"position", track(cam.path.position)},
+                              {"target", track(cam.path.target)},
+                              {"up", track(cam.path.up)},
+                              {"yfov_rad", track(cam.path.yfovRad)}};
     }
     camera["near"] = optional(cam.znear);
     camera["far"] = optional(cam.zfar);

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <initializer_list>
 #include <limits>
 #include <optional>
@@ -49,7 +50,13 @@ private:
 
     void parseCamera(const Val& v, CameraSpec& cam) const;
     LightSpec parseLight(const Val& v, std::size_t index) const;
+    Interpolation pathInterpolation(const Fields& path) const;
+    // A path's `keys`: a non-empty list sorted by time, each key setting at
+    // least one of properties; perKey(time, the key's fields) for each.
+    void forEachKey(const Val& v, const Fields& path, const std::vector<const char*>& properties,
+                    const std::function<void(float, const Fields&)>& perKey) const;
     void parsePath(const Val& v, LightSpec& spec) const;
+    void parseCameraPath(const Val& v, CameraSpec& cam) const;
     void parseFrames(const Val& v, FrameRange& frames) const;
     void parseTurntable(const Val& v, const FrameRange& frames, TurntableSpec& turntable) const;
     void parseResolution(const Val& v, Config& config) const;
@@ -94,29 +101,38 @@ std::string Parser::resolvePath(const std::string& p) const {
 }
 
 void Parser::parseCamera(const Val& v, CameraSpec& cam) const {
-    Fields f = fields(v, {"gltf", "position", "target", "up", "fov_deg", "near", "far"});
+    Fields f = fields(v, {"gltf", "position", "target", "up", "fov_deg", "near", "far", "path"});
     cam.where = f.where;
     if (const Val* g = f.get("gltf")) {
-        for (const char* k : {"position", "target", "up", "fov_deg"})
+        for (const char* k : {"position", "target", "up", "fov_deg", "path"})
             if (f.has(k))
                 fail(f.keyLoc(k), "camera." + std::string(k) + " cannot be combined with camera.gltf "
                                   "(a glTF camera keeps its own pose and field of view)");
         cam.kind = CameraSpec::Kind::Gltf;
         cam.gltfName = string(*g);
         cam.where = g->where;
-    } else if (f.has("position") || f.has("target")) {
-        if (!f.has("position")) fail(f.where, "camera: a look-at camera needs position as well as target");
-        if (!f.has("target")) fail(f.where, "camera: a look-at camera needs target as well as position");
+    } else if (f.has("position") || f.has("target") || f.has("path")) {
         cam.kind = CameraSpec::Kind::LookAt;
-        cam.position = vec3(*f.get("position"));
-        cam.target = vec3(*f.get("target"));
-        if (glm::length(cam.target - cam.position) < 1e-6f) fail(*f.get("target"), "must differ from camera.position");
+        if (const Val* p = f.get("path")) parseCameraPath(*p, cam);
+        // Each of position and target is static, keyed in the path, or both (the keys win).
+        const char* keyed = f.has("path") ? " (static or keyed in camera.path)" : "";
+        if (!f.has("position") && cam.path.position.empty())
+            fail(f.where, std::string("camera: a look-at camera needs position as well as target") + keyed);
+        if (!f.has("target") && cam.path.target.empty())
+            fail(f.where, std::string("camera: a look-at camera needs target as well as position") + keyed);
+        if (const Val* p = f.get("position")) cam.position = vec3(*p);
+        if (const Val* p = f.get("target")) cam.target = vec3(*p);
+        const bool staticPose = cam.path.position.empty() && cam.path.target.empty();
+        if (staticPose && glm::length(cam.target - cam.position) < 1e-6f)
+            fail(*f.get("target"), "must differ from camera.position");
         if (const Val* up = f.get("up")) {
             cam.up = nonZeroVec3(*up);
-            glm::vec3 forward = glm::normalize(cam.target - cam.position);
-            if (glm::length(glm::cross(forward, glm::normalize(cam.up))) < 1e-4f)
+            const glm::vec3 forward = staticPose ? glm::normalize(cam.target - cam.position) : glm::vec3(0.f);
+            if (staticPose && glm::length(glm::cross(forward, glm::normalize(cam.up))) < 1e-4f)
                 fail(*up, "must not be parallel to the view direction (target - position)");
         }
+        // A keyed pose is checked at every frame of the range, before rendering.
+        cam.upGiven = f.has("up") || !cam.path.up.empty();
         if (const Val* fov = f.get("fov_deg")) cam.yfovRad = floatIn(*fov, 0.0, 179.0, true) * kDegToRad;
     } else {
         for (const char* k : {"up", "fov_deg"})
@@ -132,34 +148,31 @@ void Parser::parseCamera(const Val& v, CameraSpec& cam) const {
     }
 }
 
-void Parser::parsePath(const Val& v, LightSpec& spec) const {
-    Fields f = fields(v, {"interpolation", "keys"});
-    Interpolation interp = Interpolation::Linear;
-    if (const Val* i = f.get("interpolation")) {
-        std::string s = string(*i);
-        if (s == "step") interp = Interpolation::Step;
-        else if (s == "linear") interp = Interpolation::Linear;
-        else if (s == "catmull_rom") interp = Interpolation::CatmullRom;
-        else fail(*i, "unknown interpolation '" + s + "'; expected step | linear | catmull_rom");
-    }
+Interpolation Parser::pathInterpolation(const Fields& f) const {
+    const Val* i = f.get("interpolation");
+    if (!i) return Interpolation::Linear;
+    const std::string s = string(*i);
+    if (s == "step") return Interpolation::Step;
+    if (s == "linear") return Interpolation::Linear;
+    if (s == "catmull_rom") return Interpolation::CatmullRom;
+    fail(*i, "unknown interpolation '" + s + "'; expected step | linear | catmull_rom");
+}
+
+void Parser::forEachKey(const Val& v, const Fields& f, const std::vector<const char*>& properties,
+                        const std::function<void(float, const Fields&)>& perKey) const {
     const Val* keysVal = f.get("keys");
     if (!keysVal) fail(f.where, v.path + ": needs keys (a list of {time: seconds, property: value})");
     if (!keysVal->node.IsSequence() || keysVal->node.size() == 0)
         fail(*keysVal, "expected a non-empty list of keys, got " + describe(keysVal->node));
-
-    LightPath& path = spec.path;
-    for (auto* t : {&path.position, &path.target, &path.direction, &path.color})
-        t->interpolation = interp;
-    path.intensity.interpolation = interp;
-
-    // The first key setting target or direction, copied: each key's Fields
-    // (which its Vals live in) is gone by the next key.
-    std::optional<Val> firstAim;
-    std::string firstAimKind;
+    std::vector<const char*> allowed = {"time"};
+    allowed.insert(allowed.end(), properties.begin(), properties.end());
+    std::string give;  // "a, b or c"
+    for (std::size_t i = 0; i < properties.size(); ++i)
+        give += std::string(i == 0 ? "" : i + 1 == properties.size() ? " or " : ", ") + properties[i];
     float previousTime = -std::numeric_limits<float>::infinity();
     for (std::size_t k = 0; k < keysVal->node.size(); ++k) {
         Val keyVal = element(*keysVal, k);
-        Fields kf = fields(keyVal, {"time", "position", "target", "direction", "color", "intensity"});
+        Fields kf = fields(keyVal, allowed);
         const Val* timeVal = kf.get("time");
         if (!timeVal) fail(kf.where, keyVal.path + ": needs time (seconds)");
         float t = finiteFloat(*timeVal);
@@ -169,8 +182,24 @@ void Parser::parsePath(const Val& v, LightSpec& spec) const {
             fail(*timeVal, msg.str());
         }
         previousTime = t;
-        if (kf.entries.size() < 2)
-            fail(kf.where, keyVal.path + ": sets no property; give position, target, direction, color or intensity");
+        if (kf.entries.size() < 2) fail(kf.where, keyVal.path + ": sets no property; give " + give);
+        perKey(t, kf);
+    }
+}
+
+void Parser::parsePath(const Val& v, LightSpec& spec) const {
+    Fields f = fields(v, {"interpolation", "keys"});
+    const Interpolation interp = pathInterpolation(f);
+    LightPath& path = spec.path;
+    for (auto* t : {&path.position, &path.target, &path.direction, &path.color})
+        t->interpolation = interp;
+    path.intensity.interpolation = interp;
+
+    // The first key setting target or direction, copied: each key's Fields
+    // (which its Vals live in) is gone by the next key.
+    std::optional<Val> firstAim;
+    std::string firstAimKind;
+    forEachKey(v, f, {"position", "target", "direction", "color", "intensity"}, [&](float t, const Fields& kf) {
         if (kf.has("target") && kf.has("direction"))
             fail(*kf.get("direction"), "cannot be combined with target in the same key");
         for (const char* aim : {"target", "direction"}) {
@@ -207,7 +236,37 @@ void Parser::parsePath(const Val& v, LightSpec& spec) const {
             path.intensity.timesSec.push_back(t);
             path.intensity.values.push_back(floatIn(*p, 0.0, 1e30));
         }
-    }
+    });
+}
+
+void Parser::parseCameraPath(const Val& v, CameraSpec& cam) const {
+    Fields f = fields(v, {"interpolation", "keys"});
+    const Interpolation interp = pathInterpolation(f);
+    CameraPath& path = cam.path;
+    path.where = v.where;
+    for (auto* t : {&path.position, &path.target, &path.up}) t->interpolation = interp;
+    path.yfovRad.interpolation = interp;
+    forEachKey(v, f, {"position", "target", "up", "fov_deg"}, [&](float t, const Fields& kf) {
+        if (const Val* p = kf.get("position")) {
+            path.position.timesSec.push_back(t);
+            path.position.values.push_back(vec3(*p));
+        }
+        if (const Val* p = kf.get("target")) {
+            const glm::vec3 target = vec3(*p);
+            if (kf.has("position") && glm::length(target - path.position.values.back()) < 1e-6f)
+                fail(*p, "must differ from this key's position");
+            path.target.timesSec.push_back(t);
+            path.target.values.push_back(target);
+        }
+        if (const Val* p = kf.get("up")) {
+            path.up.timesSec.push_back(t);
+            path.up.values.push_back(nonZeroVec3(*p));
+        }
+        if (const Val* p = kf.get("fov_deg")) {
+            path.yfovRad.timesSec.push_back(t);
+            path.yfovRad.values.push_back(floatIn(*p, 0.0, 179.0, true) * kDegToRad);
+        }
+    });
 }
 
 LightSpec Parser::parseLight(const Val& v, std::size_t index) const {

@@ -12,7 +12,7 @@ namespace vpl::yaml {
 
 namespace {
 
-std::string join(std::initializer_list<const char*> names, const char* sep) {
+std::string join(const std::vector<const char*>& names, const char* sep) {
     std::string s;
     for (const char* n : names) {
         if (!s.empty()) s += sep;
@@ -43,7 +43,7 @@ std::string lower(std::string s) {
     return s;
 }
 
-Fields Reader::fields(const Val& v, std::initializer_list<const char*> allowed) const {
+Fields Reader::fields(const Val& v, const std::vector<const char*>& allowed) const {
     std::string allowedList = join(allowed, ", ");
     if (!v.node.IsMap())
         fail(v, "expected a map with keys " + allowedList + ", got " + describe(v.node));

@@ -68,7 +68,7 @@ public:
     }
 
     // A map's entries; an unknown or duplicate key is an error at the key.
-    Fields fields(const Val& v, std::initializer_list<const char*> allowed) const;
+    Fields fields(const Val& v, const std::vector<const char*>& allowed) const;
     std::string scalar(const Val& v, const char* what) const;
     double number(const Val& v) const;  // finite
     float finiteFloat(const Val& v) const;

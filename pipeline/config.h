@@ -30,13 +30,24 @@ bool parseToneMap(const std::string& s, ToneMap& out);
 bool parseSeed(const std::string& s, std::uint64_t& out);
 inline constexpr const char* kSeedRange = "0..18446744073709551615 (2^64-1)";
 
+// Keyframed look-at camera values (docs/config.md#camera-paths); each track
+// may be empty (then the camera's static value holds).
+struct CameraPath {
+    Track<glm::vec3> position, target, up;
+    Track<float> yfovRad;
+    SourceLoc where;  // camera.path, for errors found at a frame
+    bool empty() const { return position.empty() && target.empty() && up.empty() && yfovRad.empty(); }
+};
+
 struct CameraSpec {
     enum class Kind { Auto, Gltf, LookAt };
     Kind kind = Kind::Auto;  // Auto: the glTF's first camera if any, else framing the bounds
     std::string gltfName;    // Kind::Gltf
     glm::vec3 position{0.f}, target{0.f, 0.f, -1.f}, up{0.f, 1.f, 0.f};  // Kind::LookAt
+    bool upGiven = false;    // up set (statically or by the path): parallel to the view is an error, not replaced
     float yfovRad = 0.8f;
     std::optional<float> znear, zfar;
+    CameraPath path;         // Kind::LookAt only
     SourceLoc where;
 };
 

@@ -191,10 +191,27 @@ FrameCamera resolveCamera(const Scene& scene, const Config& config, float timeSe
                                                  "'; its cameras: " + nameList(scene.cameras));
             return gltfCamera(scene, *c, spec, aspect, timeSec, rig);
         }
-        case CameraSpec::Kind::LookAt:
-            if (!finite(spec.position) || !finite(spec.target) || glm::length(spec.target - spec.position) < kTinyLength)
-                throw InputError(spec.where, "camera target must differ from its position");
-            return lookAtCamera(spec.position, spec.target, spec.up, spec.yfovRad, aspect, scene, spec, rig);
+        case CameraSpec::Kind::LookAt: {
+            // The path's tracks replace the static values they key.
+            const CameraPath& path = spec.path;
+            const glm::vec3 eye = path.position.empty() ? spec.position : path.position.eval(timeSec);
+            const glm::vec3 target = path.target.empty() ? spec.target : path.target.eval(timeSec);
+            const glm::vec3 up = path.up.empty() ? spec.up : path.up.eval(timeSec);
+            float yfovRad = spec.yfovRad;
+            if (!path.yfovRad.empty()) {
+                // A smooth curve can overshoot between keys: the field of view stays within the keyed ones.
+                const auto [lo, hi] = std::minmax_element(path.yfovRad.values.begin(), path.yfovRad.values.end());
+                yfovRad = std::clamp(path.yfovRad.eval(timeSec), *lo, *hi);
+            }
+            const SourceLoc& where = path.empty() ? spec.where : path.where;
+            const std::string at = path.empty() ? "" : " at t=" + formatTime(timeSec) + "s";
+            if (!finite(eye) || !finite(target) || glm::length(target - eye) < kTinyLength)
+                throw InputError(where, "camera target must differ from its position" + at);
+            if (spec.upGiven && (!finite(up) || glm::length(up) < kTinyLength ||
+                                 glm::length(glm::cross(glm::normalize(target - eye), glm::normalize(up))) < 1e-4f))
+                throw InputError(where, "camera up must not be parallel to the view direction (target - position)" + at);
+            return lookAtCamera(eye, target, up, yfovRad, aspect, scene, spec, rig);
+        }
         case CameraSpec::Kind::Auto:
             if (!scene.cameras.empty()) return gltfCamera(scene, scene.cameras.front(), spec, aspect, timeSec, rig);
             return autoCamera(scene, spec, aspect, rig);

@@ -237,6 +237,32 @@ TEST(Cli, TurntableRevolvesAndRepeatsAfterItsPeriod) {
     EXPECT_NE(slurp(dir / "loop" / "frame_0000.png"), slurp(dir / "loop" / "frame_0001.png"));
 }
 
+// camera.path in a config: the camera moves inside the room from frame to
+// frame, run.json records the keys, and --resume refuses a changed path (the
+// frames already written were taken along the other one).
+TEST(Cli, CameraPathMovesTheCameraAndResumeSeesAChangedPath) {
+    const auto dir = vpltest::freshTempDir("cli");
+    const std::string config =
+        "scene: generated:relic_room\nframes: {start: 0, end: 2, fps: 1}\nresolution: [32, 32]\nrender: {mode: direct}\n"
+        "camera:\n  target: [0, 0.9, 0]\n  path:\n    keys:\n      - {time: 0, position: [0, 1.4, 1.8], fov_deg: 50}\n"
+        "      - {time: 2, position: [1.5, 1.2, -1.5], fov_deg: 35}\noutput: {folder: out}\n";
+    writeText(dir / "fly.yaml", config);
+    const Result r = run("render fly.yaml", dir);
+    ASSERT_EQ(r.code, 0) << r.output;
+    const std::string f0 = slurp(dir / "out" / "frame_0000.png"), f1 = slurp(dir / "out" / "frame_0001.png"),
+                      f2 = slurp(dir / "out" / "frame_0002.png");
+    EXPECT_NE(f0, f1);
+    EXPECT_NE(f1, f2);
+    EXPECT_NE(slurp(dir / "out" / "run.json").find("\"path\": {"), std::string::npos);
+
+    std::string changed = config;
+    changed.replace(changed.find("[1.5, 1.2, -1.5]"), 16, "[1.5, 1.2, -1.4]");
+    writeText(dir / "fly.yaml", changed);
+    const Result resumed = run("render fly.yaml --resume", dir);
+    EXPECT_EQ(resumed.code, 2) << resumed.output;
+    EXPECT_NE(resumed.output.find("resolved_config.camera.path"), std::string::npos) << resumed.output;
+}
+
 // Every shared scene renders through the CLI, three frames so that the pool
 // fills and then refreshes; the heavy images on the default back end, and
 // Cli.RendersOnEachBackend below runs one Draco scene on each.

@@ -234,6 +234,30 @@ TEST(Config, TurntableDefaultsToOneRevolutionOverTheRange) {
     EXPECT_FALSE(parse("scene: a.glb\n").turntable.enabled);
 }
 
+// A camera path: position keyed, target static, fov keyed; the interpolation
+// applies to every track; static up kept and marked as given.
+TEST(Config, CameraPathKeysTheLookAtCamera) {
+    Config c = parse("scene: a.glb\ncamera:\n  target: [0, 1, 0]\n  up: [0, 1, 0]\n  path:\n    interpolation: catmull_rom\n"
+                     "    keys:\n      - {time: 0, position: [0, 1, 5], fov_deg: 40}\n"
+                     "      - {time: 2, position: [5, 1, 0]}\n      - {time: 4, position: [0, 1, -5], fov_deg: 20}\n");
+    EXPECT_EQ(c.camera.kind, CameraSpec::Kind::LookAt);
+    EXPECT_TRUE(c.camera.upGiven);
+    EXPECT_EQ(c.camera.target, glm::vec3(0, 1, 0));
+    const CameraPath& p = c.camera.path;
+    EXPECT_EQ(p.where.line, 6);
+    ASSERT_EQ(p.position.timesSec, (std::vector<float>{0.f, 2.f, 4.f}));
+    EXPECT_EQ(p.position.values[1], glm::vec3(5, 1, 0));
+    EXPECT_EQ(p.position.interpolation, Interpolation::CatmullRom);
+    ASSERT_EQ(p.yfovRad.timesSec, (std::vector<float>{0.f, 4.f}));
+    EXPECT_FLOAT_EQ(p.yfovRad.values[1], 20 * kDeg);
+    EXPECT_TRUE(p.target.empty());
+    EXPECT_TRUE(p.up.empty());
+    // A path alone (position and target keyed) is a look-at camera too.
+    Config keyed = parse("scene: a.glb\ncamera:\n  path: {keys: [{time: 0, position: [0, 0, 1], target: [0, 0, 0]}]}\n");
+    EXPECT_EQ(keyed.camera.kind, CameraSpec::Kind::LookAt);
+    EXPECT_FALSE(keyed.camera.upGiven);
+}
+
 TEST(Config, RelativePathsResolveAgainstConfigFolder) {
     EXPECT_EQ(parse("scene: ../scenes/a.glb\noutput: {folder: ../out/x}\n", "/repo/configs").scenePath,
               "/repo/scenes/a.glb");
@@ -428,6 +452,25 @@ const BadCase kBadCases[] = {
     {"merge key", "scene: a.glb\nrender:\n  <<: {mode: direct}\n", "<<", "YAML merge keys are not supported"},
     {"fov negative", "scene: a.glb\ncamera: {position: [0, 0, 1], target: [0, 0, 0], fov_deg: -10}\n", "-10", "(0, 179]"},
     {"near zero", "scene: a.glb\ncamera: {near: 0}\n", "0}", "camera.near: must be in (0"},
+    {"camera path with gltf", "scene: a.glb\ncamera:\n  gltf: Cam\n  path: {keys: [{time: 0, fov_deg: 30}]}\n", "path:",
+     "camera.path cannot be combined with camera.gltf"},
+    {"camera path without target", "scene: a.glb\ncamera:\n  path: {keys: [{time: 0, position: [0, 0, 1]}]}\n", "path:",
+     "needs target as well as position (static or keyed in camera.path)"},
+    {"camera path unknown key", "scene: a.glb\ncamera:\n  target: [0, 0, 0]\n  path: {keys: [{time: 0, position: [0, 0, 1], roll: 3}]}\n",
+     "roll", "allowed keys: time, position, target, up, fov_deg"},
+    {"camera path key without property", "scene: a.glb\ncamera:\n  target: [0, 0, 0]\n  path: {keys: [{time: 0}]}\n",
+     "{time", "camera.path.keys[0]: sets no property; give position, target, up or fov_deg"},
+    {"camera path keys not sorted",
+     "scene: a.glb\ncamera:\n  target: [0, 0, 0]\n  path:\n    keys:\n      - {time: 1, position: [0, 0, 1]}\n"
+     "      - {time: 0.5, position: [0, 0, 2]}\n",
+     "0.5", "keys must be sorted by time: 0.5 comes after 1"},
+    {"camera path fov", "scene: a.glb\ncamera:\n  target: [0, 0, 0]\n  path: {keys: [{time: 0, position: [0, 0, 1], fov_deg: 180}]}\n",
+     "180", "camera.path.keys[0].fov_deg: must be in (0, 179]"},
+    {"camera path key at its target",
+     "scene: a.glb\ncamera:\n  path: {keys: [{time: 0, position: [0, 0, 1], target: [0, 0, 1]}]}\n", "[0, 0, 1]}",
+     "camera.path.keys[0].target: must differ from this key's position"},
+    {"camera path zero up", "scene: a.glb\ncamera:\n  target: [0, 0, 0]\n  path: {keys: [{time: 0, position: [0, 0, 1], up: [0, 0, 0]}]}\n",
+     "[0, 0, 0]}", "up: must not be the zero vector"},
     // A name that refers to something the program knows at parse time.
     {"unknown generated scene", "scene: generated:cathedral\n", "generated:cathedral",
      "unknown generated scene 'cathedral'; known: relic_room"},

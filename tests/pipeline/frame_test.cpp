@@ -583,5 +583,122 @@ TEST(Turntable, AxisAndPivotAreTheConfigs) {
     EXPECT_GT(glm::distance(f1.camera.position, f0.camera.position), 1.f);
 }
 
+
+// camera.path: a push-in from (0, 1, 5) to (4, 1, 5) over one second with the
+// field of view narrowing from 1.0 to 0.5 rad, at 4 fps, looking at a static
+// target; the values hold after the last key.
+Config cameraPathConfig() {
+    Config config;
+    config.frames = FrameRange{0, 6, 4.f};
+    config.camera.kind = CameraSpec::Kind::LookAt;
+    config.camera.target = {2.f, 1.f, -3.f};
+    CameraPath& path = config.camera.path;
+    path.where = configLoc(7, 3);
+    path.position.timesSec = {0.f, 1.f};
+    path.position.values = {glm::vec3(0, 1, 5), glm::vec3(4, 1, 5)};
+    path.yfovRad.timesSec = {0.f, 1.f};
+    path.yfovRad.values = {1.0f, 0.5f};
+    return config;
+}
+
+float yfovOf(const FrameCamera& cam) { return 2.f * std::atan(1.f / cam.clipFromView[1][1]); }
+
+TEST(CameraPath, MovesBetweenKeysAndHoldsAfterTheLast) {
+    const Scene scene = boxScene();
+    const Config config = cameraPathConfig();
+    const FrameSetup half = resolveFrame(scene, config, 2);  // t = 0.5 s
+    EXPECT_NEAR(glm::distance(half.camera.position, glm::vec3(2, 1, 5)), 0.f, 1e-5f);
+    EXPECT_NEAR(yfovOf(half.camera), 0.75f, 1e-5f);
+    // Still looking at the static target.
+    const glm::vec3 t = ndcOf(half.camera, config.camera.target);
+    EXPECT_NEAR(t.x, 0.f, 1e-5f);
+    EXPECT_NEAR(t.y, 0.f, 1e-5f);
+    const FrameSetup after = resolveFrame(scene, config, 6);  // t = 1.5 s
+    EXPECT_NEAR(glm::distance(after.camera.position, glm::vec3(4, 1, 5)), 0.f, 1e-5f);
+    EXPECT_NEAR(yfovOf(after.camera), 0.5f, 1e-5f);
+}
+
+// A smooth path can overshoot between keys (here past 1.5 rad between the last
+// two keys, whose tangents differ); the field of view stays within the keys'.
+TEST(CameraPath, FieldOfViewStaysWithinTheKeyedOnes) {
+    const Scene scene = boxScene();
+    Config config = cameraPathConfig();
+    config.frames = FrameRange{0, 300, 100.f};
+    Track<float>& fov = config.camera.path.yfovRad;
+    fov.interpolation = Interpolation::CatmullRom;
+    fov.timesSec = {0.f, 1.f, 2.f, 3.f};
+    fov.values = {0.2f, 0.3f, 1.5f, 1.5f};
+    float curveMax = 0.f, shownMax = 0.f, shownMin = 10.f;
+    for (int f = 0; f <= 300; ++f) {
+        curveMax = std::max(curveMax, fov.eval(float(f) / 100.f));
+        const float shown = yfovOf(resolveFrame(scene, config, f).camera);
+        shownMax = std::max(shownMax, shown);
+        shownMin = std::min(shownMin, shown);
+    }
+    ASSERT_GT(curveMax, 1.51f) << "the curve must overshoot for this test to mean anything";
+    EXPECT_LE(shownMax, 1.5f + 1e-4f);
+    EXPECT_GE(shownMin, 0.2f - 1e-4f);
+}
+
+// The camera path under a turntable and beside a light path: the path gives
+// the camera's pose before the studio turns, the light follows its own keys.
+TEST(CameraPath, CombinesWithATurntableAndALightPath) {
+    Scene scene = boxScene();
+    Config config = cameraPathConfig();
+    config.turntable.enabled = true;
+    config.turntable.periodFrames = 4;
+    LightSpec light;
+    light.name = "walker";
+    light.type = LightType::Point;
+    light.intensity = 10.f;
+    light.path.position.timesSec = {0.f, 1.f};
+    light.path.position.values = {glm::vec3(0, 3, 0), glm::vec3(4, 3, 0)};
+    config.lights.push_back(light);
+    Config still = config;
+    still.turntable.enabled = false;
+    const glm::vec3 pivot = scene.bounds.center();
+    for (int frame : {0, 1, 2, 3}) {
+        const FrameSetup turned = resolveFrame(scene, config, frame), plain = resolveFrame(scene, still, frame);
+        const float objectAngle = 2.f * kPi * float(frame) / 4.f;
+        EXPECT_NEAR(glm::distance(inObjectFrame(turned.camera.position, pivot, objectAngle), plain.camera.position), 0.f,
+                    1e-4f)
+            << frame;
+        ASSERT_EQ(turned.lights.size(), 1u);
+        EXPECT_NEAR(glm::distance(inObjectFrame(turned.lights[0].position, pivot, objectAngle), plain.lights[0].position),
+                    0.f, 1e-4f)
+            << frame;
+    }
+    EXPECT_NEAR(glm::distance(resolveFrame(scene, still, 2).lights[0].position, glm::vec3(2, 3, 0)), 0.f, 1e-5f);
+}
+
+// A path through its target, or keyed up along the view, is an error at the
+// path's place naming the time, found before rendering.
+TEST(CameraPath, PassingThroughTheTargetOrLookingAlongUpIsAnErrorAtThatTime) {
+    const Scene scene = boxScene();
+    Config config = cameraPathConfig();
+    config.camera.target = {2.f, 1.f, 5.f};  // on the path, at t = 0.5 s
+    try {
+        validateConfigAgainstScene(scene, config);
+        FAIL() << "expected InputError";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.where().line, 7);
+        EXPECT_NE(std::string(e.what()).find("camera target must differ from its position at t=0.5s"), std::string::npos)
+            << e.what();
+    }
+    config = cameraPathConfig();
+    config.camera.upGiven = true;
+    config.camera.path.up.timesSec = {0.f, 1.f};
+    config.camera.path.up.values = {glm::vec3(0, 1, 0), glm::vec3(0, 0, 1)};  // turns onto the view axis
+    config.camera.path.position.values = {glm::vec3(2, 1, 5), glm::vec3(2, 1, 5)};
+    try {
+        validateConfigAgainstScene(scene, config);
+        FAIL() << "expected InputError";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("camera up must not be parallel to the view direction"), std::string::npos)
+            << e.what();
+        EXPECT_NE(std::string(e.what()).find("at t=1s"), std::string::npos) << e.what();
+    }
+}
+
 }  // namespace
 }  // namespace vpl
