@@ -15,6 +15,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -176,14 +177,17 @@ void OutputFolders::open(const Config& cfg, const std::string& configPath, const
 const char* signalName(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal"; }
 
 int runBatch(const std::vector<std::string>& configs, const char* what,
-             const std::function<bool(const std::string& configPath)>& one) {
+             const std::function<RunOutcome(const std::string& configPath)>& one) {
     const std::vector<std::string> paths = configs.empty() ? std::vector<std::string>{""} : configs;
+    const auto start = std::chrono::steady_clock::now();
     int stopSignal = 0;
     {
         const SignalStop signals;
         std::vector<std::string> failures, notStarted;
         bool anyRuntimeFailure = false;
         std::string stoppedIn;
+        int finished = 0;
+        long long frames = 0;
         for (const auto& path : paths) {
             const std::string name = path.empty() ? std::string("(default config)") : path;
             if (SignalStop::stopRequested()) {
@@ -191,7 +195,10 @@ int runBatch(const std::vector<std::string>& configs, const char* what,
                 continue;
             }
             try {
-                if (!one(path)) stoppedIn = name;
+                const RunOutcome outcome = one(path);
+                frames += outcome.framesWritten;
+                if (outcome.finished) ++finished;
+                else stoppedIn = name;
             } catch (const InputError& e) {
                 if (paths.size() == 1) throw;
                 std::fprintf(stderr, "vplpool: error: %s\n", e.what());
@@ -204,15 +211,20 @@ int runBatch(const std::vector<std::string>& configs, const char* what,
             }
         }
         stopSignal = SignalStop::signal();
-        if (paths.size() > 1 && stopSignal) {
-            std::fprintf(stderr, "vplpool: batch interrupted by %s: %zu of %zu configs not started\n",
-                         signalName(stopSignal), notStarted.size(), paths.size());
-            if (!stoppedIn.empty()) std::fprintf(stderr, "  stopped early: %s\n", stoppedIn.c_str());
-            for (const auto& n : notStarted) std::fprintf(stderr, "  not started: %s\n", n.c_str());
-        }
-        if (!failures.empty()) {
-            std::fprintf(stderr, "vplpool: %zu of %zu %s failed:\n", failures.size(), paths.size(), what);
-            for (const auto& f : failures) std::fprintf(stderr, "  %s\n", f.c_str());
+        if (paths.size() > 1) {
+            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            std::fprintf(stderr, "vplpool: batch of %zu %s in %.1f s: %d finished, %lld frame%s written\n", paths.size(),
+                         what, seconds, finished, frames, frames == 1 ? "" : "s");
+            if (stopSignal) {
+                std::fprintf(stderr, "vplpool: batch interrupted by %s: %zu of %zu configs not started\n",
+                             signalName(stopSignal), notStarted.size(), paths.size());
+                if (!stoppedIn.empty()) std::fprintf(stderr, "  stopped early: %s\n", stoppedIn.c_str());
+                for (const auto& n : notStarted) std::fprintf(stderr, "  not started: %s\n", n.c_str());
+            }
+            if (!failures.empty()) {
+                std::fprintf(stderr, "vplpool: %zu of %zu %s failed:\n", failures.size(), paths.size(), what);
+                for (const auto& f : failures) std::fprintf(stderr, "  %s\n", f.c_str());
+            }
         }
         if (!stopSignal && !failures.empty()) return anyRuntimeFailure ? 1 : 2;
     }

@@ -89,15 +89,23 @@ std::optional<Scene> loadCheckedScene(const Config& cfg);
 // "SIGINT", "SIGTERM" or "a signal", for messages and run.json.
 const char* signalName(int sig);
 
+// What one config's run did: whether it reached its last frame (false: a
+// signal stopped it part way) and how many frames it wrote.
+struct RunOutcome {
+    bool finished = true;
+    int framesWritten = 0;
+};
+
 // Runs `one` for each config of a batch (an empty list: one run with the
 // default config) while a SignalStop is held: keeps going past a config that
-// fails and lists every failure at the end (a single config's error is thrown
-// instead); after SIGINT/SIGTERM starts no further config and says which were
-// not started. `one` returns false when a signal stopped it part way; `what`
-// names the runs in messages ("renders"). Returns the exit code: 0, 2 when
-// every failure was bad input, 1 otherwise; a signal ends the process by it.
+// fails (a single config's error is thrown instead); after SIGINT/SIGTERM
+// starts no further config. A batch of several ends with a summary: configs,
+// frames written, time, and each failure with its reason, each config not
+// started. `what` names the runs in messages ("renders"). Returns the exit
+// code: 0, 2 when every failure was bad input, 1 otherwise; a signal ends the
+// process by it.
 int runBatch(const std::vector<std::string>& configs, const char* what,
-             const std::function<bool(const std::string& configPath)>& one);
+             const std::function<RunOutcome(const std::string& configPath)>& one);
 
 // The output folders of a batch. open() readies one config's folder right
 // before its first file is written (a config that failed earlier wrote

@@ -23,10 +23,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Returns false when a signal stopped it before its last frame.
-bool referenceOne(Config cfg, const ReferenceOptions& o, OutputFolders& folders, const std::string& configPath) {
+RunOutcome referenceOne(Config cfg, const ReferenceOptions& o, OutputFolders& folders, const std::string& configPath) {
     const std::optional<Scene> checked = loadCheckedScene(cfg);
-    if (!checked) return false;
+    if (!checked) return {false, 0};
     const Scene& scene = *checked;
     // The metrics need radiance, so the EXR is always written.
     cfg.output.exr = true;
@@ -116,7 +115,7 @@ bool referenceOne(Config cfg, const ReferenceOptions& o, OutputFolders& folders,
                  stopped ? "interrupted: wrote" : "wrote", stats.size(), cfg.frames.count(), folder.c_str(), seconds,
                  rs.samplesPerPixel, rs.bounces, rs.bounces == 1 ? "" : "s",
                  renderSeconds > 0 ? double(totalRays) / renderSeconds * 1e-6 : 0.0);
-    return !stopped;
+    return {!stopped, int(stats.size())};
 }
 
 }  // namespace

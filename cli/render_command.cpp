@@ -66,11 +66,11 @@ std::string frameSpan(int first, int last) {
     return first == last ? "frame " + std::to_string(first) : "frames " + std::to_string(first) + "-" + std::to_string(last);
 }
 
-// Renders one config. Returns false when a signal stopped it before its last frame.
-bool renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std::string& configPath) {
+// Renders one config.
+RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std::string& configPath) {
     // Everything that can be wrong with the input is found before any output exists.
     const std::optional<Scene> checked = loadCheckedScene(cfg);
-    if (!checked) return false;
+    if (!checked) return {false, 0};
     const Scene& scene = *checked;
 
     const auto ctx = gpu::GlContext::create(cfg.render.backend);
@@ -112,7 +112,7 @@ bool renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std
                          replay ? " (rendering them again, unwritten, to rebuild the VPL pool)" : "");
     }
     // A finished sequence stays as it is, its report included.
-    if (done == total && resumeAt.previousStatus == "complete") return true;
+    if (done == total && resumeAt.previousStatus == "complete") return {true, 0};
     run["platform"] = info.platform;
     run["gl_vendor"] = info.glVendor;
     run["scene_triangles"] = scene.triangleCount();
@@ -190,7 +190,7 @@ bool renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std
     else if (rendered > 0)
         std::fprintf(stderr, "vplpool: wrote %d frames to %s (%.2f s, %.1f ms per frame)\n", rendered, folder.c_str(),
                      seconds, seconds * 1000.0 / rendered);
-    return !stopped;
+    return {!stopped, rendered};
 }
 
 }  // namespace

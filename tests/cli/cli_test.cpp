@@ -143,6 +143,11 @@ TEST(Cli, BatchKeepsGoingPastAFailingConfigAndReportsIt) {
     const Result r = run("render " + (dir / "bad.yaml").string() + " " + (dir / "good.yaml").string());
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_NE(r.output.find("1 of 2 renders failed"), std::string::npos) << r.output;
+    // The summary: configs, what finished, frames written, and the failure with its reason.
+    EXPECT_NE(r.output.find("vplpool: batch of 2 renders in "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(" s: 1 finished, 1 frame written\n"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("  " + (dir / "bad.yaml").string() + ":1:8: scene file not found"), std::string::npos)
+        << r.output;
     EXPECT_TRUE(fs::exists(dir / "good" / "frame_0000.png"));
     EXPECT_FALSE(fs::exists(dir / "bad"));
 }
