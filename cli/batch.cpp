@@ -186,7 +186,7 @@ int runBatch(const std::vector<std::string>& configs, const char* what,
         std::vector<std::string> failures, notStarted;
         bool anyRuntimeFailure = false;
         std::string stoppedIn;
-        int finished = 0;
+        int finished = 0, checksFailed = 0;
         long long frames = 0;
         for (const auto& path : paths) {
             const std::string name = path.empty() ? std::string("(default config)") : path;
@@ -197,6 +197,7 @@ int runBatch(const std::vector<std::string>& configs, const char* what,
             try {
                 const RunOutcome outcome = one(path);
                 frames += outcome.framesWritten;
+                if (!outcome.checkPassed) ++checksFailed;
                 if (outcome.finished) ++finished;
                 else stoppedIn = name;
             } catch (const InputError& e) {
@@ -227,6 +228,7 @@ int runBatch(const std::vector<std::string>& configs, const char* what,
             }
         }
         if (!stopSignal && !failures.empty()) return anyRuntimeFailure ? 1 : 2;
+        if (!stopSignal && checksFailed) return kExitPastThreshold;
     }
     // The handlers are restored by now, so the signal ends the process as it would have.
     return stopSignal ? SignalStop::endBySignal(stopSignal) : 0;

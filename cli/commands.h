@@ -3,6 +3,7 @@
 // 0 success, 2 bad input or usage, 1 any other failure. Errors are thrown as
 // vpl::InputError / vpl::RuntimeFailure and turned into messages in main.cpp.
 #include "cli/config_overrides.h"
+#include "cli/golden_check.h"
 #include "pipeline/config.h"
 
 #include <functional>
@@ -17,6 +18,7 @@ struct RenderOptions {
     std::vector<std::string> configs;  // empty: --scene alone, or the embedded default config
     ConfigOverrides overrides;         // --scene --frames --resolution --mode --backend --out --seed --vpls --exr
     bool resume = false;  // continue the sequence already in the output folder (docs/cli.md)
+    GoldenCheck check;    // --check-against DIR [--max-relmse X] [--max-de00 Y] [--update-goldens]
 };
 
 // Ends with the interrupting signal itself (a shell's $? is 128 + signal:
@@ -94,6 +96,7 @@ const char* signalName(int sig);
 struct RunOutcome {
     bool finished = true;
     int framesWritten = 0;
+    bool checkPassed = true;  // render --check-against: every frame within the thresholds
 };
 
 // Runs `one` for each config of a batch (an empty list: one run with the
@@ -102,7 +105,8 @@ struct RunOutcome {
 // starts no further config. A batch of several ends with a summary: configs,
 // frames written, time, and each failure with its reason, each config not
 // started. `what` names the runs in messages ("renders"). Returns the exit
-// code: 0, 2 when every failure was bad input, 1 otherwise; a signal ends the
+// code: 0, 2 when every failure was bad input, 1 otherwise, 3
+// (kExitPastThreshold) when all ran but a check failed; a signal ends the
 // process by it.
 int runBatch(const std::vector<std::string>& configs, const char* what,
              const std::function<RunOutcome(const std::string& configPath)>& one);

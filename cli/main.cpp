@@ -66,6 +66,11 @@ int main(int argc, char** argv) {
     renderCmd->add_option("--allow-folder", render.overrides.allowFolders, allowHelp);
     renderCmd->add_flag("--resume", render.resume,
                         "continue the sequence in the output folder: keep its complete frames, render the rest");
+    renderCmd->add_option("--check-against", render.check.folder,
+                          "DIR of golden frames: compare every frame with the one of the same name (exit 3 past a threshold)");
+    renderCmd->add_option("--max-de00", render.check.maxDe00, "--check-against: largest mean CIEDE2000 per frame (PNG)");
+    renderCmd->add_option("--max-relmse", render.check.maxRelMse, "--check-against: largest relative MSE per frame (EXR)");
+    renderCmd->add_flag("--update-goldens", render.check.update, "--check-against: write this run's frames as the goldens");
 
     ReferenceOptions reference;
     CLI::App* referenceCmd =

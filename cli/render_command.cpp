@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -199,8 +200,30 @@ int runRender(const RenderOptions& options) {
     if (options.configs.size() > 1 && !options.overrides.out.empty())
         throw InputError(SourceLoc{"--out"}, "--out names one folder; with several configs, set output.folder in each");
     OutputFolders folders;
+    const GoldenCheck& check = options.check;
+    if (check.folder.empty() && (check.maxDe00 || check.maxRelMse || check.update))
+        throw InputError(SourceLoc{check.update ? "--update-goldens" : check.maxDe00 ? "--max-de00" : "--max-relmse"},
+                         "needs --check-against DIR");
+    if (!check.folder.empty() && options.configs.size() > 1)
+        throw InputError(SourceLoc{"--check-against"}, "names one folder of golden frames; check one config at a time");
+    for (const auto& [name, value] : {std::pair{"--max-de00", check.maxDe00}, std::pair{"--max-relmse", check.maxRelMse}})
+        if (value && !(*value >= 0 && std::isfinite(*value)))
+            throw InputError(SourceLoc{name}, "expected a finite number >= 0");
+    // Before rendering: a run whose check cannot start is not worth rendering.
+    std::error_code ec;
+    if (!check.folder.empty() && !check.update && !std::filesystem::is_directory(check.folder, ec))
+        throw InputError(SourceLoc{"--check-against"}, "'" + check.folder +
+                                                           "' is not a folder; render with --update-goldens to make it "
+                                                           "from this run");
     return runBatch(options.configs, "renders", [&](const std::string& path) {
-        return renderOne(configFromCommandLine(path, options.overrides), options.resume, folders, path);
+        const Config cfg = configFromCommandLine(path, options.overrides);
+        RunOutcome outcome = renderOne(cfg, options.resume, folders, path);
+        if (outcome.finished && !check.folder.empty()) {
+            std::vector<std::string> stems;
+            for (int f = cfg.frames.start; f <= cfg.frames.end; ++f) stems.push_back(frameFileStem(cfg.output, f));
+            outcome.checkPassed = checkAgainstGoldens(cfg.output.folder, stems, cfg.output.exr, check);
+        }
+        return outcome;
     });
 }
 

@@ -1,0 +1,79 @@
+// `render --check-against`: the project's own smoke render against the
+// goldens it commits (tests/goldens/ci-smoke, rendered on llvmpipe), a
+// deliberate change to the render that the check must catch, and the
+// missing-golden and --update-goldens paths.
+#include "process_util.h"
+
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+using vpltest::Result;
+using vpltest::run;
+using vpltest::slurp;
+using vpltest::writeText;
+
+std::string smokeConfig() { return vpltest::sourceDir() + "/configs/ci-smoke.yaml"; }
+std::string smokeGoldens() { return vpltest::sourceDir() + "/tests/goldens/ci-smoke"; }
+
+TEST(GoldenCheck, CiSmokeMatchesItsGoldens) {
+    const auto dir = vpltest::freshTempDir("golden");
+    const Result r = run("render " + smokeConfig() + " --out " + (dir / "out").string() + " --check-against " +
+                         smokeGoldens());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("4 of 4 frames pass"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out" / "frame_0000_diff.png"));
+}
+
+// indirect_clamp 0.02 -> 0.05 stands for a change to the renderer: small in
+// the PNGs (mean dE00 under 0.005), caught by the EXRs' relative MSE.
+TEST(GoldenCheck, AChangedClampFailsTheSmokeCheck) {
+    const auto dir = vpltest::freshTempDir("golden");
+    std::string config = slurp(smokeConfig());
+    const std::string from = "render: {mode: pooled,";
+    ASSERT_NE(config.find(from), std::string::npos);
+    config.replace(config.find(from), from.size(), "render: {mode: pooled, indirect_clamp: 0.05,");
+    config.replace(config.find("folder: ../out/ci-smoke"), 23, "folder: out");
+    writeText(dir / "changed.yaml", config);
+    const Result r = run("render changed.yaml --check-against " + smokeGoldens(), dir);
+    EXPECT_EQ(r.code, 3) << r.output;
+    EXPECT_NE(r.output.find("rel. MSE "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("worst mean dE00: frame_"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("_diff.png, <frame>_heat.png"), std::string::npos) << r.output;
+    EXPECT_TRUE(vpltest::isWholePng(dir / "out" / "frame_0002_diff.png"));
+    EXPECT_TRUE(vpltest::isWholePng(dir / "out" / "frame_0002_heat.png"));
+    // The frames themselves are written whatever the check says.
+    EXPECT_TRUE(vpltest::isWholePng(dir / "out" / "frame_0003.png"));
+}
+
+TEST(GoldenCheck, AMissingGoldenFailsAndSaysHowToAcceptTheOutput) {
+    const auto dir = vpltest::freshTempDir("golden");
+    const std::string args = "render --scene generated:relic_room --mode direct --frames 2 --resolution 16x16 --out " +
+                             (dir / "out").string() + " --check-against " + (dir / "gold").string();
+    const Result none = run(args);
+    EXPECT_EQ(none.code, 2) << none.output;
+    EXPECT_NE(none.output.find("--check-against: '" + (dir / "gold").string() + "' is not a folder"), std::string::npos)
+        << none.output;
+    EXPECT_FALSE(fs::exists(dir / "out")) << "checked before rendering";
+
+    ASSERT_EQ(run(args + " --update-goldens").code, 0);
+    EXPECT_EQ(slurp(dir / "gold" / "frame_0001.png"), slurp(dir / "out" / "frame_0001.png"));
+    fs::remove(dir / "gold" / "frame_0001.png");
+    const Result missing = run(args);
+    EXPECT_EQ(missing.code, 3) << missing.output;
+    EXPECT_NE(missing.output.find("frame_0001: no golden"), std::string::npos) << missing.output;
+    EXPECT_NE(missing.output.find("the same command with --update-goldens"), std::string::npos) << missing.output;
+    ASSERT_EQ(run(args + " --update-goldens").code, 0);
+    EXPECT_EQ(run(args).code, 0);
+}
+
+TEST(GoldenCheck, ThresholdOptionsNeedAFolderAndSaneValues) {
+    EXPECT_EQ(run("render --scene generated:relic_room --max-de00 1").code, 2);
+    EXPECT_EQ(run("render --scene generated:relic_room --update-goldens").code, 2);
+    const Result negative = run("render --scene generated:relic_room --check-against . --max-relmse -1");
+    EXPECT_EQ(negative.code, 2);
+    EXPECT_NE(negative.output.find("--max-relmse: expected a finite number >= 0"), std::string::npos) << negative.output;
+}
+
+}  // namespace
