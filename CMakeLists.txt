@@ -19,7 +19,8 @@ find_package(yaml-cpp CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# stb (libstb-dev) for its headers only: its library, with every stb_image decoder, is not linked (io/CMakeLists.txt).
+pkg_check_modules(STB REQUIRED stb)
 # The CPU reference (reference/: Embree, TBB) and reading any image format
 # (io/image_any: OpenImageIO) serve `reference`, `compare`, `sweep` and the
 # tests, not rendering: a build without them renders, and those commands say

@@ -4,12 +4,13 @@
 //     against the real sizes of the data, before tinygltf allocates anything or
 //     follows an index (tinygltf 2.7 indexes arrays unchecked in places).
 //  2. tinygltf parses the checked JSON, loads the buffers and decodes the images
-//     that materials use (through our stb_image callback, straight to RGBA8).
+//     that materials use (through our callback, straight to RGBA8: io/image_decode.h).
 //  3. The tinygltf model becomes a vpl::Scene: accessors are read with their
 //     types and values checked, Draco primitives are decoded here, geometry is
 //     baked into world space at the rest pose.
 #include "io/gltf_loader.h"
 #include "io/file_sniff.h"
+#include "io/image_decode.h"
 
 #include "io/uri_policy.h"
 
@@ -38,30 +39,8 @@
 #include <draco/compression/decode.h>
 #include <nlohmann/json.hpp>
 
-// tinygltf and stb_image are third-party single-header libraries compiled here.
-// stb_image is compiled static (internal linkage) so that no other translation
-// unit or libstb can clash with it. tinygltf's own Draco decoder is left out:
-// it ignores decode failures, follows unchecked indices and can dereference a
-// null attribute, so Draco primitives are decoded below instead.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wunused-parameter"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#pragma GCC diagnostic ignored "-Wimplicit-fallthrough"
-#pragma GCC diagnostic ignored "-Wsign-compare"
-#pragma GCC diagnostic ignored "-Wtype-limits"
-#define STB_IMAGE_STATIC
-#define STB_IMAGE_IMPLEMENTATION
-// glTF images are PNG or JPEG; stb_image's other decoders (PSD, HDR, PIC, ...)
-// are left out so that bytes from a file can never reach them.
-#define STBI_ONLY_PNG
-#define STBI_ONLY_JPEG
-#include <stb/stb_image.h>
-#define TINYGLTF_IMPLEMENTATION
-#define TINYGLTF_NO_STB_IMAGE_WRITE
-#define TINYGLTF_NO_INCLUDE_STB_IMAGE
-#include <tiny_gltf.h>
-#pragma GCC diagnostic pop
+// tinygltf is compiled in io/third_party.cpp, stb_image there too (io/image_decode.h).
+#include "io/gltf/tinygltf.h"
 
 namespace vpl {
 
@@ -1007,15 +986,15 @@ std::string jsonForTinygltf(const Json& doc, const Prepared& prep) {
 }
 
 // ---------------------------------------------------------------------------
-// Pass 2: tinygltf, with images decoded by stb_image straight to RGBA8.
+// Pass 2: tinygltf, with images decoded straight to RGBA8 (io/image_decode.h).
 
 struct ImageDecodeContext {
     const std::vector<char>* needed = nullptr;
     std::string errorPath, errorMessage;
 };
 
-bool decodeImageRgba8(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
-                      const unsigned char* bytes, int size, void* user) {
+bool loadMaterialImage(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
+                       const unsigned char* bytes, int size, void* user) {
     auto* ctx = static_cast<ImageDecodeContext*>(user);
     std::size_t i = std::size_t(index);
     if (index < 0 || i >= ctx->needed->size() || !(*ctx->needed)[i]) {
@@ -1037,33 +1016,11 @@ bool decodeImageRgba8(tinygltf::Image* image, const int index, std::string* err,
         return reject("the " + std::string(header->kind) + "'s " + std::to_string(header->width) + "x" +
                       std::to_string(header->height) + " is outside 1.." + std::to_string(kMaxImageSide) +
                       " pixels per side");
-    int w = 0, h = 0, comp = 0;
-    if (!stbi_info_from_memory(bytes, size, &w, &h, &comp))
-        return reject(std::string(stbi_failure_reason() ? stbi_failure_reason() : "unknown format") +
-                      " (PNG or JPEG expected)");
-    if (w <= 0 || h <= 0 || std::uint64_t(w) > kMaxImageSide || std::uint64_t(h) > kMaxImageSide)
-        return reject(std::to_string(w) + "x" + std::to_string(h) + " is outside 1.." + std::to_string(kMaxImageSide));
-    // stb_image allocates for the declared size before it decodes, and fills
-    // what a truncated file lacks: a header claiming 16384^2 pixels over a few
-    // bytes would cost a gigabyte. So a file too small to hold the image it
-    // declares is refused first. PNG: deflate shrinks at most 1032:1, and no PNG
-    // stores less than 1 bit per pixel plus a filter byte per row. JPEG (the
-    // Huffman-coded kinds stb_image reads): every 8x8 block of the full-resolution
-    // component codes its DC coefficient in at least one bit.
-    static const std::uint8_t pngMagic[4] = {0x89, 'P', 'N', 'G'};
-    static const std::uint8_t jpegMagic[3] = {0xFF, 0xD8, 0xFF};
-    const std::uint64_t W = std::uint64_t(w), H = std::uint64_t(h), bits = std::uint64_t(size) * 8;
-    const char* kind = nullptr;
-    if (size >= 4 && std::memcmp(bytes, pngMagic, 4) == 0 && bits * 1032 < H * (1 + (W + 7) / 8) * 8) kind = "PNG";
-    if (size >= 3 && std::memcmp(bytes, jpegMagic, 3) == 0 && bits < ((W + 7) / 8) * ((H + 7) / 8)) kind = "JPEG";
-    if (kind)
-        return reject(std::string("the ") + kind + " declares " + std::to_string(w) + "x" + std::to_string(h) +
-                      " pixels, more than its " + std::to_string(size) + " bytes can hold (corrupt or truncated)");
-    // Asking for 4 channels expands grey/grey-alpha/RGB; 16-bit data comes back as 8-bit.
-    stbi_uc* px = stbi_load_from_memory(bytes, size, &w, &h, &comp, 4);
-    if (!px) return reject(stbi_failure_reason() ? stbi_failure_reason() : "decode failed");
-    image->image.assign(px, px + std::size_t(w) * std::size_t(h) * 4);
-    stbi_image_free(px);
+    ImageRgba8 pixels;
+    const std::string error = decodeImageRgba8(bytes, std::size_t(size), *header, pixels);
+    if (!error.empty()) return reject(error);
+    image->image = std::move(pixels.rgba);
+    const int w = pixels.width, h = pixels.height;
     image->width = w;
     image->height = h;
     image->component = 4;
@@ -2008,7 +1965,7 @@ Scene loadContainer(const std::vector<std::uint8_t>& bytes, Container c) {
     tinygltf::TinyGLTF loader;
     ImageDecodeContext imageCtx;
     imageCtx.needed = &prep.imageNeeded;
-    loader.SetImageLoader(&decodeImageRgba8, &imageCtx);
+    loader.SetImageLoader(&loadMaterialImage, &imageCtx);
     tinygltf::Model model;
     std::string err, warn;
     bool ok = false;

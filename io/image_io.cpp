@@ -2,12 +2,12 @@
 
 #include "io/atomic_file.h"
 #include "io/file_sniff.h"
+#include "io/image_decode.h"
 #include "pipeline/error.h"
 
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #define STBI_WRITE_NO_STDIO
 #include <stb/stb_image_write.h>
-#include <stb/stb_image.h>
 
 #include <cmath>
 #include <cstring>
@@ -137,11 +137,9 @@ ImageRgba8 readPng(const std::string& path) {
         throw InputError(SourceLoc{path}, "the PNG is " + std::to_string(header->width) + "x" +
                                               std::to_string(header->height) + ": more than " +
                                               std::to_string(kMaxPngRgbaBytes) + " bytes (1 GiB) of RGBA pixels");
-    int w = 0, h = 0, n = 0;
-    stbi_uc* data = stbi_load_from_memory(bytes.data(), int(bytes.size()), &w, &h, &n, 4);
-    if (!data) throw InputError(SourceLoc{path}, std::string("not a readable PNG: ") + stbi_failure_reason());
-    ImageRgba8 img{w, h, std::vector<std::uint8_t>(data, data + size_t(w) * h * 4)};
-    stbi_image_free(data);
+    ImageRgba8 img;
+    const std::string error = decodeImageRgba8(bytes.data(), bytes.size(), *header, img);
+    if (!error.empty()) throw InputError(SourceLoc{path}, "not a readable PNG: " + error);
     return img;
 }
 

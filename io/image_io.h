@@ -27,7 +27,9 @@ std::vector<std::uint8_t> encodeExr(const ImageRgbF& image);
 // Readers. readExr understands the files writeExr writes (uncompressed
 // scanline, FLOAT or HALF channels named R, G, B, optional A) and throws
 // InputError for anything else; readPng takes any PNG stb_image decodes of
-// at most 2^28 pixels (16384x16384), and refuses a larger one before decoding.
+// at most 2^28 pixels (16384x16384), and refuses a larger one, a file that is
+// not a PNG whatever its name (GIF, BMP, JPEG, ...), and one too short for the
+// pixels its header declares, before decoding (io/image_decode.h).
 ImageRgbF readExr(const std::string& path);
 ImageRgba8 readPng(const std::string& path);
 

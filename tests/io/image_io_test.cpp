@@ -97,6 +97,62 @@ TEST(Png, TooLargeIsRefusedFromItsHeader) {
     }
 }
 
+// readPng decodes through the loader's stb_image (PNG and JPEG decoders only,
+// io/image_decode.h), so it gets the loader's checks too. A header claiming
+// 16000x16000 RGBA (under readPng's 1 GiB limit) over 33 bytes: refused from
+// its size, where libstb, which readPng used before, allocated for it and said
+// only what stb's PNG reader stumbled on.
+TEST(Png, TooShortForItsDeclaredSizeIsRefused) {
+    const auto dir = vpltest::freshTempDir("png");
+    std::vector<std::uint8_t> b = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A, 0, 0, 0, 13, 'I', 'H', 'D', 'R'};
+    for (std::uint32_t v : {16000u, 16000u})
+        for (int i = 3; i >= 0; --i) b.push_back(std::uint8_t(v >> (8 * i)));
+    b.insert(b.end(), {8, 6, 0, 0, 0, 0, 0, 0, 0});  // 8-bit RGBA, CRC not checked
+    const std::string path = (dir / "short.png").string();
+    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
+    try {
+        readPng(path);
+        ADD_FAILURE() << "read a 33-byte 16000x16000 PNG";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.where().file, path);
+        EXPECT_NE(std::string(e.what()).find("the PNG declares 16000x16000 pixels, more than its 33 bytes can hold"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+// Formats the full stb_image would decode, under a .png name: a 2x1 24-bit
+// BMP (file header, BITMAPINFOHEADER, one row padded to 8 bytes) and a 1x1
+// GIF, both written here by hand. Refused, naming the file.
+TEST(Png, OtherFormatsNamedPngAreRefused) {
+    const auto dir = vpltest::freshTempDir("png");
+    auto putU32 = [](std::vector<std::uint8_t>& out, std::uint32_t v) {
+        for (int i = 0; i < 4; ++i) out.push_back(std::uint8_t(v >> (8 * i)));
+    };
+    std::vector<std::uint8_t> bmp = {'B', 'M'};
+    for (std::uint32_t v : {62u, 0u, 54u, 40u, 2u, 1u}) putU32(bmp, v);
+    bmp.insert(bmp.end(), {1, 0, 24, 0});  // planes, bits per pixel
+    for (std::uint32_t v : {0u, 8u, 0u, 0u, 0u, 0u}) putU32(bmp, v);
+    bmp.insert(bmp.end(), {0, 0, 255, 255, 0, 0, 0, 0});  // red, blue, padding
+    const std::vector<std::uint8_t> gif = {'G', 'I', 'F', '8', '9', 'a', 1, 0, 1, 0, 0x80, 0, 0,  // 2-colour table
+                                           255, 0, 0, 0, 0, 0,
+                                           ',', 0, 0, 0, 0, 1, 0, 1, 0, 0,  // image descriptor
+                                           2, 2, 0x44, 0x01, 0,             // LZW data
+                                           ';'};
+    for (const auto& [name, bytes] : {std::pair{"bmp.png", bmp}, std::pair{"gif.png", gif}}) {
+        const std::string path = (dir / name).string();
+        std::ofstream(path, std::ios::binary)
+            .write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+        try {
+            readPng(path);
+            ADD_FAILURE() << "read " << name;
+        } catch (const InputError& e) {
+            EXPECT_EQ(e.where().file, path);
+            EXPECT_NE(std::string(e.what()).find("not a PNG file"), std::string::npos) << e.what();
+        }
+    }
+}
+
 TEST(AtomicFile, LeavesNoTemporaryBehind) {
     const auto dir = vpltest::freshTempDir("atomic");
     writeFileAtomic((dir / "x.txt").string(), std::string_view("hello"));
