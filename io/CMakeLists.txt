@@ -11,9 +11,9 @@ target_link_libraries(vplpool_io
 # stb's headers only: stb_image (PNG and JPEG decoders only) and tinygltf are
 # compiled in io/third_party.cpp, stb_image_write in io/image_io.cpp. Debian's
 # libstb (every stb_image decoder: GIF, BMP, PSD, HDR, ...) is not linked, and
-# neither is its prebuilt libtinygltf; Draco primitives are decoded by
-# the glTF loader with draco::draco directly rather than through tinygltf's
-# unchecked Draco path.
+# neither is its prebuilt libtinygltf; Draco primitives are decoded in
+# io/gltf/draco.cpp with draco::draco directly rather than through tinygltf's
+# unchecked Draco path. The glTF loader's other files are under io/gltf/.
 target_include_directories(vplpool_io SYSTEM PRIVATE ${STB_INCLUDE_DIRS})
 
 if(VPLPOOL_HAVE_REFERENCE)

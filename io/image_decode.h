@@ -1,6 +1,6 @@
 #pragma once
-// PNG and JPEG bytes to RGBA8 pixels through the binary's one stb_image (io/third_party.cpp, which
-// holds only its PNG and JPEG decoders), with the checks every caller needs before it allocates.
+// PNG and JPEG bytes to RGBA8 through the binary's one stb_image, with the checks every caller needs.
+// (io/third_party.cpp compiles it with only its PNG and JPEG decoders.)
 #include "io/file_sniff.h"
 #include "io/image_io.h"
 
