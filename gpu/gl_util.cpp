@@ -19,6 +19,7 @@ void deleteFramebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
 void deleteVertexArray(GLuint id) { glDeleteVertexArrays(1, &id); }
 void deleteProgram(GLuint id) { glDeleteProgram(id); }
 void deleteQuery(GLuint id) { glDeleteQueries(1, &id); }
+void deleteShader(GLuint id) { glDeleteShader(id); }
 
 Texture makeTexture(GLenum target) {
     GLuint id = 0;
@@ -26,17 +27,23 @@ Texture makeTexture(GLenum target) {
     return Texture(id);
 }
 
-namespace {
+const ShaderFiles& ShaderFiles::embedded() {
+    static const ShaderFiles files(
+        std::vector<Entry>(kEmbeddedShaders, kEmbeddedShaders + kEmbeddedShadersCount));
+    return files;
+}
 
-std::string_view findShader(const std::string& file) {
-    for (int i = 0; i < kEmbeddedShadersCount; ++i)
-        if (kEmbeddedShaders[i].first == file) return kEmbeddedShaders[i].second;
+std::string_view ShaderFiles::text(const std::string& file) const {
+    for (const Entry& e : entries_)
+        if (e.first == file) return e.second;
     throw RuntimeFailure("shader '" + file + "' is not embedded in this binary");
 }
 
-std::string expandIncludes(const std::string& file, int depth) {
+namespace {
+
+std::string expandIncludes(const std::string& file, const ShaderFiles& files, int depth) {
     if (depth > 8) throw RuntimeFailure("shader include nesting too deep at '" + file + "'");
-    std::string_view text = findShader(file);
+    std::string_view text = files.text(file);
     std::string out;
     size_t pos = 0;
     while (pos < text.size()) {
@@ -45,7 +52,7 @@ std::string expandIncludes(const std::string& file, int depth) {
         std::string_view line = text.substr(pos, end - pos);
         if (line.rfind("#include \"", 0) == 0) {
             size_t close = line.find('"', 10);
-            out += expandIncludes(std::string(line.substr(10, close - 10)), depth + 1);
+            out += expandIncludes(std::string(line.substr(10, close - 10)), files, depth + 1);
         } else {
             out.append(line);
             out += '\n';
@@ -55,18 +62,18 @@ std::string expandIncludes(const std::string& file, int depth) {
     return out;
 }
 
-GLuint compile(GLenum stage, const std::string& file) {
-    const std::string src = shaderSource(file);
-    GLuint s = glCreateShader(stage);
+// The shader is deleted (by ShaderName) on every way out, the failed compile included.
+ShaderName compile(GLenum stage, const std::string& file, const ShaderFiles& files) {
+    const std::string src = shaderSource(file, files);
+    ShaderName s(glCreateShader(stage));
     const char* p = src.c_str();
-    glShaderSource(s, 1, &p, nullptr);
-    glCompileShader(s);
+    glShaderSource(s.get(), 1, &p, nullptr);
+    glCompileShader(s.get());
     GLint ok = 0;
-    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    glGetShaderiv(s.get(), GL_COMPILE_STATUS, &ok);
     if (!ok) {
         char log[4096];
-        glGetShaderInfoLog(s, sizeof log, nullptr, log);
-        glDeleteShader(s);
+        glGetShaderInfoLog(s.get(), sizeof log, nullptr, log);
         throw RuntimeFailure("shader " + file + " does not compile: " + log);
     }
     return s;
@@ -74,23 +81,24 @@ GLuint compile(GLenum stage, const std::string& file) {
 
 }  // namespace
 
-std::string shaderSource(const std::string& file) {
-    return "#version 450 core\n" + expandIncludes(file, 0);
+std::string shaderSource(const std::string& file, const ShaderFiles& files) {
+    return "#version 450 core\n" + expandIncludes(file, files, 0);
 }
 
 namespace {
 
-GLuint link(const std::vector<GLuint>& shaders, const std::string& what) {
-    GLuint p = glCreateProgram();
-    for (GLuint s : shaders) glAttachShader(p, s);
-    glLinkProgram(p);
-    for (GLuint s : shaders) glDeleteShader(s);
+// Shaders are detached after linking, so they die with their ShaderName
+// whether the link succeeds or not; the program dies with its name on failure.
+ProgramName link(const std::vector<GLuint>& shaders, const std::string& what) {
+    ProgramName p(glCreateProgram());
+    for (GLuint s : shaders) glAttachShader(p.get(), s);
+    glLinkProgram(p.get());
+    for (GLuint s : shaders) glDetachShader(p.get(), s);
     GLint ok = 0;
-    glGetProgramiv(p, GL_LINK_STATUS, &ok);
+    glGetProgramiv(p.get(), GL_LINK_STATUS, &ok);
     if (!ok) {
         char log[4096];
-        glGetProgramInfoLog(p, sizeof log, nullptr, log);
-        glDeleteProgram(p);
+        glGetProgramInfoLog(p.get(), sizeof log, nullptr, log);
         throw RuntimeFailure("program " + what + " does not link: " + log);
     }
     return p;
@@ -98,10 +106,15 @@ GLuint link(const std::vector<GLuint>& shaders, const std::string& what) {
 
 }  // namespace
 
-Program::Program(const std::string& vertexFile, const std::string& fragmentFile)
-    : id_(link({compile(GL_VERTEX_SHADER, vertexFile), compile(GL_FRAGMENT_SHADER, fragmentFile)},
-               vertexFile + " + " + fragmentFile)) {}
+Program::Program(const std::string& vertexFile, const std::string& fragmentFile, const ShaderFiles& files) {
+    const ShaderName vs = compile(GL_VERTEX_SHADER, vertexFile, files);
+    const ShaderName fs = compile(GL_FRAGMENT_SHADER, fragmentFile, files);
+    id_ = link({vs.get(), fs.get()}, vertexFile + " + " + fragmentFile);
+}
 
-Program::Program(const std::string& computeFile) : id_(link({compile(GL_COMPUTE_SHADER, computeFile)}, computeFile)) {}
+Program::Program(const std::string& computeFile, const ShaderFiles& files) {
+    const ShaderName cs = compile(GL_COMPUTE_SHADER, computeFile, files);
+    id_ = link({cs.get()}, computeFile);
+}
 
 }  // namespace vpl::gpu

@@ -4,7 +4,9 @@
 #include <glm/glm.hpp>
 
 #include <string>
+#include <string_view>
 #include <utility>
+#include <vector>
 
 namespace vpl::gpu {
 
@@ -34,6 +36,7 @@ void deleteFramebuffer(GLuint id);
 void deleteVertexArray(GLuint id);
 void deleteProgram(GLuint id);
 void deleteQuery(GLuint id);
+void deleteShader(GLuint id);
 
 using Texture = GlName<deleteTexture>;
 using Buffer = GlName<deleteBuffer>;
@@ -41,17 +44,36 @@ using Framebuffer = GlName<deleteFramebuffer>;
 using VertexArray = GlName<deleteVertexArray>;
 using ProgramName = GlName<deleteProgram>;
 using Query = GlName<deleteQuery>;
+using ShaderName = GlName<deleteShader>;
 
 Texture makeTexture(GLenum target);
 
-// A linked program built from embedded shader files (gpu/shaders/NAME), with
-// `#include "file.glsl"` resolved. Throws RuntimeFailure with the compile log.
+// Shader files by name: the set embedded at build time (gpu/shaders/), or a
+// table of one's own, so tests can feed broken sources through the same
+// assembly. Holds views: the table's text must outlive it.
+class ShaderFiles {
+public:
+    using Entry = std::pair<std::string_view, std::string_view>;  // {file name, text}
+    explicit ShaderFiles(std::vector<Entry> entries) : entries_(std::move(entries)) {}
+    static const ShaderFiles& embedded();
+    // Throws RuntimeFailure when `file` is not in the table.
+    std::string_view text(const std::string& file) const;
+
+private:
+    std::vector<Entry> entries_;
+};
+
+// A linked program built from shader files (by default the embedded ones),
+// with `#include "file.glsl"` resolved. Throws RuntimeFailure with the compile
+// or link log; no GL object outlives a failed build.
 class Program {
 public:
     Program() = default;
-    Program(const std::string& vertexFile, const std::string& fragmentFile);
+    Program(const std::string& vertexFile, const std::string& fragmentFile,
+            const ShaderFiles& files = ShaderFiles::embedded());
     // A compute program.
-    explicit Program(const std::string& computeFile);
+    explicit Program(const std::string& computeFile, const ShaderFiles& files = ShaderFiles::embedded());
+    GLuint id() const { return id_.get(); }
     void use() const { glUseProgram(id_.get()); }
     GLint loc(const char* name) const { return glGetUniformLocation(id_.get(), name); }
     void set(const char* name, int v) const { glProgramUniform1i(id_.get(), loc(name), v); }
@@ -71,7 +93,7 @@ private:
     ProgramName id_;
 };
 
-// The text of an embedded shader file with includes expanded.
-std::string shaderSource(const std::string& file);
+// The text of a shader file with includes expanded.
+std::string shaderSource(const std::string& file, const ShaderFiles& files = ShaderFiles::embedded());
 
 }  // namespace vpl::gpu

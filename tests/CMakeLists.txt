@@ -20,7 +20,8 @@ endfunction()
 
 vplpool_add_tests(pipeline unit vplpool_pipeline)
 vplpool_add_tests(io io vplpool_io vplpool_pipeline)
-vplpool_add_tests(gpu gpu vplpool_gpu vplpool_io vplpool_pipeline)
+# gpu tests reach GL directly (object names, state) through the same glad loader.
+vplpool_add_tests(gpu gpu vplpool_gpu vplpool_glad vplpool_io vplpool_pipeline)
 vplpool_add_tests(hard hard vplpool_gpu vplpool_io vplpool_pipeline)
 # cli tests drive the binary; vplpool_io writes the odd images they feed it (NaN EXRs).
 vplpool_add_tests(cli cli vplpool_io vplpool_pipeline)

@@ -1,0 +1,95 @@
+// Building programs from shader files: a failed build leaves no GL object
+// behind. The sources are tables of the test's own, fed through the same
+// assembly as the embedded shaders, so nothing broken ships in the binary.
+#include "gpu/gl_util.h"
+#include "gl_fixture.h"
+
+#include <string>
+#include <vector>
+
+using namespace vpl;
+using vpl::gpu::Program;
+using vpl::gpu::ShaderFiles;
+
+namespace {
+
+const char* kVertex = "void main() { gl_Position = vec4(0.0, 0.0, 0.0, 1.0); }\n";
+const char* kFragment = "out vec4 c;\nvoid main() { c = vec4(1.0); }\n";
+// Does not compile: an undeclared name.
+const char* kBrokenFragment = "out vec4 c;\nvoid main() { c = undeclaredName; }\n";
+// Compiles, but a stage without main() does not link.
+const char* kNoMainVertex = "float unused(float x) { return x; }\n";
+const char* kCompute = "layout(local_size_x = 1) in;\nvoid main() { undeclaredName; }\n";
+
+const ShaderFiles& testFiles() {
+    static const ShaderFiles files({{"ok.vert.glsl", kVertex},
+                                    {"ok.frag.glsl", kFragment},
+                                    {"broken.frag.glsl", kBrokenFragment},
+                                    {"no_main.vert.glsl", kNoMainVertex},
+                                    {"broken.comp.glsl", kCompute}});
+    return files;
+}
+
+// Shader and program objects alive in this context, other than `except`.
+// Mesa hands shader and program names out of one namespace, the lowest free
+// name first (in a fresh context: 1, 2, 3, ...), so whatever a failed build
+// leaked has a name below a shader created after it; the scan goes a margin
+// above that probe too, for a driver that numbers otherwise.
+std::vector<GLuint> liveObjects(GLuint except) {
+    std::vector<GLuint> live;
+    for (GLuint n = 1; n < except + 64; ++n)
+        if (n != except && (glIsShader(n) || glIsProgram(n))) live.push_back(n);
+    return live;
+}
+
+std::string names(const std::vector<GLuint>& v) {
+    std::string s;
+    for (GLuint n : v) s += std::to_string(n) + " ";
+    return s;
+}
+
+class GlUtil : public vpltest::GlBackendTest {
+protected:
+    // Builds, expects the RuntimeFailure, then probes for what is still alive.
+    template <class Build>
+    void expectNoLeak(Build build, const char* what) {
+        EXPECT_THROW(build(), RuntimeFailure) << what;
+        const GLuint probe = glCreateShader(GL_VERTEX_SHADER);
+        ASSERT_NE(probe, 0u);
+        EXPECT_TRUE(liveObjects(probe).empty()) << what << " left GL objects " << names(liveObjects(probe))
+                                                << "(probe shader " << probe << ")";
+        glDeleteShader(probe);
+    }
+};
+
+TEST_P(GlUtil, FragmentCompileFailureLeavesNoShader) {
+    expectNoLeak([] { Program("ok.vert.glsl", "broken.frag.glsl", testFiles()); }, "a fragment compile failure");
+}
+
+TEST_P(GlUtil, LinkFailureLeavesNoShaderOrProgram) {
+    expectNoLeak([] { Program("no_main.vert.glsl", "ok.frag.glsl", testFiles()); }, "a link failure");
+}
+
+TEST_P(GlUtil, ComputeCompileFailureLeavesNoShader) {
+    expectNoLeak([] { Program("broken.comp.glsl", testFiles()); }, "a compute compile failure");
+}
+
+// Shaders are detached once linked, so a built program holds no shader
+// objects alive; its own name goes with it.
+TEST_P(GlUtil, AProgramThatBuildsKeepsOnlyItsProgram) {
+    {
+        const Program p("ok.vert.glsl", "ok.frag.glsl", testFiles());
+        ASSERT_TRUE(glIsProgram(p.id()));
+        const GLuint probe = glCreateShader(GL_VERTEX_SHADER);
+        const std::vector<GLuint> live = liveObjects(probe);
+        EXPECT_EQ(live, std::vector<GLuint>{p.id()}) << "alive: " << names(live);
+        glDeleteShader(probe);
+    }
+    const GLuint probe = glCreateShader(GL_VERTEX_SHADER);
+    EXPECT_TRUE(liveObjects(probe).empty()) << names(liveObjects(probe));
+    glDeleteShader(probe);
+}
+
+VPL_ON_BOTH_BACKENDS(GlUtil);
+
+}  // namespace
