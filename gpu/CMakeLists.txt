@@ -10,13 +10,15 @@ add_custom_command(
 add_library(vplpool_glad STATIC ${GLAD_DIR}/src/gl.c)
 target_include_directories(vplpool_glad PUBLIC ${GLAD_DIR}/include)
 
-# Shaders: gpu/shaders/*.glsl become one generated source with a lookup table.
-file(GLOB SHADER_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.glsl)
+# Shaders: gpu/shaders/*.glsl and the headers C++ shares with them
+# (host_device_shared.h) become one generated source with a lookup table.
+file(GLOB SHADER_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.glsl
+     ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.h)
 set(SHADER_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
 add_custom_command(
   OUTPUT ${SHADER_CPP}
   COMMAND ${CMAKE_COMMAND} -DOUT=${SHADER_CPP} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/shaders
-          -DGLOB=*.glsl -DSYMBOL=kEmbeddedShaders -P ${CMAKE_SOURCE_DIR}/cmake/EmbedFiles.cmake
+          -DGLOB=*.glsl,*.h -DSYMBOL=kEmbeddedShaders -P ${CMAKE_SOURCE_DIR}/cmake/EmbedFiles.cmake
   DEPENDS ${SHADER_FILES} ${CMAKE_SOURCE_DIR}/cmake/EmbedFiles.cmake
   COMMENT "Embedding GLSL shaders" VERBATIM)
 

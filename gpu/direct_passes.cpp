@@ -51,7 +51,8 @@ LightViews Impl::lightViews(const FrameLight& light, int size) const {
 }
 
 void Impl::setLightUniforms(const Program& p, const FrameLight& l) const {
-    p.set("uLightType", l.type == LightType::Point ? 0 : l.type == LightType::Spot ? 1 : 2);
+    // LIGHT_* take their values from LightType (host_device_shared.h).
+    p.set("uLightType", int(l.type));
     p.set("uLightPos", l.position);
     p.set("uLightDir", l.direction);
     p.set("uLightRadiantColor", l.color * l.intensity);
@@ -67,7 +68,7 @@ void Impl::allocateShadow(ShadowMap& sm, int kind) {
     sm = ShadowMap();
     sm.kind = kind;
     sm.fbo = makeFbo();
-    if (kind == 1) {
+    if (kind == SHADOW_2D) {
         sm.depth = makeTexture(GL_TEXTURE_2D);
         glTextureStorage2D(sm.depth.get(), 1, GL_DEPTH_COMPONENT32F, size, size);
         glTextureParameteri(sm.depth.get(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
@@ -94,7 +95,7 @@ void Impl::allocateShadow(ShadowMap& sm, int kind) {
 void Impl::updateShadow(ShadowMap& sm, const FrameLight& light) {
     const int size = settings.shadowMapSize;
     const LightViews views = lightViews(light, size);
-    const int kind = views.cube ? 2 : 1;
+    const int kind = views.cube ? SHADOW_CUBE : SHADOW_2D;
     if (sm.kind != kind) allocateShadow(sm, kind);
     if (sm.valid && samePose(sm.renderedFor, light)) return;
 
@@ -102,7 +103,7 @@ void Impl::updateShadow(ShadowMap& sm, const FrameLight& light) {
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     shadowProgram.use();
-    if (kind == 1) {
+    if (kind == SHADOW_2D) {
         sm.clipFromWorld = views.clipFromWorld[0];
         glBindFramebuffer(GL_FRAMEBUFFER, sm.fbo.get());
         glClear(GL_DEPTH_BUFFER_BIT);
@@ -183,8 +184,8 @@ void Impl::renderDirect(const FrameSetup& frame) {
         directProgram.set("uShadowClipFromWorld", sm.clipFromWorld);
         directProgram.set("uShadowTexelAtUnitDist", sm.texelAtUnitDist);
         directProgram.set("uShadowOrtho", sm.ortho ? 1 : 0);
-        glBindTextureUnit(3, sm.kind == 1 ? sm.depth.get() : 0);
-        glBindTextureUnit(4, sm.kind == 2 ? sm.distance.get() : 0);
+        glBindTextureUnit(3, sm.kind == SHADOW_2D ? sm.depth.get() : 0);
+        glBindTextureUnit(4, sm.kind == SHADOW_CUBE ? sm.distance.get() : 0);
         glDrawArrays(GL_TRIANGLES, 0, 3);
     }
     glDisable(GL_BLEND);

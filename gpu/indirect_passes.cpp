@@ -184,7 +184,7 @@ void Impl::setGatherUniforms(const Program& p, int count) const {
 }
 
 void Impl::gatherIndirect(int count) {
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, vplBuffer.get());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, VPL_BUFFER_BINDING, vplBuffer.get());
     glBindTextureUnit(0, gPosition.get());
     glBindTextureUnit(1, gNormal.get());
     glBindTextureUnit(2, gAlbedo.get());

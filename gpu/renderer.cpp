@@ -28,6 +28,7 @@ void Impl::resolve() {
     resolveProgram.set("uGEmission", 2);
     resolveProgram.set("uBackground", settings.background);
     resolveProgram.set("uExposure", std::exp2(settings.exposureEv));
+    // TONE_MAP_* take their values from ToneMap (host_device_shared.h).
     resolveProgram.set("uToneMap", int(settings.toneMap));
     glBindTextureUnit(0, reflected.get());
     glBindTextureUnit(1, gPosition.get());

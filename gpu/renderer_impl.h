@@ -7,6 +7,7 @@
 //   indirect_passes.cpp   RSM, VPL sampling and the pool, VPL shadow maps, gathering
 #include "gpu/gl_util.h"
 #include "gpu/renderer.h"
+#include "gpu/shaders/host_device_shared.h"
 #include "pipeline/error.h"
 #include "pipeline/vpl.h"
 
@@ -27,16 +28,6 @@ enum Pass { kPassShadow, kPassRsm, kPassValidation, kPassVplShadow, kPassGBuffer
             kPassResolve, kPassCount };
 inline constexpr const char* kPassNames[kPassCount] = {"shadow", "rsm", "validation", "vpl_shadow", "gbuffer",
                                                        "direct", "indirect", "resolve"};
-
-// One VPL as the shaders read it (gpu/shaders/vpl_common.glsl, std430).
-struct GpuVpl {
-    glm::vec4 positionLayer;
-    glm::vec4 normal;
-    glm::vec4 flux;
-    glm::vec4 tangent;
-    glm::vec4 bitangent;
-};
-static_assert(sizeof(GpuVpl) == 80, "GpuVpl must match vpl_common.glsl's std430 layout");
 
 // The views a light is rendered from: one perspective or orthographic view,
 // or six cube faces for point lights and spots too wide for one frustum.
@@ -63,7 +54,7 @@ struct GpuPrimitive {
 
 // A light's shadow map; kept across frames and re-rendered only when the light moves.
 struct ShadowMap {
-    int kind = 0;  // SHADOW_2D or SHADOW_CUBE (common.glsl)
+    int kind = SHADOW_NONE;  // SHADOW_2D or SHADOW_CUBE once allocated (host_device_shared.h)
     Texture depth;        // 2D depth, or cube depth used while rendering the cube
     Texture distance;     // cube only: R32F distance to the light
     Framebuffer fbo;

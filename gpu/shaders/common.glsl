@@ -1,15 +1,7 @@
 // Shared constants and helpers. Included by the entry-point files.
+// Light types, shadow kinds, tone maps and the VPL struct, as C++ has them:
+#include "host_device_shared.h"
 const float PI = 3.14159265358979;
-
-// Light kinds, as gpu/renderer.cpp numbers them.
-const int LIGHT_POINT = 0;
-const int LIGHT_SPOT = 1;
-const int LIGHT_DIRECTIONAL = 2;
-
-// Shadow-map kinds.
-const int SHADOW_NONE = 0;
-const int SHADOW_2D = 1;    // perspective (spot) or orthographic (directional) depth map
-const int SHADOW_CUBE = 2;  // distance cube map (point lights, spots too wide for one frustum)
 
 // Replaces NaN and Inf by zero so a bad texel can never spread through the image.
 vec3 finiteOrZero(vec3 v) {

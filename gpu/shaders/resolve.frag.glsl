@@ -10,7 +10,7 @@ uniform sampler2D uGPosition;
 uniform sampler2D uGEmission;
 uniform vec3 uBackground;
 uniform float uExposure;   // 2^EV
-uniform int uToneMap;      // 0 ACES (fitted), 1 Reinhard, 2 clamp
+uniform int uToneMap;      // TONE_MAP_ACES (fitted), TONE_MAP_REINHARD, TONE_MAP_CLAMP
 
 vec3 acesFitted(vec3 x) {
     // Narkowicz 2015 fit of the ACES RRT+ODT.
@@ -34,7 +34,8 @@ void main() {
     // Bounded before tone mapping: ACES squares x (x^2 overflows above 1.8e19,
     // then Inf/Inf is NaN) and is already 1 from x = 7.3 on; Reinhard is 1
     // to float precision long before 1e30.
-    vec3 x = min(radiance * uExposure, vec3(uToneMap == 0 ? 64.0 : 1e30));
-    vec3 mapped = uToneMap == 0 ? acesFitted(x) : (uToneMap == 1 ? x / (1.0 + x) : clamp(x, 0.0, 1.0));
+    vec3 x = min(radiance * uExposure, vec3(uToneMap == TONE_MAP_ACES ? 64.0 : 1e30));
+    vec3 mapped = uToneMap == TONE_MAP_ACES ? acesFitted(x)
+                : (uToneMap == TONE_MAP_REINHARD ? x / (1.0 + x) : clamp(x, 0.0, 1.0));
     outDisplay = vec4(srgbEncode(mapped), 1.0);
 }

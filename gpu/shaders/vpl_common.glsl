@@ -1,13 +1,5 @@
-// VPLs as the renderer uploads them (gpu/renderer.cpp GpuVpl, std430).
-struct GpuVpl {
-    vec4 positionLayer;  // xyz world, w = shadow-map layer (-1: no visibility)
-    vec4 normal;         // xyz
-    vec4 flux;           // rgb
-    vec4 tangent;        // xyz: the local frame the shadow map faces were rendered in
-    vec4 bitangent;
-};
-
-layout(std430, binding = 0) readonly buffer Vpls { GpuVpl vpls[]; };
+// VPLs as the renderer uploads them (GpuVpl: host_device_shared.h, via common.glsl).
+layout(std430, binding = VPL_BUFFER_BINDING) readonly buffer Vpls { GpuVpl vpls[]; };
 
 uniform int uVplCount;
 uniform float uClampDistSq;   // geometry term 1/d^2 stops growing below this distance^2
