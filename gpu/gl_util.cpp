@@ -2,6 +2,8 @@
 
 #include "pipeline/error.h"
 
+#include <algorithm>
+#include <cctype>
 #include <string_view>
 #include <vector>
 #include <utility>
@@ -33,26 +35,47 @@ const ShaderFiles& ShaderFiles::embedded() {
     return files;
 }
 
-std::string_view ShaderFiles::text(const std::string& file) const {
-    for (const Entry& e : entries_)
-        if (e.first == file) return e.second;
+std::string_view ShaderFiles::text(const std::string& file) const { return entries_[size_t(index(file))].second; }
+
+int ShaderFiles::index(const std::string& file) const {
+    for (size_t i = 0; i < entries_.size(); ++i)
+        if (entries_[i].first == file) return int(i);
     throw RuntimeFailure("shader '" + file + "' is not embedded in this binary");
+}
+
+std::string_view ShaderFiles::name(int index) const {
+    return index >= 0 && size_t(index) < entries_.size() ? entries_[size_t(index)].first : std::string_view();
 }
 
 namespace {
 
-std::string expandIncludes(const std::string& file, const ShaderFiles& files, int depth) {
+// GLSL's `#line N S`: the next line is line N of source string S. Mesa does
+// not carry S through to every diagnostic (llvmpipe 15 reports source 0 for
+// an error in main() after `#line 1 1`), so the line number carries the file
+// too: line N of file S is numbered S * kLineStride + N.
+constexpr int kLineStride = 100000;
+
+std::string lineDirective(int line, int file) {
+    return "#line " + std::to_string(file * kLineStride + line) + " " + std::to_string(file) + "\n";
+}
+
+std::string expandIncludes(const std::string& file, const ShaderFiles& files, int depth, std::vector<int>* used) {
     if (depth > 8) throw RuntimeFailure("shader include nesting too deep at '" + file + "'");
+    const int self = files.index(file);
+    if (used && std::find(used->begin(), used->end(), self) == used->end()) used->push_back(self);
     std::string_view text = files.text(file);
-    std::string out;
+    std::string out = lineDirective(1, self);
+    int lineNo = 0;
     size_t pos = 0;
     while (pos < text.size()) {
         size_t end = text.find('\n', pos);
         if (end == std::string_view::npos) end = text.size();
         std::string_view line = text.substr(pos, end - pos);
+        if (++lineNo >= kLineStride) throw RuntimeFailure("shader '" + file + "' is too long to number its lines");
         if (line.rfind("#include \"", 0) == 0) {
             size_t close = line.find('"', 10);
-            out += expandIncludes(std::string(line.substr(10, close - 10)), files, depth + 1);
+            out += expandIncludes(std::string(line.substr(10, close - 10)), files, depth + 1, used);
+            out += lineDirective(lineNo + 1, self);
         } else {
             out.append(line);
             out += '\n';
@@ -64,7 +87,8 @@ std::string expandIncludes(const std::string& file, const ShaderFiles& files, in
 
 // The shader is deleted (by ShaderName) on every way out, the failed compile included.
 ShaderName compile(GLenum stage, const std::string& file, const ShaderFiles& files) {
-    const std::string src = shaderSource(file, files);
+    std::vector<int> used;
+    const std::string src = shaderSource(file, files, &used);
     ShaderName s(glCreateShader(stage));
     const char* p = src.c_str();
     glShaderSource(s.get(), 1, &p, nullptr);
@@ -74,15 +98,56 @@ ShaderName compile(GLenum stage, const std::string& file, const ShaderFiles& fil
     if (!ok) {
         char log[4096];
         glGetShaderInfoLog(s.get(), sizeof log, nullptr, log);
-        throw RuntimeFailure("shader " + file + " does not compile: " + log);
+        std::string sources;
+        for (int i : used) sources += (sources.empty() ? "" : ", ") + std::to_string(i) + " " + std::string(files.name(i));
+        throw RuntimeFailure("shader " + file + " does not compile:\n" + nameSourceStrings(log, files) +
+                             "(source strings: " + sources + ")");
     }
     return s;
 }
 
 }  // namespace
 
-std::string shaderSource(const std::string& file, const ShaderFiles& files) {
-    return "#version 450 core\n" + expandIncludes(file, files, 0);
+std::string shaderSource(const std::string& file, const ShaderFiles& files, std::vector<int>* used) {
+    return "#version 450 core\n" + expandIncludes(file, files, 0, used);
+}
+
+std::string nameSourceStrings(const std::string& log, const ShaderFiles& files) {
+    std::string out;
+    size_t pos = 0;
+    while (pos < log.size()) {
+        size_t end = log.find('\n', pos);
+        if (end == std::string::npos) end = log.size();
+        const std::string line = log.substr(pos, end - pos);
+        pos = end + 1;
+        // Digits from `at`, as a number and where they end; -1 where there are none.
+        auto number = [&](size_t at, size_t& after) {
+            after = at;
+            while (after < line.size() && std::isdigit(static_cast<unsigned char>(line[after]))) ++after;
+            return after > at && after - at < 10 ? std::stoi(line.substr(at, after - at)) : -1;
+        };
+        // The file and its own line from a number lineDirective wrote ("" where none).
+        auto where = [&](int numbered) {
+            const std::string_view name = files.name(numbered / kLineStride);
+            return name.empty() ? std::string() : std::string(name) + ":" + std::to_string(numbered % kLineStride);
+        };
+        size_t a = 0, b = 0, c = 0;
+        std::string rewritten = line;
+        if (number(0, a) >= 0 && a < line.size()) {
+            if (line[a] == ':') {  // Mesa: S:L(C): message
+                const int l = number(a + 1, b);
+                const int col = l >= 0 && b < line.size() && line[b] == '(' ? number(b + 1, c) : -1;
+                if (col >= 0 && c < line.size() && line[c] == ')' && !where(l).empty())
+                    rewritten = where(l) + ":" + std::to_string(col) + line.substr(c + 1);
+            } else if (line[a] == '(') {  // NVIDIA: S(L) : message
+                const int l = number(a + 1, b);
+                if (l >= 0 && b < line.size() && line[b] == ')' && !where(l).empty())
+                    rewritten = where(l) + line.substr(b + 1);
+            }
+        }
+        if (!line.empty()) out += rewritten + "\n";
+    }
+    return out;
 }
 
 namespace {

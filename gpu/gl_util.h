@@ -58,6 +58,11 @@ public:
     static const ShaderFiles& embedded();
     // Throws RuntimeFailure when `file` is not in the table.
     std::string_view text(const std::string& file) const;
+    // A file's place in the table: the source-string number `#line` gives it
+    // in assembled sources. Throws RuntimeFailure when `file` is not in the table.
+    int index(const std::string& file) const;
+    // The file at `index`, or "" where there is none.
+    std::string_view name(int index) const;
 
 private:
     std::vector<Entry> entries_;
@@ -65,7 +70,8 @@ private:
 
 // A linked program built from shader files (by default the embedded ones),
 // with `#include "file.glsl"` resolved. Throws RuntimeFailure with the compile
-// or link log; no GL object outlives a failed build.
+// log (naming the file and line of each error) or the link log; no GL object
+// outlives a failed build.
 class Program {
 public:
     Program() = default;
@@ -93,7 +99,16 @@ private:
     ProgramName id_;
 };
 
-// The text of a shader file with includes expanded.
-std::string shaderSource(const std::string& file, const ShaderFiles& files = ShaderFiles::embedded());
+// The text of a shader file with includes expanded, each file's lines marked
+// `#line` with S its ShaderFiles::index as source string and S * 100000 + N
+// as line N, so compile errors can name the file and line (nameSourceStrings).
+// `used`, where given, receives the indices of the files it took in.
+std::string shaderSource(const std::string& file, const ShaderFiles& files = ShaderFiles::embedded(),
+                         std::vector<int>* used = nullptr);
+
+// A compile log with each "S:L(C)" (Mesa) or "S(L)" (NVIDIA) at a line's
+// start, L numbered as shaderSource numbers lines, rewritten as "file:line:C"
+// or "file:line"; lines in other forms stay as they are.
+std::string nameSourceStrings(const std::string& log, const ShaderFiles& files);
 
 }  // namespace vpl::gpu

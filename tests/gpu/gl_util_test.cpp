@@ -1,5 +1,6 @@
 // Building programs from shader files: a failed build leaves no GL object
-// behind. The sources are tables of the test's own, fed through the same
+// behind, and a compile error names the file and line it is in, through
+// includes. The sources are tables of the test's own, fed through the same
 // assembly as the embedded shaders, so nothing broken ships in the binary.
 #include "gpu/gl_util.h"
 #include "gl_fixture.h"
@@ -20,13 +21,25 @@ const char* kBrokenFragment = "out vec4 c;\nvoid main() { c = undeclaredName; }\
 // Compiles, but a stage without main() does not link.
 const char* kNoMainVertex = "float unused(float x) { return x; }\n";
 const char* kCompute = "layout(local_size_x = 1) in;\nvoid main() { undeclaredName; }\n";
+// Includes of three lines, so a line number past an include that did not
+// resume counting would be off; the broken include errs on its line 2.
+const char* kGoodInclude = "float one() {\n    return 1.0;\n}\n";
+const char* kBrokenInclude = "// a helper\nfloat two() { return undeclaredInInclude; }\n";
+const char* kErrorAfterInclude =
+    "out vec4 c;\n#include \"good.glsl\"\n// line 3\nvoid main() { c = vec4(undeclaredInTop); }\n";
+const char* kErrorInInclude =
+    "out vec4 c;\n#include \"good.glsl\"\n#include \"broken.glsl\"\nvoid main() { c = vec4(one()); }\n";
 
 const ShaderFiles& testFiles() {
     static const ShaderFiles files({{"ok.vert.glsl", kVertex},
                                     {"ok.frag.glsl", kFragment},
                                     {"broken.frag.glsl", kBrokenFragment},
                                     {"no_main.vert.glsl", kNoMainVertex},
-                                    {"broken.comp.glsl", kCompute}});
+                                    {"broken.comp.glsl", kCompute},
+                                    {"good.glsl", kGoodInclude},
+                                    {"broken.glsl", kBrokenInclude},
+                                    {"error_after_include.frag.glsl", kErrorAfterInclude},
+                                    {"error_in_include.frag.glsl", kErrorInInclude}});
     return files;
 }
 
@@ -90,6 +103,40 @@ TEST_P(GlUtil, AProgramThatBuildsKeepsOnlyItsProgram) {
     glDeleteShader(probe);
 }
 
+// The compile error's text, or "" when the build unexpectedly succeeds.
+std::string compileError(const std::string& fragmentFile) {
+    try {
+        Program("ok.vert.glsl", fragmentFile, testFiles());
+    } catch (const RuntimeFailure& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST_P(GlUtil, CompileErrorNamesTheLineInTheEntryFileAfterAnInclude) {
+    const std::string e = compileError("error_after_include.frag.glsl");
+    EXPECT_NE(e.find("error_after_include.frag.glsl:4:"), std::string::npos) << e;
+}
+
+TEST_P(GlUtil, CompileErrorNamesTheIncludedFileAndItsLine) {
+    const std::string e = compileError("error_in_include.frag.glsl");
+    EXPECT_NE(e.find("broken.glsl:2:"), std::string::npos) << e;
+}
+
 VPL_ON_BOTH_BACKENDS(GlUtil);
+
+// Both log formats drivers use; lines numbered as shaderSource numbers them
+// (file index * 100000 + line), whatever source number the driver reports.
+TEST(ShaderLog, SourceStringNumbersBecomeFileNames) {
+    const ShaderFiles files({{"a.glsl", ""}, {"b.frag.glsl", ""}});
+    EXPECT_EQ(gpu::nameSourceStrings("1:100012(5): error: `x' undeclared\n", files),
+              "b.frag.glsl:12:5: error: `x' undeclared\n");
+    EXPECT_EQ(gpu::nameSourceStrings("0:100012(5): error: `x' undeclared\n", files),
+              "b.frag.glsl:12:5: error: `x' undeclared\n");
+    EXPECT_EQ(gpu::nameSourceStrings("0(7) : error C1008: undefined variable\n", files),
+              "a.glsl:7 : error C1008: undefined variable\n");
+    // A line that is no file's stays as the driver wrote it.
+    EXPECT_EQ(gpu::nameSourceStrings("9:900001(1): error: y\n", files), "9:900001(1): error: y\n");
+}
 
 }  // namespace
