@@ -99,20 +99,22 @@ void Impl::updateShadow(ShadowMap& sm, const FrameLight& light) {
     if (sm.kind != kind) allocateShadow(sm, kind);
     if (sm.valid && samePose(sm.renderedFor, light)) return;
 
-    glViewport(0, 0, size, size);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
-    shadowProgram.use();
+    PassState state;
+    state.framebuffer = sm.fbo.get();
+    state.viewport = {0, 0, size, size};
+    state.program = shadowProgram.id();
+    state.depthTest = true;
+    // 2D maps are offset against acne; cube maps store distances and bias in the shader.
+    state.polygonOffset = kind == SHADOW_2D;
+    state.polygonOffsetFactor = 1.5f;
+    state.polygonOffsetUnits = 2.f;
+    applyPassState(state);
     if (kind == SHADOW_2D) {
         sm.clipFromWorld = views.clipFromWorld[0];
-        glBindFramebuffer(GL_FRAMEBUFFER, sm.fbo.get());
         glClear(GL_DEPTH_BUFFER_BIT);
-        glEnable(GL_POLYGON_OFFSET_FILL);
-        glPolygonOffset(1.5f, 2.f);
         shadowProgram.set("uClipFromWorld", sm.clipFromWorld);
         shadowProgram.set("uWriteDistance", 0);
         drawScene(false);
-        glDisable(GL_POLYGON_OFFSET_FILL);
     } else {
         shadowProgram.set("uLightPos", light.position);
         shadowProgram.set("uWriteDistance", 1);
@@ -120,7 +122,6 @@ void Impl::updateShadow(ShadowMap& sm, const FrameLight& light) {
             glNamedFramebufferTextureLayer(sm.fbo.get(), GL_COLOR_ATTACHMENT0, sm.distance.get(), 0, face);
             glNamedFramebufferTextureLayer(sm.fbo.get(), GL_DEPTH_ATTACHMENT, sm.depth.get(), 0, face);
             checkFramebuffer(sm.fbo.get(), "a cube shadow map");
-            glBindFramebuffer(GL_FRAMEBUFFER, sm.fbo.get());
             const float far = 3.4e38f;
             glClearNamedFramebufferfv(sm.fbo.get(), GL_COLOR, 0, &far);
             glClear(GL_DEPTH_BUFFER_BIT);
@@ -141,14 +142,15 @@ void Impl::renderShadowMaps(const FrameSetup& frame) {
 }
 
 void Impl::renderGBuffer(const FrameSetup& frame) {
-    glViewport(0, 0, width, height);
-    glBindFramebuffer(GL_FRAMEBUFFER, gbufferFbo.get());
+    PassState state;
+    state.framebuffer = gbufferFbo.get();
+    state.viewport = {0, 0, width, height};
+    state.program = gbufferProgram.id();
+    state.depthTest = true;
+    applyPassState(state);
     const float zero[4] = {0, 0, 0, 0};
     for (int a = 0; a < 4; ++a) glClearBufferfv(GL_COLOR, a, zero);
     glClear(GL_DEPTH_BUFFER_BIT);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
-    gbufferProgram.use();
     gbufferProgram.set("uClipFromWorld", frame.camera.clipFromView * frame.camera.viewFromWorld);
     gbufferProgram.set("uCameraPos", frame.camera.position);
     gbufferProgram.set("uBaseColorTex", 0);
@@ -158,14 +160,16 @@ void Impl::renderGBuffer(const FrameSetup& frame) {
 }
 
 void Impl::renderDirect(const FrameSetup& frame) {
-    glDisable(GL_DEPTH_TEST);
-    glBindFramebuffer(GL_FRAMEBUFFER, reflectedFbo.get());
+    // One additive full-screen triangle per light.
+    PassState state;
+    state.framebuffer = reflectedFbo.get();
+    state.viewport = {0, 0, width, height};
+    state.program = directProgram.id();
+    state.vertexArray = emptyVao.get();
+    state.additiveBlend = true;
+    applyPassState(state);
     const float zero[4] = {0, 0, 0, 0};
     glClearBufferfv(GL_COLOR, 0, zero);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_ONE, GL_ONE);
-    glBindVertexArray(emptyVao.get());
-    directProgram.use();
     directProgram.set("uGPosition", 0);
     directProgram.set("uGNormal", 1);
     directProgram.set("uGAlbedo", 2);
@@ -188,7 +192,6 @@ void Impl::renderDirect(const FrameSetup& frame) {
         glBindTextureUnit(4, sm.kind == SHADOW_CUBE ? sm.distance.get() : 0);
         glDrawArrays(GL_TRIANGLES, 0, 3);
     }
-    glDisable(GL_BLEND);
 }
 
 }  // namespace vpl::gpu

@@ -63,10 +63,12 @@ RsmData Impl::renderRsm(const FrameLight& light) {
     rsm.size = size;
     rsm.layers = int(views.clipFromWorld.size());
     rsm.clipFromWorld = views.clipFromWorld;
-    glViewport(0, 0, size, size);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
-    rsmProgram.use();
+    PassState state;
+    state.framebuffer = rsmFbo.get();
+    state.viewport = {0, 0, size, size};
+    state.program = rsmProgram.id();
+    state.depthTest = true;
+    applyPassState(state);
     setLightUniforms(rsmProgram, light);
     rsmProgram.set("uTexelArea", views.planeTexelArea);
     rsmProgram.set("uBaseColorTex", 0);
@@ -77,7 +79,6 @@ RsmData Impl::renderRsm(const FrameLight& light) {
         glNamedFramebufferTextureLayer(rsmFbo.get(), GL_COLOR_ATTACHMENT2, rsmFlux.get(), 0, layer);
         glNamedFramebufferTextureLayer(rsmFbo.get(), GL_DEPTH_ATTACHMENT, rsmDepth.get(), 0, layer);
         checkFramebuffer(rsmFbo.get(), "the RSM");
-        glBindFramebuffer(GL_FRAMEBUFFER, rsmFbo.get());
         const float zero[4] = {0, 0, 0, 0};
         for (int a = 0; a < 3; ++a) glClearBufferfv(GL_COLOR, a, zero);
         glClear(GL_DEPTH_BUFFER_BIT);
@@ -128,9 +129,8 @@ void Impl::renderVplShadow(const Vpl& v, int layer) {
     glm::vec3 t, b;
     vplFrame(v.normal, t, b);
     const glm::mat3 worldFromLocal(t, b, v.normal);
+    // vplShadowFbo is bound (beginVplShadows); faces narrow the viewport to their tile.
     glNamedFramebufferTextureLayer(vplShadowFbo.get(), GL_DEPTH_ATTACHMENT, vplShadow.get(), 0, layer);
-    glBindFramebuffer(GL_FRAMEBUFFER, vplShadowFbo.get());
-    glViewport(0, 0, 3 * f, 2 * f);
     glClear(GL_DEPTH_BUFFER_BIT);
     // The atlas stores distances from this VPL (vpl_shadow.frag.glsl).
     vplShadowProgram.set("uVplPos", v.position);
@@ -146,9 +146,13 @@ void Impl::renderVplShadow(const Vpl& v, int layer) {
 
 void Impl::beginVplShadows() {
     const float far = radius * 2.02f;
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
-    vplShadowProgram.use();
+    const int f = settings.vplShadowMapSize;
+    PassState state;
+    state.framebuffer = vplShadowFbo.get();
+    state.viewport = {0, 0, 3 * f, 2 * f};
+    state.program = vplShadowProgram.id();
+    state.depthTest = true;
+    applyPassState(state);
     vplShadowProgram.set("uFar", far);
 }
 
@@ -189,24 +193,25 @@ void Impl::gatherIndirect(int count) {
     glBindTextureUnit(1, gNormal.get());
     glBindTextureUnit(2, gAlbedo.get());
     glBindTextureUnit(3, vplShadow ? vplShadow.get() : 0);
+    PassState state;
+    state.framebuffer = reflectedFbo.get();
+    state.viewport = {0, 0, width, height};
     if (settings.tiled) {
+        // Compute: only the program matters; the rest is stated so no draw state lingers.
         setGatherUniforms(tiledProgram, count);
         tiledProgram.set("uSize", glm::ivec2(width, height));
-        tiledProgram.use();
+        state.program = tiledProgram.id();
+        applyPassState(state);
         glBindImageTexture(0, reflected.get(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_RGBA32F);
         glDispatchCompute(GLuint((width + 15) / 16), GLuint((height + 15) / 16), 1);
         glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
     } else {
         setGatherUniforms(gatherProgram, count);
-        glBindFramebuffer(GL_FRAMEBUFFER, reflectedFbo.get());
-        glViewport(0, 0, width, height);
-        glDisable(GL_DEPTH_TEST);
-        glEnable(GL_BLEND);
-        glBlendFunc(GL_ONE, GL_ONE);
-        glBindVertexArray(emptyVao.get());
-        gatherProgram.use();
+        state.program = gatherProgram.id();
+        state.vertexArray = emptyVao.get();
+        state.additiveBlend = true;
+        applyPassState(state);
         glDrawArrays(GL_TRIANGLES, 0, 3);
-        glDisable(GL_BLEND);
     }
 }
 

@@ -21,8 +21,12 @@ void Impl::end() { glQueryCounter(queries[2 * openPass + 1].get(), GL_TIMESTAMP)
 
 // Emission, background, exposure, tone mapping.
 void Impl::resolve() {
-    glBindFramebuffer(GL_FRAMEBUFFER, resolveFbo.get());
-    resolveProgram.use();
+    PassState state;
+    state.framebuffer = resolveFbo.get();
+    state.viewport = {0, 0, width, height};
+    state.program = resolveProgram.id();
+    state.vertexArray = emptyVao.get();
+    applyPassState(state);
     resolveProgram.set("uReflected", 0);
     resolveProgram.set("uGPosition", 1);
     resolveProgram.set("uGEmission", 2);
@@ -39,8 +43,6 @@ void Impl::resolve() {
 RenderedFrame Impl::render(const FrameSetup& worldFrame) {
     const auto t0 = std::chrono::steady_clock::now();
     const FrameSetup frame = toRenderSpace(worldFrame);
-    glDisable(GL_CULL_FACE);
-    glDisable(GL_BLEND);
     passUsed.fill(false);
 
     // Shadow maps for every light that casts onto the scene.

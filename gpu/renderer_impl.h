@@ -6,6 +6,7 @@
 //   direct_passes.cpp     light views, light shadow maps, G-buffer, direct light
 //   indirect_passes.cpp   RSM, VPL sampling and the pool, VPL shadow maps, gathering
 #include "gpu/gl_util.h"
+#include "gpu/pass_state.h"
 #include "gpu/renderer.h"
 #include "gpu/shaders/host_device_shared.h"
 #include "pipeline/error.h"
