@@ -86,9 +86,10 @@ std::string expandIncludes(const std::string& file, const ShaderFiles& files, in
 }
 
 // The shader is deleted (by ShaderName) on every way out, the failed compile included.
-ShaderName compile(GLenum stage, const std::string& file, const ShaderFiles& files) {
+ShaderName compile(GLenum stage, const std::string& file, const ShaderFiles& files, std::string& allSources) {
     std::vector<int> used;
     const std::string src = shaderSource(file, files, &used);
+    allSources += src;
     ShaderName s(glCreateShader(stage));
     const char* p = src.c_str();
     glShaderSource(s.get(), 1, &p, nullptr);
@@ -171,15 +172,45 @@ ProgramName link(const std::vector<GLuint>& shaders, const std::string& what) {
 
 }  // namespace
 
-Program::Program(const std::string& vertexFile, const std::string& fragmentFile, const ShaderFiles& files) {
-    const ShaderName vs = compile(GL_VERTEX_SHADER, vertexFile, files);
-    const ShaderName fs = compile(GL_FRAGMENT_SHADER, fragmentFile, files);
-    id_ = link({vs.get(), fs.get()}, vertexFile + " + " + fragmentFile);
+Program::Program(const std::string& vertexFile, const std::string& fragmentFile, const ShaderFiles& files)
+    : what_(vertexFile + " + " + fragmentFile) {
+    const ShaderName vs = compile(GL_VERTEX_SHADER, vertexFile, files, source_);
+    const ShaderName fs = compile(GL_FRAGMENT_SHADER, fragmentFile, files, source_);
+    id_ = link({vs.get(), fs.get()}, what_);
 }
 
-Program::Program(const std::string& computeFile, const ShaderFiles& files) {
-    const ShaderName cs = compile(GL_COMPUTE_SHADER, computeFile, files);
-    id_ = link({cs.get()}, computeFile);
+Program::Program(const std::string& computeFile, const ShaderFiles& files) : what_(computeFile) {
+    const ShaderName cs = compile(GL_COMPUTE_SHADER, computeFile, files, source_);
+    id_ = link({cs.get()}, what_);
+}
+
+namespace {
+
+// Whether `name` occurs in `source` as a whole identifier.
+bool mentions(const std::string& source, const std::string& name) {
+    auto identChar = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+    for (size_t at = source.find(name); at != std::string::npos; at = source.find(name, at + 1)) {
+        const size_t after = at + name.size();
+        if ((at == 0 || !identChar(source[at - 1])) && (after == source.size() || !identChar(source[after])))
+            return true;
+    }
+    return false;
+}
+
+}  // namespace
+
+GLint Program::loc(const char* name) const {
+    const auto it = locations_.find(name);
+    if (it != locations_.end()) return it->second;
+    const GLint location = glGetUniformLocation(id_.get(), name);
+    // -1 is also what a declared but unused uniform gets; only a name the
+    // sources never mention is a bug (uniform arrays and structs: by base name).
+    const std::string base = std::string(name).substr(0, std::string(name).find_first_of("[."));
+    if (location < 0 && !mentions(source_, base))
+        throw RuntimeFailure("uniform '" + std::string(name) + "' is not declared in program " + what_ +
+                             " (misspelt?)");
+    locations_.emplace(name, location);
+    return location;
 }
 
 }  // namespace vpl::gpu

@@ -5,6 +5,7 @@
 
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -81,7 +82,10 @@ public:
     explicit Program(const std::string& computeFile, const ShaderFiles& files = ShaderFiles::embedded());
     GLuint id() const { return id_.get(); }
     void use() const { glUseProgram(id_.get()); }
-    GLint loc(const char* name) const { return glGetUniformLocation(id_.get(), name); }
+    // A uniform's location, looked up once per program and name; -1 for one
+    // the compiler dropped as unused. A name the program's sources do not
+    // declare is a misspelling: throws RuntimeFailure naming it and the files.
+    GLint loc(const char* name) const;
     void set(const char* name, int v) const { glProgramUniform1i(id_.get(), loc(name), v); }
     void set(const char* name, float v) const { glProgramUniform1f(id_.get(), loc(name), v); }
     void set(const char* name, const glm::ivec2& v) const { glProgramUniform2i(id_.get(), loc(name), v.x, v.y); }
@@ -97,6 +101,9 @@ public:
 
 private:
     ProgramName id_;
+    std::string what_;    // its files, for messages
+    std::string source_;  // every stage's assembled source, to tell a misspelling from a dropped uniform
+    mutable std::unordered_map<std::string, GLint> locations_;
 };
 
 // The text of a shader file with includes expanded, each file's lines marked

@@ -15,7 +15,8 @@ using vpl::gpu::ShaderFiles;
 namespace {
 
 const char* kVertex = "void main() { gl_Position = vec4(0.0, 0.0, 0.0, 1.0); }\n";
-const char* kFragment = "out vec4 c;\nvoid main() { c = vec4(1.0); }\n";
+// uColor is used; uUnused is declared, and dropped by the compiler.
+const char* kFragment = "out vec4 c;\nuniform vec4 uColor;\nuniform float uUnused;\nvoid main() { c = uColor; }\n";
 // Does not compile: an undeclared name.
 const char* kBrokenFragment = "out vec4 c;\nvoid main() { c = undeclaredName; }\n";
 // Compiles, but a stage without main() does not link.
@@ -101,6 +102,16 @@ TEST_P(GlUtil, AProgramThatBuildsKeepsOnlyItsProgram) {
     const GLuint probe = glCreateShader(GL_VERTEX_SHADER);
     EXPECT_TRUE(liveObjects(probe).empty()) << names(liveObjects(probe));
     glDeleteShader(probe);
+}
+
+TEST_P(GlUtil, AMisspeltUniformIsAnErrorAndADroppedOneIsNot) {
+    const Program p("ok.vert.glsl", "ok.frag.glsl", testFiles());
+    EXPECT_GE(p.loc("uColor"), 0);
+    EXPECT_EQ(p.loc("uUnused"), -1);
+    EXPECT_NO_THROW(p.set("uUnused", 1.f));
+    EXPECT_THROW(p.set("uColour", glm::vec4(1.f)), RuntimeFailure);
+    // Looked up once: the cached location is what GL reports.
+    EXPECT_EQ(p.loc("uColor"), glGetUniformLocation(p.id(), "uColor"));
 }
 
 // The compile error's text, or "" when the build unexpectedly succeeds.
