@@ -9,6 +9,7 @@
 
 #include <dlfcn.h>
 
+#include <cstdio>
 #include <cstring>
 
 namespace vpl::gpu {
@@ -222,6 +223,27 @@ std::unique_ptr<GlContext::Impl> openOsmesa(std::string& why) {
     return impl;
 }
 
+#ifndef NDEBUG
+// Debug builds (Debug, Sanitize): each GL error is reported as it happens,
+// naming the call (KHR_debug, synchronous), not only at the next checkGlError.
+// It goes to stderr: a diagnostic for whoever debugs, with no other way out.
+// Compiler messages are left out: the failed build's RuntimeFailure carries
+// them with file names (gl_util.cpp).
+void GLAPIENTRY reportGlDebugMessage(GLenum source, GLenum type, GLuint, GLenum severity, GLsizei length,
+                                     const GLchar* message, const void*) {
+    if (source == GL_DEBUG_SOURCE_SHADER_COMPILER) return;
+    if (type != GL_DEBUG_TYPE_ERROR && severity != GL_DEBUG_SEVERITY_HIGH) return;
+    std::fprintf(stderr, "vplpool: GL debug: %.*s\n", length >= 0 ? int(length) : int(std::strlen(message)),
+                 message);
+}
+
+void enableGlDebugOutput() {
+    glEnable(GL_DEBUG_OUTPUT);
+    glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);
+    glDebugMessageCallback(reportGlDebugMessage, nullptr);
+}
+#endif
+
 std::string glString(GLenum name) {
     const GLubyte* s = glGetString(name);
     return s ? reinterpret_cast<const char*>(s) : "";
@@ -251,6 +273,9 @@ std::unique_ptr<GlContext> GlContext::create(Backend requested) {
         throw RuntimeFailure(std::string("cannot load OpenGL 4.5 entry points through ") + toString(used));
     }
     std::unique_ptr<GlContext> ctx(new GlContext(std::move(impl)));
+#ifndef NDEBUG
+    enableGlDebugOutput();
+#endif
     ctx->info_.backend = used;
     ctx->info_.platform = ctx->impl_->platform;
     ctx->info_.glRenderer = glString(GL_RENDERER);

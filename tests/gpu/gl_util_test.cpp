@@ -134,6 +134,21 @@ TEST_P(GlUtil, CompileErrorNamesTheIncludedFileAndItsLine) {
     EXPECT_NE(e.find("broken.glsl:2:"), std::string::npos) << e;
 }
 
+// Debug builds report a GL error where it happens (gpu/context.cpp), through
+// KHR_debug, which Mesa delivers in non-debug contexts too.
+TEST_P(GlUtil, DebugBuildsReportGlErrorsAsTheyHappen) {
+#ifdef NDEBUG
+    GTEST_SKIP() << "a release build installs no KHR_debug callback";
+#else
+    EXPECT_TRUE(glIsEnabled(GL_DEBUG_OUTPUT));
+    ::testing::internal::CaptureStderr();
+    glEnable(0x1234);  // no such capability: GL_INVALID_ENUM
+    const std::string reported = ::testing::internal::GetCapturedStderr();
+    EXPECT_EQ(glGetError(), GLenum(GL_INVALID_ENUM));
+    EXPECT_NE(reported.find("GL_INVALID_ENUM"), std::string::npos) << reported;
+#endif
+}
+
 VPL_ON_BOTH_BACKENDS(GlUtil);
 
 // Both log formats drivers use; lines numbered as shaderSource numbers them
