@@ -27,7 +27,8 @@ endfunction()
 
 vplpool_add_tests(pipeline unit 60 vplpool_pipeline)
 vplpool_add_tests(io io 120 vplpool_io vplpool_pipeline)
-vplpool_add_tests(gpu gpu 300 vplpool_gpu vplpool_io vplpool_pipeline)
+# gpu tests reach GL directly (object names, state) through the same glad loader.
+vplpool_add_tests(gpu gpu 300 vplpool_gpu vplpool_glad vplpool_io vplpool_pipeline)
 vplpool_add_tests(hard hard 300 vplpool_gpu vplpool_io vplpool_pipeline)
 # cli tests drive the binary; vplpool_io writes the odd images they feed it (NaN EXRs);
 # vplpool_cli_config lets them apply command-line overrides in process.
