@@ -382,7 +382,7 @@ void Parser::parseRender(const Val& v, RenderSettings& render) const {
     if (const Val* p = f.get("exposure_ev")) render.exposureEv = floatIn(*p, -64.0, 64.0);
     if (const Val* p = f.get("tonemap")) {
         std::string s = string(*p);
-        if (!parseToneMap(s, render.toneMap)) fail(*p, "unknown tonemap '" + s + "'; expected aces | reinhard | clamp");
+        if (!parseToneMap(s, render.toneMap)) fail(*p, "unknown tonemap '" + s + "'; expected aces | reinhard | clamp | pbr_neutral");
     }
     if (const Val* p = f.get("shadow_map_size")) render.shadowMapSize = intIn(*p, 16, 8192);
     if (const Val* p = f.get("shadow_filter_radius")) render.shadowFilterRadius = floatIn(*p, 0.0, 64.0);

@@ -29,6 +29,7 @@ const char* toString(ToneMap t) {
         case ToneMap::Aces: return "aces";
         case ToneMap::Reinhard: return "reinhard";
         case ToneMap::Clamp: return "clamp";
+        case ToneMap::PbrNeutral: return "pbr_neutral";
     }
     return "?";
 }
@@ -69,7 +70,7 @@ bool parseBackend(const std::string& s, Backend& out) {
 }
 
 bool parseToneMap(const std::string& s, ToneMap& out) {
-    static const ToneMap all[] = {ToneMap::Aces, ToneMap::Reinhard, ToneMap::Clamp};
+    static const ToneMap all[] = {ToneMap::Aces, ToneMap::Reinhard, ToneMap::Clamp, ToneMap::PbrNeutral};
     return parseByName(s, all, out);
 }
 

@@ -14,7 +14,7 @@ namespace vpl {
 
 enum class RenderMode { Direct, Rsm, Pooled, AllSm };
 enum class Backend { Auto, Egl, OSMesa };
-enum class ToneMap { Aces, Reinhard, Clamp };
+enum class ToneMap { Aces, Reinhard, Clamp, PbrNeutral };
 
 const char* toString(RenderMode m);
 const char* toString(Backend b);

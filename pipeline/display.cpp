@@ -5,6 +5,29 @@
 
 namespace vpl {
 
+namespace {
+
+// Khronos PBR Neutral (KhronosGroup/ToneMapping, PBR_Neutral/README.md): the
+// Fresnel offset f (F90 = 0.04) comes off; below the compression start Ks =
+// 0.8 - F90 the colour is kept as is, above it the peak channel is compressed
+// to pn and the colour blends towards pn-grey as it saturates (Kd = 0.15).
+// Written operation for operation as resolve.frag.glsl's, so both round alike.
+glm::vec3 pbrNeutral(glm::vec3 c) {
+    const float startCompression = 0.8f - 0.04f, desaturation = 0.15f;
+    const float x = std::min(c.x, std::min(c.y, c.z));
+    const float offset = x < 0.08f ? x - 6.25f * x * x : 0.04f;
+    c -= offset;
+    const float peak = std::max(c.x, std::max(c.y, c.z));
+    if (peak < startCompression) return c;
+    const float d = 1.f - startCompression;
+    const float newPeak = 1.f - d * d / (peak + d - startCompression);
+    c *= newPeak / peak;
+    const float g = 1.f - 1.f / (desaturation * (peak - newPeak) + 1.f);
+    return glm::mix(c, glm::vec3(newPeak), g);
+}
+
+}  // namespace
+
 glm::vec3 toneMap(const glm::vec3& exposed, ToneMap op) {
     // Bounded first, as resolve.frag.glsl does: ACES squares x, which
     // overflows above 1.8e19 (then Inf / Inf is NaN, and NaN clamps to 0);
@@ -15,6 +38,7 @@ glm::vec3 toneMap(const glm::vec3& exposed, ToneMap op) {
         case ToneMap::Aces: m = (x * (2.51f * x + 0.03f)) / (x * (2.43f * x + 0.59f) + 0.14f); break;
         case ToneMap::Reinhard: m = x / (1.f + x); break;
         case ToneMap::Clamp: m = x; break;
+        case ToneMap::PbrNeutral: m = pbrNeutral(x); break;
     }
     return glm::clamp(m, 0.f, 1.f);
 }

@@ -12,7 +12,9 @@
 namespace vpl {
 
 // The tone map of resolve.frag.glsl applied to exposed radiance x (>= 0):
-// ACES is Narkowicz's 2015 fit, Reinhard x / (1 + x), Clamp min(x, 1). The
+// ACES is Narkowicz's 2015 fit, Reinhard x / (1 + x), Clamp min(x, 1),
+// PbrNeutral Khronos PBR Neutral (a base colour c under white light, c + 0.04
+// with its Fresnel, displays as c up to 0.76, hue kept as it compresses). The
 // result is clamped to [0, 1]. x is bounded first as the shader bounds it
 // (64 for ACES, 1e30 otherwise), so huge radiance displays as white, not black.
 glm::vec3 toneMap(const glm::vec3& x, ToneMap op);

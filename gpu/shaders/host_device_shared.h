@@ -43,6 +43,7 @@ VPL_SHARED_INT(SHADOW_CUBE, 2);  // distance cube map (point lights, spots too w
 VPL_SHARED_ENUM(TONE_MAP_ACES, 0, vpl::ToneMap::Aces);  // Narkowicz's fit
 VPL_SHARED_ENUM(TONE_MAP_REINHARD, 1, vpl::ToneMap::Reinhard);
 VPL_SHARED_ENUM(TONE_MAP_CLAMP, 2, vpl::ToneMap::Clamp);
+VPL_SHARED_ENUM(TONE_MAP_PBR_NEUTRAL, 3, vpl::ToneMap::PbrNeutral);  // Khronos PBR Neutral
 
 // Shader-storage binding of the VPL buffer.
 VPL_SHARED_INT(VPL_BUFFER_BINDING, 0);

@@ -10,11 +10,28 @@ uniform sampler2D uGPosition;
 uniform sampler2D uGEmission;
 uniform vec3 uBackground;
 uniform float uExposure;   // 2^EV
-uniform int uToneMap;      // TONE_MAP_ACES (fitted), TONE_MAP_REINHARD, TONE_MAP_CLAMP
+uniform int uToneMap;      // TONE_MAP_ACES (fitted), TONE_MAP_REINHARD, TONE_MAP_CLAMP, TONE_MAP_PBR_NEUTRAL
 
 vec3 acesFitted(vec3 x) {
     // Narkowicz 2015 fit of the ACES RRT+ODT.
     return clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0);
+}
+
+// Khronos PBR Neutral (KhronosGroup/ToneMapping, PBR_Neutral/README.md), as
+// pipeline/display.cpp's pbrNeutral, operation for operation.
+vec3 pbrNeutral(vec3 c) {
+    const float startCompression = 0.8 - 0.04;
+    const float desaturation = 0.15;
+    float x = min(c.r, min(c.g, c.b));
+    float offset = x < 0.08 ? x - 6.25 * x * x : 0.04;
+    c -= offset;
+    float peak = max(c.r, max(c.g, c.b));
+    if (peak < startCompression) return c;
+    const float d = 1.0 - startCompression;
+    float newPeak = 1.0 - d * d / (peak + d - startCompression);
+    c *= newPeak / peak;
+    float g = 1.0 - 1.0 / (desaturation * (peak - newPeak) + 1.0);
+    return mix(c, vec3(newPeak), g);
 }
 
 vec3 srgbEncode(vec3 c) {
@@ -35,7 +52,9 @@ void main() {
     // then Inf/Inf is NaN) and is already 1 from x = 7.3 on; Reinhard is 1
     // to float precision long before 1e30.
     vec3 x = min(radiance * uExposure, vec3(uToneMap == TONE_MAP_ACES ? 64.0 : 1e30));
-    vec3 mapped = uToneMap == TONE_MAP_ACES ? acesFitted(x)
-                : (uToneMap == TONE_MAP_REINHARD ? x / (1.0 + x) : clamp(x, 0.0, 1.0));
+    vec3 mapped = uToneMap == TONE_MAP_ACES       ? acesFitted(x)
+                : uToneMap == TONE_MAP_REINHARD   ? x / (1.0 + x)
+                : uToneMap == TONE_MAP_PBR_NEUTRAL ? clamp(pbrNeutral(x), 0.0, 1.0)
+                                                   : clamp(x, 0.0, 1.0);
     outDisplay = vec4(srgbEncode(mapped), 1.0);
 }

@@ -4,6 +4,7 @@
 // by hand so that every pixel's expected value is known.
 #include "gpu/context.h"
 #include "gpu/renderer.h"
+#include "pipeline/display.h"
 #include "gl_fixture.h"
 #include "plane_view.h"
 #include "test_util.h"
@@ -155,6 +156,39 @@ TEST_P(DirectRender, OccluderCastsShadowAndOutputIsDeterministic) {
     const auto b = r.render(f);
     EXPECT_EQ(a.linearRgb, b.linearRgb);
     EXPECT_EQ(a.displayRgba8, b.displayRgba8);
+}
+
+// The resolve pass and the CPU's displayRgba8 (which the reference's PNGs
+// use) give the same 8-bit image from the same radiance, for every tone map:
+// an orange plane under a point light, whose falloff spans two decades of
+// radiance, at exposures from -2 to +8 EV (the highlights well into each
+// curve's shoulder), over a blue background.
+TEST_P(DirectRender, CpuDisplayMatchesTheResolvePassForEveryToneMap) {
+    Scene scene = planeScene(4.f, 0.5f);
+    scene.materials[0].baseColorFactor = glm::vec4(0.8f, 0.4f, 0.1f, 1.f);
+    FrameSetup f;
+    f.camera = topCamera();
+    f.lights.push_back({"p", LightType::Point, {0.3f, 1.5f, -0.2f}, {0, -1, 0}, {1, 0.9f, 0.8f}, 10.f});
+    for (ToneMap op : {ToneMap::Aces, ToneMap::Reinhard, ToneMap::Clamp, ToneMap::PbrNeutral})
+        for (float ev : {-2.f, 0.f, 3.f, 8.f}) {
+            RenderSettings rs = settingsFor(GetParam());
+            rs.toneMap = op;
+            rs.exposureEv = ev;
+            rs.background = glm::vec3(0.05f, 0.1f, 0.4f);
+            gpu::Renderer r(scene, rs, kSize, kSize);
+            const auto img = r.render(f);
+            const std::vector<std::uint8_t> cpu = displayRgba8(img.linearRgb, ev, op);
+            ASSERT_EQ(cpu.size(), img.displayRgba8.size());
+            int differ = 0, firstAt = -1;
+            for (std::size_t i = 0; i < cpu.size(); ++i)
+                if (cpu[i] != img.displayRgba8[i]) {
+                    if (firstAt < 0) firstAt = int(i);
+                    ++differ;
+                }
+            EXPECT_EQ(differ, 0) << toString(op) << " at " << ev << " EV: first at byte " << firstAt << ", cpu "
+                                 << (firstAt >= 0 ? int(cpu[firstAt]) : 0) << " gpu "
+                                 << (firstAt >= 0 ? int(img.displayRgba8[firstAt]) : 0);
+        }
 }
 
 VPL_ON_BOTH_BACKENDS(DirectRender);

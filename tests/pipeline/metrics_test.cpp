@@ -242,7 +242,7 @@ TEST(Display, ResolveShaderToneMapsAndEncodes) {
     EXPECT_EQ(displayRgba8({std::numeric_limits<float>::quiet_NaN(), 0.f, 0.f}, 0.f, ToneMap::Aces)[0], 0);
     // Huge radiance is white under every tone map, as in the shader, which
     // bounds x before ACES squares it (1e20^2 overflows: Inf / Inf is NaN).
-    for (ToneMap op : {ToneMap::Aces, ToneMap::Reinhard, ToneMap::Clamp})
+    for (ToneMap op : {ToneMap::Aces, ToneMap::Reinhard, ToneMap::Clamp, ToneMap::PbrNeutral})
         for (float big : {1e19f, 1e20f, 3e38f}) EXPECT_EQ(displayRgba8({big, 0.f, 0.f}, 0.f, op)[0], 255) << big;
     // sRGB round trip.
     for (float v : {0.f, 0.002f, 0.1f, 0.5f, 1.f}) EXPECT_NEAR(srgbDecode(srgbEncode(v)), v, 1e-6f);
@@ -278,4 +278,23 @@ TEST(Metrics, FlickerCountsOnlyChangeTheReferenceDoesNotHave) {
     flicker.add(ref0, img1, ref0, ref1);
     EXPECT_NEAR(flicker.mean(), 0.1 / 1.01, 1e-6);
     EXPECT_EQ(FlickerSum{}.mean(), 0.0);
+}
+
+// Khronos PBR Neutral: a base colour c under unit white light, c + 0.04 with
+// its Fresnel reflection, displays as c where c's channels lie in [0.04, 0.76]
+// (the offset is 0.04 once the smallest channel is past 0.08); above, the
+// peak is compressed below 1 and the hue is kept: channel order stays, and
+// very bright colours go to white rather than clip per channel.
+TEST(Display, PbrNeutralKeepsBaseColoursAndCompressesTowardsWhite) {
+    for (const glm::vec3 c : {glm::vec3(0.5f, 0.3f, 0.1f), glm::vec3(0.76f, 0.05f, 0.2f), glm::vec3(0.04f)}) {
+        const glm::vec3 shown = toneMap(c + 0.04f, ToneMap::PbrNeutral);
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(shown[k], c[k], 1e-6f) << k;
+    }
+    const glm::vec3 bright = toneMap(glm::vec3(3.f, 1.5f, 0.5f), ToneMap::PbrNeutral);
+    EXPECT_LT(bright.x, 1.f);
+    EXPECT_GT(bright.x, bright.y);
+    EXPECT_GT(bright.y, bright.z);
+    const glm::vec3 blinding = toneMap(glm::vec3(1e6f, 5e5f, 1e5f), ToneMap::PbrNeutral);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(blinding[k], 1.f, 1e-3f) << k;
+    EXPECT_EQ(toneMap(glm::vec3(0.f), ToneMap::PbrNeutral), glm::vec3(0.f));
 }
