@@ -217,6 +217,9 @@ int runRender(const RenderOptions& options) {
                                                            "from this run");
     return runBatch(options.configs, "renders", [&](const std::string& path) {
         const Config cfg = configFromCommandLine(path, options.overrides);
+        if (!check.folder.empty() && !cfg.output.png)
+            throw InputError(cfg.output.folderWhere, "--check-against compares the PNG frames, and this config "
+                                                     "writes none (output.png: false)");
         RunOutcome outcome = renderOne(cfg, options.resume, folders, path);
         if (outcome.finished && !check.folder.empty()) {
             std::vector<std::string> stems;

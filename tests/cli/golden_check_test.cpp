@@ -74,6 +74,14 @@ TEST(GoldenCheck, ThresholdOptionsNeedAFolderAndSaneValues) {
     const Result negative = run("render --scene generated:relic_room --check-against . --max-relmse -1");
     EXPECT_EQ(negative.code, 2);
     EXPECT_NE(negative.output.find("--max-relmse: expected a finite number >= 0"), std::string::npos) << negative.output;
+    // A run without PNGs has nothing to compare: refused before it renders.
+    const auto dir = vpltest::freshTempDir("golden");
+    writeText(dir / "exr_only.yaml", "scene: generated:relic_room\nframes: 1\nresolution: [16, 16]\n"
+                                     "output: {folder: out, png: false, exr: true}\n");
+    const Result noPng = run("render exr_only.yaml --check-against .", dir);
+    EXPECT_EQ(noPng.code, 2) << noPng.output;
+    EXPECT_NE(noPng.output.find("writes none (output.png: false)"), std::string::npos) << noPng.output;
+    EXPECT_FALSE(fs::exists(dir / "out" / "frame_0000.exr"));
 }
 
 }  // namespace
