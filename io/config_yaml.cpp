@@ -63,6 +63,10 @@ private:
     void parseRender(const Val& v, RenderSettings& render) const;
     void parseOutput(const Val& v, OutputSettings& output) const;
     void parseSweep(const Val& v, SweepSpec& sweep) const;
+    // A pattern with Blender/Nuke's `#` padding or `{frame}` / `{frame:0N}`,
+    // as the printf form frame names are made from (`%` then literal: `%%`);
+    // a printf pattern as it is.
+    std::string printfPattern(const Val& v, const std::string& pattern) const;
     void checkPattern(const Val& v, const std::string& pattern) const;
 };
 
@@ -418,6 +422,44 @@ void Parser::parseRender(const Val& v, RenderSettings& render) const {
     }
 }
 
+std::string Parser::printfPattern(const Val& v, const std::string& pattern) const {
+    const bool hashes = pattern.find('#') != std::string::npos, braces = pattern.find("{frame") != std::string::npos;
+    if (!hashes && !braces) return pattern;
+    if (hashes && braces) fail(v, "uses both # and {frame}; give the frame number once, got \"" + pattern + "\"");
+    std::string out;
+    int placeholders = 0;
+    for (std::size_t i = 0; i < pattern.size();) {
+        if (pattern[i] == '%') {
+            out += "%%";
+            ++i;
+        } else if (hashes && pattern[i] == '#') {
+            std::size_t n = 0;
+            while (i + n < pattern.size() && pattern[i + n] == '#') ++n;
+            if (n > 99) fail(v, "field width in \"" + pattern + "\" is too large (at most 99 #)");
+            out += n == 1 ? std::string("%d") : "%0" + std::to_string(n) + "d";
+            ++placeholders;
+            i += n;
+        } else if (braces && pattern.compare(i, 6, "{frame") == 0) {
+            const std::size_t close = pattern.find('}', i);
+            const std::string spec = close == std::string::npos ? "" : pattern.substr(i + 6, close - i - 6);
+            // "" or ":0N", zero-padded to N digits (N of at most 2 digits).
+            const bool digits = spec.size() >= 3 && spec.size() <= 4 && spec[0] == ':' && spec[1] == '0' &&
+                                std::all_of(spec.begin() + 2, spec.end(),
+                                            [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
+            if (close == std::string::npos || !(spec.empty() || digits))
+                fail(v, "expected {frame} or {frame:04} in \"" + pattern + "\"");
+            out += spec.empty() ? std::string("%d") : "%0" + std::to_string(std::stoi(spec.substr(1))) + "d";
+            ++placeholders;
+            i = close + 1;
+        } else {
+            out += pattern[i++];
+        }
+    }
+    if (placeholders != 1)
+        fail(v, "must give the frame number exactly once, got \"" + pattern + "\" with " + std::to_string(placeholders));
+    return out;
+}
+
 void Parser::checkPattern(const Val& v, const std::string& pattern) const {
     if (pattern.empty()) fail(v, "must not be empty");
     // A NUL would end the name where printf stops (every frame into one file); other
@@ -432,11 +474,11 @@ void Parser::checkPattern(const Val& v, const std::string& pattern) const {
         }
     }
     if (pattern.find('/') != std::string::npos || pattern.find('\\') != std::string::npos)
-        fail(v, "must be a file name without folders (put folders in output.folder), got \"" + pattern + "\"");
+        fail(v, "must be a file name without folders (put folders in output.folder), got \"" + v.node.Scalar() + "\"");
     std::string l = lower(pattern);
     for (const char* ext : {".png", ".exr"})
         if (l.size() >= 4 && l.compare(l.size() - 4, 4, ext) == 0)
-            fail(v, "must not end in an extension (.png / .exr are added per format), got \"" + pattern + "\"");
+            fail(v, "must not end in an extension (.png / .exr are added per format), got \"" + v.node.Scalar() + "\"");
     int conversions = 0;
     for (std::size_t i = 0; i < pattern.size(); ++i) {
         if (pattern[i] != '%') continue;
@@ -449,15 +491,15 @@ void Parser::checkPattern(const Val& v, const std::string& pattern) const {
         std::size_t widthStart = j;
         while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j]))) ++j;
         if (j - widthStart > 2)
-            fail(v, "field width in \"" + pattern + "\" is too large (at most 2 digits, e.g. %04d)");
+            fail(v, "field width in \"" + v.node.Scalar() + "\" is too large (at most 2 digits, e.g. %04d)");
         if (j >= pattern.size() || (pattern[j] != 'd' && pattern[j] != 'i'))
             fail(v, "must contain exactly one integer conversion such as %d or %04d (use %% for a literal %), got \"" +
-                        pattern + "\"");
+                        v.node.Scalar() + "\"");
         ++conversions;
         i = j;
     }
     if (conversions != 1)
-        fail(v, "must contain exactly one integer conversion such as %d or %04d, got \"" + pattern + "\" with " +
+        fail(v, "must contain exactly one integer conversion such as %d or %04d, got \"" + v.node.Scalar() + "\" with " +
                     std::to_string(conversions));
 }
 
@@ -485,7 +527,7 @@ void Parser::parseOutput(const Val& v, OutputSettings& output) const {
         output.folderWhere = p->where;
     }
     if (const Val* p = f.get("pattern")) {
-        output.pattern = string(*p);
+        output.pattern = printfPattern(*p, string(*p));
         checkPattern(*p, output.pattern);
     }
     if (const Val* p = f.get("png")) output.png = boolean(*p);

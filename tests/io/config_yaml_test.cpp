@@ -207,6 +207,14 @@ TEST(Config, FrameCountAndOtherShortForms) {
     EXPECT_EQ(rsm16.render.vplCountWhere.line, 2);  // for --mode pooled on top
     EXPECT_EQ(rsm16.render.vplCountWhere.column, 27);
     EXPECT_EQ(parse("scene: a.glb\noutput: {pattern: \"f%d_100%%\"}\n").output.pattern, "f%d_100%%");
+    // Blender's and Nuke's # padding and {frame}, as the printf form; a % in them is literal.
+    auto pattern = [&](const char* p) {
+        return parse(std::string("scene: a.glb\noutput: {pattern: \"") + p + "\"}\n").output.pattern;
+    };
+    EXPECT_EQ(pattern("shot_####"), "shot_%04d");
+    EXPECT_EQ(pattern("#_100%"), "%d_100%%");
+    EXPECT_EQ(pattern("take{frame}"), "take%d");
+    EXPECT_EQ(pattern("take_{frame:05}_v2"), "take_%05d_v2");
     // A duplicated key time in a path is allowed: it makes a jump.
     Config jump = parse(
         "scene: a.glb\nlights:\n  - {name: l, type: point, path: {interpolation: step, keys: "
@@ -367,6 +375,11 @@ const BadCase kBadCases[] = {
     {"pattern with folder", "scene: a.glb\noutput:\n  pattern: \"a/f%d\"\n", "\"a/f", "without folders"},
     {"pattern with extension", "scene: a.glb\noutput:\n  pattern: \"f%04d.png\"\n", "\"f%04d", "extension"},
     // printf stops at a NUL: "a\0b%d" named every frame a.png, one file overwritten per frame.
+    {"pattern with # and {frame}", "scene: a.glb\noutput:\n  pattern: \"f{frame}_##\"\n", "\"f{", "both # and {frame}"},
+    {"pattern with two # runs", "scene: a.glb\noutput:\n  pattern: \"##_##\"\n", "\"##", "exactly once, got \"##_##\" with 2"},
+    {"pattern with a space-padded {frame}", "scene: a.glb\noutput:\n  pattern: \"f{frame:4}\"\n", "\"f{",
+     "expected {frame} or {frame:04}"},
+    {"pattern with # and a folder", "scene: a.glb\noutput:\n  pattern: \"a/####\"\n", "\"a/", "output.folder), got \"a/####\""},
     {"pattern with NUL", "scene: a.glb\noutput:\n  pattern: \"a\\0b%d\"\n", "\"a\\0", "control characters (0x00 at character 2)"},
     {"pattern with newline", "scene: a.glb\noutput:\n  pattern: \"f\\n%d\"\n", "\"f\\n", "control characters (0x0a"},
     {"bool wrong", "scene: a.glb\noutput:\n  exr: maybe\n", "maybe", "output.exr: expected true or false"},
