@@ -3,6 +3,7 @@
 #include "cli/commands.h"
 
 #include "io/atomic_file.h"
+#include "io/contact_sheet.h"
 #include "io/run_folder.h"
 #include "io/scene_source.h"
 
@@ -159,8 +160,15 @@ void OutputFolders::open(const Config& cfg, const std::string& configPath, const
     locks_.push_back(lockFolder(output.folder, output.folderWhere));
     owners_.emplace(folder, name);
     const auto ours = [&](const std::string& target) {
+        // --check-against's images of a failing frame: <frame>_diff.png, <frame>_heat.png.
+        for (const char* suffix : {"_diff.png", "_heat.png"}) {
+            const std::size_t n = std::strlen(suffix);
+            if (target.size() > n && target.compare(target.size() - n, n, suffix) == 0 &&
+                frameOfFileName(output, target.substr(0, target.size() - n) + ".png") >= 0)
+                return true;
+        }
         return target == "run.json" || target == "stats.csv" || target == "stats.jsonl" ||
-               frameOfFileName(output, target) >= 0;
+               target == kContactSheetName || frameOfFileName(output, target) >= 0;
     };
     if (const int stale = removeStaleTemporaryFiles(output.folder, ours))
         std::fprintf(stderr, "vplpool: removed %d temporary file(s) that a killed run left in %s\n", stale,

@@ -6,6 +6,7 @@
 #include "gpu/renderer.h"
 #include "io/atomic_file.h"
 #include "io/config_yaml.h"
+#include "io/contact_sheet.h"
 #include "io/image_io.h"
 #include "io/run_folder.h"
 #include "io/scene_source.h"
@@ -65,6 +66,16 @@ FrameStats statsOf(const gpu::RenderedFrame& img) {
 
 std::string frameSpan(int first, int last) {
     return first == last ? "frame " + std::to_string(first) : "frames " + std::to_string(first) + "-" + std::to_string(last);
+}
+
+// contact_sheet.png: the finished sequence's frames small, labelled.
+void writeContactSheet(const Config& cfg) {
+    std::vector<SheetFrame> frames;
+    for (int i : sheetFrameIndices(cfg.frames.count())) {
+        const int frame = cfg.frames.start + i;
+        frames.push_back({frame, readPng(cfg.output.folder + "/" + frameFileStem(cfg.output, frame) + ".png")});
+    }
+    writePng(cfg.output.folder + "/" + kContactSheetName, contactSheet(frames));
 }
 
 // Renders one config.
@@ -180,6 +191,7 @@ RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, con
     if (replay) run["replay_seconds"] = replaySeconds;
     if (stopped) run["signal"] = signalName(SignalStop::signal());
     writeFileAtomic(runPath, run.dump(2) + "\n");
+    if (!stopped && cfg.output.png) writeContactSheet(cfg);
     const int rendered = int(stats.size()) - done;
     if (stopped)
         std::fprintf(stderr, "vplpool: interrupted by %s: %s complete in %s; continue with --resume\n",

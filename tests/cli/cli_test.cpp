@@ -115,6 +115,7 @@ TEST(Cli, RenderWritesFramesStatisticsAndRunReport) {
     for (const char* f : {"frame_0000.png", "frame_0001.png", "frame_0000.exr", "frame_0001.exr", "stats.csv",
                           "stats.jsonl", "run.json"})
         EXPECT_TRUE(fs::exists(dir / "a" / f)) << f;
+    EXPECT_TRUE(vpltest::isWholePng(dir / "a" / "contact_sheet.png"));
     for (const auto& e : fs::directory_iterator(dir / "a"))
         EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << "left behind: " << e.path();
     const std::string csv = slurp(dir / "a" / "stats.csv");

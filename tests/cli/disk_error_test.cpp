@@ -34,7 +34,7 @@ TEST(DiskError, FullDiskMidRunNamesTheFileAndKeepsEarlierFrames) {
     const auto rows = lines(slurp(dir / "free" / "stats.jsonl"));
     // The limit must let run.json (rewritten with an error at the end) and the images through.
     std::uintmax_t floor = fs::file_size(dir / "free" / "run.json") + 1024;
-    for (const auto& png : filesContaining(dir / "free", ".png")) floor = std::max(floor, fs::file_size(dir / "free" / png));
+    for (const auto& png : framePngs(dir / "free")) floor = std::max(floor, fs::file_size(dir / "free" / png));
     std::uintmax_t size = 0;
     int k = 0;
     while (k < int(rows.size()) && size + rows[size_t(k)].size() + 1 <= floor) size += rows[size_t(k++)].size() + 1;

@@ -16,7 +16,7 @@ const std::vector<std::string> kLongDirect = words(
 // one stats row per frame, and no temporary file.
 void expectWholeFrames(const fs::path& out, int frames) {
     EXPECT_TRUE(filesContaining(out, ".tmp").empty()) << "left behind: " << filesContaining(out, ".tmp")[0];
-    EXPECT_EQ(int(filesContaining(out, ".png").size()), frames);
+    EXPECT_EQ(int(framePngs(out).size()), frames);
     EXPECT_EQ(int(filesContaining(out, ".exr").size()), frames);
     const auto rows = lines(slurp(out / "stats.jsonl"));
     ASSERT_EQ(int(rows.size()), frames);
@@ -79,8 +79,8 @@ TEST(Interrupt, SecondSigintStopsAtOnceLeavingOnlyWholeFiles) {
     // The frames the statistics list are whole; a frame whose row never came is not listed.
     const int rows = int(lines(slurp(out / "stats.jsonl")).size());
     EXPECT_GE(rows, 1);
-    EXPECT_LE(rows, int(filesContaining(out, ".png").size()));
-    for (const auto& png : filesContaining(out, ".png")) EXPECT_TRUE(isWholePng(out / png)) << png;
+    EXPECT_LE(rows, int(framePngs(out).size()));
+    for (const auto& png : framePngs(out)) EXPECT_TRUE(isWholePng(out / png)) << png;
 }
 
 // The longest ranges take seconds to check before the first render; the first

@@ -32,7 +32,7 @@ TEST(OutputStreams, RenderGoesOnWhenStderrIsAClosedPipe) {
         dir / "log.txt", o);
     EXPECT_EQ(e.signal, 0) << "ended by signal " << e.signal;
     EXPECT_EQ(e.exitCode, 0);
-    EXPECT_EQ(filesContaining(out, ".png").size(), 5u);
+    EXPECT_EQ(framePngs(out).size(), 5u);
     EXPECT_TRUE(filesContaining(out, ".tmp").empty());
     EXPECT_EQ(lines(slurp(out / "stats.jsonl")).size(), 5u);
     EXPECT_EQ(runJsonValue(out / "run.json", "status"), "\"complete\"");

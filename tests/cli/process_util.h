@@ -200,6 +200,16 @@ inline std::vector<std::string> filesContaining(const fs::path& dir, const std::
     return out;
 }
 
+// The frame PNGs (frame_*.png) in dir: not contact_sheet.png or a check's diff images.
+inline std::vector<std::string> framePngs(const fs::path& dir) {
+    std::vector<std::string> out;
+    for (const auto& name : filesContaining(dir, ".png"))
+        if (name.rfind("frame_", 0) == 0 && name.find("_diff") == std::string::npos &&
+            name.find("_heat") == std::string::npos)
+            out.push_back(name);
+    return out;
+}
+
 // stats.csv without the timing columns (frame_ms and ms_*), which differ run to run.
 inline std::string statsWithoutTimes(const fs::path& csv) {
     std::stringstream in(slurp(csv)), out;

@@ -25,7 +25,7 @@ void expectSameSequence(const fs::path& a, const fs::path& b, int frames) {
             ASSERT_TRUE(fs::exists(a / name)) << name;
             EXPECT_EQ(slurp(a / name), slurp(b / name)) << name << " differs";
         }
-    EXPECT_EQ(int(filesContaining(a, ".png").size()), frames);
+    EXPECT_EQ(int(framePngs(a).size()), frames);
     EXPECT_EQ(statsWithoutTimes(a / "stats.csv"), statsWithoutTimes(b / "stats.csv"));
     EXPECT_EQ(lines(slurp(a / "stats.jsonl")).size(), size_t(frames));
     EXPECT_TRUE(filesContaining(a, ".tmp").empty());
