@@ -109,10 +109,6 @@ bool checkAgainstGoldens(const std::string& outFolder, const std::vector<std::st
                      check.folder.c_str());
         return true;
     }
-    std::error_code ec;
-    if (!fs::is_directory(check.folder, ec))
-        throw InputError(SourceLoc{"--check-against"},
-                         "'" + check.folder + "' is not a folder; render with --update-goldens to make it from this run");
     std::vector<FrameCheck> results;
     for (const auto& stem : stems) results.push_back(checkFrame(outFolder, stem, exr, check));
     std::vector<const FrameCheck*> failed;

@@ -29,9 +29,9 @@ inline constexpr double kDefaultMaxRelMse = 1e-5;
 
 // Checks (or, with update, writes) the frames `stems` of outFolder (each
 // <stem>.png, and <stem>.exr where exr). Returns true when every frame
-// passes; prints the summary. Throws InputError naming --check-against for a
-// folder that is not there (without update), RuntimeFailure when a file
-// cannot be written.
+// passes; prints the summary. runRender refuses a goldens folder that is not
+// there before it renders; here a golden that is missing fails its frame.
+// Throws RuntimeFailure when a file cannot be written.
 bool checkAgainstGoldens(const std::string& outFolder, const std::vector<std::string>& stems, bool exr,
                          const GoldenCheck& check);
 
