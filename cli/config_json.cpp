@@ -111,7 +111,8 @@ nlohmann::json configJson(const Config& c) {
           {"vpl_shadow_map_size", c.render.vplShadowMapSize},
           {"indirect_clamp", c.render.indirectClamp},
           {"reweight_cells", c.render.reweightCells},
-          {"tiled", c.render.tiled}}},
+          {"tiled", c.render.tiled},
+          {"interleave", c.render.interleave}}},
         {"output",
          {{"folder", c.output.folder}, {"pattern", c.output.pattern}, {"png", c.output.png}, {"exr", c.output.exr}}},
     };

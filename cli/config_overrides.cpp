@@ -152,6 +152,12 @@ void applyOverrides(Config& cfg, const ConfigOverrides& o, const std::string& co
         cfg.render.vplCount = *o.vpls;
         cfg.render.vplCountWhere = SourceLoc{"--vpls"};
     }
+    if (o.interleave) {
+        if (*o.interleave < 1 || *o.interleave > kMaxInterleave)
+            throw InputError(SourceLoc{"--interleave"}, "must be in 1.." + std::to_string(kMaxInterleave) + ", got " +
+                                                            std::to_string(*o.interleave));
+        cfg.render.interleave = *o.interleave;
+    }
     // The config's rules again, over the overrides: --mode pooled may need a pool
     // that the config's counts leave no room for.
     checkVplCounts(cfg.render);

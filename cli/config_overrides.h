@@ -1,7 +1,7 @@
 #pragma once
 // The command-line overrides that commands rendering a config share (a config
 // file, --scene alone or the embedded default, then --scene, --turntable, --frames,
-// --resolution, --mode, --backend, --out, --seed, --vpls, --exr, --allow-folder on top).
+// --resolution, --mode, --backend, --out, --seed, --vpls, --interleave, --exr, --allow-folder on top).
 // Used by `vplpool render`, `reference` and `sweep`, so they read configs alike.
 #include "pipeline/config.h"
 
@@ -22,6 +22,7 @@ struct ConfigOverrides {
     std::string out;         // output folder (made absolute)
     std::optional<std::string> seed;  // checked as the config's render.seed (parseSeed)
     std::optional<int> vpls;
+    std::optional<int> interleave;  // render.interleave, 1..kMaxInterleave
     bool exr = false;
     std::vector<std::string> allowFolders;  // --allow-folder: more folders the scene's URIs may reach (made absolute)
 };

@@ -60,6 +60,8 @@ int main(int argc, char** argv) {
     renderCmd->add_option("--out", render.overrides.out, "output folder");
     renderCmd->add_option("--seed", render.overrides.seed, "random seed");
     renderCmd->add_option("--vpls", render.overrides.vpls, "VPLs shaded per frame in every mode (pooled: pool + unpooled), 1..4096");
+    renderCmd->add_option("--interleave", render.overrides.interleave,
+                          "K: each pixel of a KxK block gathers 1/K^2 of the VPLs, a geometry-aware filter combines them (1..8; 1 = all)");
     renderCmd->add_flag("--exr", render.overrides.exr, "also write linear OpenEXR frames beside the PNGs");
     const char* allowHelp =
         "DIR: a folder besides the scene's own that its buffer and image URIs may lead into (repeatable)";

@@ -15,11 +15,25 @@ namespace vpl::gpu {
 
 using Impl = Renderer::Impl;
 
+// The interleaved filter's surface test: a neighbour joins the pixel's mean
+// when its normal is within ~26 degrees and it lies within 1% of the view
+// distance of the pixel's tangent plane (a 256-pixel-wide view at 55 degrees
+// spans ~0.4% of the distance per pixel, so a smooth curve passes and a step
+// to another surface behind does not).
+constexpr float kInterleaveMinNormalCos = 0.9f;
+constexpr float kInterleavePlaneTolerance = 0.01f;
+
 void Impl::createIndirectResources() {
     rsmProgram = Program("gbuffer.vert.glsl", "rsm.frag.glsl");
     vplShadowProgram = Program("shadow.vert.glsl", "vpl_shadow.frag.glsl");
     gatherProgram = Program("fullscreen.vert.glsl", "vpl_gather.frag.glsl");
     tiledProgram = Program("vpl_tiled.comp.glsl");
+    if (settings.interleave > 1) {
+        interleaveFilterProgram = Program("fullscreen.vert.glsl", "interleave_filter.frag.glsl");
+        interleavedFbo = makeFbo();
+        glNamedFramebufferTexture(interleavedFbo.get(), GL_COLOR_ATTACHMENT0, linearOut.get(), 0);
+        checkFramebuffer(interleavedFbo.get(), "interleaved gathering");
+    }
     const int r = settings.rsmSize;
     rsmPosition = makeArray(GL_RGBA32F, r, r, 6, GL_NEAREST);
     rsmNormal = makeArray(GL_RGBA16F, r, r, 6, GL_NEAREST);
@@ -178,6 +192,7 @@ GpuVpl Impl::toGpu(const Vpl& v, int layer) {
 void Impl::setGatherUniforms(const Program& p, int count) const {
     const float clamp = settings.indirectClamp * radius;
     p.set("uVplCount", count);
+    p.set("uInterleave", settings.interleave);
     p.set("uClampDistSq", clamp * clamp);
     p.set("uVplShadowFar", radius * 2.02f);
     p.set("uVplFaceSize", settings.vplShadowMapSize);
@@ -187,14 +202,15 @@ void Impl::setGatherUniforms(const Program& p, int count) const {
     p.set("uVplShadow", 3);
 }
 
-void Impl::gatherIndirect(int count) {
+void Impl::gatherIndirect(int count, const glm::vec3& eye) {
+    const bool interleave = settings.interleave > 1;
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, VPL_BUFFER_BINDING, vplBuffer.get());
     glBindTextureUnit(0, gPosition.get());
     glBindTextureUnit(1, gNormal.get());
     glBindTextureUnit(2, gAlbedo.get());
     glBindTextureUnit(3, vplShadow ? vplShadow.get() : 0);
     PassState state;
-    state.framebuffer = reflectedFbo.get();
+    state.framebuffer = interleave ? interleavedFbo.get() : reflectedFbo.get();
     state.viewport = {0, 0, width, height};
     if (settings.tiled) {
         // Compute: only the program matters; the rest is stated so no draw state lingers.
@@ -203,16 +219,47 @@ void Impl::gatherIndirect(int count) {
         state.program = tiledProgram.id();
         applyPassState(state);
         glBindImageTexture(0, reflected.get(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_RGBA32F);
+        if (interleave) glBindImageTexture(1, linearOut.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
         glDispatchCompute(GLuint((width + 15) / 16), GLuint((height + 15) / 16), 1);
         glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
     } else {
         setGatherUniforms(gatherProgram, count);
         state.program = gatherProgram.id();
         state.vertexArray = emptyVao.get();
-        state.additiveBlend = true;
+        state.additiveBlend = !interleave;
         applyPassState(state);
+        if (interleave) {
+            // The gather discards pixels without a surface; the filter must see them empty.
+            const float zero[4] = {0, 0, 0, 0};
+            glClearBufferfv(GL_COLOR, 0, zero);
+        }
         glDrawArrays(GL_TRIANGLES, 0, 3);
     }
+    if (interleave) filterInterleaved(eye);
+}
+
+void Impl::filterInterleaved(const glm::vec3& eye) {
+    PassState state;
+    state.framebuffer = reflectedFbo.get();
+    state.viewport = {0, 0, width, height};
+    state.program = interleaveFilterProgram.id();
+    state.vertexArray = emptyVao.get();
+    state.additiveBlend = true;
+    applyPassState(state);
+    const Program& p = interleaveFilterProgram;
+    p.set("uInterleaved", 0);
+    p.set("uGPosition", 1);
+    p.set("uGNormal", 2);
+    p.set("uGAlbedo", 3);
+    p.set("uInterleave", settings.interleave);
+    p.set("uEye", eye);
+    p.set("uPlaneTolerance", kInterleavePlaneTolerance);
+    p.set("uMinNormalCos", kInterleaveMinNormalCos);
+    glBindTextureUnit(0, linearOut.get());
+    glBindTextureUnit(1, gPosition.get());
+    glBindTextureUnit(2, gNormal.get());
+    glBindTextureUnit(3, gAlbedo.get());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
 }
 
 IndirectStats Impl::renderIndirectSources(const FrameSetup& frame) {

@@ -63,7 +63,7 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
 
     if (settings.mode != RenderMode::Direct && vplCountThisFrame > 0) {
         begin(kPassIndirect);
-        gatherIndirect(vplCountThisFrame);
+        gatherIndirect(vplCountThisFrame, frame.camera.position);
         end();
     }
 

@@ -151,6 +151,10 @@ struct Renderer::Impl {
 
     // --- indirect_passes.cpp: RSM, VPLs, pool, gathering -------------------
     Program rsmProgram, vplShadowProgram, gatherProgram, tiledProgram;
+    // Interleave > 1 only. The subsets' k^2 * E (a = 1 where gathered) go to
+    // linearOut, which the resolve pass overwrites afterwards: no memory added.
+    Program interleaveFilterProgram;
+    Framebuffer interleavedFbo;
     Framebuffer rsmFbo;
     Texture rsmPosition, rsmNormal, rsmFlux, rsmDepth;  // 2D arrays, one layer per light view
     Framebuffer vplShadowFbo;
@@ -174,8 +178,10 @@ struct Renderer::Impl {
     void setGatherUniforms(const Program& p, int count) const;
     // RSM, VPL selection (per mode) and VPL shadow maps; uploads this frame's VPLs.
     IndirectStats renderIndirectSources(const FrameSetup& frame);
-    // Adds albedo/pi * VPL irradiance to the reflected-light buffer.
-    void gatherIndirect(int count);
+    // Adds albedo/pi * VPL irradiance to the reflected-light buffer; `eye`
+    // (render space) is what the interleaved filter measures depth from.
+    void gatherIndirect(int count, const glm::vec3& eye);
+    void filterInterleaved(const glm::vec3& eye);
 
     // --- renderer.cpp: orchestration ---------------------------------------
     Program resolveProgram;

@@ -120,6 +120,8 @@ struct RenderSettings {
                                   // as a fraction of the scene's bounding radius
     int reweightCells = 8;        // pooled: strata per RSM side for the VPL weights
     bool tiled = true;            // tiled (region) gathering; false = per pixel
+    int interleave = 1;           // k: each pixel of a k x k block gathers 1/k^2 of the VPLs, and a
+                                  // geometry-aware k x k filter combines them (1 = every pixel, every VPL)
     int poolCapacity() const { return vplCount - unpooledVpls; }
 
     // Where vplCount and unpooledVpls come from, for messages
@@ -146,6 +148,7 @@ struct SweepSpec {
     std::vector<int> vpls, unpooledVpls, poolMinRemoved, poolMaxAdded, vplShadowMapSize, rsmSize;
     std::vector<float> indirectClamp;
     std::vector<bool> tiled;
+    std::vector<int> interleave;
     int referenceSpp = 256;       // samples per pixel of the ground truth
     int referenceBounces = 1;     // the transport the VPL modes approximate
     bool present = false;         // the config had a sweep section

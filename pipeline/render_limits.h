@@ -16,6 +16,9 @@ namespace vpl {
 
 inline constexpr int kMinVpls = 1, kMaxVpls = 4096;
 inline constexpr int kMaxUnpooledVpls = 4096;
+// render.interleave: k x k VPL subsets; beyond 8 the 64 subsets of a few
+// hundred VPLs hold a handful each and the filter's window blurs 8 pixels.
+inline constexpr int kMaxInterleave = 8;
 
 // In order:
 // 1. vplCount is in kMinVpls..kMaxVpls, unpooledVpls in 0..kMaxUnpooledVpls;

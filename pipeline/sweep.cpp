@@ -38,7 +38,8 @@ std::vector<SweepRun> expandSweep(const RenderSettings& base, const SweepSpec& s
                         for (int smSize : orBase(spec.vplShadowMapSize, base.vplShadowMapSize))
                             for (int rsmSize : orBase(spec.rsmSize, base.rsmSize))
                                 for (float clamp : orBase(spec.indirectClamp, base.indirectClamp))
-                                    for (bool tiled : orBase(spec.tiled, base.tiled)) {
+                                    for (bool tiled : orBase(spec.tiled, base.tiled))
+                                    for (int interleave : orBase(spec.interleave, base.interleave)) {
                                         RenderSettings s = base;
                                         s.mode = mode;
                                         // Settings a mode ignores keep the base value, so duplicates collapse.
@@ -47,6 +48,7 @@ std::vector<SweepRun> expandSweep(const RenderSettings& base, const SweepSpec& s
                                             s.rsmSize = rsmSize;
                                             s.indirectClamp = clamp;
                                             s.tiled = tiled;
+                                            s.interleave = interleave;
                                         }
                                         if (shadowed) s.vplShadowMapSize = smSize;
                                         if (pooled) {
@@ -64,7 +66,8 @@ std::vector<SweepRun> expandSweep(const RenderSettings& base, const SweepSpec& s
                                         if (shadowed) label += " sm=" + std::to_string(s.vplShadowMapSize);
                                         if (indirect)
                                             label += " rsm=" + std::to_string(s.rsmSize) + " clamp=" +
-                                                     number(s.indirectClamp) + (s.tiled ? " tiled" : " per-pixel");
+                                                     number(s.indirectClamp) + (s.tiled ? " tiled" : " per-pixel") +
+                                                     (s.interleave > 1 ? " k=" + std::to_string(s.interleave) : "");
                                         if (seen.insert(label).second) out.push_back({s, label});
                                     }
     }

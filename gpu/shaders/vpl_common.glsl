@@ -6,6 +6,14 @@ uniform float uClampDistSq;   // geometry term 1/d^2 stops growing below this di
 uniform sampler2DArrayShadow uVplShadow;
 uniform float uVplShadowFar;
 uniform int uVplFaceSize;
+// Interleaved sampling (Keller & Heidrich 2001): VPL i belongs to subset
+// i mod k^2, and pixel (x, y) gathers subset (x mod k) + k (y mod k) only,
+// scaled by k^2; every k x k window holds each subset once, so the filter's
+// mean over one is the whole set's estimate. k = 1: every pixel, every VPL.
+uniform int uInterleave;
+int interleavedSubset(ivec2 pixel) {
+    return pixel.x % uInterleave + uInterleave * (pixel.y % uInterleave);
+}
 
 // Faces of a VPL's shadow atlas (3 x 2 tiles), in the VPL's local frame
 // (x = tangent, y = bitangent, z = normal): forward, side and up axes as

@@ -4,9 +4,12 @@
 // finds its tile's world-space bounds, marks the VPLs whose hemisphere
 // reaches the tile, stages them in shared memory and shades from there, in
 // VPL order: the sum is the same on every run and every GPU (an atomic
-// counter would order the staged VPLs by thread timing).
+// counter would order the staged VPLs by thread timing). Interleaved
+// (uInterleave > 1, vpl_common.glsl): each pixel shades its subset of the
+// staged VPLs and stores k^2 * E in uInterleaved for the filter.
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(rgba32f, binding = 0) uniform image2D uReflected;
+layout(rgba32f, binding = 1) uniform writeonly image2D uInterleaved;
 uniform sampler2D uGPosition;
 uniform sampler2D uGNormal;
 uniform sampler2D uGAlbedo;
@@ -50,6 +53,8 @@ void main() {
     bool empty = sMin[0] == 0xffffffffu;
     vec3 n = shade ? texelFetch(uGNormal, p, 0).xyz : vec3(0.0);
     vec3 e = vec3(0.0);
+    int k2 = uInterleave * uInterleave;
+    int subset = interleavedSubset(p);
     for (int base = 0; base < uVplCount && !empty; base += 256) {
         int i = base + int(local);
         bool keep = false;
@@ -64,12 +69,16 @@ void main() {
         sKeep[local] = keep ? 1u : 0u;
         barrier();
         int staged = min(256, uVplCount - base);
+        // The first staged VPL of this pixel's subset (base is a multiple of 256).
+        int first = ((subset - base % k2) + k2) % k2;
         if (shade)
-            for (int k = 0; k < staged; ++k)
+            for (int k = first; k < staged; k += k2)
                 if (sKeep[k] != 0u) e += vplIrradiance(sVpls[k], pos.xyz, n);
         barrier();
     }
-    if (shade) {
+    if (uInterleave > 1) {
+        if (inside) imageStore(uInterleaved, p, shade ? vec4(finiteOrZero(float(k2) * e), 1.0) : vec4(0.0));
+    } else if (shade) {
         vec4 prev = imageLoad(uReflected, p);
         imageStore(uReflected, p, prev + vec4(finiteOrZero(albedo / PI * e), 0.0));
     }

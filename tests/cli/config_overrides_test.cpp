@@ -100,4 +100,18 @@ TEST(ConfigOverrides, ThePoolRuleRunsOverTheOverrides) {
     EXPECT_EQ(outcome(kConfigs[0], none), "--vpls: must be in 1..4096, got 0");
 }
 
+TEST(ConfigOverrides, InterleaveReplacesTheConfigsAndIsRangeChecked) {
+    const std::string text = "scene: generated:relic_room\nrender: {interleave: 2}\n";
+    Config cfg = vpl::parseConfigText(text, "c.yaml", "/tmp");
+    EXPECT_EQ(cfg.render.interleave, 2);
+    ConfigOverrides o;
+    o.interleave = 4;
+    vpl::cli::applyOverrides(cfg, o, "c.yaml");
+    EXPECT_EQ(cfg.render.interleave, 4);
+    for (int bad : {0, 9}) {
+        o.interleave = bad;
+        EXPECT_EQ(outcome(text, o), "--interleave: must be in 1..8, got " + std::to_string(bad));
+    }
+}
+
 }  // namespace

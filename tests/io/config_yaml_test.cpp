@@ -74,6 +74,7 @@ render:
   shadow_filter_radius: 2.5
   background: [0.1, 0.2, 0.3]
   seed: 18446744073709551615
+  interleave: 3
 output:
   folder: out/full
   pattern: "img_%05d"
@@ -159,6 +160,7 @@ TEST(Config, FullConfigParsesEveryField) {
     EXPECT_FLOAT_EQ(c.render.shadowFilterRadius, 2.5f);
     EXPECT_EQ(c.render.background, glm::vec3(0.1f, 0.2f, 0.3f));
     EXPECT_EQ(c.render.seed, 18446744073709551615ull);
+    EXPECT_EQ(c.render.interleave, 3);
 
     EXPECT_EQ(c.output.folder, "/cfg/out/full");
     EXPECT_EQ(c.output.pattern, "img_%05d");
@@ -178,6 +180,7 @@ TEST(Config, MinimalConfigKeepsDefaults) {
     EXPECT_EQ(c.width, d.width);
     EXPECT_EQ(c.render.mode, RenderMode::Pooled);
     EXPECT_EQ(c.render.shadowMapSize, d.render.shadowMapSize);
+    EXPECT_EQ(c.render.interleave, d.render.interleave);
     EXPECT_EQ(c.output.pattern, d.output.pattern);
     EXPECT_EQ(c.output.folder, "/cfg/out");
     EXPECT_TRUE(c.output.png);
@@ -428,6 +431,9 @@ const BadCase kBadCases[] = {
     {"vpl shadow map too big", "scene: a.glb\nrender: {vpl_shadow_map_size: 2048}\n", "2048", "must be in 4..1024"},
     {"indirect_clamp above 1", "scene: a.glb\nrender: {indirect_clamp: 1.5}\n", "1.5", "render.indirect_clamp: must be in [0, 1]"},
     {"reweight_cells zero", "scene: a.glb\nrender: {reweight_cells: 0}\n", "0}", "render.reweight_cells: must be in 1..256"},
+    {"interleave zero", "scene: a.glb\nrender: {interleave: 0}\n", "0}", "render.interleave: must be in 1..8, got 0"},
+    {"interleave too coarse", "scene: a.glb\nrender: {interleave: 9}\n", "9}", "render.interleave: must be in 1..8"},
+    {"sweep interleave", "scene: a.glb\nsweep: {interleave: [1, 0]}\n", "0]", "sweep.interleave[1]: must be in 1..8"},
     {"tiled not a bool", "scene: a.glb\nrender: {tiled: 2}\n", "2}", "render.tiled: expected true or false, got '2'"},
     {"quoted bool", "scene: a.glb\ngltf_lights: \"false\"\n", "\"false\"", "expected true or false, got the string"},
     {"exposure out of range", "scene: a.glb\nrender: {exposure_ev: 65}\n", "65", "render.exposure_ev: must be in [-64, 64]"},

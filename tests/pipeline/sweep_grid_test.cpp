@@ -51,6 +51,21 @@ TEST(Sweep, EmptyListsKeepTheBaseAndInvalidPoolSplitsAreSkipped) {
     EXPECT_EQ(runs[1].label, "direct");
 }
 
+TEST(Sweep, InterleaveIsAnAxisOfEveryIndirectMode) {
+    RenderSettings base;
+    SweepSpec spec;
+    spec.modes = {RenderMode::Direct, RenderMode::Rsm, RenderMode::Pooled};
+    spec.interleave = {1, 2, 4};
+    const auto runs = expandSweep(base, spec);
+    ASSERT_EQ(runs.size(), 1u + 3u + 3u);  // direct gathers nothing: one run
+    EXPECT_EQ(runs[0].label, "direct");
+    EXPECT_EQ(runs[1].settings.interleave, 1);
+    EXPECT_EQ(runs[1].label, "rsm vpls=256 rsm=128 clamp=0.02 tiled");  // k = 1 labels as before
+    EXPECT_EQ(runs[3].settings.interleave, 4);
+    EXPECT_EQ(runs[3].label, "rsm vpls=256 rsm=128 clamp=0.02 tiled k=4");
+    EXPECT_EQ(runs[5].label, "pooled vpls=256 unpooled=32 L=2 U=8 sm=64 rsm=128 clamp=0.02 tiled k=2");
+}
+
 TEST(Sweep, ParetoFrontKeepsTheUndominated) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     // (time, error): 0 and 2 and 4 are on the front; 1 is dominated by 0, 3 by 2,
