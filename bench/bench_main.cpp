@@ -7,6 +7,11 @@
 //           a static light would leave pooled with nothing to do.
 //   tiling: pooled with tiled against per-pixel gathering at a large
 //           resolution, and the largest difference between their images.
+//   gather: the default render (configs/default.yaml: its scene, camera,
+//           light path, resolution and settings) with render.interleave
+//           k = 1..4, and the floor: a per-pixel loop that only reads each
+//           VPL's position and flux and adds N.L / d^2 (no visibility).
+//           Each k's image against k = 1's: relative MSE and mean ratio.
 //
 // Frames are interleaved (frame k of every variant, then frame k+1) so that
 // load from elsewhere on the machine hits every variant alike; warm-up frames
@@ -15,6 +20,7 @@
 // so it runs where the CLI's OpenImageIO and Embree are not installed.
 #include "gpu/context.h"
 #include "gpu/renderer.h"
+#include "io/config_yaml.h"
 #include "io/host_info.h"
 #include "io/scene_source.h"
 #include "pipeline/error.h"
@@ -57,7 +63,9 @@ struct Options {
     int warmup = 2;
     int tilingFrames = 3;
     std::string backend = "auto";
-    std::string only;  // "", "modes" or "tiling"
+    std::string only;  // "", "modes", "tiling" or "gather"
+    std::string config = VPLPOOL_BENCH_DEFAULT_CONFIG;  // the gather bench's render
+    int gatherFrames = 6;
     std::string csv;
 };
 
@@ -146,6 +154,81 @@ Row rowOf(const std::string& bench, const std::string& scene, int w, int h, cons
             passMedian(v, "rsm"), median(v.shadowMaps)};
 }
 
+// The default render's gather: k = 1..4 and the floor, interleaved frames of
+// the config's own sequence (its light path moves the pool as a user sees it).
+std::string benchGather(const Options& o, Backend backend, std::vector<Row>& rows) {
+    const Config cfg = loadConfigFile(o.config);
+    const Scene scene = loadScene(cfg.scenePath);
+    validateConfigAgainstScene(scene, cfg);
+    const std::string name = fs::path(o.config).filename().string();
+    std::fprintf(stderr, "vplpool-bench: %s, gather at %dx%d\n", name.c_str(), cfg.width, cfg.height);
+    // vs[0]: the floor; vs[1]: k = 1 as the config has it (the comparison's
+    // base); then k = 2..4 tiled and per pixel.
+    struct Kind {
+        int k;
+        bool tiled, floor;
+    };
+    std::vector<Kind> kinds = {{1, false, true}, {1, cfg.render.tiled, false}, {1, !cfg.render.tiled, false}};
+    for (int k = 2; k <= 4; ++k) kinds.push_back({k, true, false}), kinds.push_back({k, false, false});
+    std::vector<Variant> vs;
+    for (const Kind& kind : kinds) {
+        Variant v;
+        v.name = kind.floor ? "floor (per pixel, no visibility)"
+                            : "k=" + std::to_string(kind.k) + (kind.tiled ? " tiled" : " per-pixel");
+        v.settings = cfg.render;
+        v.settings.backend = backend;
+        v.settings.interleave = kind.k;
+        v.settings.tiled = kind.tiled;
+        v.renderer = std::make_unique<gpu::Renderer>(scene, v.settings, cfg.width, cfg.height);
+        if (kind.floor) v.renderer->useGatherFloorForBench();
+        vs.push_back(std::move(v));
+    }
+    std::vector<RadianceErrors> errors(vs.size());
+    std::vector<double> energy(vs.size(), 0);
+    const int total = std::min(cfg.frames.count(), 2 + o.gatherFrames);
+    for (int f = 0; f < total; ++f) {
+        const FrameSetup setup = resolveFrame(scene, cfg, cfg.frames.start + f);
+        for (auto& v : vs) {
+            gpu::RenderedFrame out = v.renderer->render(setup);
+            if (f >= 2) {
+                v.frameMs.push_back(out.frameMs);
+                for (const auto& [pass, ms] : out.passMs) v.passMs[pass].push_back(ms);
+                v.shadowMaps.push_back(out.shadowMapsRendered);
+            }
+            v.last = std::move(out);
+        }
+        // Each k's frame against k = 1's (vs[1]), over the measured frames.
+        if (f >= 2)
+            for (std::size_t i = 2; i < vs.size(); ++i) {
+                const auto& a = vs[i].last.linearRgb;
+                const auto& b = vs[1].last.linearRgb;
+                errors[i].add(a, b);
+                double sa = 0, sb = 0;
+                for (std::size_t j = 0; j < a.size(); ++j) sa += a[j], sb += b[j];
+                energy[i] += (sb > 0 ? sa / sb : 1.0) / (total - 2);
+            }
+        std::fprintf(stderr, "\r  frame %d/%d", f + 1, total);
+        std::fflush(stderr);
+    }
+    std::fputc('\n', stderr);
+    const std::string res = std::to_string(cfg.width) + "x" + std::to_string(cfg.height);
+    for (const auto& v : vs) rows.push_back(rowOf("gather", name, cfg.width, cfg.height, v));
+    std::string out;
+    char buf[512];
+    const double k1 = median(vs[1].frameMs), k1Indirect = passMedian(vs[1], "indirect");
+    for (std::size_t i = 2; i < vs.size(); ++i) {
+        std::snprintf(buf, sizeof buf,
+                      "- %s %s %s: %.2fx faster per frame than the config's k=1 (indirect pass %.2fx); image against it: "
+                      "relative MSE %.3g, mean ratio %.4f\n",
+                      name.c_str(), res.c_str(), vs[i].name.c_str(), k1 / median(vs[i].frameMs),
+                      k1Indirect / std::max(passMedian(vs[i], "indirect"), 1e-9), errors[i].relMse(), energy[i]);
+        out += buf;
+    }
+    std::snprintf(buf, sizeof buf, "- %s %s: the config's k=1 / floor = %.2fx frame time\n", name.c_str(), res.c_str(),
+                  k1 / median(vs[0].frameMs));
+    return out + buf;
+}
+
 int run(const Options& o) {
     int w = 0, h = 0, tw = 0, th = 0;
     parseResolution(o.resolution, w, h);
@@ -162,7 +245,8 @@ int run(const Options& o) {
         throw InputError(SourceLoc{"--frames"}, "need at least one measured frame");
     Backend backend;
     if (!parseBackend(o.backend, backend)) throw InputError(SourceLoc{"--backend"}, "auto, egl or osmesa");
-    const std::vector<std::string> scenes = o.scenes.empty() ? defaultScenes() : o.scenes;
+    const std::vector<std::string> scenes =
+        o.only == "gather" ? std::vector<std::string>{} : o.scenes.empty() ? defaultScenes() : o.scenes;
 
     const auto ctx = gpu::GlContext::create(backend);
     const auto& info = ctx->info();
@@ -258,6 +342,8 @@ int run(const Options& o) {
         }
     }
 
+    if (o.only.empty() || o.only == "gather") summary += benchGather(o, backend, rows);
+
     std::printf("| bench | scene | resolution | variant | frame ms | indirect ms | vpl_shadow ms | validation ms | rsm ms | shadow maps/frame |\n");
     std::printf("|---|---|---|---|---:|---:|---:|---:|---:|---:|\n");
     for (const Row& r : rows)
@@ -282,8 +368,8 @@ int run(const Options& o) {
 
 int main(int argc, char** argv) {
     Options o;
-    CLI::App app{"vplpool-bench: frame time of rsm, pooled and allsm at equal VPL count, and tiled against per-pixel "
-                 "gathering, side by side in one run"};
+    CLI::App app{"vplpool-bench: frame time of rsm, pooled and allsm at equal VPL count, tiled against per-pixel "
+                 "gathering, and the default render's gather per interleave k, side by side in one run"};
     app.add_option("--scene", o.scenes, "scene(s) (.gltf/.glb or generated:NAME); default: the Cornell box with its "
                                         "spot and the statue scan from $VPLPOOL_SCENES");
     app.add_option("--resolution", o.resolution, "WxH for the modes bench")->capture_default_str();
@@ -296,7 +382,11 @@ int main(int argc, char** argv) {
     app.add_option("--warmup", o.warmup, "frames rendered first and not measured (modes)")->capture_default_str();
     app.add_option("--tiling-frames", o.tilingFrames, "measured frames per variant (tiling; one warm-up)")->capture_default_str();
     app.add_option("--backend", o.backend, "auto | egl | osmesa")->capture_default_str();
-    app.add_option("--only", o.only, "modes | tiling")->check(CLI::IsMember({"modes", "tiling"}));
+    app.add_option("--only", o.only, "modes | tiling | gather")->check(CLI::IsMember({"modes", "tiling", "gather"}));
+    app.add_option("--config", o.config, "the gather bench's config (its scene, camera, lights, settings)")
+        ->capture_default_str();
+    app.add_option("--gather-frames", o.gatherFrames, "measured frames per variant (gather; two warm-up)")
+        ->capture_default_str();
     app.add_option("--csv", o.csv, "also write the table as CSV");
     try {
         app.parse(argc, argv);

@@ -212,6 +212,18 @@ void Impl::gatherIndirect(int count, const glm::vec3& eye) {
     PassState state;
     state.framebuffer = interleave ? interleavedFbo.get() : reflectedFbo.get();
     state.viewport = {0, 0, width, height};
+    if (gatherFloorProgram.id() != 0) {
+        state.framebuffer = reflectedFbo.get();
+        state.program = gatherFloorProgram.id();
+        state.vertexArray = emptyVao.get();
+        state.additiveBlend = true;
+        applyPassState(state);
+        gatherFloorProgram.set("uVplCount", count);
+        gatherFloorProgram.set("uGPosition", 0);
+        gatherFloorProgram.set("uGNormal", 1);
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        return;
+    }
     if (settings.tiled) {
         // Compute: only the program matters; the rest is stated so no draw state lingers.
         setGatherUniforms(tiledProgram, count);
@@ -252,6 +264,7 @@ void Impl::filterInterleaved(const glm::vec3& eye) {
     p.set("uGNormal", 2);
     p.set("uGAlbedo", 3);
     p.set("uInterleave", settings.interleave);
+    p.set("uDeinterleaved", settings.tiled ? 0 : 1);
     p.set("uEye", eye);
     p.set("uPlaneTolerance", kInterleavePlaneTolerance);
     p.set("uMinNormalCos", kInterleaveMinNormalCos);

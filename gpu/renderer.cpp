@@ -159,6 +159,11 @@ std::vector<float> Renderer::readWorldPositions() const {
 
 RenderedFrame Renderer::render(const FrameSetup& frame) { return impl_->render(frame); }
 
+void Renderer::useGatherFloorForBench() {
+    if (impl_->settings.mode == RenderMode::Direct) return;
+    impl_->gatherFloorProgram = Program("fullscreen.vert.glsl", "vpl_gather_floor.frag.glsl");
+}
+
 std::vector<std::string> Renderer::passNames() { return {kPassNames, kPassNames + kPassCount}; }
 
 }  // namespace vpl::gpu

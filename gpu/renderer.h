@@ -40,6 +40,11 @@ public:
     // the last rendered frame, top row first: lets tests relate pixels to the scene.
     std::vector<float> readWorldPositions() const;
 
+    // vplpool-bench only: gather with the floor kernel (vpl_gather_floor.frag.glsl,
+    // per pixel, no visibility) instead of the real one, to measure what the
+    // real gather costs above it. No-op in direct mode.
+    void useGatherFloorForBench();
+
     // Pass names in the order RenderedFrame::passMs reports them.
     static std::vector<std::string> passNames();
 

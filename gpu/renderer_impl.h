@@ -155,6 +155,7 @@ struct Renderer::Impl {
     // linearOut, which the resolve pass overwrites afterwards: no memory added.
     Program interleaveFilterProgram;
     Framebuffer interleavedFbo;
+    Program gatherFloorProgram;  // useGatherFloorForBench only
     Framebuffer rsmFbo;
     Texture rsmPosition, rsmNormal, rsmFlux, rsmDepth;  // 2D arrays, one layer per light view
     Framebuffer vplShadowFbo;

@@ -1,4 +1,5 @@
 #include "common.glsl"
+#include "vpl_common.glsl"
 // Interleaved sampling's geometry-aware filter (the discontinuity buffer of
 // Wald et al. 2002): each pixel averages k^2 * E of the window around it,
 // where every VPL subset has weight 1 (odd k: the k x k pixels centred on it;
@@ -15,7 +16,7 @@ uniform sampler2D uInterleaved;  // rgb: k^2 * E of the pixel's subset; a = 1 wh
 uniform sampler2D uGPosition;
 uniform sampler2D uGNormal;
 uniform sampler2D uGAlbedo;
-uniform int uInterleave;
+uniform bool uDeinterleaved;     // uInterleaved in the de-interleaved layout (per-pixel gathering)
 uniform vec3 uEye;               // camera position, render space
 uniform float uPlaneTolerance;
 uniform float uMinNormalCos;
@@ -39,7 +40,8 @@ void main() {
     for (int dy = 0; dy < span; ++dy)
         for (int dx = 0; dx < span; ++dx) {
             ivec2 q = lo + ivec2(dx, dy);
-            vec4 e = texelFetch(uInterleaved, q, 0);
+            ivec2 at = uDeinterleaved ? ivec2(deinterleavedOf(q.x, size.x), deinterleavedOf(q.y, size.y)) : q;
+            vec4 e = texelFetch(uInterleaved, at, 0);
             if (e.a == 0.0) continue;
             vec3 nq = texelFetch(uGNormal, q, 0).xyz;
             vec3 posq = texelFetch(uGPosition, q, 0).xyz;
