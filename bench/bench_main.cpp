@@ -162,13 +162,14 @@ std::string benchGather(const Options& o, Backend backend, std::vector<Row>& row
     validateConfigAgainstScene(scene, cfg);
     const std::string name = fs::path(o.config).filename().string();
     std::fprintf(stderr, "vplpool-bench: %s, gather at %dx%d\n", name.c_str(), cfg.width, cfg.height);
-    // vs[0]: the floor; vs[1]: k = 1 as the config has it (the comparison's
-    // base); then k = 2..4 tiled and per pixel.
+    // vs[0]: the floor; vs[1]: k = 1 tiled, the defaults before interleaving
+    // (the comparison's base); vs[2]: k = 1 per pixel; then k = 2..4 tiled
+    // and per pixel.
     struct Kind {
         int k;
         bool tiled, floor;
     };
-    std::vector<Kind> kinds = {{1, false, true}, {1, cfg.render.tiled, false}, {1, !cfg.render.tiled, false}};
+    std::vector<Kind> kinds = {{1, false, true}, {1, true, false}, {1, false, false}};
     for (int k = 2; k <= 4; ++k) kinds.push_back({k, true, false}), kinds.push_back({k, false, false});
     std::vector<Variant> vs;
     for (const Kind& kind : kinds) {
@@ -215,16 +216,20 @@ std::string benchGather(const Options& o, Backend backend, std::vector<Row>& row
     for (const auto& v : vs) rows.push_back(rowOf("gather", name, cfg.width, cfg.height, v));
     std::string out;
     char buf[512];
-    const double k1 = median(vs[1].frameMs), k1Indirect = passMedian(vs[1], "indirect");
+    const double k1 = median(vs[1].frameMs);
+    const auto isConfigs = [&](const Kind& kind) {
+        return !kind.floor && kind.k == cfg.render.interleave && kind.tiled == cfg.render.tiled;
+    };
+    // Frame times only: llvmpipe's timer for a per-pixel draw reads near zero (see tiling).
     for (std::size_t i = 2; i < vs.size(); ++i) {
         std::snprintf(buf, sizeof buf,
-                      "- %s %s %s: %.2fx faster per frame than the config's k=1 (indirect pass %.2fx); image against it: "
-                      "relative MSE %.3g, mean ratio %.4f\n",
-                      name.c_str(), res.c_str(), vs[i].name.c_str(), k1 / median(vs[i].frameMs),
-                      k1Indirect / std::max(passMedian(vs[i], "indirect"), 1e-9), errors[i].relMse(), energy[i]);
+                      "- %s %s %s%s: %.2fx faster per frame than k=1 tiled; image against it: relative MSE %.3g, "
+                      "mean ratio %.4f\n",
+                      name.c_str(), res.c_str(), vs[i].name.c_str(), isConfigs(kinds[i]) ? " (the config's)" : "",
+                      k1 / median(vs[i].frameMs), errors[i].relMse(), energy[i]);
         out += buf;
     }
-    std::snprintf(buf, sizeof buf, "- %s %s: the config's k=1 / floor = %.2fx frame time\n", name.c_str(), res.c_str(),
+    std::snprintf(buf, sizeof buf, "- %s %s: k=1 tiled / floor = %.2fx frame time\n", name.c_str(), res.c_str(),
                   k1 / median(vs[0].frameMs));
     return out + buf;
 }

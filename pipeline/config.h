@@ -119,8 +119,8 @@ struct RenderSettings {
     float indirectClamp = 0.02f;  // VPL geometry term stops growing below this distance,
                                   // as a fraction of the scene's bounding radius
     int reweightCells = 8;        // pooled: strata per RSM side for the VPL weights
-    bool tiled = true;            // tiled (region) gathering; false = per pixel
-    int interleave = 1;           // k: each pixel of a k x k block gathers 1/k^2 of the VPLs, and a
+    bool tiled = false;           // tiled (region) gathering; false = per pixel
+    int interleave = 2;           // k: each pixel of a k x k block gathers 1/k^2 of the VPLs, and a
                                   // geometry-aware k x k filter combines them (1 = every pixel, every VPL)
     int poolCapacity() const { return vplCount - unpooledVpls; }
 

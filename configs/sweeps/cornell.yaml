@@ -17,6 +17,7 @@ frames: {start: 0, end: 5, fps: 24}
 resolution: [128, 128]
 render:
   mode: pooled
+  interleave: 1                # every VPL at every pixel, as docs/accuracy.md measured (interleave_*.yaml vary it)
   vpls: 256
 output:
   folder: ../../out/sweep_cornell

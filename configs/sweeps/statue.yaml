@@ -23,6 +23,8 @@ frames: {start: 0, end: 5, fps: 24}
 resolution: [128, 128]
 render:
   mode: pooled
+  interleave: 1                # every VPL at every pixel, tiled, as docs/accuracy.md measured
+  tiled: true                  # (configs/sweeps/interleave_*.yaml vary interleave)
   vpls: 256
 output:
   folder: ../../out/sweep_statue

@@ -26,6 +26,8 @@ frames: {start: 0, end: 5, fps: 24}
 resolution: [128, 96]
 render:
   mode: pooled
+  interleave: 1                # every VPL at every pixel, tiled, as docs/accuracy.md measured
+  tiled: true                  # (configs/sweeps/interleave_*.yaml vary interleave)
   tonemap: aces
   exposure_ev: 1
   vpls: 256

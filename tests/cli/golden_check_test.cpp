@@ -33,7 +33,9 @@ TEST(GoldenCheck, AChangedClampFailsTheSmokeCheck) {
     std::string config = slurp(smokeConfig());
     const std::string from = "render: {mode: pooled,";
     ASSERT_NE(config.find(from), std::string::npos);
-    config.replace(config.find(from), from.size(), "render: {mode: pooled, indirect_clamp: 0.05,");
+    // 10 x the default clamp: 0.05 moved no pixel of these 64^2 frames with interleave 2 (each pixel
+    // gathers 16 of the 64 VPLs, none of them as close as the clamp distance).
+    config.replace(config.find(from), from.size(), "render: {mode: pooled, indirect_clamp: 0.2,");
     config.replace(config.find("folder: ../out/ci-smoke"), 23, "folder: out");
     writeText(dir / "changed.yaml", config);
     const Result r = run("render changed.yaml --check-against " + smokeGoldens(), dir);

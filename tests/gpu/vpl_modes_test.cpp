@@ -274,6 +274,12 @@ TEST_P(VplModesCostly, StatuePooledKeepsTheSelfOcclusionThatRsmMisses) {
     cfg.render.vplCount = 128;
     cfg.render.unpooledVpls = 16;
     cfg.render.toneMap = ToneMap::Clamp;
+    // Every VPL at every pixel: the test is about visibility. The bust's
+    // indirect light at 64^2 comes from a few near-field VPLs, and
+    // interleaving them (which shades each at one pixel of a block) moves
+    // pooled / allsm by more than the 10% asked here: 0.59-1.14 at k = 2-4
+    // over seeds 0-2 (measured), against 0.91 at k = 1, seed 0.
+    cfg.render.interleave = 1;
     const Render direct = renderMode(scene, cfg, RenderMode::Direct);
     const Render rsm = renderMode(scene, cfg, RenderMode::Rsm);
     const Render pooled = renderMode(scene, cfg, RenderMode::Pooled);

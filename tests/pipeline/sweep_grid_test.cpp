@@ -47,7 +47,7 @@ TEST(Sweep, EmptyListsKeepTheBaseAndInvalidPoolSplitsAreSkipped) {
     ASSERT_EQ(runs.size(), 2u);  // pooled with 16 unpooled; direct once
     EXPECT_EQ(runs[0].settings.unpooledVpls, 16);
     EXPECT_EQ(runs[0].settings.vplCount, 64);
-    EXPECT_EQ(runs[0].label, "pooled vpls=64 unpooled=16 L=2 U=8 sm=64 rsm=128 clamp=0.02 tiled");
+    EXPECT_EQ(runs[0].label, "pooled vpls=64 unpooled=16 L=2 U=8 sm=64 rsm=128 clamp=0.02 per-pixel k=2");
     EXPECT_EQ(runs[1].label, "direct");
 }
 
@@ -60,10 +60,10 @@ TEST(Sweep, InterleaveIsAnAxisOfEveryIndirectMode) {
     ASSERT_EQ(runs.size(), 1u + 3u + 3u);  // direct gathers nothing: one run
     EXPECT_EQ(runs[0].label, "direct");
     EXPECT_EQ(runs[1].settings.interleave, 1);
-    EXPECT_EQ(runs[1].label, "rsm vpls=256 rsm=128 clamp=0.02 tiled");  // k = 1 labels as before
+    EXPECT_EQ(runs[1].label, "rsm vpls=256 rsm=128 clamp=0.02 per-pixel");  // k = 1 names no k
     EXPECT_EQ(runs[3].settings.interleave, 4);
-    EXPECT_EQ(runs[3].label, "rsm vpls=256 rsm=128 clamp=0.02 tiled k=4");
-    EXPECT_EQ(runs[5].label, "pooled vpls=256 unpooled=32 L=2 U=8 sm=64 rsm=128 clamp=0.02 tiled k=2");
+    EXPECT_EQ(runs[3].label, "rsm vpls=256 rsm=128 clamp=0.02 per-pixel k=4");
+    EXPECT_EQ(runs[5].label, "pooled vpls=256 unpooled=32 L=2 U=8 sm=64 rsm=128 clamp=0.02 per-pixel k=2");
 }
 
 TEST(Sweep, ParetoFrontKeepsTheUndominated) {
