@@ -1,5 +1,7 @@
 #include "cli/config_json.h"
 
+#include "pipeline/sequence.h"
+
 #include <optional>
 #include <type_traits>
 
@@ -35,6 +37,13 @@ nlohmann::json track(const Track<T>& t) {
         else values.push_back(v);
     }
     return {{"interpolation", interpolationName(t.interpolation)}, {"times_s", t.timesSec}, {"values", values}};
+}
+
+// "selected" only where the range has gaps, so a range's record reads as it always did.
+nlohmann::json framesJson(const FrameRange& f) {
+    nlohmann::json j = {{"start", f.start}, {"end", f.end}, {"fps", f.fps}};
+    if (!f.picked.empty()) j["selected"] = frameSelectionSpec(f);
+    return j;
 }
 
 nlohmann::json turntableJson(const TurntableSpec& t) {
@@ -91,7 +100,7 @@ nlohmann::json configJson(const Config& c) {
         {"camera", camera},
         {"gltf_lights", c.gltfLights},
         {"lights", lights},
-        {"frames", {{"start", c.frames.start}, {"end", c.frames.end}, {"fps", c.frames.fps}}},
+        {"frames", framesJson(c.frames)},
         {"turntable", turntableJson(c.turntable)},
         {"resolution", {c.width, c.height}},
         {"render",

@@ -31,6 +31,9 @@ int finishStdout(int code) {
 
 }  // namespace
 
+constexpr const char* kFramesHelp =
+    "N (the first N frames), A-B (frames A..B), A-B:STEP (every STEP-th), or a list: 1,5,10-20,30-90:10";
+
 int main(int argc, char** argv) {
     using namespace vpl::cli;
     // A file size limit (ulimit -f) and a closed pipe would otherwise end the
@@ -53,7 +56,7 @@ int main(int argc, char** argv) {
     renderCmd->add_option("--scene", render.overrides.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
     renderCmd->add_option("--turntable", render.overrides.turntable,
                           "N: the object turns once under the camera and lights over N frames (0..N-1)");
-    renderCmd->add_option("--frames", render.overrides.frames, "N (first N frames) or A-B (frames A..B)");
+    renderCmd->add_option("--frames", render.overrides.frames, kFramesHelp);
     renderCmd->add_option("--resolution", render.overrides.resolution, "WxH, e.g. 640x480");
     renderCmd->add_option("--mode", render.overrides.mode, "direct | rsm | pooled | allsm");
     renderCmd->add_option("--backend", render.overrides.backend, "auto | egl | osmesa");
@@ -81,7 +84,7 @@ int main(int argc, char** argv) {
     referenceCmd->add_option("--scene", reference.overrides.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
     referenceCmd->add_option("--turntable", reference.overrides.turntable,
                           "N: the object turns once under the camera and lights over N frames (0..N-1)");
-    referenceCmd->add_option("--frames", reference.overrides.frames, "N (first N frames) or A-B (frames A..B)");
+    referenceCmd->add_option("--frames", reference.overrides.frames, kFramesHelp);
     referenceCmd->add_option("--resolution", reference.overrides.resolution, "WxH, e.g. 640x480");
     referenceCmd->add_option("--out", reference.overrides.out, "output folder (default: the config's folder + _reference)");
     referenceCmd->add_option("--seed", reference.overrides.seed, "random seed");
@@ -101,7 +104,7 @@ int main(int argc, char** argv) {
         "sweep", "Every mode across the config's sweep grid: times, errors against the reference, Pareto plot");
     sweepCmd->add_option("config", sweep.config, "YAML config with a sweep: section")->required();
     sweepCmd->add_option("--scene", sweep.overrides.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
-    sweepCmd->add_option("--frames", sweep.overrides.frames, "N (first N frames) or A-B (frames A..B)");
+    sweepCmd->add_option("--frames", sweep.overrides.frames, kFramesHelp);
     sweepCmd->add_option("--resolution", sweep.overrides.resolution, "WxH, e.g. 128x128");
     sweepCmd->add_option("--backend", sweep.overrides.backend, "auto | egl | osmesa");
     sweepCmd->add_option("--out", sweep.overrides.out, "output folder (default: the config's output folder)");

@@ -31,9 +31,11 @@ namespace fs = std::filesystem;
 
 // What may differ between a run and the one it resumes: where the files and the
 // config are (not what they say), the back end asked for (the one used is
-// compared), and the last frame (a resumed run may go further).
+// compared), and the last frame (a resumed run may go further; findResumePoint
+// checks that the frames written so far are the first ones the selection picks).
 const std::vector<std::string> kResumeIgnores = {"/resolved_config/config", "/resolved_config/output/folder",
-                                                 "/resolved_config/render/backend", "/resolved_config/frames/end"};
+                                                 "/resolved_config/render/backend", "/resolved_config/frames/end",
+                                                 "/resolved_config/frames/selected"};
 
 
 void showProgress(int done, int total, const FrameStats& s, bool tty) {
@@ -68,11 +70,17 @@ std::string frameSpan(int first, int last) {
     return first == last ? "frame " + std::to_string(first) : "frames " + std::to_string(first) + "-" + std::to_string(last);
 }
 
+// The first n frames a range writes, for messages: "frames 0-4", or with gaps "3 frames (0 to 10)".
+std::string firstFrames(const FrameRange& frames, int n) {
+    if (frames.picked.empty() || n == 1) return frameSpan(frames.start, frames.at(n - 1));
+    return std::to_string(n) + " frames (" + std::to_string(frames.start) + " to " + std::to_string(frames.at(n - 1)) + ")";
+}
+
 // contact_sheet.png: the finished sequence's frames small, labelled.
 void writeContactSheet(const Config& cfg) {
     std::vector<SheetFrame> frames;
     for (int i : sheetFrameIndices(cfg.frames.count())) {
-        const int frame = cfg.frames.start + i;
+        const int frame = cfg.frames.at(i);
         frames.push_back({frame, readPng(cfg.output.folder + "/" + frameFileStem(cfg.output, frame) + ".png")});
     }
     writePng(cfg.output.folder + "/" + kContactSheetName, contactSheet(frames));
@@ -108,7 +116,8 @@ RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, con
     ResumePoint resumeAt;
     if (resume) resumeAt = findResumePoint(folder, run.dump(), kResumeIgnores, cfg.output, cfg.frames);
     const int done = int(resumeAt.completed.size()), total = cfg.frames.count();
-    const bool replay = done > 0 && done < total && framesCarryState(cfg.render.mode);
+    const bool carry = framesCarryState(cfg.render.mode);
+    const bool replay = done > 0 && done < total && carry;
     if (resume) {
         if (!resumeAt.previousRun)
             std::fprintf(stderr, "vplpool: nothing to resume in %s (no run.json): rendering from frame %d\n", folder.c_str(),
@@ -119,8 +128,8 @@ RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, con
             std::fprintf(stderr, "vplpool: no frame in %s is complete: rendering from frame %d\n", folder.c_str(),
                          cfg.frames.start);
         else
-            std::fprintf(stderr, "vplpool: resuming at frame %d: %s complete%s\n", cfg.frames.start + done,
-                         frameSpan(cfg.frames.start, cfg.frames.start + done - 1).c_str(),
+            std::fprintf(stderr, "vplpool: resuming at frame %d: %s complete%s\n", cfg.frames.at(done),
+                         firstFrames(cfg.frames, done).c_str(),
                          replay ? " (rendering them again, unwritten, to rebuild the VPL pool)" : "");
     }
     // A finished sequence stays as it is, its report included.
@@ -150,14 +159,27 @@ RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, con
         if (cfg.output.exr) writeExr(stem + ".exr", ImageRgbF{img.width, img.height, std::move(img.linearRgb)});
         return s;
     };
-    double replaySeconds = 0;
-    if (replay)
+    // Pooled mode renders, unwritten, the frames a resumed run completed and the frames a
+    // selection skips, so that each written frame's pool is the one of a run that wrote them all.
+    double replaySeconds = 0, stepSeconds = 0;
+    int steppedFrames = 0;
+    if (carry)
         hooks.replayFrame = [&](const FrameSetup& setup) {
             const auto t0 = std::chrono::steady_clock::now();
             FrameStats s = statsOf(renderer.render(setup));
-            replaySeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            if (cfg.frames.writes(setup.frame)) replaySeconds += dt;
+            else {
+                stepSeconds += dt;
+                ++steppedFrames;
+            }
             return s;
         };
+    if (carry && !cfg.frames.picked.empty())
+        std::fprintf(stderr,
+                     "vplpool: %s mode carries its VPL pool from frame to frame: the %d frames between the %d selected "
+                     "are rendered too, unwritten (docs/cli.md#frame-selections)\n",
+                     toString(cfg.render.mode), cfg.frames.spanCount() - total, total);
     hooks.stopRequested = &SignalStop::stopRequested;
     // A row is appended after every frame, so a stop at any point leaves the statistics matching the frames on disk.
     hooks.statsChanged = [&](const std::vector<FrameStats>& all) {
@@ -189,6 +211,10 @@ RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, con
     run["frames_written"] = stats.size();
     run["wall_seconds"] = seconds;
     if (replay) run["replay_seconds"] = replaySeconds;
+    if (steppedFrames > 0) {
+        run["stepped_frames"] = steppedFrames;
+        run["step_seconds"] = stepSeconds;
+    }
     if (stopped) run["signal"] = signalName(SignalStop::signal());
     writeFileAtomic(runPath, run.dump(2) + "\n");
     if (!stopped && cfg.output.png) writeContactSheet(cfg);
@@ -196,7 +222,7 @@ RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, con
     if (stopped)
         std::fprintf(stderr, "vplpool: interrupted by %s: %s complete in %s; continue with --resume\n",
                      signalName(SignalStop::signal()),
-                     stats.empty() ? "no frame" : frameSpan(cfg.frames.start, stats.back().frame).c_str(), folder.c_str());
+                     stats.empty() ? "no frame" : firstFrames(cfg.frames, int(stats.size())).c_str(), folder.c_str());
     else if (rendered > 0 && replay)
         std::fprintf(stderr, "vplpool: wrote %d frames to %s (%.2f s: %.2f s replaying %d frames, %.1f ms per new frame)\n",
                      rendered, folder.c_str(), seconds, replaySeconds, done, (seconds - replaySeconds) * 1000.0 / rendered);
@@ -235,7 +261,7 @@ int runRender(const RenderOptions& options) {
         RunOutcome outcome = renderOne(cfg, options.resume, folders, path);
         if (outcome.finished && !check.folder.empty()) {
             std::vector<std::string> stems;
-            for (int f = cfg.frames.start; f <= cfg.frames.end; ++f) stems.push_back(frameFileStem(cfg.output, f));
+            for (int i = 0; i < cfg.frames.count(); ++i) stems.push_back(frameFileStem(cfg.output, cfg.frames.at(i)));
             outcome.checkPassed = checkAgainstGoldens(cfg.output.folder, stems, cfg.output.exr, check);
         }
         return outcome;

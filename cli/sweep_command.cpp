@@ -44,7 +44,12 @@ int runSweep(const SweepOptions& o) {
         cfg.sweep.referenceSpp = *o.spp;
     }
     const Scene scene = loadScene(cfg);
-    validateConfigAgainstScene(scene, cfg);
+    {
+        // Pooled runs render every frame from the selection's first to its last.
+        Config span = cfg;
+        span.frames.picked.clear();
+        validateConfigAgainstScene(scene, span);
+    }
     const std::vector<SweepRun> runs = expandSweep(cfg.render, cfg.sweep);
     if (runs.empty()) throw InputError(cfg.sweep.where, "the sweep grid is empty (every combination is invalid)");
     // Every run must fit the GL device before the reference takes its time.
@@ -62,7 +67,7 @@ int runSweep(const SweepOptions& o) {
     ensureWritableFolder(folder);
     const SignalStop signals;  // Ctrl-C ends the sweep after the run in progress, with a report of those done
     std::vector<FrameSetup> frames;
-    for (int f = cfg.frames.start; f <= cfg.frames.end; ++f) frames.push_back(resolveFrame(scene, cfg, f));
+    for (int i = 0; i < cfg.frames.count(); ++i) frames.push_back(resolveFrame(scene, cfg, cfg.frames.at(i)));
     std::fprintf(stderr, "vplpool: sweep of %zu runs over %zu frames at %dx%d into %s\n", runs.size(), frames.size(),
                  cfg.width, cfg.height, folder.c_str());
 
@@ -137,7 +142,12 @@ int runSweep(const SweepOptions& o) {
         RadianceErrors errors, indirectErrors;
         RadianceSums indirectSums, referenceIndirectSums, imageSums, referenceSums;
         std::vector<float> de;
+        // Pooled runs render the frames a selection skips too, unmeasured, as `render` does.
+        int nextFrame = cfg.frames.start;
         for (std::size_t f = 0; f < frames.size(); ++f) {
+            if (framesCarryState(run.settings.mode))
+                for (; nextFrame < frames[f].frame; ++nextFrame) renderer.render(resolveFrame(scene, cfg, nextFrame));
+            nextFrame = frames[f].frame + 1;
             gpu::RenderedFrame out = renderer.render(frames[f]);
             // The first frame fills the pool (capacity shadow maps): not what a frame costs.
             if (f > 0 || frames.size() == 1) {

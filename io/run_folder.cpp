@@ -183,7 +183,7 @@ std::vector<std::string> framesOfOtherRuns(const std::string& folder, const Outp
         const int frame = frameOfFileName(output, name);
         if (frame < 0) continue;
         const bool png = name.compare(name.size() - 4, 4, ".png") == 0;
-        const bool written = frame >= frames.start && frame <= frames.end && (png ? output.png : output.exr);
+        const bool written = frames.writes(frame) && (png ? output.png : output.exr);
         if (!written) out.push_back(name);
     }
     std::sort(out.begin(), out.end());
@@ -229,8 +229,13 @@ ResumePoint findResumePoint(const std::string& folder, const std::string& identi
                                     ", past the last frame asked for now (" + std::to_string(frames.end) +
                                     "); resume with a range that ends at " + std::to_string(lastFrame) + " or later");
     for (size_t i = 0; i < rows.size(); ++i) {
-        const int frame = frames.start + int(i);
-        if (rows[i].frame != frame) break;
+        // A selection may grow at its end (0-99:5 after 0-49:5), not change the frames already written.
+        if (int(i) >= frames.count() || rows[i].frame != frames.at(int(i)))
+            throw InputError(where, "cannot resume: the earlier run's frame " + std::to_string(rows[i].frame) +
+                                        " is not the frame this run's selection (" + frameSelectionSpec(frames) +
+                                        ") writes " + (i == 0 ? "first" : "after frame " + std::to_string(rows[i - 1].frame)) +
+                                        "; resume with the earlier run's --frames, or render without --resume");
+        const int frame = rows[i].frame;
         bool filesThere = true;
         for (const auto& name : frameFileNames(output, frame)) {
             std::error_code ec;

@@ -5,6 +5,7 @@
 #include "pipeline/keyframes.h"
 #include "pipeline/scene.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -95,7 +96,17 @@ struct FrameRange {
     int start = 0;
     int end = 0;      // inclusive
     float fps = 24.f;
-    int count() const { return end - start + 1; }
+    // The frames of start..end that a run writes when it is not every one of
+    // them (--frames 0-99:5, 1,5,10-20): increasing, front() == start, back() ==
+    // end, at least two. Empty: every frame of start..end (docs/cli.md#frame-selections).
+    std::vector<int> picked;
+    int count() const { return picked.empty() ? end - start + 1 : int(picked.size()); }  // frames written
+    int spanCount() const { return end - start + 1; }  // frames from start to end, written or not
+    int at(int i) const { return picked.empty() ? start + i : picked[std::size_t(i)]; }  // the i-th written frame
+    bool writes(int frame) const {
+        return frame >= start && frame <= end &&
+               (picked.empty() || std::binary_search(picked.begin(), picked.end(), frame));
+    }
     float timeSec(int frame) const { return float(frame) / fps; }
 };
 

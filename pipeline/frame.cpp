@@ -1,6 +1,7 @@
 #include "pipeline/frame.h"
 
 #include "pipeline/keyframes.h"
+#include "pipeline/sequence.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -389,10 +390,15 @@ bool validateConfigAgainstScene(const Scene& scene, const Config& config, const 
     // Every frame is resolved once: names, overrides and per-time problems (a
     // light path passing through its target) all surface before any output.
     // Resolving is about a microsecond per frame: seconds for the longest ranges.
+    // A selection with gaps (--frames 0-99:5) resolves only its frames, unless the
+    // mode renders the frames between too (framesCarryState).
     constexpr int kFramesBetweenStopChecks = 4096;
-    for (int f = config.frames.start; f <= config.frames.end; ++f) {
-        if (stopRequested && (f - config.frames.start) % kFramesBetweenStopChecks == 0 && stopRequested()) return false;
-        resolveFrame(scene, config, f);
+    const FrameRange& frames = config.frames;
+    const bool everyFrame = framesCarryState(config.render.mode);
+    const int n = everyFrame ? frames.spanCount() : frames.count();
+    for (int i = 0; i < n; ++i) {
+        if (stopRequested && i % kFramesBetweenStopChecks == 0 && stopRequested()) return false;
+        resolveFrame(scene, config, everyFrame ? frames.start + i : frames.at(i));
     }
     if (config.frames.end < config.frames.start) resolveFrame(scene, config, config.frames.start);
     return true;

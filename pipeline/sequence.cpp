@@ -28,26 +28,106 @@ std::vector<std::string> splitCsv(const std::string& row) {
 
 }  // namespace
 
+namespace {
+
+// One item of a frame list: "F", "A-B" or "A-B:STEP", as frames first..last by step.
+struct FrameItem {
+    int first = 0, last = 0, step = 1;
+};
+
+FrameItem parseFrameItem(const std::string& item, const std::string& spec) {
+    const SourceLoc where{"--frames"};
+    const std::string in = item == spec ? "" : " (in '" + spec + "')";
+    const auto bad = [&](const std::string& why) { return InputError(where, "'" + item + "'" + in + ": " + why); };
+    if (item.empty()) throw InputError(where, "'" + spec + "' has an empty item: expected F, A-B or A-B:STEP between the commas");
+    FrameItem r;
+    std::string range = item;
+    if (const auto colon = item.find(':'); colon != std::string::npos) {
+        range = item.substr(0, colon);
+        if (!parseInt(item.substr(colon + 1), r.step) || r.step < 1)
+            throw bad("the step after ':' must be a whole number >= 1");
+        if (range.find('-') == std::string::npos) throw bad("a step needs a range before it (A-B:STEP)");
+    }
+    const auto dash = range.find('-');
+    if (dash == std::string::npos) {
+        if (!parseInt(range, r.first)) throw bad("expected a frame F, a range A-B or A-B:STEP (non-negative whole numbers)");
+        r.last = r.first;
+        return r;
+    }
+    if (!parseInt(range.substr(0, dash), r.first) || !parseInt(range.substr(dash + 1), r.last))
+        throw bad("expected a range A-B (or A-B:STEP) of non-negative whole numbers");
+    if (r.last < r.first) throw bad("the range ends before it starts");
+    return r;
+}
+
+}  // namespace
+
 FrameRange selectFrames(const FrameRange& configured, const std::string& spec) {
     const SourceLoc where{"--frames"};
     FrameRange r = configured;
-    const auto dash = spec.find('-');
-    int a = 0, b = 0;
-    if (dash == std::string::npos) {
-        if (!parseInt(spec, a) || a < 1) throw InputError(where, "expected N (a frame count >= 1) or A-B, got '" + spec + "'");
-        r.end = r.start + a - 1;
-    } else {
-        if (!parseInt(spec.substr(0, dash), a) || !parseInt(spec.substr(dash + 1), b))
-            throw InputError(where, "expected N or A-B with non-negative frame indices, got '" + spec + "'");
-        if (b < a) throw InputError(where, "range " + spec + " ends before it starts");
-        r.start = a;
-        r.end = b;
+    r.picked.clear();
+    const auto tooMany = [&](long long count) {
+        return InputError(where, "'" + spec + "' makes " + std::to_string(count) + " frames; a run renders at most " +
+                                     std::to_string(kMaxFramesPerRun) + " (counted from its first frame to its last)");
+    };
+    // One whole number alone is a count, as it always was: the first N frames of the configured range.
+    if (spec.find_first_of(",-:") == std::string::npos) {
+        int n = 0;
+        if (!parseInt(spec, n) || n < 1)
+            throw InputError(where, "expected N (a frame count >= 1), A-B, A-B:STEP or a list such as 1,5,10-20, got '" +
+                                        spec + "'");
+        if (n > kMaxFramesPerRun) throw tooMany(n);
+        r.end = r.start + n - 1;
+        return r;
     }
-    const long long count = static_cast<long long>(r.end) - r.start + 1;
-    if (count > kMaxFramesPerRun)
-        throw InputError(where, "'" + spec + "' makes " + std::to_string(count) + " frames; a run renders at most " +
-                                    std::to_string(kMaxFramesPerRun));
+    std::vector<FrameItem> items;
+    std::size_t from = 0;
+    while (true) {
+        const auto comma = spec.find(',', from);
+        items.push_back(parseFrameItem(spec.substr(from, comma == std::string::npos ? std::string::npos : comma - from), spec));
+        if (comma == std::string::npos) break;
+        from = comma + 1;
+    }
+    int first = items.front().first, last = items.front().first;
+    for (const auto& it : items) {
+        first = std::min(first, it.first);
+        last = std::max(last, it.first + (it.last - it.first) / it.step * it.step);
+    }
+    // The span is what a pooled run renders (it steps through the frames between), so it is what is bounded.
+    const long long span = static_cast<long long>(last) - first + 1;
+    if (span > kMaxFramesPerRun) throw tooMany(span);
+    std::vector<bool> chosen(std::size_t(span), false);
+    for (const auto& it : items)
+        for (long long f = it.first; f <= it.last; f += it.step) chosen[std::size_t(f - first)] = true;
+    r.start = first;
+    r.end = last;
+    if (std::find(chosen.begin(), chosen.end(), false) != chosen.end())
+        for (std::size_t i = 0; i < chosen.size(); ++i)
+            if (chosen[i]) r.picked.push_back(first + int(i));
     return r;
+}
+
+std::string frameSelectionSpec(const FrameRange& frames) {
+    if (frames.picked.empty()) return std::to_string(frames.start) + "-" + std::to_string(frames.end);
+    const std::vector<int>& p = frames.picked;
+    std::string out;
+    for (std::size_t i = 0; i < p.size();) {
+        std::size_t j = i + 1;
+        if (j < p.size()) {
+            const int step = p[j] - p[i];
+            while (j + 1 < p.size() && p[j + 1] - p[j] == step) ++j;
+            const std::size_t length = j - i + 1;
+            if (length >= 3 || step == 1) {
+                out += (out.empty() ? "" : ",") + std::to_string(p[i]) + "-" + std::to_string(p[j]) +
+                       (step == 1 ? "" : ":" + std::to_string(step));
+                i = j + 1;
+                continue;
+            }
+        }
+        out += (out.empty() ? "" : ",") + std::to_string(p[i]);
+        ++i;
+    }
+    return out;
 }
 
 std::string frameFileStem(const OutputSettings& output, int frame) {
@@ -115,27 +195,37 @@ std::string statsDifference(const FrameStats& a, const FrameStats& b) {
 
 std::vector<FrameStats> runSequence(const Scene& scene, const Config& config, const SequenceHooks& hooks,
                                     const std::vector<FrameStats>& completed) {
-    const int total = config.frames.count();
+    const FrameRange& frames = config.frames;
+    const int total = frames.count();
     if (int(completed.size()) > total)
         throw std::invalid_argument("runSequence: " + std::to_string(completed.size()) + " completed frames for a range of " +
                                     std::to_string(total));
     for (size_t i = 0; i < completed.size(); ++i)
-        if (completed[i].frame != config.frames.start + int(i))
+        if (completed[i].frame != frames.at(int(i)))
             throw std::invalid_argument("runSequence: completed[" + std::to_string(i) + "] is frame " +
                                         std::to_string(completed[i].frame) + ", expected " +
-                                        std::to_string(config.frames.start + int(i)));
+                                        std::to_string(frames.at(int(i))));
+    // Nothing is left to render, so nothing needs its state rebuilt.
+    if (int(completed.size()) == total) return completed;
     const auto finish = [&](FrameStats& s, const FrameSetup& setup) {
         s.frame = setup.frame;
         s.timeSec = setup.timeSec;
         s.mode = toString(config.render.mode);
     };
     std::vector<FrameStats> all;
-    for (int f = config.frames.start; f <= config.frames.end; ++f) {
-        const size_t index = size_t(f - config.frames.start);
+    size_t index = 0;  // of the next written frame
+    for (int f = frames.start; f <= frames.end; ++f) {
+        const bool written = frames.writes(f);
+        // A frame the selection skips matters only to a renderer that carries state.
+        if (!written && !hooks.replayFrame) continue;
         if (hooks.stopRequested && hooks.stopRequested()) {
             // Stopped while replaying: the completed frames are still on disk, whole.
             if (all.size() < completed.size()) all = completed;
             break;
+        }
+        if (!written) {
+            hooks.replayFrame(resolveFrame(scene, config, f));
+            continue;
         }
         if (index < completed.size()) {
             const FrameStats& stored = completed[index];
@@ -151,12 +241,14 @@ std::vector<FrameStats> runSequence(const Scene& scene, const Config& config, co
                 if (hooks.progress) hooks.progress(int(index) + 1, total, stored);
             }
             all.push_back(stored);
+            ++index;
             continue;
         }
         const FrameSetup setup = resolveFrame(scene, config, f);
         FrameStats s = hooks.renderFrame(setup);
         finish(s, setup);
         all.push_back(s);
+        ++index;
         if (hooks.statsChanged) hooks.statsChanged(all);
         if (hooks.progress) hooks.progress(int(all.size()), total, s);
     }

@@ -15,20 +15,29 @@
 
 namespace vpl {
 
-// Frame selection from the command line: "N" (the first N frames of the
-// config's range) or "A-B" (frames A..B inclusive). Throws InputError naming
-// `--frames` for anything else, for an empty range, or for one of more than
-// kMaxFramesPerRun frames.
+// Frame selection from the command line (docs/cli.md#frame-selections): "N"
+// alone is the first N frames of the configured range; otherwise a comma list
+// of items "F" (one frame), "A-B" (A..B inclusive) and "A-B:STEP" (A, A+STEP,
+// ... up to B), in any order, overlaps allowed. The result spans the smallest
+// to the largest frame chosen, with `picked` listing them when they are not
+// every frame between. Throws InputError naming `--frames` and the bad item
+// for anything else, and for a span of more than kMaxFramesPerRun frames.
 FrameRange selectFrames(const FrameRange& configured, const std::string& spec);
+
+// The selection as selectFrames reads it back, shortest items first found:
+// "0-95:5", "1,5,10-20", "3-7" (run.json records it; --resume compares it).
+std::string frameSelectionSpec(const FrameRange& frames);
 
 struct SequenceHooks {
     // Renders and writes one frame; returns its statistics. Throws to stop.
     std::function<FrameStats(const FrameSetup&)> renderFrame;
-    // Renders a frame a previous run completed without writing anything, so that
-    // the state the renderer carries from frame to frame (the VPL pool) becomes
-    // what an uninterrupted run has; returns its statistics. Unset: completed
-    // frames are skipped without rendering (modes whose frames depend on no
-    // earlier frame, see framesCarryState).
+    // Renders a frame without writing anything, so that the state the renderer
+    // carries from frame to frame (the VPL pool) becomes what a run that wrote
+    // every frame has: a frame a previous run completed (its statistics are
+    // checked against the stored ones), and every frame of start..end that the
+    // selection skips (frames.picked). Returns its statistics. Unset: completed
+    // and skipped frames are not rendered at all (modes whose frames depend on
+    // no earlier frame, see framesCarryState).
     std::function<FrameStats(const FrameSetup&)> replayFrame;
     // Asked before every frame, replayed or rendered; true stops the loop there
     // (SIGINT). A frame already started always completes.
@@ -41,9 +50,11 @@ struct SequenceHooks {
     std::function<void(int, int, const FrameStats&)> progress;
 };
 
-// Renders config.frames in order. `completed` holds the statistics of the
-// frames a previous run finished, as its stats.jsonl has them: the first
-// completed.size() frames of the range, in order (--resume). They are replayed
+// Renders config.frames in order: every frame the range writes (frames.at(i)),
+// and with hooks.replayFrame the frames between them unwritten. `completed`
+// holds the statistics of the frames a previous run finished, as its
+// stats.jsonl has them: the first completed.size() frames written, in order
+// (--resume); when that is all of them, nothing is rendered or replayed. They are replayed
 // (hooks.replayFrame) or skipped, never written again, and their statistics
 // are kept as they are. Returns the statistics of every finished frame,
 // completed ones first; fewer than config.frames.count() when stopRequested

@@ -34,6 +34,15 @@ TEST(Cli, UsageErrorsExitWithTwo) {
     const Result frames = run("render --scene generated:relic_room --frames 0");
     EXPECT_EQ(frames.code, 2);
     EXPECT_NE(frames.output.find("--frames"), std::string::npos) << frames.output;
+    // Every command that takes --frames reads it with one parser, which names the bad item.
+    const std::string sweepConfig = std::string(VPLPOOL_TEST_SOURCE) + "/configs/sweeps/two_rooms.yaml";
+    for (const std::string& cmd : {std::string("render"), std::string("reference"), "sweep " + sweepConfig}) {
+        const Result bad = run(cmd + " --scene generated:relic_room --frames 1,5,10-x:2 --out " +
+                               (fs::path(VPLPOOL_TEST_TMP) / "never_written").string());
+        EXPECT_EQ(bad.code, 2) << cmd << ": " << bad.output;
+        EXPECT_NE(bad.output.find("--frames: '10-x:2' (in '1,5,10-x:2')"), std::string::npos) << cmd << ": " << bad.output;
+    }
+    EXPECT_FALSE(fs::exists(fs::path(VPLPOOL_TEST_TMP) / "never_written"));
     const Result res = run("render --scene generated:relic_room --resolution 64by64");
     EXPECT_EQ(res.code, 2);
     EXPECT_NE(res.output.find("--resolution"), std::string::npos) << res.output;

@@ -229,3 +229,37 @@ TEST(Resume, AChangedBufferOfTheSceneIsADifferentRender) {
               std::string::npos)
         << r.output;
 }
+
+// --frames 0-7:3 in pooled mode writes frames 0, 3 and 6 exactly as a run of
+// every frame has them (the frames between are rendered, unwritten); the
+// statistics list the written frames alone; resuming a longer selection keeps
+// them, and a selection that changes frames already written is refused.
+TEST(Resume, AStepWritesTheFramesOfTheWholeRunAndResumesAsOne) {
+    const auto dir = freshTempDir("resume");
+    ASSERT_EQ(runVplpool(pooled("0-6", dir / "whole"), dir / "whole.log").exitCode, 0) << slurp(dir / "whole.log");
+    const Ended e = runVplpool(pooled("0-5:3", dir / "step"), dir / "step.log");
+    ASSERT_EQ(e.exitCode, 0) << e.output;
+    EXPECT_NE(e.output.find("the 2 frames between the 2 selected are rendered too, unwritten"), std::string::npos)
+        << e.output;
+    auto pngs = framePngs(dir / "step");
+    std::sort(pngs.begin(), pngs.end());
+    EXPECT_EQ(pngs, (std::vector<std::string>{"frame_0000.png", "frame_0003.png"}));
+    for (const char* name : {"frame_0000.png", "frame_0003.png", "frame_0003.exr"})
+        EXPECT_EQ(slurp(dir / "step" / name), slurp(dir / "whole" / name)) << name;
+    EXPECT_EQ(lines(slurp(dir / "step" / "stats.jsonl")).size(), 2u);
+    EXPECT_NE(slurp(dir / "step" / "run.json").find("\"selected\": \"0,3\""), std::string::npos);
+    EXPECT_EQ(runJsonValue(dir / "step" / "run.json", "stepped_frames"), "2");
+
+    const Ended more = runVplpool(pooled("0-6:3", dir / "step") + std::vector<std::string>{"--resume"}, dir / "more.log");
+    ASSERT_EQ(more.exitCode, 0) << more.output;
+    EXPECT_NE(more.output.find("resuming at frame 6: 2 frames (0 to 3) complete"), std::string::npos) << more.output;
+    EXPECT_EQ(slurp(dir / "step" / "frame_0006.png"), slurp(dir / "whole" / "frame_0006.png"));
+    EXPECT_EQ(lines(slurp(dir / "step" / "stats.jsonl")).size(), 3u);
+
+    const Ended changed = runVplpool(pooled("0-6:2", dir / "step") + std::vector<std::string>{"--resume"}, dir / "chg.log");
+    EXPECT_EQ(changed.exitCode, 2) << changed.output;
+    EXPECT_NE(changed.output.find("the earlier run's frame 3 is not the frame this run's selection (0-6:2) writes after "
+                                  "frame 0"),
+              std::string::npos)
+        << changed.output;
+}

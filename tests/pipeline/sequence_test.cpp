@@ -52,6 +52,75 @@ TEST(SelectFrames, RangesPastTheLimitAreRefused) {
     }
 }
 
+// Steps and lists as Blender's and Nuke's users write them; one count alone keeps its old meaning.
+TEST(SelectFrames, StepsAndListsPickFramesWithinTheirSpan) {
+    const FrameRange stepped = selectFrames(FrameRange{}, "0-99:5");
+    EXPECT_EQ(stepped.start, 0);
+    EXPECT_EQ(stepped.end, 95);  // the last frame the step reaches, not 99
+    EXPECT_EQ(stepped.count(), 20);
+    EXPECT_EQ(stepped.spanCount(), 96);
+    EXPECT_EQ(stepped.at(3), 15);
+    EXPECT_TRUE(stepped.writes(95));
+    EXPECT_FALSE(stepped.writes(96));
+    EXPECT_FALSE(stepped.writes(7));
+
+    const FrameRange list = selectFrames(FrameRange{0, 0, 30.f}, "10-20,1,5,12,30-40:5");
+    EXPECT_EQ(list.fps, 30.f);
+    EXPECT_EQ(list.picked, (std::vector<int>{1, 5, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 30, 35, 40}));
+    EXPECT_EQ(list.start, 1);
+    EXPECT_EQ(list.end, 40);
+
+    // Items that leave no gap are a plain range: the same render as 3-9.
+    for (const char* plain : {"3-9", "3-5,6-9", "3-9:1", "9,3-8", "3-9,4"}) {
+        const FrameRange r = selectFrames(FrameRange{}, plain);
+        EXPECT_TRUE(r.picked.empty()) << plain;
+        EXPECT_EQ(r.start, 3) << plain;
+        EXPECT_EQ(r.end, 9) << plain;
+    }
+    EXPECT_EQ(selectFrames(FrameRange{}, "7-7").count(), 1);
+}
+
+TEST(SelectFrames, BadItemsAreNamed) {
+    struct Case {
+        const char* spec;
+        const char* says;
+    };
+    for (const Case& c : std::vector<Case>{
+             {"1,x,5", "'x' (in '1,x,5'): expected a frame F"},
+             {"0-99:0", "'0-99:0': the step after ':' must be a whole number >= 1"},
+             {"0-99:", "'0-99:': the step"},
+             {"0-99:-2", "'0-99:-2': the step"},
+             {"5:2", "'5:2': a step needs a range before it"},
+             {"1,20-10", "'20-10' (in '1,20-10'): the range ends before it starts"},
+             {"1,,2", "'1,,2' has an empty item"},
+             {"7,", "'7,' has an empty item"},
+             {"1,-3", "'-3' (in '1,-3'): expected a range A-B"},
+             {"0-10:2:3", "'0-10:2:3': the step"},
+             {"1,0-10000000:2", "makes 10000001 frames; a run renders at most 10000000"},
+         }) {
+        try {
+            selectFrames(FrameRange{}, c.spec);
+            ADD_FAILURE() << "accepted '" << c.spec << "'";
+        } catch (const InputError& e) {
+            EXPECT_EQ(e.where().file, "--frames") << c.spec;
+            EXPECT_NE(e.message().find(c.says), std::string::npos) << c.spec << ": " << e.message();
+        }
+    }
+}
+
+TEST(SelectFrames, TheRecordedSpecReadsBackAsTheSameSelection) {
+    for (const char* spec : {"0-99:5", "1,5,10-20", "3-9", "0,5", "0,2,3,9,11,13,15,40", "1-3,7-9,20-100:40"}) {
+        const FrameRange r = selectFrames(FrameRange{}, spec);
+        const std::string recorded = frameSelectionSpec(r);
+        const FrameRange back = selectFrames(FrameRange{}, recorded);
+        EXPECT_EQ(back.picked, r.picked) << spec << " -> " << recorded;
+        EXPECT_EQ(back.start, r.start) << spec;
+        EXPECT_EQ(back.end, r.end) << spec;
+    }
+    EXPECT_EQ(frameSelectionSpec(selectFrames(FrameRange{}, "0-99:5")), "0-95:5");
+    EXPECT_EQ(frameSelectionSpec(selectFrames(FrameRange{}, "10-20,1,5")), "1,5,10-20");
+}
+
 TEST(FrameFileStem, AppliesThePattern) {
     OutputSettings o;
     EXPECT_EQ(frameFileStem(o, 7), "frame_0007");
@@ -232,6 +301,55 @@ TEST(RunSequence, CompletedFramesMustStartTheRange) {
     std::vector<FrameStats> completed(1);
     completed[0].frame = 11;
     EXPECT_THROW(runSequence(boxScene(), fiveFrames(), r.hooks(), completed), std::invalid_argument);
+}
+
+// Pooled frames depend on every frame before them: a selection's frames are
+// rendered as a run of every frame would have them, the skipped ones unwritten.
+TEST(RunSequence, ASelectionStepsACarryingRendererThroughTheFramesBetween) {
+    Config every = fiveFrames();
+    CountingRenderer whole;
+    const auto all = runSequence(boxScene(), every, whole.hooks());
+
+    Config picked = fiveFrames();
+    picked.frames = selectFrames(FrameRange{0, 0, 24.f}, "10,12-14:2");
+    CountingRenderer r;
+    std::vector<int> rows;
+    SequenceHooks h = r.hooks();
+    h.statsChanged = [&](const std::vector<FrameStats>& s) { rows.push_back(s.back().frame); };
+    const auto stats = runSequence(boxScene(), picked, h);
+    EXPECT_EQ(r.written, (std::vector<int>{10, 12, 14}));
+    EXPECT_EQ(r.replayed, (std::vector<int>{11, 13}));
+    EXPECT_EQ(rows, (std::vector<int>{10, 12, 14}));
+    ASSERT_EQ(stats.size(), 3u);
+    EXPECT_EQ(statsDifference(stats[1], all[2]), "");  // frame 12 as in the run of every frame
+    EXPECT_EQ(statsDifference(stats[2], all[4]), "");
+
+    // A renderer that carries nothing renders the selected frames alone.
+    CountingRenderer direct;
+    SequenceHooks d = direct.hooks();
+    d.replayFrame = nullptr;
+    runSequence(boxScene(), picked, d);
+    EXPECT_EQ(direct.written, (std::vector<int>{10, 12, 14}));
+    EXPECT_EQ(direct.framesSeen, 3);
+}
+
+TEST(RunSequence, ResumingASelectionReplaysItsFramesAndStepsThoseBetween) {
+    Config picked = fiveFrames();
+    picked.frames = selectFrames(FrameRange{0, 0, 24.f}, "10-14:2");
+    CountingRenderer whole;
+    const auto uninterrupted = runSequence(boxScene(), picked, whole.hooks());
+    const std::vector<FrameStats> completed(uninterrupted.begin(), uninterrupted.begin() + 2);  // 10, 12
+    CountingRenderer resumed;
+    const auto stats = runSequence(boxScene(), picked, resumed.hooks(), completed);
+    EXPECT_EQ(resumed.replayed, (std::vector<int>{10, 11, 12, 13}));
+    EXPECT_EQ(resumed.written, (std::vector<int>{14}));
+    ASSERT_EQ(stats.size(), 3u);
+    EXPECT_EQ(statsDifference(stats[2], uninterrupted[2]), "");
+
+    // Everything complete: nothing is replayed for nothing.
+    CountingRenderer done;
+    EXPECT_EQ(runSequence(boxScene(), picked, done.hooks(), uninterrupted).size(), 3u);
+    EXPECT_EQ(done.framesSeen, 0);
 }
 
 TEST(StatsDifference, IgnoresTimingsOnly) {
