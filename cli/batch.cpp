@@ -4,6 +4,7 @@
 
 #include "io/atomic_file.h"
 #include "io/contact_sheet.h"
+#include "io/run_report.h"
 #include "io/run_folder.h"
 #include "io/scene_source.h"
 
@@ -168,7 +169,8 @@ void OutputFolders::open(const Config& cfg, const std::string& configPath, const
                 return true;
         }
         return target == "run.json" || target == "stats.csv" || target == "stats.jsonl" ||
-               target == kContactSheetName || frameOfFileName(output, target) >= 0;
+               target == kContactSheetName || target == kRunReportName ||
+               frameOfFileName(output, target) >= 0;
     };
     if (const int stale = removeStaleTemporaryFiles(output.folder, ours))
         std::fprintf(stderr, "vplpool: removed %d temporary file(s) that a killed run left in %s\n", stale,

@@ -9,6 +9,7 @@
 #include "io/contact_sheet.h"
 #include "io/image_io.h"
 #include "io/run_folder.h"
+#include "io/run_report.h"
 #include "io/scene_source.h"
 #include "pipeline/render_limits.h"
 #include "pipeline/sequence.h"
@@ -86,6 +87,42 @@ void writeContactSheet(const Config& cfg) {
     writePng(cfg.output.folder + "/" + kContactSheetName, contactSheet(frames));
 }
 
+// report.html: what the run did, from the statistics rows and run.json's values.
+void writeReport(const Config& cfg, const std::string& configPath, const nlohmann::json& run,
+                 const std::vector<FrameStats>& stats, bool sheetWritten) {
+    RunReportInfo info;
+    const std::string configName = configPath.empty() ? "default config" : fs::path(configPath).filename().string();
+    info.title = configName + ": " + fs::path(cfg.scenePath).filename().string();
+    const auto str = [&](const char* key) { return run.contains(key) ? run[key].get<std::string>() : std::string(); };
+    info.facts = {
+        {"status", str("status")},
+        {"frames written", std::to_string(stats.size()) + " of " + std::to_string(cfg.frames.count()) + " (--frames " +
+                               frameSelectionSpec(cfg.frames) + ")"},
+        {"mode", toString(cfg.render.mode)},
+        {"resolution", std::to_string(cfg.width) + "x" + std::to_string(cfg.height)},
+        {"VPLs per frame", std::to_string(cfg.render.vplCount) +
+                               (cfg.render.mode == RenderMode::Pooled
+                                    ? " (" + std::to_string(cfg.render.unpooledVpls) + " unpooled)"
+                                    : "")},
+        {"back end", str("backend") + " (" + str("platform") + ")"},
+        {"GL renderer", str("gl_renderer") + ", " + str("gl_version")},
+        {"scene", cfg.scenePath},
+        {"output folder", cfg.output.folder},
+        {"vplpool", std::string(VPLPOOL_VERSION) + " (" + VPLPOOL_BUILD_TYPE + ")"},
+    };
+    if (run.contains("wall_seconds")) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.2f s", run["wall_seconds"].get<double>());
+        info.facts.emplace_back("wall time of this run", buf);
+    }
+    info.settingsJson = run["resolved_config"].dump(2);
+    if (sheetWritten) info.contactSheetPng = readFileBytes(cfg.output.folder + "/" + kContactSheetName);
+    else info.contactSheetNote = !cfg.output.png ? "the run writes no PNG frames (output.png: false)"
+                                                 : "the run stopped before its last frame";
+    writeRunReport(cfg.output.folder, info, stats);
+}
+
+// Renders one config.
 // Renders one config.
 RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std::string& configPath) {
     // Everything that can be wrong with the input is found before any output exists.
@@ -217,7 +254,9 @@ RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, con
     }
     if (stopped) run["signal"] = signalName(SignalStop::signal());
     writeFileAtomic(runPath, run.dump(2) + "\n");
-    if (!stopped && cfg.output.png) writeContactSheet(cfg);
+    const bool sheet = !stopped && cfg.output.png;
+    if (sheet) writeContactSheet(cfg);
+    writeReport(cfg, configPath, run, stats, sheet);
     const int rendered = int(stats.size()) - done;
     if (stopped)
         std::fprintf(stderr, "vplpool: interrupted by %s: %s complete in %s; continue with --resume\n",

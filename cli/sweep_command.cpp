@@ -10,6 +10,7 @@
 #include "io/image_io.h"
 #include "io/host_info.h"
 #include "io/scene_source.h"
+#include "io/run_report.h"
 #include "io/sweep_report.h"
 #include "pipeline/metrics.h"
 #include "pipeline/render_limits.h"
@@ -204,7 +205,8 @@ int runSweep(const SweepOptions& o) {
     const std::vector<bool> front = paretoFront(points);
     for (std::size_t i = 0; i < results.size(); ++i) results[i].pareto = front[i];
     writeSweepReport(folder, info, results);
-    std::fprintf(stderr, "vplpool: wrote %s/sweep.csv, sweep.md and sweep.svg (%zu of %zu runs)\n", folder.c_str(),
+    writeSweepReportHtml(folder, info, results);
+    std::fprintf(stderr, "vplpool: wrote %s/sweep.csv, sweep.md, sweep.svg and report.html (%zu of %zu runs)\n", folder.c_str(),
                  results.size(), runs.size());
     if (SignalStop::stopRequested()) return SignalStop::endBySignal(SignalStop::signal());
     return 0;

@@ -62,6 +62,16 @@ TEST(Sweep, WritesTheReportAndPooledLeaksLessThanRsm) {
     EXPECT_EQ(svg.rfind("<svg", 0), 0u);
     EXPECT_NE(svg.find("</svg>"), std::string::npos);
     EXPECT_NE(slurp(dir / "out" / "sweep.md").find("GL_RENDERER"), std::string::npos);
+    // report.html: the same runs, plotted (a point per run, the front joined) and tabled, self-contained.
+    const std::string html = slurp(dir / "out" / "report.html");
+    EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+    EXPECT_EQ(html.find("http"), std::string::npos);
+    EXPECT_NE(html.find(">Pareto front<"), std::string::npos);
+    std::size_t points = 0;
+    for (auto p = html.find("<circle class=\"marker\""); p != std::string::npos; p = html.find("<circle class=\"marker\"", p + 1))
+        ++points;
+    EXPECT_EQ(points, 2u) << "one point per run";
+    EXPECT_NE(html.find("<td>pooled vpls=64"), std::string::npos);
 }
 
 TEST(Sweep, AConfigWithoutASweepSectionIsBadInput) {
