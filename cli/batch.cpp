@@ -5,6 +5,7 @@
 #include "io/atomic_file.h"
 #include "io/contact_sheet.h"
 #include "io/run_report.h"
+#include "io/video.h"
 #include "io/run_folder.h"
 #include "io/scene_source.h"
 
@@ -169,7 +170,7 @@ void OutputFolders::open(const Config& cfg, const std::string& configPath, const
                 return true;
         }
         return target == "run.json" || target == "stats.csv" || target == "stats.jsonl" ||
-               target == kContactSheetName || target == kRunReportName ||
+               target == kContactSheetName || target == kRunReportName || target == kVideoName ||
                frameOfFileName(output, target) >= 0;
     };
     if (const int stale = removeStaleTemporaryFiles(output.folder, ours))

@@ -19,6 +19,7 @@ struct RenderOptions {
     ConfigOverrides overrides;         // --scene --frames --resolution --mode --backend --out --seed --vpls --exr
     bool resume = false;  // continue the sequence already in the output folder (docs/cli.md)
     GoldenCheck check;    // --check-against DIR [--max-relmse X] [--max-de00 Y] [--update-goldens]
+    bool video = false;   // --video: video.mp4 of the finished sequence (ffmpeg; checked before rendering)
 };
 
 // Ends with the interrupting signal itself (a shell's $? is 128 + signal:

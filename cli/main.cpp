@@ -74,6 +74,8 @@ int main(int argc, char** argv) {
     renderCmd->add_option("--max-de00", render.check.maxDe00, "--check-against: largest mean CIEDE2000 per frame (PNG)");
     renderCmd->add_option("--max-relmse", render.check.maxRelMse, "--check-against: largest relative MSE per frame (EXR)");
     renderCmd->add_flag("--update-goldens", render.check.update, "--check-against: write this run's frames as the goldens");
+    renderCmd->add_flag("--video", render.video,
+                        "also encode the finished sequence as video.mp4 (H.264) with ffmpeg, which must be installed");
 
     ReferenceOptions reference;
     CLI::App* referenceCmd =

@@ -9,7 +9,9 @@
 #include "io/contact_sheet.h"
 #include "io/image_io.h"
 #include "io/run_folder.h"
+#include "io/host_info.h"
 #include "io/run_report.h"
+#include "io/video.h"
 #include "io/scene_source.h"
 #include "pipeline/render_limits.h"
 #include "pipeline/sequence.h"
@@ -123,8 +125,21 @@ void writeReport(const Config& cfg, const std::string& configPath, const nlohman
 }
 
 // Renders one config.
-// Renders one config.
-RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std::string& configPath) {
+// video.mp4 from the sequence's PNG frames, in order (--video).
+void writeVideo(const Config& cfg, const std::string& ffmpeg) {
+    std::vector<std::string> pngs;
+    for (int i = 0; i < cfg.frames.count(); ++i)
+        pngs.push_back(cfg.output.folder + "/" + frameFileStem(cfg.output, cfg.frames.at(i)) + ".png");
+    const auto t0 = std::chrono::steady_clock::now();
+    encodeVideo(ffmpeg, pngs, cfg.frames.fps, cfg.output.folder + "/" + kVideoName);
+    std::fprintf(stderr, "vplpool: wrote %s/%s (%zu frames at %g fps, H.264, %.2f s)\n", cfg.output.folder.c_str(),
+                 kVideoName, pngs.size(), double(cfg.frames.fps),
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+}
+
+// Renders one config; `ffmpeg` (its path, or "" without --video) encodes the finished sequence.
+RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std::string& configPath,
+                     const std::string& ffmpeg) {
     // Everything that can be wrong with the input is found before any output exists.
     const std::optional<Scene> checked = loadCheckedScene(cfg);
     if (!checked) return {false, 0};
@@ -170,7 +185,11 @@ RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, con
                          replay ? " (rendering them again, unwritten, to rebuild the VPL pool)" : "");
     }
     // A finished sequence stays as it is, its report included.
-    if (done == total && resumeAt.previousStatus == "complete") return {true, 0};
+    if (done == total && resumeAt.previousStatus == "complete") {
+        std::error_code ec;
+        if (!ffmpeg.empty() && !fs::exists(folder + "/" + kVideoName, ec)) writeVideo(cfg, ffmpeg);
+        return {true, 0};
+    }
     run["platform"] = info.platform;
     run["gl_vendor"] = info.glVendor;
     run["scene_triangles"] = scene.triangleCount();
@@ -257,6 +276,18 @@ RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, con
     const bool sheet = !stopped && cfg.output.png;
     if (sheet) writeContactSheet(cfg);
     writeReport(cfg, configPath, run, stats, sheet);
+    if (!stopped && !ffmpeg.empty()) {
+        // The frames are complete whatever the encoder does; run.json says which of the two failed.
+        try {
+            writeVideo(cfg, ffmpeg);
+            run["video"] = kVideoName;
+        } catch (const RuntimeFailure& e) {
+            run["video_error"] = e.what();
+            writeFileAtomic(runPath, run.dump(2) + "\n");
+            throw;
+        }
+        writeFileAtomic(runPath, run.dump(2) + "\n");
+    }
     const int rendered = int(stats.size()) - done;
     if (stopped)
         std::fprintf(stderr, "vplpool: interrupted by %s: %s complete in %s; continue with --resume\n",
@@ -292,12 +323,24 @@ int runRender(const RenderOptions& options) {
         throw InputError(SourceLoc{"--check-against"}, "'" + check.folder +
                                                            "' is not a folder; render with --update-goldens to make it "
                                                            "from this run");
+    // Before rendering too: hours of frames should not end in "ffmpeg is not installed".
+    std::string ffmpeg;
+    if (options.video) {
+        ffmpeg = findOnPath("ffmpeg");
+        if (ffmpeg.empty())
+            throw InputError(SourceLoc{"--video"}, "needs ffmpeg, which is not installed (no ffmpeg on PATH; on Debian: "
+                                                   "apt-get install ffmpeg); render without --video for the image "
+                                                   "sequence alone");
+    }
     return runBatch(options.configs, "renders", [&](const std::string& path) {
         const Config cfg = configFromCommandLine(path, options.overrides);
+        if (options.video && !cfg.output.png)
+            throw InputError(cfg.output.folderWhere, "--video encodes the PNG frames, and this config writes none "
+                                                     "(output.png: false)");
         if (!check.folder.empty() && !cfg.output.png)
             throw InputError(cfg.output.folderWhere, "--check-against compares the PNG frames, and this config "
                                                      "writes none (output.png: false)");
-        RunOutcome outcome = renderOne(cfg, options.resume, folders, path);
+        RunOutcome outcome = renderOne(cfg, options.resume, folders, path, ffmpeg);
         if (outcome.finished && !check.folder.empty()) {
             std::vector<std::string> stems;
             for (int i = 0; i < cfg.frames.count(); ++i) stems.push_back(frameFileStem(cfg.output, cfg.frames.at(i)));

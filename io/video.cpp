@@ -1,0 +1,139 @@
+#include "io/video.h"
+
+#include "pipeline/error.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace vpl {
+
+namespace {
+
+std::string lastLines(const std::string& text, int n) {
+    std::size_t end = text.size();
+    while (end > 0 && text[end - 1] == '\n') --end;
+    std::size_t from = end;
+    for (int i = 0; i < n && from > 0; ++i) {
+        const auto nl = text.rfind('\n', from - 1);
+        from = nl == std::string::npos ? 0 : nl;
+        if (from == 0) break;
+    }
+    std::string out = text.substr(from, end - from);
+    while (!out.empty() && out.front() == '\n') out.erase(0, 1);
+    for (char& c : out)
+        if (c == '\n') c = ' ';
+    return out;
+}
+
+// Everything of a file descriptor written to fd, all of it or false (EPIPE when ffmpeg gave up).
+bool writeAll(int fd, const char* data, std::size_t size) {
+    while (size > 0) {
+        const ssize_t n = ::write(fd, data, size);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) return false;
+        data += n;
+        size -= std::size_t(n);
+    }
+    return true;
+}
+
+}  // namespace
+
+void encodeVideo(const std::string& ffmpeg, const std::vector<std::string>& pngFiles, double fps,
+                 const std::string& mp4Path) {
+    if (pngFiles.empty()) throw RuntimeFailure("cannot write '" + mp4Path + "': no frames to encode");
+    // As writeFileAtomic: only a regular file is replaced, and the temporary name is never followed.
+    struct stat target {};
+    if (::lstat(mp4Path.c_str(), &target) == 0 && !S_ISREG(target.st_mode))
+        throw RuntimeFailure("cannot write '" + mp4Path +
+                             "': it is not a regular file, and vplpool replaces only regular files "
+                             "(remove it, or write to another folder)");
+    const std::string tmp = mp4Path + ".tmp-" + std::to_string(::getpid());
+    ::unlink(tmp.c_str());
+    char logName[] = "/tmp/vplpool-ffmpeg-XXXXXX";
+    const int logFd = ::mkstemp(logName);
+    if (logFd < 0) throw RuntimeFailure(std::string("cannot make a log file for ffmpeg: ") + std::strerror(errno));
+    ::unlink(logName);  // open, nameless: gone with the descriptor
+    int pipeFds[2];
+    if (::pipe2(pipeFds, O_CLOEXEC) != 0) {
+        ::close(logFd);
+        throw RuntimeFailure(std::string("cannot start ffmpeg: ") + std::strerror(errno));
+    }
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%.6g", fps);
+    const std::vector<std::string> args = {
+        ffmpeg, "-hide_banner", "-loglevel", "error", "-y", "-f", "image2pipe", "-framerate", rate, "-c:v", "png",
+        "-i", "-", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-pix_fmt", "yuv420p",
+        "-movflags", "+faststart", "-f", "mp4", tmp};
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+        ::close(pipeFds[0]), ::close(pipeFds[1]), ::close(logFd);
+        throw RuntimeFailure(std::string("cannot start ffmpeg: ") + std::strerror(errno));
+    }
+    if (pid == 0) {
+        ::setpgid(0, 0);
+        ::signal(SIGINT, SIG_DFL), ::signal(SIGTERM, SIG_DFL), ::signal(SIGPIPE, SIG_DFL);
+        ::dup2(pipeFds[0], STDIN_FILENO);
+        const int devnull = ::open("/dev/null", O_WRONLY);
+        if (devnull >= 0) ::dup2(devnull, STDOUT_FILENO);
+        ::dup2(logFd, STDERR_FILENO);
+        ::execv(ffmpeg.c_str(), argv.data());
+        const char msg[] = "cannot run ffmpeg\n";
+        (void)!::write(STDERR_FILENO, msg, sizeof msg - 1);
+        ::_exit(127);
+    }
+    ::close(pipeFds[0]);
+    std::string readError;
+    for (const auto& file : pngFiles) {
+        std::ifstream in(file, std::ios::binary);
+        std::stringstream bytes;
+        bytes << in.rdbuf();
+        if (!in.is_open()) {
+            readError = "cannot read '" + file + "'";
+            break;
+        }
+        const std::string data = bytes.str();
+        if (!writeAll(pipeFds[1], data.data(), data.size())) break;  // ffmpeg stopped reading: its status says why
+    }
+    ::close(pipeFds[1]);
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    std::string log;
+    {
+        ::lseek(logFd, 0, SEEK_SET);
+        char buf[4096];
+        ssize_t n;
+        while ((n = ::read(logFd, buf, sizeof buf)) > 0) log.append(buf, std::size_t(n));
+        ::close(logFd);
+    }
+    const bool ok = readError.empty() && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    if (!ok) {
+        ::unlink(tmp.c_str());
+        std::string why = !readError.empty() ? readError
+                          : WIFSIGNALED(status) ? std::string("ffmpeg ended by signal ") + std::to_string(WTERMSIG(status))
+                                                : "ffmpeg exited with " + std::to_string(WEXITSTATUS(status));
+        const std::string said = lastLines(log, 3);
+        throw RuntimeFailure("cannot write '" + mp4Path + "': " + why + (said.empty() ? "" : ": " + said));
+    }
+    if (::rename(tmp.c_str(), mp4Path.c_str()) != 0) {
+        const int err = errno;
+        ::unlink(tmp.c_str());
+        throw RuntimeFailure("cannot write '" + mp4Path + "': " + std::strerror(err));
+    }
+}
+
+}  // namespace vpl
