@@ -249,11 +249,13 @@ std::optional<Scene> loadCheckedScene(const Config& cfg) {
     // Ranges from this many frames on take a noticeable time to check.
     constexpr int kFramesWorthSayingChecked = 200000;
     Scene scene = loadScene(cfg);
-    if (cfg.frames.count() >= kFramesWorthSayingChecked)
-        std::fprintf(stderr, "vplpool: checking the %d frames before the first render (Ctrl-C stops)\n", cfg.frames.count());
+    // Pooled mode renders, and so checks, the frames a selection skips too.
+    const int checked = framesCarryState(cfg.render.mode) ? cfg.frames.spanCount() : cfg.frames.count();
+    if (checked >= kFramesWorthSayingChecked)
+        std::fprintf(stderr, "vplpool: checking the %d frames before the first render (Ctrl-C stops)\n", checked);
     if (!validateConfigAgainstScene(scene, cfg, &SignalStop::stopRequested)) {
         std::fprintf(stderr, "vplpool: interrupted by %s while checking the %d frames, before writing anything\n",
-                     signalName(SignalStop::signal()), cfg.frames.count());
+                     signalName(SignalStop::signal()), checked);
         return std::nullopt;
     }
     for (const auto& w : scene.warnings) std::fprintf(stderr, "vplpool: warning: %s: %s\n", cfg.scenePath.c_str(), w.c_str());

@@ -114,39 +114,41 @@ TEST(Report, OpensInChromiumWithItsPlotsDrawn) {
         GTEST_SKIP() << "chromium is not installed (Debian: apt-get install chromium, in ./vplpool's full tier): "
                         "report.html was written and checked as text, not opened in a browser";
 
-    // 1. No console message at all: the page has no script, so anything there is an error.
-    std::string dom;
-    const auto console = openInChromium(report, dir, &dom);
+    // 1. The page as it is: a screenshot, and no console message at all (the page has no
+    // script, so anything there is an error).
+    const fs::path shot = dir / "report.png";
+    const auto console = openInChromium(report, dir, nullptr, shot);
     EXPECT_TRUE(console.empty()) << console.front();
-    EXPECT_NE(dom.find("VPL pool"), std::string::npos);
     // ... and the console check sees an error where there is one.
+    std::string dom;
     const auto faulty = openInChromium(withScript(report, dir / "faulty.html", "noSuchFunction();"), dir, &dom);
     ASSERT_EQ(faulty.size(), 1u) << "the console check missed a script error";
     EXPECT_NE(faulty[0].find("noSuchFunction is not defined"), std::string::npos) << faulty[0];
 
-    // 2. The contact sheet decodes at its size.
+    // 2. A probe in a copy of the page reports its images and where its plots are laid out
+    // (the same window size as the screenshot): the contact sheet decodes at its size.
     const vpl::ImageRgba8 sheet = vpl::readPng((out / "contact_sheet.png").string());
     const std::string probe =
+        std::string(kRectProbe) +
         "document.body.setAttribute('data-images', Array.from(document.images).map("
         "i => i.complete + ':' + i.naturalWidth + 'x' + i.naturalHeight).join(','));";
-    openInChromium(withScript(report, dir / "probe.html", probe), dir, &dom);
+    EXPECT_TRUE(openInChromium(withScript(report, dir / "probe.html", probe), dir, &dom).empty());
+    EXPECT_NE(dom.find("VPL pool"), std::string::npos);
+    const std::vector<Rect> rects = plotRects(dom);
     const std::string expected = "data-images=\"true:" + std::to_string(sheet.width) + "x" + std::to_string(sheet.height) + "\"";
     EXPECT_NE(dom.find(expected), std::string::npos) << "expected " << expected;
     {
         std::string broken = slurp(report);
         broken = std::regex_replace(broken, std::regex("base64,[A-Za-z0-9+/=]{40}"), "base64,AAAA", std::regex_constants::format_first_only);
         writeText(dir / "broken.html", broken);
-        openInChromium(withScript(dir / "broken.html", dir / "broken_probe.html", probe), dir, &dom);
-        EXPECT_EQ(dom.find(expected), std::string::npos) << "the sheet check passed an undecodable image";
+        std::string brokenDom;
+        openInChromium(withScript(dir / "broken.html", dir / "broken_probe.html", probe), dir, &brokenDom);
+        EXPECT_EQ(brokenDom.find(expected), std::string::npos) << "the sheet check passed an undecodable image";
     }
 
     // 3. The screenshot shows each plot's lines: in the plot's rectangle, far more pixels of
     // each series' colour than its legend swatch holds.
-    openInChromium(withScript(report, dir / "rects.html", kRectProbe), dir, &dom);
-    const std::vector<Rect> rects = plotRects(dom);
     ASSERT_EQ(rects.size(), kPlotLines.size()) << "plots laid out: " << rects.size();
-    const fs::path shot = dir / "report.png";
-    EXPECT_TRUE(openInChromium(report, dir, nullptr, shot).empty());
     const vpl::ImageRgba8 img = vpl::readPng(shot.string());
     ASSERT_EQ(img.width, 1000);
     // The same page without its lines: only the swatches stay, and every check below must fail on it.

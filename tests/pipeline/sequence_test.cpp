@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 
@@ -119,6 +121,43 @@ TEST(SelectFrames, TheRecordedSpecReadsBackAsTheSameSelection) {
     }
     EXPECT_EQ(frameSelectionSpec(selectFrames(FrameRange{}, "0-99:5")), "0-95:5");
     EXPECT_EQ(frameSelectionSpec(selectFrames(FrameRange{}, "10-20,1,5")), "1,5,10-20");
+}
+
+// Any text: either an error at --frames, or a selection that keeps its invariants
+// (picked increasing, from start to end, never a lone frame) and reads back the same.
+TEST(SelectFrames, AnySpecIsAnErrorAtTheOptionOrAConsistentSelection) {
+    const std::string alphabet = "0123456789,-:x ";
+    std::uint32_t state = 12345;
+    const auto next = [&] { return state = state * 1664525u + 1013904223u; };
+    int accepted = 0, refused = 0;
+    for (int n = 0; n < 20000; ++n) {
+        std::string spec;
+        const int length = 1 + int(next() >> 28);
+        for (int i = 0; i < length; ++i) spec += alphabet[(next() >> 24) % alphabet.size()];
+        try {
+            const FrameRange r = selectFrames(FrameRange{0, 0, 24.f}, spec);
+            ++accepted;
+            ASSERT_LE(r.start, r.end) << spec;
+            ASSERT_LE(r.spanCount(), kMaxFramesPerRun) << spec;
+            if (!r.picked.empty()) {
+                ASSERT_GE(r.picked.size(), 2u) << spec;
+                ASSERT_EQ(r.picked.front(), r.start) << spec;
+                ASSERT_EQ(r.picked.back(), r.end) << spec;
+                ASSERT_TRUE(std::is_sorted(r.picked.begin(), r.picked.end())) << spec;
+                ASSERT_EQ(std::adjacent_find(r.picked.begin(), r.picked.end()), r.picked.end()) << spec;
+                ASSERT_LT(int(r.picked.size()), r.spanCount()) << spec;  // a gap somewhere, or it would be a range
+            }
+            const FrameRange back = selectFrames(FrameRange{0, 0, 24.f}, frameSelectionSpec(r));
+            ASSERT_EQ(back.picked, r.picked) << spec;
+            ASSERT_EQ(back.start, r.start) << spec;
+            ASSERT_EQ(back.end, r.end) << spec;
+        } catch (const InputError& e) {
+            ++refused;
+            ASSERT_EQ(e.where().file, "--frames") << spec;
+        }
+    }
+    EXPECT_GT(accepted, 500);  // both outcomes are exercised
+    EXPECT_GT(refused, 500);
 }
 
 TEST(FrameFileStem, AppliesThePattern) {
