@@ -4,6 +4,8 @@
 
 #include "io/atomic_file.h"
 #include "io/contact_sheet.h"
+#include "io/run_report.h"
+#include "io/video.h"
 #include "io/run_folder.h"
 #include "io/scene_source.h"
 
@@ -168,7 +170,8 @@ void OutputFolders::open(const Config& cfg, const std::string& configPath, const
                 return true;
         }
         return target == "run.json" || target == "stats.csv" || target == "stats.jsonl" ||
-               target == kContactSheetName || frameOfFileName(output, target) >= 0;
+               target == kContactSheetName || target == kRunReportName || target == kVideoName ||
+               frameOfFileName(output, target) >= 0;
     };
     if (const int stale = removeStaleTemporaryFiles(output.folder, ours))
         std::fprintf(stderr, "vplpool: removed %d temporary file(s) that a killed run left in %s\n", stale,
@@ -246,11 +249,13 @@ std::optional<Scene> loadCheckedScene(const Config& cfg) {
     // Ranges from this many frames on take a noticeable time to check.
     constexpr int kFramesWorthSayingChecked = 200000;
     Scene scene = loadScene(cfg);
-    if (cfg.frames.count() >= kFramesWorthSayingChecked)
-        std::fprintf(stderr, "vplpool: checking the %d frames before the first render (Ctrl-C stops)\n", cfg.frames.count());
+    // Pooled mode renders, and so checks, the frames a selection skips too.
+    const int checked = framesCarryState(cfg.render.mode) ? cfg.frames.spanCount() : cfg.frames.count();
+    if (checked >= kFramesWorthSayingChecked)
+        std::fprintf(stderr, "vplpool: checking the %d frames before the first render (Ctrl-C stops)\n", checked);
     if (!validateConfigAgainstScene(scene, cfg, &SignalStop::stopRequested)) {
         std::fprintf(stderr, "vplpool: interrupted by %s while checking the %d frames, before writing anything\n",
-                     signalName(SignalStop::signal()), cfg.frames.count());
+                     signalName(SignalStop::signal()), checked);
         return std::nullopt;
     }
     for (const auto& w : scene.warnings) std::fprintf(stderr, "vplpool: warning: %s: %s\n", cfg.scenePath.c_str(), w.c_str());

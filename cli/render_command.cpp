@@ -9,6 +9,9 @@
 #include "io/contact_sheet.h"
 #include "io/image_io.h"
 #include "io/run_folder.h"
+#include "io/host_info.h"
+#include "io/run_report.h"
+#include "io/video.h"
 #include "io/scene_source.h"
 #include "pipeline/render_limits.h"
 #include "pipeline/sequence.h"
@@ -31,9 +34,11 @@ namespace fs = std::filesystem;
 
 // What may differ between a run and the one it resumes: where the files and the
 // config are (not what they say), the back end asked for (the one used is
-// compared), and the last frame (a resumed run may go further).
+// compared), and the last frame (a resumed run may go further; findResumePoint
+// checks that the frames written so far are the first ones the selection picks).
 const std::vector<std::string> kResumeIgnores = {"/resolved_config/config", "/resolved_config/output/folder",
-                                                 "/resolved_config/render/backend", "/resolved_config/frames/end"};
+                                                 "/resolved_config/render/backend", "/resolved_config/frames/end",
+                                                 "/resolved_config/frames/selected"};
 
 
 void showProgress(int done, int total, const FrameStats& s, bool tty) {
@@ -68,18 +73,73 @@ std::string frameSpan(int first, int last) {
     return first == last ? "frame " + std::to_string(first) : "frames " + std::to_string(first) + "-" + std::to_string(last);
 }
 
+// The first n frames a range writes, for messages: "frames 0-4", or with gaps "3 frames (0 to 10)".
+std::string firstFrames(const FrameRange& frames, int n) {
+    if (frames.picked.empty() || n == 1) return frameSpan(frames.start, frames.at(n - 1));
+    return std::to_string(n) + " frames (" + std::to_string(frames.start) + " to " + std::to_string(frames.at(n - 1)) + ")";
+}
+
 // contact_sheet.png: the finished sequence's frames small, labelled.
 void writeContactSheet(const Config& cfg) {
     std::vector<SheetFrame> frames;
     for (int i : sheetFrameIndices(cfg.frames.count())) {
-        const int frame = cfg.frames.start + i;
+        const int frame = cfg.frames.at(i);
         frames.push_back({frame, readPng(cfg.output.folder + "/" + frameFileStem(cfg.output, frame) + ".png")});
     }
     writePng(cfg.output.folder + "/" + kContactSheetName, contactSheet(frames));
 }
 
+// report.html: what the run did, from the statistics rows and run.json's values.
+void writeReport(const Config& cfg, const std::string& configPath, const nlohmann::json& run,
+                 const std::vector<FrameStats>& stats, bool sheetWritten) {
+    RunReportInfo info;
+    const std::string configName = configPath.empty() ? "default config" : fs::path(configPath).filename().string();
+    info.title = configName + ": " + fs::path(cfg.scenePath).filename().string();
+    const auto str = [&](const char* key) { return run.contains(key) ? run[key].get<std::string>() : std::string(); };
+    info.facts = {
+        {"status", str("status")},
+        {"frames written", std::to_string(stats.size()) + " of " + std::to_string(cfg.frames.count()) + " (--frames " +
+                               frameSelectionSpec(cfg.frames) + ")"},
+        {"mode", toString(cfg.render.mode)},
+        {"resolution", std::to_string(cfg.width) + "x" + std::to_string(cfg.height)},
+        {"VPLs per frame", std::to_string(cfg.render.vplCount) +
+                               (cfg.render.mode == RenderMode::Pooled
+                                    ? " (" + std::to_string(cfg.render.unpooledVpls) + " unpooled)"
+                                    : "")},
+        {"back end", str("backend") + " (" + str("platform") + ")"},
+        {"GL renderer", str("gl_renderer") + ", " + str("gl_version")},
+        {"scene", cfg.scenePath},
+        {"output folder", cfg.output.folder},
+        {"vplpool", std::string(VPLPOOL_VERSION) + " (" + VPLPOOL_BUILD_TYPE + ")"},
+    };
+    if (run.contains("wall_seconds")) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.2f s", run["wall_seconds"].get<double>());
+        info.facts.emplace_back("wall time of this run", buf);
+    }
+    info.settingsJson = run["resolved_config"].dump(2);
+    if (sheetWritten) info.contactSheetPng = readFileBytes(cfg.output.folder + "/" + kContactSheetName);
+    else info.contactSheetNote = !cfg.output.png ? "the run writes no PNG frames (output.png: false)"
+                                                 : "the run stopped before its last frame";
+    writeRunReport(cfg.output.folder, info, stats);
+}
+
 // Renders one config.
-RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std::string& configPath) {
+// video.mp4 from the sequence's PNG frames, in order (--video).
+void writeVideo(const Config& cfg, const std::string& ffmpeg) {
+    std::vector<std::string> pngs;
+    for (int i = 0; i < cfg.frames.count(); ++i)
+        pngs.push_back(cfg.output.folder + "/" + frameFileStem(cfg.output, cfg.frames.at(i)) + ".png");
+    const auto t0 = std::chrono::steady_clock::now();
+    encodeVideo(ffmpeg, pngs, cfg.frames.fps, cfg.output.folder + "/" + kVideoName);
+    std::fprintf(stderr, "vplpool: wrote %s/%s (%zu frames at %g fps, H.264, %.2f s)\n", cfg.output.folder.c_str(),
+                 kVideoName, pngs.size(), double(cfg.frames.fps),
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+}
+
+// Renders one config; `ffmpeg` (its path, or "" without --video) encodes the finished sequence.
+RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std::string& configPath,
+                     const std::string& ffmpeg) {
     // Everything that can be wrong with the input is found before any output exists.
     const std::optional<Scene> checked = loadCheckedScene(cfg);
     if (!checked) return {false, 0};
@@ -108,7 +168,8 @@ RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, con
     ResumePoint resumeAt;
     if (resume) resumeAt = findResumePoint(folder, run.dump(), kResumeIgnores, cfg.output, cfg.frames);
     const int done = int(resumeAt.completed.size()), total = cfg.frames.count();
-    const bool replay = done > 0 && done < total && framesCarryState(cfg.render.mode);
+    const bool carry = framesCarryState(cfg.render.mode);
+    const bool replay = done > 0 && done < total && carry;
     if (resume) {
         if (!resumeAt.previousRun)
             std::fprintf(stderr, "vplpool: nothing to resume in %s (no run.json): rendering from frame %d\n", folder.c_str(),
@@ -119,12 +180,16 @@ RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, con
             std::fprintf(stderr, "vplpool: no frame in %s is complete: rendering from frame %d\n", folder.c_str(),
                          cfg.frames.start);
         else
-            std::fprintf(stderr, "vplpool: resuming at frame %d: %s complete%s\n", cfg.frames.start + done,
-                         frameSpan(cfg.frames.start, cfg.frames.start + done - 1).c_str(),
+            std::fprintf(stderr, "vplpool: resuming at frame %d: %s complete%s\n", cfg.frames.at(done),
+                         firstFrames(cfg.frames, done).c_str(),
                          replay ? " (rendering them again, unwritten, to rebuild the VPL pool)" : "");
     }
     // A finished sequence stays as it is, its report included.
-    if (done == total && resumeAt.previousStatus == "complete") return {true, 0};
+    if (done == total && resumeAt.previousStatus == "complete") {
+        std::error_code ec;
+        if (!ffmpeg.empty() && !fs::exists(folder + "/" + kVideoName, ec)) writeVideo(cfg, ffmpeg);
+        return {true, 0};
+    }
     run["platform"] = info.platform;
     run["gl_vendor"] = info.glVendor;
     run["scene_triangles"] = scene.triangleCount();
@@ -150,14 +215,27 @@ RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, con
         if (cfg.output.exr) writeExr(stem + ".exr", ImageRgbF{img.width, img.height, std::move(img.linearRgb)});
         return s;
     };
-    double replaySeconds = 0;
-    if (replay)
+    // Pooled mode renders, unwritten, the frames a resumed run completed and the frames a
+    // selection skips, so that each written frame's pool is the one of a run that wrote them all.
+    double replaySeconds = 0, stepSeconds = 0;
+    int steppedFrames = 0;
+    if (carry)
         hooks.replayFrame = [&](const FrameSetup& setup) {
             const auto t0 = std::chrono::steady_clock::now();
             FrameStats s = statsOf(renderer.render(setup));
-            replaySeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            if (cfg.frames.writes(setup.frame)) replaySeconds += dt;
+            else {
+                stepSeconds += dt;
+                ++steppedFrames;
+            }
             return s;
         };
+    if (carry && !cfg.frames.picked.empty())
+        std::fprintf(stderr,
+                     "vplpool: %s mode carries its VPL pool from frame to frame: the %d frames between the %d selected "
+                     "are rendered too, unwritten (docs/cli.md#frame-selections)\n",
+                     toString(cfg.render.mode), cfg.frames.spanCount() - total, total);
     hooks.stopRequested = &SignalStop::stopRequested;
     // A row is appended after every frame, so a stop at any point leaves the statistics matching the frames on disk.
     hooks.statsChanged = [&](const std::vector<FrameStats>& all) {
@@ -189,14 +267,32 @@ RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, con
     run["frames_written"] = stats.size();
     run["wall_seconds"] = seconds;
     if (replay) run["replay_seconds"] = replaySeconds;
+    if (steppedFrames > 0) {
+        run["stepped_frames"] = steppedFrames;
+        run["step_seconds"] = stepSeconds;
+    }
     if (stopped) run["signal"] = signalName(SignalStop::signal());
     writeFileAtomic(runPath, run.dump(2) + "\n");
-    if (!stopped && cfg.output.png) writeContactSheet(cfg);
+    const bool sheet = !stopped && cfg.output.png;
+    if (sheet) writeContactSheet(cfg);
+    writeReport(cfg, configPath, run, stats, sheet);
+    if (!stopped && !ffmpeg.empty()) {
+        // The frames are complete whatever the encoder does; run.json says which of the two failed.
+        try {
+            writeVideo(cfg, ffmpeg);
+            run["video"] = kVideoName;
+        } catch (const RuntimeFailure& e) {
+            run["video_error"] = e.what();
+            writeFileAtomic(runPath, run.dump(2) + "\n");
+            throw;
+        }
+        writeFileAtomic(runPath, run.dump(2) + "\n");
+    }
     const int rendered = int(stats.size()) - done;
     if (stopped)
         std::fprintf(stderr, "vplpool: interrupted by %s: %s complete in %s; continue with --resume\n",
                      signalName(SignalStop::signal()),
-                     stats.empty() ? "no frame" : frameSpan(cfg.frames.start, stats.back().frame).c_str(), folder.c_str());
+                     stats.empty() ? "no frame" : firstFrames(cfg.frames, int(stats.size())).c_str(), folder.c_str());
     else if (rendered > 0 && replay)
         std::fprintf(stderr, "vplpool: wrote %d frames to %s (%.2f s: %.2f s replaying %d frames, %.1f ms per new frame)\n",
                      rendered, folder.c_str(), seconds, replaySeconds, done, (seconds - replaySeconds) * 1000.0 / rendered);
@@ -227,15 +323,27 @@ int runRender(const RenderOptions& options) {
         throw InputError(SourceLoc{"--check-against"}, "'" + check.folder +
                                                            "' is not a folder; render with --update-goldens to make it "
                                                            "from this run");
+    // Before rendering too: hours of frames should not end in "ffmpeg is not installed".
+    std::string ffmpeg;
+    if (options.video) {
+        ffmpeg = findOnPath("ffmpeg");
+        if (ffmpeg.empty())
+            throw InputError(SourceLoc{"--video"}, "needs ffmpeg, which is not installed (no ffmpeg on PATH; on Debian: "
+                                                   "apt-get install ffmpeg); render without --video for the image "
+                                                   "sequence alone");
+    }
     return runBatch(options.configs, "renders", [&](const std::string& path) {
         const Config cfg = configFromCommandLine(path, options.overrides);
+        if (options.video && !cfg.output.png)
+            throw InputError(cfg.output.folderWhere, "--video encodes the PNG frames, and this config writes none "
+                                                     "(output.png: false)");
         if (!check.folder.empty() && !cfg.output.png)
             throw InputError(cfg.output.folderWhere, "--check-against compares the PNG frames, and this config "
                                                      "writes none (output.png: false)");
-        RunOutcome outcome = renderOne(cfg, options.resume, folders, path);
+        RunOutcome outcome = renderOne(cfg, options.resume, folders, path, ffmpeg);
         if (outcome.finished && !check.folder.empty()) {
             std::vector<std::string> stems;
-            for (int f = cfg.frames.start; f <= cfg.frames.end; ++f) stems.push_back(frameFileStem(cfg.output, f));
+            for (int i = 0; i < cfg.frames.count(); ++i) stems.push_back(frameFileStem(cfg.output, cfg.frames.at(i)));
             outcome.checkPassed = checkAgainstGoldens(cfg.output.folder, stems, cfg.output.exr, check);
         }
         return outcome;

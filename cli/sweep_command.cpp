@@ -10,6 +10,7 @@
 #include "io/image_io.h"
 #include "io/host_info.h"
 #include "io/scene_source.h"
+#include "io/run_report.h"
 #include "io/sweep_report.h"
 #include "pipeline/metrics.h"
 #include "pipeline/render_limits.h"
@@ -44,7 +45,12 @@ int runSweep(const SweepOptions& o) {
         cfg.sweep.referenceSpp = *o.spp;
     }
     const Scene scene = loadScene(cfg);
-    validateConfigAgainstScene(scene, cfg);
+    {
+        // Pooled runs render every frame from the selection's first to its last.
+        Config span = cfg;
+        span.frames.picked.clear();
+        validateConfigAgainstScene(scene, span);
+    }
     const std::vector<SweepRun> runs = expandSweep(cfg.render, cfg.sweep);
     if (runs.empty()) throw InputError(cfg.sweep.where, "the sweep grid is empty (every combination is invalid)");
     // Every run must fit the GL device before the reference takes its time.
@@ -62,7 +68,7 @@ int runSweep(const SweepOptions& o) {
     ensureWritableFolder(folder);
     const SignalStop signals;  // Ctrl-C ends the sweep after the run in progress, with a report of those done
     std::vector<FrameSetup> frames;
-    for (int f = cfg.frames.start; f <= cfg.frames.end; ++f) frames.push_back(resolveFrame(scene, cfg, f));
+    for (int i = 0; i < cfg.frames.count(); ++i) frames.push_back(resolveFrame(scene, cfg, cfg.frames.at(i)));
     std::fprintf(stderr, "vplpool: sweep of %zu runs over %zu frames at %dx%d into %s\n", runs.size(), frames.size(),
                  cfg.width, cfg.height, folder.c_str());
 
@@ -137,7 +143,12 @@ int runSweep(const SweepOptions& o) {
         RadianceErrors errors, indirectErrors;
         RadianceSums indirectSums, referenceIndirectSums, imageSums, referenceSums;
         std::vector<float> de;
+        // Pooled runs render the frames a selection skips too, unmeasured, as `render` does.
+        int nextFrame = cfg.frames.start;
         for (std::size_t f = 0; f < frames.size(); ++f) {
+            if (framesCarryState(run.settings.mode))
+                for (; nextFrame < frames[f].frame; ++nextFrame) renderer.render(resolveFrame(scene, cfg, nextFrame));
+            nextFrame = frames[f].frame + 1;
             gpu::RenderedFrame out = renderer.render(frames[f]);
             // The first frame fills the pool (capacity shadow maps): not what a frame costs.
             if (f > 0 || frames.size() == 1) {
@@ -194,7 +205,8 @@ int runSweep(const SweepOptions& o) {
     const std::vector<bool> front = paretoFront(points);
     for (std::size_t i = 0; i < results.size(); ++i) results[i].pareto = front[i];
     writeSweepReport(folder, info, results);
-    std::fprintf(stderr, "vplpool: wrote %s/sweep.csv, sweep.md and sweep.svg (%zu of %zu runs)\n", folder.c_str(),
+    writeSweepReportHtml(folder, info, results);
+    std::fprintf(stderr, "vplpool: wrote %s/sweep.csv, sweep.md, sweep.svg and report.html (%zu of %zu runs)\n", folder.c_str(),
                  results.size(), runs.size());
     if (SignalStop::stopRequested()) return SignalStop::endBySignal(SignalStop::signal());
     return 0;
