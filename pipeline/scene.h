@@ -3,6 +3,8 @@
 // procedural generators), gpu/ draws it, pipeline/ evaluates it over time.
 // Units follow glTF: metres (scene units), radians, candela for point and spot
 // lights, lux for directional lights, linear baseColor albedo.
+#include "pipeline/volume.h"
+
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
@@ -153,6 +155,9 @@ struct Scene {
     std::vector<Light> lights;
     std::vector<Camera> cameras;
     std::vector<Animation> animations;
+    // Participating media from the config's `volumes:` (pipeline/volume.h);
+    // empty for a scene without volumes, which then runs no volume code.
+    std::vector<Volume> volumes;
     std::vector<std::string> extensionsUsed;
     std::vector<std::string> extensionsRequired;
     std::vector<std::string> warnings;  // things skipped or repaired while loading
