@@ -1,5 +1,6 @@
 #include "io/config_yaml.h"
 
+#include "io/config_volumes.h"
 #include "io/scene_gen.h"
 #include "io/yaml_reader.h"
 #include "pipeline/render_limits.h"
@@ -551,7 +552,7 @@ Config Parser::parse(const std::string& text) {
     if (!root.IsMap()) fail(rootVal.where, "expected a map of settings at the top level, got " + describe(root));
     Fields f = fields(rootVal,
                       {"scene", "camera", "gltf_lights", "lights", "frames", "turntable", "resolution", "render", "output",
-                       "sweep"});
+                       "sweep", "volumes"});
 
     Config config;
     config.sourcePath = file_;
@@ -608,6 +609,7 @@ Config Parser::parse(const std::string& text) {
         config.sweep.where = p->where;
         if (!p->node.IsNull()) parseSweep(*p, config.sweep);
     }
+    if (const Val* p = f.get("volumes")) config.volumes = parseVolumes(*this, *p, baseDir_);
     config.output.folder = resolvePath(config.output.folder);
     return config;
 }

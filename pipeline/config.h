@@ -152,6 +152,25 @@ struct SweepSpec {
     SourceLoc where;
 };
 
+// A participating medium in the config's `volumes:` list (docs/volumes.md):
+// an OpenVDB fog grid read from `file`, or a constant-density box the project
+// generates itself. io/scene_source turns each into a pipeline Volume.
+struct VolumeSpec {
+    enum class Kind { Vdb, Box };
+    Kind kind = Kind::Box;
+    std::string file;              // Kind::Vdb: resolved against the config's folder
+    std::string grid = "density";  // Kind::Vdb: the fog grid's name
+    glm::vec3 boxMin{-0.5f}, boxMax{0.5f};  // Kind::Box, in the volume's own space
+    float boxDensity = 1.f;        // Kind::Box
+    // Volume space -> world: translation * rotation * scale, or the matrix given.
+    glm::mat4 worldFromVolume{1.f};
+    float sigmaS = 1.f, sigmaA = 0.f;  // per unit density (pipeline/volume.h rule 3)
+    float g = 0.f;                 // Henyey-Greenstein anisotropy
+    SourceLoc where;               // the list entry
+    SourceLoc fileWhere;           // its `file:` (or `box:`) value
+    SourceLoc gridWhere;           // its `grid:` value, or the entry when defaulted
+};
+
 struct Config {
     std::string sourcePath;   // the YAML file, empty when built from the command line alone
     std::string scenePath;    // resolved against the config's folder, or "generated:NAME"
@@ -169,6 +188,7 @@ struct Config {
     RenderSettings render;
     OutputSettings output;
     SweepSpec sweep;          // only `vplpool sweep` reads it
+    std::vector<VolumeSpec> volumes;  // empty: a scene without media
 };
 
 }  // namespace vpl
