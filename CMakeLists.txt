@@ -28,7 +28,7 @@ pkg_check_modules(STB REQUIRED stb)
 # them required. OpenImageIO is found through pkg-config: its CMake package
 # refuses to configure unless the openimageio-tools binaries exist, which
 # nothing here runs.
-option(VPLPOOL_FULL "Require the reference renderer, compare and sweep (Embree, TBB, OpenImageIO)" OFF)
+option(VPLPOOL_FULL "Require the reference renderer, compare and sweep (Embree, TBB, OpenImageIO) and OpenVDB" OFF)
 if(VPLPOOL_FULL)
   set(vplpool_optional REQUIRED)
 else()
@@ -37,6 +37,22 @@ endif()
 find_package(TBB CONFIG ${vplpool_optional})
 find_package(embree 3 CONFIG ${vplpool_optional})
 pkg_check_modules(OIIO ${vplpool_optional} IMPORTED_TARGET OpenImageIO)
+# OpenVDB reads .vdb volumes (io/vdb_loader.cpp); without it the build
+# renders, and a config with a .vdb volume says what to install. It has only a
+# find module, which needs TBB found first and sets BUILD_SHARED_LIBS ON in
+# this scope: keep the project's own setting.
+if(TBB_FOUND)
+  set(vplpool_shared_libs "${BUILD_SHARED_LIBS}")
+  list(APPEND CMAKE_MODULE_PATH /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB)
+  find_package(OpenVDB ${vplpool_optional})
+  set(BUILD_SHARED_LIBS "${vplpool_shared_libs}")
+endif()
+if(TARGET OpenVDB::openvdb)
+  set(VPLPOOL_HAVE_OPENVDB ON)
+else()
+  set(VPLPOOL_HAVE_OPENVDB OFF)
+  message(STATUS "vplpool: OpenVDB not found: .vdb volumes are refused (Debian: libopenvdb-dev libboost-iostreams-dev)")
+endif()
 if(TBB_FOUND AND embree_FOUND AND OIIO_FOUND)
   set(VPLPOOL_HAVE_REFERENCE ON)
 else()

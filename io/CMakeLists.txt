@@ -4,10 +4,20 @@ file(GLOB IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE
 # image_any.cpp reads any image through OpenImageIO; it is its own target so
 # that vplpool_io (and everything the GPU bench links) never loads OIIO.
 list(FILTER IO_SOURCES EXCLUDE REGEX "/image_any\\.cpp$")
+# The .vdb reader links OpenVDB where the build has it; otherwise its stand-in
+# refuses .vdb volumes and names the packages (see the top CMakeLists.txt).
+list(FILTER IO_SOURCES EXCLUDE REGEX "/vdb_loader(_missing)?\\.cpp$")
+if(VPLPOOL_HAVE_OPENVDB)
+  add_library(vplpool_io_vdb STATIC vdb_loader.cpp)
+  target_link_libraries(vplpool_io_vdb PUBLIC vplpool_pipeline PRIVATE OpenVDB::openvdb)
+else()
+  add_library(vplpool_io_vdb STATIC vdb_loader_missing.cpp)
+  target_link_libraries(vplpool_io_vdb PUBLIC vplpool_pipeline)
+endif()
 add_library(vplpool_io STATIC ${IO_SOURCES})
 target_link_libraries(vplpool_io
   PUBLIC vplpool_pipeline
-  PRIVATE draco::draco yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE draco::draco yaml-cpp nlohmann_json::nlohmann_json vplpool_io_vdb)
 # stb's headers only: stb_image (PNG and JPEG decoders only) and tinygltf are
 # compiled in io/third_party.cpp, stb_image_write in io/image_io.cpp. Debian's
 # libstb (every stb_image decoder: GIF, BMP, PSD, HDR, ...) is not linked, and

@@ -2,6 +2,7 @@
 
 #include "io/gltf_loader.h"
 #include "io/scene_gen.h"
+#include "io/volume_source.h"
 #include "pipeline/error.h"
 
 #include <filesystem>
@@ -32,7 +33,9 @@ Scene loadScene(const Config& config) {
         if (!std::filesystem::is_regular_file(status))
             throw InputError(config.sceneWhere, "scene " + path + " is not a regular file; a scene must be a .gltf/.glb file");
     }
-    return loadScene(path, UriPolicy{config.sceneAllowFolders});
+    Scene scene = loadScene(path, UriPolicy{config.sceneAllowFolders});
+    scene.volumes = loadVolumes(config.volumes);
+    return scene;
 }
 
 }  // namespace vpl

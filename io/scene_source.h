@@ -16,7 +16,8 @@ Scene loadScene(const std::string& pathOrGenerated, const UriPolicy& policy = {}
 // The config's scene. A file that is not there, a folder or anything else that
 // is not a regular file is reported at the place that named it (the config's
 // `scene:` line, or --scene); errors inside the scene name the scene file. Its
-// URIs may reach config.sceneAllowFolders too.
+// URIs may reach config.sceneAllowFolders too. The config's volumes are
+// loaded into Scene::volumes (io/volume_source.h); a bad one is an InputError.
 Scene loadScene(const Config& config);
 
 }  // namespace vpl

@@ -27,6 +27,11 @@ endfunction()
 
 vplpool_add_tests(pipeline unit 60 vplpool_pipeline)
 vplpool_add_tests(io io 120 vplpool_io vplpool_pipeline)
+# The .vdb reader's test writes its grids with OpenVDB itself (no python, no third-party file).
+if(VPLPOOL_HAVE_OPENVDB)
+  target_link_libraries(vdb_loader_test PRIVATE OpenVDB::openvdb)
+endif()
+target_compile_definitions(vdb_loader_test PRIVATE VPLPOOL_TEST_HAVE_OPENVDB=$<BOOL:${VPLPOOL_HAVE_OPENVDB}>)
 # gpu tests reach GL directly (object names, state) through the same glad loader.
 vplpool_add_tests(gpu gpu 300 vplpool_gpu vplpool_glad vplpool_io vplpool_pipeline)
 vplpool_add_tests(hard hard 300 vplpool_gpu vplpool_io vplpool_pipeline)
