@@ -2,6 +2,7 @@
 
 #include "pipeline/display.h"
 #include "pipeline/error.h"
+#include "pipeline/volume.h"
 
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
@@ -23,6 +24,11 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 // glTF sampler wrap modes (GL enums).
 constexpr int kRepeat = 10497, kClampToEdge = 33071, kMirroredRepeat = 33648;
 constexpr int kNearest = 9728;
+
+// Media: transmittance marched in steps of half the finest voxel (exact for
+// constant grids); in-scattering over at least 32 and at most 4096 strata.
+constexpr float kMarchStepVoxels = 0.5f;
+constexpr int kMinStrata = 32, kMaxStrata = 4096;
 
 // SplitMix64 (Steele, Lea, Flood 2014): one stream per pixel, seeded from the
 // run's seed, the frame and the pixel index, so a pixel's samples do not
@@ -378,6 +384,35 @@ struct ReferenceRenderer::Impl {
         return s;
     }
 
+    // The light's unshadowed arrival at p: direction toward it, distance
+    // (infinite for directional) and attenuation (1/d^2, range window, spot
+    // falloff) as the shaders compute it. Returns the attenuation (0: none).
+    static float arrival(const LightParams& l, const glm::vec3& p, glm::vec3& toLight, float& dist) {
+        if (l.type == LightType::Directional) {
+            toLight = -l.direction;
+            dist = kInf;
+            return 1.f;
+        }
+        const glm::vec3 d = l.position - p;
+        dist = std::max(glm::length(d), 1e-6f);
+        toLight = d / dist;
+        float atten = 1.f / (dist * dist);
+        if (l.range > 0.f) {
+            const float r = dist / l.range;
+            atten *= std::clamp(1.f - r * r * r * r, 0.f, 1.f);
+        }
+        if (l.type == LightType::Spot) {
+            const float sp = std::clamp(glm::dot(l.direction, -toLight) * l.spotScale + l.spotOffset, 0.f, 1.f);
+            atten *= sp * sp;
+        }
+        return atten;
+    }
+
+    // The media's transmittance along origin + t dir, t in [0, tfar]; 1 without volumes.
+    float mediaTransmittance(const glm::vec3& origin, const glm::vec3& dir, float tfar) const {
+        return scene.volumes.empty() ? 1.f : transmittance(scene.volumes, origin, dir, 0.f, tfar, kMarchStepVoxels);
+    }
+
     // Irradiance-weighted reflected radiance albedo/pi * sum of E from the
     // lights in [first, last], as direct_light.frag.glsl computes it per
     // light, with a shadow ray in place of the shadow map.
@@ -389,25 +424,8 @@ struct ReferenceRenderer::Impl {
             const LightParams& l = lights[li];
             if (!l.on) continue;
             glm::vec3 toLight;
-            float dist, atten;
-            if (l.type == LightType::Directional) {
-                toLight = -l.direction;
-                dist = kInf;
-                atten = 1.f;
-            } else {
-                const glm::vec3 d = l.position - s.position;
-                dist = std::max(glm::length(d), 1e-6f);
-                toLight = d / dist;
-                atten = 1.f / (dist * dist);
-                if (l.range > 0.f) {
-                    const float r = dist / l.range;
-                    atten *= std::clamp(1.f - r * r * r * r, 0.f, 1.f);
-                }
-                if (l.type == LightType::Spot) {
-                    const float sp = std::clamp(glm::dot(l.direction, -toLight) * l.spotScale + l.spotOffset, 0.f, 1.f);
-                    atten *= sp * sp;
-                }
-            }
+            float dist;
+            float atten = arrival(l, s.position, toLight, dist);
             const float cosTheta = glm::dot(s.normal, toLight);
             if (cosTheta <= 0.f || atten <= 0.f) continue;
             // Leave on the light's side of the geometric surface.
@@ -418,6 +436,8 @@ struct ReferenceRenderer::Impl {
             ++rays;
             if (tfar > 0.f && occluded(origin, toLight, tfar)) continue;
             if (litBy && li < 32) *litBy |= 1u << li;
+            // The media between the surface and the light (their shadow).
+            if (!litBy) atten *= mediaTransmittance(origin, toLight, tfar);
             e += l.radiantColor * (cosTheta * atten);
         }
         return finiteOrZero(s.albedo / kPi * e);
@@ -449,11 +469,60 @@ struct ReferenceRenderer::Impl {
             const int id = intersect(origin, dir, kInf, tri, u, v, dist);
             if (id < 0) break;
             const Surface y = surfaceAt(id, tri, u, v, origin);
+            throughput *= mediaTransmittance(origin, dir, dist);  // absorbed and out-scattered on the way
             sum += throughput * directLight(y, lights, firstBounced, lastBounced, rays);
             throughput *= y.albedo;
             cur = y;
         }
         return sum;
+    }
+
+    // Single scattering along the camera ray origin + t dir, t in [0, tEnd]:
+    // the integral of T(0,t) * sum over volumes of sigmaS d(x) * sum over
+    // lights of HG phase * light * shadow ray * T(x, light). Estimated with
+    // stratified jittered points over the span the volumes cover (strata of at
+    // most half the finest voxel, at least kMinStrata), T(0,t) carried from
+    // stratum to stratum. Every light scatters, not only the bounced ones.
+    glm::vec3 inScattered(const std::vector<LightParams>& lights, const glm::vec3& origin, const glm::vec3& dir, float tEnd, Rng& rng,
+                          std::uint64_t& rays) const {
+        float a = kInf, b = -kInf, voxel = kInf;
+        for (const Volume& v : scene.volumes) {
+            float t0, t1;
+            if (v.sigmaS <= 0.f || !clipToVolume(v, origin, dir, 0.f, tEnd, t0, t1)) continue;
+            a = std::min(a, t0);
+            b = std::max(b, t1);
+            voxel = std::min(voxel, v.voxelSizeWorld());
+        }
+        if (!(a < b)) return glm::vec3(0.f);
+        const int strata = std::clamp(int(std::ceil((b - a) / (kMarchStepVoxels * voxel))), kMinStrata, kMaxStrata);
+        const float dt = (b - a) / float(strata);
+        glm::dvec3 sum(0.0);
+        float tPrev = 0.f, viewT = 1.f;  // T(0, tPrev)
+        for (int k = 0; k < strata; ++k) {
+            const float t = a + (float(k) + rng.uniform()) * dt;
+            viewT *= mediaTransmittance(origin + dir * tPrev, dir, t - tPrev);
+            tPrev = t;
+            if (viewT <= 0.f) break;
+            const glm::vec3 x = origin + dir * t;
+            for (const LightParams& l : lights) {
+                if (!l.on) continue;
+                glm::vec3 toLight;
+                float dist;
+                const float atten = arrival(l, x, toLight, dist);
+                if (atten <= 0.f) continue;
+                float scatter = 0.f;  // sum over volumes of sigmaS d(x) p(cos)
+                for (const Volume& v : scene.volumes)
+                    if (v.sigmaS > 0.f) scatter += v.sigmaS * densityAt(v, x) * hgPhase(glm::dot(toLight, dir), v.g);
+                if (scatter <= 0.f) continue;
+                const float eps = offsetAt(x);
+                const float tfar = std::isinf(dist) ? kInf : dist - eps;
+                ++rays;
+                if (tfar > 0.f && occluded(x, toLight, tfar)) continue;
+                const float lightT = mediaTransmittance(x, toLight, tfar);
+                sum += glm::dvec3(l.radiantColor * (atten * scatter * lightT * viewT * dt));
+            }
+        }
+        return finiteOrZero(glm::vec3(sum));
     }
 
     // Camera ray through normalized device coordinates (x right, y up):
@@ -510,8 +579,20 @@ struct ReferenceRenderer::Impl {
             float u, v, t;
             ++rays;
             const int id = intersect(origin, dir, tfar, tri, u, v, t);
+            // The media in front: what they scatter toward the camera, and how
+            // much of what lies behind them (surface or background) gets through.
+            glm::vec3 scattered(0.f);
+            float viewT = 1.f;
+            if (!scene.volumes.empty()) {
+                const float tEnd = id < 0 ? tfar : t;
+                // Without jitter the ray is the same for every sample: average spp estimates.
+                const int estimates = settings.jitter ? 1 : spp;
+                for (int k = 0; k < estimates; ++k) scattered += inScattered(fc.lights, origin, dir, tEnd, rng, rays);
+                scattered /= float(estimates);
+                viewT = mediaTransmittance(origin, dir, tEnd);
+            }
             if (id < 0) {
-                radiance = display.background;
+                radiance = display.background * viewT + scattered;
                 return false;
             }
             const Surface s = surfaceAt(id, tri, u, v, fc.cameraPos);
@@ -525,6 +606,7 @@ struct ReferenceRenderer::Impl {
                     ind += glm::dvec3(indirect(s, fc.lights, fc.firstBounced, fc.lastBounced, rng, rays));
                 radiance += glm::vec3(ind / double(paths));
             }
+            radiance = radiance * viewT + scattered;
             return true;
         };
         if (!settings.jitter) {

@@ -14,6 +14,16 @@
 // `bounces` diffuse bounces (cosine-sampled; at each bounce hit the direct
 // light reflected there). Deterministic for a seed whatever the thread count:
 // every pixel draws from its own random stream.
+//
+// Media (Scene::volumes, pipeline/volume.h): camera rays gather single
+// scattering of every punctual light (stratified jittered points along the
+// ray, each with a shadow ray for geometry and the marched transmittance to
+// the light, HG phase), and what they see behind (surface, background) is
+// attenuated by the transmittance to it; shadow rays and bounce rays are
+// attenuated by the media too. Bounce rays gather no in-scattering (single
+// scattering from the camera only), and light scattered twice is not traced.
+// Transmittance is ray-marched (rule 5 of pipeline/volume.h, half-voxel
+// steps), deterministic, exact for constant grids.
 #include "pipeline/config.h"
 #include "pipeline/frame.h"
 #include "pipeline/scene.h"
