@@ -257,4 +257,11 @@ std::optional<Scene> loadCheckedScene(const Config& cfg) {
     return scene;
 }
 
+void refuseVolumesOnGpu(const Config& cfg) {
+    if (cfg.volumes.empty()) return;
+    throw InputError(cfg.volumes.front().where,
+                     "volumes: the GPU renderer does not render volumes yet; `vplpool reference` renders this "
+                     "config with them (docs/volumes.md)");
+}
+
 }  // namespace vpl::cli

@@ -82,6 +82,7 @@ void writeContactSheet(const Config& cfg) {
 RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std::string& configPath) {
     // Everything that can be wrong with the input is found before any output exists.
     const std::optional<Scene> checked = loadCheckedScene(cfg);
+    refuseVolumesOnGpu(cfg);
     if (!checked) return {false, 0};
     const Scene& scene = *checked;
 

@@ -45,6 +45,7 @@ int runSweep(const SweepOptions& o) {
     }
     const Scene scene = loadScene(cfg);
     validateConfigAgainstScene(scene, cfg);
+    refuseVolumesOnGpu(cfg);
     const std::vector<SweepRun> runs = expandSweep(cfg.render, cfg.sweep);
     if (runs.empty()) throw InputError(cfg.sweep.where, "the sweep grid is empty (every combination is invalid)");
     // Every run must fit the GL device before the reference takes its time.
