@@ -258,10 +258,11 @@ std::optional<Scene> loadCheckedScene(const Config& cfg) {
 }
 
 void refuseVolumesOnGpu(const Config& cfg) {
-    if (cfg.volumes.empty()) return;
-    throw InputError(cfg.volumes.front().where,
-                     "volumes: the GPU renderer does not render volumes yet; `vplpool reference` renders this "
-                     "config with them (docs/volumes.md)");
+    if (cfg.volumes.size() <= 1) return;
+    throw InputError(cfg.volumes[1].where,
+                     "volumes: the GPU renderer renders one volume, this config has " +
+                         std::to_string(cfg.volumes.size()) + "; `vplpool reference` renders them all "
+                         "(docs/volumes.md)");
 }
 
 }  // namespace vpl::cli

@@ -88,9 +88,9 @@ public:
 // a SIGINT/SIGTERM while checking gives nullopt, having said so.
 std::optional<Scene> loadCheckedScene(const Config& cfg);
 
-// The GPU renderer does not render volumes yet (docs/volumes.md): a config
-// with `volumes:` is refused for `render` and `sweep` (InputError at its first
-// volume) rather than rendered without its media. `reference` renders them.
+// The GPU renderer renders one volume (docs/volumes.md): a config with more
+// is refused for `render` and `sweep` (InputError at its second volume) rather
+// than rendered without some of its media. `reference` renders them all.
 void refuseVolumesOnGpu(const Config& cfg);
 
 // "SIGINT", "SIGTERM" or "a signal", for messages and run.json.

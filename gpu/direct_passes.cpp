@@ -176,6 +176,7 @@ void Impl::renderDirect(const FrameSetup& frame) {
     directProgram.set("uShadow2D", 3);
     directProgram.set("uShadowCube", 4);
     directProgram.set("uFilterRadius", settings.shadowFilterRadius);
+    setVolumeUniforms(directProgram);  // the volume's shadow on surfaces
     glBindTextureUnit(0, gPosition.get());
     glBindTextureUnit(1, gNormal.get());
     glBindTextureUnit(2, gAlbedo.get());

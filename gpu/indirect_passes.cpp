@@ -71,6 +71,7 @@ RsmData Impl::renderRsm(const FrameLight& light) {
     applyPassState(state);
     setLightUniforms(rsmProgram, light);
     rsmProgram.set("uTexelArea", views.planeTexelArea);
+    setVolumeUniforms(rsmProgram);  // VPLs behind the volume carry what it lets through
     rsmProgram.set("uBaseColorTex", 0);
     // bindMaterial drives the G-buffer program; the RSM needs base colour only.
     for (int layer = 0; layer < rsm.layers; ++layer) {

@@ -20,7 +20,7 @@ void Impl::begin(Pass p) {
 void Impl::end() { glQueryCounter(queries[2 * openPass + 1].get(), GL_TIMESTAMP); }
 
 // Emission, background, exposure, tone mapping.
-void Impl::resolve() {
+void Impl::resolve(const FrameSetup& frame) {
     PassState state;
     state.framebuffer = resolveFbo.get();
     state.viewport = {0, 0, width, height};
@@ -37,6 +37,7 @@ void Impl::resolve() {
     glBindTextureUnit(0, reflected.get());
     glBindTextureUnit(1, gPosition.get());
     glBindTextureUnit(2, gEmission.get());
+    setResolveVolumeUniforms(frame);
     glDrawArrays(GL_TRIANGLES, 0, 3);
 }
 
@@ -59,6 +60,7 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
 
     begin(kPassDirect);
     renderDirect(frame);
+    if (volumeOn) renderVolumeScatter(frame);  // timed with direct light
     end();
 
     if (settings.mode != RenderMode::Direct && vplCountThisFrame > 0) {
@@ -68,7 +70,7 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
     }
 
     begin(kPassResolve);
-    resolve();
+    resolve(frame);
     end();
 
     RenderedFrame out;
@@ -138,6 +140,7 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, int width
     m.uploadTextures();
     m.uploadGeometry();
     if (settings.mode != RenderMode::Direct) m.createIndirectResources();
+    m.createVolumeResources();  // nothing for a scene without volumes
 }
 
 Renderer::~Renderer() = default;

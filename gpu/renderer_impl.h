@@ -5,6 +5,7 @@
 //   render_resources.cpp  render targets, scene upload, drawing with materials
 //   direct_passes.cpp     light views, light shadow maps, G-buffer, direct light
 //   indirect_passes.cpp   RSM, VPL sampling and the pool, VPL shadow maps, gathering
+//   volume_pass.cpp       the volume's 3D texture, in-scattering, attenuation uniforms
 #include "gpu/gl_util.h"
 #include "gpu/pass_state.h"
 #include "gpu/renderer.h"
@@ -177,6 +178,18 @@ struct Renderer::Impl {
     // Adds albedo/pi * VPL irradiance to the reflected-light buffer.
     void gatherIndirect(int count);
 
+    // --- volume_pass.cpp: the scene's volume (none: nothing is created) ----
+    Program volumeProgram;
+    Texture volumeDensity;  // GL_R32F 3D texture of the dense grid
+    Framebuffer volumeFbo;
+    Texture volumeScatter;  // in-scattered radiance, summed over lights
+    bool volumeOn = false;
+    void createVolumeResources();
+    // uVolumeOn, and with it the grid's uniforms and texture unit.
+    void setVolumeUniforms(const Program& p) const;
+    void renderVolumeScatter(const FrameSetup& frame);
+    void setResolveVolumeUniforms(const FrameSetup& frame) const;
+
     // --- renderer.cpp: orchestration ---------------------------------------
     Program resolveProgram;
     // Two GL_TIMESTAMP queries per pass (start, end): llvmpipe reports a bogus
@@ -189,7 +202,7 @@ struct Renderer::Impl {
     Impl(const Scene& s, const RenderSettings& rs, int w, int h) : scene(s), settings(rs), width(w), height(h) {}
     void begin(Pass p);
     void end();
-    void resolve();
+    void resolve(const FrameSetup& frame);
     RenderedFrame render(const FrameSetup& worldFrame);
 };
 

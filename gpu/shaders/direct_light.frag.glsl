@@ -4,6 +4,8 @@
 in vec2 vUv;
 out vec4 outRadiance;
 
+#include "volume.glsl"
+
 uniform sampler2D uGPosition;
 uniform sampler2D uGNormal;
 uniform sampler2D uGAlbedo;
@@ -95,6 +97,7 @@ void main() {
     float cosTheta = dot(n, toLight);
     if (cosTheta <= 0.0 || atten <= 0.0) discard;
     float vis = visibility(p, n, toLight, dist);
+    if (uVolumeOn != 0) vis *= volumeTransmittance(p, toLight, uLightType == LIGHT_DIRECTIONAL ? 3.0e38 : dist);
     vec3 irradiance = uLightRadiantColor * (cosTheta * atten * vis);
     outRadiance = vec4(finiteOrZero(albedo / PI * irradiance), 0.0);
 }

@@ -12,6 +12,10 @@ uniform vec3 uBackground;
 uniform float uExposure;   // 2^EV
 uniform int uToneMap;      // TONE_MAP_ACES (fitted), TONE_MAP_REINHARD, TONE_MAP_CLAMP, TONE_MAP_PBR_NEUTRAL
 
+#include "volume.glsl"
+uniform sampler2D uVolumeScatter;  // in-scattered light (volume_scatter.frag), when uVolumeOn
+uniform mat4 uWorldFromClip;       // render space from clip space, when uVolumeOn
+
 vec3 acesFitted(vec3 x) {
     // Narkowicz 2015 fit of the ACES RRT+ODT.
     return clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0);
@@ -45,6 +49,16 @@ void main() {
         radiance = uBackground;
     } else {
         radiance = texture(uReflected, vUv).rgb + texture(uGEmission, vUv).rgb;
+    }
+    if (uVolumeOn != 0) {
+        // What lies behind the volume is seen through it; then what it scatters toward the camera.
+        vec4 a = uWorldFromClip * vec4(vUv * 2.0 - 1.0, -1.0, 1.0);
+        vec4 b = uWorldFromClip * vec4(vUv * 2.0 - 1.0, 1.0, 1.0);
+        vec3 near = a.xyz / a.w, far = b.xyz / b.w;
+        vec4 pos = texture(uGPosition, vUv);
+        float tEnd = pos.w != 0.0 ? length(pos.xyz - near) : length(far - near);
+        radiance = radiance * volumeTransmittance(near, normalize(far - near), tEnd) +
+                   texture(uVolumeScatter, vUv).rgb;
     }
     radiance = finiteOrZero(radiance);
     outLinear = vec4(radiance, 1.0);

@@ -15,6 +15,7 @@ layout(location = 1) out vec4 outNormal;
 layout(location = 2) out vec4 outFlux;
 
 #include "material.glsl"
+#include "volume.glsl"
 
 uniform int uLightType;
 uniform vec3 uLightPos;
@@ -50,6 +51,13 @@ void main() {
             atten *= s * s;
         }
         flux = albedo * uLightRadiantColor * (atten * solidAngle);
+    }
+    // The volume between the light and the texel: what it lets through is what the surface reflects.
+    if (uVolumeOn != 0) {
+        bool directional = uLightType == LIGHT_DIRECTIONAL;
+        vec3 toLight = directional ? -uLightDir : normalize(uLightPos - vWorldPos);
+        float dist = directional ? 3.0e38 : length(uLightPos - vWorldPos);
+        flux *= volumeTransmittance(vWorldPos, toLight, dist);
     }
     outPosition = vec4(vWorldPos, 1.0);
     outNormal = vec4(n, 0.0);

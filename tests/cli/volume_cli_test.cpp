@@ -2,8 +2,8 @@
 // exits 2 naming the config's line:column and the file, before any output
 // exists; `reference` renders a generated box volume (its image differs from
 // the same room without it; the closed-form checks are in
-// tests/reference/volume_reference_test.cpp); `render` (GPU) refuses volumes,
-// since it does not render them yet, rather than dropping them silently.
+// tests/reference/volume_reference_test.cpp); `render` (GPU) renders it too,
+// and refuses a second volume (it renders one) rather than dropping it.
 #include "process_util.h"
 
 #include <fstream>
@@ -52,7 +52,7 @@ TEST(VolumeCli, BadVdbFilesExitTwoAtTheConfigLineWithNoOutput) {
     }
 }
 
-TEST(VolumeCli, ReferenceRendersABoxVolumeAndRenderRefusesIt) {
+TEST(VolumeCli, BothBackEndsRenderABoxVolumeAndRenderRefusesASecondOne) {
     const fs::path dir = vpltest::freshTempDir("volcli");
     const std::string box = "  - box: {min: [-1.5, 0, -1.5], max: [1.5, 2.5, 1.5], density: 1}\n"
                             "    albedo: 0.9\n    density_scale: 0.6\n";
@@ -60,12 +60,9 @@ TEST(VolumeCli, ReferenceRendersABoxVolumeAndRenderRefusesIt) {
     const Result r = run("reference " + (dir / "box.yaml").string() + " --spp 1 --bounces 0");
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_TRUE(fs::exists(dir / "fog_reference" / "frame_0000.exr"));
-
-    const Result gpu = run("render " + (dir / "box.yaml").string());
-    EXPECT_EQ(gpu.code, 2) << gpu.output;
-    EXPECT_NE(gpu.output.find("box.yaml:9:5"), std::string::npos) << gpu.output;
-    EXPECT_NE(gpu.output.find("does not render volumes yet"), std::string::npos) << gpu.output;
-    EXPECT_FALSE(fs::exists(dir / "fog"));
+    const Result gpu = run("render " + (dir / "box.yaml").string() + " --mode direct");
+    ASSERT_EQ(gpu.code, 0) << gpu.output;
+    EXPECT_TRUE(fs::exists(dir / "fog" / "frame_0000.png"));
 
     // The same room without the fog renders another picture.
     writeText(dir / "clear.yaml", configWith(dir / "clear", ""));
@@ -73,4 +70,11 @@ TEST(VolumeCli, ReferenceRendersABoxVolumeAndRenderRefusesIt) {
     const std::string fog = vpltest::slurp(dir / "fog_reference" / "frame_0000.png");
     const std::string clear = vpltest::slurp(dir / "clear_reference" / "frame_0000.png");
     EXPECT_NE(fog, clear);
+
+    writeText(dir / "two.yaml", configWith(dir / "two", box + box));
+    const Result two = run("render " + (dir / "two.yaml").string());
+    EXPECT_EQ(two.code, 2) << two.output;
+    EXPECT_NE(two.output.find("two.yaml:12:5"), std::string::npos) << two.output;
+    EXPECT_NE(two.output.find("renders one volume"), std::string::npos) << two.output;
+    EXPECT_FALSE(fs::exists(dir / "two"));
 }
