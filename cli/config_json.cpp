@@ -37,6 +37,27 @@ nlohmann::json track(const Track<T>& t) {
     return {{"interpolation", interpolationName(t.interpolation)}, {"times_s", t.timesSec}, {"values", values}};
 }
 
+nlohmann::json volumesJson(const std::vector<VolumeSpec>& volumes) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& v : volumes) {
+        nlohmann::json j;
+        if (v.kind == VolumeSpec::Kind::Vdb) {
+            j["file"] = v.file;
+            j["grid"] = v.grid;
+        } else {
+            j["box"] = {{"min", vec(v.boxMin)}, {"max", vec(v.boxMax)}, {"density", v.boxDensity}};
+        }
+        nlohmann::json m = nlohmann::json::array();
+        for (int i = 0; i < 16; ++i) m.push_back(v.worldFromVolume[i / 4][i % 4]);
+        j["matrix"] = m;
+        j["scattering"] = v.sigmaS;
+        j["absorption"] = v.sigmaA;
+        j["anisotropy"] = v.g;
+        out.push_back(j);
+    }
+    return out;
+}
+
 nlohmann::json turntableJson(const TurntableSpec& t) {
     if (!t.enabled) return nullptr;
     return {{"period_frames", t.periodFrames}, {"start_frame", t.startFrame}, {"start_rad", t.startRad},
@@ -114,6 +135,7 @@ nlohmann::json configJson(const Config& c) {
           {"tiled", c.render.tiled}}},
         {"output",
          {{"folder", c.output.folder}, {"pattern", c.output.pattern}, {"png", c.output.png}, {"exr", c.output.exr}}},
+        {"volumes", volumesJson(c.volumes)},
     };
 }
 

@@ -5,6 +5,7 @@
 #include "io/volume_source.h"
 #include "pipeline/error.h"
 
+#include <algorithm>
 #include <filesystem>
 
 namespace vpl {
@@ -35,6 +36,15 @@ Scene loadScene(const Config& config) {
     }
     Scene scene = loadScene(path, UriPolicy{config.sceneAllowFolders});
     scene.volumes = loadVolumes(config.volumes);
+    // The .vdb files are inputs like the scene's buffers: run.json's fingerprint and
+    // the output-folder checks cover them.
+    for (const VolumeSpec& v : config.volumes) {
+        if (v.kind != VolumeSpec::Kind::Vdb) continue;
+        const std::string canonical = std::filesystem::weakly_canonical(v.file, ec).string();
+        const std::string& f = ec ? v.file : canonical;
+        if (std::find(scene.sourceFiles.begin(), scene.sourceFiles.end(), f) == scene.sourceFiles.end())
+            scene.sourceFiles.push_back(f);
+    }
     return scene;
 }
 

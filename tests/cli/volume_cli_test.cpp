@@ -78,3 +78,19 @@ TEST(VolumeCli, BothBackEndsRenderABoxVolumeAndRenderRefusesASecondOne) {
     EXPECT_NE(two.output.find("renders one volume"), std::string::npos) << two.output;
     EXPECT_FALSE(fs::exists(dir / "two"));
 }
+
+TEST(VolumeCli, ResumeSeesAChangedVolume) {
+    // run.json records the volumes, so --resume keeps frames only while the medium is the same.
+    const fs::path dir = vpltest::freshTempDir("volcli");
+    auto box = [](const char* density) {
+        return std::string("  - box: {min: [-1.5, 0, -1.5], max: [1.5, 2.5, 1.5], density: ") + density + "}\n";
+    };
+    writeText(dir / "fog.yaml", configWith(dir / "fog", box("1")));
+    ASSERT_EQ(run("render " + (dir / "fog.yaml").string() + " --mode direct").code, 0);
+    const Result same = run("render " + (dir / "fog.yaml").string() + " --mode direct --resume");
+    EXPECT_EQ(same.code, 0) << same.output;
+    EXPECT_NE(same.output.find("already complete"), std::string::npos) << same.output;
+    writeText(dir / "fog.yaml", configWith(dir / "fog", box("2")));
+    const Result changed = run("render " + (dir / "fog.yaml").string() + " --mode direct --resume");
+    EXPECT_EQ(changed.output.find("already complete"), std::string::npos) << changed.output;
+}
