@@ -17,6 +17,9 @@ constexpr int kVolumeDensityUnit = 8;
 constexpr int kVolumeScatterUnit = 9;
 // Steps per march at most: a bounded cost per pixel and per light sample.
 constexpr int kVolumeMaxSteps = 512;
+// Points per camera ray in the in-scattering march at least (the reference's
+// kMinStrata is 32 jittered points; the GPU's midpoints are fixed, so more).
+constexpr int kVolumeMinScatterSteps = 128;
 }  // namespace
 
 void Impl::createVolumeResources() {
@@ -80,6 +83,7 @@ void Impl::renderVolumeScatter(const FrameSetup& frame) {
     volumeProgram.set("uShadowCube", 4);
     volumeProgram.set("uWorldFromClip", glm::inverse(frame.camera.clipFromView * frame.camera.viewFromWorld));
     volumeProgram.set("uCameraPos", frame.camera.position);
+    volumeProgram.set("uVolumeMinScatterSteps", kVolumeMinScatterSteps);
     glBindTextureUnit(0, gPosition.get());
     for (size_t i = 0; i < frame.lights.size(); ++i) {
         const FrameLight& l = frame.lights[i];

@@ -1,7 +1,7 @@
 #include "common.glsl"
 // Adds one punctual light's single scattering in the volume along each
 // camera ray, up to the visible surface (or the far plane): midpoint points in
-// steps of uVolumeStep, at each the light's attenuation as direct_light.frag
+// steps of uVolumeStep (at least uVolumeMinScatterSteps of them), at each the light's attenuation as direct_light.frag
 // computes it, one shadow-map tap for geometric visibility, the marched
 // transmittance toward the light (the volume's self-shadow), the HG phase and
 // the transmittance back to the camera. Accumulated additively per light.
@@ -28,6 +28,7 @@ uniform mat4 uShadowClipFromWorld;
 uniform samplerCube uShadowCube;
 uniform float uShadowTexelAtUnitDist;
 uniform int uShadowOrtho;
+uniform int uVolumeMinScatterSteps;
 
 float pointVisibility(vec3 x, vec3 toLight, float dist) {
     if (uShadowKind == SHADOW_NONE) return 1.0;
@@ -52,7 +53,9 @@ void main() {
     float tEnd = pos.w != 0.0 ? length(pos.xyz - near) : length(far - near);
     float t0, t1;
     if (uVolumeOn == 0 || uVolumeSigmaS <= 0.0 || !volumeClip(near, dir, 0.0, tEnd, t0, t1)) discard;
-    int steps = clamp(int(ceil((t1 - t0) / uVolumeStep)), 1, uVolumeMaxSteps);
+    // At least uVolumeMinScatterSteps: the light's 1/d^2 varies within one voxel of a
+    // coarse grid (a constant box is one voxel) when the light is near or inside it.
+    int steps = clamp(int(ceil((t1 - t0) / uVolumeStep)), uVolumeMinScatterSteps, uVolumeMaxSteps);
     float dt = (t1 - t0) / float(steps);
     float viewDepth = 0.0;  // optical depth from t0 to the current point
     vec3 sum = vec3(0.0);

@@ -3,7 +3,8 @@
 // light through a homogeneous slab (the 3D texture's constant path), and a
 // plane under a spot light through an 8^3 grid of varying density (trilinear
 // texture lookups, the marches toward the light and the camera, the volume's
-// shadow on the plane). Both estimate the same integrals (the GPU by the
+// shadow on the plane), and a spot light inside a constant box (in-scattering
+// peaked near the light). Both estimate the same integrals (the GPU by the
 // midpoint rule, the reference by jittered strata), so they agree to the
 // tolerance measured here; pixels within two of a geometric edge are left out.
 #include "gpu/context.h"
@@ -144,6 +145,25 @@ TEST_F(VolumeGpu, VaryingGridUnderASpotLightAgreesWithTheReference) {
     const Agreement a = compare(planeWith(v), frameWith(l), "8^3 grid, spot");
     EXPECT_LT(a.meanRel, 0.03);
     EXPECT_LT(a.p95Rel, 0.1);
+}
+
+TEST_F(VolumeGpu, SpotInsideAConstantBoxAgreesWithTheReference) {
+    // The light inside the fog: in-scattering peaks as 1/d^2 near it, within the
+    // box's single voxel, so the march must not step by voxels alone.
+    Volume v = makeBoxVolume({-3, 0.f, -3}, {3, 2.5f, 3}, 1.f);
+    v.sigmaS = 0.5f;
+    v.sigmaA = 0.05f;
+    v.g = 0.3f;
+    FrameLight l;
+    l.type = LightType::Spot;
+    l.position = {-1.f, 2.f, 0.5f};
+    l.direction = glm::normalize(glm::vec3(1.f, -2.f, -0.5f));
+    l.intensity = 10.f;
+    l.outerConeRad = 0.5f;
+    l.innerConeRad = 0.3f;
+    const Agreement a = compare(planeWith(v), frameWith(l), "spot inside a constant box");
+    EXPECT_LT(a.meanRel, 0.01);
+    EXPECT_LT(a.p95Rel, 0.03);
 }
 
 TEST_F(VolumeGpu, ASceneWithoutVolumesRendersAsBefore) {
