@@ -262,4 +262,12 @@ std::optional<Scene> loadCheckedScene(const Config& cfg) {
     return scene;
 }
 
+void refuseVolumesOnGpu(const Config& cfg) {
+    if (cfg.volumes.size() <= 1) return;
+    throw InputError(cfg.volumes[1].where,
+                     "volumes: the GPU renderer renders one volume, this config has " +
+                         std::to_string(cfg.volumes.size()) + "; `vplpool reference` renders them all "
+                         "(docs/volumes.md)");
+}
+
 }  // namespace vpl::cli

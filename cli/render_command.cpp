@@ -142,6 +142,7 @@ RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, con
                      const std::string& ffmpeg) {
     // Everything that can be wrong with the input is found before any output exists.
     const std::optional<Scene> checked = loadCheckedScene(cfg);
+    refuseVolumesOnGpu(cfg);
     if (!checked) return {false, 0};
     const Scene& scene = *checked;
 

@@ -2,8 +2,10 @@
 
 #include "io/gltf_loader.h"
 #include "io/scene_gen.h"
+#include "io/volume_source.h"
 #include "pipeline/error.h"
 
+#include <algorithm>
 #include <filesystem>
 
 namespace vpl {
@@ -32,7 +34,18 @@ Scene loadScene(const Config& config) {
         if (!std::filesystem::is_regular_file(status))
             throw InputError(config.sceneWhere, "scene " + path + " is not a regular file; a scene must be a .gltf/.glb file");
     }
-    return loadScene(path, UriPolicy{config.sceneAllowFolders});
+    Scene scene = loadScene(path, UriPolicy{config.sceneAllowFolders});
+    scene.volumes = loadVolumes(config.volumes);
+    // The .vdb files are inputs like the scene's buffers: run.json's fingerprint and
+    // the output-folder checks cover them.
+    for (const VolumeSpec& v : config.volumes) {
+        if (v.kind != VolumeSpec::Kind::Vdb) continue;
+        const std::string canonical = std::filesystem::weakly_canonical(v.file, ec).string();
+        const std::string& f = ec ? v.file : canonical;
+        if (std::find(scene.sourceFiles.begin(), scene.sourceFiles.end(), f) == scene.sourceFiles.end())
+            scene.sourceFiles.push_back(f);
+    }
+    return scene;
 }
 
 }  // namespace vpl

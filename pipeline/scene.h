@@ -3,6 +3,8 @@
 // procedural generators), gpu/ draws it, pipeline/ evaluates it over time.
 // Units follow glTF: metres (scene units), radians, candela for point and spot
 // lights, lux for directional lights, linear baseColor albedo.
+#include "pipeline/volume.h"
+
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
@@ -143,7 +145,8 @@ struct Scene {
     std::string sourcePath;  // file it came from, or "generated:NAME"
     // Every file the loader read, canonical and absolute, each once: the scene
     // file (none when loaded from memory), then the buffers and images its URIs
-    // name. Data URIs and GLB chunks are inside the scene file.
+    // name, then the config's .vdb volume files (io/scene_source). Data URIs and
+    // GLB chunks are inside the scene file.
     std::vector<std::string> sourceFiles;
     std::vector<Node> nodes;
     std::vector<int> rootNodes;  // nodes of the displayed glTF scene
@@ -153,6 +156,9 @@ struct Scene {
     std::vector<Light> lights;
     std::vector<Camera> cameras;
     std::vector<Animation> animations;
+    // Participating media from the config's `volumes:` (pipeline/volume.h);
+    // empty for a scene without volumes, which then runs no volume code.
+    std::vector<Volume> volumes;
     std::vector<std::string> extensionsUsed;
     std::vector<std::string> extensionsRequired;
     std::vector<std::string> warnings;  // things skipped or repaired while loading
