@@ -159,6 +159,16 @@ void Impl::renderGBuffer(const FrameSetup& frame) {
     drawScene(true);
 }
 
+void Impl::setLightAndShadow(const Program& p, const FrameLight& l, const ShadowMap& sm) const {
+    setLightUniforms(p, l);
+    p.set("uShadowKind", sm.kind);
+    p.set("uShadowClipFromWorld", sm.clipFromWorld);
+    p.set("uShadowTexelAtUnitDist", sm.texelAtUnitDist);
+    p.set("uShadowOrtho", sm.ortho ? 1 : 0);
+    glBindTextureUnit(3, sm.kind == SHADOW_2D ? sm.depth.get() : 0);
+    glBindTextureUnit(4, sm.kind == SHADOW_CUBE ? sm.distance.get() : 0);
+}
+
 void Impl::renderDirect(const FrameSetup& frame) {
     // One additive full-screen triangle per light.
     PassState state;
@@ -184,13 +194,7 @@ void Impl::renderDirect(const FrameSetup& frame) {
         const FrameLight& l = frame.lights[i];
         if (l.intensity <= 0.f) continue;
         const ShadowMap& sm = shadowMaps[i];
-        setLightUniforms(directProgram, l);
-        directProgram.set("uShadowKind", sm.kind);
-        directProgram.set("uShadowClipFromWorld", sm.clipFromWorld);
-        directProgram.set("uShadowTexelAtUnitDist", sm.texelAtUnitDist);
-        directProgram.set("uShadowOrtho", sm.ortho ? 1 : 0);
-        glBindTextureUnit(3, sm.kind == SHADOW_2D ? sm.depth.get() : 0);
-        glBindTextureUnit(4, sm.kind == SHADOW_CUBE ? sm.distance.get() : 0);
+        setLightAndShadow(directProgram, l, sm);
         glDrawArrays(GL_TRIANGLES, 0, 3);
     }
 }

@@ -142,6 +142,8 @@ struct Renderer::Impl {
 
     LightViews lightViews(const FrameLight& light, int size) const;
     void setLightUniforms(const Program& p, const FrameLight& l) const;
+    // The light's uniforms, its shadow map's (uShadow*), and the map on texture unit 3 (2D) or 4 (cube).
+    void setLightAndShadow(const Program& p, const FrameLight& l, const ShadowMap& sm) const;
     void allocateShadow(ShadowMap& sm, int kind);
     // Renders the light's shadow map, or keeps last frame's when the light did not move.
     void updateShadow(ShadowMap& sm, const FrameLight& light);

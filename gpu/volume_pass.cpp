@@ -89,13 +89,7 @@ void Impl::renderVolumeScatter(const FrameSetup& frame) {
         const FrameLight& l = frame.lights[i];
         if (l.intensity <= 0.f) continue;
         const ShadowMap& sm = shadowMaps[i];
-        setLightUniforms(volumeProgram, l);
-        volumeProgram.set("uShadowKind", sm.kind);
-        volumeProgram.set("uShadowClipFromWorld", sm.clipFromWorld);
-        volumeProgram.set("uShadowTexelAtUnitDist", sm.texelAtUnitDist);
-        volumeProgram.set("uShadowOrtho", sm.ortho ? 1 : 0);
-        glBindTextureUnit(3, sm.kind == SHADOW_2D ? sm.depth.get() : 0);
-        glBindTextureUnit(4, sm.kind == SHADOW_CUBE ? sm.distance.get() : 0);
+        setLightAndShadow(volumeProgram, l, sm);
         glDrawArrays(GL_TRIANGLES, 0, 3);
     }
 }

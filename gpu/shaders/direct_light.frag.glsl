@@ -10,13 +10,7 @@ uniform sampler2D uGPosition;
 uniform sampler2D uGNormal;
 uniform sampler2D uGAlbedo;
 
-uniform int uLightType;
-uniform vec3 uLightPos;
-uniform vec3 uLightDir;        // unit, where the light points
-uniform vec3 uLightRadiantColor;  // colour * intensity
-uniform float uLightRange;     // 0 = infinite
-uniform float uSpotScale;      // glTF cone falloff: clamp(cd * scale + offset)^2
-uniform float uSpotOffset;
+#include "light.glsl"
 
 uniform int uShadowKind;
 uniform sampler2DShadow uShadow2D;
@@ -32,6 +26,7 @@ const vec2 POISSON[12] = vec2[](vec2(-0.326, -0.406), vec2(-0.840, -0.074), vec2
     vec2(0.185, -0.893), vec2(0.507, 0.064), vec2(0.896, 0.412), vec2(-0.322, -0.933),
     vec2(-0.792, -0.598));
 
+// dist: to the light (unused for orthographic maps, as a directional light's are).
 float visibility(vec3 p, vec3 n, vec3 toLight, float dist) {
     if (uShadowKind == SHADOW_NONE) return 1.0;
     float texel = uShadowOrtho != 0 ? uShadowTexelAtUnitDist : uShadowTexelAtUnitDist * dist;
@@ -74,30 +69,11 @@ void main() {
 
     vec3 toLight;
     float dist;
-    float atten;
-    if (uLightType == LIGHT_DIRECTIONAL) {
-        toLight = -uLightDir;
-        dist = 1.0;
-        atten = 1.0;
-    } else {
-        vec3 l = uLightPos - p;
-        dist = max(length(l), 1e-6);
-        toLight = l / dist;
-        atten = 1.0 / (dist * dist);
-        if (uLightRange > 0.0) {
-            float r = dist / uLightRange;
-            atten *= clamp(1.0 - r * r * r * r, 0.0, 1.0);
-        }
-        if (uLightType == LIGHT_SPOT) {
-            float cd = dot(uLightDir, -toLight);
-            float s = clamp(cd * uSpotScale + uSpotOffset, 0.0, 1.0);
-            atten *= s * s;
-        }
-    }
+    float atten = lightAt(p, toLight, dist);
     float cosTheta = dot(n, toLight);
     if (cosTheta <= 0.0 || atten <= 0.0) discard;
     float vis = visibility(p, n, toLight, dist);
-    if (uVolumeOn != 0) vis *= volumeTransmittance(p, toLight, uLightType == LIGHT_DIRECTIONAL ? 3.0e38 : dist);
+    if (uVolumeOn != 0) vis *= volumeTransmittance(p, toLight, dist);
     vec3 irradiance = uLightRadiantColor * (cosTheta * atten * vis);
     outRadiance = vec4(finiteOrZero(albedo / PI * irradiance), 0.0);
 }

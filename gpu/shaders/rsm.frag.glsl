@@ -17,13 +17,7 @@ layout(location = 2) out vec4 outFlux;
 #include "material.glsl"
 #include "volume.glsl"
 
-uniform int uLightType;
-uniform vec3 uLightPos;
-uniform vec3 uLightDir;
-uniform vec3 uLightRadiantColor;  // colour * intensity
-uniform float uLightRange;
-uniform float uSpotScale;
-uniform float uSpotOffset;
+#include "light.glsl"
 uniform vec3 uViewAxis;           // this layer's forward axis (perspective views)
 uniform float uTexelArea;         // perspective: texel area on the plane at distance 1; ortho: world area
 
@@ -41,16 +35,7 @@ void main() {
         if (dot(n, w) > 0.0) n = -n;
         float cosAxis = max(dot(w, uViewAxis), 1e-4);
         float solidAngle = uTexelArea * cosAxis * cosAxis * cosAxis;
-        float atten = 1.0;
-        if (uLightRange > 0.0) {
-            float r = d / uLightRange;
-            atten = clamp(1.0 - r * r * r * r, 0.0, 1.0);
-        }
-        if (uLightType == LIGHT_SPOT) {
-            float s = clamp(dot(uLightDir, w) * uSpotScale + uSpotOffset, 0.0, 1.0);
-            atten *= s * s;
-        }
-        flux = albedo * uLightRadiantColor * (atten * solidAngle);
+        flux = albedo * uLightRadiantColor * (lightFalloff(1.0, d, -w) * solidAngle);
     }
     // The volume between the light and the texel: what it lets through is what the surface reflects.
     if (uVolumeOn != 0) {

@@ -14,13 +14,7 @@ uniform sampler2D uGPosition;
 uniform mat4 uWorldFromClip;   // render space from the camera's clip space
 uniform vec3 uCameraPos;
 
-uniform int uLightType;
-uniform vec3 uLightPos;
-uniform vec3 uLightDir;
-uniform vec3 uLightRadiantColor;
-uniform float uLightRange;
-uniform float uSpotScale;
-uniform float uSpotOffset;
+#include "light.glsl"
 
 uniform int uShadowKind;
 uniform sampler2DShadow uShadow2D;
@@ -30,6 +24,7 @@ uniform float uShadowTexelAtUnitDist;
 uniform int uShadowOrtho;
 uniform int uVolumeMinScatterSteps;
 
+// dist: to the light (unused for orthographic maps, as a directional light's are).
 float pointVisibility(vec3 x, vec3 toLight, float dist) {
     if (uShadowKind == SHADOW_NONE) return 1.0;
     float texel = uShadowOrtho != 0 ? uShadowTexelAtUnitDist : uShadowTexelAtUnitDist * dist;
@@ -66,27 +61,10 @@ void main() {
         viewDepth += density * dt;
         if (density <= 0.0) continue;
         vec3 toLight;
-        float dist, atten;
-        if (uLightType == LIGHT_DIRECTIONAL) {
-            toLight = -uLightDir;
-            dist = 3.0e38;
-            atten = 1.0;
-        } else {
-            vec3 l = uLightPos - x;
-            dist = max(length(l), 1e-6);
-            toLight = l / dist;
-            atten = 1.0 / (dist * dist);
-            if (uLightRange > 0.0) {
-                float r = dist / uLightRange;
-                atten *= clamp(1.0 - r * r * r * r, 0.0, 1.0);
-            }
-            if (uLightType == LIGHT_SPOT) {
-                float s = clamp(dot(uLightDir, -toLight) * uSpotScale + uSpotOffset, 0.0, 1.0);
-                atten *= s * s;
-            }
-        }
+        float dist;
+        float atten = lightAt(x, toLight, dist);
         if (atten <= 0.0) continue;
-        float vis = pointVisibility(x, toLight, uLightType == LIGHT_DIRECTIONAL ? 1.0 : dist);
+        float vis = pointVisibility(x, toLight, dist);
         if (vis <= 0.0) continue;
         float lightT = volumeTransmittance(x, toLight, dist);
         sum += uLightRadiantColor * (atten * vis * lightT * uVolumeSigmaS * density *
