@@ -8,6 +8,13 @@
 
 namespace vpltest {
 
+// How many times `what` occurs in `text`, not overlapping.
+inline int occurrences(const std::string& text, const std::string& what) {
+    int n = 0;
+    for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + what.size())) ++n;
+    return n;
+}
+
 // $NAME when set, else the value CMake configured.
 inline std::string setting(const char* name, const char* configured) {
     const char* env = std::getenv(name);

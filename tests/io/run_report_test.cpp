@@ -3,6 +3,7 @@
 // the same bytes, one plot per subject with a line per statistic, and the
 // sweep's Pareto front through its points in order of time.
 #include "io/run_report.h"
+#include "test_util.h"
 
 #include <gtest/gtest.h>
 
@@ -11,12 +12,6 @@
 using namespace vpl;
 
 namespace {
-
-int count(const std::string& text, const std::string& what) {
-    int n = 0;
-    for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + what.size())) ++n;
-    return n;
-}
 
 std::vector<FrameStats> someFrames() {
     std::vector<FrameStats> rows;
@@ -76,9 +71,9 @@ TEST(RunReport, HoldsTheSettingsTheSheetAndAPlotPerSubject) {
     for (const char* title : {"VPL pool", "VPLs added and removed per frame", "VPL ages in the pool",
                               "Time per frame and per pass"})
         EXPECT_NE(html.find(std::string(">") + title + "</text>"), std::string::npos) << title;
-    EXPECT_EQ(count(html, "<svg class=\"plot\""), 4);
+    EXPECT_EQ(vpltest::occurrences(html, "<svg class=\"plot\""), 4);
     // pool size, unpooled; added, occluded, aged, shadow maps; mean, oldest; frame, gbuffer, gather.
-    EXPECT_EQ(count(html, "<polyline class=\"series\""), 2 + 4 + 2 + 3);
+    EXPECT_EQ(vpltest::occurrences(html, "<polyline class=\"series\""), 2 + 4 + 2 + 3);
     for (const char* legend : {">removed: occluded<", ">removed: aged<", ">GPU gather<", ">frame (wall)<"})
         EXPECT_NE(html.find(legend), std::string::npos) << legend;
 }
@@ -106,7 +101,7 @@ TEST(RunReport, SweepPlotJoinsTheParetoFrontInOrderOfTime) {
         results[i].pareto = front[i];
     }
     const std::string svg = sweepPlotSvg(results);
-    EXPECT_EQ(count(svg, "<circle class=\"marker\""), 4);
+    EXPECT_EQ(vpltest::occurrences(svg, "<circle class=\"marker\""), 4);
     const std::regex line("<polyline class=\"series\" points=\"([^\"]*)\"");
     std::smatch m;
     ASSERT_TRUE(std::regex_search(svg, m, line));
@@ -121,5 +116,5 @@ TEST(RunReport, SweepPlotJoinsTheParetoFrontInOrderOfTime) {
     info.title = "sweep";
     const std::string html = sweepReportHtml(info, results);
     expectSelfContained(html);
-    EXPECT_EQ(count(html, "<tr><td>run "), 4);
+    EXPECT_EQ(vpltest::occurrences(html, "<tr><td>run "), 4);
 }

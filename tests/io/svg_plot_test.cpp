@@ -1,6 +1,7 @@
 // The SVG plots of report.html: axes that cover the data with round ticks, and
 // data mapped to the pixels the axes say, checked by reading the SVG back.
 #include "io/svg_plot.h"
+#include "test_util.h"
 
 #include <gtest/gtest.h>
 
@@ -11,12 +12,6 @@
 using namespace vpl;
 
 namespace {
-
-int count(const std::string& text, const std::string& what) {
-    int n = 0;
-    for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + what.size())) ++n;
-    return n;
-}
 
 // The points of every polyline, in order, as (x, y) pairs.
 std::vector<std::vector<std::pair<double, double>>> polylines(const std::string& svg) {
@@ -97,9 +92,9 @@ TEST(SvgPlot, PointsLandWhereTheAxesSay) {
     }
     EXPECT_EQ(svg.rfind("<svg ", 0), 0u);
     EXPECT_EQ(svg.substr(svg.size() - 7), "</svg>\n");
-    EXPECT_EQ(count(svg, "class=\"xtick\""), int(xa.ticks.size()));
-    EXPECT_EQ(count(svg, "class=\"ytick\""), int(ya.ticks.size()));
-    EXPECT_EQ(count(svg, "class=\"legend\""), 1);
+    EXPECT_EQ(vpltest::occurrences(svg, "class=\"xtick\""), int(xa.ticks.size()));
+    EXPECT_EQ(vpltest::occurrences(svg, "class=\"ytick\""), int(ya.ticks.size()));
+    EXPECT_EQ(vpltest::occurrences(svg, "class=\"legend\""), 1);
     EXPECT_NE(svg.find("stroke=\"#1f77b4\""), std::string::npos);
     EXPECT_EQ(svg.find("http"), std::string::npos);  // nothing to fetch, no namespace URL
 }
@@ -112,11 +107,11 @@ TEST(SvgPlot, LogAxesMapDecadesEvenly) {
     const PlotFrame f = plotFrame(spec);
     const PlotAxis xa = xAxisOf(spec);
     EXPECT_NEAR(plotX(xa, f, 10.0) - plotX(xa, f, 1.0), plotX(xa, f, 100.0) - plotX(xa, f, 10.0), 1e-9);
-    EXPECT_EQ(count(svg, "<circle class=\"marker\""), 3);
-    EXPECT_EQ(count(svg, "<polyline"), 0);
+    EXPECT_EQ(vpltest::occurrences(svg, "<circle class=\"marker\""), 3);
+    EXPECT_EQ(vpltest::occurrences(svg, "<polyline"), 0);
     spec.series[0].markers = false;
     spec.series[0].dashed = true;
-    EXPECT_EQ(count(svgPlot(spec), "stroke-dasharray"), 1);
+    EXPECT_EQ(vpltest::occurrences(svgPlot(spec), "stroke-dasharray"), 1);
 }
 
 // Gaps and values a log axis cannot show break the line; names are escaped.
@@ -136,12 +131,12 @@ TEST(SvgPlot, NonFiniteValuesBreakTheLineAndTextIsEscaped) {
     PlotSpec lone;
     lone.series.push_back({"isolated", "#2ca02c", {0, 1, 2}, {1, NAN, 3}});
     const std::string dots = svgPlot(lone);
-    EXPECT_EQ(count(dots, "<circle class=\"point\""), 2);  // a point with no neighbour still shows
-    EXPECT_EQ(count(dots, "<polyline"), 0);
+    EXPECT_EQ(vpltest::occurrences(dots, "<circle class=\"point\""), 2);  // a point with no neighbour still shows
+    EXPECT_EQ(vpltest::occurrences(dots, "<polyline"), 0);
 
     PlotSpec empty;
     empty.series.push_back({"nothing", "#000000", {}, {}});
     const std::string none = svgPlot(empty);
     EXPECT_NE(none.find("no data"), std::string::npos);
-    EXPECT_EQ(count(none, "class=\"legend\""), 1);
+    EXPECT_EQ(vpltest::occurrences(none, "class=\"legend\""), 1);
 }

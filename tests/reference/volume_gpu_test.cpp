@@ -12,6 +12,7 @@
 #include "plane_view.h"
 #include "reference/reference_renderer.h"
 #include "test_util.h"
+#include "volume_scene.h"
 
 #include <algorithm>
 #include <cmath>
@@ -22,16 +23,7 @@ namespace {
 
 constexpr int kSize = 48;
 
-Primitive quad(const glm::vec3& corner, const glm::vec3& u, const glm::vec3& v) {
-    Primitive p;
-    p.name = "quad";
-    p.positions = {corner, corner + u, corner + u + v, corner + v};
-    p.normals.assign(4, glm::normalize(glm::cross(u, v)));
-    p.indices = {0, 1, 2, 0, 2, 3};
-    p.material = 0;
-    for (auto& q : p.positions) p.bounds.extend(q);
-    return p;
-}
+using vpltest::quad;
 
 Scene planeWith(Volume v) {
     Scene s;

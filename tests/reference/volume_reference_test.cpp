@@ -12,6 +12,7 @@
 #include "reference/reference_renderer.h"
 #include "plane_view.h"
 #include "test_util.h"
+#include "volume_scene.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -24,16 +25,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kSize = 33;  // odd: the centre pixel's ray is the camera's axis
 
-Primitive quad(const glm::vec3& corner, const glm::vec3& u, const glm::vec3& v) {
-    Primitive p;
-    p.name = "quad";
-    p.positions = {corner, corner + u, corner + u + v, corner + v};
-    p.normals.assign(4, glm::normalize(glm::cross(u, v)));
-    p.indices = {0, 1, 2, 0, 2, 3};
-    p.material = 0;
-    for (auto& q : p.positions) p.bounds.extend(q);
-    return p;
-}
+using vpltest::quad;
 
 Scene sceneWith(std::vector<Primitive> prims, Volume v, float rho = 0.5f) {
     Scene s;
