@@ -39,9 +39,13 @@ find_package(embree 3 CONFIG ${vplpool_optional})
 pkg_check_modules(OIIO ${vplpool_optional} IMPORTED_TARGET OpenImageIO)
 # OpenVDB reads .vdb volumes (io/vdb_loader.cpp); without it the build
 # renders, and a config with a .vdb volume says what to install. It has only a
-# find module, which needs TBB found first and sets BUILD_SHARED_LIBS ON in
-# this scope: keep the project's own setting.
-if(TBB_FOUND)
+# find module, which needs TBB found first, stops the configure (REQUIRED
+# inside it) where zlib or Boost.Iostreams is missing, and sets
+# BUILD_SHARED_LIBS ON in this scope: look for those first, and keep the
+# project's own setting.
+find_package(ZLIB ${vplpool_optional})
+find_package(Boost ${vplpool_optional} COMPONENTS iostreams)
+if(TBB_FOUND AND TARGET ZLIB::ZLIB AND TARGET Boost::iostreams)
   set(vplpool_shared_libs "${BUILD_SHARED_LIBS}")
   list(APPEND CMAKE_MODULE_PATH /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB)
   find_package(OpenVDB ${vplpool_optional})
@@ -51,7 +55,7 @@ if(TARGET OpenVDB::openvdb)
   set(VPLPOOL_HAVE_OPENVDB ON)
 else()
   set(VPLPOOL_HAVE_OPENVDB OFF)
-  message(STATUS "vplpool: OpenVDB not found: .vdb volumes are refused (Debian: libopenvdb-dev libboost-iostreams-dev)")
+  message(STATUS "vplpool: OpenVDB not found: .vdb volumes are refused (Debian: libopenvdb-dev libboost-iostreams-dev zlib1g-dev)")
 endif()
 if(TBB_FOUND AND embree_FOUND AND OIIO_FOUND)
   set(VPLPOOL_HAVE_REFERENCE ON)

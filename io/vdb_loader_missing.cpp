@@ -11,7 +11,7 @@ bool haveOpenVdb() { return false; }
 Volume loadVdbVolume(const VolumeSpec& spec) {
     throw InputError(spec.fileWhere, "volume " + spec.file +
                                          ": this vplpool was built without OpenVDB, which reading .vdb files needs "
-                                         "(Debian: apt-get install libopenvdb-dev libboost-iostreams-dev, then "
+                                         "(Debian: apt-get install libopenvdb-dev libboost-iostreams-dev zlib1g-dev, then "
                                          "rebuild); generated box volumes work without it");
 }
 
