@@ -27,6 +27,22 @@ protected:
     std::unique_ptr<vpl::gpu::GlContext> ctx_;
 };
 
+// A fixture on Base (::testing::Test, TestWithParam<...>) with a GL context
+// on the default back end, for the costly cases run on one back end only;
+// where none opens, the test is skipped, saying why.
+template <class Base>
+class DefaultBackendTest : public Base {
+protected:
+    void SetUp() override {
+        try {
+            ctx_ = vpl::gpu::GlContext::create(vpl::Backend::Auto);
+        } catch (const vpl::RuntimeFailure& e) {
+            GTEST_SKIP() << "no GL back end: " << e.what();
+        }
+    }
+    std::unique_ptr<vpl::gpu::GlContext> ctx_;
+};
+
 inline std::string backendName(const ::testing::TestParamInfo<vpl::Backend>& info) { return vpl::toString(info.param); }
 
 }  // namespace vpltest

@@ -301,17 +301,7 @@ TEST_P(VplModesCostly, StatuePooledKeepsTheSelfOcclusionThatRsmMisses) {
 // Every shared scene renders in every mode with nothing non-finite, two frames
 // each with the light moved in between (so pooled validates, retires and adds).
 // On the default back end: VplModes' cheaper cases cover both.
-class VplModesSharedScene : public ::testing::TestWithParam<vpltest::SharedScene> {
-protected:
-    void SetUp() override {
-        try {
-            ctx_ = gpu::GlContext::create(Backend::Auto);
-        } catch (const RuntimeFailure& e) {
-            GTEST_SKIP() << "no GL back end: " << e.what();
-        }
-    }
-    std::unique_ptr<gpu::GlContext> ctx_;
-};
+class VplModesSharedScene : public vpltest::DefaultBackendTest<::testing::TestWithParam<vpltest::SharedScene>> {};
 
 TEST_P(VplModesSharedScene, RendersInEveryModeWithNothingNonFinite) {
     VPL_REQUIRE_SCENES(scenes);

@@ -13,6 +13,7 @@
 #include "io/scene_source.h"
 #include "pipeline/frame.h"
 #include "reference/reference_renderer.h"
+#include "gl_fixture.h"
 #include "test_util.h"
 
 #include <algorithm>
@@ -77,16 +78,8 @@ Agreement measure(const std::vector<float>& gpu, const std::vector<float>& refer
     return a;
 }
 
-class GpuAgreement : public ::testing::Test {
+class GpuAgreement : public vpltest::DefaultBackendTest<::testing::Test> {
 protected:
-    void SetUp() override {
-        try {
-            ctx_ = gpu::GlContext::create(Backend::Auto);
-        } catch (const RuntimeFailure& e) {
-            GTEST_SKIP() << "no GL back end: " << e.what();
-        }
-    }
-
     Agreement compare(const std::string& sceneName, const Config& cfg) {
         const Scene scene = loadScene(sceneName);
         validateConfigAgainstScene(scene, cfg);
@@ -105,8 +98,6 @@ protected:
                     sceneName.c_str(), a.compared, a.covered, a.meanRel, a.p99Rel, a.maxRel);
         return a;
     }
-
-    std::unique_ptr<gpu::GlContext> ctx_;
 };
 
 }  // namespace

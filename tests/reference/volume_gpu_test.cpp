@@ -11,6 +11,7 @@
 #include "gpu/renderer.h"
 #include "plane_view.h"
 #include "reference/reference_renderer.h"
+#include "gl_fixture.h"
 #include "test_util.h"
 #include "volume_scene.h"
 
@@ -60,16 +61,8 @@ Agreement measure(const std::vector<float>& gpu, const std::vector<float>& ref) 
     return a;
 }
 
-class VolumeGpu : public ::testing::Test {
+class VolumeGpu : public vpltest::DefaultBackendTest<::testing::Test> {
 protected:
-    void SetUp() override {
-        try {
-            ctx_ = gpu::GlContext::create(Backend::Auto);
-        } catch (const RuntimeFailure& e) {
-            GTEST_SKIP() << "no GL back end: " << e.what();
-        }
-    }
-
     Agreement compare(const Scene& scene, const FrameSetup& frame, const char* what) {
         RenderSettings rs;
         rs.mode = RenderMode::Direct;
@@ -85,7 +78,6 @@ protected:
                   << "\n";
         return a;
     }
-    std::unique_ptr<gpu::GlContext> ctx_;
 };
 
 FrameSetup frameWith(FrameLight l) {
