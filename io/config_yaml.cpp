@@ -4,6 +4,7 @@
 #include "io/scene_gen.h"
 #include "io/yaml_reader.h"
 #include "pipeline/render_limits.h"
+#include "pipeline/sequence.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -338,14 +339,41 @@ LightSpec Parser::parseLight(const Val& v, std::size_t index) const {
 }
 
 void Parser::parseFrames(const Val& v, FrameRange& frames) const {
+    // A selection in --frames' syntax (docs/cli.md#frame-selections), its
+    // errors placed at the config's value rather than at "--frames".
+    const auto select = [&](const Val& at, const std::string& spec) {
+        try {
+            const float fps = frames.fps;
+            frames = selectFrames(FrameRange{}, spec);
+            frames.fps = fps;
+        } catch (const InputError& e) {
+            fail(at, e.message());
+        }
+    };
     if (v.node.IsScalar()) {
+        const std::string text = v.node.Scalar();
+        if (text.find_first_of(",-:") != std::string::npos) {
+            select(v, text);  // frames: 0-99:5 or frames: 1,5,10-20
+            return;
+        }
         int count = intIn(v, 1, kMaxFramesPerRun);
         frames.start = 0;
         frames.end = count - 1;
         return;
     }
-    if (!v.node.IsMap()) fail(v, "expected a frame count or {start, end, fps}, got " + describe(v.node));
-    Fields f = fields(v, {"start", "end", "fps"});
+    if (!v.node.IsMap()) fail(v, "expected a frame count, a selection such as 0-99:5 or {start, end, step, fps}, got " + describe(v.node));
+    Fields f = fields(v, {"start", "end", "step", "pick", "fps"});
+    if (const Val* fps = f.get("fps")) frames.fps = floatIn(*fps, kMinFps, kMaxFps);
+    if (const Val* pick = f.get("pick")) {
+        for (const char* key : {"start", "end", "step"})
+            if (const Val* other = f.get(key))
+                fail(*other, std::string("cannot be given with frames.pick, which lists the frames itself"));
+        if (!pick->node.IsScalar()) fail(*pick, "expected a frame list such as \"1,5,10-20\", got " + describe(pick->node));
+        const std::string list = pick->node.Scalar();
+        // One frame alone is that frame here (a bare number at the top level is a count).
+        select(*pick, list.find_first_of(",-:") == std::string::npos ? list + "-" + list : list);
+        return;
+    }
     if (const Val* s = f.get("start")) frames.start = intIn(*s, 0, 100000000);
     frames.end = frames.start;
     if (const Val* e = f.get("end")) {
@@ -353,11 +381,18 @@ void Parser::parseFrames(const Val& v, FrameRange& frames) const {
         if (frames.end < frames.start)
             fail(*e, "must not be before frames.start (" + std::to_string(frames.start) + "), got " +
                          std::to_string(frames.end));
-        if (frames.count() > kMaxFramesPerRun)
-            fail(*e, "makes " + std::to_string(frames.count()) + " frames; a run renders at most " +
+        if (frames.spanCount() > kMaxFramesPerRun)
+            fail(*e, "makes " + std::to_string(frames.spanCount()) + " frames; a run renders at most " +
                          std::to_string(kMaxFramesPerRun));
     }
-    if (const Val* fps = f.get("fps")) frames.fps = floatIn(*fps, kMinFps, kMaxFps);
+    if (const Val* step = f.get("step")) {
+        const int by = intIn(*step, 1, 100000000);
+        if (by > 1) {
+            if (!f.get("end")) fail(*step, "needs frames.end: a step picks from start to end");
+            // The frames start, start + step, ... up to end, as --frames start-end:step picks them.
+            select(*step, std::to_string(frames.start) + "-" + std::to_string(frames.end) + ":" + std::to_string(by));
+        }
+    }
 }
 
 void Parser::parseResolution(const Val& v, Config& config) const {
@@ -511,8 +546,15 @@ void Parser::parseTurntable(const Val& v, const FrameRange& frames, TurntableSpe
     t.where = v.where;
     // One revolution over the config's frame range unless period_s says otherwise:
     // the frame after the last would repeat the first, so the sequence loops.
+    // Stepped frames (0-71:6) continue at the step: frame 72 would repeat frame 0.
+    int step = 1;
+    if (frames.picked.size() >= 2) {
+        step = frames.picked[1] - frames.picked[0];
+        for (std::size_t i = 2; i < frames.picked.size(); ++i)
+            if (frames.picked[i] - frames.picked[i - 1] != step) step = 1;
+    }
     t.startFrame = frames.start;
-    t.periodFrames = frames.count();
+    t.periodFrames = frames.spanCount() - 1 + step;
     if (v.node.IsNull()) return;  // `turntable:` alone: every default
     Fields f = fields(v, {"period_s", "start_deg", "axis", "pivot"});
     if (const Val* p = f.get("period_s")) t.periodFrames = double(floatIn(*p, 0.0, 1e9, true)) * frames.fps;

@@ -226,6 +226,31 @@ TEST(Config, FrameCountAndOtherShortForms) {
     EXPECT_EQ(jump.lights[0].path.intensity.interpolation, Interpolation::Step);
 }
 
+// Frame steps and lists in the config, in --frames' syntax (docs/config.md#frames).
+TEST(Config, FramesTakeStepsAndLists) {
+    const Config step = parse("scene: a.glb\nframes: {start: 0, end: 99, step: 5, fps: 30}\n");
+    EXPECT_EQ(step.frames.start, 0);
+    EXPECT_EQ(step.frames.end, 95);  // the last frame the step reaches
+    EXPECT_EQ(step.frames.count(), 20);
+    EXPECT_EQ(step.frames.at(3), 15);
+    EXPECT_FLOAT_EQ(step.frames.fps, 30.f);
+    EXPECT_EQ(step.frames.picked, parse("scene: a.glb\nframes: 0-99:5\n").frames.picked);
+    EXPECT_TRUE(parse("scene: a.glb\nframes: {start: 2, end: 9, step: 1}\n").frames.picked.empty());
+    const Config list = parse("scene: a.glb\nframes: 1,5,10-12\n");
+    EXPECT_EQ(list.frames.picked, (std::vector<int>{1, 5, 10, 11, 12}));
+    EXPECT_EQ(list.frames.start, 1);
+    EXPECT_EQ(list.frames.end, 12);
+    const Config pick = parse("scene: a.glb\nframes: {pick: \"3,7\", fps: 12}\n");
+    EXPECT_EQ(pick.frames.picked, (std::vector<int>{3, 7}));
+    EXPECT_FLOAT_EQ(pick.frames.fps, 12.f);
+    const Config one = parse("scene: a.glb\nframes: {pick: \"7\"}\n");  // frame 7, not a count of 7
+    EXPECT_EQ(one.frames.start, 7);
+    EXPECT_EQ(one.frames.end, 7);
+    // A turntable over a stepped range turns once from the first frame to the last.
+    const Config tt = parse("scene: a.glb\nframes: {start: 0, end: 71, step: 6}\nturntable:\n");
+    EXPECT_EQ(tt.turntable.periodFrames, 72.0);
+}
+
 TEST(Config, TurntableDefaultsToOneRevolutionOverTheRange) {
     // frames 10..33 at 12 fps: one revolution over the 24 frames, starting at frame 10.
     const Config c = parse("scene: a.glb\nturntable:\nframes: {start: 10, end: 33, fps: 12}\n");
@@ -453,7 +478,13 @@ const BadCase kBadCases[] = {
      "expected a non-empty list of keys"},
     {"key time not a number", "scene: a.glb\nlights:\n  - {name: a, type: point, path: {keys: [{time: soon, intensity: 1}]}}\n",
      "soon", "keys[0].time: expected a number"},
-    {"frames as a list", "scene: a.glb\nframes: [0, 10]\n", "[0", "frames: expected a frame count or {start, end, fps}"},
+    {"frames as a list", "scene: a.glb\nframes: [0, 10]\n", "[0", "frames: expected a frame count, a selection such as 0-99:5 or {start, end, step, fps}"},
+    {"frame selection step 0", "scene: a.glb\nframes: 0-99:0\n", "0-99:0", "frames: '0-99:0': the step after ':' must be"},
+    {"frame selection backwards", "scene: a.glb\nframes: {pick: \"1,9-3\"}\n", "\"1,9", "frames.pick: '9-3' (in '1,9-3'): the range ends"},
+    {"frames step without end", "scene: a.glb\nframes: {start: 4, step: 2}\n", "2}", "frames.step: needs frames.end"},
+    {"frames step zero", "scene: a.glb\nframes: {end: 9, step: 0}\n", "0}", "frames.step: must be in 1.."},
+    {"frames pick with start", "scene: a.glb\nframes: {start: 3, pick: \"4,5\"}\n", "3,", "frames.start: cannot be given with frames.pick"},
+    {"frames pick a list", "scene: a.glb\nframes: {pick: [1, 2]}\n", "[1", "frames.pick: expected a frame list"},
     {"frames negative start", "scene: a.glb\nframes: {start: -1}\n", "-1", "frames.start: must be in 0.."},
     // fps: a denormal made time_s 0 for every frame; 1e7 fps is no frame rate.
     {"fps denormal", "scene: a.glb\nframes: {end: 9, fps: 1e-45}\n", "1e-45", "frames.fps: must be in [0.0001, 1e+06]"},
