@@ -1,6 +1,7 @@
 // vplpool: command-line entry point. Only this layer turns errors into
 // messages and exit codes (0 ok, 2 bad input or usage, 1 other failure).
 #include "cli/commands.h"
+#include "io/scene_gen.h"
 #include "pipeline/error.h"
 
 #include <CLI/CLI.hpp>
@@ -132,7 +133,9 @@ int main(int argc, char** argv) {
 
     std::string genName, genOut;
     CLI::App* genCmd = app.add_subcommand("generate", "Write one of the project's generated scenes as a Draco .glb");
-    genCmd->add_option("name", genName, "scene name (relic_room, two_rooms)")->required();
+    std::string genNames;
+    for (const std::string& name : vpl::generatedSceneNames()) genNames += (genNames.empty() ? "" : ", ") + name;
+    genCmd->add_option("name", genName, "scene name (" + genNames + ")")->required();
     genCmd->add_option("output", genOut, "output .glb file")->required();
 
     CLI::App* testCmd = app.add_subcommand("test", "Run the test suite (use the ./vplpool script at the repository root)");

@@ -75,6 +75,29 @@ struct BinBuilder {
 
 void validate(const GlbScene& scene) {
     const auto inRange = [](int i, std::size_t n) { return i >= 0 && std::size_t(i) < n; };
+    for (std::size_t i = 0; i < scene.images.size(); ++i) {
+        const GlbImage& image = scene.images[i];
+        const std::string path = "images[" + std::to_string(i) + "]";
+        if (image.bytes.empty()) bad(path, "image '" + image.name + "' has no bytes");
+        if (image.mimeType != "image/png" && image.mimeType != "image/jpeg")
+            bad(path + ".mimeType", "expected image/png or image/jpeg, got '" + image.mimeType + "'");
+    }
+    for (std::size_t i = 0; i < scene.textures.size(); ++i)
+        if (!inRange(scene.textures[i].image, scene.images.size()))
+            bad("textures[" + std::to_string(i) + "].source",
+                "image " + std::to_string(scene.textures[i].image) + " of " + std::to_string(scene.images.size()));
+    for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+        const GlbMaterial& m = scene.materials[i];
+        const std::string path = "materials[" + std::to_string(i) + "]";
+        const auto checkTexture = [&](int t, const std::string& what) {
+            if (t != -1 && !inRange(t, scene.textures.size()))
+                bad(path + "." + what, "texture " + std::to_string(t) + " of " + std::to_string(scene.textures.size()));
+        };
+        checkTexture(m.baseColorTexture, "pbrMetallicRoughness.baseColorTexture.index");
+        checkTexture(m.normalTexture, "normalTexture.index");
+        if (m.alphaMode == AlphaMode::Mask && !(m.alphaCutoff >= 0.f && std::isfinite(m.alphaCutoff)))
+            bad(path + ".alphaCutoff", "must be >= 0 and finite, got " + std::to_string(m.alphaCutoff));
+    }
     for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
         const GlbMesh& mesh = scene.meshes[m];
         const std::string path = "meshes[" + std::to_string(m) + "]";
@@ -259,6 +282,29 @@ std::vector<std::uint8_t> writeGlb(const GlbScene& scene, const GlbWriteOptions&
         return int(accessors.size()) - 1;
     };
 
+    if (!scene.images.empty()) {
+        json images = json::array();
+        for (const GlbImage& image : scene.images) {
+            json im = {{"bufferView", bin.add(image.bytes.data(), image.bytes.size(), 0)}, {"mimeType", image.mimeType}};
+            if (!image.name.empty()) im["name"] = image.name;
+            images.push_back(std::move(im));
+        }
+        root["images"] = std::move(images);
+    }
+    if (!scene.textures.empty()) {
+        // One sampler per distinct setting, in order of first use.
+        json textures = json::array(), samplers = json::array();
+        for (const GlbTexture& t : scene.textures) {
+            const json sampler = {{"magFilter", t.magFilter}, {"minFilter", t.minFilter}, {"wrapS", t.wrapS}, {"wrapT", t.wrapT}};
+            std::size_t s = 0;
+            while (s < samplers.size() && samplers[s] != sampler) ++s;
+            if (s == samplers.size()) samplers.push_back(sampler);
+            textures.push_back({{"sampler", s}, {"source", t.image}});
+        }
+        root["samplers"] = std::move(samplers);
+        root["textures"] = std::move(textures);
+    }
+
     if (!scene.materials.empty()) {
         json materials = json::array();
         for (const GlbMaterial& m : scene.materials) {
@@ -267,7 +313,18 @@ std::vector<std::uint8_t> writeGlb(const GlbScene& scene, const GlbWriteOptions&
             mat["pbrMetallicRoughness"] = {{"baseColorFactor", jsonVec(m.baseColorFactor)},
                                            {"metallicFactor", jsonNumber(m.metallicFactor)},
                                            {"roughnessFactor", jsonNumber(m.roughnessFactor)}};
+            if (m.baseColorTexture >= 0) mat["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", m.baseColorTexture}};
+            if (m.normalTexture >= 0) {
+                mat["normalTexture"] = {{"index", m.normalTexture}};
+                if (m.normalScale != 1.f) mat["normalTexture"]["scale"] = jsonNumber(m.normalScale);
+            }
             if (m.emissiveFactor != glm::vec3(0.f)) mat["emissiveFactor"] = jsonVec(m.emissiveFactor);
+            if (m.alphaMode == AlphaMode::Mask) {
+                mat["alphaMode"] = "MASK";
+                mat["alphaCutoff"] = jsonNumber(m.alphaCutoff);
+            } else if (m.alphaMode == AlphaMode::Blend) {
+                mat["alphaMode"] = "BLEND";
+            }
             if (m.doubleSided) mat["doubleSided"] = true;
             materials.push_back(std::move(mat));
         }

@@ -17,14 +17,37 @@
 
 namespace vpl {
 
-// Metallic-roughness material without textures; the defaults are a matte
-// dielectric (metallic 0, roughness 1), the Lambert-like surface VPLs assume.
+// An image stored in the GLB's binary chunk, its bytes as they are (a PNG or a JPEG).
+struct GlbImage {
+    std::string name;
+    std::string mimeType = "image/png";  // "image/png" or "image/jpeg"
+    std::vector<std::uint8_t> bytes;
+};
+
+// A texture: an image and how it is sampled (glTF's sampler enums). The
+// defaults repeat and filter trilinearly, as glTF viewers do without a sampler.
+struct GlbTexture {
+    int image = -1;        // index into GlbScene::images
+    int wrapS = 10497;     // REPEAT; 33071 CLAMP_TO_EDGE, 33648 MIRRORED_REPEAT
+    int wrapT = 10497;
+    int magFilter = 9729;  // LINEAR
+    int minFilter = 9987;  // LINEAR_MIPMAP_LINEAR
+};
+
+// Metallic-roughness material; the defaults are a matte dielectric (metallic 0,
+// roughness 1), the Lambert-like surface VPLs assume. Texture indices point
+// into GlbScene::textures (-1: none) and read TEXCOORD_0.
 struct GlbMaterial {
     std::string name;
     glm::vec4 baseColorFactor{1.f};  // linear albedo, alpha
+    int baseColorTexture = -1;       // sRGB colour, alpha in A
     float metallicFactor = 0.f;
     float roughnessFactor = 1.f;
+    int normalTexture = -1;          // tangent space, linear
+    float normalScale = 1.f;
     glm::vec3 emissiveFactor{0.f};
+    AlphaMode alphaMode = AlphaMode::Opaque;
+    float alphaCutoff = 0.5f;        // Mask only
     bool doubleSided = false;
 };
 
@@ -74,6 +97,8 @@ struct GlbNode {
 
 struct GlbScene {
     std::string generator = "vplpool";  // asset.generator
+    std::vector<GlbImage> images;
+    std::vector<GlbTexture> textures;
     std::vector<GlbMaterial> materials;
     std::vector<GlbMesh> meshes;
     std::vector<GlbLight> lights;
@@ -97,7 +122,8 @@ struct GlbWriteOptions {
 
 // The GLB bytes of `scene`. Throws InputError (file "GLB writer", jsonPath of
 // the offending element, e.g. "meshes[2].indices") for an inconsistent
-// description: an index out of range, attribute arrays of different lengths,
+// description: an index out of range (a mesh's material, a material's texture,
+// a texture's image), an image without bytes, attribute arrays of different lengths,
 // an empty mesh, a node listed as a child twice or its own ancestor. Throws
 // RuntimeFailure if Draco fails to encode or to read back its own output.
 std::vector<std::uint8_t> writeGlb(const GlbScene& scene, const GlbWriteOptions& options = {});

@@ -15,6 +15,14 @@
 //   "Camera" at (0, 1.4, 1.8) looks at the vase's middle (0, 1.05, 0), yfov 50
 //   degrees. No lights: the config adds them.
 //
+// relic_room_textured: relic_room with a texture on every path the renderer
+//   has (io/scene_textures.h): the floor tiled (an sRGB base-colour texture,
+//   0.5 m tiles of cream and terracotta), the plinth fluted (a normal map), and
+//   a pierced lattice screen 0.85 x 1.6 m (alpha MASK, double-sided) standing
+//   left of and behind the plinth, corner (-1.3, 0, -0.95), turned a little
+//   toward the camera: light through its holes draws the lattice on the back
+//   wall. configs/ci-smoke.yaml renders it.
+//
 // two_rooms: two closed 3 x 2.5 x 3 m rooms side by side, x in [-3, 0] and
 //   [0, 3], z in [-1.5, 1.5], y in [0, 2.5], parted by a 0.1 m thick white wall
 //   (x in [-0.05, 0.05]) with a door 0.8 m wide and 2 m high centred on z = 0.
@@ -29,6 +37,8 @@
 #include "io/scene_gen.h"
 
 #include "io/glb_writer.h"
+#include "io/image_io.h"
+#include "io/scene_textures.h"
 #include "pipeline/error.h"
 #include "pipeline/procedural.h"
 
@@ -92,17 +102,35 @@ MeshData amphora() {
     return makeLathe(amphoraProfile(), opt);
 }
 
-GlbScene relicRoom() {
+// A texture of `image` (PNG-encoded into the GLB) with the default sampler; returns its index.
+int addTexture(GlbScene& s, std::string name, const ImageRgba8& image) {
+    s.images.push_back(GlbImage{std::move(name), "image/png", encodePng(image)});
+    GlbTexture t;
+    t.image = int(s.images.size()) - 1;
+    s.textures.push_back(t);
+    return int(s.textures.size()) - 1;
+}
+
+GlbScene relicRoom(bool textured) {
     GlbScene s;
-    s.generator = "vplpool scene_gen relic_room";
+    s.generator = textured ? "vplpool scene_gen relic_room_textured" : "vplpool scene_gen relic_room";
     const int white = addMaterial(s, "CornellWhite", kCornellWhite);
     const int red = addMaterial(s, "CornellRed", kCornellRed);
     const int green = addMaterial(s, "CornellGreen", kCornellGreen);
     const int plinth = addMaterial(s, "Plinth", {0.55f, 0.5f, 0.45f});
     const int terracotta = addMaterial(s, "Terracotta", {0.45f, 0.2f, 0.1f});
+    int floor = white;
+    if (textured) {
+        floor = addMaterial(s, "FloorTiles", glm::vec3(1.f));
+        s.materials[std::size_t(floor)].baseColorTexture = addTexture(s, "FloorTiles", floorTilesTexture());
+        s.materials[std::size_t(plinth)].normalTexture = addTexture(s, "PlinthFlutes", flutedNormalTexture());
+    }
 
     const glm::vec3 lo(-2.f, 0.f, -2.f), hi(2.f, 3.f, 2.f);
-    addMeshNode(s, "Floor", makeBoxFace(lo, hi, BoxFace::NegY, Facing::Inward), white);
+    MeshData floorMesh = makeBoxFace(lo, hi, BoxFace::NegY, Facing::Inward);
+    if (textured)
+        for (glm::vec2& uv : floorMesh.uvs) uv *= 2.f;  // the 4 x 4 tiles twice over: 0.5 m tiles
+    addMeshNode(s, "Floor", std::move(floorMesh), floor);
     addMeshNode(s, "Ceiling", makeBoxFace(lo, hi, BoxFace::PosY, Facing::Inward), white);
     addMeshNode(s, "BackWall", makeBoxFace(lo, hi, BoxFace::NegZ, Facing::Inward), white);
     addMeshNode(s, "FrontWall", makeBoxFace(lo, hi, BoxFace::PosZ, Facing::Inward), white);
@@ -112,9 +140,20 @@ GlbScene relicRoom() {
     addMeshNode(s, "Plinth", makeBox({-0.25f, 0.f, -0.25f}, {0.25f, plinthHeight, 0.25f}), plinth);
     addMeshNode(s, "Vase", amphora(), terracotta, {0.f, plinthHeight, 0.f});
     s.meshes.back().positionGridM = 0.f;  // Draco's automatic grid: ~0.03 mm on a 0.5 m vase
+    if (textured) {
+        const int lattice = addMaterial(s, "LatticeScreen", glm::vec3(1.f));
+        GlbMaterial& m = s.materials[std::size_t(lattice)];
+        m.baseColorTexture = addTexture(s, "Lattice", latticeTexture());
+        m.alphaMode = AlphaMode::Mask;
+        m.doubleSided = true;
+        addMeshNode(s, "Screen", makeQuad({-1.3f, 0.f, -0.95f}, {0.85f, 0.f, 0.25f}, {0.f, 1.6f, 0.f}), lattice);
+    }
     addCamera(s, {0.f, 1.4f, 1.8f}, {0.f, plinthHeight + 0.25f, 0.f}, 50.f);
     return s;
 }
+
+GlbScene relicRoomPlain() { return relicRoom(false); }
+GlbScene relicRoomTextured() { return relicRoom(true); }
 
 GlbScene twoRooms() {
     GlbScene s;
@@ -168,7 +207,8 @@ GlbScene twoRooms() {
 using Generator = GlbScene (*)();
 const std::vector<std::pair<std::string, Generator>>& generators() {
     static const std::vector<std::pair<std::string, Generator>> list = {
-        {"relic_room", &relicRoom},
+        {"relic_room", &relicRoomPlain},
+        {"relic_room_textured", &relicRoomTextured},
         {"two_rooms", &twoRooms},
     };
     return list;

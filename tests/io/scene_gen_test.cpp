@@ -6,7 +6,9 @@
 // steps (14-bit positions over a 4-6 m room: ~0.4 mm).
 #include "io/glb_writer.h"
 #include "io/gltf_loader.h"
+#include "io/image_io.h"
 #include "io/scene_gen.h"
+#include "io/scene_textures.h"
 #include "pipeline/error.h"
 #include "pipeline/procedural.h"
 
@@ -603,6 +605,122 @@ TEST(SceneGenGlbWriter, RejectsInconsistentDescriptions) {
         vpl::GlbScene s = smallScene();
         s.nodes[2].light = 1;
         expectBad(s, "nodes[2].light");
+    }
+}
+
+// Images, textures and samplers, and the materials that use them, read back
+// by the project's loader: the same pixels, the sampler settings, the mask.
+TEST(SceneGenGlbWriter, TexturesAndAlphaMasksRoundTripThroughTheLoader) {
+    vpl::GlbScene s = smallScene();
+    const vpl::ImageRgba8 tiles = vpl::floorTilesTexture(32), lattice = vpl::latticeTexture(16);
+    s.images.push_back({"Tiles", "image/png", vpl::encodePng(tiles)});
+    s.images.push_back({"Lattice", "image/png", vpl::encodePng(lattice)});
+    vpl::GlbTexture clamped;
+    clamped.image = 0;
+    clamped.wrapS = clamped.wrapT = 33071;
+    vpl::GlbTexture repeat;
+    repeat.image = 1;
+    s.textures = {clamped, repeat, repeat};
+    s.textures[2].image = 0;  // same sampler as texture 1: one sampler for both
+    s.materials[0].baseColorTexture = 0;
+    s.materials[0].normalTexture = 2;
+    s.materials[0].normalScale = 0.5f;
+    s.materials[0].alphaMode = vpl::AlphaMode::Mask;
+    s.materials[0].alphaCutoff = 0.25f;
+    s.materials[0].doubleSided = true;
+    const std::vector<std::uint8_t> glb = vpl::writeGlb(s);
+    const ParsedGlb g = parseGlb(glb);
+    EXPECT_EQ(g.gltf.at("samplers").size(), 2u);
+    EXPECT_EQ(g.gltf.at("textures")[2].at("sampler"), g.gltf.at("textures")[1].at("sampler"));
+    const vpl::Scene scene = vpl::loadGlbFromMemory(glb, "textured.glb");
+    const vpl::Material& m = scene.materials.at(0);
+    EXPECT_EQ(m.alphaMode, vpl::AlphaMode::Mask);
+    EXPECT_FLOAT_EQ(m.alphaCutoff, 0.25f);
+    EXPECT_TRUE(m.doubleSided);
+    EXPECT_FLOAT_EQ(m.normalTexture.scale, 0.5f);
+    ASSERT_TRUE(m.baseColorTexture.valid());
+    ASSERT_TRUE(m.normalTexture.valid());
+    const vpl::Texture& base = scene.textures.at(std::size_t(m.baseColorTexture.texture));
+    EXPECT_EQ(base.width, 32);
+    EXPECT_EQ(base.rgba8, tiles.rgba);
+    EXPECT_EQ(base.wrapS, 33071);
+    const vpl::Texture& normal = scene.textures.at(std::size_t(m.normalTexture.texture));
+    EXPECT_EQ(normal.rgba8, tiles.rgba);
+    EXPECT_EQ(normal.wrapS, 10497);
+}
+
+TEST(SceneGenGlbWriter, RejectsBadTextureReferences) {
+    auto expectBad = [](const vpl::GlbScene& s, const std::string& path) {
+        try {
+            vpl::writeGlb(s);
+            ADD_FAILURE() << "accepted a scene bad at " << path;
+        } catch (const vpl::InputError& e) {
+            EXPECT_EQ(e.where().jsonPath, path) << e.what();
+        }
+    };
+    vpl::GlbScene s = smallScene();
+    s.images.push_back({"I", "image/png", vpl::encodePng(vpl::latticeTexture(8))});
+    s.textures.push_back(vpl::GlbTexture{});
+    s.textures[0].image = 0;
+    {
+        vpl::GlbScene b = s;
+        b.textures[0].image = 1;
+        expectBad(b, "textures[0].source");
+    }
+    {
+        vpl::GlbScene b = s;
+        b.materials[0].baseColorTexture = 1;
+        expectBad(b, "materials[0].pbrMetallicRoughness.baseColorTexture.index");
+    }
+    {
+        vpl::GlbScene b = s;
+        b.materials[0].normalTexture = -2;
+        expectBad(b, "materials[0].normalTexture.index");
+    }
+    {
+        vpl::GlbScene b = s;
+        b.images[0].bytes.clear();
+        expectBad(b, "images[0]");
+    }
+    {
+        vpl::GlbScene b = s;
+        b.images[0].mimeType = "image/webp";
+        expectBad(b, "images[0].mimeType");
+    }
+}
+
+// The textured relic room as the loader reads it: every texture path in use.
+TEST(SceneGen, LoaderReadsTheTexturedRelicRoom) {
+    const vpl::Scene scene =
+        vpl::loadGlbFromMemory(vpl::generateSceneGlb("relic_room_textured"), "generated:relic_room_textured");
+    EXPECT_EQ(scene.textures.size(), 3u);
+    std::map<std::string, const vpl::Material*> byName;
+    for (const vpl::Material& m : scene.materials) byName[m.name] = &m;
+    ASSERT_TRUE(byName.count("FloorTiles") && byName.count("Plinth") && byName.count("LatticeScreen"));
+    const vpl::Material& floor = *byName["FloorTiles"];
+    ASSERT_TRUE(floor.baseColorTexture.valid());
+    EXPECT_EQ(scene.textures[std::size_t(floor.baseColorTexture.texture)].rgba8, vpl::floorTilesTexture().rgba);
+    const vpl::Material& plinth = *byName["Plinth"];
+    ASSERT_TRUE(plinth.normalTexture.valid());
+    EXPECT_EQ(scene.textures[std::size_t(plinth.normalTexture.texture)].rgba8, vpl::flutedNormalTexture().rgba);
+    const vpl::Material& screen = *byName["LatticeScreen"];
+    EXPECT_EQ(screen.alphaMode, vpl::AlphaMode::Mask);
+    EXPECT_TRUE(screen.doubleSided);
+    // Holes and bars both: the mask cuts something out and leaves something.
+    const auto& lattice = scene.textures[std::size_t(screen.baseColorTexture.texture)].rgba8;
+    std::size_t holes = 0;
+    for (std::size_t i = 3; i < lattice.size(); i += 4) holes += lattice[i] == 0;
+    EXPECT_GT(holes, lattice.size() / 4 / 5);
+    EXPECT_LT(holes, lattice.size() / 4 * 4 / 5);
+    // The normal-mapped plinth gets tangents; the floor's tiles repeat twice.
+    for (const vpl::Primitive& p : scene.primitives) {
+        const std::string& mat = scene.materials[std::size_t(p.material)].name;
+        if (mat == "Plinth") EXPECT_EQ(p.tangents.size(), p.positions.size());
+        if (mat == "FloorTiles") {
+            float maxU = 0;
+            for (const glm::vec2& uv : p.uv0) maxU = std::max(maxU, uv.x);
+            EXPECT_NEAR(maxU, 2.f, 1e-3f);
+        }
     }
 }
 
