@@ -114,7 +114,7 @@ void Impl::updateShadow(ShadowMap& sm, const FrameLight& light) {
         glClear(GL_DEPTH_BUFFER_BIT);
         shadowProgram.set("uClipFromWorld", sm.clipFromWorld);
         shadowProgram.set("uWriteDistance", 0);
-        drawScene(false);
+        drawShadowCasters(shadowProgram);
     } else {
         shadowProgram.set("uLightPos", light.position);
         shadowProgram.set("uWriteDistance", 1);
@@ -126,7 +126,7 @@ void Impl::updateShadow(ShadowMap& sm, const FrameLight& light) {
             glClearNamedFramebufferfv(sm.fbo.get(), GL_COLOR, 0, &far);
             glClear(GL_DEPTH_BUFFER_BIT);
             shadowProgram.set("uClipFromWorld", views.clipFromWorld[face]);
-            drawScene(false);
+            drawShadowCasters(shadowProgram);
         }
     }
     sm.texelAtUnitDist = views.texelAtUnitDist;
@@ -156,7 +156,7 @@ void Impl::renderGBuffer(const FrameSetup& frame) {
     gbufferProgram.set("uBaseColorTex", 0);
     gbufferProgram.set("uEmissiveTex", 1);
     gbufferProgram.set("uNormalTex", 2);
-    drawScene(true);
+    drawSceneWithMaterials();
 }
 
 void Impl::setLightAndShadow(const Program& p, const FrameLight& l, const ShadowMap& sm) const {

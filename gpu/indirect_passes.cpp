@@ -101,19 +101,9 @@ RsmData Impl::renderRsm(const FrameLight& light) {
         rsmProgram.set("uViewAxis", views.axis[layer]);
         for (const auto& g : primitives) {
             if (g.indexCount == 0) continue;
-            static const Material kDefault;
-            const Material& m = g.material >= 0 && g.material < int(scene.materials.size())
-                                    ? scene.materials[g.material] : kDefault;
-            rsmProgram.set("uBaseColorFactor", m.baseColorFactor);
+            const Material& m = materialAt(g.material);
+            bindBaseColor(rsmProgram, m);
             rsmProgram.set("uUnlit", m.unlit ? 1 : 0);
-            rsmProgram.set("uAlphaMask", m.alphaMode == AlphaMode::Mask ? 1 : 0);
-            rsmProgram.set("uAlphaCutoff", m.alphaCutoff);
-            const TextureRef& ref = m.baseColorTexture;
-            const GLuint id = ref.valid() && ref.texture < int(textures.size()) ? textures[ref.texture].get() : 0;
-            rsmProgram.set("uHasBaseColorTex", id ? 1 : 0);
-            rsmProgram.set("uBaseColorUvSet", ref.texCoord);
-            rsmProgram.set("uBaseColorUvXform", ref.uvFromTexCoord);
-            glBindTextureUnit(0, id);
             glBindVertexArray(g.vao.get());
             glDrawElements(GL_TRIANGLES, g.indexCount, GL_UNSIGNED_INT, nullptr);
         }
@@ -155,7 +145,7 @@ void Impl::renderVplShadow(const Vpl& v, int layer) {
         const glm::mat4 view = glm::lookAt(v.position, v.position + worldFromLocal * kCubeTargets[face],
                                            worldFromLocal * kCubeUps[face]);
         vplShadowProgram.set("uClipFromWorld", proj * view);
-        drawScene(false);
+        drawShadowCasters(vplShadowProgram);
     }
 }
 

@@ -189,13 +189,48 @@ void Impl::uploadGeometry() {
     checkGlError("geometry upload");
 }
 
-void Impl::drawScene(bool withMaterials) {
+void Impl::drawSceneWithMaterials() {
     for (const auto& g : primitives) {
         if (g.indexCount == 0) continue;
-        if (withMaterials) bindMaterial(g.material);
+        bindMaterial(g.material);
         glBindVertexArray(g.vao.get());
         glDrawElements(GL_TRIANGLES, g.indexCount, GL_UNSIGNED_INT, nullptr);
     }
+}
+
+void Impl::drawShadowCasters(const Program& p) {
+    bool maskBound = true;  // the program's uAlphaMask may be left from another pass: set it once first
+    for (const auto& g : primitives) {
+        if (g.indexCount == 0) continue;
+        const Material& m = materialAt(g.material);
+        const bool masked = m.alphaMode == AlphaMode::Mask;
+        if (masked) {
+            bindBaseColor(p, m);
+            maskBound = true;
+        } else if (maskBound) {
+            p.set("uAlphaMask", 0);
+            maskBound = false;
+        }
+        glBindVertexArray(g.vao.get());
+        glDrawElements(GL_TRIANGLES, g.indexCount, GL_UNSIGNED_INT, nullptr);
+    }
+}
+
+const Material& Impl::materialAt(int index) const {
+    static const Material kDefault;
+    return index >= 0 && index < int(scene.materials.size()) ? scene.materials[std::size_t(index)] : kDefault;
+}
+
+void Impl::bindBaseColor(const Program& p, const Material& m) {
+    p.set("uBaseColorFactor", m.baseColorFactor);
+    p.set("uAlphaMask", m.alphaMode == AlphaMode::Mask ? 1 : 0);
+    p.set("uAlphaCutoff", m.alphaCutoff);
+    const TextureRef& ref = m.baseColorTexture;
+    const GLuint id = ref.valid() && ref.texture < int(textures.size()) ? textures[std::size_t(ref.texture)].get() : 0;
+    p.set("uHasBaseColorTex", id ? 1 : 0);
+    p.set("uBaseColorUvSet", ref.texCoord);
+    p.set("uBaseColorUvXform", ref.uvFromTexCoord);
+    glBindTextureUnit(0, id);
 }
 
 void Impl::bindTextureSlot(const char* prefix, int unit, const TextureRef& ref, bool linear) {
@@ -211,8 +246,7 @@ void Impl::bindTextureSlot(const char* prefix, int unit, const TextureRef& ref, 
 }
 
 void Impl::bindMaterial(int index) {
-    static const Material kDefault;
-    const Material& m = index >= 0 && index < int(scene.materials.size()) ? scene.materials[index] : kDefault;
+    const Material& m = materialAt(index);
     const Program& p = gbufferProgram;
     p.set("uBaseColorFactor", m.baseColorFactor);
     p.set("uEmissiveFactor", m.emissiveFactor);

@@ -129,7 +129,17 @@ struct Renderer::Impl {
     void createTargets();
     void uploadTextures();
     void uploadGeometry();
-    void drawScene(bool withMaterials);
+    // Every primitive, with the G-buffer program's materials bound.
+    void drawSceneWithMaterials();
+    // Every primitive for a depth-only pass whose program includes material.glsl
+    // and calls materialBaseColor() where uAlphaMask is set: alpha-masked
+    // primitives get their base colour bound on `p`, so the mask's holes cast
+    // no shadow (light shadow maps, VPL shadow maps).
+    void drawShadowCasters(const Program& p);
+    // The material of primitive material index `index` (-1 or out of range: glTF's default).
+    const Material& materialAt(int index) const;
+    // The uniforms and texture unit 0 of materialBaseColor() (material.glsl) on `p`.
+    void bindBaseColor(const Program& p, const Material& m);
     // Material uniforms and texture units of the G-buffer program.
     void bindMaterial(int index);
     void bindTextureSlot(const char* prefix, int unit, const TextureRef& ref, bool linear);

@@ -38,18 +38,27 @@ LightSpec newLight(const std::string& name, LightType type, glm::vec3 position, 
 struct Agreement {
     int covered = 0, compared = 0;
     double maxRel = 0, meanRel = 0, p99Rel = 0;
+    // Texture-filtered surfaces (below): their pixels and the ratio of the
+    // GPU's summed radiance over them to the reference's.
+    int filtered = 0;
+    double filteredRatio = 1;
 };
 
 // Relative error per channel, |gpu - ref| / ref, over the unmasked pixels
 // whose reference radiance is above 1% of the image's brightest (darker
-// pixels: absolute error against that 1%).
+// pixels: absolute error against that 1%). Primitives marked in `filtered`
+// carry a base-colour texture whose colour varies or a normal map: the GPU filters it
+// (trilinear mip maps), the reference samples level 0 at the pixel centre
+// (reference_renderer.cpp), so they agree on average, not per pixel; they are
+// compared by their summed radiance instead.
 Agreement measure(const std::vector<float>& gpu, const std::vector<float>& reference,
-                  const std::vector<ref::PixelProbe>& probe) {
+                  const std::vector<ref::PixelProbe>& probe, const std::vector<bool>& filtered) {
     Agreement a;
     float brightest = 0;
     for (float v : reference) brightest = std::max(brightest, v);
     const float floor = 0.01f * brightest;
     std::vector<double> errors;
+    double sumGpu = 0, sumRef = 0;
     for (int y = 0; y < kSize; ++y)
         for (int x = 0; x < kSize; ++x) {
             const auto& p = probe[std::size_t(y) * kSize + x];
@@ -63,6 +72,15 @@ Agreement measure(const std::vector<float>& gpu, const std::vector<float>& refer
                     nearEdge = q.litBy != p.litBy || q.primitive != p.primitive || glm::dot(q.normal, p.normal) < 0.9f;
                 }
             if (nearEdge) continue;
+            if (filtered[std::size_t(p.primitive)]) {
+                ++a.filtered;
+                for (int c = 0; c < 3; ++c) {
+                    const std::size_t i = (std::size_t(y) * kSize + x) * 3 + c;
+                    sumGpu += gpu[i];
+                    sumRef += reference[i];
+                }
+                continue;
+            }
             ++a.compared;
             for (int c = 0; c < 3; ++c) {
                 const std::size_t i = (std::size_t(y) * kSize + x) * 3 + c;
@@ -70,6 +88,7 @@ Agreement measure(const std::vector<float>& gpu, const std::vector<float>& refer
                 errors.push_back(e);
             }
         }
+    if (sumRef > 0) a.filteredRatio = sumGpu / sumRef;
     if (errors.empty()) return a;
     for (double e : errors) a.meanRel += e / double(errors.size());
     std::sort(errors.begin(), errors.end());
@@ -93,9 +112,19 @@ protected:
         s.samplesPerPixel = 1;
         const ref::ReferenceRenderer reference(scene, rs, s, kSize, kSize);
         const auto refImage = reference.render(frame);
-        const Agreement a = measure(gpuImage.linearRgb, refImage.linearRgb, reference.probe(frame));
-        std::printf("[ measured ] %s: %d of %d covered pixels compared; relative error mean %.2e, p99 %.2e, max %.2e\n",
-                    sceneName.c_str(), a.compared, a.covered, a.meanRel, a.p99Rel, a.maxRel);
+        std::vector<bool> filtered;
+        for (const Primitive& p : scene.primitives) {
+            if (p.material < 0) {
+                filtered.push_back(false);
+                continue;
+            }
+            const Material& m = scene.materials[std::size_t(p.material)];
+            filtered.push_back((m.baseColorTexture.valid() && m.alphaMode != AlphaMode::Mask) || m.normalTexture.valid());
+        }
+        const Agreement a = measure(gpuImage.linearRgb, refImage.linearRgb, reference.probe(frame), filtered);
+        std::printf("[ measured ] %s: %d of %d covered pixels compared; relative error mean %.2e, p99 %.2e, max %.2e; "
+                    "%d texture-filtered pixels, radiance ratio %.4f\n",
+                    sceneName.c_str(), a.compared, a.covered, a.meanRel, a.p99Rel, a.maxRel, a.filtered, a.filteredRatio);
         return a;
     }
 };
@@ -141,4 +170,31 @@ TEST_F(GpuAgreement, TwoRoomsPointLightThroughTheDoor) {
     EXPECT_LT(a.meanRel, 1e-3);
     EXPECT_LT(a.p99Rel, 2e-3);
     EXPECT_LT(a.maxRel, 5e-3);
+}
+
+// The textured relic room (configs/ci-smoke.yaml's scene): the plinth's normal
+// map and the lattice screen's alpha mask (its holes in view and in the
+// spot's shadow map: before shadow maps tested alpha, the spot's shadow of the
+// screen was solid, max error 1.57), per pixel; the tiled floor's sRGB texture
+// by its summed radiance.
+TEST_F(GpuAgreement, TexturedRelicRoomSpotThroughTheLattice) {
+    Config cfg;
+    cfg.scenePath = "generated:relic_room_textured";
+    cfg.width = cfg.height = kSize;
+    LightSpec spot = newLight("spot", LightType::Spot, {-1.4f, 2.4f, 1.2f}, 30.f);
+    spot.target = glm::vec3(-0.6f, 0.6f, -0.8f);  // at the screen: its shadow on the back wall and floor
+    spot.outerConeRad = glm::radians(45.f);
+    cfg.lights.push_back(spot);
+    cfg.lights.push_back(newLight("point", LightType::Point, {1.2f, 2.2f, -1.0f}, 4.f));
+    const Agreement a = compare(cfg.scenePath, cfg);
+    // Measured (llvmpipe, 128x128): 7033 of 16384 pixels compared; relative
+    // error mean 3.7e-4, p99 5.4e-4, max 7.1e-3 (a few pixels on the lattice's
+    // bars, whose alpha the GPU filters between texels); 2121 texture-filtered
+    // pixels with radiance ratio 1.0096.
+    EXPECT_GT(a.compared, a.covered / 3);
+    EXPECT_LT(a.meanRel, 1e-3);
+    EXPECT_LT(a.p99Rel, 2e-3);
+    EXPECT_LT(a.maxRel, 2e-2);
+    EXPECT_GT(a.filtered, 1000);
+    EXPECT_NEAR(a.filteredRatio, 1.0, 0.02);
 }
