@@ -1,12 +1,12 @@
 # A smoke render for CI, a few seconds on llvmpipe: the generated relic room
-# (a Draco GLB) under one light of each kind, in pooled mode with the spot
-# moving so that the pool validates, retires and adds VPLs. Checked against
-# the goldens the project commits:
+# with textures (a Draco GLB: an sRGB tiled floor, a normal-mapped plinth, an
+# alpha-masked lattice screen whose shadow the spot moves) under one light of
+# each kind, in pooled mode with the spot moving so that the pool validates,
+# retires and adds VPLs. Checked against the goldens the project commits:
 #   ./vplpool render configs/ci-smoke.yaml --check-against tests/goldens/ci-smoke
 # A change to the renderer that moves these frames past the thresholds fails
-# it (exit 3), with difference images and heat maps beside the frames. No
-# texture is exercised: the project's generated scenes have none.
-scene: generated:relic_room
+# it (exit 3), with difference images and heat maps beside the frames.
+scene: generated:relic_room_textured
 camera:
   position: [0, 1.4, 1.8]
   target: [0, 0.85, 0]
