@@ -1,5 +1,7 @@
 #include "io/append_file.h"
 
+#include "io/fd_write.h"
+
 #include "pipeline/error.h"
 
 #include <fcntl.h>
@@ -49,22 +51,11 @@ void AppendFile::append(std::string_view bytes) {
         cutBackTo(before);
         fail("write", path_, err);
     };
-    const char* p = bytes.data();
-    size_t left = bytes.size();
-    while (left > 0) {
-        const ssize_t n = ::write(fd_, p, left);
-        if (n < 0 && errno == EINTR) continue;
-        // write() returning 0 for a non-empty buffer means no room was left.
-        if (n <= 0) failAndCut(n < 0 ? errno : ENOSPC);
-        p += n;
-        left -= size_t(n);
-        size_ += std::uint64_t(n);
-    }
-    // fdatasync reports a full disk on file systems that allocate late (and NFS).
-    int synced;
-    do synced = ::fdatasync(fd_);
-    while (synced != 0 && errno == EINTR);
-    if (synced != 0 && errno != EINVAL) failAndCut(errno);
+    std::size_t written = 0;
+    const int err = writeFully(fd_, bytes, &written);
+    size_ += std::uint64_t(written);
+    if (err) failAndCut(err);
+    if (const int syncErr = syncData(fd_)) failAndCut(syncErr);
 }
 
 }  // namespace vpl

@@ -1,5 +1,7 @@
 #include "io/atomic_file.h"
 
+#include "io/fd_write.h"
+
 #include "pipeline/error.h"
 
 #include <fcntl.h>
@@ -95,21 +97,8 @@ void writeFileAtomic(const std::string& path, std::string_view bytes) {
     };
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
     if (fd < 0) fail("create a temporary file '" + tmp + "' for", path, errno);
-    const char* p = bytes.data();
-    size_t left = bytes.size();
-    while (left > 0) {
-        const ssize_t n = ::write(fd, p, left);
-        if (n < 0 && errno == EINTR) continue;
-        // write() returning 0 for a non-empty buffer means no room was left.
-        if (n <= 0) failAndRemove(fd, "write", n < 0 ? errno : ENOSPC);
-        p += n;
-        left -= size_t(n);
-    }
-    // fdatasync reports a full disk on file systems that allocate late (and NFS).
-    int synced;
-    do synced = ::fdatasync(fd);
-    while (synced != 0 && errno == EINTR);
-    if (synced != 0 && errno != EINVAL) failAndRemove(fd, "write", errno);
+    if (const int err = writeFully(fd, bytes)) failAndRemove(fd, "write", err);
+    if (const int err = syncData(fd)) failAndRemove(fd, "write", err);
     // Linux releases the descriptor even when close() reports EINTR; the data is already synced.
     if (::close(fd) != 0 && errno != EINTR) failAndRemove(-1, "write", errno);
     if (::rename(tmp.c_str(), path.c_str()) != 0) failAndRemove(-1, "rename a temporary file to", errno);

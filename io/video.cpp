@@ -1,5 +1,7 @@
 #include "io/video.h"
 
+#include "io/fd_write.h"
+
 #include "pipeline/error.h"
 
 #include <fcntl.h>
@@ -33,18 +35,6 @@ std::string lastLines(const std::string& text, int n) {
     for (char& c : out)
         if (c == '\n') c = ' ';
     return out;
-}
-
-// Everything of a file descriptor written to fd, all of it or false (EPIPE when ffmpeg gave up).
-bool writeAll(int fd, const char* data, std::size_t size) {
-    while (size > 0) {
-        const ssize_t n = ::write(fd, data, size);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) return false;
-        data += n;
-        size -= std::size_t(n);
-    }
-    return true;
 }
 
 }  // namespace
@@ -106,7 +96,7 @@ void encodeVideo(const std::string& ffmpeg, const std::vector<std::string>& pngF
             break;
         }
         const std::string data = bytes.str();
-        if (!writeAll(pipeFds[1], data.data(), data.size())) break;  // ffmpeg stopped reading: its status says why
+        if (writeFully(pipeFds[1], data) != 0) break;  // ffmpeg stopped reading: its status says why
     }
     ::close(pipeFds[1]);
     int status = 0;
