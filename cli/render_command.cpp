@@ -79,19 +79,22 @@ std::string firstFrames(const FrameRange& frames, int n) {
     return std::to_string(n) + " frames (" + std::to_string(frames.start) + " to " + std::to_string(frames.at(n - 1)) + ")";
 }
 
-// contact_sheet.png: the finished sequence's frames small, labelled.
-void writeContactSheet(const Config& cfg) {
+// contact_sheet.png: the finished sequence's frames small, labelled. Returns
+// the PNG's bytes, for report.html to embed without reading them back.
+std::string writeContactSheet(const Config& cfg) {
     std::vector<SheetFrame> frames;
     for (int i : sheetFrameIndices(cfg.frames.count())) {
         const int frame = cfg.frames.at(i);
         frames.push_back({frame, readPng(cfg.output.folder + "/" + frameFileStem(cfg.output, frame) + ".png")});
     }
-    writePng(cfg.output.folder + "/" + kContactSheetName, contactSheet(frames));
+    const std::vector<std::uint8_t> png = encodePng(contactSheet(frames));
+    writeFileAtomic(cfg.output.folder + "/" + kContactSheetName, png);
+    return std::string(png.begin(), png.end());
 }
 
 // report.html: what the run did, from the statistics rows and run.json's values.
 void writeReport(const Config& cfg, const std::string& configPath, const nlohmann::json& run,
-                 const std::vector<FrameStats>& stats, bool sheetWritten) {
+                 const std::vector<FrameStats>& stats, const std::string& sheetPng) {
     RunReportInfo info;
     const std::string configName = configPath.empty() ? "default config" : fs::path(configPath).filename().string();
     info.title = configName + ": " + fs::path(cfg.scenePath).filename().string();
@@ -118,8 +121,8 @@ void writeReport(const Config& cfg, const std::string& configPath, const nlohman
         info.facts.emplace_back("wall time of this run", buf);
     }
     info.settingsJson = run["resolved_config"].dump(2);
-    if (sheetWritten) info.contactSheetPng = readFileBytes(cfg.output.folder + "/" + kContactSheetName);
-    else info.contactSheetNote = !cfg.output.png ? "the run writes no PNG frames (output.png: false)"
+    info.contactSheetPng = sheetPng;
+    if (sheetPng.empty()) info.contactSheetNote = !cfg.output.png ? "the run writes no PNG frames (output.png: false)"
                                                  : "the run stopped before its last frame";
     writeRunReport(cfg.output.folder, info, stats);
 }
@@ -274,8 +277,7 @@ RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, con
     }
     if (stopped) run["signal"] = signalName(SignalStop::signal());
     writeFileAtomic(runPath, run.dump(2) + "\n");
-    const bool sheet = !stopped && cfg.output.png;
-    if (sheet) writeContactSheet(cfg);
+    const std::string sheet = !stopped && cfg.output.png ? writeContactSheet(cfg) : std::string();
     writeReport(cfg, configPath, run, stats, sheet);
     if (!stopped && !ffmpeg.empty()) {
         // The frames are complete whatever the encoder does; run.json says which of the two failed.

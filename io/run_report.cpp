@@ -6,10 +6,6 @@
 #include "pipeline/error.h"
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 #include <cstdio>
 #include <map>
 
@@ -53,14 +49,6 @@ PlotSeries series(const std::string& name, int colour, const std::vector<FrameSt
 }
 
 }  // namespace
-
-std::string readFileBytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream bytes;
-    bytes << in.rdbuf();
-    if (!in.is_open()) throw RuntimeFailure("cannot read '" + path + "': " + std::strerror(errno));
-    return bytes.str();
-}
 
 std::string base64(const std::string& bytes) {
     static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";

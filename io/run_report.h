@@ -25,9 +25,6 @@ struct RunReportInfo {
     std::string contactSheetNote; // why there is none (e.g. "the run writes no PNG frames")
 };
 
-// A file's bytes (the contact sheet, to embed); throws RuntimeFailure naming it.
-std::string readFileBytes(const std::string& path);
-
 // Standard base64 (RFC 4648, with padding) of bytes, for data: URIs.
 std::string base64(const std::string& bytes);
 
