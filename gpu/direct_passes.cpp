@@ -102,7 +102,7 @@ void Impl::updateShadow(ShadowMap& sm, const FrameLight& light) {
     PassState state;
     state.framebuffer = sm.fbo.get();
     state.viewport = {0, 0, size, size};
-    state.program = shadowProgram.id();
+    state.program = shadowProgram.opaque.id();
     state.depthTest = true;
     // 2D maps are offset against acne; cube maps store distances and bias in the shader.
     state.polygonOffset = kind == SHADOW_2D;

@@ -25,7 +25,8 @@ constexpr float kInterleavePlaneTolerance = 0.01f;
 
 void Impl::createIndirectResources() {
     rsmProgram = Program("gbuffer.vert.glsl", "rsm.frag.glsl");
-    vplShadowProgram = Program("shadow.vert.glsl", "vpl_shadow.frag.glsl");
+    vplShadowProgram = {Program("shadow.vert.glsl", "vpl_shadow.frag.glsl"),
+                        Program("shadow_masked.vert.glsl", "vpl_shadow_masked.frag.glsl")};
     gatherProgram = Program("fullscreen.vert.glsl", "vpl_gather.frag.glsl");
     tiledProgram = Program("vpl_tiled.comp.glsl");
     if (settings.interleave > 1) {
@@ -155,7 +156,7 @@ void Impl::beginVplShadows() {
     PassState state;
     state.framebuffer = vplShadowFbo.get();
     state.viewport = {0, 0, 3 * f, 2 * f};
-    state.program = vplShadowProgram.id();
+    state.program = vplShadowProgram.opaque.id();
     state.depthTest = true;
     applyPassState(state);
     vplShadowProgram.set("uFar", far);

@@ -198,22 +198,27 @@ void Impl::drawSceneWithMaterials() {
     }
 }
 
-void Impl::drawShadowCasters(const Program& p) {
-    bool maskBound = true;  // the program's uAlphaMask may be left from another pass: set it once first
+void Impl::drawShadowCasters(const CasterPrograms& p) {
+    bool anyMasked = false;
     for (const auto& g : primitives) {
         if (g.indexCount == 0) continue;
-        const Material& m = materialAt(g.material);
-        const bool masked = m.alphaMode == AlphaMode::Mask;
-        if (masked) {
-            bindBaseColor(p, m);
-            maskBound = true;
-        } else if (maskBound) {
-            p.set("uAlphaMask", 0);
-            maskBound = false;
+        if (materialAt(g.material).alphaMode == AlphaMode::Mask) {
+            anyMasked = true;
+            continue;
         }
         glBindVertexArray(g.vao.get());
         glDrawElements(GL_TRIANGLES, g.indexCount, GL_UNSIGNED_INT, nullptr);
     }
+    if (!anyMasked) return;
+    p.masked.use();
+    for (const auto& g : primitives) {
+        const Material& m = materialAt(g.material);
+        if (g.indexCount == 0 || m.alphaMode != AlphaMode::Mask) continue;
+        bindBaseColor(p.masked, m);
+        glBindVertexArray(g.vao.get());
+        glDrawElements(GL_TRIANGLES, g.indexCount, GL_UNSIGNED_INT, nullptr);
+    }
+    p.opaque.use();
 }
 
 const Material& Impl::materialAt(int index) const {

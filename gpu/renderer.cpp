@@ -124,7 +124,8 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, int width
     : impl_(std::make_unique<Impl>(scene, settings, width, height)) {
     Impl& m = *impl_;
     m.gbufferProgram = Program("gbuffer.vert.glsl", "gbuffer.frag.glsl");
-    m.shadowProgram = Program("shadow.vert.glsl", "shadow.frag.glsl");
+    m.shadowProgram = {Program("shadow.vert.glsl", "shadow.frag.glsl"),
+                       Program("shadow_masked.vert.glsl", "shadow_masked.frag.glsl")};
     m.directProgram = Program("fullscreen.vert.glsl", "direct_light.frag.glsl");
     m.resolveProgram = Program("fullscreen.vert.glsl", "resolve.frag.glsl");
     GLuint vao = 0;

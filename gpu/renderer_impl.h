@@ -47,6 +47,20 @@ struct LightViews {
 inline constexpr glm::vec3 kCubeTargets[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
 inline constexpr glm::vec3 kCubeUps[6] = {{0, -1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, {0, -1, 0}, {0, -1, 0}};
 
+// A shadow pass's two programs: the plain one for opaque casters and the one
+// that tests alpha masks (shader files *_masked.*.glsl), drawn only for masked
+// primitives: a fragment shader that may discard costs llvmpipe its early
+// depth test (light shadow maps 2.5 -> 16.5 ms a frame on the default render
+// when every caster went through it). Uniforms both programs share go to both.
+struct CasterPrograms {
+    Program opaque, masked;
+    template <class T>
+    void set(const char* name, const T& value) const {
+        opaque.set(name, value);
+        masked.set(name, value);
+    }
+};
+
 struct GpuPrimitive {
     VertexArray vao;
     Buffer vertices, indices;
@@ -131,11 +145,11 @@ struct Renderer::Impl {
     void uploadGeometry();
     // Every primitive, with the G-buffer program's materials bound.
     void drawSceneWithMaterials();
-    // Every primitive for a depth-only pass whose program includes material.glsl
-    // and calls materialBaseColor() where uAlphaMask is set: alpha-masked
-    // primitives get their base colour bound on `p`, so the mask's holes cast
-    // no shadow (light shadow maps, VPL shadow maps).
-    void drawShadowCasters(const Program& p);
+    // Every primitive for a shadow pass whose opaque program is in use: the
+    // opaque ones with it, then the alpha-masked ones with the masked program
+    // and their base colour bound, so the mask's holes cast no shadow (light
+    // shadow maps, VPL shadow maps). Leaves the opaque program in use.
+    void drawShadowCasters(const CasterPrograms& p);
     // The material of primitive material index `index` (-1 or out of range: glTF's default).
     const Material& materialAt(int index) const;
     // The uniforms and texture unit 0 of materialBaseColor() (material.glsl) on `p`.
@@ -147,7 +161,8 @@ struct Renderer::Impl {
     std::pair<float, float> depthRange(const glm::vec3& eye) const;
 
     // --- direct_passes.cpp: shadow maps, G-buffer, direct light -----------
-    Program gbufferProgram, shadowProgram, directProgram;
+    Program gbufferProgram, directProgram;
+    CasterPrograms shadowProgram;
     std::vector<ShadowMap> shadowMaps;  // one per frame light
 
     LightViews lightViews(const FrameLight& light, int size) const;
@@ -163,7 +178,8 @@ struct Renderer::Impl {
     void renderDirect(const FrameSetup& frame);
 
     // --- indirect_passes.cpp: RSM, VPLs, pool, gathering -------------------
-    Program rsmProgram, vplShadowProgram, gatherProgram, tiledProgram;
+    Program rsmProgram, gatherProgram, tiledProgram;
+    CasterPrograms vplShadowProgram;
     // Interleave > 1 only. The subsets' k^2 * E (a = 1 where gathered) go to
     // linearOut, which the resolve pass overwrites afterwards: no memory added.
     Program interleaveFilterProgram;
