@@ -253,13 +253,10 @@ void Impl::bindTextureSlot(const char* prefix, int unit, const TextureRef& ref, 
 void Impl::bindMaterial(int index) {
     const Material& m = materialAt(index);
     const Program& p = gbufferProgram;
-    p.set("uBaseColorFactor", m.baseColorFactor);
+    bindBaseColor(p, m);
     p.set("uEmissiveFactor", m.emissiveFactor);
     p.set("uUnlit", m.unlit ? 1 : 0);
-    p.set("uAlphaMask", m.alphaMode == AlphaMode::Mask ? 1 : 0);
-    p.set("uAlphaCutoff", m.alphaCutoff);
     p.set("uNormalScale", m.normalTexture.scale);
-    bindTextureSlot("BaseColor", 0, m.baseColorTexture, false);
     bindTextureSlot("Emissive", 1, m.emissiveTexture, false);
     bindTextureSlot("Normal", 2, m.normalTexture, true);
 }
