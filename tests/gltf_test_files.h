@@ -96,6 +96,24 @@ inline void putU32(std::vector<std::uint8_t>& b, std::uint32_t v) {
     for (int i = 0; i < 4; ++i) b.push_back(std::uint8_t(v >> (8 * i)));
 }
 
+// A GLB whose JSON chunk is `text` verbatim, with the given BIN payload.
+inline std::vector<std::uint8_t> glbWithJsonText(std::string text, const std::vector<std::uint8_t>& bin) {
+    while (text.size() % 4) text += ' ';
+    std::vector<std::uint8_t> out;
+    putU32(out, 0x46546C67);
+    putU32(out, 2);
+    putU32(out, std::uint32_t(12 + 8 + text.size() + (bin.empty() ? 0 : 8 + bin.size())));
+    putU32(out, std::uint32_t(text.size()));
+    putU32(out, 0x4E4F534A);
+    out.insert(out.end(), text.begin(), text.end());
+    if (!bin.empty()) {
+        putU32(out, std::uint32_t(bin.size()));
+        putU32(out, 0x004E4942);
+        out.insert(out.end(), bin.begin(), bin.end());
+    }
+    return out;
+}
+
 // A GLB split into its JSON and BIN chunk, and put back together.
 struct Glb {
     Json json;
@@ -110,23 +128,9 @@ struct Glb {
         return g;
     }
     std::vector<std::uint8_t> bytes() const {
-        std::string text = json.dump();
-        while (text.size() % 4) text += ' ';
         std::vector<std::uint8_t> b = bin;
         while (b.size() % 4) b.push_back(0);
-        std::vector<std::uint8_t> out;
-        putU32(out, 0x46546C67);
-        putU32(out, 2);
-        putU32(out, std::uint32_t(12 + 8 + text.size() + (b.empty() ? 0 : 8 + b.size())));
-        putU32(out, std::uint32_t(text.size()));
-        putU32(out, 0x4E4F534A);
-        out.insert(out.end(), text.begin(), text.end());
-        if (!b.empty()) {
-            putU32(out, std::uint32_t(b.size()));
-            putU32(out, 0x004E4942);
-            out.insert(out.end(), b.begin(), b.end());
-        }
-        return out;
+        return glbWithJsonText(json.dump(), b);
     }
 };
 
@@ -254,23 +258,6 @@ inline const std::vector<std::uint8_t>& plainBox() {
     return bytes;
 }
 
-// A GLB whose JSON chunk is `text` verbatim, with the given BIN payload.
-inline std::vector<std::uint8_t> glbWithJsonText(std::string text, const std::vector<std::uint8_t>& bin) {
-    while (text.size() % 4) text += ' ';
-    std::vector<std::uint8_t> out;
-    putU32(out, 0x46546C67);
-    putU32(out, 2);
-    putU32(out, std::uint32_t(12 + 8 + text.size() + (bin.empty() ? 0 : 8 + bin.size())));
-    putU32(out, std::uint32_t(text.size()));
-    putU32(out, 0x4E4F534A);
-    out.insert(out.end(), text.begin(), text.end());
-    if (!bin.empty()) {
-        putU32(out, std::uint32_t(bin.size()));
-        putU32(out, 0x004E4942);
-        out.insert(out.end(), bin.begin(), bin.end());
-    }
-    return out;
-}
 
 // Every primitive of a loaded scene is well formed: attribute counts, indices in range, unit normals and tangents.
 inline void expectSaneScene(const vpl::Scene& s, const std::string& name) {

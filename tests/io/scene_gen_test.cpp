@@ -567,15 +567,17 @@ TEST(SceneGenGlbWriter, DracoStaysWithinQuantisationOfTheInput) {
     }
 }
 
+// writeGlb refuses `s` with an InputError at JSON path `path`.
+void expectBad(const vpl::GlbScene& s, const std::string& path) {
+    try {
+        vpl::writeGlb(s);
+        ADD_FAILURE() << "accepted a scene bad at " << path;
+    } catch (const vpl::InputError& e) {
+        EXPECT_EQ(e.where().jsonPath, path) << e.what();
+    }
+}
+
 TEST(SceneGenGlbWriter, RejectsInconsistentDescriptions) {
-    auto expectBad = [](const vpl::GlbScene& s, const std::string& path) {
-        try {
-            vpl::writeGlb(s);
-            ADD_FAILURE() << "accepted a scene bad at " << path;
-        } catch (const vpl::InputError& e) {
-            EXPECT_EQ(e.where().jsonPath, path) << e.what();
-        }
-    };
     {
         vpl::GlbScene s = smallScene();
         s.meshes[1].data.indices[5] = 999;
@@ -650,14 +652,6 @@ TEST(SceneGenGlbWriter, TexturesAndAlphaMasksRoundTripThroughTheLoader) {
 }
 
 TEST(SceneGenGlbWriter, RejectsBadTextureReferences) {
-    auto expectBad = [](const vpl::GlbScene& s, const std::string& path) {
-        try {
-            vpl::writeGlb(s);
-            ADD_FAILURE() << "accepted a scene bad at " << path;
-        } catch (const vpl::InputError& e) {
-            EXPECT_EQ(e.where().jsonPath, path) << e.what();
-        }
-    };
     vpl::GlbScene s = smallScene();
     s.images.push_back({"I", "image/png", vpl::encodePng(vpl::latticeTexture(8))});
     s.textures.push_back(vpl::GlbTexture{});
@@ -715,7 +709,9 @@ TEST(SceneGen, LoaderReadsTheTexturedRelicRoom) {
     // The normal-mapped plinth gets tangents; the floor's tiles repeat twice.
     for (const vpl::Primitive& p : scene.primitives) {
         const std::string& mat = scene.materials[std::size_t(p.material)].name;
-        if (mat == "Plinth") EXPECT_EQ(p.tangents.size(), p.positions.size());
+        if (mat == "Plinth") {
+            EXPECT_EQ(p.tangents.size(), p.positions.size());
+        }
         if (mat == "FloorTiles") {
             float maxU = 0;
             for (const glm::vec2& uv : p.uv0) maxU = std::max(maxU, uv.x);
