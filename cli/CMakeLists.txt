@@ -19,8 +19,11 @@ target_link_libraries(vplpool PRIVATE vplpool_cli_config vplpool_gpu vplpool_io 
 # reference, compare and sweep need Embree, TBB and OpenImageIO (see the top
 # CMakeLists.txt); without them those commands say what to install.
 if(VPLPOOL_HAVE_REFERENCE)
-  target_sources(vplpool PRIVATE reference_command.cpp compare_command.cpp sweep_command.cpp)
-  target_link_libraries(vplpool PRIVATE vplpool_reference vplpool_io_oiio)
+  # The colour-chart measurement, a library of its own: tests/reference asserts its aim in process.
+  add_library(vplpool_chart STATIC colour_chart_run.cpp)
+  target_link_libraries(vplpool_chart PUBLIC vplpool_reference vplpool_gpu vplpool_io vplpool_pipeline)
+  target_sources(vplpool PRIVATE reference_command.cpp compare_command.cpp sweep_command.cpp chart_command.cpp)
+  target_link_libraries(vplpool PRIVATE vplpool_chart vplpool_reference vplpool_io_oiio)
 else()
   target_sources(vplpool PRIVATE without_reference.cpp)
 endif()

@@ -59,6 +59,18 @@ struct SweepOptions {
     std::optional<int> spp;     // replaces sweep.reference_spp
 };
 int runSweep(const SweepOptions& options);
+
+// `vplpool chart`: the colour chart rendered by the reference and every GPU
+// mode, scored per patch for every tone map (cli/colour_chart_run.h); the
+// Markdown report on stdout, or written to --out.
+struct ChartCommandOptions {
+    std::string resolution = "144x96";
+    int spp = 256;
+    int vpls = 256;
+    std::string backend;
+    std::string out;  // "" = stdout
+};
+int runChart(const ChartCommandOptions& options);
 int runGenerate(const std::string& name, const std::string& outPath);
 int printVersion();
 

@@ -1,7 +1,8 @@
 #pragma once
 // The command-line overrides that commands rendering a config share (a config
 // file, --scene alone or the embedded default, then --scene, --turntable, --frames,
-// --resolution, --mode, --backend, --out, --seed, --vpls, --interleave, --exr, --allow-folder on top).
+// --resolution, --mode, --backend, --out, --seed, --vpls, --interleave, --exr, --exposure, --tonemap,
+// --allow-folder on top). --scene alone (no config) meters its exposure (exposure_ev: auto).
 // Used by `vplpool render`, `reference` and `sweep`, so they read configs alike.
 #include "pipeline/config.h"
 
@@ -24,6 +25,8 @@ struct ConfigOverrides {
     std::optional<int> vpls;
     std::optional<int> interleave;  // render.interleave, 1..kMaxInterleave
     bool exr = false;
+    std::optional<std::string> exposure;  // --exposure auto | EV (render.exposure_ev)
+    std::optional<std::string> toneMap;   // --tonemap (render.tonemap)
     std::vector<std::string> allowFolders;  // --allow-folder: more folders the scene's URIs may reach (made absolute)
 };
 

@@ -66,6 +66,9 @@ int main(int argc, char** argv) {
     renderCmd->add_option("--interleave", render.overrides.interleave,
                           "K: each pixel of a KxK block gathers 1/K^2 of the VPLs, a geometry-aware filter combines them (1..8; 1 = all)");
     renderCmd->add_flag("--exr", render.overrides.exr, "also write linear OpenEXR frames beside the PNGs");
+    renderCmd->add_option("--exposure", render.overrides.exposure,
+                          "auto (metered from the first frame, then held) or an EV: radiance x 2^EV before tone mapping");
+    renderCmd->add_option("--tonemap", render.overrides.toneMap, "aces | reinhard | clamp | pbr_neutral");
     const char* allowHelp =
         "DIR: a folder besides the scene's own that its buffer and image URIs may lead into (repeatable)";
     renderCmd->add_option("--allow-folder", render.overrides.allowFolders, allowHelp);
@@ -115,6 +118,15 @@ int main(int argc, char** argv) {
     sweepCmd->add_option("--seed", sweep.overrides.seed, "random seed");
     sweepCmd->add_option("--spp", sweep.spp, "reference samples per pixel (replaces sweep.reference_spp)");
 
+    ChartCommandOptions chart;
+    CLI::App* chartCmd = app.add_subcommand(
+        "chart", "The colour chart rendered by the reference and every GPU mode: dE00 per patch for every tone map");
+    chartCmd->add_option("--resolution", chart.resolution, "WxH (default 144x96)");
+    chartCmd->add_option("--spp", chart.spp, "paths per pixel of the reference with one bounce (default 256)");
+    chartCmd->add_option("--vpls", chart.vpls, "VPLs per frame of the GPU's indirect modes (default 256)");
+    chartCmd->add_option("--backend", chart.backend, "auto | egl | osmesa");
+    chartCmd->add_option("--out", chart.out, "write the Markdown report to this file (default: standard output)");
+
     CompareOptions compare;
     CLI::App* compareCmd = app.add_subcommand(
         "compare", "Image metrics between two images or two folders of frames (exit 3 past a threshold)");
@@ -132,7 +144,7 @@ int main(int argc, char** argv) {
 
     std::string genName, genOut;
     CLI::App* genCmd = app.add_subcommand("generate", "Write one of the project's generated scenes as a Draco .glb");
-    genCmd->add_option("name", genName, "scene name (relic_room, two_rooms)")->required();
+    genCmd->add_option("name", genName, "scene name (relic_room, two_rooms, colour_chart)")->required();
     genCmd->add_option("output", genOut, "output .glb file")->required();
 
     CLI::App* testCmd = app.add_subcommand("test", "Run the test suite (use the ./vplpool script at the repository root)");
@@ -154,6 +166,7 @@ int main(int argc, char** argv) {
             if (*referenceCmd) return runReference(reference);
             if (*compareCmd) return runCompare(compare);
             if (*sweepCmd) return runSweep(sweep);
+            if (*chartCmd) return runChart(chart);
             if (*inspectCmd) return runInspect(inspectScene, inspectAllow);
             if (*genCmd) return runGenerate(genName, genOut);
             if (*testCmd) {

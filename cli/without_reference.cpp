@@ -1,4 +1,4 @@
-// `reference`, `compare` and `sweep` in a build configured without Embree, TBB
+// `reference`, `compare`, `sweep` and `chart` in a build configured without Embree, TBB
 // or OpenImageIO (a render-only build, see the top CMakeLists.txt): each says
 // what the build lacks and how to get it, and renders nothing.
 #include "cli/commands.h"
@@ -23,5 +23,6 @@ namespace {
 int runReference(const ReferenceOptions&) { notBuilt("reference"); }
 int runCompare(const CompareOptions&) { notBuilt("compare"); }
 int runSweep(const SweepOptions&) { notBuilt("sweep"); }
+int runChart(const ChartCommandOptions&) { notBuilt("chart"); }
 
 }  // namespace vpl::cli

@@ -39,7 +39,7 @@ render:
   mode: pooled                   # the buffer-pool method (direct | rsm | pooled | allsm)
   backend: auto
   exposure_ev: 0
-  tonemap: aces
+  tonemap: clamp                 # aces | reinhard | clamp | pbr_neutral: docs/accuracy.md#colour
   shadow_map_size: 1024
   shadow_filter_radius: 1.5
   background: [0, 0, 0]

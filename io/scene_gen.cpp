@@ -26,9 +26,20 @@
 //   1.4), in the right room's corner, aims at (1.0, 0.8, 0.15), between the
 //   vase and the door, with yfov 60 degrees: the whole vase and the whole
 //   door (and the red floor beyond it) are in frame at 4:3 and wider. No lights.
+//
+// colour_chart: the 24 patches of a ColorChecker Classic (pipeline/colour_chart:
+//   X-Rite's post-2014 Lab values as linear sRGB albedo), 0.05 m squares on a
+//   0.06 m pitch, 4 mm in front of a grey wall (0.5, z = 0, 1 x 0.8 m) on a
+//   black card (0.03, 2 mm in front), above a grey floor (0.5, 1 x 0.8 m in
+//   front of the wall) whose bounce is the chart's indirect light. One
+//   directional light ("ChartLight") from the front and 45 degrees above gives
+//   the chart's plane pi lx, so a patch's radiance is its albedo. Camera
+//   "Camera" 0.9 m in front of the chart's centre, square on, yfov 22 degrees
+//   (the chart and a margin of card at 3:2).
 #include "io/scene_gen.h"
 
 #include "io/glb_writer.h"
+#include "pipeline/colour_chart.h"
 #include "pipeline/error.h"
 #include "pipeline/procedural.h"
 
@@ -165,11 +176,46 @@ GlbScene twoRooms() {
     return s;
 }
 
+GlbScene colourChart() {
+    GlbScene s;
+    s.generator = "vplpool scene_gen colour_chart";
+    const int grey = addMaterial(s, "Grey", glm::vec3(0.5f));
+    const int card = addMaterial(s, "Card", glm::vec3(0.03f));
+    addMeshNode(s, "Wall", makeQuad({-0.5f, 0.f, 0.f}, {1.f, 0.f, 0.f}, {0.f, 0.8f, 0.f}), grey);
+    addMeshNode(s, "Floor", makeQuad({-0.5f, 0.f, 0.8f}, {1.f, 0.f, 0.f}, {0.f, 0.f, -0.8f}), grey);
+    const glm::vec2 cardHalf(0.5f * kChartColumns * kChartPitchM + 0.01f, 0.5f * kChartRows * kChartPitchM + 0.01f);
+    addMeshNode(s, "Card",
+                makeQuad({-cardHalf.x, kChartCentreY - cardHalf.y, 0.5f * kChartPatchZ}, {2.f * cardHalf.x, 0.f, 0.f},
+                         {0.f, 2.f * cardHalf.y, 0.f}),
+                card);
+    const float h = 0.5f * kChartPatchSideM;
+    for (int i = 0; i < 24; ++i) {
+        const int m = addMaterial(s, colourCheckerPatches()[std::size_t(i)].name, patchAlbedo(i));
+        addMeshNode(s, "Patch" + std::to_string(i + 1),
+                    makeQuad(patchCentre(i) - glm::vec3(h, h, 0.f), {kChartPatchSideM, 0.f, 0.f},
+                             {0.f, kChartPatchSideM, 0.f}),
+                    m);
+    }
+    GlbLight light;
+    light.name = "ChartLight";
+    light.type = LightType::Directional;
+    light.intensity = chartLightIntensityLx();
+    s.lights.push_back(light);
+    GlbNode lightNode;
+    lightNode.name = "ChartLight";
+    lightNode.rotation = glm::quatLookAtRH(chartLightDirection(), glm::vec3(0.f, 1.f, 0.f));
+    lightNode.light = 0;
+    s.nodes.push_back(std::move(lightNode));
+    addCamera(s, {0.f, kChartCentreY, 0.9f}, {0.f, kChartCentreY, 0.f}, 22.f);
+    return s;
+}
+
 using Generator = GlbScene (*)();
 const std::vector<std::pair<std::string, Generator>>& generators() {
     static const std::vector<std::pair<std::string, Generator>> list = {
         {"relic_room", &relicRoom},
         {"two_rooms", &twoRooms},
+        {"colour_chart", &colourChart},
     };
     return list;
 }

@@ -114,7 +114,10 @@ struct RenderSettings {
     RenderMode mode = RenderMode::Pooled;
     Backend backend = Backend::Auto;
     float exposureEv = 0.f;       // image = radiance * 2^exposureEv before tone mapping
-    ToneMap toneMap = ToneMap::Aces;
+    // exposure_ev: auto (pipeline/exposure.h): exposureEv is metered from the
+    // first frame's radiance before the sequence and held for every frame.
+    bool exposureAuto = false;
+    ToneMap toneMap = ToneMap::Clamp;  // chosen by the colour chart (docs/accuracy.md#colour)
     int shadowMapSize = 1024;     // per light (cube faces for point lights)
     float shadowFilterRadius = 1.5f;  // PCF radius in shadow-map texels
     glm::vec3 background{0.f};    // linear radiance behind the scene

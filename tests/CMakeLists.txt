@@ -39,3 +39,4 @@ vplpool_add_tests(hard hard 300 vplpool_gpu vplpool_io vplpool_pipeline)
 # vplpool_cli_config lets them apply command-line overrides in process.
 vplpool_add_tests(cli cli 300 vplpool_cli_config vplpool_io vplpool_pipeline)
 vplpool_add_tests(reference golden 300 vplpool_reference vplpool_gpu vplpool_io vplpool_pipeline)
+target_link_libraries(colour_chart_render_test PRIVATE vplpool_chart)

@@ -7,6 +7,7 @@
 #include "io/glb_writer.h"
 #include "io/gltf_loader.h"
 #include "io/scene_gen.h"
+#include "pipeline/colour_chart.h"
 #include "pipeline/error.h"
 #include "pipeline/procedural.h"
 
@@ -607,3 +608,29 @@ TEST(SceneGenGlbWriter, RejectsInconsistentDescriptions) {
 }
 
 }  // namespace
+
+// The colour chart carries its own light: one directional light whose
+// illuminance on the chart's plane is pi lx (pipeline/colour_chart.h), and the
+// 24 patches' albedos come through Draco and the loader as given.
+TEST(SceneGen, LoaderReadsTheColourChartWithItsLight) {
+    const vpl::Scene scene = vpl::loadGlbFromMemory(vpl::generateSceneGlb("colour_chart"), "generated:colour_chart");
+    EXPECT_EQ(scene.primitives.size(), 27u);
+    EXPECT_EQ(scene.materials.size(), 26u);
+    ASSERT_EQ(scene.lights.size(), 1u);
+    EXPECT_EQ(scene.lights[0].type, vpl::LightType::Directional);
+    EXPECT_NEAR(scene.lights[0].intensity * std::cos(glm::radians(45.f)), vpl::kChartIlluminanceLx, 1e-5f);
+    ASSERT_EQ(scene.cameras.size(), 1u);
+    int patches = 0;
+    for (const vpl::Primitive& p : scene.primitives) {
+        ASSERT_GE(p.material, 0) << p.name;
+        for (int i = 0; i < 24; ++i) {
+            if (scene.materials[p.material].name != vpl::colourCheckerPatches()[std::size_t(i)].name) continue;
+            ++patches;
+            const glm::vec3 a = glm::vec3(scene.materials[p.material].baseColorFactor);
+            for (int c = 0; c < 3; ++c) EXPECT_NEAR(a[c], vpl::patchAlbedo(i)[c], 1e-6f) << p.name;
+            const glm::vec3 centre = 0.5f * (p.bounds.min + p.bounds.max);
+            EXPECT_NEAR(glm::distance(centre, vpl::patchCentre(i)), 0.f, 1e-3f) << p.name;
+        }
+    }
+    EXPECT_EQ(patches, 24);
+}
