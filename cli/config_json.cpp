@@ -128,6 +128,7 @@ nlohmann::json configJson(const Config& c) {
          {{"mode", toString(c.render.mode)},
           {"backend", toString(c.render.backend)},
           {"exposure_ev", c.render.exposureEv},
+          {"exposure", c.render.exposureAuto ? "auto" : "fixed"},
           {"tonemap", toString(c.render.toneMap)},
           {"shadow_map_size", c.render.shadowMapSize},
           {"shadow_filter_radius", c.render.shadowFilterRadius},

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <string_view>
@@ -103,6 +104,8 @@ Config configFromCommandLine(const std::string& configPath, const ConfigOverride
     else {
         cfg.output.folder = (fs::current_path() / "out" / outputNameOfScene(o.scene)).string();
         cfg.output.folderWhere = SourceLoc{"--scene"};
+        // A scan alone has no exposure chosen for it: meter it (docs/config.md).
+        cfg.render.exposureAuto = true;
     }
     applyOverrides(cfg, o, configPath);
     return cfg;
@@ -162,6 +165,21 @@ void applyOverrides(Config& cfg, const ConfigOverrides& o, const std::string& co
     // that the config's counts leave no room for.
     checkVplCounts(cfg.render);
     if (o.exr) cfg.output.exr = true;
+    if (o.exposure) {
+        char* end = nullptr;
+        const double ev = std::strtod(o.exposure->c_str(), &end);
+        if (*o.exposure == "auto") {
+            cfg.render.exposureAuto = true;
+        } else if (!o.exposure->empty() && *end == '\0' && std::isfinite(ev) && ev >= -64.0 && ev <= 64.0) {
+            cfg.render.exposureAuto = false;
+            cfg.render.exposureEv = float(ev);
+        } else {
+            throw InputError(SourceLoc{"--exposure"}, "expected auto or an EV in [-64, 64], got '" + *o.exposure + "'");
+        }
+    }
+    if (o.toneMap && !parseToneMap(*o.toneMap, cfg.render.toneMap))
+        throw InputError(SourceLoc{"--tonemap"},
+                         "unknown tone map '" + *o.toneMap + "' (aces, reinhard, clamp, pbr_neutral)");
     cfg.sceneAllowFolders = allowedFoldersFromCommandLine(o.allowFolders);
     if (cfg.scenePath.empty())
         throw InputError(SourceLoc{configPath.empty() ? "--scene" : configPath},

@@ -13,6 +13,8 @@
 #include "io/run_report.h"
 #include "io/video.h"
 #include "io/scene_source.h"
+#include "pipeline/exposure.h"
+#include "pipeline/frame.h"
 #include "pipeline/render_limits.h"
 #include "pipeline/sequence.h"
 
@@ -137,9 +139,33 @@ void writeVideo(const Config& cfg, const std::string& ffmpeg) {
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 
+// exposure_ev: auto: the sequence's first frame rendered once by a renderer of
+// its own (a pooled renderer's state is left untouched for the sequence), its
+// radiance metered (pipeline/exposure.h), and the EV held for every frame.
+// Deterministic, so --resume meters the same EV again.
+void meterExposure(const Scene& scene, Config& cfg) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::optional<float> ev;
+    {
+        gpu::Renderer meter(scene, cfg.render, cfg.width, cfg.height);
+        const auto image = meter.render(resolveFrame(scene, cfg, cfg.frames.start));
+        ev = meteredExposureEv(image.linearRgb, meter.readWorldPositions());
+    }
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (ev) {
+        cfg.render.exposureEv = *ev;
+        std::fprintf(stderr, "vplpool: exposure auto: EV %+.2f, metered from frame %d (%.2f s)\n", double(*ev),
+                     cfg.frames.start, sec);
+    } else {
+        std::fprintf(stderr, "vplpool: exposure auto: frame %d shows no lit geometry to meter: EV %+.2f kept\n",
+                     cfg.frames.start, double(cfg.render.exposureEv));
+    }
+}
+
 // Renders one config; `ffmpeg` (its path, or "" without --video) encodes the finished sequence.
-RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, const std::string& configPath,
+RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, const std::string& configPath,
                      const std::string& ffmpeg) {
+    Config cfg = config;  // exposure_ev: auto sets its exposureEv below
     // Everything that can be wrong with the input is found before any output exists.
     const std::optional<Scene> checked = loadCheckedScene(cfg);
     refuseVolumesOnGpu(cfg);
@@ -151,6 +177,7 @@ RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, con
     std::fprintf(stderr, "vplpool: back end %s (%s), GL_RENDERER %s\n", toString(info.backend), info.platform.c_str(),
                  info.glRenderer.c_str());
     checkRenderFits(cfg, info.limits);  // before the renderer allocates anything
+    if (cfg.render.exposureAuto) meterExposure(scene, cfg);
     gpu::Renderer renderer(scene, cfg.render, cfg.width, cfg.height);
 
     const std::string& folder = cfg.output.folder;

@@ -385,7 +385,10 @@ void Parser::parseRender(const Val& v, RenderSettings& render) const {
         std::string s = string(*p);
         if (!parseBackend(s, render.backend)) fail(*p, "unknown backend '" + s + "'; expected auto | egl | osmesa");
     }
-    if (const Val* p = f.get("exposure_ev")) render.exposureEv = floatIn(*p, -64.0, 64.0);
+    if (const Val* p = f.get("exposure_ev")) {
+        render.exposureAuto = p->node.IsScalar() && p->node.Tag() != "!" && p->node.Scalar() == "auto";
+        if (!render.exposureAuto) render.exposureEv = floatIn(*p, -64.0, 64.0);
+    }
     if (const Val* p = f.get("tonemap")) {
         std::string s = string(*p);
         if (!parseToneMap(s, render.toneMap)) fail(*p, "unknown tonemap '" + s + "'; expected aces | reinhard | clamp | pbr_neutral");
