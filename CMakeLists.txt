@@ -51,6 +51,12 @@ if(TBB_FOUND AND TARGET ZLIB::ZLIB AND TARGET Boost::iostreams)
   find_package(OpenVDB ${vplpool_optional})
   set(BUILD_SHARED_LIBS "${vplpool_shared_libs}")
 endif()
+# OpenColorIO serves --ocio display transforms alone; without it --ocio is refused.
+# Through pkg-config: Debian installs its CMake package where find_package does not look.
+pkg_check_modules(OCIO ${vplpool_optional} IMPORTED_TARGET OpenColorIO)
+if(NOT OCIO_FOUND)
+  message(STATUS "vplpool: OpenColorIO not found: --ocio is refused (Debian: libopencolorio-dev)")
+endif()
 if(TARGET OpenVDB::openvdb)
   set(VPLPOOL_HAVE_OPENVDB ON)
 else()

@@ -14,7 +14,7 @@ add_library(vplpool_cli_config STATIC config_overrides.cpp ${CONFIGS_CPP})
 target_link_libraries(vplpool_cli_config PUBLIC vplpool_io vplpool_pipeline)
 
 add_executable(vplpool main.cpp commands.cpp render_command.cpp batch.cpp config_json.cpp golden_check.cpp)
-target_link_libraries(vplpool PRIVATE vplpool_cli_config vplpool_gpu vplpool_io vplpool_pipeline CLI11::CLI11
+target_link_libraries(vplpool PRIVATE vplpool_cli_config vplpool_gpu vplpool_io vplpool_io_ocio vplpool_pipeline CLI11::CLI11
                                       nlohmann_json::nlohmann_json)
 # reference, compare and sweep need Embree, TBB and OpenImageIO (see the top
 # CMakeLists.txt); without them those commands say what to install.

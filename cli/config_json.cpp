@@ -129,6 +129,10 @@ nlohmann::json configJson(const Config& c) {
           {"backend", toString(c.render.backend)},
           {"exposure_ev", c.render.exposureEv},
           {"exposure", c.render.exposureAuto ? "auto" : "fixed"},
+          {"ocio", c.render.ocio.config.empty() ? nlohmann::json(nullptr)
+                                                : nlohmann::json{{"config", c.render.ocio.config},
+                                                                 {"display", c.render.ocio.display},
+                                                                 {"view", c.render.ocio.view}}},
           {"tonemap", toString(c.render.toneMap)},
           {"shadow_map_size", c.render.shadowMapSize},
           {"shadow_filter_radius", c.render.shadowFilterRadius},

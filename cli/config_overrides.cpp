@@ -177,6 +177,13 @@ void applyOverrides(Config& cfg, const ConfigOverrides& o, const std::string& co
             throw InputError(SourceLoc{"--exposure"}, "expected auto or an EV in [-64, 64], got '" + *o.exposure + "'");
         }
     }
+    if (!o.ocioConfig.empty() || !o.ocioDisplay.empty() || !o.ocioView.empty()) {
+        if (o.ocioConfig.empty() || o.ocioDisplay.empty() || o.ocioView.empty())
+            throw InputError(SourceLoc{o.ocioConfig.empty() ? "--ocio" : o.ocioDisplay.empty() ? "--display" : "--view"},
+                             "--ocio CONFIG needs --display D and --view V, all three together");
+        cfg.render.ocio = {fs::absolute(o.ocioConfig).string(), o.ocioDisplay, o.ocioView,
+                           SourceLoc{"--ocio"}, SourceLoc{"--display"}, SourceLoc{"--view"}};
+    }
     if (o.toneMap && !parseToneMap(*o.toneMap, cfg.render.toneMap))
         throw InputError(SourceLoc{"--tonemap"},
                          "unknown tone map '" + *o.toneMap + "' (aces, reinhard, clamp, pbr_neutral)");

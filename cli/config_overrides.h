@@ -27,6 +27,7 @@ struct ConfigOverrides {
     bool exr = false;
     std::optional<std::string> exposure;  // --exposure auto | EV (render.exposure_ev)
     std::optional<std::string> toneMap;   // --tonemap (render.tonemap)
+    std::string ocioConfig, ocioDisplay, ocioView;  // --ocio --display --view (render.ocio), all three or none
     std::vector<std::string> allowFolders;  // --allow-folder: more folders the scene's URIs may reach (made absolute)
 };
 

@@ -69,6 +69,10 @@ int main(int argc, char** argv) {
     renderCmd->add_option("--exposure", render.overrides.exposure,
                           "auto (metered from the first frame, then held) or an EV: radiance x 2^EV before tone mapping");
     renderCmd->add_option("--tonemap", render.overrides.toneMap, "aces | reinhard | clamp | pbr_neutral");
+    renderCmd->add_option("--ocio", render.overrides.ocioConfig,
+                          "CONFIG: an OpenColorIO config whose --display and --view replace the tone map in the PNGs");
+    renderCmd->add_option("--display", render.overrides.ocioDisplay, "--ocio: the config's display");
+    renderCmd->add_option("--view", render.overrides.ocioView, "--ocio: the display's view");
     const char* allowHelp =
         "DIR: a folder besides the scene's own that its buffer and image URIs may lead into (repeatable)";
     renderCmd->add_option("--allow-folder", render.overrides.allowFolders, allowHelp);

@@ -8,6 +8,7 @@
 #include "io/config_yaml.h"
 #include "io/contact_sheet.h"
 #include "io/image_io.h"
+#include "io/ocio_display.h"
 #include "io/run_folder.h"
 #include "io/host_info.h"
 #include "io/run_report.h"
@@ -178,6 +179,9 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
                  info.glRenderer.c_str());
     checkRenderFits(cfg, info.limits);  // before the renderer allocates anything
     if (cfg.render.exposureAuto) meterExposure(scene, cfg);
+    // An OpenColorIO display/view replaces the tone map in the PNGs; its config's errors come before any output.
+    std::unique_ptr<OcioDisplay> ocio;
+    if (!cfg.render.ocio.config.empty()) ocio = std::make_unique<OcioDisplay>(cfg.render.ocio);
     gpu::Renderer renderer(scene, cfg.render, cfg.width, cfg.height);
 
     const std::string& folder = cfg.output.folder;
@@ -239,6 +243,7 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
         gpu::RenderedFrame img = renderer.render(setup);
         const std::string stem = folder + "/" + frameFileStem(cfg.output, setup.frame);
         FrameStats s = statsOf(img);
+        if (ocio && cfg.output.png) img.displayRgba8 = ocio->displayRgba8(img.linearRgb, cfg.render.exposureEv);
         if (cfg.output.png) writePng(stem + ".png", ImageRgba8{img.width, img.height, std::move(img.displayRgba8)});
         if (cfg.output.exr) writeExr(stem + ".exr", ImageRgbF{img.width, img.height, std::move(img.linearRgb)});
         return s;

@@ -14,6 +14,16 @@ else()
   add_library(vplpool_io_vdb STATIC vdb_loader_missing.cpp)
   target_link_libraries(vplpool_io_vdb PUBLIC vplpool_pipeline)
 endif()
+# OpenColorIO display transforms (--ocio) link OpenColorIO where the build has
+# it, into the vplpool binary alone; otherwise the stand-in refuses --ocio.
+list(FILTER IO_SOURCES EXCLUDE REGEX "/ocio_display(_missing)?\\.cpp$")
+if(OCIO_FOUND)
+  add_library(vplpool_io_ocio STATIC ocio_display.cpp)
+  target_link_libraries(vplpool_io_ocio PUBLIC vplpool_pipeline PRIVATE PkgConfig::OCIO)
+else()
+  add_library(vplpool_io_ocio STATIC ocio_display_missing.cpp)
+  target_link_libraries(vplpool_io_ocio PUBLIC vplpool_pipeline)
+endif()
 add_library(vplpool_io STATIC ${IO_SOURCES})
 target_link_libraries(vplpool_io
   PUBLIC vplpool_pipeline

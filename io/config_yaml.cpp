@@ -375,7 +375,7 @@ void Parser::parseResolution(const Val& v, Config& config) const {
 void Parser::parseRender(const Val& v, RenderSettings& render) const {
     Fields f = fields(v, {"mode", "backend", "exposure_ev", "tonemap", "shadow_map_size", "shadow_filter_radius",
                           "background", "seed", "vpls", "unpooled_vpls", "pool_min_removed", "pool_max_added",
-                          "rsm_size", "vpl_shadow_map_size", "indirect_clamp", "reweight_cells", "tiled", "interleave"});
+                          "rsm_size", "vpl_shadow_map_size", "indirect_clamp", "reweight_cells", "tiled", "interleave", "ocio"});
     if (const Val* p = f.get("mode")) {
         std::string s = string(*p);
         if (!parseRenderMode(s, render.mode))
@@ -388,6 +388,18 @@ void Parser::parseRender(const Val& v, RenderSettings& render) const {
     if (const Val* p = f.get("exposure_ev")) {
         render.exposureAuto = p->node.IsScalar() && p->node.Tag() != "!" && p->node.Scalar() == "auto";
         if (!render.exposureAuto) render.exposureEv = floatIn(*p, -64.0, 64.0);
+    }
+    if (const Val* p = f.get("ocio")) {
+        const Fields o = fields(*p, {"config", "display", "view"});
+        const char* keys[] = {"config", "display", "view"};
+        for (const char* k : keys)
+            if (!o.get(k)) fail(*p, std::string("render.ocio needs `") + k + "` (config, display and view)");
+        render.ocio.config = resolvePath(string(*o.get("config")));
+        render.ocio.configWhere = o.get("config")->where;
+        render.ocio.display = string(*o.get("display"));
+        render.ocio.displayWhere = o.get("display")->where;
+        render.ocio.view = string(*o.get("view"));
+        render.ocio.viewWhere = o.get("view")->where;
     }
     if (const Val* p = f.get("tonemap")) {
         std::string s = string(*p);

@@ -110,6 +110,13 @@ struct FrameRange {
     float timeSec(int frame) const { return float(frame) / fps; }
 };
 
+// render.ocio / --ocio CONFIG --display D --view V: an OpenColorIO display and
+// view in place of the tone map for the PNGs (io/ocio_display.h); config "" = none.
+struct OcioSettings {
+    std::string config, display, view;  // config: absolute or as given
+    SourceLoc configWhere, displayWhere, viewWhere;
+};
+
 struct RenderSettings {
     RenderMode mode = RenderMode::Pooled;
     Backend backend = Backend::Auto;
@@ -117,6 +124,7 @@ struct RenderSettings {
     // exposure_ev: auto (pipeline/exposure.h): exposureEv is metered from the
     // first frame's radiance before the sequence and held for every frame.
     bool exposureAuto = false;
+    OcioSettings ocio;            // the GPU ignores it: the CLI applies it to the linear frame
     ToneMap toneMap = ToneMap::Clamp;  // chosen by the colour chart (docs/accuracy.md#colour)
     int shadowMapSize = 1024;     // per light (cube faces for point lights)
     float shadowFilterRadius = 1.5f;  // PCF radius in shadow-map texels
