@@ -93,9 +93,12 @@ PixelRect patchPixels(const FrameCamera& camera, int width, int height, int patc
         lo = glm::min(lo, px);
         hi = glm::max(hi, px);
     }
-    // Pixels whose centres lie inside.
+    // Pixels whose centres lie inside; at least the pixel under the patch's centre (small renders).
     PixelRect r{int(std::ceil(lo.x - 0.5f)), int(std::ceil(lo.y - 0.5f)), int(std::ceil(hi.x - 0.5f)),
                 int(std::ceil(hi.y - 0.5f))};
+    const glm::vec2 mid = 0.5f * (lo + hi);
+    if (r.x1 <= r.x0) r.x1 = (r.x0 = int(std::floor(mid.x))) + 1;
+    if (r.y1 <= r.y0) r.y1 = (r.y0 = int(std::floor(mid.y))) + 1;
     r.x0 = std::max(r.x0, 0);
     r.y0 = std::max(r.y0, 0);
     r.x1 = std::min(r.x1, width);

@@ -57,8 +57,8 @@ float chartLightIntensityLx();    // on a surface facing it: kChartIlluminanceLx
 
 // The pixel rectangle [x0, x1) x [y0, y1) (top row first) of the middle half
 // of the patch's image (a quarter of its side in from each edge): away from its
-// edges, the black card's shadow and the rasteriser's fill rule. Empty
-// (x0 >= x1) where the patch is not in view.
+// edges, the black card's shadow and the rasteriser's fill rule; at least the
+// pixel under the patch's centre. Empty (x0 >= x1) where the patch is not in view.
 struct PixelRect {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
