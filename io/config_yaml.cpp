@@ -387,7 +387,12 @@ void Parser::parseRender(const Val& v, RenderSettings& render) const {
     }
     if (const Val* p = f.get("exposure_ev")) {
         render.exposureAuto = p->node.IsScalar() && p->node.Tag() != "!" && p->node.Scalar() == "auto";
-        if (!render.exposureAuto) render.exposureEv = floatIn(*p, -64.0, 64.0);
+        if (!render.exposureAuto) {
+            double ev = 0;
+            if (p->node.IsScalar() && !YAML::convert<double>::decode(p->node, ev))
+                fail(*p, "expected a number or auto, got " + describe(p->node));
+            render.exposureEv = floatIn(*p, -64.0, 64.0);
+        }
     }
     if (const Val* p = f.get("ocio")) {
         const Fields o = fields(*p, {"config", "display", "view"});
