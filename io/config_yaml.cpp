@@ -410,7 +410,7 @@ void Parser::parseResolution(const Val& v, Config& config) const {
 void Parser::parseRender(const Val& v, RenderSettings& render) const {
     Fields f = fields(v, {"mode", "backend", "exposure_ev", "tonemap", "shadow_map_size", "shadow_filter_radius",
                           "background", "seed", "vpls", "unpooled_vpls", "pool_min_removed", "pool_max_added",
-                          "rsm_size", "vpl_shadow_map_size", "indirect_clamp", "reweight_cells", "tiled", "interleave"});
+                          "rsm_size", "vpl_shadow_map_size", "indirect_clamp", "reweight_cells", "tiled", "interleave", "ocio"});
     if (const Val* p = f.get("mode")) {
         std::string s = string(*p);
         if (!parseRenderMode(s, render.mode))
@@ -420,7 +420,27 @@ void Parser::parseRender(const Val& v, RenderSettings& render) const {
         std::string s = string(*p);
         if (!parseBackend(s, render.backend)) fail(*p, "unknown backend '" + s + "'; expected auto | egl | osmesa");
     }
-    if (const Val* p = f.get("exposure_ev")) render.exposureEv = floatIn(*p, -64.0, 64.0);
+    if (const Val* p = f.get("exposure_ev")) {
+        render.exposureAuto = p->node.IsScalar() && p->node.Tag() != "!" && p->node.Scalar() == "auto";
+        if (!render.exposureAuto) {
+            double ev = 0;
+            if (p->node.IsScalar() && !YAML::convert<double>::decode(p->node, ev))
+                fail(*p, "expected a number or auto, got " + describe(p->node));
+            render.exposureEv = floatIn(*p, -64.0, 64.0);
+        }
+    }
+    if (const Val* p = f.get("ocio")) {
+        const Fields o = fields(*p, {"config", "display", "view"});
+        const char* keys[] = {"config", "display", "view"};
+        for (const char* k : keys)
+            if (!o.get(k)) fail(*p, std::string("render.ocio needs `") + k + "` (config, display and view)");
+        render.ocio.config = resolvePath(string(*o.get("config")));
+        render.ocio.configWhere = o.get("config")->where;
+        render.ocio.display = string(*o.get("display"));
+        render.ocio.displayWhere = o.get("display")->where;
+        render.ocio.view = string(*o.get("view"));
+        render.ocio.viewWhere = o.get("view")->where;
+    }
     if (const Val* p = f.get("tonemap")) {
         std::string s = string(*p);
         if (!parseToneMap(s, render.toneMap)) fail(*p, "unknown tonemap '" + s + "'; expected aces | reinhard | clamp | pbr_neutral");
