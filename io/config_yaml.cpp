@@ -375,7 +375,8 @@ void Parser::parseResolution(const Val& v, Config& config) const {
 void Parser::parseRender(const Val& v, RenderSettings& render) const {
     Fields f = fields(v, {"mode", "backend", "exposure_ev", "tonemap", "shadow_map_size", "shadow_filter_radius",
                           "background", "seed", "vpls", "unpooled_vpls", "pool_min_removed", "pool_max_added",
-                          "rsm_size", "vpl_shadow_map_size", "indirect_clamp", "reweight_cells", "tiled", "interleave"});
+                          "rsm_size", "vpl_shadow_map_size", "indirect_clamp", "reweight_cells", "tiled", "interleave",
+                          "reuse"});
     if (const Val* p = f.get("mode")) {
         std::string s = string(*p);
         if (!parseRenderMode(s, render.mode))
@@ -410,6 +411,7 @@ void Parser::parseRender(const Val& v, RenderSettings& render) const {
     if (const Val* p = f.get("reweight_cells")) render.reweightCells = intIn(*p, 1, 256);
     if (const Val* p = f.get("tiled")) render.tiled = boolean(*p);
     if (const Val* p = f.get("interleave")) render.interleave = intIn(*p, 1, kMaxInterleave);
+    if (const Val* p = f.get("reuse")) render.reuse = boolean(*p);
     checkVplCounts(render);
     if (const Val* p = f.get("seed")) {
         std::string s = scalar(*p, "a non-negative integer");

@@ -134,6 +134,10 @@ struct RenderSettings {
     int interleave = 2;           // k: each pixel of a k x k block gathers 1/k^2 of the VPLs, and a
                                   // geometry-aware k x k filter combines them (1 = every pixel, every VPL)
     int poolCapacity() const { return vplCount - unpooledVpls; }
+    // Keep results whose inputs did not change from the frame before (shadow
+    // maps, RSM, VPLs, G-buffer, whole frames: pipeline/effect_plan.h). Exact:
+    // false renders every pass on every frame and gives the same bytes.
+    bool reuse = true;
 
     // Where vplCount and unpooledVpls come from, for messages
     // (pipeline/render_limits.h): the config's line and key, or the option; a
