@@ -13,7 +13,8 @@ add_custom_command(
 add_library(vplpool_cli_config STATIC config_overrides.cpp ${CONFIGS_CPP})
 target_link_libraries(vplpool_cli_config PUBLIC vplpool_io vplpool_pipeline)
 
-add_executable(vplpool main.cpp commands.cpp render_command.cpp batch.cpp config_json.cpp golden_check.cpp)
+add_executable(vplpool main.cpp commands.cpp render_command.cpp batch.cpp config_json.cpp golden_check.cpp
+                       plan_command.cpp)
 target_link_libraries(vplpool PRIVATE vplpool_cli_config vplpool_gpu vplpool_io vplpool_pipeline CLI11::CLI11
                                       nlohmann_json::nlohmann_json)
 # reference, compare and sweep need Embree, TBB and OpenImageIO (see the top

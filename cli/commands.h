@@ -28,6 +28,16 @@ int runRender(const RenderOptions& options);
 // allowFolders: --allow-folder, folders besides the scene's own that its URIs may reach.
 int runInspect(const std::string& scenePath, const std::vector<std::string>& allowFolders = {});
 
+// `vplpool plan`: prints the effect plan of each config (or --scene, or the
+// embedded default) on standard output, before any render: each effect on or
+// off and why, the frames on which it is computed or kept, the expected work
+// (docs/effects.md). Needs no GL.
+struct PlanOptions {
+    std::vector<std::string> configs;  // as for render
+    ConfigOverrides overrides;         // --scene --turntable --frames --resolution --mode --vpls --no-reuse --allow-folder
+};
+int runPlan(const PlanOptions& options);
+
 // `vplpool reference`: the CPU path-traced ground truth (docs/reference.md).
 struct ReferenceOptions {
     std::vector<std::string> configs;  // as for render

@@ -162,6 +162,7 @@ void applyOverrides(Config& cfg, const ConfigOverrides& o, const std::string& co
     // that the config's counts leave no room for.
     checkVplCounts(cfg.render);
     if (o.exr) cfg.output.exr = true;
+    if (o.noReuse) cfg.render.reuse = false;
     cfg.sceneAllowFolders = allowedFoldersFromCommandLine(o.allowFolders);
     if (cfg.scenePath.empty())
         throw InputError(SourceLoc{configPath.empty() ? "--scene" : configPath},

@@ -1,7 +1,7 @@
 #pragma once
 // The command-line overrides that commands rendering a config share (a config
 // file, --scene alone or the embedded default, then --scene, --turntable, --frames,
-// --resolution, --mode, --backend, --out, --seed, --vpls, --interleave, --exr, --allow-folder on top).
+// --resolution, --mode, --backend, --out, --seed, --vpls, --interleave, --exr, --no-reuse, --allow-folder on top).
 // Used by `vplpool render`, `reference` and `sweep`, so they read configs alike.
 #include "pipeline/config.h"
 
@@ -24,6 +24,7 @@ struct ConfigOverrides {
     std::optional<int> vpls;
     std::optional<int> interleave;  // render.interleave, 1..kMaxInterleave
     bool exr = false;
+    bool noReuse = false;    // --no-reuse: render.reuse false (every pass on every frame)
     std::vector<std::string> allowFolders;  // --allow-folder: more folders the scene's URIs may reach (made absolute)
 };
 

@@ -66,6 +66,8 @@ int main(int argc, char** argv) {
     renderCmd->add_option("--interleave", render.overrides.interleave,
                           "K: each pixel of a KxK block gathers 1/K^2 of the VPLs, a geometry-aware filter combines them (1..8; 1 = all)");
     renderCmd->add_flag("--exr", render.overrides.exr, "also write linear OpenEXR frames beside the PNGs");
+    renderCmd->add_flag("--no-reuse", render.overrides.noReuse,
+                        "render every pass on every frame (render.reuse: false); the images are the same bytes");
     const char* allowHelp =
         "DIR: a folder besides the scene's own that its buffer and image URIs may lead into (repeatable)";
     renderCmd->add_option("--allow-folder", render.overrides.allowFolders, allowHelp);
@@ -135,6 +137,19 @@ int main(int argc, char** argv) {
     genCmd->add_option("name", genName, "scene name (relic_room, two_rooms)")->required();
     genCmd->add_option("output", genOut, "output .glb file")->required();
 
+    PlanOptions plan;
+    CLI::App* planCmd = app.add_subcommand(
+        "plan", "Print the effect plan: each effect on or off and why, where it is computed or kept, the work");
+    planCmd->add_option("config", plan.configs, "YAML config file(s) or glTF scenes; none = the embedded default config");
+    planCmd->add_option("--scene", plan.overrides.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
+    planCmd->add_option("--turntable", plan.overrides.turntable, "N: the object turns once over N frames");
+    planCmd->add_option("--frames", plan.overrides.frames, kFramesHelp);
+    planCmd->add_option("--resolution", plan.overrides.resolution, "WxH, e.g. 640x480");
+    planCmd->add_option("--mode", plan.overrides.mode, "direct | rsm | pooled | allsm");
+    planCmd->add_option("--vpls", plan.overrides.vpls, "VPLs shaded per frame, 1..4096");
+    planCmd->add_flag("--no-reuse", plan.overrides.noReuse, "plan as render --no-reuse renders");
+    planCmd->add_option("--allow-folder", plan.overrides.allowFolders, allowHelp);
+
     CLI::App* testCmd = app.add_subcommand("test", "Run the test suite (use the ./vplpool script at the repository root)");
 
     try {
@@ -155,6 +170,7 @@ int main(int argc, char** argv) {
             if (*compareCmd) return runCompare(compare);
             if (*sweepCmd) return runSweep(sweep);
             if (*inspectCmd) return runInspect(inspectScene, inspectAllow);
+            if (*planCmd) return runPlan(plan);
             if (*genCmd) return runGenerate(genName, genOut);
             if (*testCmd) {
                 std::fprintf(stderr,

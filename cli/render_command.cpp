@@ -1,6 +1,7 @@
 // `vplpool render`: config and overrides in, frames and statistics out.
 #include "cli/commands.h"
 #include "cli/config_json.h"
+#include "cli/plan_command.h"
 
 #include "gpu/context.h"
 #include "gpu/renderer.h"
@@ -66,6 +67,13 @@ FrameStats statsOf(const gpu::RenderedFrame& img) {
     s.meanVplAge = img.meanVplAge;
     s.maxVplAge = img.maxVplAge;
     s.totalVplFlux = img.totalVplFlux;
+    const auto joined = [](const std::vector<std::string>& names) {
+        std::string out;
+        for (const auto& n : names) out += (out.empty() ? "" : "+") + n;
+        return out;
+    };
+    s.passesRun = joined(img.passesRun);
+    s.passesReused = joined(img.passesReused);
     return s;
 }
 
@@ -191,6 +199,8 @@ RunOutcome renderOne(const Config& cfg, bool resume, OutputFolders& folders, con
         if (!ffmpeg.empty() && !fs::exists(folder + "/" + kVideoName, ec)) writeVideo(cfg, ffmpeg);
         return {true, 0};
     }
+    // The plan, after the resume check: how frames are computed is not what they are.
+    run["effect_plan"] = planJson(planEffects(scene, cfg, &SignalStop::stopRequested));
     run["platform"] = info.platform;
     run["gl_vendor"] = info.glVendor;
     run["scene_triangles"] = scene.triangleCount();

@@ -97,7 +97,11 @@ void Impl::updateShadow(ShadowMap& sm, const FrameLight& light) {
     const LightViews views = lightViews(light, size);
     const int kind = views.cube ? SHADOW_CUBE : SHADOW_2D;
     if (sm.kind != kind) allocateShadow(sm, kind);
-    if (sm.valid && samePose(sm.renderedFor, light)) return;
+    if (settings.reuse && sm.valid && keepsShadowMap(&sm.renderedFor, light)) {
+        ++shadowMapsKept;
+        return;
+    }
+    ++shadowMapsDrawn;
 
     PassState state;
     state.framebuffer = sm.fbo.get();

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 
 namespace vpl::gpu {
 
@@ -276,16 +277,35 @@ void Impl::filterInterleaved(const glm::vec3& eye) {
     glDrawArrays(GL_TRIANGLES, 0, 3);
 }
 
-IndirectStats Impl::renderIndirectSources(const FrameSetup& frame) {
+IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameReuse& reuse) {
     IndirectStats st;
     const FrameLight* primary = nullptr;
     for (const auto& l : frame.lights)
         if (l.intensity > 0.f) { primary = &l; break; }
+    // rsm, allsm: the same light gives the same RSM and, with the same seed, the
+    // same VPLs, so the buffer and the shadow atlases of the frame before stand.
+    if (primary && reuse.vpls) {
+        st = lastIndirect;
+        st.shadowMaps = 0;
+        st.validationMs = 0;
+        st.rsmKept = st.vplsKept = true;
+        st.vplsUnchanged = true;
+        lastPrimary = *primary;
+        hasLastPrimary = true;
+        return st;
+    }
     std::vector<GpuVpl> gpu;
     if (primary) {
-        begin(kPassRsm);
-        const RsmData rsm = renderRsm(*primary);
-        end();
+        // pooled: the pool steps on the RSM of the frame before while the light holds still.
+        RsmData rendered;
+        if (!reuse.rsm) {
+            begin(kPassRsm);
+            rendered = renderRsm(*primary);
+            end();
+            if (settings.reuse && settings.mode == RenderMode::Pooled) keptRsm = rendered;
+        }
+        st.rsmKept = reuse.rsm;
+        const RsmData& rsm = reuse.rsm ? keptRsm : rendered;
         const std::uint64_t seed = settings.seed;
         if (settings.mode == RenderMode::Rsm) {
             for (const auto& v : sampleVpls(rsm, settings.vplCount, seed)) gpu.push_back(toGpu(v, -1));
@@ -302,7 +322,7 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame) {
             st.shadowMaps = int(vpls.size());
         } else {
             const auto t0 = std::chrono::steady_clock::now();
-            const bool moved = !hasLastPrimary || !samePose(lastPrimary, *primary) ||
+            const bool moved = !hasLastPrimary || !sameLightPose(lastPrimary, *primary) ||
                                lastPrimary.intensity != primary->intensity || lastPrimary.color != primary->color;
             // The pool's rules (pipeline/vpl.h): validate, add, retire, re-weight, unpooled VPLs.
             const PoolStep step = stepPool(*pool, rsm, moved, framesRendered,
@@ -339,8 +359,13 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame) {
         hasLastPrimary = false;
     }
     for (const auto& v : gpu) st.totalFlux += 0.2126 * v.flux.x + 0.7152 * v.flux.y + 0.0722 * v.flux.z;
+    st.vplsUnchanged = settings.reuse && st.shadowMaps == 0 && vplCountThisFrame == int(gpu.size()) &&
+                       lastGpuVpls.size() == gpu.size() &&
+                       (gpu.empty() || std::memcmp(gpu.data(), lastGpuVpls.data(), gpu.size() * sizeof(GpuVpl)) == 0);
     uploadVpls(gpu);
     vplCountThisFrame = int(gpu.size());
+    if (settings.reuse) lastGpuVpls = std::move(gpu);
+    lastIndirect = st;
     return st;
 }
 

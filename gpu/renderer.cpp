@@ -41,39 +41,7 @@ void Impl::resolve(const FrameSetup& frame) {
     glDrawArrays(GL_TRIANGLES, 0, 3);
 }
 
-RenderedFrame Impl::render(const FrameSetup& worldFrame) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const FrameSetup frame = toRenderSpace(worldFrame);
-    passUsed.fill(false);
-
-    // Shadow maps for every light that casts onto the scene.
-    begin(kPassShadow);
-    renderShadowMaps(frame);
-    end();
-
-    IndirectStats indirect;
-    if (settings.mode != RenderMode::Direct) indirect = renderIndirectSources(frame);
-
-    begin(kPassGBuffer);
-    renderGBuffer(frame);
-    end();
-
-    begin(kPassDirect);
-    renderDirect(frame);
-    if (volumeOn) renderVolumeScatter(frame);  // timed with direct light
-    end();
-
-    if (settings.mode != RenderMode::Direct && vplCountThisFrame > 0) {
-        begin(kPassIndirect);
-        gatherIndirect(vplCountThisFrame, frame.camera.position);
-        end();
-    }
-
-    begin(kPassResolve);
-    resolve(frame);
-    end();
-
-    RenderedFrame out;
+void Impl::readBack(RenderedFrame& out) {
     out.width = width;
     out.height = height;
     std::vector<float> rgba(size_t(width) * height * 4);
@@ -97,6 +65,88 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
         }
         std::copy_n(&display[size_t(src) * width * 4], size_t(width) * 4, &out.displayRgba8[size_t(y) * width * 4]);
     }
+}
+
+RenderedFrame Impl::render(const FrameSetup& worldFrame) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const FrameSetup frame = toRenderSpace(worldFrame);
+    passUsed.fill(false);
+    passRan.fill(false);
+    passReused.fill(false);
+    shadowMapsDrawn = shadowMapsKept = 0;
+    const bool indirectMode = settings.mode != RenderMode::Direct;
+    // What this frame may keep from the last (pipeline/effect_plan.h); exact by construction.
+    // Compared in world space, as the plan compares them (render space is a fixed offset from it).
+    const FrameReuse reuse = frameReuse(settings.mode, settings.reuse && hasLastFrame ? &lastFrame : nullptr, worldFrame);
+    // The resolve targets still hold the last frame: nothing since its resolve wrote them.
+    auto keepWhole = [&] {
+        for (int p : {kPassGBuffer, kPassDirect, kPassResolve}) passReused[p] = true;
+        for (const auto& sm : shadowMaps) passReused[kPassShadow] = passReused[kPassShadow] || sm.valid;
+        if (indirectMode && vplCountThisFrame > 0) {
+            passReused[kPassRsm] = passReused[kPassIndirect] = true;
+            if (settings.mode != RenderMode::Rsm) passReused[kPassVplShadow] = true;
+        }
+    };
+
+    IndirectStats indirect;
+    if (reuse.frame) {
+        keepWhole();
+        indirect = lastIndirect;
+        indirect.shadowMaps = 0;
+        indirect.validationMs = 0;
+    } else {
+        // Shadow maps for every light that casts onto the scene.
+        begin(kPassShadow);
+        renderShadowMaps(frame);
+        end();
+        passRan[kPassShadow] = shadowMapsDrawn > 0;
+        passReused[kPassShadow] = shadowMapsKept > 0;
+
+        if (indirectMode) {
+            indirect = renderIndirectSources(frame, reuse);
+            passRan[kPassRsm] = passUsed[kPassRsm];
+            passReused[kPassRsm] = indirect.rsmKept;
+            // pooled opens the VPL shadow pass whenever its pool steps (a light is on).
+            passRan[kPassValidation] = settings.mode == RenderMode::Pooled && passUsed[kPassVplShadow];
+            passRan[kPassVplShadow] = indirect.shadowMaps > 0;
+            passReused[kPassVplShadow] = settings.mode == RenderMode::AllSm && indirect.vplsKept;
+        }
+        // pooled: camera and lights still, and the pool step left its VPLs as they were.
+        const bool still = reuse.gbuffer && reuse.lightsSame;
+        if (still && settings.mode == RenderMode::Pooled && indirect.vplsUnchanged) {
+            keepWhole();
+        } else {
+            if (reuse.gbuffer) {
+                passReused[kPassGBuffer] = true;
+            } else {
+                begin(kPassGBuffer);
+                renderGBuffer(frame);
+                end();
+                passRan[kPassGBuffer] = true;
+            }
+
+            begin(kPassDirect);
+            renderDirect(frame);
+            if (volumeOn) renderVolumeScatter(frame);  // timed with direct light
+            end();
+            passRan[kPassDirect] = true;
+
+            if (indirectMode && vplCountThisFrame > 0) {
+                begin(kPassIndirect);
+                gatherIndirect(vplCountThisFrame, frame.camera.position);
+                end();
+                passRan[kPassIndirect] = true;
+            }
+
+            begin(kPassResolve);
+            resolve(frame);
+            end();
+            passRan[kPassResolve] = true;
+        }
+    }
+
+    RenderedFrame out;
+    readBack(out);
     for (int p = 0; p < kPassCount; ++p) {
         GLuint64 t0 = 0, t1 = 0;
         if (passUsed[p]) {
@@ -105,6 +155,8 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
         }
         const double gpuMs = t1 > t0 ? double(t1 - t0) * 1e-6 : 0.0;
         out.passMs.emplace_back(kPassNames[p], p == kPassValidation ? indirect.validationMs : gpuMs);
+        if (passRan[p]) out.passesRun.push_back(kPassNames[p]);
+        if (passReused[p]) out.passesReused.push_back(kPassNames[p]);
     }
     out.poolSize = indirect.poolSize;
     out.vplAdded = indirect.added;
@@ -116,6 +168,8 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
     out.maxVplAge = indirect.maxAge;
     out.totalVplFlux = indirect.totalFlux;
     ++framesRendered;
+    lastFrame = worldFrame;
+    hasLastFrame = true;
     out.frameMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return out;
 }

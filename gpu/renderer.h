@@ -23,6 +23,10 @@ struct RenderedFrame {
     int poolSize = 0, vplAdded = 0, vplRemovedOccluded = 0, vplRemovedAged = 0;
     int shadowMapsRendered = 0, unpooledVpls = 0;
     double meanVplAge = 0, maxVplAge = 0, totalVplFlux = 0;
+    // Passes that did work this frame, and passes whose result was kept from
+    // the frame before (pipeline/effect_plan.h), in pass order (passNames()).
+    // A pass may be in both: shadow when some lights' maps were drawn and others kept.
+    std::vector<std::string> passesRun, passesReused;
 };
 
 class Renderer {

@@ -10,6 +10,7 @@
 #include "gpu/pass_state.h"
 #include "gpu/renderer.h"
 #include "gpu/shaders/host_device_shared.h"
+#include "pipeline/effect_plan.h"
 #include "pipeline/error.h"
 #include "pipeline/vpl.h"
 
@@ -72,12 +73,10 @@ struct IndirectStats {
     int poolSize = 0, added = 0, removedOccluded = 0, removedAged = 0, shadowMaps = 0, unpooled = 0;
     double meanAge = 0, maxAge = 0, totalFlux = 0;
     double validationMs = 0;
+    bool rsmKept = false;   // the RSM of the frame before (pipeline/effect_plan.h)
+    bool vplsKept = false;  // rsm, allsm: the VPLs (allsm: and their shadow maps) of the frame before
+    bool vplsUnchanged = false;  // the VPLs uploaded are the frame before's, byte for byte, no shadow map rendered
 };
-
-inline bool samePose(const FrameLight& a, const FrameLight& b) {
-    return a.type == b.type && a.position == b.position && a.direction == b.direction &&
-           a.outerConeRad == b.outerConeRad;
-}
 
 inline glm::vec3 anyPerpendicular(const glm::vec3& d) {
     return std::abs(d.y) < 0.99f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
@@ -145,8 +144,10 @@ struct Renderer::Impl {
     // The light's uniforms, its shadow map's (uShadow*), and the map on texture unit 3 (2D) or 4 (cube).
     void setLightAndShadow(const Program& p, const FrameLight& l, const ShadowMap& sm) const;
     void allocateShadow(ShadowMap& sm, int kind);
-    // Renders the light's shadow map, or keeps last frame's when the light did not move.
+    // Renders the light's shadow map, or keeps the one last drawn when the light's
+    // pose is the same (keepsShadowMap) and reuse is on.
     void updateShadow(ShadowMap& sm, const FrameLight& light);
+    int shadowMapsDrawn = 0, shadowMapsKept = 0;  // this frame's, for the statistics
     void renderShadowMaps(const FrameSetup& frame);
     void renderGBuffer(const FrameSetup& frame);
     // Clears the reflected-light buffer and adds every light's direct light.
@@ -170,6 +171,12 @@ struct Renderer::Impl {
     FrameLight lastPrimary;
     bool hasLastPrimary = false;
     int vplCountThisFrame = 0;
+    // Reuse: the primary light's RSM as read back (pooled mode steps its pool
+    // on it again while the light holds still), the VPLs last uploaded, and
+    // what the VPL stages reported for them.
+    RsmData keptRsm;
+    std::vector<GpuVpl> lastGpuVpls;
+    IndirectStats lastIndirect;
 
     void createIndirectResources();
     // Renders the primary light's RSM and reads it back.
@@ -181,7 +188,8 @@ struct Renderer::Impl {
     static GpuVpl toGpu(const Vpl& v, int layer);
     void setGatherUniforms(const Program& p, int count) const;
     // RSM, VPL selection (per mode) and VPL shadow maps; uploads this frame's VPLs.
-    IndirectStats renderIndirectSources(const FrameSetup& frame);
+    // Keeps the RSM and (rsm, allsm) the VPLs where `reuse` says so.
+    IndirectStats renderIndirectSources(const FrameSetup& frame, const FrameReuse& reuse);
     // Adds albedo/pi * VPL irradiance to the reflected-light buffer; `eye`
     // (render space) is what the interleaved filter measures depth from.
     void gatherIndirect(int count, const glm::vec3& eye);
@@ -205,13 +213,19 @@ struct Renderer::Impl {
     // GL_TIME_ELAPSED for the first pass of a context.
     std::array<Query, 2 * kPassCount> queries;
     std::array<bool, kPassCount> passUsed{};
+    std::array<bool, kPassCount> passRan{}, passReused{};  // for the statistics (passes_run, passes_reused)
     Pass openPass = kPassCount;
     int framesRendered = 0;
+    // The frame rendered last (world space, as given), whose results a frame may keep.
+    FrameSetup lastFrame;
+    bool hasLastFrame = false;
 
     Impl(const Scene& s, const RenderSettings& rs, int w, int h) : scene(s), settings(rs), width(w), height(h) {}
     void begin(Pass p);
     void end();
     void resolve(const FrameSetup& frame);
+    // Reads the resolve targets back into `out` (linear RGB, display RGBA8), top row first.
+    void readBack(RenderedFrame& out);
     RenderedFrame render(const FrameSetup& worldFrame);
 };
 

@@ -151,6 +151,8 @@ std::vector<FrameStats> readStatsJsonl(const std::string& path) {
             s.totalVplFlux = j.at("vpl_flux_total").get<double>();
             for (const auto& [key, value] : j.items())
                 if (key.rfind("ms_", 0) == 0) s.passMs.emplace_back(key.substr(3), value.get<double>());
+            s.passesRun = j.at("passes_run").get<std::string>();
+            s.passesReused = j.at("passes_reused").get<std::string>();
         } catch (const nlohmann::json::exception& e) {
             throw InputError(where, std::string("not a statistics row: ") + e.what());
         }

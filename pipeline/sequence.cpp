@@ -184,6 +184,8 @@ std::string statsDifference(const FrameStats& a, const FrameStats& b) {
     auto untimed = [](FrameStats s) {
         s.frameMs = 0;
         for (auto& p : s.passMs) p.second = 0;
+        s.passesRun.clear();
+        s.passesReused.clear();
         return splitCsv(statsCsvRow(s));
     };
     const auto names = splitCsv(statsCsvHeader(passesA));

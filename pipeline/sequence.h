@@ -71,7 +71,7 @@ std::vector<FrameStats> runSequence(const Scene& scene, const Config& config, co
 bool framesCarryState(RenderMode mode);
 
 // "" when two frames' statistics agree apart from the timing columns (frame_ms,
-// ms_<pass>), compared as the files print them; else the first differing column,
+// ms_<pass>) and the columns of how they were computed (passes_run, passes_reused), compared as the files print them; else the first differing column,
 // e.g. "pool_size 40 vs 38".
 std::string statsDifference(const FrameStats& a, const FrameStats& b);
 

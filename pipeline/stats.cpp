@@ -37,6 +37,8 @@ std::vector<Field> fields(const FrameStats& s) {
         {"vpl_flux_total", num(s.totalVplFlux), false},
     };
     for (const auto& [pass, ms] : s.passMs) f.push_back({"ms_" + pass, num(ms), false});
+    f.push_back({"passes_run", s.passesRun, true});
+    f.push_back({"passes_reused", s.passesReused, true});
     return f;
 }
 

@@ -2,7 +2,8 @@
 // Per-frame statistics and their two file forms (CSV and JSON Lines). The
 // column set is fixed for a run: the base columns below (frame ... frame_ms,
 // then vpl_age_mean, vpl_age_max, vpl_flux_total), then one `ms_<pass>`
-// column per render pass in the order the renderer reports them.
+// column per render pass in the order the renderer reports them, then
+// passes_run and passes_reused (pass names joined by '+').
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,6 +26,11 @@ struct FrameStats {
     double totalVplFlux = 0;               // luminance flux of every VPL shaded
     // GPU time per pass (timer queries), in milliseconds.
     std::vector<std::pair<std::string, double>> passMs;
+    // Passes that did work, and passes whose result was kept from the frame
+    // before (pipeline/effect_plan.h), as "shadow+gbuffer"; "" for none. How
+    // the frame was computed, not what it is: like the timings, --resume does
+    // not compare them.
+    std::string passesRun, passesReused;
 };
 
 // "frame,time_s,mode,...,frame_ms,ms_gbuffer,..." for the given pass names.

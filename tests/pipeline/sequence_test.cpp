@@ -188,7 +188,7 @@ TEST(Stats, CsvHeaderHasTheRequiredColumnsThenOnePerPass) {
     EXPECT_EQ(statsCsvHeader({"gbuffer", "direct"}),
               "frame,time_s,mode,pool_size,vpl_added,vpl_removed_occluded,vpl_removed_aged,"
               "shadow_maps_rendered,unpooled_vpls,frame_ms,vpl_age_mean,vpl_age_max,vpl_flux_total,"
-              "ms_gbuffer,ms_direct");
+              "ms_gbuffer,ms_direct,passes_run,passes_reused");
 }
 
 TEST(Stats, RowsAndJsonCarryTheSameValues) {
@@ -199,12 +199,13 @@ TEST(Stats, RowsAndJsonCarryTheSameValues) {
     s.poolSize = 5;
     s.frameMs = 12.5;
     s.passMs = {{"gbuffer", 1.25}};
-    EXPECT_EQ(statsCsvRow(s), "3,0.1250,direct,5,0,0,0,0,0,12.5000,0.0000,0.0000,0.0000,1.2500");
+    s.passesRun = "gbuffer";
+    EXPECT_EQ(statsCsvRow(s), "3,0.1250,direct,5,0,0,0,0,0,12.5000,0.0000,0.0000,0.0000,1.2500,gbuffer,");
     EXPECT_EQ(statsJsonLine(s),
               "{\"frame\":3,\"time_s\":0.1250,\"mode\":\"direct\",\"pool_size\":5,\"vpl_added\":0,"
               "\"vpl_removed_occluded\":0,\"vpl_removed_aged\":0,\"shadow_maps_rendered\":0,"
               "\"unpooled_vpls\":0,\"frame_ms\":12.5000,\"vpl_age_mean\":0.0000,\"vpl_age_max\":0.0000,"
-              "\"vpl_flux_total\":0.0000,\"ms_gbuffer\":1.2500}");
+              "\"vpl_flux_total\":0.0000,\"ms_gbuffer\":1.2500,\"passes_run\":\"gbuffer\",\"passes_reused\":\"\"}");
 }
 
 TEST(Stats, NonFiniteTimesNeverReachTheFiles) {
@@ -391,7 +392,9 @@ TEST(RunSequence, ResumingASelectionReplaysItsFramesAndStepsThoseBetween) {
     EXPECT_EQ(done.framesSeen, 0);
 }
 
-TEST(StatsDifference, IgnoresTimingsOnly) {
+// Timings and how a frame was computed (passes run or kept: a resumed run that
+// skips frames keeps less on its first) do not make two frames differ.
+TEST(StatsDifference, IgnoresTimingsAndPassesRunOrReusedOnly) {
     FrameStats a;
     a.mode = "pooled";
     a.poolSize = 3;
@@ -400,6 +403,8 @@ TEST(StatsDifference, IgnoresTimingsOnly) {
     FrameStats b = a;
     b.frameMs = 2;
     b.passMs[0].second = 5.0;
+    b.passesRun = "gbuffer";
+    b.passesReused = "shadow";
     EXPECT_EQ(statsDifference(a, b), "");
     b.totalVplFlux = 0.5;
     EXPECT_EQ(statsDifference(a, b), "vpl_flux_total 0.0000 vs 0.5000");

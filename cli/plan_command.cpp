@@ -1,0 +1,97 @@
+// `vplpool plan`: the effect plan of a config or a scene (pipeline/effect_plan.h),
+// printed before any full render; and the plan as run.json records it.
+#include "cli/plan_command.h"
+
+#include "cli/commands.h"
+
+#include "pipeline/effect_plan.h"
+
+#include <cstdio>
+#include <string>
+
+namespace vpl::cli {
+
+namespace {
+
+nlohmann::json rangesJson(const FrameRanges& r) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& [a, b] : r) out.push_back({a, b});
+    return out;
+}
+
+std::string framesPhrase(const FrameRanges& r) {
+    const int n = countFrames(r);
+    if (n == 0) return "no frame";
+    return std::to_string(n) + (n == 1 ? " frame (" : " frames (") + describeFrames(r) + ")";
+}
+
+}  // namespace
+
+nlohmann::json planJson(const EffectPlan& plan) {
+    nlohmann::json effects = nlohmann::json::array();
+    for (const auto& e : plan.effects) {
+        nlohmann::json j = {{"effect", toString(e.effect)}, {"name", e.name}, {"on", e.on}, {"reason", e.reason},
+                            {"passes", e.passes}};
+        if (e.light >= 0) j["light"] = e.light;
+        if (e.on) {
+            j["computed_frames"] = countFrames(e.computed);
+            j["computed"] = rangesJson(e.computed);
+            j["reuse"] = e.reuse;
+        }
+        effects.push_back(j);
+    }
+    return {{"mode", toString(plan.mode)},
+            {"reuse", plan.reuse},
+            {"frames", countFrames(plan.frames)},
+            {"effects", effects},
+            {"gbuffer_computed_frames", countFrames(plan.gbufferComputed)},
+            {"rsm_computed_frames", countFrames(plan.rsmComputed)},
+            {"whole_frames_kept", countFrames(plan.wholeFrameKept)},
+            {"whole_frame_rule", plan.wholeFrameRule}};
+}
+
+std::string planText(const EffectPlan& plan, const Config& cfg, const std::string& what) {
+    const int frames = countFrames(plan.frames);
+    std::string out = "plan for " + what + " (scene " + cfg.scenePath + "): mode " + toString(plan.mode) + ", " +
+                      std::to_string(cfg.width) + "x" + std::to_string(cfg.height) + ", " +
+                      framesPhrase(plan.frames) + " rendered, reuse " + (plan.reuse ? "on" : "off") + "\n";
+    int shadowRenders = 0, directPasses = 0;
+    for (const auto& e : plan.effects) {
+        char head[160];
+        std::snprintf(head, sizeof head, "  %-3s  %-28s ", e.on ? "on" : "off", e.name.c_str());
+        out += head + e.reason + "\n";
+        if (!e.on) continue;
+        const int computed = countFrames(e.computed);
+        out += "         computed on " + framesPhrase(e.computed);
+        if (computed < frames) out += ", kept on " + std::to_string(frames - computed);
+        out += "; " + e.reuse + "; passes: " + e.passes + "\n";
+        if (e.effect == Effect::ShadowMap) shadowRenders += computed;
+        if (e.effect == Effect::DirectLight) directPasses += computed;
+    }
+    out += "  G-buffer: rendered on " + framesPhrase(plan.gbufferComputed) + ", kept on " +
+           std::to_string(frames - countFrames(plan.gbufferComputed)) + " (kept while the camera holds still)\n";
+    out += "  whole frames kept: " + std::to_string(countFrames(plan.wholeFrameKept)) + "; " + plan.wholeFrameRule + "\n";
+    // Work as counts of passes: what a frame costs in each comes from the statistics (ms_<pass>).
+    out += "  expected work: " + std::to_string(shadowRenders) + " shadow-map renders, " +
+           std::to_string(countFrames(plan.rsmComputed)) + " RSM renders, " +
+           std::to_string(countFrames(plan.gbufferComputed)) + " G-buffer passes, " + std::to_string(directPasses) +
+           " direct-light passes over " + std::to_string(frames) + " frames (at most: pooled frames kept whole at run "
+           "time do less)\n";
+    return out;
+}
+
+int runPlan(const PlanOptions& options) {
+    std::vector<std::string> configs = options.configs;
+    if (configs.empty()) configs.push_back("");
+    for (const auto& path : configs) {
+        const Config cfg = configFromCommandLine(path, options.overrides);
+        const std::optional<Scene> scene = loadCheckedScene(cfg);
+        if (!scene) return 1;
+        const EffectPlan plan = planEffects(*scene, cfg, &SignalStop::stopRequested);
+        const std::string what = !path.empty() ? path : !options.overrides.scene.empty() ? "--scene" : "the default config";
+        std::fputs(planText(plan, cfg, what).c_str(), stdout);
+    }
+    return 0;
+}
+
+}  // namespace vpl::cli
