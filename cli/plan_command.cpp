@@ -75,8 +75,9 @@ std::string planText(const EffectPlan& plan, const Config& cfg, const std::strin
     out += "  expected work: " + std::to_string(shadowRenders) + " shadow-map renders, " +
            std::to_string(countFrames(plan.rsmComputed)) + " RSM renders, " +
            std::to_string(countFrames(plan.gbufferComputed)) + " G-buffer passes, " + std::to_string(directPasses) +
-           " direct-light passes over " + std::to_string(frames) + " frames (at most: pooled frames kept whole at run "
-           "time do less)\n";
+           " direct-light passes over " + std::to_string(frames) + " frames" +
+           (plan.mode == RenderMode::Pooled && plan.reuse ? " (at most: pooled frames kept whole at run time do less)" : "") +
+           "\n";
     return out;
 }
 

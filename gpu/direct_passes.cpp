@@ -102,6 +102,7 @@ void Impl::updateShadow(ShadowMap& sm, const FrameLight& light) {
         return;
     }
     ++shadowMapsDrawn;
+    sm.valid = false;  // until drawn whole: a draw that throws leaves nothing to keep
 
     PassState state;
     state.framebuffer = sm.fbo.get();

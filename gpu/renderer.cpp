@@ -78,6 +78,8 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
     // What this frame may keep from the last (pipeline/effect_plan.h); exact by construction.
     // Compared in world space, as the plan compares them (render space is a fixed offset from it).
     const FrameReuse reuse = frameReuse(settings.mode, settings.reuse && hasLastFrame ? &lastFrame : nullptr, worldFrame);
+    // A frame that throws part way leaves its targets half written: the next keeps nothing.
+    hasLastFrame = false;
     // The resolve targets still hold the last frame: nothing since its resolve wrote them.
     auto keepWhole = [&] {
         for (int p : {kPassGBuffer, kPassDirect, kPassResolve}) passReused[p] = true;

@@ -84,6 +84,11 @@ std::string num(double v) {
     return buf;
 }
 
+// "frame 0", "frames 0-9, 20".
+std::string framesWord(const FrameRanges& r) {
+    return (countFrames(r) == 1 ? "frame " : "frames ") + describeFrames(r);
+}
+
 const char* unit(LightType t) { return t == LightType::Directional ? "lx" : "cd"; }
 
 // Which primitives use a material that `pred` picks, and the first such material's name.
@@ -237,14 +242,14 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
     ind.computed = indirectComputed;
     if (!plan.reuse) ind.reuse = "reuse off";
     else if (mode == RenderMode::Pooled)
-        ind.reuse = "RSM kept while the first light that is on holds still (rendered on frames " +
-                    describeFrames(plan.rsmComputed) + "); the pool step runs every frame, since the pool changes on a "
+        ind.reuse = std::string("RSM kept while the first light that is on holds still (rendered on ") +
+                    framesWord(plan.rsmComputed) + "); the pool step runs every frame, since the pool changes on a "
                     "still frame too (ages advance, a pool not yet full adds VPLs), so the VPLs and the gather are not "
                     "kept by rule";
     else
         ind.reuse = "RSM and VPLs" + std::string(mode == RenderMode::AllSm ? " with their shadow maps" : "") +
-                    " kept while the first light that is on holds still (drawn on frames " +
-                    describeFrames(plan.rsmComputed) + "); the gather runs unless the whole frame is kept";
+                    " kept while the first light that is on holds still (drawn on " + framesWord(plan.rsmComputed) +
+                    "); the gather runs unless the whole frame is kept";
     plan.effects.push_back(ind);
 
     std::string first;

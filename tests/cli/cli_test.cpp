@@ -52,13 +52,17 @@ TEST(Cli, UsageErrorsExitWithTwo) {
 }
 
 // Each mode's statistics say what it did: allsm renders a shadow map for every
-// VPL every frame, pooled only for the VPLs it adds, rsm none.
+// VPL on every frame it renders, pooled only for the VPLs it adds, rsm none.
+// The scene holds still, so with reuse allsm keeps frame 1 whole, its VPLs'
+// maps included, and renders them again only with --no-reuse.
 TEST(Cli, EveryModeReportsItsShadowMapWork) {
     const auto dir = vpltest::freshTempDir("cli");
-    for (const char* mode : {"rsm", "pooled", "allsm"}) {
-        const auto out = dir / mode;
-        const Result r = run(std::string("render --scene generated:relic_room --frames 2 --resolution 32x32 --vpls 64 --mode ") +
-                             mode + " --out " + out.string());
+    for (const std::string variant : {"rsm", "pooled", "allsm", "allsm --no-reuse"}) {
+        const std::string mode = variant.substr(0, variant.find(' '));
+        const bool reuse = variant.find("--no-reuse") == std::string::npos;
+        const auto out = dir / (reuse ? mode : mode + "_fresh");
+        const Result r = run("render --scene generated:relic_room --frames 2 --resolution 32x32 --vpls 64 --mode " +
+                             variant + " --out " + out.string());
         ASSERT_EQ(r.code, 0) << r.output;
         std::stringstream csv(slurp(out / "stats.csv"));
         std::string header, line;
@@ -73,13 +77,14 @@ TEST(Cli, EveryModeReportsItsShadowMapWork) {
             for (size_t i = 0; i < names.size(); ++i) std::getline(ls, row[names[i]], ',');
             EXPECT_EQ(row["mode"], mode);
             const int shadowMaps = std::stoi(row["shadow_maps_rendered"]);
-            if (std::string(mode) == "allsm") {
-                EXPECT_EQ(shadowMaps, 64);
+            if (mode == "allsm") {
+                EXPECT_EQ(shadowMaps, frame == 1 && reuse ? 0 : 64) << variant << " frame " << frame;
+                if (frame == 1 && reuse) EXPECT_NE(row["passes_reused"].find("vpl_shadow"), std::string::npos);
             }
-            if (std::string(mode) == "rsm") {
+            if (mode == "rsm") {
                 EXPECT_EQ(shadowMaps, 0);
             }
-            if (std::string(mode) == "pooled") {
+            if (mode == "pooled") {
                 EXPECT_EQ(shadowMaps, std::stoi(row["vpl_added"]));
                 EXPECT_LE(std::stoi(row["pool_size"]), 64 - std::stoi(row["unpooled_vpls"]));
                 if (frame == 0) {

@@ -210,7 +210,8 @@ inline std::vector<std::string> framePngs(const fs::path& dir) {
     return out;
 }
 
-// stats.csv without the timing columns (frame_ms and ms_*), which differ run to run.
+// stats.csv without the timing columns (frame_ms and ms_*), which differ run to run,
+// and passes_run / passes_reused, which --resume does not compare either.
 inline std::string statsWithoutTimes(const fs::path& csv) {
     std::stringstream in(slurp(csv)), out;
     std::string line;
@@ -221,7 +222,10 @@ inline std::string statsWithoutTimes(const fs::path& csv) {
         int i = 0;
         const bool header = keep.empty();
         while (std::getline(cells, cell, ',')) {
-            if (header) keep.push_back(cell != "frame_ms" && cell.rfind("ms_", 0) != 0);
+            // How a frame was computed (passes run or kept) is no more compared than its timings.
+            if (header)
+                keep.push_back(cell != "frame_ms" && cell.rfind("ms_", 0) != 0 && cell != "passes_run" &&
+                               cell != "passes_reused");
             if (i < int(keep.size()) && keep[i]) out << cell << ',';
             ++i;
         }
