@@ -35,6 +35,7 @@ int runInspect(const std::string& scenePath, const std::vector<std::string>& all
 struct PlanOptions {
     std::vector<std::string> configs;  // as for render
     ConfigOverrides overrides;         // --scene --turntable --frames --resolution --mode --vpls --no-reuse --allow-folder
+    bool probe = false;                // --probe: measure the indirect bounce and volumes on a small frame (needs GL)
 };
 int runPlan(const PlanOptions& options);
 

@@ -148,6 +148,9 @@ int main(int argc, char** argv) {
     planCmd->add_option("--mode", plan.overrides.mode, "direct | rsm | pooled | allsm");
     planCmd->add_option("--vpls", plan.overrides.vpls, "VPLs shaded per frame, 1..4096");
     planCmd->add_flag("--no-reuse", plan.overrides.noReuse, "plan as render --no-reuse renders");
+    planCmd->add_flag("--probe", plan.probe,
+                      "also render the first frame at 64x64 with and without the indirect bounce (and volumes) and "
+                      "print what each adds, as mean CIEDE2000 (needs a GL back end)");
     planCmd->add_option("--allow-folder", plan.overrides.allowFolders, allowHelp);
 
     CLI::App* testCmd = app.add_subcommand("test", "Run the test suite (use the ./vplpool script at the repository root)");

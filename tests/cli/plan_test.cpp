@@ -100,4 +100,30 @@ TEST(Plan, RenderRecordsThePlanAndThePassesAndNoReuseWritesTheSameBytes) {
     EXPECT_EQ(fresh[3].substr(fresh[3].size() - 1), ",") << "reuse off kept something: " << fresh[3];
 }
 
+// The mean CIEDE2000 the probe reports for `effect` ("the indirect bounce"), -1 when absent.
+double probedMean(const std::string& output, const std::string& effect) {
+    const std::string key = "probe: " + effect + " adds mean CIEDE2000 ";
+    const auto at = output.find(key);
+    return at == std::string::npos ? -1.0 : std::stod(output.substr(at + key.size()));
+}
+
+// The probe separates what structure cannot: the bounce inside the white-walled
+// relic room changes the image a lot, the bounce of a lone convex scan under
+// one light little (measured 6.9 and 0.10 on llvmpipe), and the fog box a lot.
+TEST(Plan, TheProbeMeasuresWhatTheBounceAndTheVolumeAdd) {
+    const Result room = run("plan --probe");
+    ASSERT_EQ(room.code, 0) << room.output;
+    EXPECT_GT(probedMean(room.output, "the indirect bounce"), 2.0) << room.output;
+    const Result direct = run("plan --probe --mode direct");
+    EXPECT_EQ(probedMean(direct.output, "the indirect bounce"), -1.0) << "direct mode has no bounce to probe";
+    const std::string src = VPLPOOL_TEST_SOURCE;
+    const Result fog = run("plan --probe " + src + "/configs/volume_box.yaml");
+    EXPECT_GT(probedMean(fog.output, "the volume"), 2.0) << fog.output;
+    VPL_REQUIRE_SCENES(scenes);
+    const Result bunny = run("plan --probe --scene " + scenes + "/stanford_bunny/bunny_npm.glb");
+    const double b = probedMean(bunny.output, "the indirect bounce");
+    EXPECT_GE(b, 0.0) << bunny.output;
+    EXPECT_LT(b, 0.5) << bunny.output;
+}
+
 }  // namespace
