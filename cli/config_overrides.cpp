@@ -187,6 +187,7 @@ void applyOverrides(Config& cfg, const ConfigOverrides& o, const std::string& co
     if (o.toneMap && !parseToneMap(*o.toneMap, cfg.render.toneMap))
         throw InputError(SourceLoc{"--tonemap"},
                          "unknown tone map '" + *o.toneMap + "' (aces, reinhard, clamp, pbr_neutral)");
+    if (o.noReuse) cfg.render.reuse = false;
     cfg.sceneAllowFolders = allowedFoldersFromCommandLine(o.allowFolders);
     if (cfg.scenePath.empty())
         throw InputError(SourceLoc{configPath.empty() ? "--scene" : configPath},

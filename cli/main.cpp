@@ -74,6 +74,8 @@ int main(int argc, char** argv) {
                           "CONFIG: an OpenColorIO config whose --display and --view replace the tone map in the PNGs");
     renderCmd->add_option("--display", render.overrides.ocioDisplay, "--ocio: the config's display");
     renderCmd->add_option("--view", render.overrides.ocioView, "--ocio: the display's view");
+    renderCmd->add_flag("--no-reuse", render.overrides.noReuse,
+                        "render every pass on every frame (render.reuse: false); the images are the same bytes");
     const char* allowHelp =
         "DIR: a folder besides the scene's own that its buffer and image URIs may lead into (repeatable)";
     renderCmd->add_option("--allow-folder", render.overrides.allowFolders, allowHelp);
@@ -154,6 +156,22 @@ int main(int argc, char** argv) {
     genCmd->add_option("name", genName, "scene name (" + genNames + ")")->required();
     genCmd->add_option("output", genOut, "output .glb file")->required();
 
+    PlanOptions plan;
+    CLI::App* planCmd = app.add_subcommand(
+        "plan", "Print the effect plan: each effect on or off and why, where it is computed or kept, the work");
+    planCmd->add_option("config", plan.configs, "YAML config file(s) or glTF scenes; none = the embedded default config");
+    planCmd->add_option("--scene", plan.overrides.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
+    planCmd->add_option("--turntable", plan.overrides.turntable, "N: the object turns once over N frames");
+    planCmd->add_option("--frames", plan.overrides.frames, kFramesHelp);
+    planCmd->add_option("--resolution", plan.overrides.resolution, "WxH, e.g. 640x480");
+    planCmd->add_option("--mode", plan.overrides.mode, "direct | rsm | pooled | allsm");
+    planCmd->add_option("--vpls", plan.overrides.vpls, "VPLs shaded per frame, 1..4096");
+    planCmd->add_flag("--no-reuse", plan.overrides.noReuse, "plan as render --no-reuse renders");
+    planCmd->add_flag("--probe", plan.probe,
+                      "also render the first frame at 64x64 with and without the indirect bounce (and volumes) and "
+                      "print what each adds, as mean CIEDE2000 (needs a GL back end)");
+    planCmd->add_option("--allow-folder", plan.overrides.allowFolders, allowHelp);
+
     CLI::App* testCmd = app.add_subcommand("test", "Run the test suite (use the ./vplpool script at the repository root)");
 
     try {
@@ -175,6 +193,7 @@ int main(int argc, char** argv) {
             if (*sweepCmd) return runSweep(sweep);
             if (*chartCmd) return runChart(chart);
             if (*inspectCmd) return runInspect(inspectScene, inspectAllow);
+            if (*planCmd) return runPlan(plan);
             if (*genCmd) return runGenerate(genName, genOut);
             if (*testCmd) {
                 std::fprintf(stderr,
