@@ -149,6 +149,7 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
     std::vector<std::string> names;
     std::vector<LightType> types;
     FrameRanges indirectComputed, volumeComputed;
+    FrameRanges maskedComputed;  // frames where a pass that tests alpha masks draws
     std::vector<FrameLight> lastDrawn;
     std::vector<bool> drawn;
     FrameSetup previous;
@@ -173,6 +174,7 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
         const FrameReuse r = frameReuse(mode, hasPrevious && plan.reuse ? &previous : nullptr, cur);
         if (r.frame) addFrame(plan.wholeFrameKept, f);
         if (!r.gbuffer && !r.frame) addFrame(plan.gbufferComputed, f);
+        bool masksDrawn = !r.gbuffer && !r.frame;
         for (size_t i = 0; i < cur.lights.size() && i < names.size(); ++i) {
             const FrameLight& l = cur.lights[i];
             if (l.intensity <= 0.f) continue;
@@ -180,17 +182,22 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
             maxIntensity[i] = std::max(maxIntensity[i], l.intensity);
             if (!r.frame) addFrame(directComputed[i], f);
             if (!hasGeometry) continue;
-            if (!(plan.reuse && keepsShadowMap(drawn[i] ? &lastDrawn[i] : nullptr, l))) addFrame(shadowComputed[i], f);
+            if (!(plan.reuse && keepsShadowMap(drawn[i] ? &lastDrawn[i] : nullptr, l))) {
+                addFrame(shadowComputed[i], f);
+                masksDrawn = true;
+            }
             lastDrawn[i] = l;
             drawn[i] = true;
         }
         const bool primaryOn = primaryLightIndex(cur) >= 0;
         if (indirectMode && hasGeometry && primaryOn && !r.frame) {
             addFrame(indirectComputed, f);
+            masksDrawn = true;  // the RSM, or the VPLs' shadow maps
             if (!r.rsm) addFrame(plan.rsmComputed, f);
             if (mode != RenderMode::Pooled && !r.vpls) addFrame(plan.vplsComputed, f);
         }
         if (!scene.volumes.empty() && !r.frame) addFrame(volumeComputed, f);
+        if (masksDrawn) addFrame(maskedComputed, f);
         previous = cur;
         hasPrevious = true;
     }
@@ -261,9 +268,9 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
     alpha.reason = alpha.on ? plural(masked, "primitive uses", "primitives use") + " an alpha-masked material (" +
                                   quoted(first) + ")"
                             : "no primitive uses an alpha-masked material";
-    alpha.passes = "gbuffer, rsm (a discard in their shaders)";
-    alpha.computed = alpha.on ? plan.gbufferComputed : FrameRanges{};
-    alpha.reuse = "kept with the G-buffer";
+    alpha.passes = "gbuffer, rsm, shadow, vpl_shadow (a discard in their shaders; masked casters get shadow programs of their own)";
+    alpha.computed = alpha.on ? maskedComputed : FrameRanges{};
+    alpha.reuse = "kept with the G-buffer, RSM and shadow maps it is drawn into";
     plan.effects.push_back(alpha);
 
     PlannedEffect normal;
