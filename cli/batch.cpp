@@ -249,8 +249,8 @@ std::optional<Scene> loadCheckedScene(const Config& cfg) {
     // Ranges from this many frames on take a noticeable time to check.
     constexpr int kFramesWorthSayingChecked = 200000;
     Scene scene = loadScene(cfg);
-    // Pooled mode renders, and so checks, the frames a selection skips too.
-    const int checked = framesCarryState(cfg.render.mode) ? cfg.frames.spanCount() : cfg.frames.count();
+    // Pooled mode renders, and so checks, the frames a selection skips too, from the sequence's first.
+    const int checked = framesCarryState(cfg.render.mode) ? cfg.frames.carriedSpanCount() : cfg.frames.count();
     if (checked >= kFramesWorthSayingChecked)
         std::fprintf(stderr, "vplpool: checking the %d frames before the first render (Ctrl-C stops)\n", checked);
     if (!validateConfigAgainstScene(scene, cfg, &SignalStop::stopRequested)) {

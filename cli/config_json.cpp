@@ -43,6 +43,7 @@ nlohmann::json track(const Track<T>& t) {
 nlohmann::json framesJson(const FrameRange& f) {
     nlohmann::json j = {{"start", f.start}, {"end", f.end}, {"fps", f.fps}};
     if (!f.picked.empty()) j["selected"] = frameSelectionSpec(f);
+    if (f.sequenceStart() != f.start) j["sequence_start"] = f.sequenceStart();  // pooled mode's pool starts there
     return j;
 }
 

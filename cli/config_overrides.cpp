@@ -122,6 +122,7 @@ void applyOverrides(Config& cfg, const ConfigOverrides& o, const std::string& co
             throw InputError(SourceLoc{"--turntable"}, "expected 1..100000 frames per revolution");
         // The config's turntable keys (start, axis, pivot) stay; the range becomes one revolution.
         cfg.frames.start = 0;
+        cfg.frames.origin = -1;
         cfg.frames.end = *o.turntable - 1;
         cfg.turntable.enabled = true;
         cfg.turntable.startFrame = 0;
@@ -129,6 +130,7 @@ void applyOverrides(Config& cfg, const ConfigOverrides& o, const std::string& co
         if (cfg.turntable.where.file.empty()) cfg.turntable.where = SourceLoc{"--turntable"};
     }
     if (!o.frames.empty()) cfg.frames = selectFrames(cfg.frames, o.frames);
+    if (o.sequenceStart) cfg.frames.origin = *o.sequenceStart;
     if (!o.resolution.empty()) {
         parseResolutionSpec(o.resolution, cfg.width, cfg.height);
         cfg.resolutionWhere = SourceLoc{"--resolution"};
@@ -164,6 +166,13 @@ void applyOverrides(Config& cfg, const ConfigOverrides& o, const std::string& co
     // The config's rules again, over the overrides: --mode pooled may need a pool
     // that the config's counts leave no room for.
     checkVplCounts(cfg.render);
+    // Pooled mode steps its pool from the sequence's first frame: that span is what a run goes through.
+    if (framesCarryState(cfg.render.mode) && cfg.frames.carriedSpanCount() > kMaxFramesPerRun)
+        throw InputError(SourceLoc{o.frames.empty() ? configPath : "--frames"},
+                         std::string(toString(cfg.render.mode)) + " mode steps its VPL pool through frames " +
+                             std::to_string(cfg.frames.sequenceStart()) + "-" + std::to_string(cfg.frames.end) +
+                             " (from the sequence's first frame), more than the " + std::to_string(kMaxFramesPerRun) +
+                             " a run renders at most");
     if (o.exr) cfg.output.exr = true;
     if (o.exposure) {
         char* end = nullptr;

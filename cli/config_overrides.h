@@ -30,6 +30,9 @@ struct ConfigOverrides {
     std::string ocioConfig, ocioDisplay, ocioView;  // --ocio --display --view (render.ocio), all three or none
     bool noReuse = false;    // --no-reuse: render.reuse false (every pass on every frame)
     std::vector<std::string> allowFolders;  // --allow-folder: more folders the scene's URIs may reach (made absolute)
+    // No option: a farm task's (cli/farm_job.h) sequence's first frame, frames.sequenceStart() of the
+    // whole job's selection, which a chunk's own --frames would not give (<= the chunk's start).
+    std::optional<int> sequenceStart;
 };
 
 // The --allow-folder folders, absolute; throws InputError naming --allow-folder

@@ -97,6 +97,7 @@ nlohmann::json planJson(const EffectPlan& plan) {
             {"gbuffer_computed_frames", countFrames(plan.gbufferComputed)},
             {"rsm_computed_frames", countFrames(plan.rsmComputed)},
             {"whole_frames_kept", countFrames(plan.wholeFrameKept)},
+            {"stepped_frames", countFrames(plan.steppedFrames)},
             {"whole_frame_rule", plan.wholeFrameRule}};
 }
 
@@ -112,14 +113,20 @@ std::string planText(const EffectPlan& plan, const Config& cfg, const std::strin
         out += head + e.reason + "\n";
         if (!e.on) continue;
         const int computed = countFrames(e.computed);
+        // Stepped frames draw nothing but the RSM: the effect is neither computed nor kept there.
+        const int kept = frames - computed - (countFrames(plan.steppedFrames) - countOverlap(plan.steppedFrames, e.computed));
         out += "         computed on " + framesPhrase(e.computed);
-        if (computed < frames) out += ", kept on " + std::to_string(frames - computed);
+        if (kept > 0) out += ", kept on " + std::to_string(kept);
         out += "; " + e.reuse + "; passes: " + e.passes + "\n";
         if (e.effect == Effect::ShadowMap) shadowRenders += computed;
         if (e.effect == Effect::DirectLight) directPasses += computed;
     }
+    const int stepped = countFrames(plan.steppedFrames);
     out += "  G-buffer: rendered on " + framesPhrase(plan.gbufferComputed) + ", kept on " +
-           std::to_string(frames - countFrames(plan.gbufferComputed)) + " (kept while the camera holds still)\n";
+           std::to_string(frames - stepped - countFrames(plan.gbufferComputed)) + " (kept while the camera holds still)\n";
+    if (stepped > 0)
+        out += "  stepped over: " + framesPhrase(plan.steppedFrames) +
+               " (unwritten: the pool steps through them on the RSM alone, drawing nothing else)\n";
     out += "  whole frames kept: " + std::to_string(countFrames(plan.wholeFrameKept)) + "; " + plan.wholeFrameRule + "\n";
     // Work as counts of passes: what a frame costs in each comes from the statistics (ms_<pass>).
     out += "  expected work: " + std::to_string(shadowRenders) + " shadow-map renders, " +

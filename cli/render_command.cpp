@@ -2,6 +2,7 @@
 #include "cli/commands.h"
 #include "cli/config_json.h"
 #include "cli/plan_command.h"
+#include "cli/run_summary.h"
 
 #include "gpu/context.h"
 #include "gpu/renderer.h"
@@ -90,55 +91,6 @@ std::string firstFrames(const FrameRange& frames, int n) {
     return std::to_string(n) + " frames (" + std::to_string(frames.start) + " to " + std::to_string(frames.at(n - 1)) + ")";
 }
 
-// contact_sheet.png: the finished sequence's frames small, labelled. Returns
-// the PNG's bytes, for report.html to embed without reading them back.
-std::string writeContactSheet(const Config& cfg) {
-    std::vector<SheetFrame> frames;
-    for (int i : sheetFrameIndices(cfg.frames.count())) {
-        const int frame = cfg.frames.at(i);
-        frames.push_back({frame, readPng(cfg.output.folder + "/" + frameFileStem(cfg.output, frame) + ".png")});
-    }
-    const std::vector<std::uint8_t> png = encodePng(contactSheet(frames));
-    writeFileAtomic(cfg.output.folder + "/" + kContactSheetName, png);
-    return std::string(png.begin(), png.end());
-}
-
-// report.html: what the run did, from the statistics rows and run.json's values.
-void writeReport(const Config& cfg, const std::string& configPath, const nlohmann::json& run,
-                 const std::vector<FrameStats>& stats, const std::string& sheetPng) {
-    RunReportInfo info;
-    const std::string configName = configPath.empty() ? "default config" : fs::path(configPath).filename().string();
-    info.title = configName + ": " + fs::path(cfg.scenePath).filename().string();
-    const auto str = [&](const char* key) { return run.contains(key) ? run[key].get<std::string>() : std::string(); };
-    info.facts = {
-        {"status", str("status")},
-        {"frames written", std::to_string(stats.size()) + " of " + std::to_string(cfg.frames.count()) + " (--frames " +
-                               frameSelectionSpec(cfg.frames) + ")"},
-        {"mode", toString(cfg.render.mode)},
-        {"resolution", std::to_string(cfg.width) + "x" + std::to_string(cfg.height)},
-        {"VPLs per frame", std::to_string(cfg.render.vplCount) +
-                               (cfg.render.mode == RenderMode::Pooled
-                                    ? " (" + std::to_string(cfg.render.unpooledVpls) + " unpooled)"
-                                    : "")},
-        {"back end", str("backend") + " (" + str("platform") + ")"},
-        {"GL renderer", str("gl_renderer") + ", " + str("gl_version")},
-        {"scene", cfg.scenePath},
-        {"output folder", cfg.output.folder},
-        {"vplpool", std::string(VPLPOOL_VERSION) + " (" + VPLPOOL_BUILD_TYPE + ")"},
-    };
-    if (run.contains("wall_seconds")) {
-        char buf[64];
-        std::snprintf(buf, sizeof buf, "%.2f s", run["wall_seconds"].get<double>());
-        info.facts.emplace_back("wall time of this run", buf);
-    }
-    info.settingsJson = run["resolved_config"].dump(2);
-    info.contactSheetPng = sheetPng;
-    if (sheetPng.empty()) info.contactSheetNote = !cfg.output.png ? "the run writes no PNG frames (output.png: false)"
-                                                 : "the run stopped before its last frame";
-    writeRunReport(cfg.output.folder, info, stats);
-}
-
-// Renders one config.
 // video.mp4 from the sequence's PNG frames, in order (--video).
 void writeVideo(const Config& cfg, const std::string& ffmpeg) {
     std::vector<std::string> pngs;
@@ -151,26 +103,27 @@ void writeVideo(const Config& cfg, const std::string& ffmpeg) {
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 
-// exposure_ev: auto: the sequence's first frame rendered once by a renderer of
-// its own (a pooled renderer's state is left untouched for the sequence), its
-// radiance metered (pipeline/exposure.h), and the EV held for every frame.
-// Deterministic, so --resume meters the same EV again.
+// exposure_ev: auto: the sequence's first frame (frames.sequenceStart(), whatever
+// --frames picks) rendered once by a renderer of its own (a pooled renderer's
+// state is left untouched for the sequence), its radiance metered
+// (pipeline/exposure.h), and the EV held for every frame. Deterministic, so
+// --resume and every chunk of a farm job meter the same EV.
 void meterExposure(const Scene& scene, Config& cfg) {
     const auto t0 = std::chrono::steady_clock::now();
     std::optional<float> ev;
     {
         gpu::Renderer meter(scene, cfg.render, cfg.width, cfg.height);
-        const auto image = meter.render(resolveFrame(scene, cfg, cfg.frames.start));
+        const auto image = meter.render(resolveFrame(scene, cfg, cfg.frames.sequenceStart()));
         ev = meteredExposureEv(image.linearRgb, meter.readWorldPositions());
     }
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (ev) {
         cfg.render.exposureEv = *ev;
         std::fprintf(stderr, "vplpool: exposure auto: EV %+.2f, metered from frame %d (%.2f s)\n", double(*ev),
-                     cfg.frames.start, sec);
+                     cfg.frames.sequenceStart(), sec);
     } else {
         std::fprintf(stderr, "vplpool: exposure auto: frame %d shows no lit geometry to meter: EV %+.2f kept\n",
-                     cfg.frames.start, double(cfg.render.exposureEv));
+                     cfg.frames.sequenceStart(), double(cfg.render.exposureEv));
     }
 }
 
@@ -225,7 +178,7 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
         else
             std::fprintf(stderr, "vplpool: resuming at frame %d: %s complete%s\n", cfg.frames.at(done),
                          firstFrames(cfg.frames, done).c_str(),
-                         replay ? " (rendering them again, unwritten, to rebuild the VPL pool)" : "");
+                         replay ? " (stepping the VPL pool through them again, nothing drawn)" : "");
     }
     // A finished sequence stays as it is, its report included.
     if (done == total && resumeAt.previousStatus == "complete") {
@@ -261,14 +214,15 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
         if (cfg.output.exr) writeExr(stem + ".exr", ImageRgbF{img.width, img.height, std::move(img.linearRgb)});
         return s;
     };
-    // Pooled mode renders, unwritten, the frames a resumed run completed and the frames a
-    // selection skips, so that each written frame's pool is the one of a run that wrote them all.
+    // Pooled mode steps its pool (Renderer::advance, no image) through the frames a resumed
+    // run completed, the frames a selection skips and those before it from the sequence's
+    // first, so that each written frame is the one of a run that wrote them all.
     double replaySeconds = 0, stepSeconds = 0;
     int steppedFrames = 0;
     if (carry)
         hooks.replayFrame = [&](const FrameSetup& setup) {
             const auto t0 = std::chrono::steady_clock::now();
-            FrameStats s = statsOf(renderer.render(setup));
+            FrameStats s = statsOf(renderer.advance(setup));
             const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             if (cfg.frames.writes(setup.frame)) replaySeconds += dt;
             else {
@@ -277,11 +231,11 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
             }
             return s;
         };
-    if (carry && !cfg.frames.picked.empty())
+    if (carry && cfg.frames.carriedSpanCount() > total)
         std::fprintf(stderr,
-                     "vplpool: %s mode carries its VPL pool from frame to frame: the %d frames between the %d selected "
-                     "are rendered too, unwritten (docs/cli.md#frame-selections)\n",
-                     toString(cfg.render.mode), cfg.frames.spanCount() - total, total);
+                     "vplpool: %s mode carries its VPL pool from frame to frame: it steps the pool through the %d "
+                     "other frames of %d-%d, drawing nothing (docs/cli.md#frame-selections)\n",
+                     toString(cfg.render.mode), cfg.frames.carriedSpanCount() - total, cfg.frames.sequenceStart(), cfg.frames.end);
     hooks.stopRequested = &SignalStop::stopRequested;
     // A row is appended after every frame, so a stop at any point leaves the statistics matching the frames on disk.
     hooks.statsChanged = [&](const std::vector<FrameStats>& all) {
@@ -338,9 +292,14 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
         std::fprintf(stderr, "vplpool: interrupted by %s: %s complete in %s; continue with --resume\n",
                      signalName(SignalStop::signal()),
                      stats.empty() ? "no frame" : firstFrames(cfg.frames, int(stats.size())).c_str(), folder.c_str());
-    else if (rendered > 0 && replay)
-        std::fprintf(stderr, "vplpool: wrote %d frames to %s (%.2f s: %.2f s replaying %d frames, %.1f ms per new frame)\n",
-                     rendered, folder.c_str(), seconds, replaySeconds, done, (seconds - replaySeconds) * 1000.0 / rendered);
+    else if (rendered > 0 && (replay || steppedFrames > 0)) {
+        const double stepping = replaySeconds + stepSeconds;
+        std::fprintf(stderr,
+                     "vplpool: wrote %d frames to %s (%.2f s: %.2f s stepping the pool through %d frames, %.1f ms per "
+                     "written frame)\n",
+                     rendered, folder.c_str(), seconds, stepping, (replay ? done : 0) + steppedFrames,
+                     (seconds - stepping) * 1000.0 / rendered);
+    }
     else if (rendered > 0)
         std::fprintf(stderr, "vplpool: wrote %d frames to %s (%.2f s, %.1f ms per frame)\n", rendered, folder.c_str(),
                      seconds, seconds * 1000.0 / rendered);

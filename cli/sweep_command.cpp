@@ -144,11 +144,18 @@ int runSweep(const SweepOptions& o) {
         RadianceErrors errors, indirectErrors;
         RadianceSums indirectSums, referenceIndirectSums, imageSums, referenceSums;
         std::vector<float> de;
-        // Pooled runs render the frames a selection skips too, unmeasured, as `render` does.
-        int nextFrame = cfg.frames.start;
+        // Pooled runs step their pool from the sequence's first frame, as `render` does: the
+        // frames before the selection's first with advance() (its frame, f = 0, is not timed),
+        // the frames a selection skips rendered whole, so each timed frame draws only its own
+        // VPLs' shadow maps.
+        int nextFrame = cfg.frames.sequenceStart();
         for (std::size_t f = 0; f < frames.size(); ++f) {
             if (framesCarryState(run.settings.mode))
-                for (; nextFrame < frames[f].frame; ++nextFrame) renderer.render(resolveFrame(scene, cfg, nextFrame));
+                for (; nextFrame < frames[f].frame; ++nextFrame) {
+                    const FrameSetup skipped = resolveFrame(scene, cfg, nextFrame);
+                    if (f == 0) renderer.advance(skipped);
+                    else renderer.render(skipped);
+                }
             nextFrame = frames[f].frame + 1;
             gpu::RenderedFrame out = renderer.render(frames[f]);
             // The first frame fills the pool (capacity shadow maps): not what a frame costs.

@@ -268,7 +268,7 @@ void Impl::filterInterleaved(const glm::vec3& eye) {
     glDrawArrays(GL_TRIANGLES, 0, 3);
 }
 
-IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameReuse& reuse) {
+IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameReuse& reuse, bool draw) {
     IndirectStats st;
     const FrameLight* primary = nullptr;
     for (const auto& l : frame.lights)
@@ -277,7 +277,7 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
     // same VPLs, so the buffer and the shadow atlases of the frame before stand.
     if (primary && reuse.vpls) {
         st = lastIndirect;
-        st.shadowMaps = 0;
+        st.shadowMaps = st.shadowMapsDrawn = 0;
         st.validationMs = 0;
         st.rsmKept = st.vplsKept = true;
         st.vplsUnchanged = true;
@@ -310,7 +310,7 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
                 gpu.push_back(toGpu(vpls[i], int(i)));
             }
             end();
-            st.shadowMaps = int(vpls.size());
+            st.shadowMaps = st.shadowMapsDrawn = int(vpls.size());
         } else {
             const auto t0 = std::chrono::steady_clock::now();
             const bool moved = !hasLastPrimary || !sameLightPose(lastPrimary, *primary) ||
@@ -321,17 +321,29 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
             const PoolFrameReport& report = step.report;
             const std::vector<Vpl>& unpooled = step.unpooled;
             st.validationMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-            begin(kPassVplShadow);
-            beginVplShadows();
-            for (int slot : report.addedSlots)
+            st.stepped = true;
+            // A slot's map depends on its VPL alone (the scene holds still), so one drawn
+            // late, for the VPL the slot holds now, is the one the frame that added it drew.
+            std::vector<int>& pending = vplShadowsPending;
+            pending.insert(pending.end(), report.addedSlots.begin(), report.addedSlots.end());
+            std::sort(pending.begin(), pending.end());
+            pending.erase(std::unique(pending.begin(), pending.end()), pending.end());
+            if (draw) {
+                begin(kPassVplShadow);
+                beginVplShadows();
                 for (const auto& p : pool->vpls())
-                    if (p.slot == slot) renderVplShadow(p.vpl, slot);
-            end();
+                    if (std::binary_search(pending.begin(), pending.end(), p.slot)) {
+                        renderVplShadow(p.vpl, p.slot);
+                        ++st.shadowMapsDrawn;
+                    }
+                end();
+                pending.clear();
+            }
             for (const auto& p : pool->vpls()) gpu.push_back(toGpu(p.vpl, p.slot));
             for (const auto& v : unpooled) gpu.push_back(toGpu(v, -1));
             st.poolSize = report.size;
             st.added = int(report.addedSlots.size());
-            st.shadowMaps = st.added;
+            st.shadowMaps = st.added;  // what the pool's rules asked for this frame (the statistics)
             st.removedOccluded = report.removedOccluded;
             st.removedAged = report.removedAged;
             st.unpooled = int(unpooled.size());
@@ -350,10 +362,11 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
         hasLastPrimary = false;
     }
     for (const auto& v : gpu) st.totalFlux += 0.2126 * v.flux.x + 0.7152 * v.flux.y + 0.0722 * v.flux.z;
-    st.vplsUnchanged = settings.reuse && st.shadowMaps == 0 && vplCountThisFrame == int(gpu.size()) &&
+    st.vplsUnchanged = settings.reuse && st.shadowMaps == 0 && st.shadowMapsDrawn == 0 &&
+                       vplCountThisFrame == int(gpu.size()) &&
                        lastGpuVpls.size() == gpu.size() &&
                        (gpu.empty() || std::memcmp(gpu.data(), lastGpuVpls.data(), gpu.size() * sizeof(GpuVpl)) == 0);
-    uploadVpls(gpu);
+    if (draw) uploadVpls(gpu);
     vplCountThisFrame = int(gpu.size());
     if (settings.reuse) lastGpuVpls = std::move(gpu);
     lastIndirect = st;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 namespace vpl::gpu {
 
@@ -77,9 +78,11 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
     const bool indirectMode = settings.mode != RenderMode::Direct;
     // What this frame may keep from the last (pipeline/effect_plan.h); exact by construction.
     // Compared in world space, as the plan compares them (render space is a fixed offset from it).
-    const FrameReuse reuse = frameReuse(settings.mode, settings.reuse && hasLastFrame ? &lastFrame : nullptr, worldFrame);
+    FrameReuse reuse = frameReuse(settings.mode, settings.reuse && hasLastFrame ? &lastFrame : nullptr, worldFrame);
+    // After advance() the targets hold an older frame's image, or none.
+    if (!targetsCurrent) reuse.frame = reuse.gbuffer = false;
     // A frame that throws part way leaves its targets half written: the next keeps nothing.
-    hasLastFrame = false;
+    hasLastFrame = targetsCurrent = false;
     // The resolve targets still hold the last frame: nothing since its resolve wrote them.
     auto keepWhole = [&] {
         for (int p : {kPassGBuffer, kPassDirect, kPassResolve}) passReused[p] = true;
@@ -94,7 +97,7 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
     if (reuse.frame) {
         keepWhole();
         indirect = lastIndirect;
-        indirect.shadowMaps = 0;
+        indirect.shadowMaps = indirect.shadowMapsDrawn = 0;
         indirect.validationMs = 0;
     } else {
         // Shadow maps for every light that casts onto the scene.
@@ -105,12 +108,12 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
         passReused[kPassShadow] = shadowMapsKept > 0;
 
         if (indirectMode) {
-            indirect = renderIndirectSources(frame, reuse);
+            indirect = renderIndirectSources(frame, reuse, true);
             passRan[kPassRsm] = passUsed[kPassRsm];
             passReused[kPassRsm] = indirect.rsmKept;
             // pooled opens the VPL shadow pass whenever its pool steps (a light is on).
             passRan[kPassValidation] = settings.mode == RenderMode::Pooled && passUsed[kPassVplShadow];
-            passRan[kPassVplShadow] = indirect.shadowMaps > 0;
+            passRan[kPassVplShadow] = indirect.shadowMapsDrawn > 0;
             passReused[kPassVplShadow] = settings.mode == RenderMode::AllSm && indirect.vplsKept;
         }
         // pooled: camera and lights still, and the pool step left its VPLs as they were.
@@ -149,6 +152,37 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
 
     RenderedFrame out;
     readBack(out);
+    finishFrame(out, indirect);
+    lastFrame = worldFrame;
+    hasLastFrame = targetsCurrent = true;
+    out.frameMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+}
+
+RenderedFrame Impl::advance(const FrameSetup& worldFrame) {
+    if (settings.mode != RenderMode::Pooled)
+        throw std::logic_error("Renderer::advance: only pooled mode carries state from frame to frame");
+    const auto t0 = std::chrono::steady_clock::now();
+    const FrameSetup frame = toRenderSpace(worldFrame);
+    passUsed.fill(false);
+    passRan.fill(false);
+    passReused.fill(false);
+    shadowMapsDrawn = shadowMapsKept = 0;
+    const FrameReuse reuse = frameReuse(settings.mode, settings.reuse && hasLastFrame ? &lastFrame : nullptr, worldFrame);
+    hasLastFrame = targetsCurrent = false;
+    const IndirectStats indirect = renderIndirectSources(frame, reuse, false);
+    passRan[kPassRsm] = passUsed[kPassRsm];
+    passReused[kPassRsm] = indirect.rsmKept;
+    passRan[kPassValidation] = indirect.stepped;
+    RenderedFrame out;
+    finishFrame(out, indirect);
+    lastFrame = worldFrame;
+    hasLastFrame = true;
+    out.frameMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+}
+
+void Impl::finishFrame(RenderedFrame& out, const IndirectStats& indirect) {
     for (int p = 0; p < kPassCount; ++p) {
         GLuint64 t0 = 0, t1 = 0;
         if (passUsed[p]) {
@@ -165,15 +199,12 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
     out.vplRemovedOccluded = indirect.removedOccluded;
     out.vplRemovedAged = indirect.removedAged;
     out.shadowMapsRendered = indirect.shadowMaps;
+    out.vplShadowMapsDrawn = indirect.shadowMapsDrawn;
     out.unpooledVpls = indirect.unpooled;
     out.meanVplAge = indirect.meanAge;
     out.maxVplAge = indirect.maxAge;
     out.totalVplFlux = indirect.totalFlux;
     ++framesRendered;
-    lastFrame = worldFrame;
-    hasLastFrame = true;
-    out.frameMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    return out;
 }
 
 Renderer::Renderer(const Scene& scene, const RenderSettings& settings, int width, int height)
@@ -218,6 +249,8 @@ std::vector<float> Renderer::readWorldPositions() const {
 }
 
 RenderedFrame Renderer::render(const FrameSetup& frame) { return impl_->render(frame); }
+
+RenderedFrame Renderer::advance(const FrameSetup& frame) { return impl_->advance(frame); }
 
 void Renderer::useGatherFloorForBench() {
     if (impl_->settings.mode == RenderMode::Direct) return;

@@ -22,6 +22,9 @@ struct RenderedFrame {
     // What the VPL stages did (zero in direct mode).
     int poolSize = 0, vplAdded = 0, vplRemovedOccluded = 0, vplRemovedAged = 0;
     int shadowMapsRendered = 0, unpooledVpls = 0;
+    // VPL shadow maps drawn: shadowMapsRendered (what the pool's rules add), and
+    // after advance() the maps of the VPLs it added (not in the statistics).
+    int vplShadowMapsDrawn = 0;
     double meanVplAge = 0, maxVplAge = 0, totalVplFlux = 0;
     // Passes that did work this frame, and passes whose result was kept from
     // the frame before (pipeline/effect_plan.h), in pass order (passNames()).
@@ -39,6 +42,17 @@ public:
     Renderer& operator=(const Renderer&) = delete;
 
     RenderedFrame render(const FrameSetup& frame);
+
+    // Pooled mode: steps what the renderer carries from frame to frame (the VPL
+    // pool) as render(frame) would, drawing only the primary light's RSM (kept
+    // while the light holds still) and no image: no shadow map, G-buffer,
+    // gather or read-back. The next render() draws the shadow maps of the VPLs
+    // added meanwhile, so its image and every later one are the bytes render()
+    // gives after rendering each frame (a scene's geometry holds still). Returns
+    // the statistics render(frame) reports, timings and passes aside (frameMs:
+    // the step's wall time). Resuming, stepping over skipped frames and chunks
+    // (docs/farm.md) use it. Throws std::logic_error in other modes, which carry nothing.
+    RenderedFrame advance(const FrameSetup& frame);
 
     // World position (xyz) and coverage (w: 1 where geometry) of every pixel of
     // the last rendered frame, top row first: lets tests relate pixels to the scene.

@@ -85,11 +85,13 @@ struct ShadowMap {
 // What the VPL stages did this frame, for the statistics.
 struct IndirectStats {
     int poolSize = 0, added = 0, removedOccluded = 0, removedAged = 0, shadowMaps = 0, unpooled = 0;
+    int shadowMapsDrawn = 0;  // VPL shadow maps drawn: shadowMaps, and in pooled mode those advance() left
     double meanAge = 0, maxAge = 0, totalFlux = 0;
     double validationMs = 0;
     bool rsmKept = false;   // the RSM of the frame before (pipeline/effect_plan.h)
     bool vplsKept = false;  // rsm, allsm: the VPLs (allsm: and their shadow maps) of the frame before
     bool vplsUnchanged = false;  // the VPLs uploaded are the frame before's, byte for byte, no shadow map rendered
+    bool stepped = false;        // pooled: the pool stepped (a light is on)
 };
 
 inline glm::vec3 anyPerpendicular(const glm::vec3& d) {
@@ -214,8 +216,12 @@ struct Renderer::Impl {
     static GpuVpl toGpu(const Vpl& v, int layer);
     void setGatherUniforms(const Program& p, int count) const;
     // RSM, VPL selection (per mode) and VPL shadow maps; uploads this frame's VPLs.
-    // Keeps the RSM and (rsm, allsm) the VPLs where `reuse` says so.
-    IndirectStats renderIndirectSources(const FrameSetup& frame, const FrameReuse& reuse);
+    // Keeps the RSM and (rsm, allsm) the VPLs where `reuse` says so. Without
+    // `draw` (advance(), pooled mode) it steps the pool only: the added VPLs'
+    // shadow maps wait in vplShadowsPending, and nothing is uploaded.
+    IndirectStats renderIndirectSources(const FrameSetup& frame, const FrameReuse& reuse, bool draw);
+    // Pool slots whose VPL's shadow map advance() left undrawn; the next render draws them.
+    std::vector<int> vplShadowsPending;
     // Adds albedo/pi * VPL irradiance to the reflected-light buffer; `eye`
     // (render space) is what the interleaved filter measures depth from.
     void gatherIndirect(int count, const glm::vec3& eye);
@@ -245,6 +251,8 @@ struct Renderer::Impl {
     // The frame rendered last (world space, as given), whose results a frame may keep.
     FrameSetup lastFrame;
     bool hasLastFrame = false;
+    // The G-buffer, direct-light and resolve targets hold lastFrame's image (false after advance()).
+    bool targetsCurrent = false;
 
     Impl(const Scene& s, const RenderSettings& rs, int w, int h) : scene(s), settings(rs), width(w), height(h) {}
     void begin(Pass p);
@@ -253,6 +261,9 @@ struct Renderer::Impl {
     // Reads the resolve targets back into `out` (linear RGB, display RGBA8), top row first.
     void readBack(RenderedFrame& out);
     RenderedFrame render(const FrameSetup& worldFrame);
+    RenderedFrame advance(const FrameSetup& worldFrame);
+    // Timings, passes run and kept, and the VPL statistics into `out`; counts the frame.
+    void finishFrame(RenderedFrame& out, const IndirectStats& indirect);
 };
 
 }  // namespace vpl::gpu

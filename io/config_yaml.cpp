@@ -346,6 +346,7 @@ void Parser::parseFrames(const Val& v, FrameRange& frames) const {
             const float fps = frames.fps;
             frames = selectFrames(FrameRange{}, spec);
             frames.fps = fps;
+            frames.origin = -1;  // the config's selection is the sequence; --frames picks from it
         } catch (const InputError& e) {
             fail(at, e.message());
         }

@@ -100,6 +100,13 @@ struct FrameRange {
     // them (--frames 0-99:5, 1,5,10-20): increasing, front() == start, back() ==
     // end, at least two. Empty: every frame of start..end (docs/cli.md#frame-selections).
     std::vector<int> picked;
+    // The sequence's first frame when --frames picked frames later than the
+    // config's start (-1: start is). Pooled mode's pool starts there, so frame F
+    // is the same image in every run that writes it: a chunk --frames 100-199
+    // steps the pool through 0..99 first (docs/farm.md).
+    int origin = -1;
+    int sequenceStart() const { return origin >= 0 && origin < start ? origin : start; }
+    int carriedSpanCount() const { return end - sequenceStart() + 1; }  // frames a pooled run steps through
     int count() const { return picked.empty() ? end - start + 1 : int(picked.size()); }  // frames written
     int spanCount() const { return end - start + 1; }  // frames from start to end, written or not
     int at(int i) const { return picked.empty() ? start + i : picked[std::size_t(i)]; }  // the i-th written frame

@@ -124,11 +124,22 @@ int countFrames(const FrameRanges& ranges) {
     return n;
 }
 
+int countOverlap(const FrameRanges& a, const FrameRanges& b) {
+    int n = 0;
+    for (size_t i = 0, j = 0; i < a.size() && j < b.size();) {
+        const int lo = std::max(a[i].first, b[j].first), hi = std::min(a[i].second, b[j].second);
+        if (lo <= hi) n += hi - lo + 1;
+        if (a[i].second < b[j].second) ++i;
+        else ++j;
+    }
+    return n;
+}
+
 std::vector<int> renderedFrames(const Config& config) {
     std::vector<int> out;
     const FrameRange& f = config.frames;
     if (framesCarryState(config.render.mode))
-        for (int i = f.start; i <= f.end; ++i) out.push_back(i);
+        for (int i = f.sequenceStart(); i <= f.end; ++i) out.push_back(i);
     else
         for (int i = 0; i < f.count(); ++i) out.push_back(f.at(i));
     return out;
@@ -154,6 +165,8 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
     std::vector<bool> drawn;
     FrameSetup previous;
     bool hasPrevious = false;
+    bool targetsCurrent = false;  // the image targets hold `previous`'s image (not after a stepped frame)
+    const bool carry = framesCarryState(mode);
     int n = 0;
     for (int f : renderedFrames(config)) {
         if (stop && (++n % 4096) == 0 && stop()) break;
@@ -171,7 +184,27 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
             drawn.assign(cur.lights.size(), false);
         }
         addFrame(plan.frames, f);
-        const FrameReuse r = frameReuse(mode, hasPrevious && plan.reuse ? &previous : nullptr, cur);
+        FrameReuse r = frameReuse(mode, hasPrevious && plan.reuse ? &previous : nullptr, cur);
+        if (!targetsCurrent) r.frame = r.gbuffer = false;
+        // A frame pooled mode steps over unwritten (Renderer::advance): the RSM and the pool step, nothing drawn.
+        const bool stepped = carry && !config.frames.writes(f);
+        targetsCurrent = !stepped;
+        if (stepped) addFrame(plan.steppedFrames, f);
+        if (stepped) {
+            const bool lit = primaryLightIndex(cur) >= 0;
+            for (size_t i = 0; i < cur.lights.size() && i < names.size(); ++i)
+                if (cur.lights[i].intensity > 0.f) {
+                    ++litFrames[i];
+                    maxIntensity[i] = std::max(maxIntensity[i], cur.lights[i].intensity);
+                }
+            if (indirectMode && hasGeometry && lit && !r.rsm) {
+                addFrame(plan.rsmComputed, f);
+                addFrame(maskedComputed, f);
+            }
+            previous = cur;
+            hasPrevious = true;
+            continue;
+        }
         if (r.frame) addFrame(plan.wholeFrameKept, f);
         if (!r.gbuffer && !r.frame) addFrame(plan.gbufferComputed, f);
         bool masksDrawn = !r.gbuffer && !r.frame;

@@ -71,6 +71,8 @@ using FrameRanges = std::vector<std::pair<int, int>>;
 // "0-9, 20, 30-35"; at most `maxItems` ranges, then "... (N more)". "none" when empty.
 std::string describeFrames(const FrameRanges& ranges, int maxItems = 8);
 int countFrames(const FrameRanges& ranges);
+// Frames in both (each increasing and disjoint, as addFrame makes them).
+int countOverlap(const FrameRanges& a, const FrameRanges& b);
 
 struct PlannedEffect {
     Effect effect = Effect::DirectLight;
@@ -92,6 +94,9 @@ struct EffectPlan {
     FrameRanges rsmComputed;        // frames whose RSM is rendered (indirect modes; the rest keep it)
     FrameRanges vplsComputed;       // rsm, allsm: frames whose VPLs (allsm: and their shadow maps) are drawn anew
     FrameRanges wholeFrameKept;     // frames kept whole from the frame before (never by rule in pooled mode)
+    // pooled: frames stepped over unwritten (a selection skips them, or they come before it):
+    // the RSM (unless kept) and the pool step only; the next written frame draws everything.
+    FrameRanges steppedFrames;
     std::string wholeFrameRule;     // why frames are or are not kept whole, in words
 };
 

@@ -391,14 +391,14 @@ bool validateConfigAgainstScene(const Scene& scene, const Config& config, const 
     // light path passing through its target) all surface before any output.
     // Resolving is about a microsecond per frame: seconds for the longest ranges.
     // A selection with gaps (--frames 0-99:5) resolves only its frames, unless the
-    // mode renders the frames between too (framesCarryState).
+    // mode renders the frames between and before too, from the sequence's first (framesCarryState).
     constexpr int kFramesBetweenStopChecks = 4096;
     const FrameRange& frames = config.frames;
     const bool everyFrame = framesCarryState(config.render.mode);
-    const int n = everyFrame ? frames.spanCount() : frames.count();
+    const int n = everyFrame ? frames.carriedSpanCount() : frames.count();
     for (int i = 0; i < n; ++i) {
         if (stopRequested && i % kFramesBetweenStopChecks == 0 && stopRequested()) return false;
-        resolveFrame(scene, config, everyFrame ? frames.start + i : frames.at(i));
+        resolveFrame(scene, config, everyFrame ? frames.sequenceStart() + i : frames.at(i));
     }
     if (config.frames.end < config.frames.start) resolveFrame(scene, config, config.frames.start);
     return true;

@@ -101,6 +101,7 @@ FrameRange selectFrames(const FrameRange& configured, const std::string& spec) {
         for (long long f = it.first; f <= it.last; f += it.step) chosen[std::size_t(f - first)] = true;
     r.start = first;
     r.end = last;
+    r.origin = std::min(configured.sequenceStart(), first);  // frames picked before the config's start begin the sequence
     if (std::find(chosen.begin(), chosen.end(), false) != chosen.end())
         for (std::size_t i = 0; i < chosen.size(); ++i)
             if (chosen[i]) r.picked.push_back(first + int(i));
@@ -216,7 +217,8 @@ std::vector<FrameStats> runSequence(const Scene& scene, const Config& config, co
     };
     std::vector<FrameStats> all;
     size_t index = 0;  // of the next written frame
-    for (int f = frames.start; f <= frames.end; ++f) {
+    // A renderer that carries state starts at the sequence's first frame, before the selection's.
+    for (int f = hooks.replayFrame ? frames.sequenceStart() : frames.start; f <= frames.end; ++f) {
         const bool written = frames.writes(f);
         // A frame the selection skips matters only to a renderer that carries state.
         if (!written && !hooks.replayFrame) continue;

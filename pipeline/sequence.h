@@ -34,8 +34,10 @@ struct SequenceHooks {
     // Renders a frame without writing anything, so that the state the renderer
     // carries from frame to frame (the VPL pool) becomes what a run that wrote
     // every frame has: a frame a previous run completed (its statistics are
-    // checked against the stored ones), and every frame of start..end that the
-    // selection skips (frames.picked). Returns its statistics. Unset: completed
+    // checked against the stored ones), every frame of start..end that the
+    // selection skips (frames.picked), and the frames from the sequence's first
+    // (frames.sequenceStart()) up to the selection's. It need not draw the image, only
+    // step the state (gpu::Renderer::advance). Returns its statistics. Unset: completed
     // and skipped frames are not rendered at all (modes whose frames depend on
     // no earlier frame, see framesCarryState).
     std::function<FrameStats(const FrameSetup&)> replayFrame;
@@ -51,7 +53,8 @@ struct SequenceHooks {
 };
 
 // Renders config.frames in order: every frame the range writes (frames.at(i)),
-// and with hooks.replayFrame the frames between them unwritten. `completed`
+// and with hooks.replayFrame the frames between them and from frames.sequenceStart()
+// on unwritten. `completed`
 // holds the statistics of the frames a previous run finished, as its
 // stats.jsonl has them: the first completed.size() frames written, in order
 // (--resume); when that is all of them, nothing is rendered or replayed. They are replayed

@@ -46,7 +46,8 @@ TEST(Resume, PooledContinuationMatchesAnUninterruptedRun) {
 
     const Ended e = runVplpool(pooled("0-7", dir / "parts") + std::vector<std::string>{"--resume"}, dir / "resume.log");
     ASSERT_EQ(e.exitCode, 0) << e.output;
-    EXPECT_NE(e.output.find("resuming at frame 4: frames 0-3 complete (rendering them again, unwritten"), std::string::npos)
+    EXPECT_NE(e.output.find("resuming at frame 4: frames 0-3 complete (stepping the VPL pool through them again"),
+              std::string::npos)
         << e.output;
     expectSameSequence(dir / "parts", dir / "whole", 8);
     // The kept rows are the first run's, timings included; the kept frames were not rewritten.
@@ -231,7 +232,7 @@ TEST(Resume, AChangedBufferOfTheSceneIsADifferentRender) {
 }
 
 // --frames 0-7:3 in pooled mode writes frames 0, 3 and 6 exactly as a run of
-// every frame has them (the frames between are rendered, unwritten); the
+// every frame has them (the pool steps through the frames between); the
 // statistics list the written frames alone; resuming a longer selection keeps
 // them, and a selection that changes frames already written is refused.
 TEST(Resume, AStepWritesTheFramesOfTheWholeRunAndResumesAsOne) {
@@ -239,7 +240,7 @@ TEST(Resume, AStepWritesTheFramesOfTheWholeRunAndResumesAsOne) {
     ASSERT_EQ(runVplpool(pooled("0-6", dir / "whole"), dir / "whole.log").exitCode, 0) << slurp(dir / "whole.log");
     const Ended e = runVplpool(pooled("0-5:3", dir / "step"), dir / "step.log");
     ASSERT_EQ(e.exitCode, 0) << e.output;
-    EXPECT_NE(e.output.find("the 2 frames between the 2 selected are rendered too, unwritten"), std::string::npos)
+    EXPECT_NE(e.output.find("it steps the pool through the 2 other frames of 0-3, drawing nothing"), std::string::npos)
         << e.output;
     auto pngs = framePngs(dir / "step");
     std::sort(pngs.begin(), pngs.end());

@@ -351,7 +351,7 @@ TEST(RunSequence, ASelectionStepsACarryingRendererThroughTheFramesBetween) {
     const auto all = runSequence(boxScene(), every, whole.hooks());
 
     Config picked = fiveFrames();
-    picked.frames = selectFrames(FrameRange{0, 0, 24.f}, "10,12-14:2");
+    picked.frames = selectFrames(every.frames, "10,12-14:2");
     CountingRenderer r;
     std::vector<int> rows;
     SequenceHooks h = r.hooks();
@@ -375,7 +375,7 @@ TEST(RunSequence, ASelectionStepsACarryingRendererThroughTheFramesBetween) {
 
 TEST(RunSequence, ResumingASelectionReplaysItsFramesAndStepsThoseBetween) {
     Config picked = fiveFrames();
-    picked.frames = selectFrames(FrameRange{0, 0, 24.f}, "10-14:2");
+    picked.frames = selectFrames(picked.frames, "10-14:2");
     CountingRenderer whole;
     const auto uninterrupted = runSequence(boxScene(), picked, whole.hooks());
     const std::vector<FrameStats> completed(uninterrupted.begin(), uninterrupted.begin() + 2);  // 10, 12
@@ -390,6 +390,38 @@ TEST(RunSequence, ResumingASelectionReplaysItsFramesAndStepsThoseBetween) {
     CountingRenderer done;
     EXPECT_EQ(runSequence(boxScene(), picked, done.hooks(), uninterrupted).size(), 3u);
     EXPECT_EQ(done.framesSeen, 0);
+}
+
+// A chunk of a sequence (--frames 12-14 of 10-14) is the sequence's frames: a
+// carrying renderer steps from the sequence's first frame, whatever the selection.
+TEST(RunSequence, AChunkStepsACarryingRendererFromTheSequencesFirstFrame) {
+    Config every = fiveFrames();
+    CountingRenderer whole;
+    const auto all = runSequence(boxScene(), every, whole.hooks());
+
+    Config chunk = fiveFrames();
+    chunk.frames = selectFrames(every.frames, "12-14");
+    EXPECT_EQ(chunk.frames.start, 12);
+    EXPECT_EQ(chunk.frames.sequenceStart(), 10);
+    EXPECT_EQ(chunk.frames.carriedSpanCount(), 5);
+    CountingRenderer r;
+    const auto stats = runSequence(boxScene(), chunk, r.hooks());
+    EXPECT_EQ(r.replayed, (std::vector<int>{10, 11}));
+    EXPECT_EQ(r.written, (std::vector<int>{12, 13, 14}));
+    ASSERT_EQ(stats.size(), 3u);
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(statsDifference(stats[std::size_t(i)], all[std::size_t(i) + 2]), "") << i;
+
+    // Frames picked before the configured start begin the sequence there.
+    const FrameRange before = selectFrames(every.frames, "8-11");
+    EXPECT_EQ(before.sequenceStart(), 8);
+    // The count form keeps the configured range's start and sequence.
+    EXPECT_EQ(selectFrames(chunk.frames, "2").sequenceStart(), 10);
+    // A renderer that carries nothing renders the chunk's frames alone.
+    CountingRenderer direct;
+    SequenceHooks d = direct.hooks();
+    d.replayFrame = nullptr;
+    runSequence(boxScene(), chunk, d);
+    EXPECT_EQ(direct.framesSeen, 3);
 }
 
 // Timings and how a frame was computed (passes run or kept: a resumed run that
