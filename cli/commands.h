@@ -83,6 +83,25 @@ struct ChartCommandOptions {
 };
 int runChart(const ChartCommandOptions& options);
 int runGenerate(const std::string& name, const std::string& outPath);
+
+// `vplpool farm` (cli/farm_job.h, docs/farm.md). prepare writes the job folder
+// (tasks.json, task.sh, merge.sh); slurm prepares it and submits task.sh as a
+// job array and merge.sh to run after it; task renders one task (its index from
+// the argument, SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX); merge moves the
+// complete chunks into each config's output folder with the statistics of the
+// whole sequence (exit 1 naming the tasks to resubmit while some are not).
+struct FarmOptions {
+    std::vector<std::string> configs;   // as for render
+    ConfigOverrides overrides;          // render's
+    int chunk = 12;                     // frames per task
+    std::string jobFolder = "vplpool-farm";
+    std::vector<std::string> sbatchOptions;  // --sbatch: more #SBATCH lines for both scripts
+    bool wait = false;                  // slurm --wait: until the merge job ends, exit by its status
+};
+int runFarmPrepare(const FarmOptions& options);
+int runFarmSlurm(const FarmOptions& options);
+int runFarmTask(const std::string& jobFolder, std::optional<int> index);
+int runFarmMerge(const std::string& jobFolder);
 int printVersion();
 
 // SIGINT and SIGTERM for commands that write frame sequences. While a

@@ -32,8 +32,42 @@ int finishStdout(int code) {
 
 }  // namespace
 
+constexpr const char* kAllowHelp =
+    "DIR: a folder besides the scene's own that its buffer and image URIs may lead into (repeatable)";
+
 constexpr const char* kFramesHelp =
     "N (the first N frames), A-B (frames A..B), A-B:STEP (every STEP-th), or a list: 1,5,10-20,30-90:10";
+
+namespace {
+
+// The options that change a config, shared by render and farm: --scene ... --allow-folder.
+void addRenderOverrides(CLI::App* cmd, vpl::cli::ConfigOverrides& o) {
+    cmd->add_option("--scene", o.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
+    cmd->add_option("--turntable", o.turntable,
+                    "N: the object turns once under the camera and lights over N frames (0..N-1)");
+    cmd->add_option("--frames", o.frames, kFramesHelp);
+    cmd->add_option("--resolution", o.resolution, "WxH, e.g. 640x480");
+    cmd->add_option("--mode", o.mode, "direct | rsm | pooled | allsm");
+    cmd->add_option("--backend", o.backend, "auto | egl | osmesa");
+    cmd->add_option("--out", o.out, "output folder");
+    cmd->add_option("--seed", o.seed, "random seed");
+    cmd->add_option("--vpls", o.vpls, "VPLs shaded per frame in every mode (pooled: pool + unpooled), 1..4096");
+    cmd->add_option("--interleave", o.interleave,
+                    "K: each pixel of a KxK block gathers 1/K^2 of the VPLs, a geometry-aware filter combines them (1..8; 1 = all)");
+    cmd->add_flag("--exr", o.exr, "also write linear OpenEXR frames beside the PNGs");
+    cmd->add_option("--exposure", o.exposure,
+                    "auto (metered from the first frame, then held) or an EV: radiance x 2^EV before tone mapping");
+    cmd->add_option("--tonemap", o.toneMap, "aces | reinhard | clamp | pbr_neutral");
+    cmd->add_option("--ocio", o.ocioConfig,
+                    "CONFIG: an OpenColorIO config whose --display and --view replace the tone map in the PNGs");
+    cmd->add_option("--display", o.ocioDisplay, "--ocio: the config's display");
+    cmd->add_option("--view", o.ocioView, "--ocio: the display's view");
+    cmd->add_flag("--no-reuse", o.noReuse,
+                  "render every pass on every frame (render.reuse: false); the images are the same bytes");
+    cmd->add_option("--allow-folder", o.allowFolders, kAllowHelp);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     using namespace vpl::cli;
@@ -52,37 +86,13 @@ int main(int argc, char** argv) {
     CLI::App* renderCmd =
         app.add_subcommand("render", "Render configs or glTF scenes (or --scene alone) to image sequences");
     renderCmd->add_option("config", render.configs,
-                          "YAML config file(s), or glTF scenes (.gltf/.glb) rendered as with --scene; "
-                          "none = the embedded configs/default.yaml");
-    renderCmd->add_option("--scene", render.overrides.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
-    renderCmd->add_option("--turntable", render.overrides.turntable,
-                          "N: the object turns once under the camera and lights over N frames (0..N-1)");
-    renderCmd->add_option("--frames", render.overrides.frames, kFramesHelp);
-    renderCmd->add_option("--resolution", render.overrides.resolution, "WxH, e.g. 640x480");
-    renderCmd->add_option("--mode", render.overrides.mode, "direct | rsm | pooled | allsm");
-    renderCmd->add_option("--backend", render.overrides.backend, "auto | egl | osmesa");
-    renderCmd->add_option("--out", render.overrides.out, "output folder");
-    renderCmd->add_option("--seed", render.overrides.seed, "random seed");
-    renderCmd->add_option("--vpls", render.overrides.vpls, "VPLs shaded per frame in every mode (pooled: pool + unpooled), 1..4096");
-    renderCmd->add_option("--interleave", render.overrides.interleave,
-                          "K: each pixel of a KxK block gathers 1/K^2 of the VPLs, a geometry-aware filter combines them (1..8; 1 = all)");
-    renderCmd->add_flag("--exr", render.overrides.exr, "also write linear OpenEXR frames beside the PNGs");
-    renderCmd->add_option("--exposure", render.overrides.exposure,
-                          "auto (metered from the first frame, then held) or an EV: radiance x 2^EV before tone mapping");
-    renderCmd->add_option("--tonemap", render.overrides.toneMap, "aces | reinhard | clamp | pbr_neutral");
-    renderCmd->add_option("--ocio", render.overrides.ocioConfig,
-                          "CONFIG: an OpenColorIO config whose --display and --view replace the tone map in the PNGs");
-    renderCmd->add_option("--display", render.overrides.ocioDisplay, "--ocio: the config's display");
-    renderCmd->add_option("--view", render.overrides.ocioView, "--ocio: the display's view");
-    renderCmd->add_flag("--no-reuse", render.overrides.noReuse,
-                        "render every pass on every frame (render.reuse: false); the images are the same bytes");
-    const char* allowHelp =
-        "DIR: a folder besides the scene's own that its buffer and image URIs may lead into (repeatable)";
-    renderCmd->add_option("--allow-folder", render.overrides.allowFolders, allowHelp);
+                    "YAML config file(s), or glTF scenes (.gltf/.glb) rendered as with --scene; "
+                    "none = the embedded configs/default.yaml");
+    addRenderOverrides(renderCmd, render.overrides);
     renderCmd->add_flag("--resume", render.resume,
                         "continue the sequence in the output folder: keep its complete frames, render the rest");
     renderCmd->add_option("--check-against", render.check.folder,
-                          "DIR of golden frames: compare every frame with the one of the same name (exit 3 past a threshold)");
+                    "DIR of golden frames: compare every frame with the one of the same name (exit 3 past a threshold)");
     renderCmd->add_option("--max-de00", render.check.maxDe00, "--check-against: largest mean CIEDE2000 per frame (PNG)");
     renderCmd->add_option("--max-relmse", render.check.maxRelMse, "--check-against: largest relative MSE per frame (EXR)");
     renderCmd->add_flag("--update-goldens", render.check.update, "--check-against: write this run's frames as the goldens");
@@ -97,7 +107,7 @@ int main(int argc, char** argv) {
                              "none = the embedded configs/default.yaml");
     referenceCmd->add_option("--scene", reference.overrides.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
     referenceCmd->add_option("--turntable", reference.overrides.turntable,
-                          "N: the object turns once under the camera and lights over N frames (0..N-1)");
+                    "N: the object turns once under the camera and lights over N frames (0..N-1)");
     referenceCmd->add_option("--frames", reference.overrides.frames, kFramesHelp);
     referenceCmd->add_option("--resolution", reference.overrides.resolution, "WxH, e.g. 640x480");
     referenceCmd->add_option("--out", reference.overrides.out, "output folder (default: the config's folder + _reference)");
@@ -110,7 +120,7 @@ int main(int argc, char** argv) {
     referenceCmd->add_option("--indirect-lights", reference.indirectLights,
                              "all | primary: lights the bounces carry (primary = the GPU's first lit light)")
         ->default_val("all");
-    referenceCmd->add_option("--allow-folder", reference.overrides.allowFolders, allowHelp);
+    referenceCmd->add_option("--allow-folder", reference.overrides.allowFolders, kAllowHelp);
     referenceCmd->add_option("--threads", reference.threads, "worker threads (0 = every core)")->default_val(0);
 
     SweepOptions sweep;
@@ -147,7 +157,7 @@ int main(int argc, char** argv) {
     CLI::App* inspectCmd = app.add_subcommand("inspect", "Describe a glTF scene: nodes, meshes, lights, bounds");
     inspectCmd->add_option("scene", inspectScene, "glTF scene (.gltf/.glb) or generated:NAME")->required();
     std::vector<std::string> inspectAllow;
-    inspectCmd->add_option("--allow-folder", inspectAllow, allowHelp);
+    inspectCmd->add_option("--allow-folder", inspectAllow, kAllowHelp);
 
     std::string genName, genOut;
     CLI::App* genCmd = app.add_subcommand("generate", "Write one of the project's generated scenes as a Draco .glb");
@@ -170,7 +180,38 @@ int main(int argc, char** argv) {
     planCmd->add_flag("--probe", plan.probe,
                       "also render the first frame at 64x64 with and without the indirect bounce (and volumes) and "
                       "print what each adds, as mean CIEDE2000 (needs a GL back end)");
-    planCmd->add_option("--allow-folder", plan.overrides.allowFolders, allowHelp);
+    planCmd->add_option("--allow-folder", plan.overrides.allowFolders, kAllowHelp);
+
+    CLI::App* farmCmd = app.add_subcommand(
+        "farm", "Split sequences into tasks of a few frames for a cluster (Slurm, Kubernetes), then merge them");
+    farmCmd->require_subcommand(1);
+    FarmOptions farm;
+    const auto addFarmJobOptions = [&](CLI::App* cmd) {
+        cmd->add_option("config", farm.configs, "YAML config file(s) or glTF scenes, as for render");
+        addRenderOverrides(cmd, farm.overrides);
+        cmd->add_option("--chunk", farm.chunk, "frames per task (default 12)");
+        cmd->add_option("--job-dir", farm.jobFolder,
+                        "folder for tasks.json, task.sh, merge.sh and the logs, on storage every node shares "
+                        "(default ./vplpool-farm)");
+        cmd->add_option("--sbatch", farm.sbatchOptions,
+                        "an #SBATCH line for both scripts, e.g. --sbatch=--partition=gpu (repeatable)");
+    };
+    CLI::App* farmPrepareCmd =
+        farmCmd->add_subcommand("prepare", "Write the job folder (tasks, scripts) without submitting it");
+    addFarmJobOptions(farmPrepareCmd);
+    CLI::App* farmSlurmCmd = farmCmd->add_subcommand(
+        "slurm", "Write the job folder and submit it: a Slurm job array of the tasks, then the merge");
+    addFarmJobOptions(farmSlurmCmd);
+    farmSlurmCmd->add_flag("--wait", farm.wait, "wait for the merge job to end; exit 1 when it failed");
+    std::string farmFolder;
+    std::optional<int> farmIndex;
+    CLI::App* farmTaskCmd = farmCmd->add_subcommand(
+        "task", "Render one task of a job (index: the argument, SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX)");
+    farmTaskCmd->add_option("job_dir", farmFolder, "the job folder")->required();
+    farmTaskCmd->add_option("index", farmIndex, "the task's index (0-based)");
+    CLI::App* farmMergeCmd = farmCmd->add_subcommand(
+        "merge", "Move a job's complete chunks into each config's output folder with the whole sequence's statistics");
+    farmMergeCmd->add_option("job_dir", farmFolder, "the job folder")->required();
 
     CLI::App* testCmd = app.add_subcommand("test", "Run the test suite (use the ./vplpool script at the repository root)");
 
@@ -195,6 +236,10 @@ int main(int argc, char** argv) {
             if (*inspectCmd) return runInspect(inspectScene, inspectAllow);
             if (*planCmd) return runPlan(plan);
             if (*genCmd) return runGenerate(genName, genOut);
+            if (*farmPrepareCmd) return runFarmPrepare(farm);
+            if (*farmSlurmCmd) return runFarmSlurm(farm);
+            if (*farmTaskCmd) return runFarmTask(farmFolder, farmIndex);
+            if (*farmMergeCmd) return runFarmMerge(farmFolder);
             if (*testCmd) {
                 std::fprintf(stderr,
                              "vplpool: run the tests with the ./vplpool script at the repository root: ./vplpool test\n");
