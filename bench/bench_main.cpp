@@ -12,6 +12,10 @@
 //           k = 1..4, and the floor: a per-pixel loop that only reads each
 //           VPL's position and flux and adds N.L / d^2 (no visibility).
 //           Each k's image against k = 1's: relative MSE and mean ratio.
+//   replay: the same render's frames rendered whole against stepped with
+//           Renderer::advance (the pool step alone, as chunks, --resume and
+//           frame selections step over frames they do not write), and what
+//           the first frame drawn after the steps costs above its twin.
 //
 // Frames are interleaved (frame k of every variant, then frame k+1) so that
 // load from elsewhere on the machine hits every variant alike; warm-up frames
@@ -66,6 +70,7 @@ struct Options {
     std::string only;  // "", "modes", "tiling" or "gather"
     std::string config = VPLPOOL_BENCH_DEFAULT_CONFIG;  // the gather bench's render
     int gatherFrames = 6;
+    int replayFrames = 12;
     std::string csv;
 };
 
@@ -234,6 +239,63 @@ std::string benchGather(const Options& o, Backend backend, std::vector<Row>& row
     return out + buf;
 }
 
+// Frames of the config's sequence rendered by one renderer and stepped by
+// another (interleaved); then a third steps them all and renders the next one.
+std::string benchReplay(const Options& o, Backend backend, std::vector<Row>& rows) {
+    Config cfg = loadConfigFile(o.config);
+    cfg.render.mode = RenderMode::Pooled;
+    const Scene scene = loadScene(cfg.scenePath);
+    validateConfigAgainstScene(scene, cfg);
+    const std::string name = fs::path(o.config).filename().string();
+    const int total = std::min(cfg.frames.count() - 1, 2 + o.replayFrames);
+    if (total < 3) throw InputError(SourceLoc{o.config}, "the replay bench needs a sequence of at least 4 frames");
+    std::fprintf(stderr, "vplpool-bench: %s, rendered against stepped frames at %dx%d\n", name.c_str(), cfg.width,
+                 cfg.height);
+    RenderSettings settings = cfg.render;
+    settings.backend = backend;
+    std::vector<Variant> vs(3);
+    vs[0].name = "frame rendered (render)";
+    vs[1].name = "frame stepped (advance)";
+    vs[2].name = "first frame rendered after the steps";
+    for (auto& v : vs) {
+        v.settings = settings;
+        v.renderer = std::make_unique<gpu::Renderer>(scene, settings, cfg.width, cfg.height);
+    }
+    for (int f = 0; f < total; ++f) {
+        const FrameSetup setup = resolveFrame(scene, cfg, cfg.frames.start + f);
+        for (int i = 0; i < 2; ++i) {
+            gpu::RenderedFrame out = i == 0 ? vs[0].renderer->render(setup) : vs[1].renderer->advance(setup);
+            if (f >= 2) {
+                vs[i].frameMs.push_back(out.frameMs);
+                for (const auto& [pass, ms] : out.passMs) vs[i].passMs[pass].push_back(ms);
+                vs[i].shadowMaps.push_back(out.vplShadowMapsDrawn);
+            }
+        }
+        vs[2].renderer->advance(setup);
+        std::fprintf(stderr, "\r  frame %d/%d", f + 1, total);
+        std::fflush(stderr);
+    }
+    std::fputc('\n', stderr);
+    // Frame `total`: rendered whole after rendering the ones before, and after stepping them.
+    const FrameSetup next = resolveFrame(scene, cfg, cfg.frames.start + total);
+    const gpu::RenderedFrame twin = vs[0].renderer->render(next);
+    const gpu::RenderedFrame after = vs[2].renderer->render(next);
+    vs[2].frameMs = {after.frameMs};
+    for (const auto& [pass, ms] : after.passMs) vs[2].passMs[pass] = {ms};
+    vs[2].shadowMaps = {double(after.vplShadowMapsDrawn)};
+    for (const auto& v : vs) rows.push_back(rowOf("replay", name, cfg.width, cfg.height, v));
+    const double rendered = median(vs[0].frameMs), stepped = median(vs[1].frameMs);
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "- %s %dx%d: a stepped frame costs %.2f ms against %.1f ms rendered (1/%.0f); the first frame "
+                  "rendered after %d steps draws %d VPL shadow maps (its twin %d): %.1f ms against %.1f ms; same "
+                  "image: %s\n",
+                  name.c_str(), cfg.width, cfg.height, stepped, rendered, rendered / stepped, total,
+                  after.vplShadowMapsDrawn, twin.vplShadowMapsDrawn, after.frameMs, twin.frameMs,
+                  after.linearRgb == twin.linearRgb ? "yes, byte for byte" : "NO");
+    return buf;
+}
+
 int run(const Options& o) {
     int w = 0, h = 0, tw = 0, th = 0;
     parseResolution(o.resolution, w, h);
@@ -251,7 +313,7 @@ int run(const Options& o) {
     Backend backend;
     if (!parseBackend(o.backend, backend)) throw InputError(SourceLoc{"--backend"}, "auto, egl or osmesa");
     const std::vector<std::string> scenes =
-        o.only == "gather" ? std::vector<std::string>{} : o.scenes.empty() ? defaultScenes() : o.scenes;
+        o.only == "gather" || o.only == "replay" ? std::vector<std::string>{} : o.scenes.empty() ? defaultScenes() : o.scenes;
 
     const auto ctx = gpu::GlContext::create(backend);
     const auto& info = ctx->info();
@@ -348,6 +410,7 @@ int run(const Options& o) {
     }
 
     if (o.only.empty() || o.only == "gather") summary += benchGather(o, backend, rows);
+    if (o.only.empty() || o.only == "replay") summary += benchReplay(o, backend, rows);
 
     std::printf("| bench | scene | resolution | variant | frame ms | indirect ms | vpl_shadow ms | validation ms | rsm ms | shadow maps/frame |\n");
     std::printf("|---|---|---|---|---:|---:|---:|---:|---:|---:|\n");
@@ -387,10 +450,13 @@ int main(int argc, char** argv) {
     app.add_option("--warmup", o.warmup, "frames rendered first and not measured (modes)")->capture_default_str();
     app.add_option("--tiling-frames", o.tilingFrames, "measured frames per variant (tiling; one warm-up)")->capture_default_str();
     app.add_option("--backend", o.backend, "auto | egl | osmesa")->capture_default_str();
-    app.add_option("--only", o.only, "modes | tiling | gather")->check(CLI::IsMember({"modes", "tiling", "gather"}));
-    app.add_option("--config", o.config, "the gather bench's config (its scene, camera, lights, settings)")
+    app.add_option("--only", o.only, "modes | tiling | gather | replay")
+        ->check(CLI::IsMember({"modes", "tiling", "gather", "replay"}));
+    app.add_option("--config", o.config, "the gather and replay benches' config (its scene, camera, lights, settings)")
         ->capture_default_str();
     app.add_option("--gather-frames", o.gatherFrames, "measured frames per variant (gather; two warm-up)")
+        ->capture_default_str();
+    app.add_option("--replay-frames", o.replayFrames, "measured frames per variant (replay; two warm-up)")
         ->capture_default_str();
     app.add_option("--csv", o.csv, "also write the table as CSV");
     try {
