@@ -88,7 +88,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         vpl::Config config = vpl::parseConfigText(text, "fuzz.yaml", "/fuzz");
         vpl::cli::applyOverrides(config, overridesOf(text), "fuzz.yaml");
         if (config.render.mode == vpl::RenderMode::Pooled) {
-            // What the renderer builds from the settings (gpu/indirect_passes.cpp).
+            // What the renderer builds from the settings (gpu/vpl_lighting.cpp).
             vpl::PoolSettings pool;
             pool.capacity = config.render.poolCapacity();
             pool.minRemoved = config.render.poolMinRemoved;

@@ -24,91 +24,35 @@ using Impl = Renderer::Impl;
 constexpr float kInterleaveMinNormalCos = 0.9f;
 constexpr float kInterleavePlaneTolerance = 0.01f;
 
-void Impl::createIndirectResources() {
-    rsmProgram = Program("gbuffer.vert.glsl", "rsm.frag.glsl");
-    vplShadowProgram = {Program("shadow.vert.glsl", "vpl_shadow.frag.glsl"),
-                        Program("shadow_masked.vert.glsl", "vpl_shadow_masked.frag.glsl")};
-    gatherProgram = Program("fullscreen.vert.glsl", "vpl_gather.frag.glsl");
-    tiledProgram = Program("vpl_tiled.comp.glsl");
-    if (settings.interleave > 1) {
-        interleaveFilterProgram = Program("fullscreen.vert.glsl", "interleave_filter.frag.glsl");
-        interleavedFbo = makeFbo();
-        glNamedFramebufferTexture(interleavedFbo.get(), GL_COLOR_ATTACHMENT0, linearOut.get(), 0);
-        checkFramebuffer(interleavedFbo.get(), "interleaved gathering");
-    }
-    const int r = settings.rsmSize;
-    rsmPosition = makeArray(GL_RGBA32F, r, r, 6, GL_NEAREST);
-    rsmNormal = makeArray(GL_RGBA16F, r, r, 6, GL_NEAREST);
-    rsmFlux = makeArray(GL_RGBA32F, r, r, 6, GL_NEAREST);
-    rsmDepth = makeArray(GL_DEPTH_COMPONENT32F, r, r, 6, GL_NEAREST);
-    rsmFbo = makeFbo();
-    const GLenum bufs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
-    glNamedFramebufferDrawBuffers(rsmFbo.get(), 3, bufs);
-
-    // Shadowed VPLs: the pool's capacity, or every VPL in allsm mode.
-    vplShadowLayers = vpl::vplShadowLayers(settings);
-    // Commands refuse this as input first (checkRenderFits); this names it for any other caller.
-    GLint maxLayers = 0;
-    glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
-    if (vplShadowLayers > maxLayers)
-        throw RuntimeFailure(std::string(toString(settings.mode)) + " mode needs " + std::to_string(vplShadowLayers) +
-                             " VPL shadow-map layers, more than GL_MAX_ARRAY_TEXTURE_LAYERS (" +
-                             std::to_string(maxLayers) + ")");
-    if (vplShadowLayers > 0) {
-        const int f = settings.vplShadowMapSize;
-        vplShadow = makeArray(GL_DEPTH_COMPONENT32F, 3 * f, 2 * f, vplShadowLayers, GL_LINEAR);
-        glTextureParameteri(vplShadow.get(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
-        glTextureParameteri(vplShadow.get(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
-        vplShadowFbo = makeFbo();
-        glNamedFramebufferDrawBuffer(vplShadowFbo.get(), GL_NONE);
-    }
-    if (settings.mode == RenderMode::Pooled) {
-        PoolSettings ps;
-        ps.capacity = settings.poolCapacity();
-        ps.minRemoved = settings.poolMinRemoved;
-        ps.maxAdded = settings.poolMaxAdded;
-        pool = std::make_unique<VplPool>(ps);
-    }
-    checkGlError("indirect-light resources");
-}
-
 RsmData Impl::renderRsm(const FrameLight& light) {
     const int size = settings.rsmSize;
-    const LightViews views = lightViews(light, size);
+    const LightViews views = space.lightViews(light, size);
     RsmData rsm;
     rsm.size = size;
     rsm.layers = int(views.clipFromWorld.size());
     rsm.clipFromWorld = views.clipFromWorld;
     PassState state;
-    state.framebuffer = rsmFbo.get();
+    state.framebuffer = bounce->rsmFbo.get();
     state.viewport = {0, 0, size, size};
-    state.program = rsmProgram.id();
+    state.program = bounce->rsmProgram.id();
     state.depthTest = true;
     applyPassState(state);
-    setLightUniforms(rsmProgram, light);
-    rsmProgram.set("uTexelArea", views.planeTexelArea);
-    setVolumeUniforms(rsmProgram);  // VPLs behind the volume carry what it lets through
-    rsmProgram.set("uBaseColorTex", 0);
-    // bindMaterial drives the G-buffer program; the RSM needs base colour only.
+    setLightUniforms(bounce->rsmProgram, light);
+    bounce->rsmProgram.set("uTexelArea", views.planeTexelArea);
+    setVolumeUniforms(bounce->rsmProgram);  // VPLs behind the volume carry what it lets through
+    bounce->rsmProgram.set("uBaseColorTex", 0);
     for (int layer = 0; layer < rsm.layers; ++layer) {
-        glNamedFramebufferTextureLayer(rsmFbo.get(), GL_COLOR_ATTACHMENT0, rsmPosition.get(), 0, layer);
-        glNamedFramebufferTextureLayer(rsmFbo.get(), GL_COLOR_ATTACHMENT1, rsmNormal.get(), 0, layer);
-        glNamedFramebufferTextureLayer(rsmFbo.get(), GL_COLOR_ATTACHMENT2, rsmFlux.get(), 0, layer);
-        glNamedFramebufferTextureLayer(rsmFbo.get(), GL_DEPTH_ATTACHMENT, rsmDepth.get(), 0, layer);
-        checkFramebuffer(rsmFbo.get(), "the RSM");
+        glNamedFramebufferTextureLayer(bounce->rsmFbo.get(), GL_COLOR_ATTACHMENT0, bounce->rsmPosition.get(), 0, layer);
+        glNamedFramebufferTextureLayer(bounce->rsmFbo.get(), GL_COLOR_ATTACHMENT1, bounce->rsmNormal.get(), 0, layer);
+        glNamedFramebufferTextureLayer(bounce->rsmFbo.get(), GL_COLOR_ATTACHMENT2, bounce->rsmFlux.get(), 0, layer);
+        glNamedFramebufferTextureLayer(bounce->rsmFbo.get(), GL_DEPTH_ATTACHMENT, bounce->rsmDepth.get(), 0, layer);
+        checkFramebuffer(bounce->rsmFbo.get(), "the RSM");
         const float zero[4] = {0, 0, 0, 0};
         for (int a = 0; a < 3; ++a) glClearBufferfv(GL_COLOR, a, zero);
         glClear(GL_DEPTH_BUFFER_BIT);
-        rsmProgram.set("uClipFromWorld", views.clipFromWorld[layer]);
-        rsmProgram.set("uViewAxis", views.axis[layer]);
-        for (const auto& g : primitives) {
-            if (g.indexCount == 0) continue;
-            const Material& m = materialAt(g.material);
-            bindBaseColor(rsmProgram, m);
-            rsmProgram.set("uUnlit", m.unlit ? 1 : 0);
-            glBindVertexArray(g.vao.get());
-            glDrawElements(GL_TRIANGLES, g.indexCount, GL_UNSIGNED_INT, nullptr);
-        }
+        bounce->rsmProgram.set("uClipFromWorld", views.clipFromWorld[layer]);
+        bounce->rsmProgram.set("uViewAxis", views.axis[layer]);
+        sceneGpu.drawWithBaseColor(bounce->rsmProgram);  // the RSM needs base colour only
     }
     const size_t layerTexels = size_t(size) * size;
     const size_t n = layerTexels * rsm.layers;
@@ -117,13 +61,13 @@ RsmData Impl::renderRsm(const FrameLight& light) {
         glGetTextureSubImage(t.get(), 0, 0, 0, 0, size, size, rsm.layers, GL_RGBA, GL_FLOAT,
                              GLsizei(raw.size() * sizeof(float)), raw.data());
     };
-    readLayers(rsmPosition);
+    readLayers(bounce->rsmPosition);
     rsm.position.resize(n);
     for (size_t i = 0; i < n; ++i) rsm.position[i] = glm::vec4(raw[i * 4], raw[i * 4 + 1], raw[i * 4 + 2], raw[i * 4 + 3]);
-    readLayers(rsmNormal);
+    readLayers(bounce->rsmNormal);
     rsm.normal.resize(n);
     for (size_t i = 0; i < n; ++i) rsm.normal[i] = glm::vec4(raw[i * 4], raw[i * 4 + 1], raw[i * 4 + 2], 0.f);
-    readLayers(rsmFlux);
+    readLayers(bounce->rsmFlux);
     rsm.flux.resize(n);
     for (size_t i = 0; i < n; ++i) rsm.flux[i] = glm::vec3(raw[i * 4], raw[i * 4 + 1], raw[i * 4 + 2]);
     checkGlError("the RSM pass");
@@ -132,47 +76,47 @@ RsmData Impl::renderRsm(const FrameLight& light) {
 
 void Impl::renderVplShadow(const Vpl& v, int layer) {
     const int f = settings.vplShadowMapSize;
-    const float far = radius * 2.02f;
+    const float far = space.radius * 2.02f;
     glm::vec3 t, b;
     vplFrame(v.normal, t, b);
     const glm::mat3 worldFromLocal(t, b, v.normal);
     // vplShadowFbo is bound (beginVplShadows); faces narrow the viewport to their tile.
-    glNamedFramebufferTextureLayer(vplShadowFbo.get(), GL_DEPTH_ATTACHMENT, vplShadow.get(), 0, layer);
+    glNamedFramebufferTextureLayer(bounce->vplShadowFbo.get(), GL_DEPTH_ATTACHMENT, bounce->vplShadow.get(), 0, layer);
     glClear(GL_DEPTH_BUFFER_BIT);
     // The atlas stores distances from this VPL (vpl_shadow.frag.glsl).
-    vplShadowProgram.set("uVplPos", v.position);
+    bounce->vplShadowProgram.set("uVplPos", v.position);
     const glm::mat4 proj = glm::perspective(glm::radians(90.f), 1.f, far * 1e-4f, far);
     for (int face = 0; face < 5; ++face) {
         glViewport((face % 3) * f, (face / 3) * f, f, f);
         const glm::mat4 view = glm::lookAt(v.position, v.position + worldFromLocal * kCubeTargets[face],
                                            worldFromLocal * kCubeUps[face]);
-        vplShadowProgram.set("uClipFromWorld", proj * view);
-        drawShadowCasters(vplShadowProgram);
+        bounce->vplShadowProgram.set("uClipFromWorld", proj * view);
+        sceneGpu.drawShadowCasters(bounce->vplShadowProgram);
     }
 }
 
 void Impl::beginVplShadows() {
-    const float far = radius * 2.02f;
+    const float far = space.radius * 2.02f;
     const int f = settings.vplShadowMapSize;
     PassState state;
-    state.framebuffer = vplShadowFbo.get();
+    state.framebuffer = bounce->vplShadowFbo.get();
     state.viewport = {0, 0, 3 * f, 2 * f};
-    state.program = vplShadowProgram.opaque.id();
+    state.program = bounce->vplShadowProgram.opaque.id();
     state.depthTest = true;
     applyPassState(state);
-    vplShadowProgram.set("uFar", far);
+    bounce->vplShadowProgram.set("uFar", far);
 }
 
 void Impl::uploadVpls(const std::vector<GpuVpl>& vpls) {
-    if (vpls.size() > vplBufferCapacity || !vplBuffer) {
+    if (vpls.size() > bounce->vplBufferCapacity || !bounce->vplBuffer) {
         GLuint id = 0;
         glCreateBuffers(1, &id);
-        vplBuffer = Buffer(id);
-        vplBufferCapacity = std::max<std::size_t>(vpls.size(), 64);
-        glNamedBufferStorage(id, GLsizeiptr(vplBufferCapacity * sizeof(GpuVpl)), nullptr, GL_DYNAMIC_STORAGE_BIT);
+        bounce->vplBuffer = Buffer(id);
+        bounce->vplBufferCapacity = std::max<std::size_t>(vpls.size(), 64);
+        glNamedBufferStorage(id, GLsizeiptr(bounce->vplBufferCapacity * sizeof(GpuVpl)), nullptr, GL_DYNAMIC_STORAGE_BIT);
     }
     if (!vpls.empty())
-        glNamedBufferSubData(vplBuffer.get(), 0, GLsizeiptr(vpls.size() * sizeof(GpuVpl)), vpls.data());
+        glNamedBufferSubData(bounce->vplBuffer.get(), 0, GLsizeiptr(vpls.size() * sizeof(GpuVpl)), vpls.data());
 }
 
 GpuVpl Impl::toGpu(const Vpl& v, int layer) {
@@ -183,11 +127,11 @@ GpuVpl Impl::toGpu(const Vpl& v, int layer) {
 }
 
 void Impl::setGatherUniforms(const Program& p, int count) const {
-    const float clamp = settings.indirectClamp * radius;
+    const float clamp = settings.indirectClamp * space.radius;
     p.set("uVplCount", count);
     p.set("uInterleave", settings.interleave);
     p.set("uClampDistSq", clamp * clamp);
-    p.set("uVplShadowFar", radius * 2.02f);
+    p.set("uVplShadowFar", space.radius * 2.02f);
     p.set("uVplFaceSize", settings.vplShadowMapSize);
     p.set("uGPosition", 0);
     p.set("uGNormal", 1);
@@ -197,39 +141,39 @@ void Impl::setGatherUniforms(const Program& p, int count) const {
 
 void Impl::gatherIndirect(int count, const glm::vec3& eye) {
     const bool interleave = settings.interleave > 1;
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, VPL_BUFFER_BINDING, vplBuffer.get());
-    glBindTextureUnit(0, gPosition.get());
-    glBindTextureUnit(1, gNormal.get());
-    glBindTextureUnit(2, gAlbedo.get());
-    glBindTextureUnit(3, vplShadow ? vplShadow.get() : 0);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, VPL_BUFFER_BINDING, bounce->vplBuffer.get());
+    glBindTextureUnit(0, gbuffer.position.get());
+    glBindTextureUnit(1, gbuffer.normal.get());
+    glBindTextureUnit(2, gbuffer.albedo.get());
+    glBindTextureUnit(3, bounce->vplShadow ? bounce->vplShadow.get() : 0);
     PassState state;
-    state.framebuffer = interleave ? interleavedFbo.get() : reflectedFbo.get();
+    state.framebuffer = interleave ? bounce->interleavedFbo.get() : reflectedFbo.get();
     state.viewport = {0, 0, width, height};
-    if (gatherFloorProgram.id() != 0) {
+    if (bounce->gatherFloorProgram.id() != 0) {
         state.framebuffer = reflectedFbo.get();
-        state.program = gatherFloorProgram.id();
+        state.program = bounce->gatherFloorProgram.id();
         state.vertexArray = emptyVao.get();
         state.additiveBlend = true;
         applyPassState(state);
-        gatherFloorProgram.set("uVplCount", count);
-        gatherFloorProgram.set("uGPosition", 0);
-        gatherFloorProgram.set("uGNormal", 1);
+        bounce->gatherFloorProgram.set("uVplCount", count);
+        bounce->gatherFloorProgram.set("uGPosition", 0);
+        bounce->gatherFloorProgram.set("uGNormal", 1);
         glDrawArrays(GL_TRIANGLES, 0, 3);
         return;
     }
     if (settings.tiled) {
         // Compute: only the program matters; the rest is stated so no draw state lingers.
-        setGatherUniforms(tiledProgram, count);
-        tiledProgram.set("uSize", glm::ivec2(width, height));
-        state.program = tiledProgram.id();
+        setGatherUniforms(bounce->tiledProgram, count);
+        bounce->tiledProgram.set("uSize", glm::ivec2(width, height));
+        state.program = bounce->tiledProgram.id();
         applyPassState(state);
         glBindImageTexture(0, reflected.get(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_RGBA32F);
         if (interleave) glBindImageTexture(1, linearOut.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
         glDispatchCompute(GLuint((width + 15) / 16), GLuint((height + 15) / 16), 1);
         glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
     } else {
-        setGatherUniforms(gatherProgram, count);
-        state.program = gatherProgram.id();
+        setGatherUniforms(bounce->gatherProgram, count);
+        state.program = bounce->gatherProgram.id();
         state.vertexArray = emptyVao.get();
         state.additiveBlend = !interleave;
         applyPassState(state);
@@ -247,11 +191,11 @@ void Impl::filterInterleaved(const glm::vec3& eye) {
     PassState state;
     state.framebuffer = reflectedFbo.get();
     state.viewport = {0, 0, width, height};
-    state.program = interleaveFilterProgram.id();
+    state.program = bounce->interleaveFilterProgram.id();
     state.vertexArray = emptyVao.get();
     state.additiveBlend = true;
     applyPassState(state);
-    const Program& p = interleaveFilterProgram;
+    const Program& p = bounce->interleaveFilterProgram;
     p.set("uInterleaved", 0);
     p.set("uGPosition", 1);
     p.set("uGNormal", 2);
@@ -262,9 +206,9 @@ void Impl::filterInterleaved(const glm::vec3& eye) {
     p.set("uPlaneTolerance", kInterleavePlaneTolerance);
     p.set("uMinNormalCos", kInterleaveMinNormalCos);
     glBindTextureUnit(0, linearOut.get());
-    glBindTextureUnit(1, gPosition.get());
-    glBindTextureUnit(2, gNormal.get());
-    glBindTextureUnit(3, gAlbedo.get());
+    glBindTextureUnit(1, gbuffer.position.get());
+    glBindTextureUnit(2, gbuffer.normal.get());
+    glBindTextureUnit(3, gbuffer.albedo.get());
     glDrawArrays(GL_TRIANGLES, 0, 3);
 }
 
@@ -276,13 +220,13 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
     // rsm, allsm: the same light gives the same RSM and, with the same seed, the
     // same VPLs, so the buffer and the shadow atlases of the frame before stand.
     if (primary && reuse.vpls) {
-        st = lastIndirect;
+        st = bounce->lastIndirect;
         st.shadowMaps = st.shadowMapsDrawn = 0;
         st.validationMs = 0;
         st.rsmKept = st.vplsKept = true;
         st.vplsUnchanged = true;
-        lastPrimary = *primary;
-        hasLastPrimary = true;
+        bounce->lastPrimary = *primary;
+        bounce->hasLastPrimary = true;
         return st;
     }
     std::vector<GpuVpl> gpu;
@@ -293,10 +237,10 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
             begin(kPassRsm);
             rendered = renderRsm(*primary);
             end();
-            if (settings.reuse && settings.mode == RenderMode::Pooled) keptRsm = rendered;
+            if (settings.reuse && settings.mode == RenderMode::Pooled) bounce->keptRsm = rendered;
         }
         st.rsmKept = reuse.rsm;
-        const RsmData& rsm = reuse.rsm ? keptRsm : rendered;
+        const RsmData& rsm = reuse.rsm ? bounce->keptRsm : rendered;
         const std::uint64_t seed = settings.seed;
         if (settings.mode == RenderMode::Rsm) {
             for (const auto& v : sampleVpls(rsm, settings.vplCount, seed)) gpu.push_back(toGpu(v, -1));
@@ -313,10 +257,10 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
             st.shadowMaps = st.shadowMapsDrawn = int(vpls.size());
         } else {
             const auto t0 = std::chrono::steady_clock::now();
-            const bool moved = !hasLastPrimary || !sameLightPose(lastPrimary, *primary) ||
-                               lastPrimary.intensity != primary->intensity || lastPrimary.color != primary->color;
+            const bool moved = !bounce->hasLastPrimary || !sameLightPose(bounce->lastPrimary, *primary) ||
+                               bounce->lastPrimary.intensity != primary->intensity || bounce->lastPrimary.color != primary->color;
             // The pool's rules (pipeline/vpl.h): validate, add, retire, re-weight, unpooled VPLs.
-            const PoolStep step = stepPool(*pool, rsm, moved, framesRendered,
+            const PoolStep step = stepPool(*bounce->pool, rsm, moved, framesRendered,
                                            {settings.unpooledVpls, settings.reweightCells, seed});
             const PoolFrameReport& report = step.report;
             const std::vector<Vpl>& unpooled = step.unpooled;
@@ -324,14 +268,14 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
             st.stepped = true;
             // A slot's map depends on its VPL alone (the scene holds still), so one drawn
             // late, for the VPL the slot holds now, is the one the frame that added it drew.
-            std::vector<int>& pending = vplShadowsPending;
+            std::vector<int>& pending = bounce->shadowsPending;
             pending.insert(pending.end(), report.addedSlots.begin(), report.addedSlots.end());
             std::sort(pending.begin(), pending.end());
             pending.erase(std::unique(pending.begin(), pending.end()), pending.end());
             if (draw) {
                 begin(kPassVplShadow);
                 beginVplShadows();
-                for (const auto& p : pool->vpls())
+                for (const auto& p : bounce->pool->vpls())
                     if (std::binary_search(pending.begin(), pending.end(), p.slot)) {
                         renderVplShadow(p.vpl, p.slot);
                         ++st.shadowMapsDrawn;
@@ -339,7 +283,7 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
                 end();
                 pending.clear();
             }
-            for (const auto& p : pool->vpls()) gpu.push_back(toGpu(p.vpl, p.slot));
+            for (const auto& p : bounce->pool->vpls()) gpu.push_back(toGpu(p.vpl, p.slot));
             for (const auto& v : unpooled) gpu.push_back(toGpu(v, -1));
             st.poolSize = report.size;
             st.added = int(report.addedSlots.size());
@@ -350,26 +294,26 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
             st.meanAge = report.meanAge;
             st.maxAge = report.maxAge;
         }
-        lastPrimary = *primary;
-        hasLastPrimary = true;
-    } else if (pool && !pool->vpls().empty()) {
+        bounce->lastPrimary = *primary;
+        bounce->hasLastPrimary = true;
+    } else if (bounce->pool && !bounce->pool->vpls().empty()) {
         // No light is on, so no pooled VPL's surface is lit: all are invalid
         // (rule 1) and the pool drains, as it would for an RSM without flux.
-        const PoolFrameReport report = pool->update(std::vector<bool>(pool->vpls().size(), false), {}, true);
+        const PoolFrameReport report = bounce->pool->update(std::vector<bool>(bounce->pool->vpls().size(), false), {}, true);
         st.poolSize = report.size;
         st.removedOccluded = report.removedOccluded;
         st.removedAged = report.removedAged;
-        hasLastPrimary = false;
+        bounce->hasLastPrimary = false;
     }
     for (const auto& v : gpu) st.totalFlux += 0.2126 * v.flux.x + 0.7152 * v.flux.y + 0.0722 * v.flux.z;
     st.vplsUnchanged = settings.reuse && st.shadowMaps == 0 && st.shadowMapsDrawn == 0 &&
-                       vplCountThisFrame == int(gpu.size()) &&
-                       lastGpuVpls.size() == gpu.size() &&
-                       (gpu.empty() || std::memcmp(gpu.data(), lastGpuVpls.data(), gpu.size() * sizeof(GpuVpl)) == 0);
+                       bounce->countThisFrame == int(gpu.size()) &&
+                       bounce->lastGpuVpls.size() == gpu.size() &&
+                       (gpu.empty() || std::memcmp(gpu.data(), bounce->lastGpuVpls.data(), gpu.size() * sizeof(GpuVpl)) == 0);
     if (draw) uploadVpls(gpu);
-    vplCountThisFrame = int(gpu.size());
-    if (settings.reuse) lastGpuVpls = std::move(gpu);
-    lastIndirect = st;
+    bounce->countThisFrame = int(gpu.size());
+    if (settings.reuse) bounce->lastGpuVpls = std::move(gpu);
+    bounce->lastIndirect = st;
     return st;
 }
 

@@ -36,8 +36,8 @@ void Impl::resolve(const FrameSetup& frame) {
     // TONE_MAP_* take their values from ToneMap (host_device_shared.h).
     resolveProgram.set("uToneMap", int(settings.toneMap));
     glBindTextureUnit(0, reflected.get());
-    glBindTextureUnit(1, gPosition.get());
-    glBindTextureUnit(2, gEmission.get());
+    glBindTextureUnit(1, gbuffer.position.get());
+    glBindTextureUnit(2, gbuffer.emission.get());
     setResolveVolumeUniforms(frame);
     glDrawArrays(GL_TRIANGLES, 0, 3);
 }
@@ -74,7 +74,6 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
     passUsed.fill(false);
     passRan.fill(false);
     passReused.fill(false);
-    shadowMapsDrawn = shadowMapsKept = 0;
     const bool indirectMode = settings.mode != RenderMode::Direct;
     // What this frame may keep from the last (pipeline/effect_plan.h); exact by construction.
     // Compared in world space, as the plan compares them (render space is a fixed offset from it).
@@ -86,8 +85,8 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
     // The resolve targets still hold the last frame: nothing since its resolve wrote them.
     auto keepWhole = [&] {
         for (int p : {kPassGBuffer, kPassDirect, kPassResolve}) passReused[p] = true;
-        for (const auto& sm : shadowMaps) passReused[kPassShadow] = passReused[kPassShadow] || sm.valid;
-        if (indirectMode && vplCountThisFrame > 0) {
+        passReused[kPassShadow] = lightShadows.anyValid();
+        if (indirectMode && vplCountThisFrame() > 0) {
             passReused[kPassRsm] = passReused[kPassIndirect] = true;
             if (settings.mode != RenderMode::Rsm) passReused[kPassVplShadow] = true;
         }
@@ -96,16 +95,16 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
     IndirectStats indirect;
     if (reuse.frame) {
         keepWhole();
-        indirect = lastIndirect;
+        indirect = bounce ? bounce->lastIndirect : IndirectStats{};
         indirect.shadowMaps = indirect.shadowMapsDrawn = 0;
         indirect.validationMs = 0;
     } else {
         // Shadow maps for every light that casts onto the scene.
         begin(kPassShadow);
-        renderShadowMaps(frame);
+        lightShadows.render(frame, space, sceneGpu, settings.shadowMapSize, settings.reuse);
         end();
-        passRan[kPassShadow] = shadowMapsDrawn > 0;
-        passReused[kPassShadow] = shadowMapsKept > 0;
+        passRan[kPassShadow] = lightShadows.drawn() > 0;
+        passReused[kPassShadow] = lightShadows.kept() > 0;
 
         if (indirectMode) {
             indirect = renderIndirectSources(frame, reuse, true);
@@ -125,7 +124,7 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
                 passReused[kPassGBuffer] = true;
             } else {
                 begin(kPassGBuffer);
-                renderGBuffer(frame);
+                gbuffer.render(frame, sceneGpu);
                 end();
                 passRan[kPassGBuffer] = true;
             }
@@ -136,9 +135,9 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
             end();
             passRan[kPassDirect] = true;
 
-            if (indirectMode && vplCountThisFrame > 0) {
+            if (indirectMode && vplCountThisFrame() > 0) {
                 begin(kPassIndirect);
-                gatherIndirect(vplCountThisFrame, frame.camera.position);
+                gatherIndirect(vplCountThisFrame(), frame.camera.position);
                 end();
                 passRan[kPassIndirect] = true;
             }
@@ -167,7 +166,6 @@ RenderedFrame Impl::advance(const FrameSetup& worldFrame) {
     passUsed.fill(false);
     passRan.fill(false);
     passReused.fill(false);
-    shadowMapsDrawn = shadowMapsKept = 0;
     const FrameReuse reuse = frameReuse(settings.mode, settings.reuse && hasLastFrame ? &lastFrame : nullptr, worldFrame);
     hasLastFrame = targetsCurrent = false;
     const IndirectStats indirect = renderIndirectSources(frame, reuse, false);
@@ -210,9 +208,6 @@ void Impl::finishFrame(RenderedFrame& out, const IndirectStats& indirect) {
 Renderer::Renderer(const Scene& scene, const RenderSettings& settings, int width, int height)
     : impl_(std::make_unique<Impl>(scene, settings, width, height)) {
     Impl& m = *impl_;
-    m.gbufferProgram = Program("gbuffer.vert.glsl", "gbuffer.frag.glsl");
-    m.shadowProgram = {Program("shadow.vert.glsl", "shadow.frag.glsl"),
-                       Program("shadow_masked.vert.glsl", "shadow_masked.frag.glsl")};
     m.directProgram = Program("fullscreen.vert.glsl", "direct_light.frag.glsl");
     m.resolveProgram = Program("fullscreen.vert.glsl", "resolve.frag.glsl");
     GLuint vao = 0;
@@ -223,11 +218,8 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, int width
         glCreateQueries(GL_TIMESTAMP, 1, &id);
         q = Query(id);
     }
-    m.chooseRenderSpace();
     m.createTargets();
-    m.uploadTextures();
-    m.uploadGeometry();
-    if (settings.mode != RenderMode::Direct) m.createIndirectResources();
+    if (settings.mode != RenderMode::Direct) m.bounce.emplace(settings, m.linearOut);
     m.createVolumeResources();  // nothing for a scene without volumes
 }
 
@@ -237,11 +229,11 @@ std::vector<float> Renderer::readWorldPositions() const {
     const int w = impl_->width, h = impl_->height;
     std::vector<float> raw(size_t(w) * h * 4), out(raw.size());
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glGetTextureImage(impl_->gPosition.get(), 0, GL_RGBA, GL_FLOAT, GLsizei(raw.size() * sizeof(float)), raw.data());
+    glGetTextureImage(impl_->gbuffer.position.get(), 0, GL_RGBA, GL_FLOAT, GLsizei(raw.size() * sizeof(float)), raw.data());
     for (int y = 0; y < h; ++y)
         std::copy_n(&raw[size_t(h - 1 - y) * w * 4], size_t(w) * 4, &out[size_t(y) * w * 4]);
     // The G-buffer holds render-space positions; uncovered pixels stay 0.
-    const glm::dvec3 origin = impl_->origin;
+    const glm::dvec3 origin = impl_->space.origin;
     for (size_t i = 0; i < out.size(); i += 4)
         if (out[i + 3] != 0.f)
             for (int c = 0; c < 3; ++c) out[i + c] = float(double(out[i + c]) + origin[c]);
@@ -254,7 +246,7 @@ RenderedFrame Renderer::advance(const FrameSetup& frame) { return impl_->advance
 
 void Renderer::useGatherFloorForBench() {
     if (impl_->settings.mode == RenderMode::Direct) return;
-    impl_->gatherFloorProgram = Program("fullscreen.vert.glsl", "vpl_gather_floor.frag.glsl");
+    impl_->bounce->gatherFloorProgram = Program("fullscreen.vert.glsl", "vpl_gather_floor.frag.glsl");
 }
 
 std::vector<std::string> Renderer::passNames() { return {kPassNames, kPassNames + kPassCount}; }

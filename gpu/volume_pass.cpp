@@ -54,7 +54,7 @@ void Impl::setVolumeUniforms(const Program& p) const {
     const Volume& v = scene.volumes.front();
     // Render space is world minus `origin`.
     const glm::dmat4 renderFromGrid =
-        glm::translate(glm::dmat4(1.0), -origin) * glm::dmat4(v.worldFromGrid);
+        glm::translate(glm::dmat4(1.0), -space.origin) * glm::dmat4(v.worldFromGrid);
     p.set("uVolumeGridFromRender", glm::mat4(glm::inverse(renderFromGrid)));
     p.set("uVolumeDims", glm::vec3(float(v.nx), float(v.ny), float(v.nz)));
     p.set("uVolumeSigmaS", v.sigmaS);
@@ -84,12 +84,11 @@ void Impl::renderVolumeScatter(const FrameSetup& frame) {
     volumeProgram.set("uWorldFromClip", glm::inverse(frame.camera.clipFromView * frame.camera.viewFromWorld));
     volumeProgram.set("uCameraPos", frame.camera.position);
     volumeProgram.set("uVolumeMinScatterSteps", kVolumeMinScatterSteps);
-    glBindTextureUnit(0, gPosition.get());
+    glBindTextureUnit(0, gbuffer.position.get());
     for (size_t i = 0; i < frame.lights.size(); ++i) {
         const FrameLight& l = frame.lights[i];
         if (l.intensity <= 0.f) continue;
-        const ShadowMap& sm = shadowMaps[i];
-        setLightAndShadow(volumeProgram, l, sm);
+        lightShadows.bind(volumeProgram, l, i);
         glDrawArrays(GL_TRIANGLES, 0, 3);
     }
 }

@@ -22,7 +22,7 @@ using vpl::Config;
 using vpl::InputError;
 using vpl::cli::ConfigOverrides;
 
-// The pool the renderer builds from these settings (gpu/indirect_passes.cpp).
+// The pool the renderer builds from these settings (gpu/vpl_lighting.cpp).
 void buildPool(const vpl::RenderSettings& s) {
     vpl::PoolSettings pool;
     pool.capacity = s.poolCapacity();

@@ -29,7 +29,7 @@ float edgeDistance(const glm::vec3& p, const Bounds& b) {
 }
 
 void expectDarkInside(const Scene& scene, const Config& cfg, const Bounds& inside) {
-    // The spot's 2D shadow map spans its cone plus 2 degrees a side (gpu/direct_passes.cpp).
+    // The spot's 2D shadow map spans its cone plus 2 degrees a side (gpu/render_space.cpp).
     const FrameSetup setup = resolveFrame(scene, cfg, 0);
     const FrameLight& light = setup.lights[0];
     const float texelAtUnitDist =

@@ -1,0 +1,66 @@
+#pragma once
+// The scene on the GPU: each primitive's vertex and index buffers in render
+// space, the material textures (colour in sRGB, normal maps linear), and the
+// draws every pass makes of them: with the G-buffer's materials, with base
+// colour alone (the RSM), or as shadow casters. Requires a current context.
+#include "gpu/gl_util.h"
+#include "pipeline/scene.h"
+
+#include <vector>
+
+namespace vpl::gpu {
+
+inline constexpr int kVertexFloats = 14;  // position 3, normal 3, tangent 4, uv0 2, uv1 2
+
+// A shadow pass's two programs: the plain one for opaque casters and the one
+// that tests alpha masks (shader files *_masked.*.glsl), drawn only for masked
+// primitives: a fragment shader that may discard costs llvmpipe its early
+// depth test (light shadow maps 2.5 -> 16.5 ms a frame on the default render
+// when every caster went through it). Uniforms both programs share go to both.
+struct CasterPrograms {
+    Program opaque, masked;
+    template <class T>
+    void set(const char* name, const T& value) const {
+        opaque.set(name, value);
+        masked.set(name, value);
+    }
+};
+
+struct GpuPrimitive {
+    VertexArray vao;
+    Buffer vertices, indices;
+    GLsizei indexCount = 0;
+    int material = -1;
+};
+
+class SceneGpu {
+public:
+    // Uploads the scene's textures and its geometry, positions minus `origin`
+    // (exact: the origin lies on a coarse grid, RenderSpace).
+    SceneGpu(const Scene& scene, const glm::dvec3& origin);
+
+    // The material of primitive material index `index` (-1 or out of range: glTF's default).
+    const Material& materialAt(int index) const;
+    // The uniforms and texture unit 0 of materialBaseColor() (material.glsl) on `p`.
+    void bindBaseColor(const Program& p, const Material& m) const;
+    // Every primitive with its material bound on `p`, the G-buffer program
+    // (base colour on unit 0, emissive 1, normal map 2).
+    void drawWithMaterials(const Program& p) const;
+    // Every primitive with its base colour and unlit flag bound on `p` (the RSM).
+    void drawWithBaseColor(const Program& p) const;
+    // Every primitive for a shadow pass whose opaque program is in use: the
+    // opaque ones with it, then the alpha-masked ones with the masked program
+    // and their base colour bound, so the mask's holes cast no shadow (light
+    // shadow maps, VPL shadow maps). Leaves the opaque program in use.
+    void drawShadowCasters(const CasterPrograms& p) const;
+
+private:
+    void bindTextureSlot(const Program& p, const char* prefix, int unit, const TextureRef& ref, bool linear) const;
+
+    const Scene& scene_;
+    std::vector<GpuPrimitive> primitives_;
+    std::vector<Texture> textures_;        // index as Scene::textures; colour textures in sRGB
+    std::vector<Texture> linearTextures_;  // same images uploaded as linear (normal maps)
+};
+
+}  // namespace vpl::gpu
