@@ -3,6 +3,7 @@
 #include "io/config_volumes.h"
 #include "io/scene_gen.h"
 #include "io/yaml_reader.h"
+#include "pipeline/effect_choice.h"
 #include "pipeline/render_limits.h"
 #include "pipeline/sequence.h"
 
@@ -65,6 +66,8 @@ private:
     void parseRender(const Val& v, RenderSettings& render) const;
     void parseOutput(const Val& v, OutputSettings& output) const;
     void parseSweep(const Val& v, SweepSpec& sweep) const;
+    void parseEffects(const Val& v, EffectsSettings& effects) const;
+    void parseEffectsProbe(const Val& v, EffectsSettings& effects) const;
     // A pattern with Blender/Nuke's `#` padding or `{frame}` / `{frame:0N}`,
     // as the printf form frame names are made from (`%` then literal: `%%`);
     // a printf pattern as it is.
@@ -98,6 +101,37 @@ void Parser::parseSweep(const Val& v, SweepSpec& sweep) const {
     ints("interleave", 1, kMaxInterleave, sweep.interleave);
     if (const Val* p = f.get("reference_spp")) sweep.referenceSpp = intIn(*p, 1, 1 << 20);
     if (const Val* p = f.get("reference_bounces")) sweep.referenceBounces = intIn(*p, 0, 64);
+}
+
+void Parser::parseEffects(const Val& v, EffectsSettings& effects) const {
+    effects.where = v.where;
+    if (v.node.IsSequence()) {
+        effects.choice = EffectsSettings::Choice::List;
+        effects.listIndirect = effects.listVolumes = false;
+        for (std::size_t i = 0; i < v.node.size(); ++i) {
+            const Val e = element(v, i);
+            const std::string name = string(e);
+            SwitchableEffect which;
+            if (!parseSwitchableEffect(name, which))
+                fail(e, "unknown effect '" + name + "'; the effects a list can name: " + kSwitchableEffectNames);
+            (which == SwitchableEffect::Indirect ? effects.listIndirect : effects.listVolumes) = true;
+        }
+        return;
+    }
+    const std::string s = scalar(v, "auto, all or a list of effects");
+    if (s == "all") effects.choice = EffectsSettings::Choice::All;
+    else if (s == "auto") effects.choice = EffectsSettings::Choice::Auto;
+    else
+        fail(v, "expected auto, all or a list of effects to run ([" + std::string(kSwitchableEffectNames) + "]), got " +
+                    describe(v.node));
+}
+
+void Parser::parseEffectsProbe(const Val& v, EffectsSettings& effects) const {
+    Fields f = fields(v, {"size", "max_mean_de00", "max_p95_de00"});
+    // 8 px is the smallest frame with a 95th percentile of more than a handful of pixels.
+    if (const Val* p = f.get("size")) effects.probeSize = intIn(*p, 8, 1024);
+    if (const Val* p = f.get("max_mean_de00")) effects.maxMeanDe00 = floatIn(*p, 0.0, 100.0);
+    if (const Val* p = f.get("max_p95_de00")) effects.maxP95De00 = floatIn(*p, 0.0, 100.0);
 }
 
 std::string Parser::resolvePath(const std::string& p) const {
@@ -619,7 +653,7 @@ Config Parser::parse(const std::string& text) {
     if (!root.IsMap()) fail(rootVal.where, "expected a map of settings at the top level, got " + describe(root));
     Fields f = fields(rootVal,
                       {"scene", "camera", "gltf_lights", "lights", "frames", "turntable", "resolution", "render", "output",
-                       "sweep", "volumes"});
+                       "sweep", "volumes", "effects", "effects_probe"});
 
     Config config;
     config.sourcePath = file_;
@@ -677,6 +711,9 @@ Config Parser::parse(const std::string& text) {
         if (!p->node.IsNull()) parseSweep(*p, config.sweep);
     }
     if (const Val* p = f.get("volumes")) config.volumes = parseVolumes(*this, *p, baseDir_);
+    config.effects.where = SourceLoc{file_, 0, 0, "effects"};
+    if (const Val* p = f.get("effects")) parseEffects(*p, config.effects);
+    if (const Val* p = f.get("effects_probe"); p && !p->node.IsNull()) parseEffectsProbe(*p, config.effects);
     config.output.folder = resolvePath(config.output.folder);
     return config;
 }

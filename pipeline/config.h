@@ -207,6 +207,23 @@ struct VolumeSpec {
     SourceLoc gridWhere;           // its `grid:` value, or the entry when defaulted
 };
 
+// Which of the optional effects a render runs (docs/effects.md#skipping-on-the-probe):
+// `effects: all | auto | [list]` and `effects_probe:` in the config, --effects on
+// the command line. The decision rule is pipeline/effect_choice.h.
+struct EffectsSettings {
+    enum class Choice { All, Auto, List };
+    Choice choice = Choice::All;  // All: every effect the structural rules turn on runs, as before
+    bool listIndirect = false;    // Choice::List: the indirect bounce is named
+    bool listVolumes = false;     // Choice::List: volumes are named
+    // Choice::Auto: the probe renders the sequence's first frame at probeSize x
+    // probeSize with and without each effect; an effect is skipped only when both
+    // its mean and its 95th-percentile CIEDE2000 are below these.
+    int probeSize = 64;
+    double maxMeanDe00 = 0.5;
+    double maxP95De00 = 1.0;
+    SourceLoc where;  // the config's `effects:` or --effects
+};
+
 struct Config {
     std::string sourcePath;   // the YAML file, empty when built from the command line alone
     std::string scenePath;    // resolved against the config's folder, or "generated:NAME"
@@ -225,6 +242,7 @@ struct Config {
     OutputSettings output;
     SweepSpec sweep;          // only `vplpool sweep` reads it
     std::vector<VolumeSpec> volumes;  // empty: a scene without media
+    EffectsSettings effects;
 };
 
 }  // namespace vpl

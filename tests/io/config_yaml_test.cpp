@@ -305,6 +305,28 @@ TEST(Config, RelativePathsResolveAgainstConfigFolder) {
     EXPECT_EQ(parse("scene: a.glb\n", "configs").scenePath, "configs/a.glb");
 }
 
+// effects: all is the default (nothing skipped, as before the setting existed);
+// each form parses to what it says, and effects_probe's keys each land.
+TEST(Config, EffectsSettingParsesEveryForm) {
+    const Config def = parse("scene: a.glb\n");
+    EXPECT_EQ(def.effects.choice, EffectsSettings::Choice::All);
+    EXPECT_EQ(def.effects.probeSize, 64);
+    const Config a = parse("scene: a.glb\neffects: auto\neffects_probe: {size: 32, max_mean_de00: 0.25, max_p95_de00: 2}\n");
+    EXPECT_EQ(a.effects.choice, EffectsSettings::Choice::Auto);
+    EXPECT_EQ(a.effects.probeSize, 32);
+    EXPECT_DOUBLE_EQ(a.effects.maxMeanDe00, 0.25);
+    EXPECT_DOUBLE_EQ(a.effects.maxP95De00, 2.0);
+    EXPECT_EQ(a.effects.where.line, 2);
+    const Config list = parse("scene: a.glb\neffects: [volumes]\n");
+    EXPECT_EQ(list.effects.choice, EffectsSettings::Choice::List);
+    EXPECT_FALSE(list.effects.listIndirect);
+    EXPECT_TRUE(list.effects.listVolumes);
+    const Config none = parse("scene: a.glb\neffects: []\n");
+    EXPECT_EQ(none.effects.choice, EffectsSettings::Choice::List);
+    EXPECT_FALSE(none.effects.listIndirect || none.effects.listVolumes);
+    EXPECT_EQ(parse("scene: a.glb\neffects: all\n").effects.choice, EffectsSettings::Choice::All);
+}
+
 // Where the first occurrence of `needle` starts in `text`, 1-based.
 std::pair<int, int> posOf(const std::string& text, const std::string& needle) {
     std::size_t at = text.find(needle);
@@ -525,6 +547,15 @@ const BadCase kBadCases[] = {
      "camera.path.keys[0].target: must differ from this key's position"},
     {"camera path zero up", "scene: a.glb\ncamera:\n  target: [0, 0, 0]\n  path: {keys: [{time: 0, position: [0, 0, 1], up: [0, 0, 0]}]}\n",
      "[0, 0, 0]}", "up: must not be the zero vector"},
+    // effects: and effects_probe: (docs/config.md#effects).
+    {"effects unknown word", "scene: a.glb\neffects: sometimes\n", "sometimes",
+     "expected auto, all or a list of effects to run"},
+    {"effects unknown name in list", "scene: a.glb\neffects:\n  - indirect\n  - shadows\n", "shadows",
+     "unknown effect 'shadows'; the effects a list can name: indirect, volumes"},
+    {"effects a map", "scene: a.glb\neffects: {indirect: true}\n", "{indirect", "auto, all or a list of effects"},
+    {"effects_probe unknown key", "scene: a.glb\neffects_probe: {size: 32, max_de00: 1}\n", "max_de00", "max_de00"},
+    {"effects_probe size too small", "scene: a.glb\neffects_probe:\n  size: 4\n", "4\n", "8"},
+    {"effects_probe negative threshold", "scene: a.glb\neffects_probe: {max_p95_de00: -1}\n", "-1", "0"},
     // A name that refers to something the program knows at parse time.
     {"unknown generated scene", "scene: generated:cathedral\n", "generated:cathedral",
      "unknown generated scene 'cathedral'; known: relic_room"},
