@@ -1,6 +1,7 @@
 #include "cli/config_overrides.h"
 
 #include "io/config_yaml.h"
+#include "pipeline/effect_choice.h"
 #include "pipeline/render_limits.h"
 #include "pipeline/sequence.h"
 
@@ -197,6 +198,11 @@ void applyOverrides(Config& cfg, const ConfigOverrides& o, const std::string& co
         throw InputError(SourceLoc{"--tonemap"},
                          "unknown tone map '" + *o.toneMap + "' (aces, reinhard, clamp, pbr_neutral)");
     if (o.noReuse) cfg.render.reuse = false;
+    if (o.effects) {
+        std::string error;
+        if (!parseEffectsSpec(*o.effects, cfg.effects, error)) throw InputError(SourceLoc{"--effects"}, error);
+        cfg.effects.where = SourceLoc{"--effects"};
+    }
     cfg.sceneAllowFolders = allowedFoldersFromCommandLine(o.allowFolders);
     if (cfg.scenePath.empty())
         throw InputError(SourceLoc{configPath.empty() ? "--scene" : configPath},

@@ -2,7 +2,7 @@
 // The command-line overrides that commands rendering a config share (a config
 // file, --scene alone or the embedded default, then --scene, --turntable, --frames,
 // --resolution, --mode, --backend, --out, --seed, --vpls, --interleave, --exr, --exposure, --tonemap,
-// --no-reuse, --allow-folder on top). --scene alone (no config) meters its exposure (exposure_ev: auto).
+// --no-reuse, --effects, --allow-folder on top). --scene alone (no config) meters its exposure (exposure_ev: auto).
 // Used by `vplpool render`, `reference` and `sweep`, so they read configs alike.
 #include "pipeline/config.h"
 
@@ -28,6 +28,7 @@ struct ConfigOverrides {
     std::optional<std::string> exposure;  // --exposure auto | EV (render.exposure_ev)
     std::optional<std::string> toneMap;   // --tonemap (render.tonemap)
     std::string ocioConfig, ocioDisplay, ocioView;  // --ocio --display --view (render.ocio), all three or none
+    std::optional<std::string> effects;  // --effects auto | all | none | NAME[,NAME]: the config's `effects:`
     bool noReuse = false;    // --no-reuse: render.reuse false (every pass on every frame)
     std::vector<std::string> allowFolders;  // --allow-folder: more folders the scene's URIs may reach (made absolute)
     // No option: a farm task's (cli/farm_job.h) sequence's first frame, frames.sequenceStart() of the

@@ -104,6 +104,7 @@ nlohmann::json overridesJson(const ConfigOverrides& o) {
     optional("interleave", o.interleave);
     optional("exposure", o.exposure);
     optional("tonemap", o.toneMap);
+    optional("effects", o.effects);
     optional("sequence_start", o.sequenceStart);
     return j;
 }
@@ -143,6 +144,7 @@ ConfigOverrides overridesFromJson(const nlohmann::json& j, const std::string& wh
     getOptional("interleave", o.interleave);
     getOptional("exposure", o.exposure);
     getOptional("tonemap", o.toneMap);
+    getOptional("effects", o.effects);
     getOptional("sequence_start", o.sequenceStart);
     return o;
 }

@@ -35,6 +35,10 @@ int finishStdout(int code) {
 constexpr const char* kAllowHelp =
     "DIR: a folder besides the scene's own that its buffer and image URIs may lead into (repeatable)";
 
+constexpr const char* kEffectsHelp =
+    "all (every effect the scene calls for), auto (probe the first frame small, skip what adds below "
+    "effects_probe's thresholds) or a list to run: indirect,volumes (none = neither)";
+
 constexpr const char* kFramesHelp =
     "N (the first N frames), A-B (frames A..B), A-B:STEP (every STEP-th), or a list: 1,5,10-20,30-90:10";
 
@@ -64,6 +68,7 @@ void addRenderOverrides(CLI::App* cmd, vpl::cli::ConfigOverrides& o) {
     cmd->add_option("--view", o.ocioView, "--ocio: the display's view");
     cmd->add_flag("--no-reuse", o.noReuse,
                   "render every pass on every frame (render.reuse: false); the images are the same bytes");
+    cmd->add_option("--effects", o.effects, kEffectsHelp);
     cmd->add_option("--allow-folder", o.allowFolders, kAllowHelp);
 }
 
@@ -177,6 +182,7 @@ int main(int argc, char** argv) {
     planCmd->add_option("--mode", plan.overrides.mode, "direct | rsm | pooled | allsm");
     planCmd->add_option("--vpls", plan.overrides.vpls, "VPLs shaded per frame, 1..4096");
     planCmd->add_flag("--no-reuse", plan.overrides.noReuse, "plan as render --no-reuse renders");
+    planCmd->add_option("--effects", plan.overrides.effects, kEffectsHelp);
     planCmd->add_flag("--probe", plan.probe,
                       "also render the first frame at 64x64 with and without the indirect bounce (and volumes) and "
                       "print what each adds, as mean CIEDE2000 (needs a GL back end)");

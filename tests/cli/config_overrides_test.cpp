@@ -114,4 +114,37 @@ TEST(ConfigOverrides, InterleaveReplacesTheConfigsAndIsRangeChecked) {
     }
 }
 
+// --effects replaces the config's effects: (every form), keeps effects_probe's
+// thresholds, and names itself when it is wrong.
+TEST(ConfigOverrides, EffectsReplacesTheConfigsChoiceAndKeepsItsThresholds) {
+    const std::string text = "scene: generated:relic_room\neffects: [indirect]\neffects_probe: {max_mean_de00: 0.25}\n";
+    const auto with = [&](const std::string& spec) {
+        Config cfg = vpl::parseConfigText(text, "c.yaml", "/tmp");
+        ConfigOverrides o;
+        o.effects = spec;
+        vpl::cli::applyOverrides(cfg, o, "c.yaml");
+        return cfg.effects;
+    };
+    EXPECT_EQ(vpl::parseConfigText(text, "c.yaml", "/tmp").effects.choice, vpl::EffectsSettings::Choice::List);
+    const vpl::EffectsSettings a = with("auto");
+    EXPECT_EQ(a.choice, vpl::EffectsSettings::Choice::Auto);
+    EXPECT_DOUBLE_EQ(a.maxMeanDe00, 0.25);
+    EXPECT_EQ(a.where.file, "--effects");
+    EXPECT_EQ(with("all").choice, vpl::EffectsSettings::Choice::All);
+    const vpl::EffectsSettings v = with("volumes");
+    EXPECT_EQ(v.choice, vpl::EffectsSettings::Choice::List);
+    EXPECT_FALSE(v.listIndirect);
+    EXPECT_TRUE(v.listVolumes);
+    const vpl::EffectsSettings both = with("indirect,volumes");
+    EXPECT_TRUE(both.listIndirect && both.listVolumes);
+    const vpl::EffectsSettings none = with("none");
+    EXPECT_EQ(none.choice, vpl::EffectsSettings::Choice::List);
+    EXPECT_FALSE(none.listIndirect || none.listVolumes);
+    for (const char* bad : {"sometimes", "indirect,", "indirect,fog", ""}) {
+        ConfigOverrides o;
+        o.effects = bad;
+        EXPECT_EQ(outcome(text, o).rfind("--effects: ", 0), 0u) << bad << ": " << outcome(text, o);
+    }
+}
+
 }  // namespace
