@@ -1,5 +1,6 @@
 #include "cli/config_json.h"
 
+#include "pipeline/effect_choice.h"
 #include "pipeline/sequence.h"
 
 #include <optional>
@@ -153,6 +154,13 @@ nlohmann::json configJson(const Config& c) {
         {"output",
          {{"folder", c.output.folder}, {"pattern", c.output.pattern}, {"png", c.output.png}, {"exr", c.output.exr}}},
         {"volumes", volumesJson(c.volumes)},
+        // What effects: auto decides from (with the scene and the GL renderer): a resumed run or a
+        // farm chunk that would decide otherwise is not the same render.
+        {"effects",
+         {{"choice", describeEffects(c.effects)},
+          {"probe_size", c.effects.probeSize},
+          {"max_mean_de00", c.effects.maxMeanDe00},
+          {"max_p95_de00", c.effects.maxP95De00}}},
     };
 }
 
@@ -161,6 +169,7 @@ nlohmann::json referenceConfigJson(const Config& c) {
     nlohmann::json render;
     for (const char* key : {"exposure_ev", "tonemap", "background", "seed"}) render[key] = j["render"][key];
     j["render"] = render;
+    j.erase("effects");  // the path tracer renders every effect
     j["output"]["exr"] = true;
     return j;
 }

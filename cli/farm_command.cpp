@@ -111,7 +111,7 @@ bool mergedByJob(const FarmConfig& c, const FarmJob& job) {
 nlohmann::json chunkIdentity(nlohmann::json run) {
     nlohmann::json id;
     for (const char* key : {"vplpool_version", "build_type", "backend", "gl_renderer", "gl_version", "scene_fingerprint",
-                            "resolved_config"})
+                            "resolved_config", "effects"})
         if (run.contains(key)) id[key] = run[key];
     if (id.contains("resolved_config")) {
         id["resolved_config"].erase("frames");

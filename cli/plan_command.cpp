@@ -3,11 +3,12 @@
 #include "cli/plan_command.h"
 
 #include "cli/commands.h"
+#include "cli/effect_probe.h"
 
 #include "gpu/context.h"
 #include "gpu/renderer.h"
 #include "pipeline/effect_plan.h"
-#include "pipeline/metrics.h"
+#include "pipeline/effect_choice.h"
 
 #include <cstdio>
 #include <string>
@@ -26,53 +27,6 @@ std::string framesPhrase(const FrameRanges& r) {
     const int n = countFrames(r);
     if (n == 0) return "no frame";
     return std::to_string(n) + (n == 1 ? " frame (" : " frames (") + describeFrames(r) + ")";
-}
-
-// The probe's frame: small, so it costs a fraction of one full frame.
-constexpr int kProbeSize = 64;
-
-struct ProbeFrame {
-    std::vector<std::uint8_t> display;
-    double ms = 0;
-};
-
-// One frame at the probe's size, rendered twice with a fresh renderer and the
-// second timed (the first compiles the shaders).
-ProbeFrame probeFrame(const Scene& scene, RenderSettings rs, const FrameSetup& setup) {
-    rs.reuse = false;
-    gpu::Renderer r(scene, rs, kProbeSize, kProbeSize);
-    r.render(setup);
-    gpu::RenderedFrame f = r.render(setup);
-    return {std::move(f.displayRgba8), f.frameMs};
-}
-
-std::string probeLine(const char* effect, const ProbeFrame& with, const ProbeFrame& without) {
-    const Distribution d = distributionOf(deltaE00PerPixel(with.display, without.display));
-    char buf[320];
-    std::snprintf(buf, sizeof buf,
-                  "  probe: %s adds mean CIEDE2000 %.3f (95th percentile %.3f, max %.2f) at %dx%d; its frame %.1f ms, "
-                  "%.1f ms without\n",
-                  effect, d.mean, d.p95, d.max, kProbeSize, kProbeSize, with.ms, without.ms);
-    return buf;
-}
-
-// What the effects structure cannot judge add to the first frame, measured.
-std::string probe(const Scene& scene, const Config& cfg) {
-    const auto ctx = gpu::GlContext::create(cfg.render.backend);
-    const FrameSetup setup = resolveFrame(scene, cfg, cfg.frames.at(0));
-    std::string out = "  probe of frame " + std::to_string(setup.frame) + " on " + ctx->info().glRenderer + ":\n";
-    const ProbeFrame all = probeFrame(scene, cfg.render, setup);
-    if (cfg.render.mode != RenderMode::Direct) {
-        RenderSettings direct = cfg.render;
-        direct.mode = RenderMode::Direct;
-        out += probeLine("the indirect bounce", all, probeFrame(scene, direct, setup));
-    }
-    if (!scene.volumes.empty()) {
-        Scene clear = scene;
-        clear.volumes.clear();
-        out += probeLine("the volume", all, probeFrame(clear, cfg.render, setup));
-    }
-    return out;
 }
 
 }  // namespace
@@ -145,10 +99,32 @@ int runPlan(const PlanOptions& options) {
         const Config cfg = configFromCommandLine(path, options.overrides);
         const std::optional<Scene> scene = loadCheckedScene(cfg);
         if (!scene) return 1;
-        const EffectPlan plan = planEffects(*scene, cfg, &SignalStop::stopRequested);
+        EffectPlan plan = planEffects(*scene, cfg, &SignalStop::stopRequested);
+        bool indirectOn = false;  // by the structural rules, before any choice
+        for (const auto& e : plan.effects)
+            if (e.effect == Effect::Indirect) indirectOn = e.on;
         const std::string what = !path.empty() ? path : !options.overrides.scene.empty() ? "--scene" : "the default config";
-        std::string text = planText(plan, cfg, what);
-        if (options.probe) text += probe(*scene, cfg);
+        // The probe and effects: auto need GL; a list or all decide without it.
+        std::unique_ptr<gpu::GlContext> ctx;
+        if (options.probe || needsProbe(cfg.effects)) ctx = gpu::GlContext::create(cfg.render.backend);
+        const EffectsDecision decision = decideEffects(*scene, cfg, plan);
+        Config runCfg = cfg;
+        if (decision.skipsAny()) {
+            // The plan of what render would run: the same settings with the skipped effects off.
+            runCfg = applyEffectChoices(cfg, decision.choices);
+            std::optional<Scene> withoutVolumes;
+            if (decision.skips(SwitchableEffect::Volumes)) {
+                withoutVolumes = *scene;
+                withoutVolumes->volumes.clear();
+            }
+            plan = planEffects(withoutVolumes ? *withoutVolumes : *scene, runCfg, &SignalStop::stopRequested);
+        }
+        annotatePlan(plan, decision);
+        std::string text = planText(plan, runCfg, what);
+        if (cfg.effects.choice != EffectsSettings::Choice::All)
+            text += "  effects: " + describeEffects(cfg.effects) + "\n" + decisionText(decision, "    ");
+        if (decision.probe) text += probeText(*decision.probe, ctx->info().glRenderer);
+        else if (options.probe) text += probeText(runProbe(*scene, cfg, indirectOn), ctx->info().glRenderer);
         std::fputs(text.c_str(), stdout);
     }
     return 0;

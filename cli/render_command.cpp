@@ -1,6 +1,7 @@
 // `vplpool render`: config and overrides in, frames and statistics out.
 #include "cli/commands.h"
 #include "cli/config_json.h"
+#include "cli/effect_probe.h"
 #include "cli/plan_command.h"
 #include "cli/run_summary.h"
 
@@ -16,6 +17,7 @@
 #include "io/run_report.h"
 #include "io/video.h"
 #include "io/scene_source.h"
+#include "pipeline/effect_choice.h"
 #include "pipeline/exposure.h"
 #include "pipeline/frame.h"
 #include "pipeline/render_limits.h"
@@ -130,19 +132,40 @@ void meterExposure(const Scene& scene, Config& cfg) {
 // Renders one config; `ffmpeg` (its path, or "" without --video) encodes the finished sequence.
 RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, const std::string& configPath,
                      const std::string& ffmpeg) {
-    Config cfg = config;  // exposure_ev: auto sets its exposureEv below
+    Config cfg = config;  // exposure_ev: auto sets its exposureEv below; effects: skipped ones are turned off
     // Everything that can be wrong with the input is found before any output exists.
-    const std::optional<Scene> checked = loadCheckedScene(cfg);
+    std::optional<Scene> checked = loadCheckedScene(cfg);
     refuseVolumesOnGpu(cfg);
     if (!checked) return {false, 0};
-    const Scene& scene = *checked;
+    Scene& scene = *checked;
 
     const auto ctx = gpu::GlContext::create(cfg.render.backend);
     const auto& info = ctx->info();
     std::fprintf(stderr, "vplpool: back end %s (%s), GL_RENDERER %s\n", toString(info.backend), info.platform.c_str(),
                  info.glRenderer.c_str());
     checkRenderFits(cfg, info.limits);  // before the renderer allocates anything
-    if (cfg.render.exposureAuto) meterExposure(scene, cfg);
+    // effects: all | auto | a list (pipeline/effect_choice.h): under auto the probe runs
+    // here, before any output; the render then runs the same settings with what it
+    // skips turned off (the bounce: mode direct; volumes: none).
+    EffectPlan plan = planEffects(scene, cfg, &SignalStop::stopRequested);
+    const EffectsDecision effects = decideEffects(scene, cfg, plan);
+    if (cfg.effects.choice != EffectsSettings::Choice::All) {
+        std::string said = "vplpool: effects " + describeEffects(cfg.effects);
+        if (effects.probe)
+            said += " (probe: frame " + std::to_string(effects.probe->frame) + " at " +
+                    std::to_string(effects.probe->width) + "x" + std::to_string(effects.probe->height) + ")";
+        std::fprintf(stderr, "%s\n%s", said.c_str(), decisionText(effects, "vplpool:   ").c_str());
+    }
+    Config asked = cfg;  // what was asked, as run.json's resolved_config records it
+    if (effects.skipsAny()) {
+        cfg = applyEffectChoices(cfg, effects.choices);
+        if (effects.skips(SwitchableEffect::Volumes)) scene.volumes.clear();
+        plan = planEffects(scene, cfg, &SignalStop::stopRequested);
+    }
+    if (cfg.render.exposureAuto) {
+        meterExposure(scene, cfg);
+        asked.render.exposureEv = cfg.render.exposureEv;
+    }
     // An OpenColorIO display/view replaces the tone map in the PNGs; its config's errors come before any output.
     std::unique_ptr<OcioDisplay> ocio;
     if (!cfg.render.ocio.config.empty()) ocio = std::make_unique<OcioDisplay>(cfg.render.ocio);
@@ -159,7 +182,10 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
         {"gl_renderer", info.glRenderer},
         {"gl_version", info.glVersion},
         {"scene_fingerprint", sceneFingerprint(cfg.scenePath, scene.sourceFiles)},
-        {"resolved_config", configJson(cfg)},
+        {"resolved_config", configJson(asked)},
+        // Which optional effects run: the decision effects: auto made, so a resumed run that
+        // would decide otherwise is refused (it is deterministic: the same frame, reuse off).
+        {"effects", decisionIdentity(effects)},
     };
     ResumePoint resumeAt;
     if (resume) resumeAt = findResumePoint(folder, run.dump(), kResumeIgnores, cfg.output, cfg.frames);
@@ -187,7 +213,11 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
         return {true, 0};
     }
     // The plan, after the resume check: how frames are computed is not what they are.
-    run["effect_plan"] = planJson(planEffects(scene, cfg, &SignalStop::stopRequested));
+    annotatePlan(plan, effects);
+    nlohmann::json planRecord = planJson(plan);
+    annotatePlanJson(planRecord, effects);
+    run["effect_plan"] = planRecord;
+    run["effects_decision"] = decisionJson(effects, cfg.effects);
     run["platform"] = info.platform;
     run["gl_vendor"] = info.glVendor;
     run["scene_triangles"] = scene.triangleCount();
