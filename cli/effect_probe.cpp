@@ -128,7 +128,7 @@ void annotatePlan(EffectPlan& plan, const EffectsDecision& d) {
     for (auto& e : plan.effects) {
         const EffectChoice* c = choiceFor(d, e.effect);
         if (!c || !c->calledFor) continue;
-        if (!c->on) e.reason = "skipped (effects: auto or a list): " + c->reason;
+        if (!c->on) e.reason = "skipped: " + c->reason;
         else if (c->probe) e.reason += "; kept: " + c->reason;
     }
 }

@@ -70,12 +70,13 @@ TEST(DiskError, FullDiskMidRunNamesTheFileAndKeepsEarlierFrames) {
 // `ulimit -f` in a shell sets the same limit but leaves SIGXFSZ at its default
 // action, which ends a process silently (exit 153) with a temporary file left.
 // vplpool ignores the signal itself, so the write fails with EFBIG and is
-// reported as above. The limit lets run.json and the 16x16 images through and
-// stops stats.jsonl within the 20 frames (~300 bytes a row).
+// reported as above. The limit lets run.json (about 4.4 kB with the effect plan and
+// the effects decision) and the 16x16 images through and stops stats.jsonl within
+// the 20 frames (~470 bytes a row).
 TEST(DiskError, FileSizeLimitFromAShellIsReportedNotFatal) {
     const auto dir = freshTempDir("diskerr");
     const auto out = dir / "out";
-    ChildOptions limit{rlim_t(4096)};
+    ChildOptions limit{rlim_t(5120)};
     limit.ignoreFileSizeSignal = false;
     const Ended e = runVplpool(words(kDirect + "0-19 --out " + out.string()), dir / "log.txt", limit);
     EXPECT_EQ(e.signal, 0) << "ended by signal " << e.signal << "\n" << e.output;

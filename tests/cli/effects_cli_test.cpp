@@ -126,14 +126,35 @@ TEST(Effects, AListRunsWhatItNamesAndTheOptionReplacesTheConfigs) {
     // The plan says it without GL: off, and why.
     const Result plan = run("plan " + (dir / "none.yaml").string());
     ASSERT_EQ(plan.code, 0) << plan.output;
-    EXPECT_NE(plan.output.find("off  indirect bounce              skipped (effects: auto or a list): not named in "
-                               "effects: []"),
+    EXPECT_NE(plan.output.find("off  indirect bounce              skipped: not named in effects: []"),
               std::string::npos)
         << plan.output;
     // Volumes named but the scene has none: simply off.
     const Result vol = run("plan " + (dir / "none.yaml").string() + " --effects volumes");
     ASSERT_EQ(vol.code, 0) << vol.output;
     EXPECT_NE(vol.output.find("off  volume                       no volumes"), std::string::npos) << vol.output;
+}
+
+// Skipped volumes render the scene without them: `effects: [indirect]` on a fog
+// box gives the bytes of the same config with no `volumes:` (the fog changes the
+// frame a lot, so a skip that did nothing would show).
+TEST(Effects, SkippedVolumesRenderTheSceneWithoutThem) {
+    const fs::path dir = freshTempDir("effects_volumes");
+    const std::string common = "scene: generated:relic_room\ncamera: {position: [0, 1.4, 1.8], target: [0, 0.85, 0]}\n"
+                               "gltf_lights: false\nlights:\n  - {name: spot, type: spot, position: [-1.0, 2.4, 0.8], "
+                               "target: [0, 0.5, 0], intensity: 30, outer_cone_deg: 25}\nresolution: 48\n";
+    writeText(dir / "fog.yaml", common + "volumes:\n  - box: {min: [-1.5, 0, -1.5], max: [1.5, 2.5, 1.5], density: 1}\n"
+                                         "    albedo: 0.9\n    density_scale: 0.6\neffects: [indirect]\n");
+    writeText(dir / "clear.yaml", common);
+    const Result fog = run("render " + (dir / "fog.yaml").string() + " --out " + (dir / "fog").string());
+    ASSERT_EQ(fog.code, 0) << fog.output;
+    EXPECT_NE(fog.output.find("volumes: off: not named in effects: [indirect]"), std::string::npos) << fog.output;
+    EXPECT_EQ(runJson(dir / "fog")["effects"]["volumes"], false);
+    EXPECT_EQ(planned(runJson(dir / "fog"), "volume")["skipped"], true);
+    ASSERT_EQ(run("render " + (dir / "clear.yaml").string() + " --out " + (dir / "clear").string()).code, 0);
+    expectSameFrames(dir / "fog", dir / "clear", 1);
+    ASSERT_EQ(run("render " + (dir / "fog.yaml").string() + " --effects all --out " + (dir / "all").string()).code, 0);
+    EXPECT_NE(slurp(dir / "all" / "frame_0000.png"), slurp(dir / "fog" / "frame_0000.png")) << "the fog shows";
 }
 
 // Bad input names its place: the option, or the config's line and column.
