@@ -164,6 +164,12 @@ NodeName=$host NodeHostname=$host NodeAddr=127.0.0.1 CPUs=$cpus State=UNKNOWN
 PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
   : >"$dir/plugstack.conf"
+  # slurmd loads a cgroup plugin whatever the other plugins are, and its default
+  # (autodetect) fails where /sys/fs/cgroup is not mounted (a chroot such as
+  # .ci/fresh-machine's). Naming v1 skips the detection; with proctrack/linuxproc
+  # and task/none nothing then creates or reads a cgroup (checked on a cgroup v1
+  # host and in that chroot; a cgroup v2 host is untested).
+  echo "CgroupPlugin=cgroup/v1" >"$dir/cgroup.conf"
   export SLURM_CONF="$dir/slurm.conf"
 
   local started_ms
