@@ -178,7 +178,7 @@ EOF
   trap 'rc=$?; if ((rc != 0)); then dump_logs; stop_all; fi' EXIT
 
   munged --key-file="$dir/munge/munge.key" --socket="$dir/socket/munge.socket" \
-    --pid-file="$dir/run/munged.pid" --log-file="$dir/log/munged.log" \
+    --origin=127.0.0.1 --pid-file="$dir/run/munged.pid" --log-file="$dir/log/munged.log" \
     --seed-file="$dir/munge/munged.seed" ||
     { say "munged did not start"; exit 1; }
   slurmctld -c -f "$SLURM_CONF" >>"$dir/log/slurmctld.log" 2>&1 ||
