@@ -40,3 +40,8 @@ vplpool_add_tests(hard hard 300 vplpool_gpu vplpool_io vplpool_pipeline)
 vplpool_add_tests(cli cli 300 vplpool_cli_config vplpool_io vplpool_pipeline)
 vplpool_add_tests(reference golden 300 vplpool_reference vplpool_gpu vplpool_io vplpool_pipeline)
 target_link_libraries(colour_chart_render_test PRIVATE vplpool_chart)
+# The farm commands on a real single-node Slurm cluster the script starts in a temp folder
+# (tests/farm/slurm_cluster.sh): chunked renders must equal the sequential ones byte for
+# byte. It skips (77) where it is not root or Slurm and munge are not installed.
+add_test(NAME slurm_farm_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/farm/slurm_farm_test.sh $<TARGET_FILE:vplpool>)
+set_tests_properties(slurm_farm_test PROPERTIES LABELS cli TIMEOUT 300 SKIP_RETURN_CODE 77)

@@ -106,10 +106,16 @@ start() {
   dir=$(cd "$dir" && pwd)
   [[ ! -e "$dir/slurm.conf" ]] || { say "$dir already holds a cluster (slurm.conf); stop it and use a new folder"; exit 1; }
   # munged refuses a key or log folder that others may write to, and a socket
-  # folder (and folders above it) that not everyone may enter.
+  # folder (and every folder above it) that not everyone may enter.
+  local up=$dir
+  while up=$(dirname "$up") && [[ "$up" != / ]]; do
+    [[ $(( $(stat -c '0%a' "$up") & 01 )) -eq 1 ]] ||
+      { say "munged needs every folder above its socket to be enterable by all (o+x); $up is not (mktemp -d makes 0700: chmod 0711 it)"; exit 1; }
+  done
   chmod 0711 "$dir"
-  mkdir -m 0700 -p "$dir/munge" "$dir/log" "$dir/run" "$dir/state" "$dir/spool" "$dir/tmp"
-  mkdir -m 0711 -p "$dir/socket"
+  mkdir -p "$dir/munge" "$dir/log" "$dir/run" "$dir/state" "$dir/spool" "$dir/tmp" "$dir/socket"
+  chmod 0700 "$dir/munge" "$dir/log" "$dir/run" "$dir/state" "$dir/spool" "$dir/tmp"
+  chmod 0711 "$dir/socket"
 
   local host ctld_port slurmd_port cpus
   host=$(hostname -s)
@@ -156,8 +162,8 @@ SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 MailProg=/bin/true
 ReturnToService=2
-# Finished jobs stay visible to squeue/scontrol a while, short enough not to pile up.
-MinJobAge=30
+# Finished jobs stay listed by squeue for 5 minutes (the farm test counts array tasks).
+MinJobAge=300
 # The node as configured, not as probed: a container's CPU count or memory may differ.
 SlurmdParameters=config_overrides
 NodeName=$host NodeHostname=$host NodeAddr=127.0.0.1 CPUs=$cpus State=UNKNOWN
