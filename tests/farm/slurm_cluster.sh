@@ -117,11 +117,13 @@ start() {
   chmod 0700 "$dir/munge" "$dir/log" "$dir/run" "$dir/state" "$dir/spool" "$dir/tmp"
   chmod 0711 "$dir/socket"
 
-  local host ctld_port slurmd_port cpus
+  local host ctld_port slurmd_port cpus mem_mb
   host=$(hostname -s)
   ctld_port=$(free_port)
   slurmd_port=$(free_port "$ctld_port")
   cpus=$(nproc)
+  # Without RealMemory a node has 1 MB, and a job that asks for memory (--mem) never starts.
+  mem_mb=$(awk '$1 == "MemTotal:" { print int($2 / 1024) }' /proc/meminfo)
 
   mungekey --create --keyfile="$dir/munge/munge.key" >/dev/null
   chmod 0400 "$dir/munge/munge.key"
@@ -166,7 +168,7 @@ ReturnToService=2
 MinJobAge=300
 # The node as configured, not as probed: a container's CPU count or memory may differ.
 SlurmdParameters=config_overrides
-NodeName=$host NodeHostname=$host NodeAddr=127.0.0.1 CPUs=$cpus State=UNKNOWN
+NodeName=$host NodeHostname=$host NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$mem_mb State=UNKNOWN
 PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
   : >"$dir/plugstack.conf"
