@@ -14,6 +14,8 @@
 # jobs for) and works without cgroups or an init: proctrack/linuxproc and
 # task/none track a job's processes through /proc alone.
 # SLURM_CLUSTER_TIMEOUT (seconds, default 60) bounds the wait for the node.
+# Measured on the 2-core dev machine: start 0.2-1.6 s to an idle node (10 runs,
+# 1.6 s in a minbase chroot), stop 2.3-3.5 s (each daemon takes about 2 s on SIGTERM).
 set -euo pipefail
 
 say() { echo "slurm_cluster: $*" >&2; }
@@ -160,6 +162,9 @@ JobCompType=jobcomp/none
 MpiDefault=none
 SwitchType=switch/none
 SchedulerType=sched/backfill
+# Schedule every second: with the defaults (60 s main loop, 30 s backfill) a 6-task array and
+# a job depending on it took 10-42 s here for 1 s tasks, with these 10 s each time.
+SchedulerParameters=bf_interval=1,sched_interval=1
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 MailProg=/bin/true

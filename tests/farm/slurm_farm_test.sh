@@ -153,6 +153,21 @@ expect_one_array() {
     fail "$3: expected one job array of $2 tasks, the controller lists: $(tr '\n' ';' <<<"$new")"
 }
 
+# sbatch_wait WHAT SBATCH-ARGS...: submits, waits until every task of the job has ended
+# and fails, naming WHAT, unless every one COMPLETED. Not sbatch --wait: it looks again
+# after 2, 8 and 32 s (a job that ended at 10 s returned at 42 s here), this every 0.5 s.
+sbatch_wait() {
+  local what=$1 jid states
+  shift
+  jid=$(sbatch --parsable "$@" 2>"$work/sbatch.err") || { cat "$work/sbatch.err" >&2; fail "$what: sbatch $* refused the job"; }
+  jid=${jid%%;*}
+  while squeue -h -j "$jid" -t PD,CF,R,CG,S -o %i 2>/dev/null | grep -q .; do sleep 0.5; done
+  states=$(squeue -h -j "$jid" -t all -r -o '%i %T' | sort)
+  if [[ -z "$states" ]] || grep -vq ' COMPLETED$' <<<"$states"; then
+    fail "$what: not every task of job $jid completed: $(tr '\n' ';' <<<"$states")"
+  fi
+}
+
 start=$SECONDS
 
 # 1. One config, chunks of 3 frames: 4 tasks (0-2, 3-5, 6-8 and a short last chunk 9).
@@ -190,7 +205,7 @@ run "$work/farm3.log" "$bin" farm slurm "$work/farm.yaml" --chunk 3 --job-dir "$
 [[ -f "$work/job3/task.sh" && -f "$work/job3/tasks.json" && -f "$work/job3/merge.sh" ]] ||
   fail "farm slurm --no-submit did not write task.sh, tasks.json and merge.sh into $work/job3"
 [[ "$(array_tasks)" == "$before" ]] || fail "farm slurm --no-submit submitted a job array"
-run "$work/array013.log" sbatch --array=0,1,3 --wait "$work/job3/task.sh"
+sbatch_wait "tasks 0, 1 and 3 of job3" --array=0,1,3 "$work/job3/task.sh"
 lost=$(find "$work/farm3/chunks" -type f -name frame_0004.png 2>/dev/null | head -n 1 || true)
 [[ -n "$lost" ]] || fail "task 1 wrote no frame_0004.png under $work/farm3/chunks"
 rm -f "$lost"
@@ -201,7 +216,7 @@ grep -qw 2 "$work/merge_incomplete.log" ||
   { cat "$work/merge_incomplete.log" >&2; fail "farm merge's refusal does not name task 2, which never ran"; }
 run "$work/task1.log" "$bin" farm task "$work/job3" 1
 [[ -f "$lost" ]] || fail "farm task $work/job3 1 did not write the lost $lost again"
-run "$work/array2.log" sbatch --array=2 --wait "$work/job3/task.sh"
+sbatch_wait "task 2 of job3, resubmitted" --array=2 "$work/job3/task.sh"
 run "$work/merge3.log" "$bin" farm merge "$work/job3"
 same_render "$work/seq" "$work/farm3"
 say "tasks rerun alone (one in place, one resubmitted): the merge equals the sequential render ($((SECONDS - start)) s in all)"
