@@ -14,7 +14,7 @@
 # jobs for) and works without cgroups or an init: proctrack/linuxproc and
 # task/none track a job's processes through /proc alone.
 # SLURM_CLUSTER_TIMEOUT (seconds, default 60) bounds the wait for the node.
-# Measured on the 2-core dev machine: start 0.2-1.6 s to an idle node (10 runs,
+# Measured on the 2-core dev machine: start 0.4-1.6 s to an idle node (8 runs;
 # 1.6 s in a minbase chroot), stop 2.3-3.5 s (each daemon takes about 2 s on SIGTERM).
 set -euo pipefail
 

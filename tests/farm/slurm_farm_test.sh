@@ -154,8 +154,9 @@ expect_one_array() {
 }
 
 # sbatch_wait WHAT SBATCH-ARGS...: submits, waits until every task of the job has ended
-# and fails, naming WHAT, unless every one COMPLETED. Not sbatch --wait: it looks again
-# after 2, 8 and 32 s (a job that ended at 10 s returned at 42 s here), this every 0.5 s.
+# and fails, naming WHAT, unless every one COMPLETED. Not sbatch --wait: it polls ever
+# more slowly (it returned 10 or 42 s after submitting jobs that had ended within 10 s);
+# this looks every 0.5 s.
 sbatch_wait() {
   local what=$1 jid states
   shift
