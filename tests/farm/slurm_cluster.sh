@@ -192,7 +192,7 @@ EOF
 
   munged --key-file="$dir/munge/munge.key" --socket="$dir/socket/munge.socket" \
     --origin=127.0.0.1 --pid-file="$dir/run/munged.pid" --log-file="$dir/log/munged.log" \
-    --seed-file="$dir/munge/munged.seed" ||
+    --seed-file="$dir/munge/munged.seed" >>"$dir/log/munged.stderr.log" 2>&1 ||
     { say "munged did not start"; exit 1; }
   slurmctld -c -f "$SLURM_CONF" >>"$dir/log/slurmctld.log" 2>&1 ||
     { say "slurmctld did not start"; exit 1; }

@@ -39,9 +39,11 @@ while read -r v; do unset "$v"; done < <(compgen -e SLURM_ || true)
 
 work="$(mktemp -d "${TMPDIR:-/tmp}/vplpool-farm.XXXXXX")"
 chmod 0711 "$work"  # munged wants every folder above its socket enterable by all
+watchdog=
 cleanup() {
   local rc=$?
   trap - EXIT INT TERM
+  [[ -z "$watchdog" ]] || kill -TERM "$watchdog" 2>/dev/null || true
   if [[ -f "$work/cluster/slurm.conf" ]]; then
     "$here/slurm_cluster.sh" stop "$work/cluster" || { say "stopping the cluster in $work/cluster failed"; rc=1; }
   fi
@@ -76,6 +78,40 @@ run() {
   shift
   "$@" >"$log" 2>&1 || { local rc=$?; cat "$log" >&2; fail "exit $rc from: $* (in $work)"; }
 }
+
+# kill_tree PID SKIP: SIGTERM to every process below PID, except SKIP and those below it.
+# /proc, not ps: a minbase root has no procps.
+kill_tree() {
+  local f st pid ppid
+  for f in /proc/[0-9]*/stat; do
+    st=$(cat "$f" 2>/dev/null) || continue
+    pid=${f#/proc/}
+    pid=${pid%/stat}
+    st=${st##*) }  # the fields after "(comm)", which may hold spaces
+    read -r _ ppid _ <<<"$st"
+    if [[ "$ppid" == "$1" && "$pid" != "$2" ]]; then
+      kill_tree "$pid" "$2"
+      kill -TERM "$pid" 2>/dev/null || true
+    fi
+  done
+}
+
+# ctest ends a test past its TIMEOUT (300 s) with SIGKILL, which runs no trap, and the
+# daemons, detached, would outlive it. Before that the test stops its cluster, ends what
+# it is running (sbatch --wait keeps retrying a controller that is gone) and itself, so
+# the EXIT trap removes the folder.
+deadline_s=${VPLPOOL_FARM_DEADLINE:-270}
+(
+  trap 'kill "$sleeper" 2>/dev/null; exit 0' TERM
+  sleep "$deadline_s" >/dev/null 2>&1 &
+  sleeper=$!
+  wait "$sleeper" || exit 0
+  say "FAILED: still running after $deadline_s s; stopping the cluster and the test"
+  "$here/slurm_cluster.sh" stop "$work/cluster" >/dev/null 2>&1 || true
+  kill -TERM $$
+  kill_tree $$ "$BASHPID"
+) &
+watchdog=$!
 
 # The cluster's daemons need none of the suite's preloads (.ci/sanitize preloads
 # Mesa's driver); the jobs still get them, sbatch passes the caller's environment.
