@@ -68,12 +68,19 @@ stop_all() {
       while kill -0 "$pid" 2>/dev/null; do sleep 0.1; done
     fi
   done
-  # slurmd leaves slurmstepd processes of unfinished jobs; they are the cluster's too.
-  local p
+  # Stopping slurmd leaves the jobs that still run (by design: jobs outlive a slurmd
+  # restart): their slurmstepd and the job's own processes. Both carry this cluster's
+  # SLURM_CONF in their environment, the job's processes a SLURM_JOB_ID too; the
+  # caller, which exported SLURM_CONF after it started, has no such start-up environment.
+  local p env_of
   for p in /proc/[0-9]*; do
-    [[ "$(cat "$p/comm" 2>/dev/null)" == slurmstepd ]] || continue
-    tr '\0' '\n' <"$p/environ" 2>/dev/null | grep -qxF "SLURM_CONF=$dir/slurm.conf" &&
-      kill -KILL "${p#/proc/}" 2>/dev/null
+    pid=${p#/proc/}
+    [[ "$pid" != "$$" && "$pid" != "$PPID" ]] || continue
+    env_of=$(tr '\0' '\n' 2>/dev/null <"$p/environ") || continue
+    grep -qxF "SLURM_CONF=$dir/slurm.conf" <<<"$env_of" || continue
+    if [[ "$(cat "$p/comm" 2>/dev/null)" == slurmstepd ]] || grep -q '^SLURM_JOB_ID=' <<<"$env_of"; then
+      kill -KILL "$pid" 2>/dev/null || true
+    fi
   done
   return 0
 }
