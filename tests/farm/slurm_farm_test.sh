@@ -2,7 +2,7 @@
 # `vplpool farm` end to end on a real Slurm cluster (issue 14): a frame-chunked
 # render submitted as a job array must come out the same as the sequential
 # render of the same config, byte for byte, in one config and in a batch, and
-# a task that did not run (or lost a frame) must be resubmittable alone.
+# a task that did not run, or a chunk that lost a frame, must be redone alone.
 #   tests/farm/slurm_farm_test.sh VPLPOOL_BINARY
 # Exit 0 passed, 1 failed (the message names the check and the files), 77
 # skipped: only when not root or when munged, slurmctld or slurmd are not
@@ -67,7 +67,7 @@ fail() {
   while IFS= read -r f; do
     say "---- $f (last 20 lines) ----"
     tail -n 20 "$f" >&2
-  done < <(find "$work" -path "$work/cluster" -prune -o -name '*.out' -type f -size +0 -print 2>/dev/null | sort)
+  done < <(find "$work" -path "$work/cluster" -prune -o \( -name '*.out' -o -path '*/logs/*.log' \) -type f -size +0 -print 2>/dev/null | sort)
   say "FAILED: $*"
   exit 1
 }
@@ -233,27 +233,43 @@ same_render "$work/seq_b1" "$work/out/b1"
 same_render "$work/seq_b2" "$work/out/b2"
 say "a batch of two configs in one array: both merged equal their sequential renders ($((SECONDS - start)) s so far)"
 
-# 3. Failed tasks resubmitted alone: the job written but not submitted, its array
-# run without task 2, and a frame of task 1 (frames 3-5) lost; merge must refuse,
-# then task 1 rerun in place (it finishes what is missing) and task 2 submitted
-# alone make it whole.
+# 3. A failed task resubmitted alone: the job prepared (written, not submitted), its
+# array run without task 2; merge must refuse and name it, then task 2 submitted
+# alone makes it whole.
 before=$(array_tasks)
-run "$work/farm3.log" "$bin" farm slurm "$work/farm.yaml" --chunk 3 --job-dir "$work/job3" --out "$work/farm3" --no-submit
+run "$work/farm3.log" "$bin" farm prepare "$work/farm.yaml" --chunk 3 --job-dir "$work/job3" --out "$work/farm3"
 [[ -f "$work/job3/task.sh" && -f "$work/job3/tasks.json" && -f "$work/job3/merge.sh" ]] ||
-  fail "farm slurm --no-submit did not write task.sh, tasks.json and merge.sh into $work/job3"
-[[ "$(array_tasks)" == "$before" ]] || fail "farm slurm --no-submit submitted a job array"
+  fail "farm prepare did not write task.sh, tasks.json and merge.sh into $work/job3"
+[[ "$(array_tasks)" == "$before" ]] || fail "farm prepare submitted a job array"
 sbatch_wait "tasks 0, 1 and 3 of job3" --array=0,1,3 "$work/job3/task.sh"
-lost=$(find "$work/farm3/chunks" -type f -name frame_0004.png 2>/dev/null | head -n 1 || true)
-[[ -n "$lost" ]] || fail "task 1 wrote no frame_0004.png under $work/farm3/chunks"
-rm -f "$lost"
-if "$bin" farm merge "$work/job3" >"$work/merge_incomplete.log" 2>&1; then
-  fail "farm merge $work/job3 succeeded with task 2 never run and $lost removed"
+if "$bin" farm merge "$work/job3" >"$work/merge3_incomplete.log" 2>&1; then
+  fail "farm merge $work/job3 succeeded with task 2 never run"
 fi
-grep -qw 2 "$work/merge_incomplete.log" ||
-  { cat "$work/merge_incomplete.log" >&2; fail "farm merge's refusal does not name task 2, which never ran"; }
-run "$work/task1.log" "$bin" farm task "$work/job3" 1
-[[ -f "$lost" ]] || fail "farm task $work/job3 1 did not write the lost $lost again"
+# docs/farm.md: the refusal names the resubmission, `sbatch --array=LIST .../task.sh`.
+grep -qF -- "--array=2 $work/job3/task.sh" "$work/merge3_incomplete.log" ||
+  { cat "$work/merge3_incomplete.log" >&2; fail "farm merge's refusal does not say to resubmit task 2 (sbatch --array=2 $work/job3/task.sh)"; }
 sbatch_wait "task 2 of job3, resubmitted" --array=2 "$work/job3/task.sh"
 run "$work/merge3.log" "$bin" farm merge "$work/job3"
 same_render "$work/seq" "$work/farm3"
-say "tasks rerun alone (one in place, one resubmitted): the merge equals the sequential render ($((SECONDS - start)) s in all)"
+say "a task never run, resubmitted alone: the merge equals the sequential render ($((SECONDS - start)) s so far)"
+
+# 4. A chunk that lost a frame after its task finished (its run.json says complete): merge
+# must see it, name task 1 (frames 3-5) and move nothing; rerunning task 1 in place
+# finishes what is missing.
+run "$work/farm4.log" "$bin" farm prepare "$work/farm.yaml" --chunk 3 --job-dir "$work/job4" --out "$work/farm4"
+sbatch_wait "every task of job4" "$work/job4/task.sh"
+lost=$(find "$work/farm4/chunks" -type f -name frame_0004.png 2>/dev/null | head -n 1 || true)
+[[ -n "$lost" ]] || fail "task 1 of job4 wrote no frame_0004.png under $work/farm4/chunks"
+rm -f "$lost"
+if "$bin" farm merge "$work/job4" >"$work/merge4_incomplete.log" 2>&1; then
+  fail "farm merge $work/job4 succeeded with $lost removed"
+fi
+grep -qF -- "--array=1 $work/job4/task.sh" "$work/merge4_incomplete.log" ||
+  { cat "$work/merge4_incomplete.log" >&2; fail "farm merge's refusal does not say to resubmit task 1, whose chunk lost $lost"; }
+[[ -z "$(frames_in "$work/farm4")" ]] ||
+  fail "farm merge refused job4 but moved frames into $work/farm4 already: $(frames_in "$work/farm4" | tr '\n' ' ')"
+run "$work/task4_1.log" "$bin" farm task "$work/job4" 1
+[[ -f "$lost" ]] || fail "farm task $work/job4 1 did not write the lost $lost again"
+run "$work/merge4.log" "$bin" farm merge "$work/job4"
+same_render "$work/seq" "$work/farm4"
+say "a chunk that lost a frame, its task rerun in place: the merge equals the sequential render ($((SECONDS - start)) s in all)"
