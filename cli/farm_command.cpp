@@ -19,6 +19,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -150,9 +151,12 @@ std::vector<int> mergeConfig(const FarmJob& job, int c) {
     cfg.output.folder = fc.outputFolder;
     cfg.frames.origin = fc.sequenceStart;  // as the tasks had it
 
+    // Every chunk is checked, files included, before anything is moved: a merge either
+    // changes nothing in the output folder or leaves the whole sequence there.
     std::vector<int> waiting;
     std::vector<const FarmTask*> tasks;
     std::vector<nlohmann::json> runs;
+    std::vector<FrameStats> rows;
     for (std::size_t i = 0; i < job.tasks.size(); ++i) {
         const FarmTask& t = job.tasks[i];
         if (t.config != c) continue;
@@ -163,6 +167,16 @@ std::vector<int> mergeConfig(const FarmJob& job, int c) {
         else if (run.value("status", "") != "complete")
             why = "status " + run.value("status", std::string("?")) +
                   (run.contains("error") ? ": " + run["error"].get<std::string>() : std::string());
+        std::vector<FrameStats> chunkRows;
+        if (why.empty()) {
+            chunkRows = readStatsJsonl(t.folder + "/stats.jsonl");
+            for (const FrameStats& r : chunkRows)
+                for (const std::string& file : frameFileNames(cfg.output, r.frame)) {
+                    std::error_code ec;
+                    if (why.empty() && !fs::is_regular_file(t.folder + "/" + file, ec))
+                        why = "its run.json says complete, but " + file + " is missing (the task renders it again)";
+                }
+        }
         if (!why.empty()) {
             std::fprintf(stderr, "vplpool: %s: task %zu (frames %s) is not complete: %s\n", name.c_str(), i,
                          t.frames.c_str(), why.c_str());
@@ -171,6 +185,7 @@ std::vector<int> mergeConfig(const FarmJob& job, int c) {
         }
         tasks.push_back(&t);
         runs.push_back(run);
+        rows.insert(rows.end(), chunkRows.begin(), chunkRows.end());
     }
     if (!waiting.empty()) return waiting;
     // Frames from another renderer, build or config would not be one sequence.
@@ -183,11 +198,6 @@ std::vector<int> mergeConfig(const FarmJob& job, int c) {
                                  "): its frames would not continue the sequence; render both on the same kind of "
                                  "node (`sbatch --constraint`), or delete one and resubmit its task");
     }
-    std::vector<FrameStats> rows;
-    for (const FarmTask* t : tasks) {
-        const auto chunkRows = readStatsJsonl(t->folder + "/stats.jsonl");
-        rows.insert(rows.end(), chunkRows.begin(), chunkRows.end());
-    }
     if (int(rows.size()) != cfg.frames.count())
         throw RuntimeFailure(name + ": the chunks list " + std::to_string(rows.size()) + " frames, the sequence has " +
                              std::to_string(cfg.frames.count()));
@@ -198,15 +208,25 @@ std::vector<int> mergeConfig(const FarmJob& job, int c) {
 
     OutputFolders folders;  // locks the output folder for the merge
     folders.open(cfg, fc.config, {});
+    // Each frame file is linked into the output folder under a temporary name and renamed
+    // over its place (atomic, no copy); the chunk keeps its own until the merge is done, so
+    // a merge stopped part way runs again from whole chunks.
     std::size_t row = 0;
     for (const FarmTask* t : tasks)
         for (; row < rows.size() && rows[row].frame <= t->lastFrame; ++row)
             for (const std::string& file : frameFileNames(cfg.output, rows[row].frame)) {
                 const std::string from = t->folder + "/" + file, to = fc.outputFolder + "/" + file;
+                const std::string tmp = to + ".tmp-" + std::to_string(::getpid());  // as atomic writes name theirs
                 std::error_code ec;
-                if (!fs::exists(from, ec) && fs::exists(to, ec)) continue;  // an earlier merge moved it
-                fs::rename(from, to, ec);
-                if (ec) throw RuntimeFailure("cannot move " + from + " to " + to + ": " + ec.message());
+                fs::remove(tmp, ec);
+                fs::create_hard_link(from, tmp, ec);
+                if (ec) fs::copy_file(from, tmp, ec);  // a file system without hard links
+                if (!ec) fs::rename(tmp, to, ec);
+                if (ec) {
+                    std::error_code ignored;
+                    fs::remove(tmp, ignored);
+                    throw RuntimeFailure("cannot put " + from + " in " + fc.outputFolder + ": " + ec.message());
+                }
             }
     std::vector<std::string> passNames;
     for (const auto& [pass, ms] : rows.front().passMs) passNames.push_back(pass);
@@ -279,25 +299,37 @@ int runFarmPrepare(const FarmOptions& options) {
 
 int runFarmSlurm(const FarmOptions& options) {
     const std::string sbatch = sbatchOrThrow();
+    const SignalStop signals;  // Ctrl-C while waiting ends the wait, not the submitted jobs
     const FarmJob job = prepareFarmJob(options);
     const ProgramResult array = runProgram(sbatch, {"--parsable", job.jobFolder + "/task.sh"});
     if (array.exitCode != 0)
         throw RuntimeFailure("sbatch refused " + job.jobFolder + "/task.sh (exit " + std::to_string(array.exitCode) + ")");
     const std::string arrayId = parsedJobId(array.output);
     std::fprintf(stderr, "vplpool: submitted job array %s (%zu tasks)\n", arrayId.c_str(), job.tasks.size());
-    std::vector<std::string> mergeArgs = {"--parsable", "--dependency=afterany:" + arrayId};
-    if (options.wait) mergeArgs.push_back("--wait");
-    mergeArgs.push_back(job.jobFolder + "/merge.sh");
-    if (options.wait) std::fprintf(stderr, "vplpool: waiting for the merge, after every task (--wait)\n");
-    const ProgramResult merge = runProgram(sbatch, mergeArgs);
-    const std::string mergeId = merge.output.empty() ? "" : parsedJobId(merge.output);
-    if (merge.exitCode != 0 && mergeId.empty())
+    const ProgramResult merge =
+        runProgram(sbatch, {"--parsable", "--dependency=afterany:" + arrayId, job.jobFolder + "/merge.sh"});
+    if (merge.exitCode != 0)
         throw RuntimeFailure("sbatch refused " + job.jobFolder + "/merge.sh (exit " + std::to_string(merge.exitCode) +
                              "); the tasks run: merge later with `vplpool farm merge " + job.jobFolder + "`");
+    const std::string mergeId = parsedJobId(merge.output);
     if (options.wait) {
-        std::fprintf(stderr, "vplpool: merge job %s %s; its log: %s/logs/merge.log\n", mergeId.c_str(),
-                     merge.exitCode == 0 ? "succeeded" : "failed", job.jobFolder.c_str());
-        return merge.exitCode == 0 ? 0 : 1;
+        // squeue, not sbatch --wait, which polls ever more slowly (10-42 s late on jobs of
+        // seconds here): every 0.5 s at first, every 10 s at most, while the merge is queued or runs.
+        const std::string squeue = findOnPath("squeue");
+        if (squeue.empty()) throw RuntimeFailure("--wait needs Slurm's squeue, which is not on PATH");
+        std::fprintf(stderr, "vplpool: waiting for merge job %s, after every task (--wait)\n", mergeId.c_str());
+        for (double pause = 0.5;; pause = std::min(pause * 1.2, 10.0)) {
+            const ProgramResult q = runProgram(squeue, {"-h", "-j", mergeId, "-t", "PD,CF,R,CG,S,RQ,RS", "-o", "%i"});
+            if (q.exitCode == 0 && q.output.find_first_not_of(" \n") == std::string::npos) break;
+            if (SignalStop::stopRequested()) return SignalStop::endBySignal(SignalStop::signal());
+            ::usleep(useconds_t(pause * 1e6));
+        }
+        // What the merge left is the answer, whatever Slurm still remembers of the job.
+        bool merged = true;
+        for (const FarmConfig& c : job.configs) merged = merged && mergedByJob(c, job);
+        std::fprintf(stderr, "vplpool: merge job %s ended: %s; its log: %s/logs/merge.log\n", mergeId.c_str(),
+                     merged ? "every config merged" : "not every config merged", job.jobFolder.c_str());
+        return merged ? 0 : 1;
     }
     std::fprintf(stderr, "vplpool: submitted merge job %s, after the array; logs in %s/logs\n", mergeId.c_str(),
                  job.jobFolder.c_str());
