@@ -10,6 +10,7 @@
 #include "pipeline/frame.h"
 #include "pipeline/sequence.h"
 #include "gl_fixture.h"
+#include "relic_room_two_lights.h"
 
 #include <algorithm>
 #include <string>
@@ -18,35 +19,11 @@ using namespace vpl;
 
 namespace {
 
-constexpr int kSize = 64;
+constexpr int kSize = vpltest::kRelicRoomSize;
 constexpr int kFrames = 10;
 
 Config baseConfig(bool reuse) {
-    Config cfg;
-    cfg.width = cfg.height = kSize;
-    cfg.camera.kind = CameraSpec::Kind::LookAt;
-    cfg.camera.position = glm::vec3(0.f, 1.2f, 3.2f);
-    cfg.camera.target = glm::vec3(0.f, 0.6f, 0.f);
-    LightSpec spot;
-    spot.name = "spot";
-    spot.type = LightType::Spot;
-    spot.position = glm::vec3(0.8f, 2.2f, 1.f);
-    spot.target = glm::vec3(0.f, 0.f, 0.f);
-    spot.intensity = 30.f;
-    spot.outerConeRad = glm::radians(45.f);
-    LightSpec point;
-    point.name = "point";
-    point.type = LightType::Point;
-    point.position = glm::vec3(-1.f, 1.8f, 0.5f);
-    point.intensity = 5.f;
-    cfg.lights = {spot, point};
-    cfg.gltfLights = false;
-    cfg.render.mode = RenderMode::Pooled;
-    cfg.render.vplCount = 48;
-    cfg.render.unpooledVpls = 8;
-    cfg.render.rsmSize = 32;
-    cfg.render.shadowMapSize = 256;
-    cfg.render.vplShadowMapSize = 16;
+    Config cfg = vpltest::relicRoomTwoLights(RenderMode::Pooled);
     cfg.render.reuse = reuse;
     return cfg;
 }
