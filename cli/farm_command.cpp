@@ -3,7 +3,7 @@
 //   farm prepare  writes the job folder: tasks.json, task.sh, merge.sh
 //   farm slurm    prepares and submits task.sh as a Slurm job array, merge.sh after it
 //   farm task     renders one task (Slurm's or a Kubernetes Indexed Job's index)
-//   farm merge    checks the chunks, moves their frames into the output folder, writes the statistics
+//   farm merge    checks the chunks, puts their frames into the output folder, writes the statistics
 #include "cli/commands.h"
 #include "cli/config_json.h"
 #include "cli/farm_job.h"
@@ -265,6 +265,10 @@ std::vector<int> mergeConfig(const FarmJob& job, int c) {
 
 FarmJob prepareFarmJob(const FarmOptions& options) {
     const std::string folder = fs::absolute(options.jobFolder).lexically_normal().string();
+    // #SBATCH lines take no quoting: a path with white space in them would be cut there.
+    if (folder.find_first_of(" \t\n") != std::string::npos)
+        throw InputError(SourceLoc{"--job-dir"}, "'" + folder + "' holds white space, which Slurm's #SBATCH lines "
+                                                     "cannot quote; give a folder without it");
     std::error_code ec;
     if (fs::exists(folder + "/" + kFarmTasksName, ec))
         throw InputError(SourceLoc{"--job-dir"}, folder + " holds a farm job already (" + kFarmTasksName +

@@ -122,6 +122,10 @@ TEST(Farm, BadJobsAndOptionsAreNamed) {
     r = run("farm prepare --frames 0-3 --resolution 64x64 --job-dir job", dir);
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.output.find("holds a farm job already"), std::string::npos) << r.output;
+    r = run("farm prepare --frames 0-3 --job-dir 'job dir'", dir);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find("--job-dir: '" + (dir / "job dir").string() + "' holds white space"), std::string::npos)
+        << r.output;
     r = run("farm task job 7", dir);
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.output.find("task 7 is not in"), std::string::npos) << r.output;
