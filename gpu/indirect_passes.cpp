@@ -3,7 +3,6 @@
 // map; pooled: the buffer pool of pipeline/vpl.h plus fresh unpooled ones),
 // the VPLs' hemisphere shadow atlases, and gathering (per pixel or tiled).
 #include "gpu/renderer_impl.h"
-#include "pipeline/render_limits.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 

@@ -31,10 +31,7 @@ void allocateShadow(ShadowMap& sm, int kind, int size) {
     if (kind == SHADOW_2D) {
         sm.depth = makeTexture(GL_TEXTURE_2D);
         glTextureStorage2D(sm.depth.get(), 1, GL_DEPTH_COMPONENT32F, size, size);
-        glTextureParameteri(sm.depth.get(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-        glTextureParameteri(sm.depth.get(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-        glTextureParameteri(sm.depth.get(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-        glTextureParameteri(sm.depth.get(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        setFilterAndClamp(sm.depth.get(), GL_LINEAR);
         glTextureParameteri(sm.depth.get(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
         glTextureParameteri(sm.depth.get(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
         glNamedFramebufferTexture(sm.fbo.get(), GL_DEPTH_ATTACHMENT, sm.depth.get(), 0);
@@ -44,10 +41,7 @@ void allocateShadow(ShadowMap& sm, int kind, int size) {
         glTextureStorage2D(sm.depth.get(), 1, GL_DEPTH_COMPONENT32F, size, size);
         sm.distance = makeTexture(GL_TEXTURE_CUBE_MAP);
         glTextureStorage2D(sm.distance.get(), 1, GL_R32F, size, size);
-        glTextureParameteri(sm.distance.get(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-        glTextureParameteri(sm.distance.get(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-        glTextureParameteri(sm.distance.get(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-        glTextureParameteri(sm.distance.get(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        setFilterAndClamp(sm.distance.get(), GL_NEAREST);
     }
     checkGlError("shadow map allocation");
 }

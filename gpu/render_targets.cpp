@@ -6,28 +6,24 @@
 
 namespace vpl::gpu {
 
-namespace {
-
-void clampAndFilter(GLuint t, GLenum filter) {
+void setFilterAndClamp(GLuint t, GLenum filter) {
     glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, filter);
     glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, filter);
     glTextureParameteri(t, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTextureParameteri(t, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
 }
 
-}  // namespace
-
 Texture makeTarget(GLenum format, int width, int height) {
     Texture t = makeTexture(GL_TEXTURE_2D);
     glTextureStorage2D(t.get(), 1, format, width, height);
-    clampAndFilter(t.get(), GL_NEAREST);
+    setFilterAndClamp(t.get(), GL_NEAREST);
     return t;
 }
 
 Texture makeTargetArray(GLenum format, int width, int height, int layers, GLenum filter) {
     Texture t = makeTexture(GL_TEXTURE_2D_ARRAY);
     glTextureStorage3D(t.get(), 1, format, width, height, layers);
-    clampAndFilter(t.get(), filter);
+    setFilterAndClamp(t.get(), filter);
     return t;
 }
 

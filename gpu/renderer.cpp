@@ -68,13 +68,10 @@ void Impl::readBack(RenderedFrame& out) {
     }
 }
 
-RenderedFrame Impl::render(const FrameSetup& worldFrame) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const FrameSetup frame = toRenderSpace(worldFrame);
+FrameReuse Impl::beginFrame(const FrameSetup& worldFrame) {
     passUsed.fill(false);
     passRan.fill(false);
     passReused.fill(false);
-    const bool indirectMode = settings.mode != RenderMode::Direct;
     // What this frame may keep from the last (pipeline/effect_plan.h); exact by construction.
     // Compared in world space, as the plan compares them (render space is a fixed offset from it).
     FrameReuse reuse = frameReuse(settings.mode, settings.reuse && hasLastFrame ? &lastFrame : nullptr, worldFrame);
@@ -82,6 +79,14 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
     if (!targetsCurrent) reuse.frame = reuse.gbuffer = false;
     // A frame that throws part way leaves its targets half written: the next keeps nothing.
     hasLastFrame = targetsCurrent = false;
+    return reuse;
+}
+
+RenderedFrame Impl::render(const FrameSetup& worldFrame) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const FrameSetup frame = space.toRenderSpace(worldFrame);
+    const bool indirectMode = settings.mode != RenderMode::Direct;
+    const FrameReuse reuse = beginFrame(worldFrame);
     // The resolve targets still hold the last frame: nothing since its resolve wrote them.
     auto keepWhole = [&] {
         for (int p : {kPassGBuffer, kPassDirect, kPassResolve}) passReused[p] = true;
@@ -162,13 +167,8 @@ RenderedFrame Impl::advance(const FrameSetup& worldFrame) {
     if (settings.mode != RenderMode::Pooled)
         throw std::logic_error("Renderer::advance: only pooled mode carries state from frame to frame");
     const auto t0 = std::chrono::steady_clock::now();
-    const FrameSetup frame = toRenderSpace(worldFrame);
-    passUsed.fill(false);
-    passRan.fill(false);
-    passReused.fill(false);
-    const FrameReuse reuse = frameReuse(settings.mode, settings.reuse && hasLastFrame ? &lastFrame : nullptr, worldFrame);
-    hasLastFrame = targetsCurrent = false;
-    const IndirectStats indirect = renderIndirectSources(frame, reuse, false);
+    const FrameSetup frame = space.toRenderSpace(worldFrame);
+    const IndirectStats indirect = renderIndirectSources(frame, beginFrame(worldFrame), false);
     passRan[kPassRsm] = passUsed[kPassRsm];
     passReused[kPassRsm] = indirect.rsmKept;
     passRan[kPassValidation] = indirect.stepped;

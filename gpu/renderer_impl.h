@@ -53,7 +53,6 @@ struct Renderer::Impl {
     GBuffer gbuffer;
     SceneGpu sceneGpu;
     LightShadows lightShadows;
-    FrameSetup toRenderSpace(const FrameSetup& worldFrame) const { return space.toRenderSpace(worldFrame); }
 
     // --- render_resources.cpp: the targets passes share ---------------------
     VertexArray emptyVao;
@@ -124,6 +123,9 @@ struct Renderer::Impl {
     void resolve(const FrameSetup& frame);
     // Reads the resolve targets back into `out` (linear RGB, display RGBA8), top row first.
     void readBack(RenderedFrame& out);
+    // Clears the pass flags and returns what the frame may keep from the last (none of the
+    // image after advance()); the last frame's results count as gone until this one completes.
+    FrameReuse beginFrame(const FrameSetup& worldFrame);
     RenderedFrame render(const FrameSetup& worldFrame);
     RenderedFrame advance(const FrameSetup& worldFrame);
     // Timings, passes run and kept, and the VPL statistics into `out`; counts the frame.
