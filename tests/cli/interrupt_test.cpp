@@ -57,30 +57,38 @@ TEST(Interrupt, SigtermFinishesTheFrameAndRecordsTheRun) { interruptOnce(SIGTERM
 
 // A second Ctrl-C does not wait for the frame: the process ends at once, and
 // still only whole files remain. Both signals come while frame 1 renders (an
-// allsm frame: 512 VPL shadow maps, about 0.2 s on llvmpipe), the second once
-// the first was handled (signals that arrive together count as one).
+// allsm frame: 2048 VPL shadow maps, about 0.4 s on llvmpipe), the second once
+// the first was handled (signals that arrive together count as one). On a
+// loaded machine the frame can still end between the two signals; then the
+// clean stop finished first (run.json says so) and the case was not reached,
+// so it is tried again, up to three times.
 TEST(Interrupt, SecondSigintStopsAtOnceLeavingOnlyWholeFiles) {
-    const auto dir = freshTempDir("interrupt");
-    const auto out = dir / "out";
-    Child child(words("render --scene generated:relic_room --frames 0-99 --resolution 128x128 --mode allsm --vpls 512 "
-                      "--exr --out " + out.string()),
-                dir / "log.txt");
-    // Progress is reported once frame 0 is complete, just before frame 1 starts.
-    ASSERT_TRUE(child.waitForOutput("frame 0 (1/100)")) << child.wait().output;
-    child.signal(SIGINT);
-    ASSERT_TRUE(child.waitForOutput("stopping after this frame")) << child.wait().output;
-    child.signal(SIGINT);
-    const Ended e = child.wait();
-    EXPECT_EQ(e.signal, SIGINT) << e.output;
-    // It ended before the clean stop could write its report.
-    EXPECT_EQ(e.output.find("interrupted by SIGINT"), std::string::npos) << e.output;
-    EXPECT_EQ(runJsonValue(out / "run.json", "status"), "\"running\"");
-    EXPECT_TRUE(filesContaining(out, ".tmp").empty()) << "left behind: " << filesContaining(out, ".tmp")[0];
-    // The frames the statistics list are whole; a frame whose row never came is not listed.
-    const int rows = int(lines(slurp(out / "stats.jsonl")).size());
-    EXPECT_GE(rows, 1);
-    EXPECT_LE(rows, int(framePngs(out).size()));
-    for (const auto& png : framePngs(out)) EXPECT_TRUE(isWholePng(out / png)) << png;
+    for (int attempt = 1;; ++attempt) {
+        const auto dir = freshTempDir("interrupt");
+        const auto out = dir / "out";
+        Child child(words("render --scene generated:relic_room --frames 0-99 --resolution 128x128 --mode allsm "
+                          "--vpls 2048 --exr --out " + out.string()),
+                    dir / "log.txt");
+        // Progress is reported once frame 0 is complete, just before frame 1 starts.
+        ASSERT_TRUE(child.waitForOutput("frame 0 (1/100)")) << child.wait().output;
+        child.signal(SIGINT);
+        ASSERT_TRUE(child.waitForOutput("stopping after this frame")) << child.wait().output;
+        child.signal(SIGINT);
+        const Ended e = child.wait();
+        EXPECT_EQ(e.signal, SIGINT) << e.output;
+        const std::string status = runJsonValue(out / "run.json", "status");
+        if (status == "\"interrupted\"" && attempt < 3) continue;  // frame 1 ended before the second signal
+        // It ended before the clean stop could write its report.
+        EXPECT_EQ(e.output.find("interrupted by SIGINT"), std::string::npos) << e.output;
+        EXPECT_EQ(status, "\"running\"") << "frame 1 ended before the second signal in all three attempts";
+        EXPECT_TRUE(filesContaining(out, ".tmp").empty()) << "left behind: " << filesContaining(out, ".tmp")[0];
+        // The frames the statistics list are whole; a frame whose row never came is not listed.
+        const int rows = int(lines(slurp(out / "stats.jsonl")).size());
+        EXPECT_GE(rows, 1);
+        EXPECT_LE(rows, int(framePngs(out).size()));
+        for (const auto& png : framePngs(out)) EXPECT_TRUE(isWholePng(out / png)) << png;
+        return;
+    }
 }
 
 // The longest ranges take seconds to check before the first render; the first
