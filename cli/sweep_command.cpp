@@ -97,6 +97,7 @@ int runSweep(const SweepOptions& o) {
             std::vector<float> indirect = img.linearRgb;
             const ref::ReferenceImage direct = directTracer.render(setup);
             for (std::size_t i = 0; i < indirect.size(); ++i) indirect[i] -= direct.linearRgb[i];
+            writeExr(stem + ".indirect.exr", ImageRgbF{img.width, img.height, indirect});
             referenceIndirect.push_back(std::move(indirect));
             reference.push_back({std::move(img.linearRgb), std::move(img.displayRgba8)});
             if (SignalStop::stopRequested()) {
@@ -176,8 +177,10 @@ int runSweep(const SweepOptions& o) {
             imageSums.add(out.linearRgb);
             referenceSums.add(reference[f].rgb);
             if (f > 0) flicker.add(previousImage, out.linearRgb, reference[f - 1].rgb, reference[f].rgb);
-            writePng(runFolder + "/" + frameFileStem(cfg.output, frames[f].frame) + ".png",
-                     ImageRgba8{out.width, out.height, out.displayRgba8});
+            const std::string stem = runFolder + "/" + frameFileStem(cfg.output, frames[f].frame);
+            writePng(stem + ".png", ImageRgba8{out.width, out.height, out.displayRgba8});
+            // The light the bounce added, beside the reference's: `vplpool compare` and its --diff show where they differ.
+            writeExr(stem + ".indirect.exr", ImageRgbF{out.width, out.height, indirect});
             previousImage = std::move(out.linearRgb);
         }
         SweepResult r;

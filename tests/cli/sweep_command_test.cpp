@@ -2,6 +2,8 @@
 // scene: the report files appear, one row per run, and the numbers say what
 // the method is about (pooled leaks far less red light through the wall
 // than rsm). 48x36 pixels, two frames, a 16-spp reference: a few seconds.
+#include "io/image_io.h"
+#include "pipeline/metrics.h"
 #include "process_util.h"
 #include "shared_scenes.h"
 
@@ -58,6 +60,22 @@ TEST(Sweep, WritesTheReportAndPooledLeaksLessThanRsm) {
     EXPECT_EQ(rows[2][col("mode")], "pooled");
     const double rsmError = std::stod(rows[1][col("rel_mse")]), pooledError = std::stod(rows[2][col("rel_mse")]);
     EXPECT_LT(pooledError, 0.5 * rsmError) << "rsm's light through the wall should dominate its error";
+    // Each run's indirect light and the reference's are written as EXRs, the very images behind
+    // the indirect metrics: their luminance sums give the table's energy ratio.
+    for (int run = 0; run < 2; ++run) {
+        vpl::RadianceSums sums, referenceSums;
+        for (const char* frame : {"frame_0000", "frame_0001"}) {
+            const auto image = vpl::readExr((dir / "out/runs" / std::to_string(run) / (std::string(frame) + ".indirect.exr")).string());
+            const auto reference = vpl::readExr((dir / "out/reference" / (std::string(frame) + ".indirect.exr")).string());
+            ASSERT_EQ(image.width * image.height, 48 * 36);
+            sums.add(image.rgb);
+            referenceSums.add(reference.rgb);
+        }
+        ASSERT_GT(referenceSums.luminance, 0.0);
+        EXPECT_NEAR(sums.luminance / referenceSums.luminance, std::stod(rows[size_t(run) + 1][col("indirect_energy_ratio")]),
+                    2e-5)
+            << "run " << run;
+    }
     const std::string svg = slurp(dir / "out" / "sweep.svg");
     EXPECT_EQ(svg.rfind("<svg", 0), 0u);
     EXPECT_NE(svg.find("</svg>"), std::string::npos);
