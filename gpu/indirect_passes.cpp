@@ -111,7 +111,9 @@ void Impl::uploadVpls(const std::vector<GpuVpl>& vpls) {
         GLuint id = 0;
         glCreateBuffers(1, &id);
         bounce->vplBuffer = Buffer(id);
-        bounce->vplBufferCapacity = std::max<std::size_t>(vpls.size(), 64);
+        // Whole chunks: the per-pixel gather binds VPLS_PER_CHUNK VPLs at a time, the last chunk too.
+        const std::size_t chunk = VPLS_PER_CHUNK;
+        bounce->vplBufferCapacity = std::max<std::size_t>((vpls.size() + chunk - 1) / chunk, 1) * chunk;
         glNamedBufferStorage(id, GLsizeiptr(bounce->vplBufferCapacity * sizeof(GpuVpl)), nullptr, GL_DYNAMIC_STORAGE_BIT);
     }
     if (!vpls.empty())
@@ -140,7 +142,6 @@ void Impl::setGatherUniforms(const Program& p, int count) const {
 
 void Impl::gatherIndirect(int count, const glm::vec3& eye) {
     const bool interleave = settings.interleave > 1;
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, VPL_BUFFER_BINDING, bounce->vplBuffer.get());
     glBindTextureUnit(0, gbuffer.position.get());
     glBindTextureUnit(1, gbuffer.normal.get());
     glBindTextureUnit(2, gbuffer.albedo.get());
@@ -148,16 +149,27 @@ void Impl::gatherIndirect(int count, const glm::vec3& eye) {
     PassState state;
     state.framebuffer = interleave ? bounce->interleavedFbo.get() : reflectedFbo.get();
     state.viewport = {0, 0, width, height};
+    // Every gather reads the VPL buffer a chunk at a time, bound as a uniform block
+    // (host_device_shared.h): one pass per chunk, each adding to what the ones before left.
+    const auto forEachChunk = [&](const Program& p, const auto& pass) {
+        for (int base = 0; base < count; base += VPLS_PER_CHUNK) {
+            glBindBufferRange(GL_UNIFORM_BUFFER, VPL_UNIFORM_BINDING, bounce->vplBuffer.get(),
+                              GLintptr(std::size_t(base) * sizeof(GpuVpl)), GLsizeiptr(VPLS_PER_CHUNK * sizeof(GpuVpl)));
+            p.set("uVplCount", std::min(VPLS_PER_CHUNK, count - base));
+            p.set("uVplBase", base);
+            pass();
+        }
+    };
+    const auto draw = [] { glDrawArrays(GL_TRIANGLES, 0, 3); };
     if (bounce->gatherFloorProgram.id() != 0) {
         state.framebuffer = reflectedFbo.get();
         state.program = bounce->gatherFloorProgram.id();
         state.vertexArray = emptyVao.get();
         state.additiveBlend = true;
         applyPassState(state);
-        bounce->gatherFloorProgram.set("uVplCount", count);
         bounce->gatherFloorProgram.set("uGPosition", 0);
         bounce->gatherFloorProgram.set("uGNormal", 1);
-        glDrawArrays(GL_TRIANGLES, 0, 3);
+        forEachChunk(bounce->gatherFloorProgram, draw);
         return;
     }
     if (settings.tiled) {
@@ -167,21 +179,24 @@ void Impl::gatherIndirect(int count, const glm::vec3& eye) {
         state.program = bounce->tiledProgram.id();
         applyPassState(state);
         glBindImageTexture(0, reflected.get(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_RGBA32F);
-        if (interleave) glBindImageTexture(1, linearOut.get(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
-        glDispatchCompute(GLuint((width + 15) / 16), GLuint((height + 15) / 16), 1);
-        glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+        if (interleave) glBindImageTexture(1, linearOut.get(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_RGBA32F);
+        forEachChunk(bounce->tiledProgram, [&] {
+            glDispatchCompute(GLuint((width + 15) / 16), GLuint((height + 15) / 16), 1);
+            // The next chunk reads what this one stored.
+            glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+        });
     } else {
         setGatherUniforms(bounce->gatherProgram, count);
         state.program = bounce->gatherProgram.id();
         state.vertexArray = emptyVao.get();
-        state.additiveBlend = !interleave;
+        state.additiveBlend = true;
         applyPassState(state);
         if (interleave) {
-            // The gather discards pixels without a surface; the filter must see them empty.
+            // The chunks add into it, and the gather discards pixels without a surface: the filter must see them empty.
             const float zero[4] = {0, 0, 0, 0};
             glClearBufferfv(GL_COLOR, 0, zero);
         }
-        glDrawArrays(GL_TRIANGLES, 0, 3);
+        forEachChunk(bounce->gatherProgram, draw);
     }
     if (interleave) filterInterleaved(eye);
 }

@@ -38,6 +38,15 @@ VplLighting::VplLighting(const RenderSettings& settings, const Texture& linearOu
         throw RuntimeFailure(std::string(toString(settings.mode)) + " mode needs " + std::to_string(vplShadowLayers) +
                              " VPL shadow-map layers, more than GL_MAX_ARRAY_TEXTURE_LAYERS (" +
                              std::to_string(maxLayers) + ")");
+    // The per-pixel gather binds the VPL buffer in uniform-block chunks (host_device_shared.h).
+    GLint maxBlock = 0, offsetAlignment = 0;
+    glGetIntegerv(GL_MAX_UNIFORM_BLOCK_SIZE, &maxBlock);
+    glGetIntegerv(GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT, &offsetAlignment);
+    const GLint chunkBytes = GLint(VPLS_PER_CHUNK * sizeof(GpuVpl));
+    if (maxBlock < chunkBytes || offsetAlignment <= 0 || chunkBytes % offsetAlignment != 0)
+        throw RuntimeFailure("this GL device's uniform blocks (GL_MAX_UNIFORM_BLOCK_SIZE " + std::to_string(maxBlock) +
+                             ", GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT " + std::to_string(offsetAlignment) +
+                             ") cannot hold the gather's VPL chunks of " + std::to_string(chunkBytes) + " bytes");
     if (vplShadowLayers > 0) {
         const int f = settings.vplShadowMapSize;
         vplShadow = makeTargetArray(GL_DEPTH_COMPONENT32F, 3 * f, 2 * f, vplShadowLayers, GL_LINEAR);

@@ -45,10 +45,17 @@ VPL_SHARED_ENUM(TONE_MAP_REINHARD, 1, vpl::ToneMap::Reinhard);
 VPL_SHARED_ENUM(TONE_MAP_CLAMP, 2, vpl::ToneMap::Clamp);
 VPL_SHARED_ENUM(TONE_MAP_PBR_NEUTRAL, 3, vpl::ToneMap::PbrNeutral);  // Khronos PBR Neutral
 
-// Shader-storage binding of the VPL buffer.
-VPL_SHARED_INT(VPL_BUFFER_BINDING, 0);
+// The gathers read the VPL buffer as uniform blocks of VPLS_PER_CHUNK VPLs,
+// one pass per chunk: llvmpipe loads a uniform block's element at a loop
+// index as one vector gather, where a storage buffer's (or shared memory's)
+// costs a branchy loop over the lanes per component (docs/benchmarks.md has
+// the gain). 816 x 80 bytes = 65,280: under GL_MAX_UNIFORM_BLOCK_SIZE where it
+// is 64 KiB, and a multiple of a 256-byte offset alignment; VplLighting checks
+// both limits.
+VPL_SHARED_INT(VPL_UNIFORM_BINDING, 0);
+VPL_SHARED_INT(VPLS_PER_CHUNK, 816);
 
-// One VPL as the gather shaders read it (vpl_common.glsl), std430: five vec4s.
+// One VPL as the gather shaders read it (vpl_common.glsl), std430 and std140 alike: five vec4s.
 struct GpuVpl {
     vec4 positionLayer;  // xyz render space, w = shadow-map layer (-1: no visibility)
     vec4 normal;         // xyz

@@ -1,7 +1,7 @@
-// VPLs as the renderer uploads them (GpuVpl: host_device_shared.h, via common.glsl).
-layout(std430, binding = VPL_BUFFER_BINDING) readonly buffer Vpls { GpuVpl vpls[]; };
-
-uniform int uVplCount;
+// The VPLs are GpuVpl (host_device_shared.h, via common.glsl); each gather
+// declares how it reads them: vpl_gather.frag.glsl one uniform-block chunk per
+// draw, vpl_tiled.comp.glsl the whole storage buffer.
+uniform int uVplCount;        // VPLs this pass reads
 uniform float uClampDistSq;   // geometry term 1/d^2 stops growing below this distance^2
 uniform sampler2DArrayShadow uVplShadow;
 uniform float uVplShadowFar;

@@ -2,11 +2,13 @@
 // The gather's floor, for vplpool-bench alone (Renderer::useGatherFloorForBench):
 // per pixel, every VPL's position and flux read and N.L / d^2 added, no
 // visibility, no clamp, no interleaving: the least any gather over the same
-// VPL buffer does. Not an image anyone should use.
+// VPL buffer does, read the same way (one uniform-block chunk per draw). Not an
+// image anyone should use.
 in vec2 vUv;
 out vec4 outRadiance;
-layout(std430, binding = VPL_BUFFER_BINDING) readonly buffer Vpls { GpuVpl vpls[]; };
+layout(std140, binding = VPL_UNIFORM_BINDING) uniform VplChunk { GpuVpl vpls[VPLS_PER_CHUNK]; };
 uniform int uVplCount;
+uniform int uVplBase;  // set per chunk, as for the gather; the floor sums every VPL alike
 uniform sampler2D uGPosition;
 uniform sampler2D uGNormal;
 void main() {

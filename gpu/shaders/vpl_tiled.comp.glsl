@@ -1,15 +1,18 @@
 #include "common.glsl"
 #include "vpl_common.glsl"
 // Region (tiled) gathering: one 16x16 work group per screen tile. The group
-// finds its tile's world-space bounds, marks the VPLs whose hemisphere
-// reaches the tile, stages them in shared memory and shades from there, in
-// VPL order: the sum is the same on every run and every GPU (an atomic
-// counter would order the staged VPLs by thread timing). Interleaved
-// (uInterleave > 1, vpl_common.glsl): each pixel shades its subset of the
-// staged VPLs and stores k^2 * E in uInterleaved for the filter.
+// finds its tile's world-space bounds, marks in shared memory the VPLs whose
+// hemisphere reaches the tile, and shades those, in VPL order: the sum is the
+// same on every run and every GPU (an atomic counter would order the marked
+// VPLs by thread timing). One dispatch per chunk of VPLS_PER_CHUNK VPLs, read
+// as a uniform block (host_device_shared.h says why), each adding to what the
+// chunks before it left. Interleaved (uInterleave > 1, vpl_common.glsl): each
+// pixel shades its subset and adds k^2 * E into uInterleaved for the filter.
+layout(std140, binding = VPL_UNIFORM_BINDING) uniform VplChunk { GpuVpl vpls[VPLS_PER_CHUNK]; };
+uniform int uVplBase;  // the whole set's index of vpls[0]: 0 in the first chunk's dispatch
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(rgba32f, binding = 0) uniform image2D uReflected;
-layout(rgba32f, binding = 1) uniform writeonly image2D uInterleaved;
+layout(rgba32f, binding = 1) uniform image2D uInterleaved;
 uniform sampler2D uGPosition;
 uniform sampler2D uGNormal;
 uniform sampler2D uGAlbedo;
@@ -17,7 +20,6 @@ uniform ivec2 uSize;
 
 shared uint sMin[3];
 shared uint sMax[3];
-shared GpuVpl sVpls[256];
 shared uint sKeep[256];
 
 // Order-preserving float <-> uint mapping so atomicMin/Max work on floats.
@@ -64,20 +66,22 @@ void main() {
             // the tile's bounds lies in front of its plane.
             vec3 far = mix(lo, hi, step(vec3(0.0), v.normal.xyz));
             keep = dot(v.normal.xyz, far - v.positionLayer.xyz) > 0.0;
-            sVpls[local] = v;
         }
         sKeep[local] = keep ? 1u : 0u;
         barrier();
-        int staged = min(256, uVplCount - base);
-        // The first staged VPL of this pixel's subset (base is a multiple of 256).
-        int first = ((subset - base % k2) + k2) % k2;
+        int marked = min(256, uVplCount - base);
+        // The first marked VPL of this pixel's subset, counted in the whole set.
+        int first = ((subset - (uVplBase + base) % k2) + k2) % k2;
         if (shade)
-            for (int k = first; k < staged; k += k2)
-                if (sKeep[k] != 0u) e += vplIrradiance(sVpls[k], pos.xyz, n);
+            for (int k = first; k < marked; k += k2)
+                if (sKeep[k] != 0u) e += vplIrradiance(vpls[base + k], pos.xyz, n);
         barrier();
     }
     if (uInterleave > 1) {
-        if (inside) imageStore(uInterleaved, p, shade ? vec4(finiteOrZero(float(k2) * e), 1.0) : vec4(0.0));
+        if (inside) {
+            vec4 gathered = shade ? vec4(finiteOrZero(float(k2) * e), 1.0) : vec4(0.0);
+            imageStore(uInterleaved, p, uVplBase == 0 ? gathered : imageLoad(uInterleaved, p) + gathered);
+        }
     } else if (shade) {
         vec4 prev = imageLoad(uReflected, p);
         imageStore(uReflected, p, prev + vec4(finiteOrZero(albedo / PI * e), 0.0));

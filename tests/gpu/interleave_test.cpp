@@ -15,6 +15,8 @@
 #include "hard/hard_util.h"
 #include "plane_view.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 using namespace vpl;
@@ -152,6 +154,31 @@ TEST_P(Interleave, TiledAndPerPixelGatheringGiveTheSameImage) {
         const auto fa = a.render(resolveFrame(scene, tiled, 0));
         const auto fb = b.render(resolveFrame(scene, perPixel, 0));
         EXPECT_EQ(fa.linearRgb, fb.linearRgb) << "k=" << k;
+    }
+}
+
+// Per-pixel gathering draws the VPLs in chunks of VPLS_PER_CHUNK (a uniform
+// block each) summed by blending; the tiled gather walks them all in one
+// pass. Past one chunk the two agree up to float summation order, with every
+// chunk counted and, interleaved, each pixel's subset taken from the whole
+// set's numbering (816 VPLs a chunk is not a multiple of k^2 = 9 or 4).
+TEST_P(Interleave, PerPixelChunksAddUpToTheTiledGather) {
+    const Scene scene = wallFloorScene(true);
+    for (int k : {1, 2, 3}) {
+        Config tiled = wallFloorConfig(k, true), perPixel = wallFloorConfig(k, false);
+        tiled.render.vplCount = perPixel.render.vplCount = 2000;  // three chunks, the last one partial
+        gpu::Renderer a(scene, tiled.render, kSize, kSize), b(scene, perPixel.render, kSize, kSize);
+        const auto fa = a.render(resolveFrame(scene, tiled, 0));
+        const auto fb = b.render(resolveFrame(scene, perPixel, 0));
+        ASSERT_EQ(fa.linearRgb.size(), fb.linearRgb.size());
+        double worst = 0, sum = 0;
+        for (std::size_t i = 0; i < fa.linearRgb.size(); ++i) {
+            const double x = fa.linearRgb[i], y = fb.linearRgb[i];
+            worst = std::max(worst, std::abs(x - y) / (std::max(std::abs(x), std::abs(y)) + 1e-3));
+            sum += x;
+        }
+        EXPECT_GT(sum, 0.0) << "k=" << k;
+        EXPECT_LT(worst, 1e-4) << "k=" << k << ": per-pixel chunks differ from the tiled gather";
     }
 }
 
