@@ -111,7 +111,7 @@ void Impl::uploadVpls(const std::vector<GpuVpl>& vpls) {
         GLuint id = 0;
         glCreateBuffers(1, &id);
         bounce->vplBuffer = Buffer(id);
-        // Whole chunks: the per-pixel gather binds VPLS_PER_CHUNK VPLs at a time, the last chunk too.
+        // Whole chunks: the gathers bind VPLS_PER_CHUNK VPLs at a time, the last chunk too.
         const std::size_t chunk = VPLS_PER_CHUNK;
         bounce->vplBufferCapacity = std::max<std::size_t>((vpls.size() + chunk - 1) / chunk, 1) * chunk;
         glNamedBufferStorage(id, GLsizeiptr(bounce->vplBufferCapacity * sizeof(GpuVpl)), nullptr, GL_DYNAMIC_STORAGE_BIT);

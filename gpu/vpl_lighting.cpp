@@ -38,7 +38,7 @@ VplLighting::VplLighting(const RenderSettings& settings, const Texture& linearOu
         throw RuntimeFailure(std::string(toString(settings.mode)) + " mode needs " + std::to_string(vplShadowLayers) +
                              " VPL shadow-map layers, more than GL_MAX_ARRAY_TEXTURE_LAYERS (" +
                              std::to_string(maxLayers) + ")");
-    // The per-pixel gather binds the VPL buffer in uniform-block chunks (host_device_shared.h).
+    // The gathers bind the VPL buffer in uniform-block chunks (host_device_shared.h).
     GLint maxBlock = 0, offsetAlignment = 0;
     glGetIntegerv(GL_MAX_UNIFORM_BLOCK_SIZE, &maxBlock);
     glGetIntegerv(GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT, &offsetAlignment);

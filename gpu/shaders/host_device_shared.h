@@ -1,5 +1,5 @@
 // What the renderer (C++, gpu/) and the shaders (GLSL, gpu/shaders/) must
-// number and lay out alike, written once: the std430 structs the renderer
+// number and lay out alike, written once: the structs the renderer
 // uploads and the constants for light types, shadow kinds, tone maps and
 // buffer bindings. C++ includes it as "gpu/shaders/host_device_shared.h";
 // shaders as "host_device_shared.h", embedded like every shader file. Values
@@ -55,7 +55,7 @@ VPL_SHARED_ENUM(TONE_MAP_PBR_NEUTRAL, 3, vpl::ToneMap::PbrNeutral);  // Khronos 
 VPL_SHARED_INT(VPL_UNIFORM_BINDING, 0);
 VPL_SHARED_INT(VPLS_PER_CHUNK, 816);
 
-// One VPL as the gather shaders read it (vpl_common.glsl), std430 and std140 alike: five vec4s.
+// One VPL as the gathers read it from their uniform block, std140 (std430 alike): five vec4s.
 struct GpuVpl {
     vec4 positionLayer;  // xyz render space, w = shadow-map layer (-1: no visibility)
     vec4 normal;         // xyz
@@ -65,11 +65,11 @@ struct GpuVpl {
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(GpuVpl) == 80, "GpuVpl: std430 array stride of five vec4s");
+static_assert(sizeof(GpuVpl) == 80, "GpuVpl: std140 array stride of five vec4s");
 static_assert(offsetof(GpuVpl, positionLayer) == 0 && offsetof(GpuVpl, normal) == 16 &&
                   offsetof(GpuVpl, flux) == 32 && offsetof(GpuVpl, tangent) == 48 &&
                   offsetof(GpuVpl, bitangent) == 64,
-              "GpuVpl: std430 offsets of five vec4s");
+              "GpuVpl: std140 offsets of five vec4s");
 }  // namespace vpl::gpu
 #endif
 #undef VPL_SHARED_INT

@@ -1,6 +1,6 @@
-// The VPLs are GpuVpl (host_device_shared.h, via common.glsl); each gather
-// declares how it reads them: vpl_gather.frag.glsl one uniform-block chunk per
-// draw, vpl_tiled.comp.glsl the whole storage buffer.
+// The VPLs are GpuVpl (host_device_shared.h, via common.glsl); the gathers
+// (vpl_gather.frag.glsl, vpl_tiled.comp.glsl) read them a uniform-block chunk
+// per pass and declare the block themselves.
 uniform int uVplCount;        // VPLs this pass reads
 uniform float uClampDistSq;   // geometry term 1/d^2 stops growing below this distance^2
 uniform sampler2DArrayShadow uVplShadow;
