@@ -3,9 +3,8 @@
 // (the indirect bounce's primary light) and a point light, 64 x 64 with 48 VPLs
 // and small maps, so a frame stays near 50 ms on llvmpipe. reuse_test and
 // advance_test move its lights and camera frame by frame.
+#include "hard/hard_util.h"
 #include "pipeline/config.h"
-
-#include <glm/gtc/constants.hpp>
 
 namespace vpltest {
 
@@ -18,19 +17,8 @@ inline vpl::Config relicRoomTwoLights(vpl::RenderMode mode) {
     cfg.camera.kind = CameraSpec::Kind::LookAt;
     cfg.camera.position = glm::vec3(0.f, 1.2f, 3.2f);
     cfg.camera.target = glm::vec3(0.f, 0.6f, 0.f);
-    LightSpec spot;
-    spot.name = "spot";
-    spot.type = LightType::Spot;
-    spot.position = glm::vec3(0.8f, 2.2f, 1.f);
-    spot.target = glm::vec3(0.f, 0.f, 0.f);
-    spot.intensity = 30.f;
-    spot.outerConeRad = glm::radians(45.f);
-    LightSpec point;
-    point.name = "point";
-    point.type = LightType::Point;
-    point.position = glm::vec3(-1.f, 1.8f, 0.5f);
-    point.intensity = 5.f;
-    cfg.lights = {spot, point};
+    cfg.lights = {vplhard::spotLight({0.8f, 2.2f, 1.f}, {0.f, 0.f, 0.f}, 30.f, 0.f, 45.f),
+                  vplhard::pointLight({-1.f, 1.8f, 0.5f}, 5.f)};
     cfg.gltfLights = false;
     cfg.render.mode = mode;
     cfg.render.vplCount = 48;
