@@ -127,9 +127,8 @@ GpuVpl Impl::toGpu(const Vpl& v, int layer) {
             glm::vec4(b, 0)};
 }
 
-void Impl::setGatherUniforms(const Program& p, int count) const {
+void Impl::setGatherUniforms(const Program& p) const {
     const float clamp = settings.indirectClamp * space.radius;
-    p.set("uVplCount", count);
     p.set("uInterleave", settings.interleave);
     p.set("uClampDistSq", clamp * clamp);
     p.set("uVplShadowFar", space.radius * 2.02f);
@@ -174,7 +173,7 @@ void Impl::gatherIndirect(int count, const glm::vec3& eye) {
     }
     if (settings.tiled) {
         // Compute: only the program matters; the rest is stated so no draw state lingers.
-        setGatherUniforms(bounce->tiledProgram, count);
+        setGatherUniforms(bounce->tiledProgram);
         bounce->tiledProgram.set("uSize", glm::ivec2(width, height));
         state.program = bounce->tiledProgram.id();
         applyPassState(state);
@@ -186,7 +185,7 @@ void Impl::gatherIndirect(int count, const glm::vec3& eye) {
             glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
         });
     } else {
-        setGatherUniforms(bounce->gatherProgram, count);
+        setGatherUniforms(bounce->gatherProgram);
         state.program = bounce->gatherProgram.id();
         state.vertexArray = emptyVao.get();
         state.additiveBlend = true;

@@ -78,7 +78,8 @@ struct Renderer::Impl {
     void renderVplShadow(const Vpl& v, int layer);
     void uploadVpls(const std::vector<GpuVpl>& vpls);
     static GpuVpl toGpu(const Vpl& v, int layer);
-    void setGatherUniforms(const Program& p, int count) const;
+    // The gathers' uniforms but the chunk's own (uVplCount, uVplBase: gatherIndirect sets those per chunk).
+    void setGatherUniforms(const Program& p) const;
     // RSM, VPL selection (per mode) and VPL shadow maps; uploads this frame's VPLs.
     // Keeps the RSM and (rsm, allsm) the VPLs where `reuse` says so. Without
     // `draw` (advance(), pooled mode) it steps the pool only: the added VPLs'
