@@ -89,8 +89,10 @@ void Impl::renderVplShadow(const Vpl& v, int layer) {
         glViewport((face % 3) * f, (face / 3) * f, f, f);
         const glm::mat4 view = glm::lookAt(v.position, v.position + worldFromLocal * kCubeTargets[face],
                                            worldFromLocal * kCubeUps[face]);
-        bounce->vplShadowProgram.set("uClipFromWorld", proj * view);
-        sceneGpu.drawShadowCasters(bounce->vplShadowProgram);
+        const glm::mat4 clipFromWorld = proj * view;
+        bounce->vplShadowProgram.set("uClipFromWorld", clipFromWorld);
+        const Frustum frustum = frustumFromClip(clipFromWorld);  // draws only the casters this face can see
+        sceneGpu.drawShadowCasters(bounce->vplShadowProgram, &frustum);
     }
 }
 

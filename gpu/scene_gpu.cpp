@@ -42,9 +42,11 @@ SceneGpu::SceneGpu(const Scene& scene, const glm::dvec3& origin) : scene_(scene)
     for (const auto& p : scene.primitives) {
         const size_t n = p.positions.size();
         std::vector<float> v(n * kVertexFloats, 0.f);
+        std::vector<glm::vec3> drawn(n);  // the positions the GPU gets, for the clusters' bounds
         for (size_t i = 0; i < n; ++i) {
             float* d = &v[i * kVertexFloats];
             const glm::vec3 local(glm::dvec3(p.positions[i]) - origin);  // exact: origin is on a coarse grid
+            drawn[i] = local;
             d[0] = local.x, d[1] = local.y, d[2] = local.z;
             if (i < p.normals.size()) d[3] = p.normals[i].x, d[4] = p.normals[i].y, d[5] = p.normals[i].z;
             if (i < p.tangents.size())
@@ -53,27 +55,37 @@ SceneGpu::SceneGpu(const Scene& scene, const glm::dvec3& origin) : scene_(scene)
             if (i < p.uv1.size()) d[12] = p.uv1[i].x, d[13] = p.uv1[i].y;
         }
         GpuPrimitive g;
-        GLuint ids[2];
-        glCreateBuffers(2, ids);
+        GLuint ids[3];
+        glCreateBuffers(3, ids);
         g.vertices = Buffer(ids[0]);
         g.indices = Buffer(ids[1]);
+        g.clusterIndices = Buffer(ids[2]);
         glNamedBufferStorage(g.vertices.get(), GLsizeiptr(std::max<size_t>(v.size(), 1) * sizeof(float)),
                              v.empty() ? nullptr : v.data(), 0);
         glNamedBufferStorage(g.indices.get(),
                              GLsizeiptr(std::max<size_t>(p.indices.size(), 1) * sizeof(std::uint32_t)),
                              p.indices.empty() ? nullptr : p.indices.data(), 0);
-        GLuint vao = 0;
-        glCreateVertexArrays(1, &vao);
-        g.vao = VertexArray(vao);
-        glVertexArrayVertexBuffer(vao, 0, g.vertices.get(), 0, kVertexFloats * sizeof(float));
-        glVertexArrayElementBuffer(vao, g.indices.get());
-        const int sizes[5] = {3, 3, 4, 2, 2};
-        const int offsets[5] = {0, 3, 6, 10, 12};
-        for (int a = 0; a < 5; ++a) {
-            glEnableVertexArrayAttrib(vao, a);
-            glVertexArrayAttribFormat(vao, a, sizes[a], GL_FLOAT, GL_FALSE, offsets[a] * sizeof(float));
-            glVertexArrayAttribBinding(vao, a, 0);
-        }
+        ClusteredTriangles clustered = clusterTriangles(drawn, p.indices, kCasterClusterTriangles);
+        glNamedBufferStorage(g.clusterIndices.get(),
+                             GLsizeiptr(std::max<size_t>(clustered.indices.size(), 1) * sizeof(std::uint32_t)),
+                             clustered.indices.empty() ? nullptr : clustered.indices.data(), 0);
+        g.clusters = std::move(clustered.clusters);
+        auto makeVao = [&](const Buffer& elements) {
+            GLuint vao = 0;
+            glCreateVertexArrays(1, &vao);
+            glVertexArrayVertexBuffer(vao, 0, g.vertices.get(), 0, kVertexFloats * sizeof(float));
+            glVertexArrayElementBuffer(vao, elements.get());
+            const int sizes[5] = {3, 3, 4, 2, 2};
+            const int offsets[5] = {0, 3, 6, 10, 12};
+            for (int a = 0; a < 5; ++a) {
+                glEnableVertexArrayAttrib(vao, a);
+                glVertexArrayAttribFormat(vao, a, sizes[a], GL_FLOAT, GL_FALSE, offsets[a] * sizeof(float));
+                glVertexArrayAttribBinding(vao, a, 0);
+            }
+            return VertexArray(vao);
+        };
+        g.vao = makeVao(g.indices);
+        g.clusterVao = makeVao(g.clusterIndices);
         g.indexCount = GLsizei(p.indices.size());
         g.material = p.material;
         primitives_.push_back(std::move(g));
@@ -107,7 +119,22 @@ void SceneGpu::drawWithBaseColor(const Program& p) const {
     }
 }
 
-void SceneGpu::drawShadowCasters(const CasterPrograms& p) const {
+void SceneGpu::drawCasters(const GpuPrimitive& g, const Frustum* view) const {
+    if (!view) {
+        glBindVertexArray(g.vao.get());
+        glDrawElements(GL_TRIANGLES, g.indexCount, GL_UNSIGNED_INT, nullptr);
+        return;
+    }
+    visibleRanges(g.clusters, *view, ranges_);
+    if (ranges_.count.empty()) return;
+    counts_.assign(ranges_.count.begin(), ranges_.count.end());
+    offsets_.clear();
+    for (std::uintptr_t byte : ranges_.first) offsets_.push_back(reinterpret_cast<const void*>(byte));
+    glBindVertexArray(g.clusterVao.get());
+    glMultiDrawElements(GL_TRIANGLES, counts_.data(), GL_UNSIGNED_INT, offsets_.data(), GLsizei(counts_.size()));
+}
+
+void SceneGpu::drawShadowCasters(const CasterPrograms& p, const Frustum* view) const {
     bool anyMasked = false;
     for (const auto& g : primitives_) {
         if (g.indexCount == 0) continue;
@@ -115,8 +142,7 @@ void SceneGpu::drawShadowCasters(const CasterPrograms& p) const {
             anyMasked = true;
             continue;
         }
-        glBindVertexArray(g.vao.get());
-        glDrawElements(GL_TRIANGLES, g.indexCount, GL_UNSIGNED_INT, nullptr);
+        drawCasters(g, view);
     }
     if (!anyMasked) return;
     p.masked.use();
@@ -124,8 +150,7 @@ void SceneGpu::drawShadowCasters(const CasterPrograms& p) const {
         const Material& m = materialAt(g.material);
         if (g.indexCount == 0 || m.alphaMode != AlphaMode::Mask) continue;
         bindBaseColor(p.masked, m);
-        glBindVertexArray(g.vao.get());
-        glDrawElements(GL_TRIANGLES, g.indexCount, GL_UNSIGNED_INT, nullptr);
+        drawCasters(g, view);
     }
     p.opaque.use();
 }

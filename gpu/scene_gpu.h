@@ -4,6 +4,7 @@
 // draws every pass makes of them: with the G-buffer's materials, with base
 // colour alone (the RSM), or as shadow casters. Requires a current context.
 #include "gpu/gl_util.h"
+#include "pipeline/caster_clusters.h"
 #include "pipeline/scene.h"
 
 #include <vector>
@@ -26,11 +27,20 @@ struct CasterPrograms {
     }
 };
 
+// Triangles per caster cluster (pipeline/caster_clusters.h): docs/benchmarks.md
+// "Culling the VPL shadow maps' casters" has the sizes tried.
+inline constexpr int kCasterClusterTriangles = 128;
+
 struct GpuPrimitive {
     VertexArray vao;
     Buffer vertices, indices;
     GLsizei indexCount = 0;
     int material = -1;
+    // The same triangles in clusters, for culled shadow draws: their own index
+    // buffer over the same vertices.
+    VertexArray clusterVao;
+    Buffer clusterIndices;
+    std::vector<CasterCluster> clusters;
 };
 
 class SceneGpu {
@@ -52,13 +62,21 @@ public:
     // opaque ones with it, then the alpha-masked ones with the masked program
     // and their base colour bound, so the mask's holes cast no shadow (light
     // shadow maps, VPL shadow maps). Leaves the opaque program in use.
-    void drawShadowCasters(const CasterPrograms& p) const;
+    // With `view`, only the clusters that may be seen in it (a depth-only pass
+    // gets the same depth: pipeline/caster_clusters.h).
+    void drawShadowCasters(const CasterPrograms& p, const Frustum* view = nullptr) const;
 
 private:
     void bindTextureSlot(const Program& p, const char* prefix, int unit, const TextureRef& ref, bool linear) const;
 
+    void drawCasters(const GpuPrimitive& g, const Frustum* view) const;
+
     const Scene& scene_;
     std::vector<GpuPrimitive> primitives_;
+    // drawCasters' scratch: the visible ranges, and them as glMultiDrawElements takes them
+    mutable DrawRanges ranges_;
+    mutable std::vector<GLsizei> counts_;
+    mutable std::vector<const void*> offsets_;
     std::vector<Texture> textures_;        // index as Scene::textures; colour textures in sRGB
     std::vector<Texture> linearTextures_;  // same images uploaded as linear (normal maps)
 };
