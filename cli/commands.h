@@ -47,6 +47,8 @@ struct ReferenceOptions {
     int bounces = 1;                   // diffuse bounces; 0 = direct light only
     bool aa = false;                   // jitter camera rays within the pixel
     std::string indirectLights = "all";  // all | primary (the GPU's choice)
+    std::string bounceRange;           // MIN:MAX, either side may be empty (ReferenceSettings::bounceMin/Max)
+    double indirectClamp = 0;          // ReferenceSettings::indirectClamp
     int threads = 0;                   // 0 = every core
 };
 int runReference(const ReferenceOptions& options);

@@ -126,6 +126,13 @@ int main(int argc, char** argv) {
                              "all | primary: lights the bounces carry (primary = the GPU's first lit light)")
         ->default_val("all");
     referenceCmd->add_option("--allow-folder", reference.overrides.allowFolders, kAllowHelp);
+    referenceCmd->add_option("--bounce-range", reference.bounceRange,
+                             "MIN:MAX: count only first bounces whose length over the scene's radius lies in [MIN, MAX) "
+                             "(either side may be empty; for isolating near-field light, docs/accuracy.md)");
+    referenceCmd->add_option("--indirect-clamp", reference.indirectClamp,
+                             "weigh first bounces by min(1, d^2/c^2), c = this times the scene's radius: the GPU's "
+                             "indirect_clamp applied to the truth (0 = none)")
+        ->default_val(0);
     referenceCmd->add_option("--threads", reference.threads, "worker threads (0 = every core)")->default_val(0);
 
     SweepOptions sweep;

@@ -13,9 +13,11 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 namespace vpl::cli {
 
@@ -40,6 +42,30 @@ RunOutcome referenceOne(Config cfg, const ReferenceOptions& o, OutputFolders& fo
     else if (o.indirectLights == "primary") rs.indirectFromAllLights = false;
     else throw InputError(SourceLoc{"--indirect-lights"}, "expected all or primary, got '" + o.indirectLights + "'");
     if (o.threads < 0) throw InputError(SourceLoc{"--threads"}, "expected 0 (all cores) or more threads");
+    if (!o.bounceRange.empty()) {
+        const std::size_t colon = o.bounceRange.find(':');
+        auto side = [&](const std::string& text, float empty) {
+            if (text.empty()) return empty;
+            std::size_t used = 0;
+            float v = 0.f;
+            try {
+                v = std::stof(text, &used);
+            } catch (const std::exception&) {
+                used = 0;
+            }
+            if (used != text.size() || !std::isfinite(v))
+                throw InputError(SourceLoc{"--bounce-range"}, "expected MIN:MAX (numbers, either may be empty), got '" +
+                                                                  o.bounceRange + "'");
+            return v;
+        };
+        if (colon == std::string::npos)
+            throw InputError(SourceLoc{"--bounce-range"}, "expected MIN:MAX, got '" + o.bounceRange + "'");
+        rs.bounceMin = side(o.bounceRange.substr(0, colon), 0.f);
+        rs.bounceMax = side(o.bounceRange.substr(colon + 1), std::numeric_limits<float>::infinity());
+        if (!(rs.bounceMin >= 0.f && rs.bounceMax > rs.bounceMin))
+            throw InputError(SourceLoc{"--bounce-range"}, "expected 0 <= MIN < MAX, got '" + o.bounceRange + "'");
+    }
+    rs.indirectClamp = float(o.indirectClamp);
     const ref::ReferenceRenderer renderer(scene, cfg.render, rs, cfg.width, cfg.height);
 
     const std::string& folder = cfg.output.folder;
@@ -54,6 +80,8 @@ RunOutcome referenceOne(Config cfg, const ReferenceOptions& o, OutputFolders& fo
         {"bounces", rs.bounces},
         {"primary_rays", rs.jitter ? "jittered" : "pixel_centre"},
         {"indirect_lights", rs.indirectFromAllLights ? "all" : "primary"},
+        {"bounce_range", o.bounceRange.empty() ? nlohmann::json() : nlohmann::json(o.bounceRange)},
+        {"indirect_clamp", o.indirectClamp},
         {"scene_triangles", scene.triangleCount()},
         {"frames", nlohmann::json::array()},
         {"status", "running"},

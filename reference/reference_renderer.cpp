@@ -204,6 +204,7 @@ struct ReferenceRenderer::Impl {
     std::vector<FloatTexture> srgbTextures, linearTextures;
     Material defaultMaterial;
     float offsetFloor = 1e-6f;            // smallest ray-origin offset, from the scene's size
+    float sceneRadius = 1.f;  // the GPU's RenderSpace radius: the unit of the isolation settings
 
     Impl(const Scene& s, const RenderSettings& d, const ReferenceSettings& rs, int w, int h)
         : scene(s), display(d), settings(rs), width(w), height(h) {}
@@ -240,6 +241,8 @@ struct ReferenceRenderer::Impl {
         };
 
         offsetFloor = std::max(scene.bounds.radius(), 1e-3f) * 1e-6f;
+        const float r = scene.bounds.radius();
+        sceneRadius = r > 0.f && std::isfinite(r) ? r : 1.f;
         rtcScene = rtcNewScene(device);
         rtcSetSceneFlags(rtcScene, RTC_SCENE_FLAG_ROBUST);  // watertight: no light through shared edges
         rtcSetSceneBuildQuality(rtcScene, RTC_BUILD_QUALITY_HIGH);
@@ -468,6 +471,12 @@ struct ReferenceRenderer::Impl {
             ++rays;
             const int id = intersect(origin, dir, kInf, tri, u, v, dist);
             if (id < 0) break;
+            if (bounce == 0) {  // ReferenceSettings' isolation of the first bounce
+                const float rel = dist / sceneRadius;
+                if (!(rel >= settings.bounceMin && rel < settings.bounceMax)) break;
+                if (settings.indirectClamp > 0.f)
+                    throughput *= std::min(1.f, rel * rel / (settings.indirectClamp * settings.indirectClamp));
+            }
             const Surface y = surfaceAt(id, tri, u, v, origin);
             throughput *= mediaTransmittance(origin, dir, dist);  // absorbed and out-scattered on the way
             sum += throughput * directLight(y, lights, firstBounced, lastBounced, rays);
@@ -642,6 +651,11 @@ ReferenceRenderer::ReferenceRenderer(const Scene& scene, const RenderSettings& d
         throw InputError(SourceLoc{"--spp"}, "samples per pixel must be >= 1, got " + std::to_string(settings.samplesPerPixel));
     if (settings.bounces < 0)
         throw InputError(SourceLoc{"--bounces"}, "bounces must be >= 0, got " + std::to_string(settings.bounces));
+    if (!(settings.bounceMin >= 0.f && settings.bounceMax > settings.bounceMin))
+        throw InputError(SourceLoc{"--bounce-range"}, "expected 0 <= MIN < MAX, got " + std::to_string(settings.bounceMin) +
+                                                          ":" + std::to_string(settings.bounceMax));
+    if (!(settings.indirectClamp >= 0.f && std::isfinite(settings.indirectClamp)))
+        throw InputError(SourceLoc{"--indirect-clamp"}, "expected a finite value >= 0");
     if (width < 1 || height < 1) throw InputError(SourceLoc{"--resolution"}, "image size must be at least 1x1");
     impl_->build();
 }

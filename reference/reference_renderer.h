@@ -29,6 +29,7 @@
 #include "pipeline/scene.h"
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -45,6 +46,14 @@ struct ReferenceSettings {
     // Which lights the bounces carry: all of them (the truth), or only the
     // first light with intensity > 0, as the GPU's VPLs do.
     bool indirectFromAllLights = true;
+    // Isolation of where indirect light comes from (docs/accuracy.md), in
+    // units of the scene's bounding radius, the GPU's unit for indirect_clamp:
+    // the first bounce's segment x -> y counts only when its length over the
+    // radius lies in [bounceMin, bounceMax); with indirectClamp > 0 it is
+    // weighed by min(1, d^2 / c^2), c = indirectClamp * radius, which is the
+    // GPU's clamp of a VPL's 1/d^2 to 1/max(d^2, c^2). The defaults change nothing.
+    float bounceMin = 0.f, bounceMax = std::numeric_limits<float>::infinity();
+    float indirectClamp = 0.f;
     int threads = 0;           // 0 = TBB's default (all cores)
     std::uint64_t seed = 0;
 };

@@ -41,6 +41,14 @@ TEST(Reference, WritesTheRenderFolderLayoutWithRunReport) {
     // Bad settings are bad input.
     EXPECT_EQ(reference(dir / "bad", 1, "16x16", "--spp 0").exitCode, 2);
     EXPECT_EQ(reference(dir / "bad", 1, "16x16", "--indirect-lights some").exitCode, 2);
+    for (const char* bad : {"--bounce-range 0.1", "--bounce-range 0.2:0.1", "--bounce-range :x", "--indirect-clamp -1"}) {
+        const auto r = reference(dir / "bad", 1, "16x16", bad);
+        EXPECT_EQ(r.exitCode, 2) << bad;
+        EXPECT_NE(r.output.find(std::string(bad).substr(0, std::string(bad).find(' '))), std::string::npos) << r.output;
+    }
+    ASSERT_EQ(reference(dir / "near", 1, "16x16", "--bounce-range :0.05 --indirect-clamp 0.02").exitCode, 0);
+    EXPECT_EQ(runJsonValue(dir / "near" / "run.json", "bounce_range"), "\":0.05\"");
+    EXPECT_EQ(runJsonValue(dir / "near" / "run.json", "indirect_clamp"), "0.02");
 }
 
 TEST(Compare, ExitCodesFollowTheThresholds) {
