@@ -21,6 +21,8 @@ find_package(nlohmann_json CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 # stb (libstb-dev) for its headers only: its library, with every stb_image decoder, is not linked (io/CMakeLists.txt).
 pkg_check_modules(STB REQUIRED stb)
+# zlib deflates the PNGs stb_image_write frames (io/image_io.cpp says why).
+find_package(ZLIB REQUIRED)
 # The CPU reference (reference/: Embree, TBB) and reading any image format
 # (io/image_any: OpenImageIO) serve `reference`, `compare`, `sweep` and the
 # tests, not rendering: a build without them renders, and those commands say
@@ -40,10 +42,9 @@ pkg_check_modules(OIIO ${vplpool_optional} IMPORTED_TARGET OpenImageIO)
 # OpenVDB reads .vdb volumes (io/vdb_loader.cpp); without it the build
 # renders, and a config with a .vdb volume says what to install. It has only a
 # find module, which needs TBB found first, stops the configure (REQUIRED
-# inside it) where zlib or Boost.Iostreams is missing, and sets
+# inside it) where zlib (found above) or Boost.Iostreams is missing, and sets
 # BUILD_SHARED_LIBS ON in this scope: look for those first, and keep the
 # project's own setting.
-find_package(ZLIB ${vplpool_optional})
 find_package(Boost ${vplpool_optional} COMPONENTS iostreams)
 if(TBB_FOUND AND TARGET ZLIB::ZLIB AND TARGET Boost::iostreams)
   set(vplpool_shared_libs "${BUILD_SHARED_LIBS}")

@@ -27,7 +27,7 @@ endif()
 add_library(vplpool_io STATIC ${IO_SOURCES})
 target_link_libraries(vplpool_io
   PUBLIC vplpool_pipeline
-  PRIVATE draco::draco yaml-cpp nlohmann_json::nlohmann_json vplpool_io_vdb)
+  PRIVATE draco::draco yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB vplpool_io_vdb)
 # stb's headers only: stb_image (PNG and JPEG decoders only) and tinygltf are
 # compiled in io/third_party.cpp, stb_image_write in io/image_io.cpp. Debian's
 # libstb (every stb_image decoder: GIF, BMP, PSD, HDR, ...) is not linked, and

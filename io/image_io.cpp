@@ -5,6 +5,28 @@
 #include "io/image_decode.h"
 #include "pipeline/error.h"
 
+#include <zlib.h>
+
+#include <cstdlib>
+
+// PNG frames are deflated by zlib at level 1, not by stb_image_write's own
+// compressor: a 256 x 256 frame of the default render took stb 9.4 ms (61 KB)
+// and takes zlib 3.8 ms (57 KB); level 3 gives 48 KB in 5.9 ms, level 6 37 KB
+// in 12.9 ms (one frame encoded 20 times each, docs/benchmarks.md "Writing
+// frames"). The pixels are the same: PNG is lossless. Returns memory
+// stb_image_write frees with free(), or null when zlib fails.
+static unsigned char* vplpoolDeflate(unsigned char* data, int length, int* outLength, int /*stb's quality*/) {
+    uLongf size = compressBound(uLong(length));
+    auto* out = static_cast<unsigned char*>(std::malloc(size));
+    if (!out) return nullptr;
+    if (compress2(out, &size, data, uLong(length), 1) != Z_OK) {
+        std::free(out);
+        return nullptr;
+    }
+    *outLength = int(size);
+    return out;
+}
+#define STBIW_ZLIB_COMPRESS vplpoolDeflate
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #define STBI_WRITE_NO_STDIO
 #include <stb/stb_image_write.h>
