@@ -139,12 +139,25 @@ bool mayBeVisible(const Frustum& f, const glm::vec3& center, float radius) {
     return true;
 }
 
-void visibleRanges(const std::vector<CasterCluster>& clusters, const Frustum& f, DrawRanges& out) {
+bool mayBeVisible(const CasterView& v, const glm::vec3& center, float radius) {
+    if (!mayBeVisible(v.frustum, center, radius)) return false;
+    if (!v.horizon || !std::isfinite(radius)) return true;
+    const glm::vec3 to = center - v.apex;
+    const float dist = glm::length(to);
+    const float r = radius + v.frustum.slack;
+    if (!(dist > r * 1.001f)) return true;  // holds the apex, or is non-finite
+    // The sphere's highest point seen from the apex: its centre's elevation plus its angular radius.
+    const float elevation = std::asin(std::clamp(glm::dot(v.up, to) / dist, -1.f, 1.f));
+    const float top = elevation + std::asin(std::min(1.f, r / dist));
+    return top >= -v.horizonCut - 1e-4f;
+}
+
+void visibleRanges(const std::vector<CasterCluster>& clusters, const CasterView& v, DrawRanges& out) {
     out.count.clear();
     out.first.clear();
     std::uint32_t runFirst = 0, runCount = 0;
     for (const CasterCluster& c : clusters) {
-        if (!mayBeVisible(f, c.center, c.radius)) continue;
+        if (!mayBeVisible(v, c.center, c.radius)) continue;
         if (runCount > 0 && runFirst + runCount == c.firstIndex) {
             runCount += c.indexCount;
             continue;

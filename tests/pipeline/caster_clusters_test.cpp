@@ -109,12 +109,49 @@ TEST(CasterClusters, VisibleRangesMergeNeighboursAsByteOffsets) {
     }
     const Frustum fr = frustumFromClip(glm::perspective(glm::radians(90.f), 1.f, 0.1f, 100.f));  // looks down -z
     DrawRanges r;
-    visibleRanges(clusters, fr, r);
+    CasterView view;
+    view.frustum = fr;
+    visibleRanges(clusters, view, r);
     ASSERT_EQ(r.count.size(), 2u);
     EXPECT_EQ(r.count[0], 60u);
     EXPECT_EQ(r.first[0], 0u);
     EXPECT_EQ(r.count[1], 30u);
     EXPECT_EQ(r.first[1], 90u * sizeof(std::uint32_t));
+}
+
+// A horizon keeps whatever reaches above its cut and what holds the apex,
+// and leaves out spheres wholly below it.
+TEST(CasterClusters, HorizonCutsOnlyWhatLiesWhollyBelowIt) {
+    CasterView v;
+    for (glm::vec4& p : v.frustum.planes) p = glm::vec4(0, 0, 0, 1);  // a frustum that culls nothing
+    v.horizon = true;
+    v.apex = glm::vec3(1, 2, 3);
+    v.up = glm::normalize(glm::vec3(0.2f, 1, -0.1f));
+    v.horizonCut = 0.15f;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-1.f, 1.f);
+    int kept = 0, cut = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const glm::vec3 dir = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
+        const glm::vec3 p = v.apex + dir * (0.1f + 5.f * (u(rng) + 1.f));
+        const float elevation = std::asin(glm::dot(dir, v.up));
+        if (elevation >= -v.horizonCut) {
+            ++kept;
+            EXPECT_TRUE(mayBeVisible(v, p, 0.f)) << "a point above the cut was left out";
+        } else if (elevation < -v.horizonCut - 0.01f) {
+            cut += !mayBeVisible(v, p, 0.f);
+        }
+        // a sphere reaching above the cut: one of its points is the point above
+        const glm::vec3 q = v.apex + glm::normalize(dir + v.up * 0.5f) * 3.f;
+        if (std::asin(glm::dot(glm::normalize(q - v.apex), v.up)) >= -v.horizonCut)
+            EXPECT_TRUE(mayBeVisible(v, q - v.up * 0.2f, 0.21f));
+    }
+    EXPECT_GT(kept, 5000);
+    EXPECT_GT(cut, 5000);
+    EXPECT_TRUE(mayBeVisible(v, v.apex - v.up * 0.5f, 0.6f)) << "a sphere holding the apex";
+    EXPECT_FALSE(mayBeVisible(v, v.apex - v.up * 5.f, 1.f)) << "a sphere well below";
+    v.horizon = false;
+    EXPECT_TRUE(mayBeVisible(v, v.apex - v.up * 5.f, 1.f)) << "no horizon, no cut";
 }
 
 }  // namespace
