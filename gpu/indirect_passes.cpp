@@ -22,6 +22,9 @@ using Impl = Renderer::Impl;
 // to another surface behind does not).
 constexpr float kInterleaveMinNormalCos = 0.9f;
 constexpr float kInterleavePlaneTolerance = 0.01f;
+// VPL shadow maps leave out casters wholly this many texels' angles (radians
+// times the face size) below the VPL's horizon (renderVplShadow says why).
+constexpr float kVplHorizonCutTexels = 10.f;
 
 RsmData Impl::renderRsm(const FrameLight& light) {
     const int size = settings.rsmSize;
@@ -85,14 +88,24 @@ void Impl::renderVplShadow(const Vpl& v, int layer) {
     // The atlas stores distances from this VPL (vpl_shadow.frag.glsl).
     bounce->vplShadowProgram.set("uVplPos", v.position);
     const glm::mat4 proj = glm::perspective(glm::radians(90.f), 1.f, far * 1e-4f, far);
+    // The gathers look up this atlas only towards receivers above the VPL's
+    // tangent plane, and land at most 5 / f radians below it (vplVisibility:
+    // the receiver's normal offset, at most 1.5 texel footprints, and the 2 x 2
+    // filter's texel): what lies wholly more than 10 / f below is never read.
+    // Faces under 16 texels would cut too near the plane to gain; they draw all.
+    CasterView casters;
+    casters.horizon = f >= 16;
+    casters.apex = v.position;
+    casters.up = v.normal;
+    casters.horizonCut = kVplHorizonCutTexels / float(f);
     for (int face = 0; face < 5; ++face) {
         glViewport((face % 3) * f, (face / 3) * f, f, f);
         const glm::mat4 view = glm::lookAt(v.position, v.position + worldFromLocal * kCubeTargets[face],
                                            worldFromLocal * kCubeUps[face]);
         const glm::mat4 clipFromWorld = proj * view;
         bounce->vplShadowProgram.set("uClipFromWorld", clipFromWorld);
-        const Frustum frustum = frustumFromClip(clipFromWorld);  // draws only the casters this face can see
-        sceneGpu.drawShadowCasters(bounce->vplShadowProgram, &frustum);
+        casters.frustum = frustumFromClip(clipFromWorld);  // draws only the casters this face may show
+        sceneGpu.drawShadowCasters(bounce->vplShadowProgram, cullCasters ? &casters : nullptr);
     }
 }
 

@@ -249,6 +249,8 @@ void Renderer::useGatherFloorForBench() {
     impl_->bounce->gatherFloorProgram = Program("fullscreen.vert.glsl", "vpl_gather_floor.frag.glsl");
 }
 
+void Renderer::setCasterCulling(bool on) { impl_->cullCasters = on; }
+
 std::vector<std::string> Renderer::passNames() { return {kPassNames, kPassNames + kPassCount}; }
 
 }  // namespace vpl::gpu

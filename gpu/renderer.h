@@ -63,6 +63,11 @@ public:
     // real gather costs above it. No-op in direct mode.
     void useGatherFloorForBench();
 
+    // vplpool-bench and tests only: with false, every VPL shadow-map face draws
+    // every caster instead of the clusters it may show (SceneGpu::drawShadowCasters),
+    // to measure what culling saves and to check that the image is the same.
+    void setCasterCulling(bool on);
+
     // Pass names in the order RenderedFrame::passMs reports them.
     static std::vector<std::string> passNames();
 

@@ -70,6 +70,7 @@ struct Renderer::Impl {
 
     // --- indirect_passes.cpp: RSM, VPLs, pool, gathering -------------------
     std::optional<VplLighting> bounce;  // modes rsm, pooled, allsm
+    bool cullCasters = true;            // Renderer::setCasterCulling
     int vplCountThisFrame() const { return bounce ? bounce->countThisFrame : 0; }
     // Renders the primary light's RSM and reads it back.
     RsmData renderRsm(const FrameLight& light);

@@ -119,7 +119,7 @@ void SceneGpu::drawWithBaseColor(const Program& p) const {
     }
 }
 
-void SceneGpu::drawCasters(const GpuPrimitive& g, const Frustum* view) const {
+void SceneGpu::drawCasters(const GpuPrimitive& g, const CasterView* view) const {
     if (!view) {
         glBindVertexArray(g.vao.get());
         glDrawElements(GL_TRIANGLES, g.indexCount, GL_UNSIGNED_INT, nullptr);
@@ -134,7 +134,7 @@ void SceneGpu::drawCasters(const GpuPrimitive& g, const Frustum* view) const {
     glMultiDrawElements(GL_TRIANGLES, counts_.data(), GL_UNSIGNED_INT, offsets_.data(), GLsizei(counts_.size()));
 }
 
-void SceneGpu::drawShadowCasters(const CasterPrograms& p, const Frustum* view) const {
+void SceneGpu::drawShadowCasters(const CasterPrograms& p, const CasterView* view) const {
     bool anyMasked = false;
     for (const auto& g : primitives_) {
         if (g.indexCount == 0) continue;

@@ -63,13 +63,13 @@ public:
     // and their base colour bound, so the mask's holes cast no shadow (light
     // shadow maps, VPL shadow maps). Leaves the opaque program in use.
     // With `view`, only the clusters that may be seen in it (a depth-only pass
-    // gets the same depth: pipeline/caster_clusters.h).
-    void drawShadowCasters(const CasterPrograms& p, const Frustum* view = nullptr) const;
+    // gets the same depth where the view is read: pipeline/caster_clusters.h).
+    void drawShadowCasters(const CasterPrograms& p, const CasterView* view = nullptr) const;
 
 private:
     void bindTextureSlot(const Program& p, const char* prefix, int unit, const TextureRef& ref, bool linear) const;
 
-    void drawCasters(const GpuPrimitive& g, const Frustum* view) const;
+    void drawCasters(const GpuPrimitive& g, const CasterView* view) const;
 
     const Scene& scene_;
     std::vector<GpuPrimitive> primitives_;
