@@ -4,7 +4,9 @@
 //   modes:  rsm, pooled and allsm at the same VPL count on each scene; the
 //           primary light moves every frame (a small circle across its beam,
 //           one turn per 36 frames), so the pool churns as in an animation:
-//           a static light would leave pooled with nothing to do.
+//           a static light would leave pooled with nothing to do. Pooled and
+//           allsm again with every caster drawn into every VPL shadow face
+//           (no caster culling), and whether their last frames are the same.
 //   tiling: pooled with tiled against per-pixel gathering at a large
 //           resolution, and the largest difference between their images.
 //   gather: the default render (configs/default.yaml: its scene, camera,
@@ -359,12 +361,18 @@ int run(const Options& o) {
         if (o.only.empty() || o.only == "modes") {
             std::fprintf(stderr, "vplpool-bench: %s, modes at %dx%d\n", name.c_str(), w, h);
             std::vector<Variant> vs;
-            for (RenderMode m : {RenderMode::Rsm, RenderMode::Pooled, RenderMode::AllSm}) {
+            // vs[3], vs[4]: pooled and allsm drawing every caster into every VPL shadow face, as
+            // before caster culling (Renderer::setCasterCulling): what it saves, and that it
+            // changes no pixel.
+            for (RenderMode m : {RenderMode::Rsm, RenderMode::Pooled, RenderMode::AllSm, RenderMode::Pooled,
+                                 RenderMode::AllSm}) {
                 Variant v;
-                v.name = toString(m);
+                const bool every = vs.size() >= 3;
+                v.name = std::string(toString(m)) + (every ? ", every caster" : "");
                 v.settings = base;
                 v.settings.mode = m;
                 v.renderer = std::make_unique<gpu::Renderer>(scene, v.settings, w, h);
+                if (every) v.renderer->setCasterCulling(false);
                 vs.push_back(std::move(v));
             }
             cfg.width = w;
@@ -372,8 +380,14 @@ int run(const Options& o) {
             runInterleaved(vs, scene, cfg, o.warmup, o.frames);
             for (const auto& v : vs) rows.push_back(rowOf("modes", name, w, h, v));
             const double rsm = median(vs[0].frameMs), pooled = median(vs[1].frameMs), allsm = median(vs[2].frameMs);
-            std::snprintf(buf, sizeof buf, "- %s %dx%d: allsm / pooled = %.2fx, pooled / rsm = %.2fx\n", name.c_str(),
-                          w, h, allsm / pooled, pooled / rsm);
+            const bool same = vs[1].last.linearRgb == vs[3].last.linearRgb && vs[2].last.linearRgb == vs[4].last.linearRgb;
+            std::snprintf(buf, sizeof buf,
+                          "- %s %dx%d: allsm / pooled = %.2fx, pooled / rsm = %.2fx; caster culling: pooled's VPL "
+                          "shadow pass %.2fx, allsm's %.2fx faster, last frames %s\n",
+                          name.c_str(), w, h, allsm / pooled, pooled / rsm,
+                          passMedian(vs[3], "vpl_shadow") / std::max(passMedian(vs[1], "vpl_shadow"), 1e-9),
+                          passMedian(vs[4], "vpl_shadow") / std::max(passMedian(vs[2], "vpl_shadow"), 1e-9),
+                          same ? "identical" : "DIFFER");
             summary += buf;
         }
         if (o.only.empty() || o.only == "tiling") {
