@@ -96,7 +96,7 @@ void Impl::renderVplShadow(const Vpl& v, int layer) {
     CasterView casters;
     casters.horizon = f >= 16;
     casters.apex = v.position;
-    casters.up = v.normal;
+    casters.up = glm::normalize(v.normal);
     casters.horizonCut = kVplHorizonCutTexels / float(f);
     for (int face = 0; face < 5; ++face) {
         glViewport((face % 3) * f, (face / 3) * f, f, f);

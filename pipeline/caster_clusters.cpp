@@ -149,7 +149,7 @@ bool mayBeVisible(const CasterView& v, const glm::vec3& center, float radius) {
     // The sphere's highest point seen from the apex: its centre's elevation plus its angular radius.
     const float elevation = std::asin(std::clamp(glm::dot(v.up, to) / dist, -1.f, 1.f));
     const float top = elevation + std::asin(std::min(1.f, r / dist));
-    return top >= -v.horizonCut - 1e-4f;
+    return !(top < -v.horizonCut - 1e-4f);  // a non-finite `up` or cut culls nothing
 }
 
 void visibleRanges(const std::vector<CasterCluster>& clusters, const CasterView& v, DrawRanges& out) {

@@ -150,8 +150,11 @@ TEST(CasterClusters, HorizonCutsOnlyWhatLiesWhollyBelowIt) {
     EXPECT_GT(cut, 5000);
     EXPECT_TRUE(mayBeVisible(v, v.apex - v.up * 0.5f, 0.6f)) << "a sphere holding the apex";
     EXPECT_FALSE(mayBeVisible(v, v.apex - v.up * 5.f, 1.f)) << "a sphere well below";
+    const glm::vec3 below = v.apex - v.up * 5.f;
+    v.up = glm::vec3(std::nanf(""));
+    EXPECT_TRUE(mayBeVisible(v, below, 1.f)) << "a degenerate VPL normal cuts nothing";
     v.horizon = false;
-    EXPECT_TRUE(mayBeVisible(v, v.apex - v.up * 5.f, 1.f)) << "no horizon, no cut";
+    EXPECT_TRUE(mayBeVisible(v, below, 1.f)) << "no horizon, no cut";
 }
 
 }  // namespace
