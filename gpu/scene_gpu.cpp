@@ -127,11 +127,13 @@ void SceneGpu::drawCasters(const GpuPrimitive& g, const CasterView* view) const 
     }
     visibleRanges(g.clusters, *view, ranges_);
     if (ranges_.count.empty()) return;
-    counts_.assign(ranges_.count.begin(), ranges_.count.end());
     offsets_.clear();
     for (std::uintptr_t byte : ranges_.first) offsets_.push_back(reinterpret_cast<const void*>(byte));
     glBindVertexArray(g.clusterVao.get());
-    glMultiDrawElements(GL_TRIANGLES, counts_.data(), GL_UNSIGNED_INT, offsets_.data(), GLsizei(counts_.size()));
+    // Index counts as GLsizei: the signed type of the same width may alias them.
+    static_assert(sizeof(GLsizei) == sizeof(std::uint32_t));
+    glMultiDrawElements(GL_TRIANGLES, reinterpret_cast<const GLsizei*>(ranges_.count.data()), GL_UNSIGNED_INT,
+                        offsets_.data(), GLsizei(ranges_.count.size()));
 }
 
 void SceneGpu::drawShadowCasters(const CasterPrograms& p, const CasterView* view) const {

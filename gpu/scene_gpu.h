@@ -73,9 +73,8 @@ private:
 
     const Scene& scene_;
     std::vector<GpuPrimitive> primitives_;
-    // drawCasters' scratch: the visible ranges, and them as glMultiDrawElements takes them
+    // drawCasters' scratch: the visible ranges, and their offsets as glMultiDrawElements takes them
     mutable DrawRanges ranges_;
-    mutable std::vector<GLsizei> counts_;
     mutable std::vector<const void*> offsets_;
     std::vector<Texture> textures_;        // index as Scene::textures; colour textures in sRGB
     std::vector<Texture> linearTextures_;  // same images uploaded as linear (normal maps)
