@@ -150,6 +150,7 @@ nlohmann::json configJson(const Config& c) {
           {"reweight_cells", c.render.reweightCells},
           {"tiled", c.render.tiled},
           {"interleave", c.render.interleave},
+          {"near_field_rays", c.render.nearFieldRays},
           {"reuse", c.render.reuse}}},
         {"output",
          {{"folder", c.output.folder}, {"pattern", c.output.pattern}, {"png", c.output.png}, {"exr", c.output.exr}}},

@@ -164,6 +164,12 @@ void applyOverrides(Config& cfg, const ConfigOverrides& o, const std::string& co
                                                             std::to_string(*o.interleave));
         cfg.render.interleave = *o.interleave;
     }
+    if (o.nearFieldRays) {
+        if (*o.nearFieldRays < 0 || *o.nearFieldRays > kMaxNearFieldRays)
+            throw InputError(SourceLoc{"--near-field-rays"}, "must be in 0.." + std::to_string(kMaxNearFieldRays) +
+                                                                 ", got " + std::to_string(*o.nearFieldRays));
+        cfg.render.nearFieldRays = *o.nearFieldRays;
+    }
     // The config's rules again, over the overrides: --mode pooled may need a pool
     // that the config's counts leave no room for.
     checkVplCounts(cfg.render);

@@ -1,8 +1,8 @@
 #pragma once
 // The command-line overrides that commands rendering a config share (a config
 // file, --scene alone or the embedded default, then --scene, --turntable, --frames,
-// --resolution, --mode, --backend, --out, --seed, --vpls, --interleave, --exr, --exposure, --tonemap,
-// --no-reuse, --effects, --allow-folder on top). --scene alone (no config) meters its exposure (exposure_ev: auto).
+// --resolution, --mode, --backend, --out, --seed, --vpls, --interleave, --near-field-rays, --exr,
+// --exposure, --tonemap, --no-reuse, --effects, --allow-folder on top). --scene alone (no config) meters its exposure (exposure_ev: auto).
 // Used by `vplpool render`, `reference` and `sweep`, so they read configs alike.
 #include "pipeline/config.h"
 
@@ -24,6 +24,7 @@ struct ConfigOverrides {
     std::optional<std::string> seed;  // checked as the config's render.seed (parseSeed)
     std::optional<int> vpls;
     std::optional<int> interleave;  // render.interleave, 1..kMaxInterleave
+    std::optional<int> nearFieldRays;  // render.near_field_rays, 0..kMaxNearFieldRays
     bool exr = false;
     std::optional<std::string> exposure;  // --exposure auto | EV (render.exposure_ev)
     std::optional<std::string> toneMap;   // --tonemap (render.tonemap)

@@ -102,6 +102,7 @@ nlohmann::json overridesJson(const ConfigOverrides& o) {
     optional("seed", o.seed);
     optional("vpls", o.vpls);
     optional("interleave", o.interleave);
+    optional("near_field_rays", o.nearFieldRays);
     optional("exposure", o.exposure);
     optional("tonemap", o.toneMap);
     optional("effects", o.effects);
@@ -142,6 +143,7 @@ ConfigOverrides overridesFromJson(const nlohmann::json& j, const std::string& wh
     getOptional("seed", o.seed);
     getOptional("vpls", o.vpls);
     getOptional("interleave", o.interleave);
+    getOptional("near_field_rays", o.nearFieldRays);
     getOptional("exposure", o.exposure);
     getOptional("tonemap", o.toneMap);
     getOptional("effects", o.effects);

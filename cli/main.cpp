@@ -58,6 +58,8 @@ void addRenderOverrides(CLI::App* cmd, vpl::cli::ConfigOverrides& o) {
     cmd->add_option("--vpls", o.vpls, "VPLs shaded per frame in every mode (pooled: pool + unpooled), 1..4096");
     cmd->add_option("--interleave", o.interleave,
                     "K: each pixel of a KxK block gathers 1/K^2 of the VPLs, a geometry-aware filter combines them (1..8; 1 = all)");
+    cmd->add_option("--near-field-rays", o.nearFieldRays,
+                    "N: rays per pixel tracing the indirect light closer than the clamp distance (0..64; 0 = off)");
     cmd->add_flag("--exr", o.exr, "also write linear OpenEXR frames beside the PNGs");
     cmd->add_option("--exposure", o.exposure,
                     "auto (metered from the first frame, then held) or an EV: radiance x 2^EV before tone mapping");

@@ -68,12 +68,16 @@ vpl::cli::ConfigOverrides overridesOf(const std::string& text) {
         else if (option == "--resolution") o.resolution = value;
         else if (option == "--seed") o.seed = value;
         else if (option == "--backend") o.backend = value;
-        else if (option == "--vpls" || option == "--turntable" || option == "--interleave") {
+        else if (option == "--vpls" || option == "--turntable" || option == "--interleave" ||
+                 option == "--near-field-rays") {
             // CLI11 reads these as int: a value that is not one is its usage error, not ours.
             char* end = nullptr;
             const long n = std::strtol(value.c_str(), &end, 10);
             if (*end != '\0' || n < INT_MIN || n > INT_MAX) break;
-            (option == "--vpls" ? o.vpls : option == "--turntable" ? o.turntable : o.interleave) = int(n);
+            (option == "--vpls"         ? o.vpls
+             : option == "--turntable"  ? o.turntable
+             : option == "--interleave" ? o.interleave
+                                        : o.nearFieldRays) = int(n);
         } else break;
     }
     return o;

@@ -45,7 +45,8 @@ awk -v out="$work/config/doc_" '/^```yaml$/ { n++; on = 1; next } /^```$/ { on =
 # first line "# overrides: ..."), among them the combinations issue 16 found.
 i=0
 for o in "--mode pooled" "--mode rsm --vpls 1" "--vpls 16 --mode pooled" "--vpls 4097" "--turntable 3 --frames 1-2" \
-         "--resolution 8x8 --seed 7 --frames 0" "--mode allsm --vpls 2" "--interleave 9" "--interleave 3 --vpls 5"; do
+         "--resolution 8x8 --seed 7 --frames 0" "--mode allsm --vpls 2" "--interleave 9" "--interleave 3 --vpls 5" \
+         "--near-field-rays 65"; do
   for c in "$root"/configs/*.yaml; do
     { echo "# overrides: $o"; cat "$c"; } >"$work/config/override_$((i++)).yaml"
   done

@@ -78,7 +78,7 @@ private:
 void Parser::parseSweep(const Val& v, SweepSpec& sweep) const {
     Fields f = fields(v, {"modes", "vpls", "unpooled_vpls", "pool_min_removed", "pool_max_added",
                           "vpl_shadow_map_size", "rsm_size", "indirect_clamp", "tiled", "interleave",
-                          "reference_spp", "reference_bounces"});
+                          "near_field_rays", "reference_spp", "reference_bounces"});
     auto ints = [&](const char* key, long long lo, long long hi, std::vector<int>& out) {
         if (const Val* p = f.get(key)) out = listOf<int>(*p, [&](const Val& e) { return intIn(e, lo, hi); });
     };
@@ -99,6 +99,7 @@ void Parser::parseSweep(const Val& v, SweepSpec& sweep) const {
         sweep.indirectClamp = listOf<float>(*p, [&](const Val& e) { return floatIn(e, 0.0, 1.0); });
     if (const Val* p = f.get("tiled")) sweep.tiled = listOf<bool>(*p, [&](const Val& e) { return boolean(e); });
     ints("interleave", 1, kMaxInterleave, sweep.interleave);
+    ints("near_field_rays", 0, kMaxNearFieldRays, sweep.nearFieldRays);
     if (const Val* p = f.get("reference_spp")) sweep.referenceSpp = intIn(*p, 1, 1 << 20);
     if (const Val* p = f.get("reference_bounces")) sweep.referenceBounces = intIn(*p, 0, 64);
 }
@@ -445,8 +446,8 @@ void Parser::parseResolution(const Val& v, Config& config) const {
 void Parser::parseRender(const Val& v, RenderSettings& render) const {
     Fields f = fields(v, {"mode", "backend", "exposure_ev", "tonemap", "shadow_map_size", "shadow_filter_radius",
                           "background", "seed", "vpls", "unpooled_vpls", "pool_min_removed", "pool_max_added",
-                          "rsm_size", "vpl_shadow_map_size", "indirect_clamp", "reweight_cells", "tiled", "interleave", "ocio",
-                          "reuse"});
+                          "rsm_size", "vpl_shadow_map_size", "indirect_clamp", "reweight_cells", "tiled", "interleave",
+                          "near_field_rays", "ocio", "reuse"});
     if (const Val* p = f.get("mode")) {
         std::string s = string(*p);
         if (!parseRenderMode(s, render.mode))
@@ -501,6 +502,7 @@ void Parser::parseRender(const Val& v, RenderSettings& render) const {
     if (const Val* p = f.get("reweight_cells")) render.reweightCells = intIn(*p, 1, 256);
     if (const Val* p = f.get("tiled")) render.tiled = boolean(*p);
     if (const Val* p = f.get("interleave")) render.interleave = intIn(*p, 1, kMaxInterleave);
+    if (const Val* p = f.get("near_field_rays")) render.nearFieldRays = intIn(*p, 0, kMaxNearFieldRays);
     if (const Val* p = f.get("reuse")) render.reuse = boolean(*p);
     checkVplCounts(render);
     if (const Val* p = f.get("seed")) {

@@ -151,6 +151,9 @@ struct RenderSettings {
     bool tiled = false;           // tiled (region) gathering; false = per pixel
     int interleave = 2;           // k: each pixel of a k x k block gathers 1/k^2 of the VPLs, and a
                                   // geometry-aware k x k filter combines them (1 = every pixel, every VPL)
+    int nearFieldRays = 0;        // rays per pixel that trace the indirect light exchanged closer than the
+                                  // clamp distance (the part indirectClamp removes: Kollig and Keller's
+                                  // bias compensation); 0 = off
     int poolCapacity() const { return vplCount - unpooledVpls; }
     // Keep results whose inputs did not change from the frame before (shadow
     // maps, RSM, VPLs, G-buffer, whole frames: pipeline/effect_plan.h). Exact:
@@ -182,6 +185,7 @@ struct SweepSpec {
     std::vector<float> indirectClamp;
     std::vector<bool> tiled;
     std::vector<int> interleave;
+    std::vector<int> nearFieldRays;
     int referenceSpp = 256;       // samples per pixel of the ground truth
     int referenceBounces = 1;     // the transport the VPL modes approximate
     bool present = false;         // the config had a sweep section

@@ -19,6 +19,8 @@ inline constexpr int kMaxUnpooledVpls = 4096;
 // render.interleave: k x k VPL subsets; beyond 8 the 64 subsets of a few
 // hundred VPLs hold a handful each and the filter's window blurs 8 pixels.
 inline constexpr int kMaxInterleave = 8;
+// render.near_field_rays: rays per pixel for the light the clamp removes (0 = off).
+inline constexpr int kMaxNearFieldRays = 64;
 
 // In order:
 // 1. vplCount is in kMinVpls..kMaxVpls, unpooledVpls in 0..kMaxUnpooledVpls;

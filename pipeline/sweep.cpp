@@ -39,7 +39,8 @@ std::vector<SweepRun> expandSweep(const RenderSettings& base, const SweepSpec& s
                             for (int rsmSize : orBase(spec.rsmSize, base.rsmSize))
                                 for (float clamp : orBase(spec.indirectClamp, base.indirectClamp))
                                     for (bool tiled : orBase(spec.tiled, base.tiled))
-                                    for (int interleave : orBase(spec.interleave, base.interleave)) {
+                                    for (int interleave : orBase(spec.interleave, base.interleave))
+                                    for (int nearField : orBase(spec.nearFieldRays, base.nearFieldRays)) {
                                         RenderSettings s = base;
                                         s.mode = mode;
                                         // Settings a mode ignores keep the base value, so duplicates collapse.
@@ -49,6 +50,7 @@ std::vector<SweepRun> expandSweep(const RenderSettings& base, const SweepSpec& s
                                             s.indirectClamp = clamp;
                                             s.tiled = tiled;
                                             s.interleave = interleave;
+                                            s.nearFieldRays = nearField;
                                         }
                                         if (shadowed) s.vplShadowMapSize = smSize;
                                         if (pooled) {
@@ -67,7 +69,8 @@ std::vector<SweepRun> expandSweep(const RenderSettings& base, const SweepSpec& s
                                         if (indirect)
                                             label += " rsm=" + std::to_string(s.rsmSize) + " clamp=" +
                                                      number(s.indirectClamp) + (s.tiled ? " tiled" : " per-pixel") +
-                                                     (s.interleave > 1 ? " k=" + std::to_string(s.interleave) : "");
+                                                     (s.interleave > 1 ? " k=" + std::to_string(s.interleave) : "") +
+                                                     (s.nearFieldRays > 0 ? " nf=" + std::to_string(s.nearFieldRays) : "");
                                         if (seen.insert(label).second) out.push_back({s, label});
                                     }
     }

@@ -114,6 +114,24 @@ TEST(ConfigOverrides, InterleaveReplacesTheConfigsAndIsRangeChecked) {
     }
 }
 
+// 0 turns a config's near-field rays off again; -1 and 65 sit just outside 0..64.
+TEST(ConfigOverrides, NearFieldRaysReplacesTheConfigsAndIsRangeChecked) {
+    const std::string text = "scene: generated:relic_room\nrender: {near_field_rays: 8}\n";
+    Config cfg = vpl::parseConfigText(text, "c.yaml", "/tmp");
+    EXPECT_EQ(cfg.render.nearFieldRays, 8);
+    ConfigOverrides o;
+    o.nearFieldRays = 0;
+    vpl::cli::applyOverrides(cfg, o, "c.yaml");
+    EXPECT_EQ(cfg.render.nearFieldRays, 0);
+    o.nearFieldRays = 64;
+    vpl::cli::applyOverrides(cfg, o, "c.yaml");
+    EXPECT_EQ(cfg.render.nearFieldRays, 64);
+    for (int bad : {-1, 65}) {
+        o.nearFieldRays = bad;
+        EXPECT_EQ(outcome(text, o), "--near-field-rays: must be in 0..64, got " + std::to_string(bad));
+    }
+}
+
 // --effects replaces the config's effects: (every form), keeps effects_probe's
 // thresholds, and names itself when it is wrong.
 TEST(ConfigOverrides, EffectsReplacesTheConfigsChoiceAndKeepsItsThresholds) {

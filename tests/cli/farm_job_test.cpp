@@ -80,6 +80,7 @@ TEST(FarmJob, OverridesAndTheJobReadBackAsWritten) {
     o.seed = "7";
     o.vpls = 128;
     o.interleave = 2;
+    o.nearFieldRays = 4;
     o.exr = true;
     o.exposure = "auto";
     o.toneMap = "aces";

@@ -75,6 +75,7 @@ render:
   background: [0.1, 0.2, 0.3]
   seed: 18446744073709551615
   interleave: 3
+  near_field_rays: 16
 output:
   folder: out/full
   pattern: "img_%05d"
@@ -161,6 +162,7 @@ TEST(Config, FullConfigParsesEveryField) {
     EXPECT_EQ(c.render.background, glm::vec3(0.1f, 0.2f, 0.3f));
     EXPECT_EQ(c.render.seed, 18446744073709551615ull);
     EXPECT_EQ(c.render.interleave, 3);
+    EXPECT_EQ(c.render.nearFieldRays, 16);
 
     EXPECT_EQ(c.output.folder, "/cfg/out/full");
     EXPECT_EQ(c.output.pattern, "img_%05d");
@@ -181,6 +183,7 @@ TEST(Config, MinimalConfigKeepsDefaults) {
     EXPECT_EQ(c.render.mode, RenderMode::Pooled);
     EXPECT_EQ(c.render.shadowMapSize, d.render.shadowMapSize);
     EXPECT_EQ(c.render.interleave, d.render.interleave);
+    EXPECT_EQ(c.render.nearFieldRays, 0);  // off unless a config asks for it
     EXPECT_EQ(c.output.pattern, d.output.pattern);
     EXPECT_EQ(c.output.folder, "/cfg/out");
     EXPECT_TRUE(c.output.png);
@@ -485,6 +488,12 @@ const BadCase kBadCases[] = {
     {"interleave zero", "scene: a.glb\nrender: {interleave: 0}\n", "0}", "render.interleave: must be in 1..8, got 0"},
     {"interleave too coarse", "scene: a.glb\nrender: {interleave: 9}\n", "9}", "render.interleave: must be in 1..8"},
     {"sweep interleave", "scene: a.glb\nsweep: {interleave: [1, 0]}\n", "0]", "sweep.interleave[1]: must be in 1..8"},
+    {"near_field_rays negative", "scene: a.glb\nrender: {near_field_rays: -1}\n", "-1",
+     "render.near_field_rays: must be in 0..64, got -1"},
+    {"near_field_rays too many", "scene: a.glb\nrender: {near_field_rays: 65}\n", "65",
+     "render.near_field_rays: must be in 0..64, got 65"},
+    {"sweep near_field_rays", "scene: a.glb\nsweep: {near_field_rays: [0, 65]}\n", "65",
+     "sweep.near_field_rays[1]: must be in 0..64, got 65"},
     {"tiled not a bool", "scene: a.glb\nrender: {tiled: 2}\n", "2}", "render.tiled: expected true or false, got '2'"},
     {"quoted bool", "scene: a.glb\ngltf_lights: \"false\"\n", "\"false\"", "expected true or false, got the string"},
     {"exposure out of range", "scene: a.glb\nrender: {exposure_ev: 65}\n", "65", "render.exposure_ev: must be in [-64, 64]"},

@@ -19,6 +19,7 @@ TEST(SweepConfig, ListsAndSingleValues) {
         "  pool_max_added: 8\n"
         "  indirect_clamp: [0.01, 0.05]\n"
         "  tiled: [true, false]\n"
+        "  near_field_rays: [0, 8]\n"
         "  reference_spp: 512\n");
     ASSERT_TRUE(c.sweep.present);
     EXPECT_EQ(c.sweep.modes, (std::vector<RenderMode>{RenderMode::Rsm, RenderMode::Pooled}));
@@ -26,6 +27,7 @@ TEST(SweepConfig, ListsAndSingleValues) {
     EXPECT_EQ(c.sweep.poolMaxAdded, (std::vector<int>{8}));
     EXPECT_EQ(c.sweep.indirectClamp, (std::vector<float>{0.01f, 0.05f}));
     EXPECT_EQ(c.sweep.tiled, (std::vector<bool>{true, false}));
+    EXPECT_EQ(c.sweep.nearFieldRays, (std::vector<int>{0, 8}));
     EXPECT_TRUE(c.sweep.rsmSize.empty());
     EXPECT_EQ(c.sweep.referenceSpp, 512);
     EXPECT_EQ(c.sweep.referenceBounces, 1);

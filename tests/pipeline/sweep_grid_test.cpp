@@ -66,6 +66,22 @@ TEST(Sweep, InterleaveIsAnAxisOfEveryIndirectMode) {
     EXPECT_EQ(runs[5].label, "pooled vpls=256 unpooled=32 L=2 U=8 sm=64 rsm=128 clamp=0.02 per-pixel k=2");
 }
 
+TEST(Sweep, NearFieldRaysIsAnAxisOfEveryIndirectModeAndNamedWhenOn) {
+    RenderSettings base;
+    SweepSpec spec;
+    spec.modes = {RenderMode::Direct, RenderMode::Rsm, RenderMode::AllSm};
+    spec.nearFieldRays = {0, 8};
+    const auto runs = expandSweep(base, spec);
+    ASSERT_EQ(runs.size(), 1u + 2u + 2u);  // direct gathers no indirect light: one run
+    EXPECT_EQ(runs[0].label, "direct");
+    EXPECT_EQ(runs[0].settings.nearFieldRays, 0);
+    EXPECT_EQ(runs[1].settings.nearFieldRays, 0);
+    EXPECT_EQ(runs[1].label, "rsm vpls=256 rsm=128 clamp=0.02 per-pixel k=2");  // 0 = off names nothing
+    EXPECT_EQ(runs[2].settings.nearFieldRays, 8);
+    EXPECT_EQ(runs[2].label, "rsm vpls=256 rsm=128 clamp=0.02 per-pixel k=2 nf=8");
+    EXPECT_EQ(runs[4].label, "allsm vpls=256 sm=64 rsm=128 clamp=0.02 per-pixel k=2 nf=8");
+}
+
 TEST(Sweep, ParetoFrontKeepsTheUndominated) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     // (time, error): 0 and 2 and 4 are on the front; 1 is dominated by 0, 3 by 2,
