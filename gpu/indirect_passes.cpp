@@ -33,6 +33,7 @@ RsmData Impl::renderRsm(const FrameLight& light) {
     rsm.size = size;
     rsm.layers = int(views.clipFromWorld.size());
     rsm.clipFromWorld = views.clipFromWorld;
+    bounce->rsmClipFromWorld = views.clipFromWorld;
     PassState state;
     state.framebuffer = bounce->rsmFbo.get();
     state.viewport = {0, 0, size, size};
@@ -212,6 +213,7 @@ void Impl::gatherIndirect(int count, const glm::vec3& eye) {
         }
         forEachChunk(bounce->gatherProgram, draw);
     }
+    if (nearField) addNearField();
     if (interleave) filterInterleaved(eye);
 }
 

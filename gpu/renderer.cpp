@@ -220,6 +220,7 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, int width
     }
     m.createTargets();
     if (settings.mode != RenderMode::Direct) m.bounce.emplace(settings, m.linearOut);
+    if (settings.mode != RenderMode::Direct && settings.nearFieldRays > 0) m.nearField.emplace(scene, m.space.origin);
     m.createVolumeResources();  // nothing for a scene without volumes
 }
 

@@ -11,10 +11,12 @@
 //   render_resources.cpp  the reflected-light and resolve targets
 //   direct_passes.cpp     direct light
 //   indirect_passes.cpp   RSM, VPL sampling and the pool, VPL shadow maps, gathering
+//   near_field_pass.cpp   the near field the gathers' clamp leaves out
 //   volume_pass.cpp       the volume's 3D texture, in-scattering, attenuation uniforms
 #include "gpu/gbuffer.h"
 #include "gpu/gl_util.h"
 #include "gpu/light_shadows.h"
+#include "gpu/near_field.h"
 #include "gpu/pass_state.h"
 #include "gpu/render_space.h"
 #include "gpu/render_targets.h"
@@ -90,6 +92,10 @@ struct Renderer::Impl {
     // (render space) is what the interleaved filter measures depth from.
     void gatherIndirect(int count, const glm::vec3& eye);
     void filterInterleaved(const glm::vec3& eye);
+    // render.near_field_rays > 0: the light the clamp removes, traced over at
+    // most the clamp distance (near_field.frag.glsl), added where the gather's went.
+    std::optional<NearField> nearField;
+    void addNearField();
 
     // --- volume_pass.cpp: the scene's volume (none: nothing is created) ----
     Program volumeProgram;

@@ -51,6 +51,7 @@ struct VplLighting {
     Program gatherFloorProgram;  // useGatherFloorForBench only
     Framebuffer rsmFbo;
     Texture rsmPosition, rsmNormal, rsmFlux, rsmDepth;  // 2D arrays, one layer per light view
+    std::vector<glm::mat4> rsmClipFromWorld;            // the views of the RSM they hold
     Framebuffer vplShadowFbo;
     Texture vplShadow;  // 2D array of 3x2-face atlases, one layer per shadowed VPL
     int vplShadowLayers = 0;

@@ -12,7 +12,7 @@ in vec2 vUv1;
 
 layout(location = 0) out vec4 outPosition;  // xyz world, w = 1
 layout(location = 1) out vec4 outNormal;
-layout(location = 2) out vec4 outFlux;
+layout(location = 2) out vec4 outFlux;      // rgb flux; w = 1 / the texel's area on the surface
 
 #include "material.glsl"
 #include "volume.glsl"
@@ -25,9 +25,11 @@ void main() {
     vec3 n = surfaceNormal(vNormal, vWorldPos);  // before any discard: it takes derivatives
     vec3 albedo = materialAlbedo(materialBaseColor());
     vec3 flux;
+    float inverseArea;  // flux * inverseArea is the radiant exitance (the near-field pass reads it)
     if (uLightType == LIGHT_DIRECTIONAL) {
         if (dot(n, uLightDir) > 0.0) n = -n;
         flux = albedo * uLightRadiantColor * uTexelArea;
+        inverseArea = -dot(n, uLightDir) / uTexelArea;
     } else {
         vec3 v = vWorldPos - uLightPos;
         float d = max(length(v), 1e-6);
@@ -36,6 +38,7 @@ void main() {
         float cosAxis = max(dot(w, uViewAxis), 1e-4);
         float solidAngle = uTexelArea * cosAxis * cosAxis * cosAxis;
         flux = albedo * uLightRadiantColor * (lightFalloff(1.0, d, -w) * solidAngle);
+        inverseArea = -dot(n, w) / (solidAngle * d * d);
     }
     // The volume between the light and the texel: what it lets through is what the surface reflects.
     if (uVolumeOn != 0) {
@@ -46,5 +49,5 @@ void main() {
     }
     outPosition = vec4(vWorldPos, 1.0);
     outNormal = vec4(n, 0.0);
-    outFlux = vec4(finiteOrZero(flux), 0.0);
+    outFlux = vec4(finiteOrZero(flux), isinf(inverseArea) || isnan(inverseArea) ? 0.0 : inverseArea);
 }
