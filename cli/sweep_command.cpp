@@ -118,7 +118,14 @@ int runSweep(const SweepOptions& o) {
     info.reference = "vplpool reference, " + std::to_string(rs.samplesPerPixel) + " spp, " +
                      std::to_string(rs.bounces) + " bounce(s), all lights, pixel-centre primary rays (" +
                      ref::ReferenceRenderer::embreeVersion() + ")";
+    // The command as given, with the options that change what is measured (not --out: the report lies there).
     info.command = "vplpool sweep " + o.config;
+    const ConfigOverrides& ov = o.overrides;
+    for (const auto& [flag, value] : {std::pair<const char*, std::string>{"--scene", ov.scene}, {"--frames", ov.frames},
+                                      {"--resolution", ov.resolution}, {"--backend", ov.backend},
+                                      {"--seed", ov.seed.value_or("")}})
+        if (!value.empty()) info.command += std::string(" ") + flag + " " + value;
+    if (o.spp) info.command += " --spp " + std::to_string(*o.spp);
     info.frames = int(frames.size());
     info.timedFrames = std::max(1, int(frames.size()) - 1);
     info.width = cfg.width;

@@ -44,8 +44,11 @@ std::vector<std::vector<std::string>> csvRows(const std::string& text) {
 TEST(Sweep, WritesTheReportAndPooledLeaksLessThanRsm) {
     const auto dir = freshTempDir("sweep");
     writeText(dir / "sweep.yaml", kSweep);
-    const Ended r = runVplpool({"sweep", (dir / "sweep.yaml").string()}, dir / "sweep.log");
+    // --frames and --spp as the config has them: the report's command must carry them.
+    const Ended r = runVplpool({"sweep", (dir / "sweep.yaml").string(), "--frames", "2", "--spp", "16"}, dir / "sweep.log");
     ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_NE(slurp(dir / "out" / "sweep.md").find("- command: `vplpool sweep " + (dir / "sweep.yaml").string() + " --frames 2 --spp 16`"),
+              std::string::npos);
     for (const char* f : {"sweep.csv", "sweep.md", "sweep.svg", "reference/frame_0001.exr", "runs/0/frame_0000.png",
                           "runs/1/label.txt"})
         EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
