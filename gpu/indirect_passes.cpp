@@ -155,7 +155,7 @@ void Impl::setGatherUniforms(const Program& p) const {
     p.set("uVplShadow", 3);
 }
 
-void Impl::gatherIndirect(int count, const glm::vec3& eye) {
+void Impl::gatherIndirect(int count, const FrameSetup& frame) {
     const bool interleave = settings.interleave > 1;
     glBindTextureUnit(0, gbuffer.position.get());
     glBindTextureUnit(1, gbuffer.normal.get());
@@ -213,8 +213,13 @@ void Impl::gatherIndirect(int count, const glm::vec3& eye) {
         }
         forEachChunk(bounce->gatherProgram, draw);
     }
-    if (nearField) addNearField();
-    if (interleave) filterInterleaved(eye);
+    if (nearField)
+        for (std::size_t i = 0; i < frame.lights.size(); ++i)
+            if (frame.lights[i].intensity > 0.f) {  // the primary light, as renderIndirectSources picks it
+                addNearField(frame.lights[i], i);
+                break;
+            }
+    if (interleave) filterInterleaved(frame.camera.position);
 }
 
 void Impl::filterInterleaved(const glm::vec3& eye) {

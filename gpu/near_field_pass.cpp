@@ -15,7 +15,7 @@ namespace {
 constexpr float kNearFieldEpsilon = 1e-4f;
 }  // namespace
 
-void Impl::addNearField() {
+void Impl::addNearField(const FrameLight& light, std::size_t lightIndex) {
     const float clamp = settings.indirectClamp * space.radius;
     const int layers = int(bounce->rsmClipFromWorld.size());
     if (!nearField || nearField->triangleCount == 0 || clamp <= 0.f || layers == 0) return;
@@ -33,19 +33,24 @@ void Impl::addNearField() {
     p.set("uGPosition", 0);
     p.set("uGNormal", 1);
     p.set("uGAlbedo", 2);
-    p.set("uBvhNodes", 3);
-    p.set("uBvhTriangles", 4);
-    p.set("uRsmPosition", 5);
-    p.set("uRsmNormal", 6);
-    p.set("uRsmFlux", 7);
+    // Units 3 and 4: the primary light's shadow map (LightShadows::bind).
+    p.set("uShadow2D", 3);
+    p.set("uShadowCube", 4);
+    p.set("uFilterRadius", settings.shadowFilterRadius);
+    p.set("uBvhNodes", 5);
+    p.set("uBvhTriangles", 6);
+    p.set("uRsmPosition", 7);
+    p.set("uRsmNormal", 8);
+    p.set("uRsmFlux", 9);
     glBindTextureUnit(0, gbuffer.position.get());
     glBindTextureUnit(1, gbuffer.normal.get());
     glBindTextureUnit(2, gbuffer.albedo.get());
-    glBindTextureUnit(3, nearField->nodes.get());
-    glBindTextureUnit(4, nearField->triangles.get());
-    glBindTextureUnit(5, bounce->rsmPosition.get());
-    glBindTextureUnit(6, bounce->rsmNormal.get());
-    glBindTextureUnit(7, bounce->rsmFlux.get());
+    glBindTextureUnit(5, nearField->nodes.get());
+    glBindTextureUnit(6, nearField->triangles.get());
+    glBindTextureUnit(7, bounce->rsmPosition.get());
+    glBindTextureUnit(8, bounce->rsmNormal.get());
+    glBindTextureUnit(9, bounce->rsmFlux.get());
+    lightShadows.bind(p, light, lightIndex);
     std::array<glm::mat4, 6> views{};
     std::copy_n(bounce->rsmClipFromWorld.begin(), std::min(layers, 6), views.begin());
     glProgramUniformMatrix4fv(p.id(), p.loc("uRsmClipFromWorld"), 6, GL_FALSE, &views[0][0][0]);

@@ -142,7 +142,7 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
 
             if (indirectMode && vplCountThisFrame() > 0) {
                 begin(kPassIndirect);
-                gatherIndirect(vplCountThisFrame(), frame.camera.position);
+                gatherIndirect(vplCountThisFrame(), frame);
                 end();
                 passRan[kPassIndirect] = true;
             }

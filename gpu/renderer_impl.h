@@ -88,14 +88,15 @@ struct Renderer::Impl {
     // `draw` (advance(), pooled mode) it steps the pool only: the added VPLs'
     // shadow maps wait in bounce->shadowsPending, and nothing is uploaded.
     IndirectStats renderIndirectSources(const FrameSetup& frame, const FrameReuse& reuse, bool draw);
-    // Adds albedo/pi * VPL irradiance to the reflected-light buffer; `eye`
-    // (render space) is what the interleaved filter measures depth from.
-    void gatherIndirect(int count, const glm::vec3& eye);
+    // Adds albedo/pi * VPL irradiance to the reflected-light buffer, and the
+    // near field (if on) from the frame's primary light; the interleaved
+    // filter measures depth from the frame's camera (render space).
+    void gatherIndirect(int count, const FrameSetup& frame);
     void filterInterleaved(const glm::vec3& eye);
     // render.near_field_rays > 0: the light the clamp removes, traced over at
     // most the clamp distance (near_field.frag.glsl), added where the gather's went.
     std::optional<NearField> nearField;
-    void addNearField();
+    void addNearField(const FrameLight& light, std::size_t lightIndex);  // the primary light, frame.lights[lightIndex]
 
     // --- volume_pass.cpp: the scene's volume (none: nothing is created) ----
     Program volumeProgram;

@@ -7,11 +7,9 @@
 //   E_res(x) = integral over the hemisphere of L(y) cos(theta) (1 - d^2/c^2) [d < c] dw.
 // Sampled with cosine-weighted rays no longer than c through the scene's BVH
 // (pipeline/bvh.h, as texture buffers), E_res = pi/N sum L(y_i) (1 - d_i^2/c^2).
-// L(y) is the light y reflects of the primary light, read from the RSM the
-// VPLs come from: the texel y falls in, when it holds y's own surface (the
-// RSM is the light's view, so a texel holding another surface means y is in
-// shadow), gives its radiant exitance M = flux * (flux.w = 1 / texel area)
-// and L = M / pi. Added like the gather's light: albedo/pi * E_res to the
+// L(y) is the light y reflects of the primary light (the one the VPLs come
+// from): its irradiance at y, shadowed by its shadow map, times the albedo the
+// RSM holds there, over pi. Added like the gather's light: albedo/pi * E_res to the
 // reflected-light buffer, or (interleaved) E_res into the buffer the
 // interleaved filter averages, where it joins the same window's mean.
 in vec2 vUv;
@@ -23,7 +21,7 @@ uniform samplerBuffer uBvhNodes;      // two texels a node: lo.xyz, first; hi.xy
 uniform samplerBuffer uBvhTriangles;  // three texels a triangle: v0, e1, e2
 uniform sampler2DArray uRsmPosition;  // xyz render space, w = 1 where a surface is
 uniform sampler2DArray uRsmNormal;    // facing the light
-uniform sampler2DArray uRsmFlux;      // rgb flux, w = 1 / the texel's area on its surface
+uniform sampler2DArray uRsmFlux;      // rgb flux, w = 1 / the texel's area on its surface (rsm.frag.glsl)
 uniform mat4 uRsmClipFromWorld[6];
 uniform int uRsmLayers;
 uniform int uRays;         // N, per pixel
@@ -32,6 +30,9 @@ uniform float uEpsilon;    // ray offsets: a small fraction of the scene's radiu
 uniform uint uSeed;
 uniform bool uDeinterleaved;  // interleaved, per-pixel layout: the fragment is a place of it (vpl_gather)
 uniform bool uToInterleaved;  // write E_res (the filter multiplies by albedo/pi) instead of albedo/pi * E_res
+
+#include "light.glsl"
+#include "shadow_lookup.glsl"
 
 const int STACK = 48;  // pipeline/bvh.h's kBvhMaxDepth
 
@@ -88,9 +89,11 @@ bool trace(vec3 o, vec3 d, float tMax, out float tHit, out vec3 nHit) {
     return true;
 }
 
-// The primary light's radiance reflected at y towards -w, from the RSM; 0 where y is in shadow
-// or lit only on the side the ray does not arrive from.
-vec3 reflectedAt(vec3 y, vec3 w) {
+// The albedo of the surface the RSM holds where y falls (the light's view: where
+// y is lit, its own surface or a neighbour within a texel): the texel's radiant
+// exitance over the irradiance the light gives it (the VPLs' flux includes
+// what a volume takes on the way, and so does this albedo); 0 outside the RSM.
+vec3 rsmAlbedoAt(vec3 y) {
     for (int layer = 0; layer < uRsmLayers; ++layer) {
         vec4 c = uRsmClipFromWorld[layer] * vec4(y, 1.0);
         if (c.w <= 0.0) continue;
@@ -99,20 +102,33 @@ vec3 reflectedAt(vec3 y, vec3 w) {
         ivec3 size = textureSize(uRsmPosition, 0);
         ivec3 at = ivec3(ivec2(uv * vec2(size.xy)), layer);
         vec4 pos = texelFetch(uRsmPosition, at, 0);
-        if (pos.w == 0.0) return vec3(0.0);
-        vec3 n = texelFetch(uRsmNormal, at, 0).xyz;
-        if (dot(n, w) >= 0.0) return vec3(0.0);  // the lit side faces away from the ray
         vec4 flux = texelFetch(uRsmFlux, at, 0);
-        if (flux.w <= 0.0) return vec3(0.0);
-        // y is the texel's own surface: on its tangent plane within a curvature allowance,
-        // and within its footprint (longer at grazing light); farther means another
-        // surface nearer the light holds the texel, and y lies in its shadow.
-        float footprint = inversesqrt(flux.w);
-        vec3 off = y - pos.xyz;
-        if (abs(dot(off, n)) > 0.5 * footprint + uEpsilon || length(off) > 4.0 * footprint) return vec3(0.0);
-        return flux.rgb * (flux.w / PI);
+        if (pos.w == 0.0 || flux.w <= 0.0) return vec3(0.0);
+        vec3 toLight;
+        float dist;
+        float e = lightAt(pos.xyz, toLight, dist) * max(dot(texelFetch(uRsmNormal, at, 0).xyz, toLight), 0.0);
+        vec3 irradiance = uLightRadiantColor * e;
+        vec3 exitance = flux.rgb * flux.w;
+        return clamp(vec3(irradiance.r > 0.0 ? exitance.r / irradiance.r : 0.0,
+                          irradiance.g > 0.0 ? exitance.g / irradiance.g : 0.0,
+                          irradiance.b > 0.0 ? exitance.b / irradiance.b : 0.0), 0.0, 1.0);
     }
     return vec3(0.0);
+}
+
+// The primary light's radiance reflected at y (triangle normal nHit) back along
+// the ray's direction w: the light at y on the side the ray arrives at, shadowed
+// by the light's own shadow map (finer than the RSM), times the RSM's albedo.
+vec3 reflectedAt(vec3 y, vec3 w, vec3 nHit) {
+    vec3 n = dot(nHit, w) > 0.0 ? -nHit : nHit;
+    vec3 toLight;
+    float dist;
+    float atten = lightAt(y, toLight, dist);
+    float cosY = dot(n, toLight);
+    if (cosY <= 0.0 || atten <= 0.0) return vec3(0.0);
+    float vis = visibility(y, n, toLight, dist);
+    if (vis <= 0.0) return vec3(0.0);
+    return rsmAlbedoAt(y) / PI * uLightRadiantColor * (atten * cosY * vis);
 }
 
 uint hash(uint x) {
@@ -165,7 +181,7 @@ void main() {
         float d;
         vec3 nHit;
         if (!trace(o, w, uClampDist, d, nHit)) continue;
-        sum += reflectedAt(o + w * d, w) * (1.0 - d * d / c2);
+        sum += reflectedAt(o + w * d, w, nHit) * (1.0 - d * d / c2);
     }
     vec3 e = sum * (PI / float(uRays));
     outRadiance = uToInterleaved ? vec4(finiteOrZero(e), 0.0) : vec4(finiteOrZero(albedo / PI * e), 0.0);
