@@ -1,7 +1,7 @@
 #include "gpu/near_field.h"
 
-#include "pipeline/bvh.h"
 #include "gpu/render_targets.h"
+#include "pipeline/bvh.h"
 #include "pipeline/error.h"
 
 #include <algorithm>
@@ -56,7 +56,7 @@ NearField::NearField(const Scene& scene, const glm::dvec3& origin) {
                              " triangles need " + std::to_string(texels) +
                              " texels of a texture buffer, more than this GL device's GL_MAX_TEXTURE_BUFFER_SIZE (" +
                              std::to_string(maxTexels) + "); set near_field_rays: 0");
-    if (bvh.nodes.empty()) n.assign(8, 0.f);  // one empty leaf: no ray hits anything
+    if (bvh.nodes.empty()) n.assign(8, 0.f);  // a placeholder: without triangles the pass does not run
     nodeData = upload(n);
     triangleData = upload(tri);
     nodes = view(nodeData);

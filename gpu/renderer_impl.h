@@ -6,6 +6,7 @@
 //   light_shadows.h  the lights' shadow maps
 //   gbuffer.h        the G-buffer
 //   vpl_lighting.h   the indirect bounce's targets, programs, VPL buffer and pool
+//   near_field.h     the near field's BVH and program (near_field_rays > 0)
 // and the Impl below holds them with the rest:
 //   renderer.cpp          frame orchestration: pass order, timing, resolve, read-back
 //   render_resources.cpp  the reflected-light and resolve targets
