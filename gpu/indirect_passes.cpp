@@ -213,12 +213,8 @@ void Impl::gatherIndirect(int count, const FrameSetup& frame) {
         }
         forEachChunk(bounce->gatherProgram, draw);
     }
-    if (nearField)
-        for (std::size_t i = 0; i < frame.lights.size(); ++i)
-            if (frame.lights[i].intensity > 0.f) {  // the primary light, as renderIndirectSources picks it
-                addNearField(frame.lights[i], i);
-                break;
-            }
+    if (const int primary = primaryLightIndex(frame); nearField && primary >= 0)
+        addNearField(frame.lights[std::size_t(primary)], std::size_t(primary));
     if (interleave) filterInterleaved(frame.camera.position);
 }
 
@@ -249,9 +245,8 @@ void Impl::filterInterleaved(const glm::vec3& eye) {
 
 IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameReuse& reuse, bool draw) {
     IndirectStats st;
-    const FrameLight* primary = nullptr;
-    for (const auto& l : frame.lights)
-        if (l.intensity > 0.f) { primary = &l; break; }
+    const int primaryIndex = primaryLightIndex(frame);
+    const FrameLight* primary = primaryIndex >= 0 ? &frame.lights[std::size_t(primaryIndex)] : nullptr;
     // rsm, allsm: the same light gives the same RSM and, with the same seed, the
     // same VPLs, so the buffer and the shadow atlases of the frame before stand.
     if (primary && reuse.vpls) {

@@ -60,7 +60,6 @@ void Impl::addNearField(const FrameLight& light, std::size_t lightIndex) {
     p.set("uEpsilon", kNearFieldEpsilon * space.radius);
     glProgramUniform1ui(p.id(), p.loc("uSeed"), GLuint(settings.seed ^ (settings.seed >> 32)));
     p.set("uDeinterleaved", interleave && !settings.tiled ? 1 : 0);
-    p.set("uToInterleaved", interleave ? 1 : 0);
     p.set("uInterleave", settings.interleave);
     glDrawArrays(GL_TRIANGLES, 0, 3);
 }

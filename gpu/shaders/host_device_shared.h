@@ -11,6 +11,7 @@
 #ifdef __cplusplus
 // Angle brackets: the shader assembler expands only quoted includes.
 #include <glm/glm.hpp>
+#include <pipeline/bvh.h>
 #include <pipeline/config.h>
 #include <pipeline/scene.h>
 
@@ -54,6 +55,10 @@ VPL_SHARED_ENUM(TONE_MAP_PBR_NEUTRAL, 3, vpl::ToneMap::PbrNeutral);  // Khronos 
 // both limits.
 VPL_SHARED_INT(VPL_UNIFORM_BINDING, 0);
 VPL_SHARED_INT(VPLS_PER_CHUNK, 816);
+
+// The near-field shader walks pipeline/bvh.h's hierarchy with a fixed stack of
+// one entry per level, which the build keeps the tree within.
+VPL_SHARED_ENUM(BVH_MAX_DEPTH, 48, vpl::kBvhMaxDepth);
 
 // One VPL as the gathers read it from their uniform block, std140 (std430 alike): five vec4s.
 struct GpuVpl {

@@ -29,17 +29,14 @@ uniform float uClampDist;  // c
 uniform float uEpsilon;    // ray offsets: a small fraction of the scene's radius
 uniform uint uSeed;
 uniform bool uDeinterleaved;  // interleaved, per-pixel layout: the fragment is a place of it (vpl_gather)
-uniform bool uToInterleaved;  // write E_res (the filter multiplies by albedo/pi) instead of albedo/pi * E_res
 
 #include "light.glsl"
 #include "shadow_lookup.glsl"
 
-const int STACK = 48;  // pipeline/bvh.h's kBvhMaxDepth
-
 // Nearest hit within (0, tMax) along o + t d: its distance and its triangle's unit normal.
 bool trace(vec3 o, vec3 d, float tMax, out float tHit, out vec3 nHit) {
     vec3 inv = 1.0 / d;
-    int stack[STACK + 1];
+    int stack[BVH_MAX_DEPTH + 1];
     int top = 0;
     stack[top++] = 0;
     bool hit = false;
@@ -56,7 +53,7 @@ bool trace(vec3 o, vec3 d, float tMax, out float tHit, out vec3 nHit) {
         if (enter > leave) continue;
         int first = int(a.w), count = int(b.w);
         if (count == 0) {
-            if (top + 2 > STACK + 1) continue;  // cannot happen for a tree within kBvhMaxDepth
+            if (top + 2 > BVH_MAX_DEPTH + 1) continue;  // cannot happen: buildBvh keeps within the depth
             stack[top++] = first + 1;
             stack[top++] = first;
             continue;
@@ -184,5 +181,6 @@ void main() {
         sum += reflectedAt(o + w * d, w, nHit) * (1.0 - d * d / c2);
     }
     vec3 e = sum * (PI / float(uRays));
-    outRadiance = uToInterleaved ? vec4(finiteOrZero(e), 0.0) : vec4(finiteOrZero(albedo / PI * e), 0.0);
+    // Interleaved: E_res, which the filter multiplies by albedo/pi with the VPLs' light.
+    outRadiance = uInterleave > 1 ? vec4(finiteOrZero(e), 0.0) : vec4(finiteOrZero(albedo / PI * e), 0.0);
 }
