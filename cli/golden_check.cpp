@@ -2,6 +2,7 @@
 
 #include "io/atomic_file.h"
 #include "io/image_io.h"
+#include "io/regular_file.h"
 #include "pipeline/error.h"
 #include "pipeline/metrics.h"
 
@@ -9,8 +10,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <limits>
 
 namespace vpl::cli {
@@ -32,10 +31,12 @@ struct FrameCheck {
     std::string problem;     // why it failed; "" = passed
 };
 
+// A frame this run wrote, for --update-goldens to copy (a regular file, as every file read).
 std::vector<std::uint8_t> readBytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw RuntimeFailure("cannot read " + path);
-    return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), {});
+    std::vector<std::uint8_t> bytes;
+    const RegularFileRead r = readRegularFile(path, std::uint64_t(4) << 30, &bytes);
+    if (!r.ok()) throw RuntimeFailure("cannot read " + path + ": it " + r.why);
+    return bytes;
 }
 
 std::string number(double v) {

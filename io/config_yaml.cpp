@@ -1,6 +1,7 @@
 #include "io/config_yaml.h"
 
 #include "io/config_volumes.h"
+#include "io/regular_file.h"
 #include "io/scene_gen.h"
 #include "io/yaml_reader.h"
 #include "pipeline/effect_choice.h"
@@ -162,8 +163,8 @@ void Parser::parseCamera(const Val& v, CameraSpec& cam) const {
             fail(f.where, std::string("camera: a look-at camera needs position as well as target") + keyed);
         if (!f.has("target") && cam.path.target.empty())
             fail(f.where, std::string("camera: a look-at camera needs target as well as position") + keyed);
-        if (const Val* p = f.get("position")) cam.position = vec3(*p);
-        if (const Val* p = f.get("target")) cam.target = vec3(*p);
+        if (const Val* p = f.get("position")) cam.position = position(*p);
+        if (const Val* p = f.get("target")) cam.target = position(*p);
         const bool staticPose = cam.path.position.empty() && cam.path.target.empty();
         if (staticPose && glm::length(cam.target - cam.position) < 1e-6f)
             fail(*f.get("target"), "must differ from camera.position");
@@ -257,10 +258,10 @@ void Parser::parsePath(const Val& v, LightSpec& spec) const {
         }
         if (const Val* p = kf.get("position")) {
             path.position.timesSec.push_back(t);
-            path.position.values.push_back(vec3(*p));
+            path.position.values.push_back(position(*p));
         }
         if (const Val* p = kf.get("target")) {
-            glm::vec3 target = vec3(*p);
+            glm::vec3 target = position(*p);
             if (kf.has("position") && glm::length(target - path.position.values.back()) < 1e-6f)
                 fail(*p, "must differ from this key's position");
             path.target.timesSec.push_back(t);
@@ -291,10 +292,10 @@ void Parser::parseCameraPath(const Val& v, CameraSpec& cam) const {
     forEachKey(v, f, {"position", "target", "up", "fov_deg"}, [&](float t, const Fields& kf) {
         if (const Val* p = kf.get("position")) {
             path.position.timesSec.push_back(t);
-            path.position.values.push_back(vec3(*p));
+            path.position.values.push_back(position(*p));
         }
         if (const Val* p = kf.get("target")) {
-            const glm::vec3 target = vec3(*p);
+            const glm::vec3 target = position(*p);
             if (kf.has("position") && glm::length(target - path.position.values.back()) < 1e-6f)
                 fail(*p, "must differ from this key's position");
             path.target.timesSec.push_back(t);
@@ -343,9 +344,9 @@ LightSpec Parser::parseLight(const Val& v, std::size_t index) const {
         fail(*f.get(later), "cannot be combined with " + std::string(later == "target" ? "direction" : "target") +
                                 " (give one way of aiming the light)");
     }
-    if (const Val* p = f.get("position")) spec.position = vec3(*p);
+    if (const Val* p = f.get("position")) spec.position = position(*p);
     if (const Val* p = f.get("target")) {
-        spec.target = vec3(*p);
+        spec.target = position(*p);
         if (spec.position && glm::length(*spec.target - *spec.position) < 1e-6f)
             fail(*p, "must differ from the light's position");
     }
@@ -619,7 +620,7 @@ void Parser::parseTurntable(const Val& v, const FrameRange& frames, TurntableSpe
     if (const Val* p = f.get("period_s")) t.periodFrames = double(floatIn(*p, 0.0, 1e9, true)) * frames.fps;
     if (const Val* p = f.get("start_deg")) t.startRad = floatIn(*p, -360.0, 360.0) * kDegToRad;
     if (const Val* p = f.get("axis")) t.axis = glm::normalize(nonZeroVec3(*p));
-    if (const Val* p = f.get("pivot")) t.pivot = vec3(*p);
+    if (const Val* p = f.get("pivot")) t.pivot = position(*p);
 }
 
 void Parser::parseOutput(const Val& v, OutputSettings& output) const {
@@ -728,28 +729,25 @@ Config parseConfigText(const std::string& text, const std::string& name, const s
 
 Config loadConfigFile(const std::string& path) {
     SourceLoc where{path, 0, 0, {}};
-    std::error_code ec;
-    const fs::file_status status = fs::status(path, ec);
-    if (!fs::exists(status)) throw InputError(where, "config file not found");
-    if (fs::is_directory(status)) throw InputError(where, "is a folder, not a config file");
-    // A device, pipe or socket could be endless (/dev/zero) or block (a FIFO with no writer).
-    if (!fs::is_regular_file(status)) throw InputError(where, "is not a regular file; a config must be a YAML file");
-    const auto tooLarge = [&](const std::string& size) {
-        return InputError(where, "the config is " + size + "; a config may be at most " +
-                                     std::to_string(kMaxConfigBytes / (1024 * 1024)) + " MiB (" +
-                                     std::to_string(kMaxConfigBytes) + " bytes)");
-    };
-    const auto size = fs::file_size(path, ec);
-    if (!ec && size > kMaxConfigBytes) throw tooLarge(std::to_string(size) + " bytes");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(where, std::string("cannot open config file: ") + std::strerror(errno));
-    // Read at most one byte past the limit, whatever the size said (a file still growing).
-    std::string text(kMaxConfigBytes + 1, '\0');
-    in.read(text.data(), std::streamsize(text.size()));
-    if (in.bad()) throw InputError(where, "cannot read config file");
-    text.resize(size_t(in.gcount()));
-    if (text.size() > kMaxConfigBytes) throw tooLarge("over the limit");
-    return parseConfigText(text, path, fs::path(path).parent_path().string());
+    // On the opened descriptor: a device, pipe or socket could be endless (/dev/zero) or
+    // block (a FIFO with no writer); at most one byte past the limit is read.
+    RegularFileRead file = readRegularFile(path, kMaxConfigBytes);
+    using Problem = RegularFileRead::Problem;
+    switch (file.problem) {
+    case Problem::None: break;
+    case Problem::Missing: throw InputError(where, "config file not found");
+    case Problem::NotRegular:
+        if (file.why.find("a folder") != std::string::npos) throw InputError(where, "is a folder, not a config file");
+        throw InputError(where, file.why + "; a config must be a YAML file");
+    case Problem::TooLarge:
+        throw InputError(where, "the config is " + (file.sizeBytes > kMaxConfigBytes ? std::to_string(file.sizeBytes) +
+                                                                                           " bytes"
+                                                                                     : std::string("over the limit")) +
+                                    "; a config may be at most " + std::to_string(kMaxConfigBytes / (1024 * 1024)) +
+                                    " MiB (" + std::to_string(kMaxConfigBytes) + " bytes)");
+    case Problem::Unreadable: throw InputError(where, "config file " + file.why);
+    }
+    return parseConfigText(file.bytes, path, fs::path(path).parent_path().string());
 }
 
 }  // namespace vpl

@@ -16,6 +16,7 @@
 #include "io/file_sniff.h"
 #include "io/gltf/internal.h"
 #include "io/image_decode.h"
+#include "io/regular_file.h"
 
 #include "pipeline/geometry.h"
 #include "pipeline/keyframes.h"
@@ -84,6 +85,19 @@ bool loadMaterialImage(tinygltf::Image* image, const int index, std::string* err
     return true;
 }
 
+// tinygltf reads external buffers and images through this: only regular files (on the
+// opened descriptor: a FIFO put in place of a checked file cannot block the load), and no
+// more than the 4 GiB a glTF's byte lengths can describe.
+bool readWholeRegularFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+    RegularFileRead r = readRegularFile(path, std::numeric_limits<std::uint32_t>::max());
+    if (!r.ok()) {
+        if (err) *err += "file '" + path + "' " + r.why + "\n";
+        return false;
+    }
+    out->assign(r.bytes.begin(), r.bytes.end());
+    return true;
+}
+
 std::string trimmed(std::string s) {
     while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
     for (auto& ch : s)
@@ -99,6 +113,8 @@ Scene loadContainer(const std::vector<std::uint8_t>& bytes, Container c) {
     ImageDecodeContext imageCtx;
     imageCtx.needed = &prep.imageNeeded;
     loader.SetImageLoader(&loadMaterialImage, &imageCtx);
+    loader.SetFsCallbacks(
+        tinygltf::FsCallbacks{&tinygltf::FileExists, &tinygltf::ExpandFilePath, &readWholeRegularFile, &tinygltf::WriteWholeFile, nullptr});
     tinygltf::Model model;
     std::string err, warn;
     bool ok = false;
@@ -155,18 +171,16 @@ Scene loadBytes(const std::vector<std::uint8_t>& bytes, const std::string& name,
 }  // namespace
 
 Scene loadGltfFile(const std::string& path, const UriPolicy& policy) {
-    std::error_code ec;
-    if (!fs::exists(path, ec)) fail(path, "", "file not found");
-    if (!fs::is_regular_file(path, ec)) fail(path, "", "not a regular file");
-    std::uint64_t size = fs::file_size(path, ec);
-    if (ec) fail(path, "", "cannot read: " + ec.message());
     // GLB lengths are 32-bit, and tinygltf takes sizes as unsigned int.
-    if (size > std::numeric_limits<std::uint32_t>::max()) fail(path, "", "file is larger than 4 GiB");
-    std::vector<std::uint8_t> bytes(size);
-    std::ifstream in(path, std::ios::binary);
-    if (!in || !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size)))
-        fail(path, "", "cannot read the file");
+    std::vector<std::uint8_t> bytes;
+    const RegularFileRead file = readRegularFile(path, std::numeric_limits<std::uint32_t>::max(), &bytes);
+    using Problem = RegularFileRead::Problem;
+    if (file.problem == Problem::Missing) fail(path, "", "file not found");
+    if (file.problem == Problem::NotRegular) fail(path, "", "not a regular file (it " + file.why + ")");
+    if (file.problem == Problem::TooLarge) fail(path, "", "file is larger than 4 GiB");
+    if (!file.ok()) fail(path, "", "cannot read the file: it " + file.why);
 
+    std::error_code ec;
     std::string ext = fs::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
     std::string canonical = fs::weakly_canonical(fs::absolute(path, ec), ec).string();

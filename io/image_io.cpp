@@ -3,6 +3,7 @@
 #include "io/atomic_file.h"
 #include "io/file_sniff.h"
 #include "io/image_decode.h"
+#include "io/regular_file.h"
 #include "pipeline/error.h"
 
 #include <zlib.h>
@@ -77,10 +78,23 @@ void checkPixels(const char* what, size_t have, int width, int height, int chann
                                     std::to_string(have));
 }
 
-std::vector<std::uint8_t> readAll(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(SourceLoc{path}, "cannot open image file");
-    return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), {});
+// The head of an image file, sniffed before the file is read whole.
+RegularFileRead imageHead(const std::string& path, std::size_t headBytes) {
+    RegularFileRead head = readRegularFileHead(path, headBytes);
+    if (head.problem == RegularFileRead::Problem::Missing) throw InputError(SourceLoc{path}, "cannot open image file: it does not exist");
+    if (!head.ok()) throw InputError(SourceLoc{path}, "cannot read image file: it " + head.why);
+    return head;
+}
+
+// The whole file, at most `maxBytes` (what its header says it can hold).
+std::vector<std::uint8_t> imageBytes(const std::string& path, std::uint64_t maxBytes, const std::string& kind) {
+    std::vector<std::uint8_t> bytes;
+    const RegularFileRead r = readRegularFile(path, maxBytes, &bytes);
+    if (r.problem == RegularFileRead::Problem::TooLarge)
+        throw InputError(SourceLoc{path}, "the file is " + describeBytes(r.sizeBytes) + ", more than " + kind +
+                                              " can hold (" + describeBytes(maxBytes) + ")");
+    if (!r.ok()) throw InputError(SourceLoc{path}, "cannot read image file: it " + r.why);
+    return bytes;
 }
 
 }  // namespace
@@ -150,26 +164,49 @@ void writePng(const std::string& path, const ImageRgba8& image) { writeFileAtomi
 void writeExr(const std::string& path, const ImageRgbF& image) { writeFileAtomic(path, encodeExr(image)); }
 
 ImageRgba8 readPng(const std::string& path) {
-    const auto bytes = readAll(path);
-    // Sized from the header before decoding: stb_image allocates first, and
-    // calls what is past its own limits an "unknown image type".
-    const auto header = readImageHeader(bytes.data(), bytes.size());
+    // Sized from the header before the file is read or decoded: stb_image allocates first,
+    // and calls what is past its own limits an "unknown image type".
+    const RegularFileRead head = imageHead(path, 64);
+    const auto header = readImageHeader(reinterpret_cast<const std::uint8_t*>(head.bytes.data()), head.bytes.size());
     if (!header || std::string(header->kind) != "PNG") throw InputError(SourceLoc{path}, "not a PNG file");
     if (std::uint64_t(header->width) * header->height * 4 > kMaxPngRgbaBytes)
         throw InputError(SourceLoc{path}, "the PNG is " + std::to_string(header->width) + "x" +
                                               std::to_string(header->height) + ": more than " +
                                               std::to_string(kMaxPngRgbaBytes) + " bytes (1 GiB) of RGBA pixels");
+    // Its rows (a filter byte and at most 8 bytes a pixel), deflate's stored blocks and
+    // chunk framing (under 1/64 of that), and room for metadata chunks.
+    const std::uint64_t rows = std::uint64_t(header->height) * (1 + std::uint64_t(header->width) * 8);
+    const std::uint64_t maxBytes = rows + rows / 64 + (std::uint64_t(64) << 20);
+    const auto bytes = imageBytes(path, maxBytes,
+                                  "a " + std::to_string(header->width) + "x" + std::to_string(header->height) + " PNG");
     ImageRgba8 img;
     const std::string error = decodeImageRgba8(bytes.data(), bytes.size(), *header, img);
     if (!error.empty()) throw InputError(SourceLoc{path}, "not a readable PNG: " + error);
     return img;
 }
 
-ImageRgbF readExr(const std::string& path) {
-    const auto bytes = readAll(path);
+namespace {
+
+struct ExrChannel {
+    std::string name;
+    int type;  // 1 HALF, 2 FLOAT
+};
+
+// What readExr needs of an EXR header, parsed from the file's first bytes.
+struct ExrLayout {
+    std::vector<ExrChannel> channels;
+    int compression = -1;
+    std::int32_t box[4] = {0, 0, -1, -1};
+    std::size_t headerEnd = 0;  // where the scanline offset table starts
+};
+
+ExrLayout parseExrHeader(const std::vector<std::uint8_t>& bytes, bool whole, const std::string& path) {
+    ExrLayout out;
     size_t pos = 0;
     auto need = [&](size_t n) {
-        if (pos + n > bytes.size()) throw InputError(SourceLoc{path}, "truncated EXR file");
+        if (pos + n > bytes.size())
+            throw InputError(SourceLoc{path}, whole ? "truncated EXR file"
+                                                    : "its EXR header is longer than this reader reads (64 KiB)");
     };
     auto readI32 = [&]() { need(4); std::int32_t v; std::memcpy(&v, &bytes[pos], 4); pos += 4; return v; };
     auto readStr = [&]() {
@@ -182,10 +219,6 @@ ImageRgbF readExr(const std::string& path) {
         throw InputError(SourceLoc{path}, "not an OpenEXR file (bad magic number)");
     pos = 4;
     if ((readI32() & 0xff) != 2) throw InputError(SourceLoc{path}, "unsupported EXR version");
-    struct Channel { std::string name; int type; };
-    std::vector<Channel> channels;
-    int compression = -1;
-    std::int32_t box[4] = {0, 0, -1, -1};
     while (true) {
         std::string name = readStr();
         if (name.empty()) break;
@@ -196,23 +229,47 @@ ImageRgbF readExr(const std::string& path) {
         const size_t end = pos + size_t(size);
         if (name == "channels") {
             while (pos < end && bytes[pos] != 0) {
-                Channel c{readStr(), readI32()};
+                ExrChannel c{readStr(), readI32()};
                 pos += 12;
-                channels.push_back(c);
+                out.channels.push_back(c);
             }
         } else if (name == "compression") {
-            compression = bytes[pos];
+            out.compression = bytes[pos];
         } else if (name == "dataWindow") {
-            for (auto& b : box) b = readI32();
+            for (auto& b : out.box) b = readI32();
         }
         pos = end;
     }
+    out.headerEnd = pos;
+    return out;
+}
+
+}  // namespace
+
+ImageRgbF readExr(const std::string& path) {
+    // The header first, from the file's head: it says how large the file can be before it is read whole.
+    constexpr std::size_t kHeadBytes = 64 * 1024;
+    const RegularFileRead head = imageHead(path, kHeadBytes);
+    const std::vector<std::uint8_t> headBytes(head.bytes.begin(), head.bytes.end());
+    const ExrLayout layout = parseExrHeader(headBytes, head.sizeBytes <= kHeadBytes, path);
+    const std::vector<ExrChannel>& channels = layout.channels;
+    const int compression = layout.compression;
+    const std::int32_t* box = layout.box;
     if (compression != 0) throw InputError(SourceLoc{path}, "only uncompressed EXR files are read here");
     const int w = box[2] - box[0] + 1, h = box[3] - box[1] + 1;
     if (w <= 0 || h <= 0 || w > 65536 || h > 65536) throw InputError(SourceLoc{path}, "bad EXR data window");
-    ImageRgbF img{w, h, std::vector<float>(size_t(w) * h * 3, 0.f)};
     size_t lineBytes = 0;
     for (const auto& c : channels) lineBytes += size_t(w) * (c.type == 1 ? 2 : 4);
+    // The offset table and each line's y and size before its pixels, and a little slack.
+    const std::uint64_t maxBytes = layout.headerEnd + std::uint64_t(h) * (16 + lineBytes) + 65536;
+    const std::vector<std::uint8_t> bytes =
+        imageBytes(path, maxBytes, "an uncompressed " + std::to_string(w) + "x" + std::to_string(h) + " EXR");
+    size_t pos = layout.headerEnd;
+    auto need = [&](size_t n) {
+        if (pos + n > bytes.size()) throw InputError(SourceLoc{path}, "truncated EXR file");
+    };
+    auto readI32 = [&]() { need(4); std::int32_t v; std::memcpy(&v, &bytes[pos], 4); pos += 4; return v; };
+    ImageRgbF img{w, h, std::vector<float>(size_t(w) * h * 3, 0.f)};
     pos += size_t(h) * 8;  // offset table: lines are stored in order
     for (int y = 0; y < h; ++y) {
         const int ly = readI32() - box[1];

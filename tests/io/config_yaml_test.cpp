@@ -666,11 +666,11 @@ TEST(Config, NonRegularAndOversizedFilesAreRefusedBeforeReading) {
         return std::string();
     };
     if (std::filesystem::exists("/dev/zero")) {
-        EXPECT_NE(refusal("/dev/zero").find("is not a regular file"), std::string::npos);
+        EXPECT_NE(refusal("/dev/zero").find("is a character device, not a regular file"), std::string::npos);
     }
     const std::string fifo = (dir / "fifo.yaml").string();
     ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-    EXPECT_NE(refusal(fifo).find("is not a regular file"), std::string::npos);
+    EXPECT_NE(refusal(fifo).find("is a FIFO, not a regular file"), std::string::npos);
 
     const std::string big = (dir / "big.yaml").string();
     std::string text = "scene: a.glb\n";

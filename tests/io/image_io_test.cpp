@@ -189,3 +189,49 @@ TEST(AtomicFile, UnwritableFolderIsReportedWithThePath) {
     EXPECT_THROW(ensureWritableFolder(dir.string()), RuntimeFailure);
     ::chmod(dir.c_str(), 0755);
 }
+
+namespace {
+
+// `bytes` followed by zeros up to `size` bytes: a sparse file, `size` long on no disk.
+void writeSparse(const std::string& path, const std::vector<std::uint8_t>& bytes, off_t size) {
+    writeFileAtomic(path, bytes);
+    ASSERT_EQ(::truncate(path.c_str(), size), 0);
+}
+
+// The message of the InputError `read` throws, "" when it reads.
+template <class F>
+std::string refusal(F read) {
+    try {
+        read();
+    } catch (const InputError& e) {
+        return e.message();
+    }
+    return "";
+}
+
+}  // namespace
+
+// A 3 GB file named as a golden was read whole (4.4 GB of memory, 40 s) before
+// "not a PNG": its header and size say what it is first.
+TEST(Png, AHugeFileIsRefusedFromItsHeaderAndSizeBeforeItIsRead) {
+    const auto dir = vpltest::freshTempDir("png");
+    const std::string junk = (dir / "junk.png").string(), big = (dir / "big.png").string();
+    writeSparse(junk, {0, 1, 2, 3}, off_t(3) << 30);
+    EXPECT_EQ(refusal([&] { readPng(junk); }), "not a PNG file");
+    // A real 8x8 PNG's header, then 3 GiB: more than a PNG of 8x8 pixels can hold.
+    writeSparse(big, encodePng(ImageRgba8{8, 8, std::vector<std::uint8_t>(8 * 8 * 4, 200)}), off_t(3) << 30);
+    EXPECT_NE(refusal([&] { readPng(big); }).find("the file is 3.0 GiB, more than a 8x8 PNG can hold"), std::string::npos)
+        << refusal([&] { readPng(big); });
+    const std::string exr = (dir / "big.exr").string();
+    writeSparse(exr, encodeExr(gradient(4, 4)), off_t(3) << 30);
+    EXPECT_NE(refusal([&] { readExr(exr); }).find("more than an uncompressed 4x4 EXR can hold"), std::string::npos)
+        << refusal([&] { readExr(exr); });
+}
+
+TEST(Png, AFifoNamedAsAnImageIsRefusedWithoutWaiting) {
+    const auto dir = vpltest::freshTempDir("png");
+    const std::string fifo = (dir / "frame_0000.png").string();
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    EXPECT_EQ(refusal([&] { readPng(fifo); }), "cannot read image file: it is a FIFO, not a regular file");
+    EXPECT_EQ(refusal([&] { readExr(fifo); }), "cannot read image file: it is a FIFO, not a regular file");
+}
