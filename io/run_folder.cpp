@@ -1,10 +1,17 @@
 #include "io/run_folder.h"
 
 #include "io/atomic_file.h"
+#include "io/contact_sheet.h"
+#include "io/regular_file.h"
+#include "io/run_report.h"
+#include "io/video.h"
+#include "pipeline/content_hash.h"
 #include "pipeline/error.h"
 #include "pipeline/sequence.h"
 
 #include <nlohmann/json.hpp>
+
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -13,6 +20,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace vpl {
@@ -21,38 +29,33 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// FNV-1a, 64 bit: a change detector, not a security measure.
-struct Fnv1a {
-    std::uint64_t h = 0xcbf29ce484222325ull;
-    void add(const void* p, size_t n) {
-        const auto* b = static_cast<const unsigned char*>(p);
-        for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ull;
-    }
-    void add(const std::string& s) { add(s.data(), s.size() + 1); }  // with the terminator, so fields stay apart
-    void addFile(const std::string& path) {
-        std::ifstream in(path, std::ios::binary);
-        if (!in) throw RuntimeFailure("cannot read '" + path + "': " + std::strerror(errno));
-        std::vector<char> buf(1 << 20);
-        while (in) {
-            in.read(buf.data(), std::streamsize(buf.size()));
-            add(buf.data(), size_t(in.gcount()));
+// Adds a file's bytes, read only when it is a regular file (a FIFO put in its place does not block).
+void addFile(ContentHash& h, const std::string& path) {
+    RegularFileRead problem;
+    const int fd = openRegularFile(path, std::numeric_limits<std::uint64_t>::max(), problem);
+    if (fd < 0) throw RuntimeFailure("cannot read '" + path + "': it " + problem.why);
+    std::vector<char> buf(1 << 20);
+    for (;;) {
+        const ssize_t n = ::read(fd, buf.data(), buf.size());
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) {
+            const int err = errno;
+            ::close(fd);
+            throw RuntimeFailure("cannot read '" + path + "': " + std::strerror(err));
         }
-        if (in.bad()) throw RuntimeFailure("cannot read '" + path + "': " + std::strerror(errno));
+        if (n == 0) break;
+        h.add(buf.data(), size_t(n));
     }
-    std::string hex() const {
-        char buf[17];
-        std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-        return buf;
-    }
-};
+    ::close(fd);
+}
 
-std::string readText(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw RuntimeFailure("cannot read '" + path + "': " + std::strerror(errno));
-    std::stringstream ss;
-    ss << in.rdbuf();
-    if (in.bad()) throw RuntimeFailure("cannot read '" + path + "': " + std::strerror(errno));
-    return ss.str();
+// A file of a run folder (run.json, stats.jsonl), read only when it is a regular file
+// of at most maxBytes: InputError naming it otherwise (it is the user's folder).
+std::string readText(const std::string& path, std::uint64_t maxBytes, const char* what) {
+    RegularFileRead r = readRegularFile(path, maxBytes);
+    if (r.problem == RegularFileRead::Problem::Unreadable) throw RuntimeFailure("cannot read '" + path + "': it " + r.why);
+    if (!r.ok()) throw InputError(SourceLoc{path}, std::string(what) + " " + r.why);
+    return std::move(r.bytes);
 }
 
 std::string shortJson(const nlohmann::json& j) {
@@ -121,8 +124,11 @@ void StatsFiles::append(const FrameStats& row) {
     }
 }
 
-std::vector<FrameStats> readStatsJsonl(const std::string& path) {
-    std::string text = readText(path);
+std::string readRunJsonText(const std::string& path) { return readText(path, kMaxRunJsonBytes, "run.json"); }
+
+std::vector<FrameStats> readStatsJsonl(const std::string& path, std::uint64_t maxRows) {
+    std::string text = readText(path, (maxRows + 1) * kMaxStatsRowBytes,
+                                ("the statistics of a run of " + std::to_string(maxRows) + " frames").c_str());
     // Rows are appended whole with their newline; a tail without one was cut short by a kill.
     text.erase(text.find_last_of('\n') == std::string::npos ? 0 : text.find_last_of('\n') + 1);
     std::stringstream in(text);
@@ -164,14 +170,14 @@ std::vector<FrameStats> readStatsJsonl(const std::string& path) {
 }
 
 std::string sceneFingerprint(const std::string& scene, const std::vector<std::string>& filesRead) {
-    Fnv1a h;
+    ContentHash h;
     h.add(scene);
     if (scene.rfind("generated:", 0) == 0) return h.hex();
     // Exactly what the loader read, so that a file it decodes a URI to differently than a
     // second parser would (a '+' is a space to it) cannot change unseen.
     for (const auto& file : filesRead) {
         h.add(file);
-        h.addFile(file);
+        addFile(h, file);
     }
     return h.hex();
 }
@@ -192,6 +198,44 @@ std::vector<std::string> framesOfOtherRuns(const std::string& folder, const Outp
     return out;
 }
 
+bool isOwnOutputName(const OutputSettings& output, const std::string& name) {
+    for (const char* suffix : {"_diff.png", "_heat.png"}) {
+        const std::size_t n = std::strlen(suffix);
+        if (name.size() > n && name.compare(name.size() - n, n, suffix) == 0 &&
+            frameOfFileName(output, name.substr(0, name.size() - n) + ".png") >= 0)
+            return true;
+    }
+    return name == "run.json" || name == "stats.csv" || name == "stats.jsonl" || name == kContactSheetName ||
+           name == kRunReportName || name == kVideoName || frameOfFileName(output, name) >= 0;
+}
+
+std::vector<std::string> removeOwnFiles(const std::string& folder, const OutputSettings& output,
+                                        const std::vector<std::string>& alsoOurs) {
+    std::error_code ec;
+    if (!fs::is_directory(fs::symlink_status(folder, ec))) return {};
+    const auto ours = [&](const std::string& name) {
+        return isOwnOutputName(output, name) || std::find(alsoOurs.begin(), alsoOurs.end(), name) != alsoOurs.end();
+    };
+    removeStaleTemporaryFiles(folder, ours);
+    std::vector<std::string> left;
+    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        std::error_code typeEc;
+        const bool regular = fs::is_regular_file(it->symlink_status(typeEc)) && !typeEc;
+        if (!regular || !(ours(name) || name == kOutputLockName)) {
+            left.push_back(name);
+            continue;
+        }
+        std::error_code removeEc;
+        fs::remove(it->path(), removeEc);
+        if (removeEc) throw RuntimeFailure("cannot remove '" + it->path().string() + "': " + removeEc.message());
+    }
+    if (ec) throw RuntimeFailure("cannot list '" + folder + "': " + ec.message());
+    std::sort(left.begin(), left.end());
+    if (left.empty()) fs::remove(folder, ec);
+    return left;
+}
+
 ResumePoint findResumePoint(const std::string& folder, const std::string& identityJson,
                             const std::vector<std::string>& ignored, const OutputSettings& output,
                             const FrameRange& frames) {
@@ -200,7 +244,7 @@ ResumePoint findResumePoint(const std::string& folder, const std::string& identi
     if (!fs::exists(runPath)) return point;
     point.previousRun = true;
     const SourceLoc where{runPath};
-    const auto before = nlohmann::json::parse(readText(runPath), nullptr, false);
+    const auto before = nlohmann::json::parse(readRunJsonText(runPath), nullptr, false);
     if (!before.is_object()) throw InputError(where, "not a run report (invalid JSON); delete it or render without --resume");
     if (before.contains("status") && before["status"].is_string()) point.previousStatus = before["status"].get<std::string>();
 
@@ -223,7 +267,7 @@ ResumePoint findResumePoint(const std::string& folder, const std::string& identi
 
     const std::string statsPath = folder + "/stats.jsonl";
     if (!fs::exists(statsPath)) return point;
-    const auto rows = readStatsJsonl(statsPath);
+    const auto rows = readStatsJsonl(statsPath, std::uint64_t(frames.count()));
     int lastFrame = frames.start - 1;
     for (const auto& row : rows) lastFrame = std::max(lastFrame, row.frame);
     if (lastFrame > frames.end)

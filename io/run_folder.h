@@ -38,12 +38,25 @@ private:
     std::unique_ptr<AppendFile> csv_, jsonl_;
 };
 
-// Reads a stats.jsonl back. Each line must be one statsJsonLine would write
+// The most a run.json this program writes holds (the resolved config, the effect
+// plan, versions): a larger file is not one of its run reports and is not read.
+inline constexpr std::uint64_t kMaxRunJsonBytes = std::uint64_t(64) << 20;
+// The most one stats.jsonl row takes (a row is some 700 bytes with every pass's column).
+inline constexpr std::uint64_t kMaxStatsRowBytes = 4096;
+
+// Reads a run.json back: its text, when it is a regular file of at most
+// kMaxRunJsonBytes; InputError naming it otherwise (not a regular file, too
+// large); RuntimeFailure when it cannot be read.
+std::string readRunJsonText(const std::string& path);
+
+// Reads a stats.jsonl back, of at most `maxRows` rows (its size is checked
+// against maxRows x kMaxStatsRowBytes before it is read). Each line must be one statsJsonLine would write
 // for the row it holds (so rewriting the file keeps old rows byte for byte);
 // a last line without its newline is a row a killed process left cut short,
 // and is dropped. Throws InputError naming the file and line of any other
-// line, and RuntimeFailure when the file exists but cannot be read.
-std::vector<FrameStats> readStatsJsonl(const std::string& path);
+// line, or the file when it is not a regular file or too large for maxRows;
+// RuntimeFailure when it exists but cannot be read.
+std::vector<FrameStats> readStatsJsonl(const std::string& path, std::uint64_t maxRows);
 
 // Hex digest of the bytes a scene renders from: its name, and every file the
 // loader read for it (`filesRead`, Scene::sourceFiles: the glTF file, then the
@@ -58,6 +71,26 @@ std::string sceneFingerprint(const std::string& scenePathOrGenerated, const std:
 // folder does not exist.
 std::vector<std::string> framesOfOtherRuns(const std::string& folder, const OutputSettings& output,
                                            const FrameRange& frames);
+
+// The lock file in every output folder of render, reference and farm merge.
+inline constexpr const char* kOutputLockName = ".vplpool.lock";
+
+// The files this program writes into an output folder (docs/cli.md "What
+// vplpool writes, and where"): the frames the output pattern names, their
+// --check-against difference images and heat maps (<frame>_diff.png,
+// <frame>_heat.png), stats.csv, stats.jsonl, run.json, contact_sheet.png,
+// report.html, video.mp4. Only these are ever replaced or removed, and only
+// their temporary files ("<name>.tmp-<pid>") count as this program's.
+bool isOwnOutputName(const OutputSettings& output, const std::string& name);
+
+// Removes from `folder` the regular files this program wrote there
+// (isOwnOutputName, and the names in `alsoOurs`), their temporary files of
+// processes no longer running, and the lock file; then the folder itself when
+// nothing else is left. Returns the names left (another program's files,
+// folders, links), sorted; empty when the folder is gone or was not there.
+// Throws RuntimeFailure when a file of ours cannot be removed.
+std::vector<std::string> removeOwnFiles(const std::string& folder, const OutputSettings& output,
+                                        const std::vector<std::string>& alsoOurs = {});
 
 struct ResumePoint {
     bool previousRun = false;           // folder/run.json existed

@@ -6,6 +6,7 @@
 #include "test_util.h"
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <iterator>
@@ -61,7 +62,7 @@ FrameRange range(int start, int end) { return FrameRange{start, end, 24.f}; }
 TEST(StatsJsonl, RoundTripsRowsByteForByte) {
     const auto dir = vpltest::freshTempDir("runfolder");
     writeStatsFiles(dir.string(), {"gbuffer", "direct"}, {row(0), row(1, 3.0)});
-    const auto rows = readStatsJsonl((dir / "stats.jsonl").string());
+    const auto rows = readStatsJsonl((dir / "stats.jsonl").string(), 100);
     ASSERT_EQ(rows.size(), 2u);
     EXPECT_EQ(statsJsonLine(rows[1]), statsJsonLine(row(1, 3.0)));
     ASSERT_EQ(rows[0].passMs.size(), 2u);
@@ -73,7 +74,7 @@ TEST(StatsJsonl, BadLineIsAnInputErrorAtItsLine) {
     for (const std::string& bad : std::vector<std::string>{"{\"frame\":1", "{\"frame\":1}", statsJsonLine(row(1)) + " "}) {
         write(dir / "stats.jsonl", statsJsonLine(row(0)) + "\n" + bad + "\n");
         try {
-            readStatsJsonl((dir / "stats.jsonl").string());
+            readStatsJsonl((dir / "stats.jsonl").string(), 100);
             ADD_FAILURE() << "accepted " << bad;
         } catch (const InputError& e) {
             EXPECT_EQ(e.where().line, 2) << bad;
@@ -90,13 +91,13 @@ TEST(StatsJsonl, LastLineCutShortIsDropped) {
     const std::string next = statsJsonLine(row(2));
     for (const size_t cut : {size_t(1), size_t(20), next.size() - 1, next.size()}) {
         write(dir / "stats.jsonl", whole + next.substr(0, cut));
-        const auto rows = readStatsJsonl((dir / "stats.jsonl").string());
+        const auto rows = readStatsJsonl((dir / "stats.jsonl").string(), 100);
         ASSERT_EQ(rows.size(), 2u) << "cut at " << cut;
         EXPECT_EQ(rows[1].frame, 1);
     }
     // A bad line that ends with its newline is still an error.
     write(dir / "stats.jsonl", whole + next.substr(0, 20) + "\n");
-    EXPECT_THROW(readStatsJsonl((dir / "stats.jsonl").string()), InputError);
+    EXPECT_THROW(readStatsJsonl((dir / "stats.jsonl").string(), 100), InputError);
 }
 
 // The statistics files grow in place, a row per frame: earlier rows are not
@@ -178,4 +179,57 @@ TEST(SceneFingerprint, FollowsTheFilesTheLoaderRead) {
     EXPECT_NE(sceneFingerprint((dir / "s.gltf").string(), files), first);
     EXPECT_NE(sceneFingerprint("generated:relic_room", {}), sceneFingerprint("generated:two_rooms", {}));
     EXPECT_THROW(sceneFingerprint((dir / "missing.glb").string(), {(dir / "missing.glb").string()}), RuntimeFailure);
+}
+
+// A 3 GB stats.jsonl under --resume ended "out of memory": its size is checked
+// against the frames it can describe before it is read. A FIFO in its place
+// (or run.json's) hung the run for ever.
+TEST(StatsJsonl, AFileTooLargeForItsRunOrNotARegularFileIsRefusedBeforeReading) {
+    const auto dir = vpltest::freshTempDir("stats");
+    const std::string stats = (dir / "stats.jsonl").string();
+    write(stats, "");
+    ASSERT_EQ(::truncate(stats.c_str(), off_t(3) << 30), 0);  // sparse
+    try {
+        readStatsJsonl(stats, 100);
+        ADD_FAILURE() << "a 3 GiB stats.jsonl was read";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.where().file, stats);
+        EXPECT_NE(e.message().find("is 3.0 GiB, more than the"), std::string::npos) << e.what();
+    }
+    fs::remove(stats);
+    ASSERT_EQ(::mkfifo(stats.c_str(), 0600), 0);
+    EXPECT_THROW(readStatsJsonl(stats, 100), InputError);
+    const std::string run = (dir / "run.json").string();
+    ASSERT_EQ(::mkfifo(run.c_str(), 0600), 0);
+    EXPECT_THROW(readRunJsonText(run), InputError);
+}
+
+// farm merge removed a chunk folder whole, whatever it held (notes.txt,
+// sub/thesis.tex of a folder a job file named): only this program's files go.
+TEST(OwnFiles, RemovingAFoldersOwnFilesKeepsEverythingElse) {
+    const auto dir = vpltest::freshTempDir("own");
+    OutputSettings output;  // frame_%04d, PNG
+    for (const char* name : {"frame_0000.png", "frame_0001.png", "frame_0001_diff.png", "stats.csv", "stats.jsonl",
+                             "run.json", "report.html", "contact_sheet.png", ".vplpool.lock"})
+        write(dir / name, "x");
+    write(dir / "notes.txt", "mine");
+    fs::create_directories(dir / "sub");
+    write(dir / "sub" / "thesis.tex", "mine too");
+    write(dir / "frame_0002.png.tmp-999999999", "a dead writer's");  // no such process
+    fs::create_symlink(dir / "notes.txt", dir / "frame_0003.png");   // a link under our name is not ours
+    const std::vector<std::string> left = removeOwnFiles(dir.string(), output);
+    EXPECT_EQ(left, (std::vector<std::string>{"frame_0003.png", "notes.txt", "sub"}));
+    EXPECT_EQ(read(dir / "notes.txt"), "mine");
+    EXPECT_EQ(read(dir / "sub" / "thesis.tex"), "mine too");
+    EXPECT_FALSE(fs::exists(dir / "frame_0000.png"));
+    EXPECT_FALSE(fs::exists(dir / ".vplpool.lock"));
+    EXPECT_FALSE(fs::exists(dir / "frame_0002.png.tmp-999999999"));
+    // With only its own files, the folder goes too.
+    const auto own = vpltest::freshTempDir("own_only");
+    write(own / "frame_0000.png", "x");
+    EXPECT_TRUE(removeOwnFiles(own.string(), output).empty());
+    EXPECT_FALSE(fs::exists(own));
+    EXPECT_TRUE(isOwnOutputName(output, "video.mp4"));
+    EXPECT_FALSE(isOwnOutputName(output, "notes.txt"));
+    EXPECT_FALSE(isOwnOutputName(output, "frame_0000.png.tmp-12"));
 }
