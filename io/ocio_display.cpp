@@ -1,12 +1,17 @@
 #include "io/ocio_display.h"
 
+#include "io/regular_file.h"
+#include "pipeline/content_hash.h"
 #include "pipeline/error.h"
 
 #include <OpenColorIO/OpenColorIO.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <functional>
+#include <set>
+#include <sstream>
 
 namespace OCIO = OCIO_NAMESPACE;
 
@@ -16,9 +21,14 @@ bool haveOpenColorIo() { return true; }
 
 struct OcioDisplay::Impl {
     OCIO::ConstCPUProcessorRcPtr cpu;
+    std::string fingerprint;
 };
 
 namespace {
+
+// A config is a YAML text; its LUTs are data files (ACES' largest are some tens of MiB).
+constexpr std::uint64_t kMaxOcioConfigBytes = std::uint64_t(16) << 20;
+constexpr std::uint64_t kMaxLutBytes = std::uint64_t(1) << 30;
 
 std::string listOf(int n, const std::function<const char*(int)>& name) {
     std::string s;
@@ -26,16 +36,112 @@ std::string listOf(int n, const std::function<const char*(int)>& name) {
     return s.empty() ? "none" : s;
 }
 
+// Every FileTransform's source in `t`, group members included.
+void collectFileSources(const OCIO::ConstTransformRcPtr& t, std::set<std::string>& out) {
+    if (!t) return;
+    if (const auto file = OCIO::DynamicPtrCast<const OCIO::FileTransform>(t)) {
+        if (file->getSrc() && *file->getSrc()) out.insert(file->getSrc());
+    } else if (const auto group = OCIO::DynamicPtrCast<const OCIO::GroupTransform>(t)) {
+        for (int i = 0; i < group->getNumTransforms(); ++i) collectFileSources(group->getTransform(i), out);
+    }
+}
+
+// The LUT files any of the config's colour spaces, looks, view transforms and named
+// transforms reads, resolved as OpenColorIO resolves them; a source it cannot find is left
+// to OpenColorIO, which names it if the display and view use it.
+std::set<std::string> lutFiles(const OCIO::ConstConfigRcPtr& config) {
+    std::set<std::string> sources;
+    const int spaces = config->getNumColorSpaces(OCIO::SEARCH_REFERENCE_SPACE_ALL, OCIO::COLORSPACE_ALL);
+    for (int i = 0; i < spaces; ++i) {
+        const auto cs = config->getColorSpace(
+            config->getColorSpaceNameByIndex(OCIO::SEARCH_REFERENCE_SPACE_ALL, OCIO::COLORSPACE_ALL, i));
+        if (!cs) continue;
+        collectFileSources(cs->getTransform(OCIO::COLORSPACE_DIR_TO_REFERENCE), sources);
+        collectFileSources(cs->getTransform(OCIO::COLORSPACE_DIR_FROM_REFERENCE), sources);
+    }
+    for (int i = 0; i < config->getNumLooks(); ++i)
+        if (const auto look = config->getLook(config->getLookNameByIndex(i))) {
+            collectFileSources(look->getTransform(), sources);
+            collectFileSources(look->getInverseTransform(), sources);
+        }
+    for (int i = 0; i < config->getNumViewTransforms(); ++i)
+        if (const auto vt = config->getViewTransform(config->getViewTransformNameByIndex(i))) {
+            collectFileSources(vt->getTransform(OCIO::VIEWTRANSFORM_DIR_TO_REFERENCE), sources);
+            collectFileSources(vt->getTransform(OCIO::VIEWTRANSFORM_DIR_FROM_REFERENCE), sources);
+        }
+    for (int i = 0; i < config->getNumNamedTransforms(OCIO::NAMEDTRANSFORM_ALL); ++i)
+        if (const auto nt =
+                config->getNamedTransform(config->getNamedTransformNameByIndex(OCIO::NAMEDTRANSFORM_ALL, i))) {
+            collectFileSources(nt->getTransform(OCIO::TRANSFORM_DIR_FORWARD), sources);
+            collectFileSources(nt->getTransform(OCIO::TRANSFORM_DIR_INVERSE), sources);
+        }
+    std::set<std::string> files;
+    const auto context = config->getCurrentContext();
+    for (const auto& src : sources) {
+        try {
+            files.insert(context->resolveFileLocation(src.c_str()));
+        } catch (const OCIO::Exception&) {
+        }
+    }
+    return files;
+}
+
+// OpenColorIO's parse errors quote the line they stopped at, and a file named as a LUT may
+// hold anything (a token, a password): every quoted fragment of a message that a LUT file
+// holds is cut out, so that messages never quote a file's bytes.
+std::string withoutFileBytes(std::string message, const std::vector<std::string>& lutBytes) {
+    static const std::string kCut = "(a line of the file, not shown)";
+    for (const char quote : {'\'', '"'}) {
+        std::size_t from = 0;
+        while ((from = message.find(quote, from)) != std::string::npos) {
+            const std::size_t to = message.find(quote, from + 1);
+            if (to == std::string::npos) break;
+            const std::string fragment = message.substr(from + 1, to - from - 1);
+            bool inFile = false;
+            for (const auto& bytes : lutBytes)
+                inFile = inFile || (!fragment.empty() && bytes.find(fragment) != std::string::npos);
+            if (!inFile) {
+                from = to + 1;
+                continue;
+            }
+            message.replace(from, to - from + 1, kCut);
+            from += kCut.size();
+        }
+    }
+    return message;
+}
+
 }  // namespace
 
 OcioDisplay::OcioDisplay(const OcioSettings& s) : impl_(std::make_unique<Impl>()) {
+    // Read here rather than by OpenColorIO, which would open a FIFO and wait for ever: a
+    // regular file only, its bytes hashed, as every LUT's, for runs to compare.
+    RegularFileRead text = readRegularFile(s.config, kMaxOcioConfigBytes);
+    if (!text.ok()) throw InputError(s.configWhere, "OpenColorIO config " + s.config + " " + text.why);
+    ContentHash hash;
+    hash.add(text.bytes);
+    std::vector<std::string> lutBytes;
     OCIO::ConstConfigRcPtr config;
     try {
-        config = OCIO::Config::CreateFromFile(s.config.c_str());
+        std::istringstream in(text.bytes);
+        OCIO::ConfigRcPtr editable = OCIO::Config::CreateFromStream(in)->createEditableCopy();
+        // Relative search paths resolve against the config's folder, as CreateFromFile has them.
+        editable->setWorkingDir(std::filesystem::path(s.config).parent_path().string().c_str());
+        config = editable;
         config->validate();
     } catch (const OCIO::Exception& e) {
         throw InputError(s.configWhere, "OpenColorIO config " + s.config + ": " + e.what());
     }
+    for (const std::string& file : lutFiles(config)) {
+        RegularFileRead lut = readRegularFile(file, kMaxLutBytes);
+        if (!lut.ok())
+            throw InputError(s.configWhere,
+                             "OpenColorIO config " + s.config + ": the LUT file " + file + " it names " + lut.why);
+        hash.add(file);
+        hash.add(lut.bytes);
+        lutBytes.push_back(std::move(lut.bytes));
+    }
+    impl_->fingerprint = hash.hex();
     bool displayKnown = false;
     for (int i = 0; i < config->getNumDisplays(); ++i) displayKnown |= s.display == config->getDisplay(i);
     if (!displayKnown)
@@ -58,11 +164,13 @@ OcioDisplay::OcioDisplay(const OcioSettings& s) : impl_(std::make_unique<Impl>()
         transform->setView(s.view.c_str());
         impl_->cpu = config->getProcessor(transform)->getDefaultCPUProcessor();
     } catch (const OCIO::Exception& e) {
-        throw InputError(s.configWhere, "OpenColorIO config " + s.config + ": " + e.what());
+        throw InputError(s.configWhere, "OpenColorIO config " + s.config + ": " + withoutFileBytes(e.what(), lutBytes));
     }
 }
 
 OcioDisplay::~OcioDisplay() = default;
+
+const std::string& OcioDisplay::fingerprint() const { return impl_->fingerprint; }
 
 std::vector<std::uint8_t> OcioDisplay::displayRgba8(const std::vector<float>& linearRgb, float exposureEv) const {
     const float exposure = std::exp2(exposureEv);

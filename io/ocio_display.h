@@ -20,10 +20,13 @@ bool haveOpenColorIo();
 
 class OcioDisplay {
 public:
-    // Reads the config and builds the processor. Throws InputError naming the
-    // config file (OpenColorIO's own message: a missing file, bad YAML, an
-    // unknown colour space, no scene_linear role) or the display / view that
-    // the config lacks, listing the ones it has.
+    // Reads the config and builds the processor. The config and every LUT file
+    // it names are read only as regular files (io/regular_file.h: a FIFO is
+    // refused, not waited on) and hashed. Throws InputError naming the config
+    // file (what it is instead of a regular file; OpenColorIO's own message:
+    // bad YAML, an unknown colour space, no scene_linear role, a LUT it cannot
+    // parse, with any fragment of a LUT's bytes cut out) or the display / view
+    // that the config lacks, listing the ones it has.
     explicit OcioDisplay(const OcioSettings& settings);
     ~OcioDisplay();
     OcioDisplay(const OcioDisplay&) = delete;
@@ -31,6 +34,11 @@ public:
 
     // Linear RGB (3 floats per pixel) -> RGBA8 (alpha 255); non-finite values become 0.
     std::vector<std::uint8_t> displayRgba8(const std::vector<float>& linearRgb, float exposureEv) const;
+
+    // A hash of the config's bytes and of every LUT file it names (path and
+    // bytes): what --resume and farm merge compare, since the same path may
+    // hold another look tomorrow.
+    const std::string& fingerprint() const;
 
     struct Impl;
 

@@ -19,4 +19,9 @@ OcioDisplay::~OcioDisplay() = default;
 
 std::vector<std::uint8_t> OcioDisplay::displayRgba8(const std::vector<float>&, float) const { return {}; }
 
+const std::string& OcioDisplay::fingerprint() const {
+    static const std::string none;
+    return none;
+}
+
 }  // namespace vpl

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cmath>
 
 using namespace vpltest;
@@ -89,4 +91,81 @@ TEST(OcioCli, ConfigErrorsExitTwoNamingWhatIsWrong) {
     // The unknown display's message lists the config's displays.
     const Result r = run(base + "--ocio " + (dir / "ocio.yaml").string() + " --display sRGB --view gamma");
     EXPECT_NE(r.output.find("it has: test"), std::string::npos) << r.output;
+}
+
+namespace {
+
+// A config whose one view reads a LUT file (luts/curve.spi1d).
+constexpr const char* kLutConfig = R"(ocio_profile_version: 2
+search_path: luts
+roles:
+  default: linear
+  scene_linear: linear
+displays:
+  test:
+    - !<View> {name: curve, colorspace: curved}
+colorspaces:
+  - !<ColorSpace>
+    name: linear
+  - !<ColorSpace>
+    name: curved
+    from_scene_reference: !<FileTransform> {src: curve.spi1d, interpolation: linear}
+)";
+
+std::string curve(double top) {
+    return "Version 1\nFrom 0.0 1.0\nLength 2\nComponents 1\n{\n0.0\n" + std::to_string(top) + "\n}\n";
+}
+
+}  // namespace
+
+// --resume (and the farm's chunk identity) compared the config's path, not
+// its contents: edit a LUT between two runs and one sequence mixed two looks.
+TEST(OcioCli, AnEditedLutIsADifferentRenderForResume) {
+    const fs::path dir = freshTempDir("ocio_lut");
+    fs::create_directories(dir / "luts");
+    writeText(dir / "ocio.yaml", kLutConfig);
+    writeText(dir / "luts" / "curve.spi1d", curve(1.0));
+    const std::string args = "render --scene generated:relic_room --mode direct --frames 2 --resolution 16x16 --ocio " +
+                             (dir / "ocio.yaml").string() + " --display test --view curve --out " + (dir / "out").string();
+    const Result first = run(args);
+    if (first.code == 2 && first.output.find("built without OpenColorIO") != std::string::npos)
+        GTEST_SKIP() << first.output;
+    ASSERT_EQ(first.code, 0) << first.output;
+    EXPECT_NE(slurp(dir / "out" / "run.json").find("\"ocio_fingerprint\""), std::string::npos);
+    const Result same = run(args + " --resume");
+    EXPECT_EQ(same.code, 0) << same.output;
+    EXPECT_NE(same.output.find("all 2 frames"), std::string::npos) << same.output;
+    writeText(dir / "luts" / "curve.spi1d", curve(0.5));
+    const Result edited = run(args + " --resume");
+    EXPECT_EQ(edited.code, 2) << edited.output;
+    EXPECT_NE(edited.output.find("cannot resume: this folder holds a different render (ocio_fingerprint is"),
+              std::string::npos)
+        << edited.output;
+}
+
+// A text file named as a LUT had its content quoted in the error
+// ('SECRET_TOKEN=hunter2'); docs/cli.md says messages never quote a file's
+// bytes. A FIFO as the LUT is refused, not waited on.
+TEST(OcioCli, LutErrorsNeverQuoteTheFilesBytesAndAFifoLutIsRefused) {
+    const fs::path dir = freshTempDir("ocio_secret");
+    fs::create_directories(dir / "luts");
+    writeText(dir / "ocio.yaml", kLutConfig);
+    writeText(dir / "luts" / "curve.spi1d", "SECRET_TOKEN=hunter2\n");
+    const std::string args = "render --scene generated:relic_room --mode direct --frames 1 --resolution 16x16 --ocio " +
+                             (dir / "ocio.yaml").string() + " --display test --view curve --out " + (dir / "out").string();
+    const Result r = run(args);
+    if (r.code == 2 && r.output.find("built without OpenColorIO") != std::string::npos) GTEST_SKIP() << r.output;
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("OpenColorIO config " + (dir / "ocio.yaml").string()), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("hunter2"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("SECRET_TOKEN"), std::string::npos) << r.output;
+    fs::remove(dir / "luts" / "curve.spi1d");
+    ASSERT_EQ(::mkfifo((dir / "luts" / "curve.spi1d").c_str(), 0600), 0);
+    Child fifo(words(args), dir / "fifo.log");
+    const std::optional<Ended> e = fifo.waitFor(60);
+    ASSERT_TRUE(e) << "still running after 60 s: " << slurp(dir / "fifo.log");
+    EXPECT_EQ(e->exitCode, 2) << e->output;
+    EXPECT_NE(e->output.find("the LUT file " + (dir / "luts" / "curve.spi1d").string() + " it names is a FIFO"),
+              std::string::npos)
+        << e->output;
 }
