@@ -75,6 +75,11 @@ const char* kindOf(mode_t mode) {
 
 }  // namespace
 
+TrackedTemporaryFile::TrackedTemporaryFile(const std::string& path) : slot_(new TrackedTemp(path)) {}
+TrackedTemporaryFile::~TrackedTemporaryFile() { delete static_cast<TrackedTemp*>(slot_); }
+
+std::string temporaryNameOf(const std::string& path) { return path + kTempTag + std::to_string(::getpid()); }
+
 void removeTemporaryFilesNow() noexcept {
     for (auto& s : g_tempSlots)
         if (s.state.load(std::memory_order_acquire) == kLive) ::unlink(s.path);
@@ -87,7 +92,7 @@ void writeFileAtomic(const std::string& path, std::string_view bytes) {
     if (::lstat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
         throw RuntimeFailure("cannot write '" + path + "': it is " + kindOf(st.st_mode) +
                              ", and vplpool replaces only regular files (remove it, or write to another path)");
-    const std::string tmp = path + kTempTag + std::to_string(::getpid());
+    const std::string tmp = temporaryNameOf(path);
     // Tracked before it exists, so that no moment has an untracked temporary file.
     const TrackedTemp tracked(tmp);
     const auto failAndRemove = [&](int fd, const std::string& what, int err) {

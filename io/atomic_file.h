@@ -18,10 +18,29 @@ namespace vpl {
 void writeFileAtomic(const std::string& path, std::string_view bytes);
 void writeFileAtomic(const std::string& path, const std::vector<std::uint8_t>& bytes);
 
-// Removes the temporary files writeFileAtomic is writing at this moment. Only
+// Removes the temporary files writeFileAtomic is writing at this moment, and
+// those another writer registered (TrackedTemporaryFile). Only
 // async-signal-safe calls (unlink), so a signal handler can call it before it
 // ends the process in the middle of a write.
 void removeTemporaryFilesNow() noexcept;
+
+// A temporary file another writer makes (ffmpeg's video.mp4.tmp-<pid>),
+// registered for removeTemporaryFilesNow while this object lives, so that a
+// process ended by a second Ctrl-C leaves no part of it behind.
+class TrackedTemporaryFile {
+public:
+    explicit TrackedTemporaryFile(const std::string& path);
+    ~TrackedTemporaryFile();
+    TrackedTemporaryFile(const TrackedTemporaryFile&) = delete;
+    TrackedTemporaryFile& operator=(const TrackedTemporaryFile&) = delete;
+
+private:
+    void* slot_ = nullptr;
+};
+
+// The name writeFileAtomic (and every other writer of this program) gives the
+// temporary file of `path`: "<path>.tmp-<pid>".
+std::string temporaryNameOf(const std::string& path);
 
 // Removes the temporary files that processes which no longer run (killed,
 // crashed) left in a folder; returns how many. Only names writeFileAtomic

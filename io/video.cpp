@@ -1,11 +1,14 @@
 #include "io/video.h"
 
+#include "io/atomic_file.h"
 #include "io/fd_write.h"
+#include "io/regular_file.h"
 
 #include "pipeline/error.h"
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -14,12 +17,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 
 namespace vpl {
 
 namespace {
+
+// A frame PNG of the largest frame the renderer writes (2^25 pixels), with room to spare.
+constexpr std::uint64_t kMaxFrameFileBytes = std::uint64_t(1) << 30;
 
 std::string lastLines(const std::string& text, int n) {
     std::size_t end = text.size();
@@ -39,8 +43,8 @@ std::string lastLines(const std::string& text, int n) {
 
 }  // namespace
 
-void encodeVideo(const std::string& ffmpeg, const std::vector<std::string>& pngFiles, double fps,
-                 const std::string& mp4Path) {
+bool encodeVideo(const std::string& ffmpeg, const std::vector<std::string>& pngFiles, double fps,
+                 const std::string& mp4Path, const std::function<bool()>& stopRequested) {
     if (pngFiles.empty()) throw RuntimeFailure("cannot write '" + mp4Path + "': no frames to encode");
     // As writeFileAtomic: only a regular file is replaced, and the temporary name is never followed.
     struct stat target {};
@@ -48,8 +52,9 @@ void encodeVideo(const std::string& ffmpeg, const std::vector<std::string>& pngF
         throw RuntimeFailure("cannot write '" + mp4Path +
                              "': it is not a regular file, and vplpool replaces only regular files "
                              "(remove it, or write to another folder)");
-    const std::string tmp = mp4Path + ".tmp-" + std::to_string(::getpid());
+    const std::string tmp = temporaryNameOf(mp4Path);
     ::unlink(tmp.c_str());
+    const TrackedTemporaryFile tracked(tmp);
     char logName[] = "/tmp/vplpool-ffmpeg-XXXXXX";
     const int logFd = ::mkstemp(logName);
     if (logFd < 0) throw RuntimeFailure(std::string("cannot make a log file for ffmpeg: ") + std::strerror(errno));
@@ -68,12 +73,17 @@ void encodeVideo(const std::string& ffmpeg, const std::vector<std::string>& pngF
     std::vector<char*> argv;
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
+    const pid_t parent = ::getpid();
     const pid_t pid = ::fork();
     if (pid < 0) {
         ::close(pipeFds[0]), ::close(pipeFds[1]), ::close(logFd);
         throw RuntimeFailure(std::string("cannot start ffmpeg: ") + std::strerror(errno));
     }
     if (pid == 0) {
+        // Ended with vplpool, however vplpool ends (a second Ctrl-C, a kill): no encoder outlives
+        // the process that owns its output folder's lock.
+        ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (::getppid() != parent) ::_exit(127);
         ::setpgid(0, 0);
         ::signal(SIGINT, SIG_DFL), ::signal(SIGTERM, SIG_DFL), ::signal(SIGPIPE, SIG_DFL);
         ::dup2(pipeFds[0], STDIN_FILENO);
@@ -86,21 +96,33 @@ void encodeVideo(const std::string& ffmpeg, const std::vector<std::string>& pngF
         ::_exit(127);
     }
     ::close(pipeFds[0]);
+    const auto stop = [&] { return stopRequested && stopRequested(); };
     std::string readError;
+    bool stopped = false;
     for (const auto& file : pngFiles) {
-        std::ifstream in(file, std::ios::binary);
-        std::stringstream bytes;
-        bytes << in.rdbuf();
-        if (!in.is_open()) {
-            readError = "cannot read '" + file + "'";
+        if ((stopped = stop())) break;
+        RegularFileRead frame = readRegularFile(file, kMaxFrameFileBytes);
+        if (!frame.ok()) {
+            readError = "cannot read '" + file + "': it " + frame.why;
             break;
         }
-        const std::string data = bytes.str();
-        if (writeFully(pipeFds[1], data) != 0) break;  // ffmpeg stopped reading: its status says why
+        if (writeFully(pipeFds[1], frame.bytes) != 0) break;  // ffmpeg stopped reading: its status says why
     }
     ::close(pipeFds[1]);
+    // Polled, not waited on: a Ctrl-C while ffmpeg finishes a long sequence ends the wait.
     int status = 0;
-    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    for (;;) {
+        if (!stopped && stop()) stopped = true;
+        if (stopped) ::kill(pid, SIGKILL);
+        const pid_t done = ::waitpid(pid, &status, stopped ? 0 : WNOHANG);
+        if (done == pid) break;
+        if (done < 0 && errno != EINTR) break;
+        if (done == 0) ::usleep(10000);
+    }
+    if (stopped) {
+        ::close(logFd);
+        ::unlink(tmp.c_str());
+        return false;
     }
     std::string log;
     {
@@ -124,6 +146,7 @@ void encodeVideo(const std::string& ffmpeg, const std::vector<std::string>& pngF
         ::unlink(tmp.c_str());
         throw RuntimeFailure("cannot write '" + mp4Path + "': " + std::strerror(err));
     }
+    return true;
 }
 
 }  // namespace vpl

@@ -3,6 +3,7 @@
 // program, found with findOnPath in io/host_info.h; the image sequence never needs it). The PNG frames
 // are piped to ffmpeg in order, so any output pattern and any frame selection
 // work; the MP4 plays them one after another at the sequence's fps.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -14,11 +15,16 @@ inline constexpr const char* kVideoName = "video.mp4";
 // Encodes `pngFiles` (paths, in order, all the same size) into `mp4Path` with
 // `ffmpeg` (its path): H.264 (libx264), yuv420p (odd sizes padded to even),
 // `fps` frames per second. ffmpeg writes `<mp4Path>.tmp-<pid>`, renamed over
-// mp4Path when it succeeded and removed when it did not. ffmpeg runs in a
-// process group of its own, so a Ctrl-C at the terminal does not cut it short
-// (vplpool's own handler decides). Throws RuntimeFailure with ffmpeg's last
-// message lines when it fails or a frame cannot be read.
-void encodeVideo(const std::string& ffmpeg, const std::vector<std::string>& pngFiles, double fps,
-                 const std::string& mp4Path);
+// mp4Path when it succeeded and removed when it did not (or by a second
+// Ctrl-C: the name is a TrackedTemporaryFile). ffmpeg runs in a process group
+// of its own, so a Ctrl-C at the terminal does not cut it short (vplpool's own
+// handler decides), and ends with vplpool (PR_SET_PDEATHSIG) however vplpool
+// ends. `stopRequested` is asked while frames go to ffmpeg and while it
+// finishes: once true, ffmpeg is ended, the temporary file removed and false
+// returned (no video). Returns true when mp4Path was written. Throws
+// RuntimeFailure with ffmpeg's last message lines when it fails or a frame
+// cannot be read.
+bool encodeVideo(const std::string& ffmpeg, const std::vector<std::string>& pngFiles, double fps,
+                 const std::string& mp4Path, const std::function<bool()>& stopRequested = {});
 
 }  // namespace vpl
