@@ -6,6 +6,7 @@
 #include "io/gltf_loader.h"
 #include "io/scene_gen.h"
 #include "io/scene_source.h"
+#include "pipeline/text.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -23,7 +24,8 @@ int printVersion() {
 
 int runInspect(const std::string& scenePath, const std::vector<std::string>& allowFolders) {
     const Scene scene = loadScene(scenePath, UriPolicy{allowedFoldersFromCommandLine(allowFolders)});
-    std::fputs(describeScene(scene).c_str(), stdout);
+    // Names come from the file: shown, escapes and all, never obeyed by the terminal.
+    std::fputs(printableText(describeScene(scene)).c_str(), stdout);
     return 0;
 }
 

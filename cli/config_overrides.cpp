@@ -4,6 +4,7 @@
 #include "pipeline/effect_choice.h"
 #include "pipeline/render_limits.h"
 #include "pipeline/sequence.h"
+#include "pipeline/text.h"
 
 #include <algorithm>
 #include <cctype>
@@ -86,7 +87,34 @@ bool isSceneFile(const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+// Paths and names from the command line go into run.json and the report: UTF-8 only,
+// refused here (exit 2, naming the option) rather than after GL has started.
+void refuseNonUtf8(const std::string& configPath, const ConfigOverrides& o) {
+    const auto check = [](const std::string& text, const char* where) {
+        if (!isUtf8(text))
+            throw InputError(SourceLoc{where}, "'" + printableText(text) +
+                                                   "' is not UTF-8 text; vplpool records paths in UTF-8 (rename "
+                                                   "the file or folder)");
+    };
+    check(configPath, configPath.empty() ? "the config" : "the config's path");
+    for (const auto& [text, where] :
+         {std::pair{&o.scene, "--scene"}, std::pair{&o.out, "--out"}, std::pair{&o.ocioConfig, "--ocio"},
+          std::pair{&o.ocioDisplay, "--display"}, std::pair{&o.ocioView, "--view"}, std::pair{&o.frames, "--frames"},
+          std::pair{&o.resolution, "--resolution"}, std::pair{&o.mode, "--mode"}, std::pair{&o.backend, "--backend"}})
+        check(*text, where);
+    for (const auto& f : o.allowFolders) check(f, "--allow-folder");
+    if (o.seed) check(*o.seed, "--seed");
+    if (o.exposure) check(*o.exposure, "--exposure");
+    if (o.toneMap) check(*o.toneMap, "--tonemap");
+    if (o.effects) check(*o.effects, "--effects");
+}
+
+}  // namespace
+
 Config configFromCommandLine(const std::string& configPath, const ConfigOverrides& o) {
+    refuseNonUtf8(configPath, o);
     // A scene in place of a config: rendered as with --scene alone.
     if (isSceneFile(configPath)) {
         if (!o.scene.empty())

@@ -3,6 +3,7 @@
 #include "cli/commands.h"
 #include "io/scene_gen.h"
 #include "pipeline/error.h"
+#include "pipeline/text.h"
 
 #include <CLI/CLI.hpp>
 
@@ -263,10 +264,10 @@ int main(int argc, char** argv) {
             std::fputs(app.help().c_str(), stdout);
             return 2;
         } catch (const vpl::InputError& e) {
-            std::fprintf(stderr, "vplpool: error: %s\n", e.what());
+            std::fprintf(stderr, "vplpool: error: %s\n", vpl::printableText(e.what()).c_str());
             return 2;
         } catch (const vpl::RuntimeFailure& e) {
-            std::fprintf(stderr, "vplpool: failed: %s\n", e.what());
+            std::fprintf(stderr, "vplpool: failed: %s\n", vpl::printableText(e.what()).c_str());
             return 1;
         } catch (const std::bad_alloc&) {
             // A last resort: the inputs' sizes are checked against stated limits before allocating.
@@ -275,7 +276,7 @@ int main(int argc, char** argv) {
                          used.empty() ? "" : used.front()->get_name().c_str());
             return 1;
         } catch (const std::exception& e) {
-            std::fprintf(stderr, "vplpool: internal error: %s\n", e.what());
+            std::fprintf(stderr, "vplpool: internal error: %s\n", vpl::printableText(e.what()).c_str());
             return 1;
         }
     };

@@ -1,5 +1,8 @@
 #include "io/yaml_reader.h"
 
+#include "pipeline/config.h"
+#include "pipeline/text.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -154,7 +157,23 @@ bool Reader::boolean(const Val& v) const {
     fail(v, "expected true or false, got " + describe(v.node));
 }
 
-std::string Reader::string(const Val& v) const { return scalar(v, "a string"); }
+std::string Reader::string(const Val& v) const {
+    std::string s = scalar(v, "a string");
+    if (!isUtf8(s)) fail(v, "is not UTF-8 text (\"" + printableText(s) + "\"): write the config in UTF-8");
+    return s;
+}
+
+glm::vec3 Reader::position(const Val& v) const {
+    const glm::vec3 p = vec3(v);
+    for (std::size_t i = 0; i < 3; ++i)
+        if (std::fabs(double(p[int(i)])) > kMaxCoordinate) {
+            std::ostringstream msg;
+            msg << "is too far from the origin: " << element(v, i).node.Scalar() << " on an axis, past the "
+                << kMaxCoordinate << " a position may lie within";
+            fail(element(v, i), msg.str());
+        }
+    return p;
+}
 
 glm::vec3 Reader::vec3(const Val& v) const {
     if (!v.node.IsSequence() || v.node.size() != 3)

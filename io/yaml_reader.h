@@ -77,8 +77,10 @@ public:
     long long integer(const Val& v) const;
     int intIn(const Val& v, long long lo, long long hi) const;
     bool boolean(const Val& v) const;  // true/yes/on, false/no/off
-    std::string string(const Val& v) const;
+    std::string string(const Val& v) const;  // well-formed UTF-8 (it goes into run.json), else an error
     glm::vec3 vec3(const Val& v) const;
+    // A point: vec3 with every coordinate within +-kMaxCoordinate (pipeline/config.h).
+    glm::vec3 position(const Val& v) const;
     glm::vec3 nonNegativeVec3(const Val& v) const;
     glm::vec3 nonZeroVec3(const Val& v) const;
 

@@ -91,6 +91,12 @@ struct LightSpec {
 // The most frames one run renders (a range's count, from the config or --frames):
 // 115 hours at 24 fps; resolving each frame up front takes seconds at this size.
 inline constexpr int kMaxFramesPerRun = 10000000;
+// The farthest a config may place anything from the origin on any axis, in the
+// scene's units (metres in glTF): 10,000 km. Within it every product the
+// renderers form in single precision (a keyframe curve's overshoot, a squared
+// distance, a view matrix) stays finite; past it a camera key at 3e38 would
+// overflow into a misleading "target equals position".
+inline constexpr double kMaxCoordinate = 1e7;
 
 struct FrameRange {
     int start = 0;

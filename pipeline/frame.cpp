@@ -206,7 +206,9 @@ FrameCamera resolveCamera(const Scene& scene, const Config& config, float timeSe
             }
             const SourceLoc& where = path.empty() ? spec.where : path.where;
             const std::string at = path.empty() ? "" : " at t=" + formatTime(timeSec) + "s";
-            if (!finite(eye) || !finite(target) || glm::length(target - eye) < kTinyLength)
+            if (!finite(eye) || !finite(target))
+                throw InputError(where, "camera position or target is not a finite point" + at);
+            if (glm::length(target - eye) < kTinyLength)
                 throw InputError(where, "camera target must differ from its position" + at);
             if (spec.upGiven && (!finite(up) || glm::length(up) < kTinyLength ||
                                  glm::length(glm::cross(glm::normalize(target - eye), glm::normalize(up))) < 1e-4f))

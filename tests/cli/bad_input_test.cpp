@@ -219,7 +219,7 @@ TEST_F(BadInput, OutOfRangeSeedsAreRefusedAsTheConfigRefusesThem) {
 
 TEST_F(BadInput, ConfigsThatAreNotRegularFilesOrTooLargeAreRefusedBeforeReading) {
     // Read to the end before, 4 GB of zeros later it failed.
-    if (fs::exists("/dev/zero")) expectRefused("/dev/zero", {"/dev/zero: is not a regular file"});
+    if (fs::exists("/dev/zero")) expectRefused("/dev/zero", {"/dev/zero: is a character device, not a regular file"});
     const fs::path big = dir_ / "big.yaml";
     {
         std::ofstream out(big);
@@ -262,3 +262,26 @@ TEST_F(BadInput, FrameRangesPastTheLimitAreRefusedAtOnce) {
 }
 
 }  // namespace
+
+// Non-UTF-8 bytes in a scene's file name or a config string failed after GL
+// had started, "internal error: [json.exception.type_error.316] invalid UTF-8
+// byte", exit 1, leaving empty statistics files. Refused at input now.
+TEST_F(BadInput, TextThatIsNotUtf8IsRefusedWhereItIsGiven) {
+    const std::string latin1 = (dir_ / "caf\xe9.glb").string();
+    writeBytes(latin1, room_);
+    expectRefused("--scene '" + latin1 + "'", {"--scene: '", "caf\\xe9.glb' is not UTF-8 text"});
+    writeText(dir_ / "latin1.yaml", "scene: \"caf\xe9.glb\"\n");
+    expectRefused((dir_ / "latin1.yaml").string(), {"latin1.yaml:1:8: scene: is not UTF-8 text (\"caf\\xe9.glb\")"});
+}
+
+// A camera key at 3e38 was refused as "target must differ from its position
+// at t=1s" though the two differed: its curve overflowed. Positions are
+// range-checked at their line.
+TEST_F(BadInput, PositionsPastTheLimitAreRefusedAtTheirLine) {
+    writeText(dir_ / "far.yaml", "scene: generated:relic_room\ncamera:\n  target: [0, 0, 0]\n  path:\n    keys:\n"
+                                 "      - {time: 0, position: [0, 1, 3]}\n      - {time: 1, position: [3e38, 1, 3]}\n");
+    expectRefused((dir_ / "far.yaml").string(), {"far.yaml:7:", "is too far from the origin: 3e38 on an axis"});
+    writeText(dir_ / "far_light.yaml", "scene: generated:relic_room\nlights:\n  - {type: point, position: [0, -2e7, 0], "
+                                       "intensity: 10}\n");
+    expectRefused((dir_ / "far_light.yaml").string(), {"far_light.yaml:3:", "is too far from the origin: -2e7"});
+}
