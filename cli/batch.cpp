@@ -3,13 +3,13 @@
 #include "cli/commands.h"
 
 #include "io/atomic_file.h"
-#include "io/contact_sheet.h"
-#include "io/run_report.h"
-#include "io/video.h"
+#include "io/folder_rules.h"
 #include "io/run_folder.h"
 #include "io/scene_source.h"
 
+#include "pipeline/render_limits.h"
 #include "pipeline/sequence.h"
+#include "pipeline/text.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -92,13 +92,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// One spelling per folder: symbolic links and "." / ".." resolved, no trailing separator.
-fs::path canonicalFolder(const std::string& path) {
-    std::error_code ec;
-    fs::path canonical = fs::weakly_canonical(fs::absolute(path), ec);
-    if (ec) canonical = fs::absolute(path).lexically_normal();
-    if (canonical.has_relative_path() && !canonical.has_filename()) canonical = canonical.parent_path();
-    return canonical;
+// The PID a lock file holds, for messages; "unknown" when it holds none.
+std::string lockHolder(int fd) {
+    char buf[32] = {};
+    const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+    std::string pid = n > 0 ? std::string(buf, size_t(n)) : "";
+    while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) pid = "unknown";
+    return pid;
+}
+
+InputError folderInUse(const std::string& folder, const SourceLoc& where, const std::string& pid) {
+    return InputError(where, "output folder " + folder + " is in use by another vplpool process (pid " + pid +
+                                 ", holding " + kOutputLockName + "); two runs into one folder would mix their "
+                                 "frames: wait for it to end, or give this run another folder");
 }
 
 // Takes the folder's lock for as long as the returned descriptor stays open;
@@ -110,16 +117,10 @@ int lockFolder(const std::string& folder, const SourceLoc& where) {
     if (fd < 0) throw RuntimeFailure("cannot open the lock file '" + path + "': " + std::strerror(errno));
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
         const int err = errno;
-        char buf[32] = {};
-        const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+        const std::string pid = lockHolder(fd);
         ::close(fd);
         if (err != EWOULDBLOCK) throw RuntimeFailure("cannot lock '" + path + "': " + std::strerror(err));
-        std::string pid = n > 0 ? std::string(buf, size_t(n)) : "";
-        while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
-        if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) pid = "unknown";
-        throw InputError(where, "output folder " + folder + " is in use by another vplpool process (pid " + pid +
-                                    ", holding " + kOutputLockName + "); two runs into one folder would mix their "
-                                    "frames: wait for it to end, or give this run another folder");
+        throw folderInUse(folder, where, pid);
     }
     const std::string pid = std::to_string(::getpid()) + "\n";
     if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) != ssize_t(pid.size())) {
@@ -130,49 +131,48 @@ int lockFolder(const std::string& folder, const SourceLoc& where) {
 
 }  // namespace
 
+std::optional<std::string> folderLockHolder(const std::string& folder) {
+    const std::string path = folder + "/" + kOutputLockName;
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK);
+    if (fd < 0) return std::nullopt;  // no lock file: nobody writes there
+    std::optional<std::string> holder;
+    // Shared: it conflicts with a writer's exclusive lock, and is let go at once.
+    if (::flock(fd, LOCK_SH | LOCK_NB) != 0) {
+        if (errno == EWOULDBLOCK) holder = lockHolder(fd);
+    } else {
+        ::flock(fd, LOCK_UN);
+    }
+    ::close(fd);
+    return holder;
+}
+
 OutputFolders::~OutputFolders() {
     for (const int fd : locks_) ::close(fd);  // the lock files stay: deleting one would race a waiting writer
 }
 
-void OutputFolders::open(const Config& cfg, const std::string& configPath, const std::vector<std::string>& sceneFiles) {
+void OutputFolders::check(const Config& cfg, const std::vector<std::string>& sceneFiles,
+                          const std::vector<FolderUse>& apart) const {
     const OutputSettings& output = cfg.output;
-    const fs::path canonical = canonicalFolder(output.folder);
-    const std::string folder = canonical.string();
-    const std::string name = configPath.empty() ? "the default config" : configPath;
+    const std::string folder = canonicalFolder(output.folder).string();
     if (const auto at = owners_.find(folder); at != owners_.end())
         throw InputError(output.folderWhere, "output folder " + folder + " is where " + at->second +
                                                  ", earlier in this batch, writes its frames; this config would "
                                                  "overwrite them: give it an output.folder of its own");
-    // The outputs' names (frames, statistics, run.json) could be the scene's own files, and a
-    // scene's folder is no place for renders anyway: the folder must hold none of them.
-    std::string held;
-    int heldCount = 0;
-    for (const auto& file : sceneFiles) {
-        if (canonicalFolder(fs::path(file).parent_path().string()) != canonical) continue;
-        if (++heldCount <= 3) held += (held.empty() ? "" : ", ") + fs::path(file).filename().string();
-    }
-    if (heldCount > 3) held += " and " + std::to_string(heldCount - 3) + " more";
-    if (heldCount)
-        throw InputError(output.folderWhere, "output folder " + folder + " holds " + held + ", which the scene " +
-                                                 cfg.scenePath + " reads; a render there could overwrite " +
-                                                 (heldCount > 1 ? "them" : "it") +
-                                                 ": give the output a folder that holds none of the scene's files");
+    checkFolderToWrite(FolderUse{output.folder, output.folderWhere, "output folder"}, sceneFiles,
+                       "the scene " + cfg.scenePath + " reads", apart);
+    // Another process writing there is found before this one spends time on a probe or metering.
+    if (const auto pid = folderLockHolder(output.folder)) throw folderInUse(folder, output.folderWhere, *pid);
+}
 
+void OutputFolders::open(const Config& cfg, const std::string& configPath, const std::vector<std::string>& sceneFiles,
+                         const std::vector<FolderUse>& apart) {
+    check(cfg, sceneFiles, apart);
+    const OutputSettings& output = cfg.output;
+    const std::string folder = canonicalFolder(output.folder).string();
     ensureWritableFolder(output.folder);
     locks_.push_back(lockFolder(output.folder, output.folderWhere));
-    owners_.emplace(folder, name);
-    const auto ours = [&](const std::string& target) {
-        // --check-against's images of a failing frame: <frame>_diff.png, <frame>_heat.png.
-        for (const char* suffix : {"_diff.png", "_heat.png"}) {
-            const std::size_t n = std::strlen(suffix);
-            if (target.size() > n && target.compare(target.size() - n, n, suffix) == 0 &&
-                frameOfFileName(output, target.substr(0, target.size() - n) + ".png") >= 0)
-                return true;
-        }
-        return target == "run.json" || target == "stats.csv" || target == "stats.jsonl" ||
-               target == kContactSheetName || target == kRunReportName || target == kVideoName ||
-               frameOfFileName(output, target) >= 0;
-    };
+    owners_.emplace(folder, configPath.empty() ? "the default config" : configPath);
+    const auto ours = [&](const std::string& target) { return isOwnOutputName(output, target); };
     if (const int stale = removeStaleTemporaryFiles(output.folder, ours))
         std::fprintf(stderr, "vplpool: removed %d temporary file(s) that a killed run left in %s\n", stale,
                      output.folder.c_str());
@@ -213,12 +213,12 @@ int runBatch(const std::vector<std::string>& configs, const char* what,
                 else stoppedIn = name;
             } catch (const InputError& e) {
                 if (paths.size() == 1) throw;
-                std::fprintf(stderr, "vplpool: error: %s\n", e.what());
-                failures.push_back(e.what());
+                failures.push_back(printableText(e.what()));
+                std::fprintf(stderr, "vplpool: error: %s\n", failures.back().c_str());
             } catch (const RuntimeFailure& e) {
                 if (paths.size() == 1) throw;
-                std::fprintf(stderr, "vplpool: failed: %s\n", e.what());
-                failures.push_back(e.what());
+                failures.push_back(printableText(e.what()));
+                std::fprintf(stderr, "vplpool: failed: %s\n", failures.back().c_str());
                 anyRuntimeFailure = true;
             }
         }
@@ -258,8 +258,19 @@ std::optional<Scene> loadCheckedScene(const Config& cfg) {
                      signalName(SignalStop::signal()), checked);
         return std::nullopt;
     }
-    for (const auto& w : scene.warnings) std::fprintf(stderr, "vplpool: warning: %s: %s\n", cfg.scenePath.c_str(), w.c_str());
+    for (const auto& w : scene.warnings)
+        std::fprintf(stderr, "vplpool: warning: %s: %s\n", printableText(cfg.scenePath).c_str(), printableText(w).c_str());
     return scene;
+}
+
+std::optional<RenderInputs> loadRenderInputs(const Config& cfg) {
+    std::optional<Scene> scene = loadCheckedScene(cfg);
+    if (!scene) return std::nullopt;
+    refuseVolumesOnGpu(cfg);
+    checkRenderFits(cfg, DeviceLimits{});
+    RenderInputs inputs{std::move(*scene), nullptr};
+    if (!cfg.render.ocio.config.empty()) inputs.ocio = std::make_unique<OcioDisplay>(cfg.render.ocio);
+    return inputs;
 }
 
 void refuseVolumesOnGpu(const Config& cfg) {

@@ -4,10 +4,13 @@
 // vpl::InputError / vpl::RuntimeFailure and turned into messages in main.cpp.
 #include "cli/config_overrides.h"
 #include "cli/golden_check.h"
+#include "io/folder_rules.h"
+#include "io/ocio_display.h"
 #include "pipeline/config.h"
 
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -133,6 +136,19 @@ public:
 // a SIGINT/SIGTERM while checking gives nullopt, having said so.
 std::optional<Scene> loadCheckedScene(const Config& cfg);
 
+// What a GPU render reads, loaded and checked once, by every command that plans
+// one (render before it starts GL, plan, farm prepare for each config): the
+// scene, loaded and checked against the frames (loadCheckedScene), at most one
+// volume (refuseVolumesOnGpu), the frame's buffers within the memory budget
+// (checkRenderFits without the device's limits, which render checks again once
+// its context is up), and the OpenColorIO display/view, built. Throws
+// InputError at the setting's place; nullopt when a signal stopped the check.
+struct RenderInputs {
+    Scene scene;
+    std::unique_ptr<OcioDisplay> ocio;  // null without render.ocio
+};
+std::optional<RenderInputs> loadRenderInputs(const Config& cfg);
+
 // The GPU renderer renders one volume (docs/volumes.md): a config with more
 // is refused for `render` and `sweep` (InputError at its second volume) rather
 // than rendered without some of its media. `reference` renders them all.
@@ -169,14 +185,19 @@ int runBatch(const std::vector<std::string>& configs, const char* what,
 // - a folder an earlier config of the batch writes into, since this config
 //   would overwrite that one's frames;
 // - a folder that holds a file the scene reads (`sceneFiles`: the glTF, its
-//   buffers and images), which the run's outputs could overwrite;
+//   buffers and images), which the run's outputs could overwrite, or that is,
+//   contains or lies inside a folder of `apart` (io/folder_rules.h);
 // - a folder another vplpool process is writing into: each folder is locked
 //   (flock on its .vplpool.lock, which holds the writer's PID) until this
 //   OutputFolders ends, so a second render or reference into it is refused.
 // Then the folder is made and checked writable (RuntimeFailure otherwise);
-// temporary files of this program's outputs that a killed run left are
-// removed; frame files of an earlier run that this one will not overwrite are
+// temporary files of this program's outputs (isOwnOutputName) that a killed
+// run left are removed; frame files of an earlier run that this one will not overwrite are
 // named in a warning: they stay, but run.json and the statistics describe this run.
+// The PID of the vplpool process holding `folder`'s lock (as text, "unknown"
+// when the lock file holds none), or nullopt when none does.
+std::optional<std::string> folderLockHolder(const std::string& folder);
+
 class OutputFolders {
 public:
     OutputFolders() = default;
@@ -184,14 +205,18 @@ public:
     OutputFolders(const OutputFolders&) = delete;
     OutputFolders& operator=(const OutputFolders&) = delete;
 
-    void open(const Config& cfg, const std::string& configPath, const std::vector<std::string>& sceneFiles);
+    // `apart`: folders this config's output folder must keep apart from (io/folder_rules.h rule 2),
+    // such as the goldens of --check-against.
+    void open(const Config& cfg, const std::string& configPath, const std::vector<std::string>& sceneFiles,
+              const std::vector<FolderUse>& apart = {});
+    // open()'s refusals without its effects (nothing is made or locked), for a
+    // command to call before it spends time on a probe or on metering.
+    void check(const Config& cfg, const std::vector<std::string>& sceneFiles,
+               const std::vector<FolderUse>& apart = {}) const;
 
 private:
     std::map<std::string, std::string> owners_;  // folder (canonical) -> the config that writes there
     std::vector<int> locks_;                     // open descriptors of the folders' lock files
 };
-
-// The name of the lock file in every output folder of render and reference.
-inline constexpr const char* kOutputLockName = ".vplpool.lock";
 
 }  // namespace vpl::cli

@@ -5,6 +5,7 @@
 #include "cli/commands.h"
 
 #include "io/atomic_file.h"
+#include "io/folder_rules.h"
 #include "io/image_any.h"
 #include "io/image_io.h"
 #include "pipeline/metrics.h"
@@ -117,33 +118,20 @@ std::string fmt(double v) {
     return buf;
 }
 
-// Absolute, symbolic links of the part that exists resolved, "." and ".." gone.
-fs::path canonicalOf(const std::string& p) {
-    std::error_code ec;
-    fs::path c = fs::weakly_canonical(fs::absolute(p), ec);
-    if (ec) c = fs::absolute(p).lexically_normal();
-    if (c.has_relative_path() && !c.has_filename()) c = c.parent_path();
-    return c;
-}
-
-bool isWithin(const fs::path& path, const fs::path& folder) {
-    const auto rel = path.lexically_relative(folder);
-    return !rel.empty() && *rel.begin() != "..";
-}
-
-// The difference images must not land on an input (it would be replaced) or in an
-// input folder (the next compare of that folder would find them among its frames).
+// The difference images must not land on an input (it would be replaced) or, for folders, in
+// or around a folder compared (the next compare of it would find them among its frames): the
+// rule of every folder a command writes (io/folder_rules.h).
 void checkDiffTarget(const std::string& diff, const std::string& a, const std::string& b, bool folders) {
-    const fs::path target = canonicalOf(diff);
-    for (const auto& input : {a, b}) {
-        const fs::path in = canonicalOf(input);
-        if (target == in)
-            throw InputError(SourceLoc{"--diff"}, "'" + diff + "' is the input " + input +
-                                                      ": difference images go to a path of their own");
-        if (folders && isWithin(target, in))
-            throw InputError(SourceLoc{"--diff"}, "'" + diff + "' is inside the input folder " + input +
-                                                      ": difference images go to a folder outside both inputs");
+    const SourceLoc where{"--diff"};
+    if (folders) {
+        checkFolderToWrite(FolderUse{diff, where, "difference images folder"}, {}, "",
+                           {FolderUse{a, SourceLoc{a}, "folder compared"}, FolderUse{b, SourceLoc{b}, "folder compared"}});
+        return;
     }
+    const fs::path target = canonicalFolder(diff);
+    for (const auto& input : {a, b})
+        if (target == canonicalFolder(input))
+            throw InputError(where, "'" + diff + "' is the input " + input + ": difference images go to a path of their own");
 }
 
 void printRow(const std::string& name, bool radiance, const RadianceErrors& e, bool display, const Distribution& d) {

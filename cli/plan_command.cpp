@@ -9,6 +9,7 @@
 #include "gpu/renderer.h"
 #include "pipeline/effect_plan.h"
 #include "pipeline/effect_choice.h"
+#include "pipeline/text.h"
 
 #include <cstdio>
 #include <string>
@@ -97,8 +98,10 @@ int runPlan(const PlanOptions& options) {
     if (configs.empty()) configs.push_back("");
     for (const auto& path : configs) {
         const Config cfg = configFromCommandLine(path, options.overrides);
-        const std::optional<Scene> scene = loadCheckedScene(cfg);
-        if (!scene) return 1;
+        // The same check render runs before it starts: a plan render would refuse is refused here.
+        const std::optional<RenderInputs> inputs = loadRenderInputs(cfg);
+        if (!inputs) return 1;
+        const std::optional<Scene> scene = std::move(inputs->scene);
         EffectPlan plan = planEffects(*scene, cfg, &SignalStop::stopRequested);
         bool indirectOn = false;  // by the structural rules, before any choice
         for (const auto& e : plan.effects)
@@ -125,7 +128,7 @@ int runPlan(const PlanOptions& options) {
             text += "  effects: " + describeEffects(cfg.effects) + "\n" + decisionText(decision, "    ");
         if (decision.probe) text += probeText(*decision.probe, ctx->info().glRenderer);
         else if (options.probe) text += probeText(runProbe(*scene, cfg, indirectOn), ctx->info().glRenderer);
-        std::fputs(text.c_str(), stdout);
+        std::fputs(printableText(text).c_str(), stdout);
     }
     return 0;
 }

@@ -93,13 +93,31 @@ std::string firstFrames(const FrameRange& frames, int n) {
     return std::to_string(n) + " frames (" + std::to_string(frames.start) + " to " + std::to_string(frames.at(n - 1)) + ")";
 }
 
-// video.mp4 from the sequence's PNG frames, in order (--video).
-void writeVideo(const Config& cfg, const std::string& ffmpeg) {
+// video.mp4 from the sequence's PNG frames, in order (--video). Records in `run` what exists:
+// "video" when it was written; "video_error" when a Ctrl-C (or SIGTERM) stopped the encoder,
+// which `--resume --video` runs again. Throws RuntimeFailure when ffmpeg fails.
+void writeVideo(const Config& cfg, const std::string& ffmpeg, nlohmann::json& run) {
     std::vector<std::string> pngs;
     for (int i = 0; i < cfg.frames.count(); ++i)
         pngs.push_back(cfg.output.folder + "/" + frameFileStem(cfg.output, cfg.frames.at(i)) + ".png");
     const auto t0 = std::chrono::steady_clock::now();
-    encodeVideo(ffmpeg, pngs, cfg.frames.fps, cfg.output.folder + "/" + kVideoName);
+    run.erase("video");
+    run.erase("video_error");
+    bool written = false;
+    try {
+        written = encodeVideo(ffmpeg, pngs, cfg.frames.fps, cfg.output.folder + "/" + kVideoName,
+                              &SignalStop::stopRequested);
+    } catch (const RuntimeFailure& e) {
+        run["video_error"] = e.what();
+        throw;
+    }
+    if (!written) {
+        run["video_error"] = std::string("stopped by ") + signalName(SignalStop::signal()) +
+                             " before the video was finished; `render --resume --video` encodes it";
+        std::fprintf(stderr, "vplpool: %s: no video (the frames are complete)\n", run["video_error"].get<std::string>().c_str());
+        return;
+    }
+    run["video"] = kVideoName;
     std::fprintf(stderr, "vplpool: wrote %s/%s (%zu frames at %g fps, H.264, %.2f s)\n", cfg.output.folder.c_str(),
                  kVideoName, pngs.size(), double(cfg.frames.fps),
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -130,14 +148,25 @@ void meterExposure(const Scene& scene, Config& cfg) {
 }
 
 // Renders one config; `ffmpeg` (its path, or "" without --video) encodes the finished sequence.
+// `check`: the goldens of --check-against, which the output folder keeps apart from.
 RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, const std::string& configPath,
-                     const std::string& ffmpeg) {
+                     const std::string& ffmpeg, const GoldenCheck& check) {
     Config cfg = config;  // exposure_ev: auto sets its exposureEv below; effects: skipped ones are turned off
     // Everything that can be wrong with the input is found before any output exists.
-    std::optional<Scene> checked = loadCheckedScene(cfg);
-    refuseVolumesOnGpu(cfg);
-    if (!checked) return {false, 0};
-    Scene& scene = *checked;
+    std::optional<RenderInputs> inputs = loadRenderInputs(cfg);
+    if (!inputs) return {false, 0};
+    Scene& scene = inputs->scene;
+    const std::unique_ptr<OcioDisplay> ocio = std::move(inputs->ocio);
+    // Where this run writes, before it spends time on a probe or on metering (io/folder_rules.h).
+    std::vector<FolderUse> apart;
+    if (!check.folder.empty()) {
+        const FolderUse goldens{check.folder, SourceLoc{"--check-against"}, "goldens folder"};
+        if (check.update)
+            checkFolderToWrite(goldens, scene.sourceFiles, "the scene " + cfg.scenePath + " reads",
+                               {FolderUse{cfg.output.folder, cfg.output.folderWhere, "output folder"}});
+        apart.push_back(goldens);
+    }
+    folders.check(cfg, scene.sourceFiles, apart);
 
     const auto ctx = gpu::GlContext::create(cfg.render.backend);
     const auto& info = ctx->info();
@@ -166,13 +195,10 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
         meterExposure(scene, cfg);
         asked.render.exposureEv = cfg.render.exposureEv;
     }
-    // An OpenColorIO display/view replaces the tone map in the PNGs; its config's errors come before any output.
-    std::unique_ptr<OcioDisplay> ocio;
-    if (!cfg.render.ocio.config.empty()) ocio = std::make_unique<OcioDisplay>(cfg.render.ocio);
     gpu::Renderer renderer(scene, cfg.render, cfg.width, cfg.height);
 
     const std::string& folder = cfg.output.folder;
-    folders.open(cfg, configPath, scene.sourceFiles);
+    folders.open(cfg, configPath, scene.sourceFiles, apart);
 
     // Everything the images and statistics depend on; --resume compares it with the earlier run's.
     nlohmann::json run = {
@@ -187,6 +213,8 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
         // would decide otherwise is refused (it is deterministic: the same frame, reuse off).
         {"effects", decisionIdentity(effects)},
     };
+    // The look, by its bytes: the same config path may hold another look tomorrow.
+    if (ocio) run["ocio_fingerprint"] = ocio->fingerprint();
     ResumePoint resumeAt;
     if (resume) resumeAt = findResumePoint(folder, run.dump(), kResumeIgnores, cfg.output, cfg.frames);
     const int done = int(resumeAt.completed.size()), total = cfg.frames.count();
@@ -206,10 +234,21 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
                          firstFrames(cfg.frames, done).c_str(),
                          replay ? " (stepping the VPL pool through them again, nothing drawn)" : "");
     }
-    // A finished sequence stays as it is, its report included.
+    // A finished sequence stays as it is, its report included; --video adds a missing video,
+    // and its record to the run.json that describes the folder.
     if (done == total && resumeAt.previousStatus == "complete") {
         std::error_code ec;
-        if (!ffmpeg.empty() && !fs::exists(folder + "/" + kVideoName, ec)) writeVideo(cfg, ffmpeg);
+        if (!ffmpeg.empty() && !fs::exists(folder + "/" + kVideoName, ec)) {
+            nlohmann::json previous = nlohmann::json::parse(readRunJsonText(folder + "/run.json"));
+            const auto record = [&] { writeFileAtomic(folder + "/run.json", previous.dump(2) + "\n"); };
+            try {
+                writeVideo(cfg, ffmpeg, previous);
+            } catch (const RuntimeFailure&) {
+                record();
+                throw;
+            }
+            record();
+        }
         return {true, 0};
     }
     // The plan, after the resume check: how frames are computed is not what they are.
@@ -306,12 +345,10 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
     const std::string sheet = !stopped && cfg.output.png ? writeContactSheet(cfg) : std::string();
     writeReport(cfg, configPath, run, stats, sheet);
     if (!stopped && !ffmpeg.empty()) {
-        // The frames are complete whatever the encoder does; run.json says which of the two failed.
+        // The frames are complete whatever the encoder does; run.json says what became of the video.
         try {
-            writeVideo(cfg, ffmpeg);
-            run["video"] = kVideoName;
-        } catch (const RuntimeFailure& e) {
-            run["video_error"] = e.what();
+            writeVideo(cfg, ffmpeg, run);
+        } catch (const RuntimeFailure&) {
             writeFileAtomic(runPath, run.dump(2) + "\n");
             throw;
         }
@@ -374,7 +411,7 @@ int runRender(const RenderOptions& options) {
         if (!check.folder.empty() && !cfg.output.png)
             throw InputError(cfg.output.folderWhere, "--check-against compares the PNG frames, and this config "
                                                      "writes none (output.png: false)");
-        RunOutcome outcome = renderOne(cfg, options.resume, folders, path, ffmpeg);
+        RunOutcome outcome = renderOne(cfg, options.resume, folders, path, ffmpeg, check);
         if (outcome.finished && !check.folder.empty()) {
             std::vector<std::string> stems;
             for (int i = 0; i < cfg.frames.count(); ++i) stems.push_back(frameFileStem(cfg.output, cfg.frames.at(i)));

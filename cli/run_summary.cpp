@@ -12,19 +12,20 @@ namespace vpl::cli {
 
 namespace fs = std::filesystem;
 
-std::string writeContactSheet(const Config& cfg) {
+std::string writeContactSheet(const Config& cfg, const std::string& folder) {
+    const std::string& dir = folder.empty() ? cfg.output.folder : folder;
     std::vector<SheetFrame> frames;
     for (int i : sheetFrameIndices(cfg.frames.count())) {
         const int frame = cfg.frames.at(i);
-        frames.push_back({frame, readPng(cfg.output.folder + "/" + frameFileStem(cfg.output, frame) + ".png")});
+        frames.push_back({frame, readPng(dir + "/" + frameFileStem(cfg.output, frame) + ".png")});
     }
     const std::vector<std::uint8_t> png = encodePng(contactSheet(frames));
-    writeFileAtomic(cfg.output.folder + "/" + kContactSheetName, png);
+    writeFileAtomic(dir + "/" + kContactSheetName, png);
     return std::string(png.begin(), png.end());
 }
 
 void writeReport(const Config& cfg, const std::string& configPath, const nlohmann::json& run,
-                 const std::vector<FrameStats>& stats, const std::string& sheetPng) {
+                 const std::vector<FrameStats>& stats, const std::string& sheetPng, const std::string& folder) {
     RunReportInfo info;
     const std::string configName = configPath.empty() ? "default config" : fs::path(configPath).filename().string();
     info.title = configName + ": " + fs::path(cfg.scenePath).filename().string();
@@ -54,7 +55,7 @@ void writeReport(const Config& cfg, const std::string& configPath, const nlohman
     info.contactSheetPng = sheetPng;
     if (sheetPng.empty()) info.contactSheetNote = !cfg.output.png ? "the run writes no PNG frames (output.png: false)"
                                                  : "the run stopped before its last frame";
-    writeRunReport(cfg.output.folder, info, stats);
+    writeRunReport(folder.empty() ? cfg.output.folder : folder, info, stats);
 }
 
 }  // namespace vpl::cli

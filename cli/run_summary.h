@@ -14,11 +14,15 @@ namespace vpl::cli {
 
 // contact_sheet.png: the finished sequence's PNG frames small, labelled.
 // Returns the PNG's bytes, for report.html to embed without reading them back.
-std::string writeContactSheet(const Config& cfg);
+// `folder` (default: the output folder) holds the frames and receives the sheet:
+// farm merge stages both before they go to the output folder.
+std::string writeContactSheet(const Config& cfg, const std::string& folder = "");
 
 // report.html: what the run did, from the statistics rows and run.json's values
-// (`run`); `sheetPng` is the contact sheet, or "" when there is none.
+// (`run`, whose strings and numbers are as this program writes them); `sheetPng`
+// is the contact sheet, or "" when there is none. Written into `folder`
+// (default: the output folder).
 void writeReport(const Config& cfg, const std::string& configPath, const nlohmann::json& run,
-                 const std::vector<FrameStats>& stats, const std::string& sheetPng);
+                 const std::vector<FrameStats>& stats, const std::string& sheetPng, const std::string& folder = "");
 
 }  // namespace vpl::cli

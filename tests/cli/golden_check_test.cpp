@@ -87,3 +87,62 @@ TEST(GoldenCheck, ThresholdOptionsNeedAFolderAndSaneValues) {
 }
 
 }  // namespace
+
+// `render g.yaml --out goldens --check-against goldens` overwrote the goldens
+// with the new frames, checked them against themselves and passed ("3 of 3
+// frames pass", exit 0): the output and goldens folders are kept apart.
+TEST(GoldenCheck, AGoldensFolderThatIsInsideOrAroundTheOutputIsRefused) {
+    const auto dir = vpltest::freshTempDir("golden_apart");
+    const std::string base = "render --scene generated:relic_room --mode direct --frames 2 --resolution 16x16";
+    ASSERT_EQ(run(base + " --out out --check-against goldens --update-goldens", dir).code, 0);
+    const std::string golden = slurp(dir / "goldens" / "frame_0000.png");
+    for (const std::string& out : {"goldens", "goldens/run", "."}) {
+        const Result r = run(base + " --exposure 3 --out " + out + " --check-against goldens", dir);
+        EXPECT_EQ(r.code, 2) << out << ": " << r.output;
+        EXPECT_NE(r.output.find("--out: output folder "), std::string::npos) << r.output;
+        EXPECT_NE(r.output.find("the goldens folder"), std::string::npos) << r.output;
+        EXPECT_EQ(r.output.find("frames pass"), std::string::npos) << r.output;
+    }
+    EXPECT_EQ(slurp(dir / "goldens" / "frame_0000.png"), golden);
+    EXPECT_FALSE(fs::exists(dir / "goldens" / "run"));
+}
+
+// --update-goldens into the scene's folder replaced the scene's texture
+// (scan/frame_0000.png) with a render: the goldens folder is a folder the run
+// writes, under the rule of the output folder.
+TEST(GoldenCheck, UpdateGoldensNeverOverwritesTheScenesFiles) {
+    VPL_REQUIRE_SCENES(scenes);
+    const auto dir = vpltest::freshTempDir("golden_scene");
+    fs::create_directories(dir / "scan");
+    std::string gltf = slurp(fs::path(scenes) / "animated_cube" / "03_animated_cube.gltf");
+    const std::string bin = "03_animated_cube.bin";
+    ASSERT_NE(gltf.find(bin), std::string::npos);
+    gltf.replace(gltf.find(bin), bin.size(), "frame_0000.png");
+    writeText(dir / "scan" / "cube.gltf", gltf);
+    fs::copy_file(fs::path(scenes) / "animated_cube" / bin, dir / "scan" / "frame_0000.png");
+    const std::string before = slurp(dir / "scan" / "frame_0000.png");
+    const Result r = run("render scan/cube.gltf --mode direct --frames 1 --resolution 16x16 --out out "
+                         "--check-against scan --update-goldens",
+                         dir);
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("--check-against: goldens folder " + (dir / "scan").string() + " holds cube.gltf, frame_0000.png"),
+              std::string::npos)
+        << r.output;
+    EXPECT_EQ(slurp(dir / "scan" / "frame_0000.png"), before);
+    EXPECT_FALSE(fs::exists(dir / "out")) << "refused before rendering";
+}
+
+// A 3 GB file named as a golden was read whole (4.4 GB, 40 s) before "not a PNG".
+TEST(GoldenCheck, AHugeGoldenIsRefusedFromItsHeader) {
+    const auto dir = vpltest::freshTempDir("golden_huge");
+    fs::create_directories(dir / "goldens");
+    writeText(dir / "goldens" / "frame_0000.png", "");
+    ASSERT_EQ(::truncate((dir / "goldens" / "frame_0000.png").c_str(), off_t(3) << 30), 0);  // sparse
+    const auto t0 = std::chrono::steady_clock::now();
+    const Result r = run("render --scene generated:relic_room --mode direct --frames 1 --resolution 16x16 --out out "
+                         "--check-against goldens",
+                         dir);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 30.0);
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("goldens/frame_0000.png: not a PNG file"), std::string::npos) << r.output;
+}

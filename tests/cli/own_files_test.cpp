@@ -3,6 +3,7 @@
 // FIFOs or symbolic links), never its inputs (compare's images, the scene's own
 // files), only folders under out/ for a scene given alone, one writer per
 // output folder, and frame names that are plain file names.
+#include "gltf_test_files.h"
 #include "process_util.h"
 
 #include <fcntl.h>
@@ -117,10 +118,13 @@ TEST(OwnFiles, CompareRefusesADiffTargetThatIsAnInputOrInsideOne) {
     }
     EXPECT_EQ(slurp(a0), before);
     const std::string folders = "compare " + (dir / "a").string() + " " + (dir / "b").string() + " --diff ";
-    for (const fs::path& target : {dir / "a", dir / "b" / "diffs", dir / "a" / ".." / "b"}) {
+    for (const fs::path& target : {dir / "a", dir / "b" / "diffs", dir / "a" / ".." / "b", dir}) {
         const Result r = run(folders + target.string());
         EXPECT_EQ(r.code, 2) << target << ": " << r.output;
-        EXPECT_NE(r.output.find("--diff: '" + target.string() + "' is"), std::string::npos) << r.output;
+        EXPECT_NE(r.output.find("--diff: difference images folder " + fs::weakly_canonical(target).string()),
+                  std::string::npos)
+            << r.output;
+        EXPECT_NE(r.output.find("the folder compared"), std::string::npos) << r.output;
     }
     EXPECT_TRUE(filesContaining(dir / "a", "_diff").empty());
     EXPECT_FALSE(fs::exists(dir / "b" / "diffs"));
@@ -270,4 +274,47 @@ TEST(OwnFiles, SceneUrisLeadingOutOfItsFolderNeedAllowFolder) {
     EXPECT_NE(missing.output.find("--allow-folder: '" + (dir / "nowhere").string() + "' is not a folder"),
               std::string::npos)
         << missing.output;
+}
+
+// The second of two renders into a locked folder metered its exposure (a whole
+// probe frame) before it found the lock: the folder is checked first.
+TEST(OwnFiles, ALockedFolderIsFoundBeforeAnyTimeIsSpent) {
+    const auto dir = freshTempDir("own_lock_first");
+    const auto out = dir / "o";
+    fs::create_directories(out);
+    const int fd = ::open((out / ".vplpool.lock").c_str(), O_RDWR | O_CREAT, 0644);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+    // A scene alone meters its exposure (exposure: auto), and effects auto probes.
+    const Result r = run("render --scene generated:relic_room --frames 1 --resolution 16x16 --effects auto --out " +
+                         out.string());
+    ::close(fd);
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("is in use by another vplpool process"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("exposure auto"), std::string::npos) << "metered before the lock was found:\n" << r.output;
+    EXPECT_EQ(r.output.find("probe"), std::string::npos) << "probed before the lock was found:\n" << r.output;
+    EXPECT_EQ(r.output.find("back end"), std::string::npos) << "started GL before the lock was found:\n" << r.output;
+}
+
+// glTF names were printed raw, terminal escapes included, by `inspect` and in
+// errors: a material named "\u001b[2J\u001b]0;PWNED\u0007" cleared the screen.
+TEST(OwnFiles, NamesFromAFileArePrintedEscaped) {
+    const auto dir = freshTempDir("own_escapes");
+    gltftest::Glb glb = gltftest::Glb::parse(gltftest::relicRoom());
+    const std::string hostile = "\x1b[2J\x1b]0;PWNED\x07";
+    ASSERT_FALSE(glb.json["materials"].empty());
+    ASSERT_FALSE(glb.json["cameras"].empty());
+    glb.json["materials"][0]["name"] = hostile;
+    glb.json["cameras"][0]["name"] = hostile;
+    gltftest::writeBytes(dir / "hostile.glb", glb.bytes());
+    const Result inspect = run("inspect " + (dir / "hostile.glb").string());
+    ASSERT_EQ(inspect.code, 0) << inspect.output;
+    EXPECT_EQ(inspect.output.find('\x1b'), std::string::npos) << "a raw escape reached the terminal";
+    EXPECT_EQ(inspect.output.find('\x07'), std::string::npos);
+    EXPECT_NE(inspect.output.find("\\x1b[2J\\x1b]0;PWNED\\x07"), std::string::npos) << inspect.output;
+    writeText(dir / "c.yaml", "scene: hostile.glb\ncamera: {gltf: nope}\n");
+    const Result err = run("render " + (dir / "c.yaml").string() + kQuick + " --out " + (dir / "o").string());
+    EXPECT_EQ(err.code, 2) << err.output;
+    EXPECT_EQ(err.output.find('\x1b'), std::string::npos) << "a raw escape reached the terminal";
+    EXPECT_NE(err.output.find("\\x1b[2J"), std::string::npos) << err.output;
 }

@@ -74,6 +74,19 @@ TEST(Plan, BadInputIsExitTwoNamingTheFile) {
     EXPECT_NE(bad.output.find("bad.yaml:3:"), std::string::npos) << bad.output;
 }
 
+// plan accepted 8192x4097, which render refuses (the frame's buffers past the
+// memory budget): one check of a render's settings, run by every command that
+// plans one (render, plan, farm prepare).
+TEST(Plan, RefusesWhatRenderRefuses) {
+    const auto dir = freshTempDir("plan_refuses");
+    for (const std::string& cmd : {std::string("plan"), "render --out " + (dir / "out").string()}) {
+        const Result r = run(cmd + " --scene generated:relic_room --frames 1 --resolution 8192x4097");
+        EXPECT_EQ(r.code, 2) << cmd << ": " << r.output;
+        EXPECT_NE(r.output.find("--resolution: 8192x4097"), std::string::npos) << cmd << ": " << r.output;
+    }
+    EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
 // A render records the plan, and per frame what ran and what was kept; the
 // same render without reuse writes the same PNG and EXR bytes.
 TEST(Plan, RenderRecordsThePlanAndThePassesAndNoReuseWritesTheSameBytes) {

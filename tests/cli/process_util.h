@@ -133,6 +133,17 @@ public:
         return false;
     }
 
+    // The child's end within `timeoutSec`, or nullopt when it still runs then (a hang).
+    std::optional<Ended> waitFor(double timeoutSec) {
+        const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeoutSec);
+        while (!ended_ && std::chrono::steady_clock::now() < until) {
+            if (::waitpid(pid_, &status_, WNOHANG) == pid_) ended_ = true;
+            else std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        }
+        if (!ended_) return std::nullopt;
+        return wait();
+    }
+
     Ended wait() {
         if (!ended_) {
             ::waitpid(pid_, &status_, 0);

@@ -96,3 +96,85 @@ TEST(Video, AFailingEncoderLeavesTheFramesAndNoVideo) {
     EXPECT_NE(runJsonValue(dir / "out" / "run.json", "video_error").find("Unknown encoder libx264"), std::string::npos);
     EXPECT_TRUE(fs::exists(dir / "out" / "report.html"));
 }
+
+namespace {
+
+// A stand-in ffmpeg that takes the frames, starts its output file, says its
+// pid, then takes its time (30 s): long enough to be stopped part way.
+void writeSlowEncoder(const fs::path& dir) {
+    fs::create_directories(dir / "bin");
+    writeText(dir / "bin" / "ffmpeg", "#!/bin/sh\necho $$ > '" + (dir / "ffmpeg.pid").string() +
+                                          "'\nfor last; do :; done\ncat > /dev/null\necho started > \"$last\"\n"
+                                          "exec sleep 30\n");
+    fs::permissions(dir / "bin" / "ffmpeg", fs::perms::owner_all);
+}
+
+// True when the process whose pid the stand-in wrote is gone within 10 s.
+bool encoderEnds(const fs::path& dir) {
+    const pid_t pid = pid_t(std::atol(slurp(dir / "ffmpeg.pid").c_str()));
+    if (pid <= 0) return false;
+    for (int i = 0; i < 1000; ++i) {
+        if (::kill(pid, 0) != 0 && errno == ESRCH) return true;
+        // A zombie of an init-less container still answers kill(0): its state says it is dead.
+        if (slurp("/proc/" + std::to_string(pid) + "/stat").find(") Z ") != std::string::npos) return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+}
+
+}  // namespace
+
+// Ctrl-C (or SIGTERM) while ffmpeg works ends the wait: the encoder stops, its
+// temporary file goes, and run.json says the video was not made; a second
+// signal at once leaves no encoder behind either (it kept writing after the
+// lock was released). `--resume --video` then encodes it and records it.
+TEST(Video, AStopWhileEncodingEndsTheEncoderAndResumeWritesTheVideo) {
+    const auto dir = freshTempDir("video_stop");
+    writeSlowEncoder(dir);
+    const std::string path = (dir / "bin").string() + ":" + (std::getenv("PATH") ? std::getenv("PATH") : "/usr/bin:/bin");
+    ASSERT_EQ(::setenv("PATH", path.c_str(), 1), 0);
+    for (const int signals : {1, 2}) {
+        const fs::path out = dir / ("out" + std::to_string(signals));
+        fs::remove(dir / "ffmpeg.pid");
+        Child render(words("render --frames 3 --resolution 32x32 --mode direct --video --out " + out.string()),
+                     dir / "render.log");
+        ASSERT_TRUE(render.waitForFile(dir / "ffmpeg.pid")) << slurp(dir / "render.log");
+        // The encoder has the frames and writes its file: the moment a user stops it.
+        for (int i = 0; i < 2000 && filesContaining(out, "video.mp4.tmp-").empty(); ++i)
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        ASSERT_FALSE(filesContaining(out, "video.mp4.tmp-").empty()) << slurp(dir / "render.log");
+        for (int s = 0; s < signals; ++s) render.signal(SIGTERM);
+        const std::optional<Ended> e = render.waitFor(20);
+        ASSERT_TRUE(e) << "still waiting for the encoder after SIGTERM: " << slurp(dir / "render.log");
+        EXPECT_EQ(e->signal, SIGTERM) << e->output;
+        EXPECT_TRUE(encoderEnds(dir)) << "ffmpeg outlived vplpool (" << signals << " signals)";
+        EXPECT_FALSE(fs::exists(out / "video.mp4")) << signals;
+        EXPECT_TRUE(filesContaining(out, ".tmp-").empty()) << signals << ": " << filesContaining(out, ".tmp-").front();
+        EXPECT_EQ(framePngs(out).size(), 3u);
+        if (signals == 1) {
+            EXPECT_EQ(runJsonValue(out / "run.json", "status"), "\"complete\"");
+            EXPECT_NE(runJsonValue(out / "run.json", "video_error").find("stopped by SIGTERM"), std::string::npos)
+                << slurp(out / "run.json");
+            EXPECT_EQ(runJsonValue(out / "run.json", "video"), "");
+        }
+    }
+    // SIGKILL: nothing in vplpool runs, yet the encoder ends with it.
+    {
+        const fs::path out = dir / "killed";
+        fs::remove(dir / "ffmpeg.pid");
+        Child render(words("render --frames 3 --resolution 32x32 --mode direct --video --out " + out.string()),
+                     dir / "killed.log");
+        ASSERT_TRUE(render.waitForFile(dir / "ffmpeg.pid")) << slurp(dir / "killed.log");
+        render.signal(SIGKILL);
+        render.wait();
+        EXPECT_TRUE(encoderEnds(dir)) << "ffmpeg outlived a killed vplpool";
+    }
+    ::setenv("PATH", path.substr(path.find(':') + 1).c_str(), 1);
+    if (vpl::findOnPath("ffmpeg").empty()) GTEST_SKIP() << "no ffmpeg: the resumed encoding is not checked";
+    const fs::path out = dir / "out1";
+    const Result resumed = run("render --frames 3 --resolution 32x32 --mode direct --video --resume --out " + out.string());
+    ASSERT_EQ(resumed.code, 0) << resumed.output;
+    EXPECT_TRUE(fs::exists(out / "video.mp4"));
+    EXPECT_EQ(runJsonValue(out / "run.json", "video"), "\"video.mp4\"");
+    EXPECT_EQ(runJsonValue(out / "run.json", "video_error"), "");
+}
