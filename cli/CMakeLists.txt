@@ -14,7 +14,7 @@ add_library(vplpool_cli_config STATIC config_overrides.cpp farm_job.cpp ${CONFIG
 target_link_libraries(vplpool_cli_config PUBLIC vplpool_io vplpool_pipeline nlohmann_json::nlohmann_json)
 
 add_executable(vplpool main.cpp commands.cpp render_command.cpp batch.cpp config_json.cpp golden_check.cpp
-                       plan_command.cpp effect_probe.cpp run_summary.cpp farm_command.cpp)
+                       plan_command.cpp effect_probe.cpp run_summary.cpp farm_command.cpp farm_merge.cpp)
 target_link_libraries(vplpool PRIVATE vplpool_cli_config vplpool_gpu vplpool_io vplpool_io_ocio vplpool_pipeline CLI11::CLI11
                                       nlohmann_json::nlohmann_json)
 # reference, compare and sweep need Embree, TBB and OpenImageIO (see the top

@@ -5,15 +5,14 @@
 //   farm task     renders one task (Slurm's or a Kubernetes Indexed Job's index)
 //   farm merge    checks the chunks, puts their frames into the output folder, writes the statistics
 #include "cli/commands.h"
-#include "cli/config_json.h"
 #include "cli/farm_job.h"
-#include "cli/run_summary.h"
+#include "cli/farm_merge.h"
 
 #include "io/atomic_file.h"
 #include "io/host_info.h"
-#include "io/run_folder.h"
 #include "io/subprocess.h"
 #include "pipeline/sequence.h"
+#include "pipeline/text.h"
 
 #include <nlohmann/json.hpp>
 #include <sys/stat.h>
@@ -23,8 +22,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
+#include <tuple>
 
 namespace vpl::cli {
 
@@ -93,207 +92,143 @@ std::string parsedJobId(const std::string& output) {
     return id;
 }
 
-nlohmann::json readJsonFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return nlohmann::json();
-    std::stringstream text;
-    text << in.rdbuf();
-    return nlohmann::json::parse(text.str(), nullptr, false);
-}
-
-// The output folder's run.json, when this job's merge wrote it.
-bool mergedByJob(const FarmConfig& c, const FarmJob& job) {
-    const nlohmann::json run = readJsonFile(c.outputFolder + "/run.json");
-    return run.is_object() && run.value("status", "") == "complete" && run.contains("farm") &&
-           run["farm"].value("job_folder", "") == job.jobFolder;
-}
-
-// What must be equal in every chunk's run.json for the chunks to be one sequence.
-nlohmann::json chunkIdentity(nlohmann::json run) {
-    nlohmann::json id;
-    for (const char* key : {"vplpool_version", "build_type", "backend", "gl_renderer", "gl_version", "scene_fingerprint",
-                            "resolved_config", "effects"})
-        if (run.contains(key)) id[key] = run[key];
-    if (id.contains("resolved_config")) {
-        id["resolved_config"].erase("frames");
-        if (id["resolved_config"].contains("output")) id["resolved_config"]["output"].erase("folder");
-    }
-    return id;
-}
-
-// The first place two identities differ, as "/json/pointer: A vs B".
-std::string firstDifference(const nlohmann::json& a, const nlohmann::json& b) {
-    for (const auto& op : nlohmann::json::diff(a, b)) {
-        const std::string path = op.value("path", "");
-        const nlohmann::json::json_pointer ptr(path);
-        const std::string was = a.contains(ptr) ? a.at(ptr).dump() : "(none)";
-        const std::string now = b.contains(ptr) ? b.at(ptr).dump() : "(none)";
-        return path + ": " + was + " vs " + now;
-    }
-    return "";
-}
-
 std::string indexList(const std::vector<int>& tasks) {
     std::string s;
-    for (int t : tasks) s += (s.empty() ? "" : ",") + std::to_string(t);
+    for (int t : tasks) {
+        if (!s.empty()) s += ',';
+        s += std::to_string(t);
+    }
     return s;
 }
 
-// Merges config `c` of the job; returns the tasks that keep it from merging (empty: merged).
-std::vector<int> mergeConfig(const FarmJob& job, int c) {
-    const FarmConfig& fc = job.configs[std::size_t(c)];
-    const std::string name = fc.config.empty() ? "the default config" : fc.config;
-    if (mergedByJob(fc, job)) {
-        std::fprintf(stderr, "vplpool: %s: already merged into %s\n", name.c_str(), fc.outputFolder.c_str());
-        return {};
-    }
-    Config cfg = configFromCommandLine(fc.config, fc.overrides);
-    cfg.output.folder = fc.outputFolder;
-    cfg.frames.origin = fc.sequenceStart;  // as the tasks had it
-
-    // Every chunk is checked, files included, before anything is moved: a merge either
-    // changes nothing in the output folder or leaves the whole sequence there.
-    std::vector<int> waiting;
-    std::vector<const FarmTask*> tasks;
-    std::vector<nlohmann::json> runs;
-    std::vector<FrameStats> rows;
-    for (std::size_t i = 0; i < job.tasks.size(); ++i) {
-        const FarmTask& t = job.tasks[i];
-        if (t.config != c) continue;
-        const nlohmann::json run = readJsonFile(t.folder + "/run.json");
-        std::string why;
-        if (run.is_null()) why = "not run yet (no " + t.folder + "/run.json)";
-        else if (!run.is_object()) why = t.folder + "/run.json is not JSON";
-        else if (run.value("status", "") != "complete")
-            why = "status " + run.value("status", std::string("?")) +
-                  (run.contains("error") ? ": " + run["error"].get<std::string>() : std::string());
-        std::vector<FrameStats> chunkRows;
-        if (why.empty()) {
-            chunkRows = readStatsJsonl(t.folder + "/stats.jsonl");
-            for (const FrameStats& r : chunkRows)
-                for (const std::string& file : frameFileNames(cfg.output, r.frame)) {
-                    std::error_code ec;
-                    if (why.empty() && !fs::is_regular_file(t.folder + "/" + file, ec))
-                        why = "its run.json says complete, but " + file + " is missing (the task renders it again)";
-                }
-        }
-        if (!why.empty()) {
-            std::fprintf(stderr, "vplpool: %s: task %zu (frames %s) is not complete: %s\n", name.c_str(), i,
-                         t.frames.c_str(), why.c_str());
-            waiting.push_back(int(i));
+// Anything written into a script is one line of plain text: a control character (a newline
+// above all) would end the #SBATCH header or run as a command of its own. `text` is shown
+// with every control character escaped.
+void refuseControlCharacters(const std::string& text, const SourceLoc& where) {
+    std::string shown, first;
+    for (const char ch : text) {
+        if ((unsigned char)ch >= 0x20 && ch != 0x7f) {
+            shown += ch;
             continue;
         }
-        tasks.push_back(&t);
-        runs.push_back(run);
-        rows.insert(rows.end(), chunkRows.begin(), chunkRows.end());
+        char code[8];
+        std::snprintf(code, sizeof code, "\\x%02x", unsigned((unsigned char)ch));
+        shown += code;
+        if (first.empty()) first = code;
     }
-    if (!waiting.empty()) return waiting;
-    // Frames from another renderer, build or config would not be one sequence.
-    const nlohmann::json identity = chunkIdentity(runs.front());
-    for (std::size_t k = 1; k < runs.size(); ++k) {
-        const std::string diff = firstDifference(identity, chunkIdentity(runs[k]));
-        if (!diff.empty())
-            throw RuntimeFailure(name + ": the chunk in " + tasks[k]->folder + " was not rendered as the one in " +
-                                 tasks.front()->folder + " was (" + diff +
-                                 "): its frames would not continue the sequence; render both on the same kind of "
-                                 "node (`sbatch --constraint`), or delete one and resubmit its task");
-    }
-    if (int(rows.size()) != cfg.frames.count())
-        throw RuntimeFailure(name + ": the chunks list " + std::to_string(rows.size()) + " frames, the sequence has " +
-                             std::to_string(cfg.frames.count()));
-    for (int i = 0; i < cfg.frames.count(); ++i)
-        if (rows[std::size_t(i)].frame != cfg.frames.at(i))
-            throw RuntimeFailure(name + ": the chunks' statistics list frame " + std::to_string(rows[std::size_t(i)].frame) +
-                                 " where the sequence has frame " + std::to_string(cfg.frames.at(i)));
-
-    OutputFolders folders;  // locks the output folder for the merge
-    folders.open(cfg, fc.config, {});
-    // Each frame file is linked into the output folder under a temporary name and renamed
-    // over its place (atomic, no copy); the chunk keeps its own until the merge is done, so
-    // a merge stopped part way runs again from whole chunks.
-    std::size_t row = 0;
-    for (const FarmTask* t : tasks)
-        for (; row < rows.size() && rows[row].frame <= t->lastFrame; ++row)
-            for (const std::string& file : frameFileNames(cfg.output, rows[row].frame)) {
-                const std::string from = t->folder + "/" + file, to = fc.outputFolder + "/" + file;
-                const std::string tmp = to + ".tmp-" + std::to_string(::getpid());  // as atomic writes name theirs
-                std::error_code ec;
-                fs::remove(tmp, ec);
-                fs::create_hard_link(from, tmp, ec);
-                if (ec) fs::copy_file(from, tmp, ec);  // a file system without hard links
-                if (!ec) fs::rename(tmp, to, ec);
-                if (ec) {
-                    std::error_code ignored;
-                    fs::remove(tmp, ignored);
-                    throw RuntimeFailure("cannot put " + from + " in " + fc.outputFolder + ": " + ec.message());
-                }
-            }
-    std::vector<std::string> passNames;
-    for (const auto& [pass, ms] : rows.front().passMs) passNames.push_back(pass);
-    writeStatsFiles(fc.outputFolder, passNames, rows);
-
-    nlohmann::json run = runs.front();
-    run["resolved_config"]["frames"] = configJson(cfg)["frames"];
-    run["resolved_config"]["output"]["folder"] = fc.outputFolder;
-    for (const char* key : {"effect_plan", "resumed_frames", "replayed_frames", "replay_seconds", "stepped_frames",
-                            "step_seconds", "signal", "error"})
-        run.erase(key);
-    double wall = 0;
-    nlohmann::json chunks = nlohmann::json::array();
-    for (std::size_t k = 0; k < tasks.size(); ++k) {
-        const nlohmann::json& r = runs[k];
-        wall += r.value("wall_seconds", 0.0);
-        nlohmann::json chunk = {{"frames", tasks[k]->frames}, {"wall_seconds", r.value("wall_seconds", 0.0)}};
-        for (const char* key : {"stepped_frames", "step_seconds", "replayed_frames", "replay_seconds"})
-            if (r.contains(key)) chunk[key] = r[key];
-        chunks.push_back(chunk);
-    }
-    run["status"] = "complete";
-    run["frames_written"] = rows.size();
-    run["wall_seconds"] = wall;  // summed over the tasks: the node time, not the time it took
-    run["farm"] = {{"job_folder", job.jobFolder}, {"chunk", job.chunk}, {"tasks", chunks}};
-    writeFileAtomic(fc.outputFolder + "/run.json", run.dump(2) + "\n");
-    const std::string sheet = cfg.output.png ? writeContactSheet(cfg) : std::string();
-    writeReport(cfg, fc.config, run, rows, sheet);
-    for (const FarmTask* t : tasks) fs::remove_all(t->folder);
-    std::error_code ec;
-    fs::remove(fc.outputFolder + "/chunks", ec);  // only when empty
-    std::fprintf(stderr, "vplpool: %s: merged %zu frames from %zu tasks into %s\n", name.c_str(), rows.size(),
-                 tasks.size(), fc.outputFolder.c_str());
-    return {};
+    if (!first.empty())
+        throw InputError(where, "'" + printableText(shown) + "' holds a control character (" + first +
+                                    "), which a line of the job's scripts cannot hold");
 }
 
-FarmJob prepareFarmJob(const FarmOptions& options) {
+// Slurm's largest array: indices 0..MaxArraySize-1, from the cluster's configuration
+// (`scontrol show config`), or Slurm's default of 1001 where that does not answer.
+std::size_t slurmMaxArraySize(std::string& source) {
+    source = "Slurm's default";
+    const std::string scontrol = findOnPath("scontrol");
+    if (scontrol.empty()) return 1001;
+    const ProgramResult r = runProgram(scontrol, {"show", "config"}, &SignalStop::stopRequested);
+    if (r.exitCode != 0) return 1001;
+    std::istringstream lines(r.output);
+    for (std::string line; std::getline(lines, line);) {
+        if (line.rfind("MaxArraySize", 0) != 0) continue;
+        const auto eq = line.find('=');
+        if (eq == std::string::npos) break;
+        const long long n = std::atoll(line.c_str() + eq + 1);
+        if (n > 0) {
+            source = "this cluster's MaxArraySize";
+            return std::size_t(n);
+        }
+    }
+    return 1001;
+}
+
+// Writes the job folder whole or not at all: everything is planned and checked first (every
+// config as render checks it, the job folder against the scenes and output folders), then the
+// files are written; a failure while writing removes what this call wrote. `maxTasks`: the
+// most the scheduler takes (farm slurm: the cluster's MaxArraySize).
+FarmJob prepareFarmJob(const FarmOptions& options, std::size_t maxTasks, const std::string& maxTasksSource) {
     const std::string folder = fs::absolute(options.jobFolder).lexically_normal().string();
+    const SourceLoc jobWhere{"--job-dir"};
     // #SBATCH lines take no quoting: a path with white space in them would be cut there.
-    if (folder.find_first_of(" \t\n") != std::string::npos)
-        throw InputError(SourceLoc{"--job-dir"}, "'" + folder + "' holds white space, which Slurm's #SBATCH lines "
-                                                     "cannot quote; give a folder without it");
+    refuseControlCharacters(folder, jobWhere);
+    if (folder.find_first_of(" \t") != std::string::npos)
+        throw InputError(jobWhere, "'" + folder + "' holds white space, which Slurm's #SBATCH lines "
+                                   "cannot quote; give a folder without it");
+    for (const std::string& o : options.sbatchOptions) {
+        refuseControlCharacters(o, SourceLoc{"--sbatch"});
+        if (o.find_first_of(" \t") != std::string::npos)
+            throw InputError(SourceLoc{"--sbatch"}, "'" + o + "' holds white space, which an #SBATCH line cannot "
+                                                    "quote; give the option without it");
+    }
+    const std::string binary = selfPath();
+    refuseControlCharacters(binary, SourceLoc{"vplpool's path"});
     std::error_code ec;
-    if (fs::exists(folder + "/" + kFarmTasksName, ec))
-        throw InputError(SourceLoc{"--job-dir"}, folder + " holds a farm job already (" + kFarmTasksName +
-                                                     "): give another folder, or remove that one");
-    const FarmJob job = planFarmJob(options.configs, options.overrides, options.chunk, folder, selfPath());
-    ensureWritableFolder(folder);
-    ensureWritableFolder(folder + "/logs");
-    writeScript(folder + "/task.sh", arrayScript(job, options.sbatchOptions));
-    writeScript(folder + "/merge.sh", mergeScript(job, options.sbatchOptions));
-    writeFileAtomic(folder + "/" + kFarmTasksName, farmJobJson(job));
-    for (const FarmConfig& c : job.configs) {
+    if (fs::exists(fs::symlink_status(folder + "/" + kFarmTasksName, ec)))
+        throw InputError(jobWhere, folder + " holds a farm job already (" + kFarmTasksName +
+                                       "): give another folder, or remove that one");
+    // A job whose every task must fail is refused now, not on the nodes: each config is
+    // loaded and checked as render checks it.
+    std::vector<FolderUse> outputs;
+    std::vector<std::string> sceneFiles;
+    const FarmJob job = planFarmJob(options.configs, options.overrides, options.chunk, folder, binary,
+                                    [&](const Config& cfg, const std::string&) {
+                                        const std::optional<RenderInputs> inputs = loadRenderInputs(cfg);
+                                        if (!inputs) throw RuntimeFailure("interrupted while checking the configs");
+                                        sceneFiles.insert(sceneFiles.end(), inputs->scene.sourceFiles.begin(),
+                                                          inputs->scene.sourceFiles.end());
+                                        outputs.push_back(FolderUse{cfg.output.folder, cfg.output.folderWhere,
+                                                                    "output folder"});
+                                    });
+    if (job.tasks.size() > maxTasks)
+        throw InputError(SourceLoc{"--chunk"}, "the job has " + std::to_string(job.tasks.size()) + " tasks, and " +
+                                                   maxTasksSource + " allows an array of " + std::to_string(maxTasks) +
+                                                   " at most: give a larger --chunk, or raise MaxArraySize in "
+                                                   "slurm.conf");
+    checkFolderToWrite(FolderUse{folder, jobWhere, "job folder"}, sceneFiles, "a scene of the job reads", outputs);
+    const std::string taskScript = arrayScript(job, options.sbatchOptions);
+    const std::string mergeText = mergeScript(job, options.sbatchOptions);
+    const std::string tasksJson = farmJobJson(job);
+
+    const bool folderWasThere = fs::exists(fs::symlink_status(folder, ec));
+    const bool logsWereThere = fs::exists(fs::symlink_status(folder + "/logs", ec));
+    std::vector<std::string> written;
+    try {
+        ensureWritableFolder(folder);
+        ensureWritableFolder(folder + "/logs");
+        for (const auto& [name, text, script] :
+             {std::tuple{"task.sh", &taskScript, true}, std::tuple{"merge.sh", &mergeText, true},
+              std::tuple{kFarmTasksName, &tasksJson, false}}) {
+            const std::string path = folder + "/" + name;
+            if (script) writeScript(path, *text);
+            else writeFileAtomic(path, *text);
+            written.push_back(path);
+        }
+    } catch (...) {
+        for (const std::string& path : written) fs::remove(path, ec);
+        if (!logsWereThere) fs::remove(folder + "/logs", ec);  // only when empty
+        if (!folderWasThere) fs::remove(folder, ec);
+        throw;
+    }
+    for (std::size_t c = 0; c < job.configs.size(); ++c) {
         int n = 0;
-        for (const FarmTask& t : job.tasks) n += &job.configs[std::size_t(t.config)] == &c;
+        for (const FarmTask& t : job.tasks) n += t.config == int(c);
         std::fprintf(stderr, "vplpool: %s: frames %s in %d tasks of up to %d frames, into %s\n",
-                     c.config.empty() ? "the default config" : c.config.c_str(), c.frames.c_str(), n, job.chunk,
-                     c.outputFolder.c_str());
+                     job.configs[c].config.empty() ? "the default config" : job.configs[c].config.c_str(),
+                     job.configs[c].frames.c_str(), n, job.chunk, job.configs[c].outputFolder.c_str());
     }
     std::fprintf(stderr, "vplpool: wrote the job (%zu tasks) to %s\n", job.tasks.size(), folder.c_str());
+    if (job.tasks.size() > 1001)
+        std::fprintf(stderr, "vplpool: note: Slurm's MaxArraySize is 1001 by default (indices 0-1000); this job's "
+                             "%zu tasks need a cluster that allows more (`farm slurm` checks)\n",
+                     job.tasks.size());
     return job;
 }
 
 }  // namespace
 
 int runFarmPrepare(const FarmOptions& options) {
-    const FarmJob job = prepareFarmJob(options);
+    const FarmJob job = prepareFarmJob(options, kMaxFarmTasks, "a job");
     std::fprintf(stderr,
                  "vplpool: run task i with `%s/task.sh` and JOB_COMPLETION_INDEX=i (or SLURM_ARRAY_TASK_ID=i), i = 0..%zu; "
                  "then %s/merge.sh\n",
@@ -304,14 +239,18 @@ int runFarmPrepare(const FarmOptions& options) {
 int runFarmSlurm(const FarmOptions& options) {
     const std::string sbatch = sbatchOrThrow();
     const SignalStop signals;  // Ctrl-C while waiting ends the wait, not the submitted jobs
-    const FarmJob job = prepareFarmJob(options);
-    const ProgramResult array = runProgram(sbatch, {"--parsable", job.jobFolder + "/task.sh"});
+    std::string maxSource;
+    const std::size_t maxArray = slurmMaxArraySize(maxSource);
+    const FarmJob job = prepareFarmJob(options, std::min(maxArray, kMaxFarmTasks), maxSource);
+    const ProgramResult array = runProgram(sbatch, {"--parsable", job.jobFolder + "/task.sh"}, &SignalStop::stopRequested);
+    if (array.stopped) return SignalStop::endBySignal(SignalStop::signal());
     if (array.exitCode != 0)
         throw RuntimeFailure("sbatch refused " + job.jobFolder + "/task.sh (exit " + std::to_string(array.exitCode) + ")");
     const std::string arrayId = parsedJobId(array.output);
     std::fprintf(stderr, "vplpool: submitted job array %s (%zu tasks)\n", arrayId.c_str(), job.tasks.size());
-    const ProgramResult merge =
-        runProgram(sbatch, {"--parsable", "--dependency=afterany:" + arrayId, job.jobFolder + "/merge.sh"});
+    const ProgramResult merge = runProgram(
+        sbatch, {"--parsable", "--dependency=afterany:" + arrayId, job.jobFolder + "/merge.sh"}, &SignalStop::stopRequested);
+    if (merge.stopped) return SignalStop::endBySignal(SignalStop::signal());
     if (merge.exitCode != 0)
         throw RuntimeFailure("sbatch refused " + job.jobFolder + "/merge.sh (exit " + std::to_string(merge.exitCode) +
                              "); the tasks run: merge later with `vplpool farm merge " + job.jobFolder + "`");
@@ -323,14 +262,15 @@ int runFarmSlurm(const FarmOptions& options) {
         if (squeue.empty()) throw RuntimeFailure("--wait needs Slurm's squeue, which is not on PATH");
         std::fprintf(stderr, "vplpool: waiting for merge job %s, after every task (--wait)\n", mergeId.c_str());
         for (double pause = 0.5;; pause = std::min(pause * 1.2, 10.0)) {
-            const ProgramResult q = runProgram(squeue, {"-h", "-j", mergeId, "-t", "PD,CF,R,CG,S,RQ,RS", "-o", "%i"});
+            const ProgramResult q = runProgram(squeue, {"-h", "-j", mergeId, "-t", "PD,CF,R,CG,S,RQ,RS", "-o", "%i"},
+                                               &SignalStop::stopRequested);
             if (q.exitCode == 0 && q.output.find_first_not_of(" \n") == std::string::npos) break;
             if (SignalStop::stopRequested()) return SignalStop::endBySignal(SignalStop::signal());
             ::usleep(useconds_t(pause * 1e6));
         }
         // What the merge left is the answer, whatever Slurm still remembers of the job.
         bool merged = true;
-        for (const FarmConfig& c : job.configs) merged = merged && mergedByJob(c, job);
+        for (int c = 0; c < int(job.configs.size()); ++c) merged = merged && mergedByJob(job, c);
         std::fprintf(stderr, "vplpool: merge job %s ended: %s; its log: %s/logs/merge.log\n", mergeId.c_str(),
                      merged ? "every config merged" : "not every config merged", job.jobFolder.c_str());
         return merged ? 0 : 1;
@@ -362,11 +302,15 @@ int runFarmTask(const std::string& jobFolder, std::optional<int> index) {
                                                      std::to_string(job.tasks.size() - 1) + ")");
     const FarmTask& t = job.tasks[std::size_t(*index)];
     const FarmConfig& c = job.configs[std::size_t(t.config)];
-    if (mergedByJob(c, job)) {
+    jobConfig(job, t.config);  // the task's folder is its config's own, as its frames give it
+    if (mergedByJob(job, t.config)) {
         std::fprintf(stderr, "vplpool: task %d: its config is merged into %s already; nothing to render\n", *index,
                      c.outputFolder.c_str());
         return 0;
     }
+    if (mergeUnfinished(job, t.config))
+        throw InputError(SourceLoc{c.outputFolder}, "a merge of this config into it was committed and did not end: "
+                                                    "finish it with `vplpool farm merge " + job.jobFolder + "`");
     std::fprintf(stderr, "vplpool: task %d of %zu: frames %s of %s\n", *index, job.tasks.size(), t.frames.c_str(),
                  c.config.empty() ? "the default config" : c.config.c_str());
     RenderOptions render;
@@ -378,23 +322,34 @@ int runFarmTask(const std::string& jobFolder, std::optional<int> index) {
 
 int runFarmMerge(const std::string& jobFolder) {
     const FarmJob job = readFarmJob(jobFolder);
-    std::vector<int> waiting;
+    MergeWaiting waiting;
     int failed = 0;
+    bool anyRuntimeFailure = false;
     for (int c = 0; c < int(job.configs.size()); ++c) {
+        // One config's trouble does not keep the others from merging.
         try {
-            const std::vector<int> w = mergeConfig(job, c);
-            waiting.insert(waiting.end(), w.begin(), w.end());
-        } catch (const std::exception& e) {
-            // One config's trouble does not keep the others from merging.
+            const MergeWaiting w = mergeConfig(job, c);
+            waiting.resubmit.insert(waiting.resubmit.end(), w.resubmit.begin(), w.resubmit.end());
+            waiting.running.insert(waiting.running.end(), w.running.begin(), w.running.end());
+        } catch (const InputError& e) {
             std::fprintf(stderr, "vplpool: error: %s\n", e.what());
             ++failed;
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "vplpool: failed: %s\n", e.what());
+            ++failed;
+            anyRuntimeFailure = true;
         }
     }
-    if (!waiting.empty())
+    if (!waiting.running.empty())
+        std::fprintf(stderr, "vplpool: %zu tasks are still running (%s): merge again when they have ended\n",
+                     waiting.running.size(), indexList(waiting.running).c_str());
+    if (!waiting.resubmit.empty())
         std::fprintf(stderr,
                      "vplpool: %zu tasks are not complete: resubmit them with `sbatch --array=%s %s/task.sh` (or run "
                      "`vplpool farm task %s INDEX`), then merge again\n",
-                     waiting.size(), indexList(waiting).c_str(), job.jobFolder.c_str(), job.jobFolder.c_str());
+                     waiting.resubmit.size(), indexList(waiting.resubmit).c_str(), job.jobFolder.c_str(),
+                     job.jobFolder.c_str());
+    if (failed && !anyRuntimeFailure && waiting.empty()) return 2;  // bad input alone
     return waiting.empty() && failed == 0 ? 0 : 1;
 }
 

@@ -1,5 +1,6 @@
 #include "cli/farm_job.h"
 
+#include "io/regular_file.h"
 #include "pipeline/error.h"
 #include "pipeline/sequence.h"
 
@@ -44,8 +45,24 @@ std::vector<FrameRange> splitFrames(const FrameRange& frames, int chunk) {
     return out;
 }
 
+std::vector<FarmTask> tasksOfConfig(int configIndex, const std::string& outputFolder, const FrameRange& frames,
+                                    int chunk) {
+    std::vector<FarmTask> tasks;
+    for (const FrameRange& r : splitFrames(frames, chunk)) {
+        FarmTask t;
+        t.config = configIndex;
+        t.frames = frameSelectionSpec(r);
+        t.firstFrame = r.start;
+        t.lastFrame = r.end;
+        t.folder = outputFolder + "/chunks/frames_" + std::to_string(r.start) + "-" + std::to_string(r.end);
+        tasks.push_back(t);
+    }
+    return tasks;
+}
+
 FarmJob planFarmJob(const std::vector<std::string>& configs, const ConfigOverrides& overrides, int chunk,
-                    const std::string& jobFolder, const std::string& binary) {
+                    const std::string& jobFolder, const std::string& binary,
+                    const std::function<void(const Config&, const std::string& path)>& check) {
     if (chunk < 1) throw InputError(SourceLoc{"--chunk"}, "expected at least 1 frame per task, got " + std::to_string(chunk));
     if (configs.size() > 1 && !overrides.out.empty())
         throw InputError(SourceLoc{"--out"}, "--out names one folder; with several configs, set output.folder in each");
@@ -55,8 +72,23 @@ FarmJob planFarmJob(const std::vector<std::string>& configs, const ConfigOverrid
     job.chunk = chunk;
     std::map<std::string, std::string> owners;  // output folder -> the config that writes it
     const std::vector<std::string> paths = configs.empty() ? std::vector<std::string>{""} : configs;
+    std::vector<Config> resolved;
+    std::size_t taskCount = 0;
     for (const std::string& path : paths) {
         const Config cfg = configFromCommandLine(path, overrides);
+        // Counted before any task is made: a million-frame range in chunks of 1 is refused, not allocated.
+        taskCount += (std::size_t(cfg.frames.count()) + std::size_t(chunk) - 1) / std::size_t(chunk);
+        if (taskCount > kMaxFarmTasks)
+            throw InputError(SourceLoc{"--chunk"}, "the job would have " + std::string(resolved.size() + 1 < paths.size() ? "over " : "") +
+                                                       std::to_string(taskCount) + " tasks, more than the " +
+                                                       std::to_string(kMaxFarmTasks) +
+                                                       " one job may hold: give a larger --chunk, or fewer frames "
+                                                       "(a Slurm array takes 1001 tasks by default: MaxArraySize)");
+        resolved.push_back(cfg);
+    }
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+        const std::string& path = paths[i];
+        const Config& cfg = resolved[i];
         FarmConfig fc;
         fc.config = absolute(path);
         fc.overrides = withAbsolutePaths(overrides);
@@ -68,18 +100,53 @@ FarmJob planFarmJob(const std::vector<std::string>& configs, const ConfigOverrid
             throw InputError(cfg.output.folderWhere, "writes into " + fc.outputFolder + ", as " + it->second +
                                                          " does: give each config an output folder of its own");
         owners[fc.outputFolder] = name;
-        for (const FrameRange& r : splitFrames(cfg.frames, chunk)) {
-            FarmTask t;
-            t.config = int(job.configs.size());
-            t.frames = frameSelectionSpec(r);
-            t.firstFrame = r.start;
-            t.lastFrame = r.end;
-            t.folder = fc.outputFolder + "/chunks/frames_" + std::to_string(r.start) + "-" + std::to_string(r.end);
-            job.tasks.push_back(t);
-        }
+        if (check) check(cfg, path);
+        for (FarmTask& t : tasksOfConfig(int(job.configs.size()), fc.outputFolder, cfg.frames, chunk))
+            job.tasks.push_back(std::move(t));
         job.configs.push_back(fc);
     }
     return job;
+}
+
+Config jobConfig(const FarmJob& job, int c) {
+    const FarmConfig& fc = job.configs[std::size_t(c)];
+    const SourceLoc where{job.jobFolder + "/" + kFarmTasksName};
+    const std::string name = fc.config.empty() ? "the default config" : fc.config;
+    Config cfg = configFromCommandLine(fc.config, fc.overrides);
+    const auto differs = [&](const std::string& what, const std::string& job, const std::string& now) {
+        return InputError(where, "/configs/" + std::to_string(c) + ": the job's " + what + " is " + job + ", but " +
+                                     name + " gives " + now +
+                                     " now: the job file or the config was edited since the job was prepared; "
+                                     "prepare the job again");
+    };
+    if (absolute(cfg.output.folder) != fc.outputFolder)
+        throw differs("output folder", fc.outputFolder, absolute(cfg.output.folder));
+    if (frameSelectionSpec(cfg.frames) != fc.frames) throw differs("frames", fc.frames, frameSelectionSpec(cfg.frames));
+    if (cfg.frames.sequenceStart() != fc.sequenceStart)
+        throw differs("first frame", std::to_string(fc.sequenceStart), std::to_string(cfg.frames.sequenceStart()));
+    // Never trust a folder read back: every task of this config is the one its frames give.
+    const std::vector<FarmTask> expected = tasksOfConfig(c, fc.outputFolder, cfg.frames, job.chunk);
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < job.tasks.size(); ++i) {
+        const FarmTask& t = job.tasks[i];
+        if (t.config != c) continue;
+        const bool same = k < expected.size() && t.frames == expected[k].frames && t.folder == expected[k].folder &&
+                          t.firstFrame == expected[k].firstFrame && t.lastFrame == expected[k].lastFrame;
+        if (!same)
+            throw InputError(where, "/tasks/" + std::to_string(i) + " (folder " + t.folder +
+                                        ") is not a task of " + name + " in chunks of " + std::to_string(job.chunk) +
+                                        (k < expected.size() ? " (its task " + std::to_string(k) + " renders frames " +
+                                                                   expected[k].frames + " into " + expected[k].folder + ")"
+                                                             : "") +
+                                        ": the job file was edited; prepare the job again");
+        ++k;
+    }
+    if (k != expected.size())
+        throw InputError(where, "lists " + std::to_string(k) + " tasks of " + name + ", whose frames make " +
+                                    std::to_string(expected.size()) + ": prepare the job again");
+    cfg.output.folder = fc.outputFolder;
+    cfg.frames.origin = fc.sequenceStart;
+    return cfg;
 }
 
 ConfigOverrides taskOverrides(const FarmJob& job, const FarmTask& t) {
@@ -176,44 +243,72 @@ std::string farmJobJson(const FarmJob& job) {
 
 FarmJob readFarmJob(const std::string& jobFolder) {
     const std::string path = jobFolder + "/" + kFarmTasksName;
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(SourceLoc{path}, "cannot be read: is " + jobFolder + " a job folder `vplpool farm` wrote?");
-    std::stringstream text;
-    text << in.rdbuf();
-    const nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
+    const RegularFileRead file = readRegularFile(path, kMaxFarmJobBytes);
+    if (file.problem == RegularFileRead::Problem::Missing)
+        throw InputError(SourceLoc{path}, "does not exist: is " + jobFolder + " a job folder `vplpool farm` wrote?");
+    if (!file.ok()) throw InputError(SourceLoc{path}, file.why + ": not a job file `vplpool farm` wrote");
+    const nlohmann::json j = nlohmann::json::parse(file.bytes, nullptr, false);
     if (j.is_discarded() || !j.is_object()) throw InputError(SourceLoc{path}, "is not JSON");
-    if (j.value("vplpool_farm_job", 0) != kFarmJobVersion)
+    if (!j.contains("vplpool_farm_job") || j["vplpool_farm_job"] != kFarmJobVersion)
         throw InputError(SourceLoc{path}, "is not a farm job of this vplpool (vplpool_farm_job " +
                                               std::to_string(kFarmJobVersion) + ")");
+    // Each value read at its JSON pointer, so a wrong one is named where it is.
+    const auto at = [&](const nlohmann::json& obj, const std::string& pointer, const char* key) -> const nlohmann::json& {
+        if (!obj.is_object() || !obj.contains(key))
+            throw InputError(SourceLoc{path}, pointer + "/" + key + " is missing: not a job file this vplpool wrote");
+        return obj[key];
+    };
+    const auto str = [&](const nlohmann::json& obj, const std::string& pointer, const char* key) {
+        const nlohmann::json& v = at(obj, pointer, key);
+        if (!v.is_string()) throw InputError(SourceLoc{path}, pointer + "/" + key + " is not a string");
+        return v.get<std::string>();
+    };
+    const auto integer = [&](const nlohmann::json& obj, const std::string& pointer, const char* key) {
+        const nlohmann::json& v = at(obj, pointer, key);
+        if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > 1000000000)
+            throw InputError(SourceLoc{path}, pointer + "/" + key + " is not a count from 0 to 1000000000");
+        return int(v.get<long long>());
+    };
+    const auto list = [&](const char* key) -> const nlohmann::json& {
+        const nlohmann::json& v = at(j, "", key);
+        if (!v.is_array()) throw InputError(SourceLoc{path}, std::string("/") + key + " is not a list");
+        if (v.empty()) throw InputError(SourceLoc{path}, std::string("/") + key + " is empty: a job has at least one");
+        if (v.size() > kMaxFarmTasks)
+            throw InputError(SourceLoc{path}, std::string("/") + key + " holds more than " +
+                                                  std::to_string(kMaxFarmTasks) + " entries");
+        return v;
+    };
     FarmJob job;
-    try {
-        job.jobFolder = j.at("job_folder").get<std::string>();
-        job.binary = j.at("binary").get<std::string>();
-        job.chunk = j.at("chunk").get<int>();
-        const auto& configs = j.at("configs");
-        for (std::size_t i = 0; i < configs.size(); ++i) {
-            const auto& c = configs.at(i);
-            FarmConfig fc;
-            fc.config = c.at("config").get<std::string>();
-            fc.overrides = overridesFromJson(c.at("overrides"), path + " /configs/" + std::to_string(i) + "/overrides");
-            fc.outputFolder = c.at("output_folder").get<std::string>();
-            fc.frames = c.at("frames").get<std::string>();
-            fc.sequenceStart = c.at("sequence_start").get<int>();
-            job.configs.push_back(fc);
-        }
-        for (const auto& t : j.at("tasks")) {
-            FarmTask ft;
-            ft.config = t.at("config").get<int>();
-            ft.frames = t.at("frames").get<std::string>();
-            ft.folder = t.at("folder").get<std::string>();
-            ft.firstFrame = t.at("first_frame").get<int>();
-            ft.lastFrame = t.at("last_frame").get<int>();
-            if (ft.config < 0 || ft.config >= int(job.configs.size()))
-                throw InputError(SourceLoc{path}, "task of config " + std::to_string(ft.config) + ", which it does not list");
-            job.tasks.push_back(ft);
-        }
-    } catch (const nlohmann::json::exception& e) {
-        throw InputError(SourceLoc{path}, std::string("is not a farm job this vplpool wrote: ") + e.what());
+    job.jobFolder = str(j, "", "job_folder");
+    job.binary = str(j, "", "binary");
+    job.chunk = integer(j, "", "chunk");
+    if (job.chunk < 1) throw InputError(SourceLoc{path}, "/chunk is 0: a task renders at least one frame");
+    const nlohmann::json& configs = list("configs");
+    for (std::size_t i = 0; i < configs.size(); ++i) {
+        const std::string p = "/configs/" + std::to_string(i);
+        const nlohmann::json& c = configs[i];
+        FarmConfig fc;
+        fc.config = str(c, p, "config");
+        fc.overrides = overridesFromJson(at(c, p, "overrides"), path + " " + p + "/overrides");
+        fc.outputFolder = str(c, p, "output_folder");
+        fc.frames = str(c, p, "frames");
+        fc.sequenceStart = integer(c, p, "sequence_start");
+        job.configs.push_back(fc);
+    }
+    const nlohmann::json& tasks = list("tasks");
+    for (std::size_t i = 0; i < tasks.size(); ++i) {
+        const std::string p = "/tasks/" + std::to_string(i);
+        const nlohmann::json& t = tasks[i];
+        FarmTask ft;
+        ft.config = integer(t, p, "config");
+        ft.frames = str(t, p, "frames");
+        ft.folder = str(t, p, "folder");
+        ft.firstFrame = integer(t, p, "first_frame");
+        ft.lastFrame = integer(t, p, "last_frame");
+        if (ft.config >= int(job.configs.size()))
+            throw InputError(SourceLoc{path}, p + " is a task of config " + std::to_string(ft.config) +
+                                                  ", which the job does not list");
+        job.tasks.push_back(ft);
     }
     return job;
 }

@@ -40,6 +40,11 @@ vplpool_add_tests(hard hard 300 vplpool_gpu vplpool_io vplpool_pipeline)
 vplpool_add_tests(cli cli 300 vplpool_cli_config vplpool_io vplpool_pipeline)
 vplpool_add_tests(reference golden 300 vplpool_reference vplpool_gpu vplpool_io vplpool_pipeline)
 target_link_libraries(colour_chart_render_test PRIVATE vplpool_chart)
+# The farm merge's kill test preloads this into vplpool: SIGKILL before the N-th file-system change.
+add_library(kill_at_call SHARED cli/kill_at_call.cpp)
+target_link_libraries(kill_at_call PRIVATE ${CMAKE_DL_LIBS})
+add_dependencies(farm_safety_test kill_at_call)
+target_compile_definitions(farm_safety_test PRIVATE VPLPOOL_TEST_KILL_LIB="$<TARGET_FILE:kill_at_call>")
 # The farm commands on a real single-node Slurm cluster the script starts in a temp folder
 # (tests/farm/slurm_cluster.sh): chunked renders must equal the sequential ones byte for
 # byte. It skips (77) where it is not root or Slurm and munge are not installed.
