@@ -66,7 +66,9 @@ int runSweep(const SweepOptions& o) {
         checkRenderFits(c, ctx->info().limits);
     }
     const std::string folder = cfg.output.folder;
-    ensureWritableFolder(folder);
+    // The folder rules and the lock of every output folder (io/folder_rules.h, docs/cli.md).
+    OutputFolders folders;
+    folders.open(cfg, o.config, scene.sourceFiles);
     const SignalStop signals;  // Ctrl-C ends the sweep after the run in progress, with a report of those done
     std::vector<FrameSetup> frames;
     for (int i = 0; i < cfg.frames.count(); ++i) frames.push_back(resolveFrame(scene, cfg, cfg.frames.at(i)));

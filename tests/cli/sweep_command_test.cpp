@@ -104,6 +104,19 @@ TEST(Sweep, AConfigWithoutASweepSectionIsBadInput) {
     EXPECT_FALSE(fs::exists(dir / "out" / "sweep.csv"));
 }
 
+// sweep wrote into its output folder without the rules of every folder a
+// command writes: one holding the scene's files, or one another process holds.
+TEST(Sweep, ItsOutputFolderFollowsTheFolderRules) {
+    const auto dir = freshTempDir("sweep_rules");
+    ASSERT_EQ(run("generate relic_room " + (dir / "scan" / "room.glb").string()).code, 0);
+    writeText(dir / "scan" / "s.yaml", "scene: room.glb\nresolution: [16, 16]\nframes: {start: 0, end: 0}\n"
+                                       "sweep: {modes: [direct], reference_spp: 1}\noutput: {folder: .}\n");
+    const Ended r = runVplpool({"sweep", (dir / "scan" / "s.yaml").string()}, dir / "sweep.log");
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_NE(r.output.find("output folder " + (dir / "scan").string() + " holds room.glb"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "scan" / "reference"));
+}
+
 // Ctrl-C while the reference is being traced (the sweep's first and longest
 // phase) ends the process by the signal and says what was done, as a render
 // does; it used to end with exit 1 and no word. 200 reference frames: the
