@@ -38,5 +38,5 @@ target_include_directories(vplpool_io SYSTEM PRIVATE ${STB_INCLUDE_DIRS})
 
 if(VPLPOOL_HAVE_REFERENCE)
   add_library(vplpool_io_oiio STATIC image_any.cpp)
-  target_link_libraries(vplpool_io_oiio PUBLIC vplpool_pipeline PRIVATE PkgConfig::OIIO)
+  target_link_libraries(vplpool_io_oiio PUBLIC vplpool_pipeline PRIVATE vplpool_io PkgConfig::OIIO)
 endif()

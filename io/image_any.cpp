@@ -1,11 +1,12 @@
 #include "io/image_any.h"
 
+#include "io/regular_file.h"
 #include "pipeline/error.h"
 
 #include <OpenImageIO/imageio.h>
 
 #include <array>
-#include <filesystem>
+#include <limits>
 #include <memory>
 
 namespace vpl {
@@ -13,8 +14,11 @@ namespace vpl {
 namespace {
 
 std::unique_ptr<OIIO::ImageInput> openImage(const std::string& path) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) throw InputError(SourceLoc{path}, "no such image file");
+    // Checked on a descriptor as every file read (io/regular_file.h): OpenImageIO would wait on a FIFO.
+    if (const auto problem = regularFileProblem(path, std::numeric_limits<std::uint64_t>::max())) {
+        if (problem->problem == RegularFileRead::Problem::Missing) throw InputError(SourceLoc{path}, "no such image file");
+        throw InputError(SourceLoc{path}, "cannot read the image: it " + problem->why);
+    }
     auto in = OIIO::ImageInput::open(path);
     if (!in) throw InputError(SourceLoc{path}, "not a readable image: " + OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();

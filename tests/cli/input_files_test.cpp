@@ -63,3 +63,14 @@ TEST(InputFiles, AFifoAsTheFarmJobIsRefused) {
     expectRefusedPromptly({"farm", "merge", (dir / "job").string()}, dir / "merge.log", said);
     expectRefusedPromptly({"farm", "task", (dir / "job").string(), "0"}, dir / "task.log", said);
 }
+
+// compare reads its images through OpenImageIO, which would wait on a FIFO too.
+TEST(InputFiles, AFifoAsAnImageToCompareIsRefused) {
+    const auto dir = freshTempDir("fifo_compare");
+    ASSERT_EQ(run(kRender + " --exr --out " + (dir / "a").string()).code, 0);
+    ASSERT_EQ(::mkfifo((dir / "b.exr").c_str(), 0600), 0);
+    const Result probe = run("compare " + (dir / "a" / "frame_0000.exr").string() + " " + (dir / "a" / "frame_0000.exr").string());
+    if (probe.output.find("built without") != std::string::npos) GTEST_SKIP() << probe.output;
+    expectRefusedPromptly({"compare", (dir / "a" / "frame_0000.exr").string(), (dir / "b.exr").string()},
+                          dir / "compare.log", "b.exr: cannot read the image: it is a FIFO, not a regular file");
+}
