@@ -10,9 +10,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <mutex>
 
 namespace vpl {
@@ -100,21 +102,42 @@ Volume loadVdbVolume(const VolumeSpec& spec) {
     if (std::abs(det) < 1e-30)
         throw fail(spec.gridWhere, gridDesc + " has a singular transform (voxel size 0)");
 
-    openvdb::CoordBBox box = grid->evalActiveVoxelBoundingBox();
-    box.expand(1);  // one voxel of background around the active voxels
-    const openvdb::Coord dim = box.dim();
-    const std::size_t voxels = std::size_t(dim.x()) * std::size_t(dim.y()) * std::size_t(dim.z());
-    if (voxels > kMaxVolumeVoxels)
-        throw fail(spec.gridWhere, gridDesc + " needs a dense copy of " + std::to_string(dim.x()) + "x" +
-                                       std::to_string(dim.y()) + "x" + std::to_string(dim.z()) + " voxels (" +
-                                       std::to_string(voxels) + "), above the limit of " +
-                                       std::to_string(kMaxVolumeVoxels) + " (256 MiB of floats)");
+    // The active box grown by one voxel of background, sized in 64 bits from its
+    // corners: it can span the whole 32-bit index range, where Coord::dim() and
+    // expand(1) overflow int32 (a count that wrapped to 0 once passed the cap).
+    const openvdb::CoordBBox active = grid->evalActiveVoxelBoundingBox();
+    std::int64_t lo[3], hi[3];
+    std::uint64_t dim[3];
+    for (int a = 0; a < 3; ++a) {
+        lo[a] = std::int64_t(active.min()[a]) - 1;
+        hi[a] = std::int64_t(active.max()[a]) + 1;
+        dim[a] = std::uint64_t(hi[a] - lo[a] + 1);
+    }
+    std::uint64_t voxels = 0;
+    const bool overflows =
+        __builtin_mul_overflow(dim[0], dim[1], &voxels) || __builtin_mul_overflow(voxels, dim[2], &voxels);
+    if (overflows || voxels > kMaxVolumeVoxels)
+        throw fail(spec.gridWhere, gridDesc + " needs a dense copy of " + std::to_string(dim[0]) + "x" +
+                                       std::to_string(dim[1]) + "x" + std::to_string(dim[2]) + " voxels (" +
+                                       (overflows ? std::string("more than 2^64") : std::to_string(voxels)) +
+                                       "), above the limit of " + std::to_string(kMaxVolumeVoxels) +
+                                       " (256 MiB of floats)");
+    constexpr std::int64_t kIndexMin = std::numeric_limits<std::int32_t>::min();
+    constexpr std::int64_t kIndexMax = std::numeric_limits<std::int32_t>::max();
+    for (int a = 0; a < 3; ++a)
+        if (lo[a] < kIndexMin || hi[a] > kIndexMax)
+            throw fail(spec.gridWhere,
+                       gridDesc + " has active voxels at the edge of OpenVDB's index range (" + "xyz"[a] + " = " +
+                           std::to_string(lo[a] < kIndexMin ? lo[a] + 1 : hi[a] - 1) +
+                           "), where the voxel of background around them has no index");
+    const openvdb::CoordBBox box{openvdb::Coord(int(lo[0]), int(lo[1]), int(lo[2])),
+                                 openvdb::Coord(int(hi[0]), int(hi[1]), int(hi[2]))};
     Volume v;
     v.name = path + ":" + spec.grid;
-    v.nx = dim.x();
-    v.ny = dim.y();
-    v.nz = dim.z();
-    v.density.assign(voxels, 0.f);
+    v.nx = int(dim[0]);
+    v.ny = int(dim[1]);
+    v.nz = int(dim[2]);
+    v.density.assign(std::size_t(voxels), 0.f);
     {
         // LayoutXYZ: x fastest, then y, then z, as pipeline/volume.h rule 1 stores voxels.
         openvdb::tools::Dense<float, openvdb::tools::LayoutXYZ> dense(box, v.density.data());
@@ -125,9 +148,8 @@ Volume loadVdbVolume(const VolumeSpec& spec) {
         d = std::max(d, 0.f);
     }
     // Dense voxel i sits at VDB index box.min + i, whose centre is grid-space i + 0.5.
-    const openvdb::Coord o = box.min();
     const glm::dmat4 indexFromGrid =
-        glm::translate(glm::dmat4(1.0), glm::dvec3(o.x(), o.y(), o.z()) - glm::dvec3(0.5));
+        glm::translate(glm::dmat4(1.0), glm::dvec3(double(lo[0]), double(lo[1]), double(lo[2])) - glm::dvec3(0.5));
     v.worldFromGrid = glm::mat4(glm::dmat4(spec.worldFromVolume) * worldFromIndex * indexFromGrid);
     // What the renderers use is single precision: a transform finite in double may not be.
     bool finite = true;

@@ -4,7 +4,7 @@
 // 0.1, moved by a translation; its dense copy must give the closed-form
 // transmittance of a 1.6-unit box. The bad files (not VDB, truncated, missing
 // grid, vector grid, level set, empty grid, non-zero background, a transform
-// that overflows float) are written
+// that overflows float, an active box too wide for 32-bit sizes) are written
 // here too, each refused as an InputError at the config's place naming the
 // file and the reason. ../shared/scenes/vdb/smoke.vdb is read where present.
 #include "io/vdb_loader.h"
@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <climits>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -159,6 +160,44 @@ TEST(VdbLoader, BadFilesAreRefusedWithTheFileAndTheReason) {
     huge->setTransform(openvdb::math::Transform::createLinearTransform(1e300));
     write(dir / "huge.vdb", {huge});
     EXPECT_NE(refusal(specFor(dir / "huge.vdb"), 8).find("non-finite transform"), std::string::npos);
+}
+
+// The repro: active voxels at -(2^30 - 1) and 2^30 - 2 on every axis.
+// The padded box is 2^31 voxels a side, one more than Coord::dim()'s int32
+// holds: the 32-bit count wrapped to 0, passed the cap, and copyToDense wrote
+// into an empty buffer (SIGSEGV).
+TEST(VdbLoader, ActiveBoxTooWideForThirtyTwoBitSizesIsRefusedBeforeAnyCopy) {
+    const fs::path dir = vpltest::freshTempDir("vdb");
+    auto g = openvdb::FloatGrid::create(0.f);
+    g->setName("density");
+    g->tree().setValueOn(openvdb::Coord(-1073741823), 1.f);
+    g->tree().setValueOn(openvdb::Coord(1073741822), 1.f);
+    write(dir / "wide.vdb", {g});
+    const std::string why = refusal(specFor(dir / "wide.vdb"), 8);
+    EXPECT_NE(why.find("2147483648x2147483648x2147483648"), std::string::npos) << why;
+    EXPECT_NE(why.find("above the limit"), std::string::npos) << why;
+
+    // One axis long enough to pass the cap alone when counted modulo 2^32.
+    auto thin = openvdb::FloatGrid::create(0.f);
+    thin->setName("density");
+    thin->tree().setValueOn(openvdb::Coord(-2147483000, 0, 0), 1.f);
+    thin->tree().setValueOn(openvdb::Coord(2147483000, 0, 0), 1.f);
+    write(dir / "thin.vdb", {thin});
+    EXPECT_NE(refusal(specFor(dir / "thin.vdb"), 8).find("above the limit"), std::string::npos);
+}
+
+// The padding voxel beyond index INT32_MAX (or below INT32_MIN) has no 32-bit
+// coordinate: growing the box by one there overflowed.
+TEST(VdbLoader, ActiveVoxelsAtTheEdgeOfTheIndexRangeAreRefused) {
+    const fs::path dir = vpltest::freshTempDir("vdb");
+    for (const int edge : {INT_MAX, INT_MIN}) {
+        auto g = openvdb::FloatGrid::create(0.f);
+        g->setName("density");
+        g->tree().setValueOn(openvdb::Coord(edge, 0, 0), 1.f);
+        write(dir / "edge.vdb", {g});
+        const std::string why = refusal(specFor(dir / "edge.vdb"), 8);
+        EXPECT_NE(why.find("edge of OpenVDB's index range"), std::string::npos) << why;
+    }
 }
 
 TEST(VdbLoader, SharedSmokeLoads) {
