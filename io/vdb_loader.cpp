@@ -2,7 +2,9 @@
 
 #include "pipeline/error.h"
 
-#include <openvdb/io/File.h>
+#include <openvdb/io/Archive.h>
+#include <openvdb/io/GridDescriptor.h>
+#include <openvdb/io/io.h>
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Dense.h>
 
@@ -11,25 +13,170 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <mutex>
 
 namespace vpl {
 
 namespace {
 
-// OpenVDB files start with this 32-bit magic number (little-endian on disk).
-constexpr unsigned char kVdbMagic[4] = {0x20, 0x42, 0x44, 0x56};
+// OpenVDB files start with this 64-bit magic number (little-endian on disk).
+constexpr unsigned char kVdbMagic[8] = {0x20, 0x42, 0x44, 0x56, 0, 0, 0, 0};
+
+// Bytes from the file (grid names) as a message may show them: anything but
+// printable ASCII as \xNN, so that a file cannot write control codes to a terminal.
+std::string printable(const std::string& bytes) {
+    std::string out;
+    for (const unsigned char c : bytes) {
+        if (c >= 0x20 && c < 0x7f) {
+            out += char(c);
+        } else {
+            char hex[5];
+            std::snprintf(hex, sizeof hex, "\\x%02x", c);
+            out += hex;
+        }
+    }
+    return out;
+}
+
+// Why the file cannot be read, in the reader's words (OpenVDB's exception
+// texts can quote bytes of the file).
+struct Unreadable {
+    std::string why;
+};
 
 std::string listNames(const std::vector<std::string>& names) {
     if (names.empty()) return "none";
     std::string s;
-    for (const auto& n : names) s += (s.empty() ? "'" : ", '") + n + "'";
+    for (const auto& n : names) s += (s.empty() ? "'" : ", '") + printable(n) + "'";
     return s;
 }
+
+// One grid out of a .vdb file through io::Archive, the base of OpenVDB's File
+// and Stream, whose protected members read a file's parts. io::File never looks
+// at its stream's state: a read past the end leaves the values as they were and
+// reading goes on, so a cut file loaded as a grid (smoke.vdb cut anywhere from
+// 5 % of its length to 4 bytes short did). Here the stream throws at the first
+// short read, and every grid descriptor's offsets must lie in order within the
+// file, which also catches a cut inside a grid that is skipped, not read.
+class GridReader : public openvdb::io::Archive {
+public:
+    struct Found {
+        openvdb::GridBase::Ptr grid;     // null when no grid has the name; not read unless it is float
+        std::vector<std::string> names;  // every grid's, in file order
+    };
+
+    // `in` must throw on a short read (exceptions(failbit | badbit)).
+    Found read(std::istream& in, std::int64_t sizeBytes, const std::string& name) {
+        readHeader(in);
+        // Tag the stream with the header's versions and compression, as io::File::open does.
+        auto streamMeta = std::make_shared<openvdb::io::StreamMetadata>();
+        openvdb::io::setStreamMetadataPtr(in, streamMeta, /*transfer=*/false);
+        setFormatVersion(in);
+        setLibraryVersion(in);
+        setDataCompression(in);
+        openvdb::MetaMap().readMeta(in);  // the file's own metadata: not needed
+        const std::int32_t count = readGridCount(in);
+        // A descriptor takes at least 36 bytes (three string lengths, three offsets).
+        if (count < 0 || std::int64_t(count) * 36 > sizeBytes - std::int64_t(in.tellg()))
+            throw Unreadable{"it is truncated or damaged (it claims " + std::to_string(count) + " grids)"};
+
+        Found out;
+        std::vector<Record> records;
+        NamedGridMap sequential;  // a file without grid offsets (io::Stream's) is read whole, in order
+        for (std::int32_t i = 0; i < count; ++i) {
+            openvdb::io::GridDescriptor gd;
+            gd.read(in);
+            out.names.push_back(gd.gridName());
+            if (inputHasGridOffsets()) {
+                checkOffsets(gd, in.tellg(), sizeBytes);
+                records.push_back(Record{gd, gd.getGridPos(), gd.getEndPos()});
+                gd.seekToEnd(in);
+            } else {
+                const std::int64_t start = in.tellg();
+                const openvdb::GridBase::Ptr grid = createGrid(gd);
+                Archive::readGrid(grid, gd, in);
+                sequential[gd.uniqueName()] = grid;
+                records.push_back(Record{gd, start, std::int64_t(in.tellg())});
+            }
+        }
+        if (const std::int64_t end = in.tellg(); end != sizeBytes)
+            throw Unreadable{"it is damaged (" + std::to_string(sizeBytes - end) + " bytes follow its last grid)"};
+
+        auto find = [&](const std::string& key, bool byGridName) {
+            return std::find_if(records.begin(), records.end(), [&](const Record& r) {
+                return (byGridName ? r.gd.gridName() : r.gd.uniqueName()) == key;
+            });
+        };
+        const auto wanted = find(name, true);
+        if (wanted == records.end()) return out;
+        // Only a float grid can be a volume: the others are refused by type, unread.
+        if (!inputHasGridOffsets()) {
+            for (const Record& r : records) connectInstance(r.gd, sequential);
+            out.grid = sequential[wanted->gd.uniqueName()];
+            return out;
+        }
+        if (!isFloat(wanted->gd)) {
+            out.grid = createGrid(wanted->gd);
+            return out;
+        }
+        out.grid = readRecord(in, *wanted);
+        // An instance shares another grid's tree; its own record holds only metadata and transform.
+        if (wanted->gd.isInstance()) {
+            const auto parent = find(wanted->gd.instanceParentName(), false);
+            if (parent == records.end() || parent == wanted || !isFloat(parent->gd) || parent->gd.isInstance())
+                throw Unreadable{"it is damaged (grid '" + printable(wanted->gd.gridName()) +
+                                 "' shares the tree of a float grid it does not hold)"};
+            out.grid->setTree(readRecord(in, *parent)->baseTreePtr());
+        }
+        return out;
+    }
+
+private:
+    struct Record {
+        openvdb::io::GridDescriptor gd;
+        std::int64_t start, end;  // the grid's bytes: compression flags to the end of its tree
+    };
+
+    static bool isFloat(const openvdb::io::GridDescriptor& gd) {
+        return createGrid(gd)->isType<openvdb::FloatGrid>();
+    }
+
+    static openvdb::GridBase::Ptr createGrid(const openvdb::io::GridDescriptor& gd) {
+        // GridDescriptor::read has already refused a type that is not registered.
+        openvdb::GridBase::Ptr grid = openvdb::GridBase::createGrid(gd.gridType());
+        grid->setSaveFloatAsHalf(gd.saveFloatAsHalf());
+        return grid;
+    }
+
+    static void checkOffsets(const openvdb::io::GridDescriptor& gd, std::int64_t here, std::int64_t sizeBytes) {
+        const std::string grid = "grid '" + printable(gd.gridName()) + "'";
+        // An instance has no blocks of its own: its block offset stays 0.
+        const bool blocksInOrder =
+            gd.isInstance() || (gd.getGridPos() <= gd.getBlockPos() && gd.getBlockPos() <= gd.getEndPos());
+        if (!(here <= gd.getGridPos() && gd.getGridPos() <= gd.getEndPos() && blocksInOrder))
+            throw Unreadable{"it is damaged (" + grid + "'s offsets are out of order)"};
+        if (gd.getEndPos() > sizeBytes)
+            throw Unreadable{"it is truncated (" + grid + " ends at byte " + std::to_string(gd.getEndPos()) +
+                             ", past the end of the file at byte " + std::to_string(sizeBytes) + ")"};
+    }
+
+    static openvdb::GridBase::Ptr readRecord(std::istream& in, const Record& r) {
+        const openvdb::GridBase::Ptr out = createGrid(r.gd);
+        in.seekg(r.start);
+        Archive::readGrid(out, r.gd, in);
+        // A grid that does not end where its descriptor says was misread: its values cannot be trusted.
+        if (std::int64_t(in.tellg()) != r.end)
+            throw Unreadable{"it is damaged (grid '" + printable(r.gd.gridName()) +
+                             "' does not end where its descriptor says)"};
+        return out;
+    }
+};
 
 }  // namespace
 
@@ -40,42 +187,59 @@ Volume loadVdbVolume(const VolumeSpec& spec) {
     auto fail = [&](const SourceLoc& where, const std::string& why) -> InputError {
         return InputError(where, "volume " + path + ": " + why);
     };
+    const std::string unreadable = "is not an OpenVDB file this reader can read: ";
+    const std::string openvdbName = std::string("OpenVDB ") + openvdb::getLibraryVersionString();
     std::error_code ec;
     const auto status = std::filesystem::status(path, ec);
     if (!std::filesystem::exists(status)) throw fail(spec.fileWhere, "file not found");
     if (!std::filesystem::is_regular_file(status)) throw fail(spec.fileWhere, "is not a regular file");
+    const std::uintmax_t sizeBytes = std::filesystem::file_size(path, ec);
+    if (ec) throw fail(spec.fileWhere, "cannot be read (" + ec.message() + ")");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw fail(spec.fileWhere, "cannot be opened for reading");
     {
-        std::ifstream in(path, std::ios::binary);
-        unsigned char head[4] = {0, 0, 0, 0};
-        in.read(reinterpret_cast<char*>(head), 4);
-        if (!in || std::memcmp(head, kVdbMagic, 4) != 0)
+        // The magic number and the format version, checked here: OpenVDB would
+        // warn of a version above its own and read on into the garbage.
+        unsigned char head[12] = {};
+        in.read(reinterpret_cast<char*>(head), sizeof head);
+        if (in.gcount() < 8 || std::memcmp(head, kVdbMagic, 8) != 0)
             throw fail(spec.fileWhere, "is not an OpenVDB file (no VDB magic number at its start)");
+        if (in.gcount() < 12) throw fail(spec.fileWhere, unreadable + "it is truncated (inside its header)");
+        std::uint32_t version = 0;
+        std::memcpy(&version, head + 8, 4);
+        if (version > openvdb::OPENVDB_FILE_VERSION)
+            throw fail(spec.fileWhere, unreadable + "its format version is " + std::to_string(version) + "; " +
+                                           openvdbName + " reads versions up to " +
+                                           std::to_string(openvdb::OPENVDB_FILE_VERSION));
+        in.seekg(0);
     }
-    static std::once_flag once;
-    std::call_once(once, [] { openvdb::initialize(); });
 
-    openvdb::GridBase::Ptr base;
-    std::vector<std::string> names;
-    try {
-        openvdb::io::File file(path);
-        file.open(false);  // read everything now: no file handle kept for delayed loading
-        for (auto it = file.beginName(); it != file.endName(); ++it) names.push_back(*it);
-        if (std::find(names.begin(), names.end(), spec.grid) == names.end()) {
-            file.close();
-            throw fail(spec.gridWhere, "has no grid named '" + spec.grid + "'; grids in the file: " + listNames(names));
+    GridReader::Found found;
+    {
+        static std::once_flag once;
+        std::call_once(once, [] { openvdb::initialize(); });
+        in.exceptions(std::ios::failbit | std::ios::badbit);
+        try {
+            found = GridReader().read(in, std::int64_t(sizeBytes), spec.grid);
+        } catch (const Unreadable& u) {
+            throw fail(spec.fileWhere, unreadable + u.why);
+        } catch (const std::exception&) {
+            // OpenVDB's text may quote the file's bytes; what it ran into is said here instead.
+            if (in.eof())
+                throw fail(spec.fileWhere, unreadable + "it is truncated or damaged (its data runs past the end of "
+                                                        "the file at byte " +
+                                               std::to_string(sizeBytes) + ")");
+            throw fail(spec.fileWhere, unreadable + "it is damaged (" + openvdbName + " cannot parse it)");
         }
-        base = file.readGrid(spec.grid);
-        file.close();
-    } catch (const InputError&) {
-        throw;
-    } catch (const std::exception& e) {
-        throw fail(spec.fileWhere, std::string("cannot read it as OpenVDB: ") + e.what());
     }
-    if (!base) throw fail(spec.gridWhere, "grid '" + spec.grid + "' could not be read");
+    if (!found.grid)
+        throw fail(spec.gridWhere,
+                   "has no grid named '" + spec.grid + "'; grids in the file: " + listNames(found.names));
+    const openvdb::GridBase::Ptr base = found.grid;
     const std::string gridDesc = "grid '" + spec.grid + "'";
     auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
     if (!grid)
-        throw fail(spec.gridWhere, gridDesc + " holds " + base->valueType() +
+        throw fail(spec.gridWhere, gridDesc + " holds " + printable(base->valueType()) +
                                        " values; a volume needs a float fog (density) grid");
     if (grid->getGridClass() == openvdb::GRID_LEVEL_SET)
         throw fail(spec.gridWhere, gridDesc + " is a level set (a surface), not a fog volume; convert it to fog "

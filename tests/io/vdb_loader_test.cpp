@@ -4,21 +4,32 @@
 // 0.1, moved by a translation; its dense copy must give the closed-form
 // transmittance of a 1.6-unit box. The bad files (not VDB, truncated, missing
 // grid, vector grid, level set, empty grid, non-zero background, a transform
-// that overflows float, an active box too wide for 32-bit sizes) are written
-// here too, each refused as an InputError at the config's place naming the
-// file and the reason. ../shared/scenes/vdb/smoke.vdb is read where present.
+// that overflows float, an active box too wide for 32-bit sizes, magic then
+// garbage) are written here too, each refused as an InputError at the
+// config's place naming the file and the reason, with nothing from OpenVDB on
+// stdout or stderr. ../shared/scenes/vdb/smoke.vdb is read where present.
 #include "io/vdb_loader.h"
 
 #include "test_util.h"
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <climits>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <iterator>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #if VPLPOOL_TEST_HAVE_OPENVDB
+#include <openvdb/io/Stream.h>
 #include <openvdb/openvdb.h>
 #endif
 
@@ -53,6 +64,53 @@ std::string refusal(const VolumeSpec& spec, int line) {
     return "";
 }
 
+std::string readAll(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+void writeAll(const fs::path& file, const std::string& bytes) {
+    std::ofstream(file, std::ios::binary) << bytes;
+}
+
+// What the process wrote to fd 1 and fd 2 while f ran. OpenVDB's log4cplus
+// console (Debian's build has one) writes to stdout; the fallback macros of
+// its headers write to stderr.
+template <typename F>
+std::string consoleOutputOf(F&& f) {
+    std::cout.flush();
+    std::cerr.flush();
+    std::fflush(nullptr);
+    FILE* sink = std::tmpfile();
+    EXPECT_NE(sink, nullptr);
+    if (!sink) return "";
+    struct Redirect {
+        int savedOut = dup(1), savedErr = dup(2);
+        explicit Redirect(int to) {
+            dup2(to, 1);
+            dup2(to, 2);
+        }
+        ~Redirect() {  // also when f throws: the test's own output must reach the console again
+            std::cout.flush();
+            std::cerr.flush();
+            std::fflush(nullptr);
+            dup2(savedOut, 1);
+            dup2(savedErr, 2);
+            close(savedOut);
+            close(savedErr);
+        }
+    };
+    {
+        Redirect redirect(fileno(sink));
+        f();
+    }
+    std::rewind(sink);
+    std::string text;
+    for (int c; (c = std::fgetc(sink)) != EOF;) text += char(c);
+    std::fclose(sink);
+    return text;
+}
+
 #if VPLPOOL_TEST_HAVE_OPENVDB
 void write(const fs::path& file, openvdb::GridPtrVec grids) {
     openvdb::initialize();
@@ -67,6 +125,15 @@ openvdb::FloatGrid::Ptr block(const std::string& name, float value) {
     auto xf = openvdb::math::Transform::createLinearTransform(0.1);
     xf->postTranslate(openvdb::Vec3d(1.0, 2.0, 3.0));
     g->setTransform(xf);
+    return g;
+}
+
+// The block with a few thousand single voxels of varying density beside it:
+// leaves whose values are stored one by one, not only tiles.
+openvdb::FloatGrid::Ptr blockAndVoxels(const std::string& name) {
+    auto g = block(name, 0.5f);
+    for (int i = 0; i < 3000; ++i)
+        g->tree().setValueOn(openvdb::Coord(20 + i % 17, (3 * i) % 53, i % 31), 0.05f * float(1 + i % 13));
     return g;
 }
 #endif
@@ -126,8 +193,8 @@ TEST(VdbLoader, BadFilesAreRefusedWithTheFileAndTheReason) {
         in.read(head.data(), 200);
         std::ofstream(dir / "truncated.vdb", std::ios::binary) << head;
     }
-    const std::string cut = refusal(specFor(dir / "truncated.vdb", "smoke"), 0 + 7);
-    EXPECT_FALSE(cut.empty());
+    const std::string cut = refusal(specFor(dir / "truncated.vdb", "smoke"), 7);
+    EXPECT_NE(cut.find("truncated"), std::string::npos) << cut;
 
     const std::string missing = refusal(specFor(dir / "good.vdb", "density"), 8);
     EXPECT_NE(missing.find("no grid named 'density'"), std::string::npos) << missing;
@@ -197,6 +264,73 @@ TEST(VdbLoader, ActiveVoxelsAtTheEdgeOfTheIndexRangeAreRefused) {
         write(dir / "edge.vdb", {g});
         const std::string why = refusal(specFor(dir / "edge.vdb"), 8);
         EXPECT_NE(why.find("edge of OpenVDB's index range"), std::string::npos) << why;
+    }
+}
+
+// Cut copies of a file, every 5 % of its length and a few bytes short of
+// the end, each refused as truncated; the whole file loads. One file holds
+// the density grid alone (a cut lands in it), another a temperature grid
+// after it (a cut lands in a grid not read), as simulation caches do; the
+// third is written by io::Stream, whose files carry no grid offsets.
+TEST(VdbLoader, EveryTruncationIsRefusedAndTheWholeFileLoads) {
+    const fs::path dir = vpltest::freshTempDir("vdb");
+    write(dir / "alone.vdb", {blockAndVoxels("density")});
+    write(dir / "two.vdb", {blockAndVoxels("density"), blockAndVoxels("temperature")});
+    {
+        std::ofstream out(dir / "stream.vdb", std::ios::binary);
+        openvdb::io::Stream(out).write({blockAndVoxels("density")});
+    }
+    for (const char* name : {"alone.vdb", "two.vdb", "stream.vdb"}) {
+        const std::string whole = readAll(dir / name);
+        ASSERT_GT(whole.size(), 20000u) << name;
+        const Volume v = loadVdbVolume(specFor(dir / name));
+        EXPECT_EQ(v.nx * v.ny * v.nz, 39 * 55 * 33) << name;  // x -1..37, y -1..53, z -1..31
+        EXPECT_FLOAT_EQ(v.maxDensity(), 0.65f) << name;
+
+        std::vector<std::size_t> lengths;
+        for (int percent = 5; percent < 100; percent += 5) lengths.push_back(whole.size() * percent / 100);
+        for (std::size_t shortBy : {64, 8, 4, 1}) lengths.push_back(whole.size() - shortBy);
+        for (const std::size_t n : lengths) {
+            writeAll(dir / "cut.vdb", whole.substr(0, n));
+            const std::string why = refusal(specFor(dir / "cut.vdb"), 7);
+            EXPECT_NE(why.find("truncated"), std::string::npos) << name << " cut to " << n << " bytes: " << why;
+        }
+    }
+}
+
+// The second repro: the magic number, then bytes that are no VDB
+// file. It was "has no grid named 'density'; grids in the file: none" after
+// OpenVDB's own coloured warning ("unsupported VDB file format").
+TEST(VdbLoader, MagicThenGarbageIsUnreadableAndOpenVdbPrintsNothing) {
+    const fs::path dir = vpltest::freshTempDir("vdb");
+    std::minstd_rand random(7);
+    std::string garbage(300, '\0');
+    for (char& c : garbage) c = char(random() & 0xff);
+    const std::string magic("\x20\x42\x44\x56\0\0\0\0", 8);
+    write(dir / "good.vdb", {blockAndVoxels("density")});
+    // The header (magic, versions, flags, uuid) of a real file, then garbage.
+    const std::string header = readAll(dir / "good.vdb").substr(0, 57);
+    writeAll(dir / "magic_garbage.vdb", magic + garbage);
+    writeAll(dir / "header_garbage.vdb", header + garbage);
+    for (const char* name : {"magic_garbage.vdb", "header_garbage.vdb"}) {
+        std::string why;
+        int line = 0;
+        // The checks run outside the capture: a failing EXPECT prints at once.
+        const std::string printed = consoleOutputOf([&] {
+            try {
+                loadVdbVolume(specFor(dir / name));
+            } catch (const InputError& e) {
+                why = e.message();
+                line = e.where().line;
+            }
+        });
+        EXPECT_EQ(printed, "") << name;
+        ASSERT_FALSE(why.empty()) << name << " loaded";
+        EXPECT_EQ(line, 7) << name << ": the file is at fault, not the grid: " << why;
+        EXPECT_NE(why.find("this reader can read"), std::string::npos) << name << ": " << why;
+        EXPECT_EQ(why.find("no grid named"), std::string::npos) << name << ": " << why;
+        EXPECT_EQ(why.find("Error"), std::string::npos) << name << ": OpenVDB's exception text: " << why;
+        for (const char c : why) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << name << ": a file byte quoted: " << why;
     }
 }
 
