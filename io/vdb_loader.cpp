@@ -17,9 +17,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <streambuf>
 
 namespace vpl {
 
@@ -56,6 +58,33 @@ std::string listNames(const std::vector<std::string>& names) {
     for (const auto& n : names) s += (s.empty() ? "'" : ", '") + printable(n) + "'";
     return s;
 }
+
+// OpenVDB tells of a damaged file on the console as well as by exception: its
+// library through log4cplus, which Debian's build has, on stdout in ANSI colours
+// ("WARN: unsupported VDB file format"); the code of its headers compiled into
+// a program through std::cerr ("WARNING: multi-buffer trees are no longer
+// supported"). openvdb::logging::setLevel reaches neither (OpenVDB's CMake
+// module does not see the system's log4cplus, so this build compiles its stub).
+// The loader says what is wrong itself, so both streams discard while OpenVDB
+// reads; vplpool loads volumes on its one thread, before it renders.
+class ConsoleMuted {
+public:
+    ConsoleMuted() : out_(std::cout.rdbuf(&discard_)), err_(std::cerr.rdbuf(&discard_)) {}
+    ~ConsoleMuted() {
+        std::cout.rdbuf(out_);
+        std::cerr.rdbuf(err_);
+    }
+    ConsoleMuted(const ConsoleMuted&) = delete;
+    ConsoleMuted& operator=(const ConsoleMuted&) = delete;
+
+private:
+    struct Discard : std::streambuf {
+        int overflow(int c) override { return traits_type::not_eof(c); }
+    };
+    Discard discard_;  // declared first: the streams point at it from out_'s initialiser on
+    std::streambuf* out_;
+    std::streambuf* err_;
+};
 
 // One grid out of a .vdb file through io::Archive, the base of OpenVDB's File
 // and Stream, whose protected members read a file's parts. io::File never looks
@@ -216,6 +245,7 @@ Volume loadVdbVolume(const VolumeSpec& spec) {
 
     GridReader::Found found;
     {
+        ConsoleMuted muted;
         static std::once_flag once;
         std::call_once(once, [] { openvdb::initialize(); });
         in.exceptions(std::ios::failbit | std::ios::badbit);

@@ -334,6 +334,28 @@ TEST(VdbLoader, MagicThenGarbageIsUnreadableAndOpenVdbPrintsNothing) {
     }
 }
 
+// A tree claiming two buffers makes OpenVDB warn ("multi-buffer trees are no
+// longer supported") and read on; the grid is fine, so it loads, silently.
+TEST(VdbLoader, OpenVdbWarningsAboutAFileStayOffTheConsole) {
+    const fs::path dir = vpltest::freshTempDir("vdb");
+    auto g = block("density", 1.f);
+    write(dir / "good.vdb", {g});
+    std::string bytes = readAll(dir / "good.vdb");
+    // The tree's buffer count (int32 1) follows the grid's transform.
+    std::ostringstream xf;
+    g->transform().write(xf);
+    const std::size_t at = bytes.find(xf.str());
+    ASSERT_NE(at, std::string::npos);
+    const std::size_t count = at + xf.str().size();
+    ASSERT_EQ(bytes.substr(count, 4), std::string("\1\0\0\0", 4));
+    bytes[count] = 2;
+    writeAll(dir / "two_buffers.vdb", bytes);
+    Volume v;
+    const std::string printed = consoleOutputOf([&] { v = loadVdbVolume(specFor(dir / "two_buffers.vdb")); });
+    EXPECT_EQ(printed, "");
+    EXPECT_FLOAT_EQ(v.maxDensity(), 1.f);
+}
+
 TEST(VdbLoader, SharedSmokeLoads) {
     VPL_REQUIRE_SCENES(scenes);
     const fs::path file = fs::path(scenes) / "vdb" / "smoke.vdb";
