@@ -6,9 +6,9 @@ file(GLOB IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE
 list(FILTER IO_SOURCES EXCLUDE REGEX "/image_any\\.cpp$")
 # The .vdb reader links OpenVDB where the build has it; otherwise its stand-in
 # refuses .vdb volumes and names the packages (see the top CMakeLists.txt).
-list(FILTER IO_SOURCES EXCLUDE REGEX "/vdb_loader(_missing)?\\.cpp$")
+list(FILTER IO_SOURCES EXCLUDE REGEX "/vdb_(loader|loader_missing|file_check)\\.cpp$")
 if(VPLPOOL_HAVE_OPENVDB)
-  add_library(vplpool_io_vdb STATIC vdb_loader.cpp)
+  add_library(vplpool_io_vdb STATIC vdb_loader.cpp vdb_file_check.cpp)
   target_link_libraries(vplpool_io_vdb PUBLIC vplpool_pipeline PRIVATE OpenVDB::openvdb)
 else()
   add_library(vplpool_io_vdb STATIC vdb_loader_missing.cpp)

@@ -1,5 +1,6 @@
 #include "io/vdb_loader.h"
 
+#include "io/vdb_file_check.h"
 #include "pipeline/error.h"
 
 #include <openvdb/io/Archive.h>
@@ -13,7 +14,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -27,30 +27,12 @@ namespace vpl {
 
 namespace {
 
+using vdb::NotAVolume;
+using vdb::printable;
+using vdb::Unreadable;
+
 // OpenVDB files start with this 64-bit magic number (little-endian on disk).
 constexpr unsigned char kVdbMagic[8] = {0x20, 0x42, 0x44, 0x56, 0, 0, 0, 0};
-
-// Bytes from the file (grid names) as a message may show them: anything but
-// printable ASCII as \xNN, so that a file cannot write control codes to a terminal.
-std::string printable(const std::string& bytes) {
-    std::string out;
-    for (const unsigned char c : bytes) {
-        if (c >= 0x20 && c < 0x7f) {
-            out += char(c);
-        } else {
-            char hex[5];
-            std::snprintf(hex, sizeof hex, "\\x%02x", c);
-            out += hex;
-        }
-    }
-    return out;
-}
-
-// Why the file cannot be read, in the reader's words (OpenVDB's exception
-// texts can quote bytes of the file).
-struct Unreadable {
-    std::string why;
-};
 
 std::string listNames(const std::vector<std::string>& names) {
     if (names.empty()) return "none";
@@ -91,8 +73,9 @@ private:
 // at its stream's state: a read past the end leaves the values as they were and
 // reading goes on, so a cut file loaded as a grid (smoke.vdb cut anywhere from
 // 5 % of its length to 4 bytes short did). Here the stream throws at the first
-// short read, and every grid descriptor's offsets must lie in order within the
-// file, which also catches a cut inside a grid that is skipped, not read.
+// short read; every grid descriptor's offsets must lie in order within the
+// file, which also catches a cut inside a grid that is skipped, not read; and
+// no part reaches OpenVDB before io/vdb_file_check.h has walked it.
 class GridReader : public openvdb::io::Archive {
 public:
     struct Found {
@@ -109,7 +92,7 @@ public:
         setFormatVersion(in);
         setLibraryVersion(in);
         setDataCompression(in);
-        openvdb::MetaMap().readMeta(in);  // the file's own metadata: not needed
+        vdb::skipMetadata(in, sizeBytes);  // the file's own metadata: not needed
         const std::int32_t count = readGridCount(in);
         // A descriptor takes at least 36 bytes (three string lengths, three offsets).
         if (count < 0 || std::int64_t(count) * 36 > sizeBytes - std::int64_t(in.tellg()))
@@ -117,8 +100,8 @@ public:
 
         Found out;
         std::vector<Record> records;
-        NamedGridMap sequential;  // a file without grid offsets (io::Stream's) is read whole, in order
         for (std::int32_t i = 0; i < count; ++i) {
+            vdb::checkDescriptorStrings(in, sizeBytes);
             openvdb::io::GridDescriptor gd;
             gd.read(in);
             out.names.push_back(gd.gridName());
@@ -127,10 +110,13 @@ public:
                 records.push_back(Record{gd, gd.getGridPos(), gd.getEndPos()});
                 gd.seekToEnd(in);
             } else {
+                // io::Stream's files have no offsets: the next descriptor follows the record.
+                if (!isFloat(gd))
+                    throw Unreadable{"it has no grid offsets (io::Stream's format), and grid '" +
+                                     printable(gd.gridName()) + "' is not a float grid, which this reader cannot "
+                                     "step over"};
                 const std::int64_t start = in.tellg();
-                const openvdb::GridBase::Ptr grid = createGrid(gd);
-                Archive::readGrid(grid, gd, in);
-                sequential[gd.uniqueName()] = grid;
+                vdb::checkFloatGridRecord(in, sizeBytes, gd);
                 records.push_back(Record{gd, start, std::int64_t(in.tellg())});
             }
         }
@@ -145,23 +131,18 @@ public:
         const auto wanted = find(name, true);
         if (wanted == records.end()) return out;
         // Only a float grid can be a volume: the others are refused by type, unread.
-        if (!inputHasGridOffsets()) {
-            for (const Record& r : records) connectInstance(r.gd, sequential);
-            out.grid = sequential[wanted->gd.uniqueName()];
-            return out;
-        }
         if (!isFloat(wanted->gd)) {
             out.grid = createGrid(wanted->gd);
             return out;
         }
-        out.grid = readRecord(in, *wanted);
+        out.grid = readRecord(in, sizeBytes, *wanted);
         // An instance shares another grid's tree; its own record holds only metadata and transform.
         if (wanted->gd.isInstance()) {
             const auto parent = find(wanted->gd.instanceParentName(), false);
             if (parent == records.end() || parent == wanted || !isFloat(parent->gd) || parent->gd.isInstance())
                 throw Unreadable{"it is damaged (grid '" + printable(wanted->gd.gridName()) +
                                  "' shares the tree of a float grid it does not hold)"};
-            out.grid->setTree(readRecord(in, *parent)->baseTreePtr());
+            out.grid->setTree(readRecord(in, sizeBytes, *parent)->baseTreePtr());
         }
         return out;
     }
@@ -195,14 +176,19 @@ private:
                              ", past the end of the file at byte " + std::to_string(sizeBytes) + ")"};
     }
 
-    static openvdb::GridBase::Ptr readRecord(std::istream& in, const Record& r) {
+    // Checks a float grid's record, then lets OpenVDB read it.
+    static openvdb::GridBase::Ptr readRecord(std::istream& in, std::int64_t sizeBytes, const Record& r) {
+        const std::string grid = "grid '" + printable(r.gd.gridName()) + "'";
+        in.seekg(r.start);
+        vdb::checkFloatGridRecord(in, sizeBytes, r.gd);
+        // A record that does not end where its descriptor says would be misread: its values cannot be trusted.
+        if (std::int64_t(in.tellg()) != r.end)
+            throw Unreadable{"it is damaged (" + grid + " does not end where its descriptor says)"};
         const openvdb::GridBase::Ptr out = createGrid(r.gd);
         in.seekg(r.start);
         Archive::readGrid(out, r.gd, in);
-        // A grid that does not end where its descriptor says was misread: its values cannot be trusted.
         if (std::int64_t(in.tellg()) != r.end)
-            throw Unreadable{"it is damaged (grid '" + printable(r.gd.gridName()) +
-                             "' does not end where its descriptor says)"};
+            throw Unreadable{"it is damaged (OpenVDB read " + grid + " to another end than its check)"};
         return out;
     }
 };
@@ -236,10 +222,11 @@ Volume loadVdbVolume(const VolumeSpec& spec) {
         if (in.gcount() < 12) throw fail(spec.fileWhere, unreadable + "it is truncated (inside its header)");
         std::uint32_t version = 0;
         std::memcpy(&version, head + 8, 4);
-        if (version > openvdb::OPENVDB_FILE_VERSION)
-            throw fail(spec.fileWhere, unreadable + "its format version is " + std::to_string(version) + "; " +
-                                           openvdbName + " reads versions up to " +
-                                           std::to_string(openvdb::OPENVDB_FILE_VERSION));
+        if (version > openvdb::OPENVDB_FILE_VERSION || version < vdb::kOldestCheckedFileVersion)
+            throw fail(spec.fileWhere, unreadable + "its format version is " + std::to_string(version) +
+                                           "; this reader reads versions " +
+                                           std::to_string(vdb::kOldestCheckedFileVersion) + " to " +
+                                           std::to_string(openvdb::OPENVDB_FILE_VERSION) + " (" + openvdbName + ")");
         in.seekg(0);
     }
 
@@ -247,12 +234,14 @@ Volume loadVdbVolume(const VolumeSpec& spec) {
     {
         ConsoleMuted muted;
         static std::once_flag once;
-        std::call_once(once, [] { openvdb::initialize(); });
+        std::call_once(once, vdb::initializeOpenVdb);
         in.exceptions(std::ios::failbit | std::ios::badbit);
         try {
             found = GridReader().read(in, std::int64_t(sizeBytes), spec.grid);
         } catch (const Unreadable& u) {
             throw fail(spec.fileWhere, unreadable + u.why);
+        } catch (const NotAVolume& n) {
+            throw fail(spec.gridWhere, "grid '" + spec.grid + "' " + n.why);
         } catch (const std::exception&) {
             // OpenVDB's text may quote the file's bytes; what it ran into is said here instead.
             if (in.eof())

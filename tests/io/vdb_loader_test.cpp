@@ -2,12 +2,13 @@
 // with OpenVDB itself: a 16^3 block filled with active tiles (how fog volumes
 // store their interior, which voxel iteration alone would miss), voxel size
 // 0.1, moved by a translation; its dense copy must give the closed-form
-// transmittance of a 1.6-unit box. The bad files (not VDB, truncated, missing
-// grid, vector grid, level set, empty grid, non-zero background, a transform
-// that overflows float, an active box too wide for 32-bit sizes, magic then
-// garbage) are written here too, each refused as an InputError at the
-// config's place naming the file and the reason, with nothing from OpenVDB on
-// stdout or stderr. ../shared/scenes/vdb/smoke.vdb is read where present.
+// transmittance of a 1.6-unit box. The bad files (not VDB, truncated, an old
+// format, missing grid, vector grid, level set, empty grid, non-zero
+// background, a transform that overflows float, an active box too wide for
+// 32-bit sizes, magic then garbage, lengths that OpenVDB 10 would trust) are
+// written here too, each refused as an InputError at the config's place
+// naming the file and the reason, with nothing from OpenVDB on stdout or
+// stderr. ../shared/scenes/vdb/smoke.vdb is read where present.
 #include "io/vdb_loader.h"
 
 #include "test_util.h"
@@ -18,7 +19,9 @@
 
 #include <climits>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -196,6 +199,15 @@ TEST(VdbLoader, BadFilesAreRefusedWithTheFileAndTheReason) {
     const std::string cut = refusal(specFor(dir / "truncated.vdb", "smoke"), 7);
     EXPECT_NE(cut.find("truncated"), std::string::npos) << cut;
 
+    {
+        // Format version 221, before node mask compression: older than the checks know.
+        std::string old = readAll(dir / "good.vdb");
+        old[8] = char(221);
+        writeAll(dir / "old.vdb", old);
+    }
+    const std::string old = refusal(specFor(dir / "old.vdb", "smoke"), 7);
+    EXPECT_NE(old.find("format version is 221; this reader reads versions 222 to 224"), std::string::npos) << old;
+
     const std::string missing = refusal(specFor(dir / "good.vdb", "density"), 8);
     EXPECT_NE(missing.find("no grid named 'density'"), std::string::npos) << missing;
     EXPECT_NE(missing.find("'smoke', 'temperature'"), std::string::npos) << missing;
@@ -332,6 +344,79 @@ TEST(VdbLoader, MagicThenGarbageIsUnreadableAndOpenVdbPrintsNothing) {
         EXPECT_EQ(why.find("Error"), std::string::npos) << name << ": OpenVDB's exception text: " << why;
         for (const char c : why) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << name << ": a file byte quoted: " << why;
     }
+}
+
+// OpenVDB 10 trusts a file's lengths. A string's length is allocated and
+// filled before the string is read: a grid name said to be 4 GiB long had
+// OpenVDB allocate and fill 4 GiB, then fail.
+TEST(VdbLoader, AGridNameLongerThanTheFileIsRefusedBeforeAnythingIsAllocated) {
+    const fs::path dir = vpltest::freshTempDir("vdb");
+    write(dir / "good.vdb", {block("density", 1.f)});
+    std::string bytes = readAll(dir / "good.vdb");
+    // The first descriptor's name ("density", 7 bytes) follows the header and the file's empty metadata.
+    const std::size_t name = bytes.find(std::string("\7\0\0\0density", 11));
+    ASSERT_NE(name, std::string::npos);
+    bytes.replace(name, 4, std::string("\xf0\xff\xff\xff", 4));
+    writeAll(dir / "long_name.vdb", bytes);
+    const std::string why = refusal(specFor(dir / "long_name.vdb"), 7);
+    EXPECT_NE(why.find("truncated or damaged (it ends, at byte"), std::string::npos) << why;
+    EXPECT_NE(why.find("inside a grid's name"), std::string::npos) << why;
+}
+
+// A chunk stored uncompressed (a negative length) is read by OpenVDB 10 at the
+// length the file gives, into the node's buffer, before the two are compared:
+// a leaf's 2048 bytes said to be 4096 wrote 2 kB past the buffer (OpenVDB 11
+// compares first). Leaves of noise do not deflate, so zip stores them so; the
+// first is lengthened, and a second follows it to be read into the overflow.
+TEST(VdbLoader, AChunkLongerThanItsNodeIsRefusedBeforeOpenVdbReadsIt) {
+    const fs::path dir = vpltest::freshTempDir("vdb");
+    auto g = openvdb::FloatGrid::create(0.f);
+    g->setName("density");
+    std::minstd_rand random(3);
+    for (int i = 0; i < 1024; ++i) {
+        // Random bits with bit 30 clear: an exponent below 128, so finite, and 31 bits of entropy.
+        const std::uint32_t bits = std::uint32_t(random() ^ random() << 16) & 0xbfffffffu;
+        float value;
+        std::memcpy(&value, &bits, sizeof value);
+        g->tree().setValueOn(openvdb::Coord(i % 8, i / 8 % 8, i / 64), value);  // z 0..15: two leaves
+    }
+    {
+        openvdb::io::File file((dir / "noise.vdb").string());
+        file.setCompression(openvdb::io::COMPRESS_ZIP | openvdb::io::COMPRESS_ACTIVE_MASK);
+        file.write({g});
+    }
+    EXPECT_NO_THROW(loadVdbVolume(specFor(dir / "noise.vdb")));
+    std::string bytes = readAll(dir / "noise.vdb");
+    const std::string minus2048("\x00\xf8\xff\xff\xff\xff\xff\xff", 8), minus4096("\x00\xf0\xff\xff\xff\xff\xff\xff", 8);
+    const std::size_t chunk = bytes.find(minus2048);
+    ASSERT_NE(chunk, std::string::npos) << "the leaf's values were compressed after all";
+    bytes.replace(chunk, 8, minus4096);
+    writeAll(dir / "long_chunk.vdb", bytes);
+    const std::string why = refusal(specFor(dir / "long_chunk.vdb"), 7);
+    EXPECT_NE(why.find("stored values are 4096 bytes where its masks give 2048"), std::string::npos) << why;
+}
+
+// The delayed-load index in every grid's metadata ("file_delayed_load", type
+// "__delayedload") serves OpenVDB's lazy reading only; its OpenVDB 10 parser
+// reads a Blosc header of 16 bytes from a chunk the file says is 1 byte long.
+// Damaged, it is stepped over, and the grid loads.
+TEST(VdbLoader, ADamagedDelayedLoadIndexIsSteppedOver) {
+    const fs::path dir = vpltest::freshTempDir("vdb");
+    write(dir / "good.vdb", {blockAndVoxels("density")});
+    std::string bytes = readAll(dir / "good.vdb");
+    const std::string type = "__delayedload";
+    const std::size_t at = bytes.find(type);
+    ASSERT_NE(at, std::string::npos);
+    // After the type: the value's size, then the index's leaf count and its mask's compressed length.
+    const std::size_t maskLength = at + type.size() + 8;
+    std::uint32_t length = 0;
+    std::memcpy(&length, bytes.data() + maskLength, 4);
+    ASSERT_GT(length, 16u) << "the index's mask was not Blosc-compressed";
+    length = 1;
+    std::memcpy(bytes.data() + maskLength, &length, 4);
+    writeAll(dir / "bad_index.vdb", bytes);
+    const Volume v = loadVdbVolume(specFor(dir / "bad_index.vdb"));
+    EXPECT_FLOAT_EQ(v.maxDensity(), 0.65f);
 }
 
 // A tree claiming two buffers makes OpenVDB warn ("multi-buffer trees are no
