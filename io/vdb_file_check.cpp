@@ -1,5 +1,7 @@
 #include "io/vdb_file_check.h"
 
+#include <openvdb/Grid.h>
+#include <openvdb/MetaMap.h>
 #include <openvdb/Metadata.h>
 #include <openvdb/io/Compression.h>
 #include <openvdb/io/DelayedLoadMetadata.h>
@@ -264,7 +266,18 @@ void checkFloatGridRecord(std::istream& in, std::int64_t sizeBytes, const openvd
     Bytes b(in, sizeBytes);
     const std::string name = gd.gridName();
     const auto compression = b.get<std::uint32_t>("a grid's compression flags");
+    const std::int64_t metadataAt = b.at();
     metadata(b);
+    const std::int64_t metadataEnd = b.at();
+    // Whether values are halves is what the grid's metadata says once OpenVDB has read it
+    // (GridBase::saveFloatAsHalf), not the descriptor's type suffix: read it as OpenVDB
+    // will, now that its lengths are known to be sound.
+    in.seekg(metadataAt);
+    openvdb::MetaMap meta;
+    meta.readMeta(in);
+    if (b.at() != metadataEnd) throw Unreadable{"it is damaged (grid '" + printable(name) + "''s metadata)"};
+    const openvdb::Metadata::ConstPtr halfFlag = meta[openvdb::GridBase::META_SAVE_HALF_FLOAT];
+    const bool half = halfFlag && halfFlag->asBool();
     // Only linear maps are volumes here; each reads a fixed number of doubles.
     const std::int64_t transformAt = b.at();
     const std::string type = b.string("a grid's transform");
@@ -281,7 +294,7 @@ void checkFloatGridRecord(std::istream& in, std::int64_t sizeBytes, const openvd
     in.seekg(transformAt);
     openvdb::math::Transform().read(in);
     if (gd.isInstance()) return;  // an instance's tree is its parent's
-    TreeCheck(b, name, compression, gd.saveFloatAsHalf()).run();
+    TreeCheck(b, name, compression, half).run();
 }
 
 }  // namespace vpl::vdb

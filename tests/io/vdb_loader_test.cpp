@@ -419,6 +419,42 @@ TEST(VdbLoader, ADamagedDelayedLoadIndexIsSteppedOver) {
     EXPECT_FLOAT_EQ(v.maxDensity(), 0.65f);
 }
 
+// Found by fuzz/vdb_fuzzer.cpp: whether values are stored as halves is what
+// the grid's metadata says once OpenVDB has read it, not the descriptor's
+// "_HalfFloat" suffix. A half grid whose flag's name was garbled passed the
+// check as halves and was read by OpenVDB as floats (it asked for 8.6 GB).
+// Either way round, the check now reads as OpenVDB will and refuses the
+// values that do not fit.
+TEST(VdbLoader, TheHalfFloatFlagIsTakenFromTheGridsMetadataAsOpenVdbDoes) {
+    const fs::path dir = vpltest::freshTempDir("vdb");
+    auto half = blockAndVoxels("density");
+    half->setSaveFloatAsHalf(true);
+    write(dir / "half.vdb", {half});
+    auto floats = blockAndVoxels("density");
+    floats->setSaveFloatAsHalf(false);  // the flag written, as false
+    write(dir / "float.vdb", {floats});
+    EXPECT_NO_THROW(loadVdbVolume(specFor(dir / "half.vdb")));
+    const std::string flag = "is_saved_as_half_float";
+    std::string noFlag = readAll(dir / "half.vdb");
+    const std::size_t at = noFlag.find(flag);
+    ASSERT_NE(at, std::string::npos);
+    noFlag[at + flag.size() - 1] = 'T';  // another name: no flag, so floats
+    writeAll(dir / "half_without_flag.vdb", noFlag);
+    std::string flagged = readAll(dir / "float.vdb");
+    // The flag's entry: name, type "bool", the value's size (1), the value.
+    const std::size_t value = flagged.find(flag + std::string("\4\0\0\0bool\1\0\0\0", 12));
+    ASSERT_NE(value, std::string::npos);
+    ASSERT_EQ(flagged[value + flag.size() + 12], '\0');
+    flagged[value + flag.size() + 12] = 1;  // halves
+    writeAll(dir / "float_flagged_half.vdb", flagged);
+    for (const char* name : {"half_without_flag.vdb", "float_flagged_half.vdb"}) {
+        // Refused by the check, which says where; not after OpenVDB has misread it.
+        const std::string why = refusal(specFor(dir / name), 7);
+        EXPECT_NE(why.find("this reader can read: it is"), std::string::npos) << name << ": " << why;
+        EXPECT_EQ(why.find("cannot parse it"), std::string::npos) << name << ": " << why;
+    }
+}
+
 // A tree claiming two buffers makes OpenVDB warn ("multi-buffer trees are no
 // longer supported") and read on; the grid is fine, so it loads, silently.
 TEST(VdbLoader, OpenVdbWarningsAboutAFileStayOffTheConsole) {
