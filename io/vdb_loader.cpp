@@ -272,7 +272,13 @@ Volume loadVdbVolume(const VolumeSpec& spec) {
     if (!xf.isLinear())
         throw fail(spec.gridWhere, gridDesc + " has a non-linear (" + xf.mapType() +
                                        ") transform; only linear (affine) transforms are supported");
-    const openvdb::Mat4d m = xf.baseMap()->getAffineMap()->getMat4();
+    // A map read from the file inverts nothing; its affine form does, and throws where it is singular.
+    openvdb::Mat4d m;
+    try {
+        m = xf.baseMap()->getAffineMap()->getMat4();
+    } catch (const openvdb::ArithmeticError&) {
+        throw fail(spec.gridWhere, gridDesc + " has a singular transform (OpenVDB cannot invert it)");
+    }
     // OpenVDB maps row vectors (world = index * M): M's row i is glm's column i.
     glm::dmat4 worldFromIndex(1.0);
     for (int i = 0; i < 4; ++i)

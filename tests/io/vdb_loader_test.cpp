@@ -477,6 +477,29 @@ TEST(VdbLoader, OpenVdbWarningsAboutAFileStayOffTheConsole) {
     EXPECT_FLOAT_EQ(v.maxDensity(), 1.f);
 }
 
+// Found by fuzz/vdb_fuzzer.cpp: a scale map with a 0 on one axis reads (its
+// read inverts nothing), then OpenVDB's getAffineMap threw ArithmeticError
+// out of the loader, which ended the process.
+TEST(VdbLoader, ATransformWithAZeroScaleIsRefusedAsSingular) {
+    const fs::path dir = vpltest::freshTempDir("vdb");
+    auto g = block("density", 1.f);
+    g->setTransform(openvdb::math::Transform::createLinearTransform(0.1));
+    write(dir / "good.vdb", {g});
+    std::string bytes = readAll(dir / "good.vdb");
+    // UniformScaleMap stores its scale first: three doubles after the type's name.
+    const std::string type = "UniformScaleMap";
+    const std::size_t at = bytes.find(type);
+    ASSERT_NE(at, std::string::npos);
+    double scale = 0;
+    std::memcpy(&scale, bytes.data() + at + type.size(), sizeof scale);
+    ASSERT_DOUBLE_EQ(scale, 0.1);
+    scale = 0;
+    std::memcpy(bytes.data() + at + type.size(), &scale, sizeof scale);
+    writeAll(dir / "zero_scale.vdb", bytes);
+    const std::string why = refusal(specFor(dir / "zero_scale.vdb"), 8);
+    EXPECT_NE(why.find("singular transform"), std::string::npos) << why;
+}
+
 TEST(VdbLoader, SharedSmokeLoads) {
     VPL_REQUIRE_SCENES(scenes);
     const fs::path file = fs::path(scenes) / "vdb" / "smoke.vdb";
