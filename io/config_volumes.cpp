@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 namespace vpl {
 namespace {
@@ -17,6 +18,40 @@ using yaml::Val;
 // products with lengths would overflow float transmittance sums).
 constexpr double kMaxCoefficient = 1e6;
 
+// A volume's positions, sizes, scales and matrix entries (metres, or metres per
+// volume unit) lie within +-kMaxVolumeExtent: 1000 km, beyond any scene this
+// renders (a cloud deck is tens of km), and small enough that the renderers'
+// single-precision grid-to-world transform stays finite and invertible: a box
+// of up to 2e6 under entries of up to 1e6 puts at most 2e12 in it, so its
+// determinant stays under (sqrt(3) * 2e12)^3 ~ 4e37 < FLT_MAX (3.4e38). Scales
+// and box sides of at least kMinVolumeExtent keep it above (1e-6 * 1e-6)^3 =
+// 1e-36 > FLT_MIN (1.2e-38). Beyond these, "internal error: worldFromGrid is
+// not invertible" stopped the render after the config had been accepted.
+constexpr double kMaxVolumeExtent = 1e6;
+constexpr double kMinVolumeExtent = 1e-6;
+
+std::string shown(double d) {
+    std::ostringstream s;
+    s << d;
+    return s.str();
+}
+
+// A number of a volume's placement, refused at its own line and column past the bound.
+float extent(const yaml::Reader& r, const Val& v) {
+    const double d = r.number(v);
+    if (std::abs(d) > kMaxVolumeExtent)
+        r.fail(v, "is too large: " + v.node.Scalar() + " (a volume's positions and sizes, in metres, and its scales "
+                  "and matrix entries lie within +-" + shown(kMaxVolumeExtent) +
+                  ": beyond that its single-precision transform overflows)");
+    return float(d);
+}
+
+glm::vec3 extents(const yaml::Reader& r, const Val& v) {
+    glm::vec3 out = r.vec3(v);  // its shape and finiteness
+    for (int a = 0; a < 3; ++a) out[a] = extent(r, r.element(v, std::size_t(a)));
+    return out;
+}
+
 glm::mat4 parseTransform(const yaml::Reader& r, const Fields& f) {
     if (const Val* m = f.get("matrix")) {
         for (const char* k : {"translation", "rotation", "scale"})
@@ -24,7 +59,7 @@ glm::mat4 parseTransform(const yaml::Reader& r, const Fields& f) {
         if (!m->node.IsSequence() || m->node.size() != 16)
             r.fail(*m, "expected 16 numbers (column-major, as glTF's node.matrix), got " + describe(m->node));
         glm::mat4 out;
-        for (int i = 0; i < 16; ++i) out[i / 4][i % 4] = r.finiteFloat(r.element(*m, std::size_t(i)));
+        for (int i = 0; i < 16; ++i) out[i / 4][i % 4] = extent(r, r.element(*m, std::size_t(i)));
         if (out[0][3] != 0.f || out[1][3] != 0.f || out[2][3] != 0.f || out[3][3] != 1.f)
             r.fail(*m, "must be affine: its bottom row (elements 4, 8, 12, 16) must be 0, 0, 0, 1");
         const float det = glm::determinant(glm::mat3(out));
@@ -32,7 +67,7 @@ glm::mat4 parseTransform(const yaml::Reader& r, const Fields& f) {
         return out;
     }
     glm::mat4 t(1.f);
-    if (const Val* p = f.get("translation")) t = glm::translate(t, r.vec3(*p));
+    if (const Val* p = f.get("translation")) t = glm::translate(t, extents(r, *p));
     if (const Val* p = f.get("rotation")) {
         if (!p->node.IsSequence() || p->node.size() != 4)
             r.fail(*p, "expected a unit quaternion [x, y, z, w] (glTF's order), got " + describe(p->node));
@@ -45,10 +80,12 @@ glm::mat4 parseTransform(const yaml::Reader& r, const Fields& f) {
     }
     if (const Val* p = f.get("scale")) {
         glm::vec3 s;
-        if (p->node.IsScalar()) s = glm::vec3(r.finiteFloat(*p));
-        else s = r.vec3(*p);
+        if (p->node.IsScalar()) s = glm::vec3(extent(r, *p));
+        else s = extents(r, *p);
         for (int a = 0; a < 3; ++a)
-            if (!(std::abs(s[a]) > 1e-6f)) r.fail(*p, "must not be 0 on any axis (it would flatten the volume)");
+            if (!(std::abs(s[a]) > float(kMinVolumeExtent)))
+                r.fail(*p, "must not be 0 on any axis (it would flatten the volume; more than " +
+                               shown(kMinVolumeExtent) + " is taken)");
         t = glm::scale(t, s);
     }
     return t;
@@ -84,11 +121,13 @@ VolumeSpec parseVolume(const yaml::Reader& r, const Val& v, const std::string& b
         spec.kind = VolumeSpec::Kind::Box;
         spec.fileWhere = box->where;
         Fields b = r.fields(*box, {"min", "max", "density"});
-        if (const Val* p = b.get("min")) spec.boxMin = r.vec3(*p);
-        if (const Val* p = b.get("max")) spec.boxMax = r.vec3(*p);
+        if (const Val* p = b.get("min")) spec.boxMin = extents(r, *p);
+        if (const Val* p = b.get("max")) spec.boxMax = extents(r, *p);
         for (int a = 0; a < 3; ++a)
-            if (!(spec.boxMax[a] > spec.boxMin[a]))
-                r.fail(b.has("max") ? *b.get("max") : *box, "box.max must exceed box.min on every axis");
+            if (!(spec.boxMax[a] - spec.boxMin[a] >= float(kMinVolumeExtent)))
+                r.fail(b.has("max") ? *b.get("max") : *box,
+                       "box.max must exceed box.min on every axis, by at least " + shown(kMinVolumeExtent) +
+                           " (a thinner side cannot be inverted in single precision)");
         if (const Val* p = b.get("density")) spec.boxDensity = r.floatIn(*p, 0.0, kMaxCoefficient);
     }
     spec.worldFromVolume = parseTransform(r, f);

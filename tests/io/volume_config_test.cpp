@@ -128,6 +128,67 @@ TEST(VolumeConfig, BadEntriesAreErrorsAtTheirLineAndColumn) {
     }
 }
 
+// A box of +-1e30 or a scale of 1e30 passed the reader and stopped the render
+// later as "internal error: worldFromGrid is not invertible" (the grid-to-world
+// transform overflows single precision); a matrix of 1e30 was called
+// "singular". Each is refused at its own value, naming the bound. So is a box
+// too thin for its transform to invert in single precision.
+TEST(VolumeConfig, HugeBoxesAndTransformsAreTooLargeAtTheirValue) {
+    struct Case {
+        const char* text;
+        int line, column;
+        const char* says;
+    };
+    const Case cases[] = {
+        {"volumes:\n  - box: {min: [-1e30, 0, 0], max: [1, 1, 1]}\n", 3, 17, "too large"},
+        {"volumes:\n  - box: {min: [0, 0, 0], max: [1, 1e30, 1]}\n", 3, 36, "too large"},
+        {"volumes:\n  - box: {}\n    translation: [0, 1e30, 0]\n", 4, 22, "too large"},
+        {"volumes:\n  - box: {}\n    scale: 1e30\n", 4, 12, "too large"},
+        {"volumes:\n  - box: {}\n    scale: [1, 1, -1e30]\n", 4, 19, "too large"},
+        {"volumes:\n  - box: {}\n    matrix: [1e30,0,0,0, 0,1e30,0,0, 0,0,1e30,0, 0,0,0,1]\n", 4, 14, "too large"},
+        {"volumes:\n  - box: {}\n    matrix: [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,2e7,0,1]\n", 4, 43, "too large"},
+        {"volumes:\n  - box: {min: [0, 0, 0], max: [1e-20, 1, 1]}\n", 3, 32, "by at least 1e-06"},
+    };
+    for (const Case& k : cases) {
+        const InputError e = parseError(std::string("scene: generated:relic_room\n") + k.text);
+        const std::string what = e.what();
+        EXPECT_EQ(e.where().file, "vol.yaml") << k.text;
+        EXPECT_EQ(e.where().line, k.line) << k.text << " -> " << what;
+        EXPECT_EQ(e.where().column, k.column) << k.text << " -> " << what;
+        EXPECT_NE(what.find(k.says), std::string::npos) << k.text << " -> " << what;
+        if (std::string(k.says) == "too large") {
+            EXPECT_NE(what.find("within +-1e+06"), std::string::npos) << what;
+        }
+        EXPECT_EQ(what.find("singular"), std::string::npos) << k.text << " -> " << what;
+    }
+}
+
+// The bound's reason: the extremes it lets through give every renderer a
+// grid-to-world transform that is finite and invertible in single precision
+// (Volume::validate, which loadVolumes runs, is the check that failed).
+TEST(VolumeConfig, TheLargestAndSmallestAcceptedVolumesStayInvertible) {
+    const Config c = parse(R"(scene: generated:relic_room
+volumes:
+  - box: {min: [-1e6, -1e6, -1e6], max: [1e6, 1e6, 1e6]}
+    translation: [1e6, -1e6, 1e6]
+    scale: 1e6
+  - box: {min: [-1e6, -1e6, -1e6], max: [1e6, 1e6, 1e6]}
+    matrix: [1e6,0,1e6,0, 1e6,1e6,0,0, 0,1e6,1e6,0, -1e6,1e6,-1e6,1]
+  - box: {min: [0, 0, 0], max: [1e-6, 1e-6, 1e-6]}
+    scale: 1.5e-6
+)");
+    ASSERT_EQ(c.volumes.size(), 3u);
+    const auto vols = loadVolumes(c.volumes);
+    ASSERT_EQ(vols.size(), 3u);
+    for (const Volume& v : vols) {
+        const float det = glm::determinant(glm::mat3(v.worldFromGrid));
+        EXPECT_TRUE(std::isfinite(det) && det != 0.f) << det;
+        const glm::mat4 gridFromWorld = glm::inverse(v.worldFromGrid);
+        for (int col = 0; col < 4; ++col)
+            for (int row = 0; row < 4; ++row) EXPECT_TRUE(std::isfinite(gridFromWorld[col][row]));
+    }
+}
+
 TEST(VolumeConfig, NoVolumesMeansAnEmptyList) {
     EXPECT_TRUE(parse("scene: generated:relic_room\n").volumes.empty());
     EXPECT_TRUE(parse("scene: generated:relic_room\nvolumes:\n").volumes.empty());
