@@ -1,16 +1,28 @@
-// Seed corpus for gltf_fuzzer, made at run time (no third-party data is kept
-// in the repository). Writes into OUT_DIR:
+// Seed corpora made at run time (no third-party data is kept in the
+// repository). For gltf_fuzzer, writes into OUT_DIR:
 //   - the project's generated scenes (Draco GLB, as `vplpool generate` writes them),
 //   - a small plain GLB (float accessors, uint32 indices) with a spot light and a camera,
 //   - each FILE (.glb or .gltf) of at most --max-bytes; a .gltf gets its external
 //     buffers and images embedded as base64 data URIs, since the fuzzer loads from memory.
-// Usage: fuzz_seeds OUT_DIR [--max-bytes N] [FILE...]
+// With --vdb, for vdb_fuzzer (a build with OpenVDB): small .vdb files written
+// with OpenVDB (each compression, half floats, io::Stream's format without grid
+// offsets, an instanced grid, an affine and a frustum transform, a level set, a
+// vector grid), the reader's repro cases (an active box too wide for 32-bit
+// sizes, a voxel at the index range's edge, a cut file, the magic number then
+// garbage), and each FILE (.vdb) of at most --max-bytes.
+// Usage: fuzz_seeds [--vdb] OUT_DIR [--max-bytes N] [FILE...]
 #include "io/glb_writer.h"
 #include "io/scene_gen.h"
 #include "pipeline/procedural.h"
 
 #include <nlohmann/json.hpp>
 
+#if VPLPOOL_FUZZ_HAVE_OPENVDB
+#include <openvdb/io/Stream.h>
+#include <openvdb/openvdb.h>
+#endif
+
+#include <climits>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -96,25 +108,127 @@ std::vector<std::uint8_t> plainGlb() {
     return vpl::writeGlb(s, options);
 }
 
+#if VPLPOOL_FUZZ_HAVE_OPENVDB
+openvdb::FloatGrid::Ptr fog(const std::string& name) {
+    auto g = openvdb::FloatGrid::create(0.f);
+    g->setName(name);
+    g->setGridClass(openvdb::GRID_FOG_VOLUME);
+    g->setTransform(openvdb::math::Transform::createLinearTransform(0.1));
+    return g;
+}
+
+// An 8^3 block of active tiles and a few hundred single voxels of varying
+// density beside it: both ways fog grids store values.
+openvdb::FloatGrid::Ptr tilesAndVoxels(const std::string& name) {
+    auto g = fog(name);
+    g->fill(openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(7)), 0.5f, true);
+    for (int i = 0; i < 300; ++i)
+        g->tree().setValueOn(openvdb::Coord(9 + i % 7, (5 * i) % 23, i % 11), 0.1f * float(i % 9));
+    return g;
+}
+
+void writeVdb(const fs::path& file, const openvdb::GridPtrVec& grids, std::uint32_t compression) {
+    openvdb::io::File f(file.string());
+    f.setCompression(compression);
+    f.write(grids);
+}
+
+int writeVdbSeeds(const fs::path& out) {
+    openvdb::initialize();
+    const std::uint32_t blosc = openvdb::io::COMPRESS_BLOSC | openvdb::io::COMPRESS_ACTIVE_MASK;
+    int written = 0;
+    auto seed = [&](const std::string& name, const openvdb::GridPtrVec& grids, std::uint32_t compression) {
+        writeVdb(out / name, grids, compression);
+        ++written;
+    };
+    seed("blosc.vdb", {tilesAndVoxels("density")}, blosc);
+    seed("zip.vdb", {tilesAndVoxels("density")}, openvdb::io::COMPRESS_ZIP | openvdb::io::COMPRESS_ACTIVE_MASK);
+    // Inactive values left out, the rest stored as they are (COMPRESS_NONE would store each
+    // internal node's 32^3 table whole: 170 kB, a slower seed for the same code).
+    seed("mask_only.vdb", {tilesAndVoxels("density")}, openvdb::io::COMPRESS_ACTIVE_MASK);
+    auto half = tilesAndVoxels("density");
+    half->setSaveFloatAsHalf(true);
+    seed("half.vdb", {half}, blosc);
+    seed("two_grids.vdb", {tilesAndVoxels("temperature"), tilesAndVoxels("density")}, blosc);
+    // A grid sharing another's tree is written as an instance: metadata and transform only.
+    auto shared = tilesAndVoxels("smoke");
+    auto instance = shared->copyGrid();
+    instance->setName("density");
+    seed("instance.vdb", {shared, instance}, blosc);
+    auto rotated = tilesAndVoxels("density");
+    auto affine = openvdb::math::Transform::createLinearTransform(0.1);
+    affine->postRotate(0.5, openvdb::math::Y_AXIS);
+    rotated->setTransform(affine);
+    seed("affine.vdb", {rotated}, blosc);
+    auto frustum = tilesAndVoxels("density");
+    frustum->setTransform(openvdb::math::Transform::createFrustumTransform(
+        openvdb::BBoxd(openvdb::Vec3d(0), openvdb::Vec3d(16)), 0.5, 2.0, 0.1));
+    seed("frustum.vdb", {frustum}, blosc);
+    auto levelSet = tilesAndVoxels("density");
+    levelSet->setGridClass(openvdb::GRID_LEVEL_SET);
+    seed("level_set.vdb", {levelSet}, blosc);
+    auto vec = openvdb::Vec3SGrid::create();
+    vec->setName("density");
+    vec->tree().setValueOn(openvdb::Coord(1, 2, 3), openvdb::Vec3s(1.f));
+    seed("vector.vdb", {vec}, blosc);
+    {
+        // io::Stream's format: no grid offsets, grids read in order.
+        std::ofstream stream(out / "stream.vdb", std::ios::binary);
+        openvdb::io::Stream(stream).write({tilesAndVoxels("density")});
+        ++written;
+    }
+    // The reader's repro cases (tests/io/vdb_loader_test.cpp).
+    auto wide = fog("density");
+    wide->tree().setValueOn(openvdb::Coord(-1073741823), 1.f);
+    wide->tree().setValueOn(openvdb::Coord(1073741822), 1.f);
+    seed("repro_wide_box.vdb", {wide}, blosc);
+    auto edge = fog("density");
+    edge->tree().setValueOn(openvdb::Coord(INT_MAX, 0, 0), 1.f);
+    seed("repro_index_edge.vdb", {edge}, blosc);
+    const std::vector<std::uint8_t> whole = readBytes(out / "two_grids.vdb");
+    writeBytes(out / "repro_cut.vdb", whole.data(), whole.size() * 3 / 4);
+    ++written;
+    std::string garbage("\x20\x42\x44\x56\0\0\0\0", 8);
+    for (int i = 0; i < 256; ++i) garbage += char((i * 167 + 13) & 0xff);
+    writeBytes(out / "repro_magic_garbage.vdb", garbage.data(), garbage.size());
+    ++written;
+    return written;
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
+    const bool vdb = argc > 1 && std::string(argv[1]) == "--vdb";
+    if (vdb) {
+        --argc;
+        ++argv;
+    }
     if (argc < 2) {
-        std::fprintf(stderr, "usage: fuzz_seeds OUT_DIR [--max-bytes N] [FILE...]\n");
+        std::fprintf(stderr, "usage: fuzz_seeds [--vdb] OUT_DIR [--max-bytes N] [FILE...]\n");
         return 2;
     }
     const fs::path out = argv[1];
     fs::create_directories(out);
     std::size_t maxBytes = 256 * 1024;
     int written = 0;
-    for (const auto& name : vpl::generatedSceneNames()) {
-        auto glb = vpl::generateSceneGlb(name);
-        writeBytes(out / ("generated_" + name + ".glb"), glb.data(), glb.size());
+    if (vdb) {
+#if VPLPOOL_FUZZ_HAVE_OPENVDB
+        written = writeVdbSeeds(out);
+#else
+        std::fprintf(stderr, "fuzz_seeds: --vdb needs a build with OpenVDB\n");
+        return 2;
+#endif
+    } else {
+        for (const auto& name : vpl::generatedSceneNames()) {
+            auto glb = vpl::generateSceneGlb(name);
+            writeBytes(out / ("generated_" + name + ".glb"), glb.data(), glb.size());
+            ++written;
+        }
+        auto plain = plainGlb();
+        writeBytes(out / "plain_box.glb", plain.data(), plain.size());
         ++written;
     }
-    auto plain = plainGlb();
-    writeBytes(out / "plain_box.glb", plain.data(), plain.size());
-    ++written;
     for (int i = 2; i < argc; ++i) {
         std::string arg = argv[i];
         if (arg == "--max-bytes" && i + 1 < argc) {
@@ -123,7 +237,8 @@ int main(int argc, char** argv) {
         }
         fs::path file = arg;
         std::string ext = file.extension().string();
-        if (ext == ".glb") {
+        if (vdb != (ext == ".vdb")) continue;
+        if (ext == ".glb" || ext == ".vdb") {
             if (fs::file_size(file) > maxBytes) continue;
             auto b = readBytes(file);
             writeBytes(out / file.filename(), b.data(), b.size());
