@@ -11,13 +11,25 @@
 // The grid's world is placed by spec.worldFromVolume.
 //
 // Refused, as InputError at the config's `file:` (or `grid:`) with the file
-// and the reason: a file that is not there or not a VDB file; a missing grid
-// (the message lists the grids present); a grid that is not float; a level
-// set (a surface, not a medium: convert it to fog first, e.g. OpenVDB's
-// tools::sdfToFogVolume; this reader does not convert); an empty grid; a
-// non-zero background (a medium filling all space); a non-linear or
-// non-finite or singular transform; non-finite values; a dense copy above
-// kMaxVolumeVoxels voxels.
+// and the reason, in this reader's words (never OpenVDB's exception text,
+// which can quote the file's bytes):
+// - at `file:`: a file that is not there or has no VDB magic number; one this
+//   reader cannot read: a format version outside 222..224, a truncated file
+//   (any grid's recorded end past the file's end, any read past it, bytes
+//   after the last grid, a grid that does not end where its descriptor says),
+//   a damaged one (a length or count that OpenVDB 10 would trust and that does
+//   not fit: io/vdb_file_check.h walks every part before OpenVDB reads it), a
+//   file without grid offsets (io::Stream's) holding a grid that is not float;
+// - at `grid:`: a missing grid (the message lists the grids present); a grid
+//   that is not float; a level set (a surface, not a medium: convert it to fog
+//   first, e.g. OpenVDB's tools::sdfToFogVolume; this reader does not
+//   convert); an empty grid; a non-zero background (a medium filling all
+//   space); a non-linear or non-finite or singular transform; non-finite
+//   values; a dense copy above kMaxVolumeVoxels voxels (its size counted in
+//   64 bits); active voxels at the edge of the 32-bit index range, where the
+//   padding voxel has no index.
+// OpenVDB prints nothing meanwhile: std::cout and std::cerr discard while it
+// reads (its log4cplus console writes warnings to stdout).
 //
 // A build without OpenVDB (it is optional for `render`) has this function
 // too: it refuses every .vdb volume, naming the packages to install.
