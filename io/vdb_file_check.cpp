@@ -275,7 +275,8 @@ void checkFloatGridRecord(std::istream& in, std::int64_t sizeBytes, const openvd
     in.seekg(metadataAt);
     openvdb::MetaMap meta;
     meta.readMeta(in);
-    if (b.at() != metadataEnd) throw Unreadable{"it is damaged (grid '" + printable(name) + "''s metadata)"};
+    if (b.at() != metadataEnd)
+        throw Unreadable{"it is damaged (grid '" + printable(name) + "': its metadata does not read as checked)"};
     const openvdb::Metadata::ConstPtr halfFlag = meta[openvdb::GridBase::META_SAVE_HALF_FLOAT];
     const bool half = halfFlag && halfFlag->asBool();
     // Only linear maps are volumes here; each reads a fixed number of doubles.

@@ -22,6 +22,8 @@
 #include <memory>
 #include <mutex>
 #include <streambuf>
+#include <string>
+#include <vector>
 
 namespace vpl {
 
@@ -170,7 +172,7 @@ private:
         const bool blocksInOrder =
             gd.isInstance() || (gd.getGridPos() <= gd.getBlockPos() && gd.getBlockPos() <= gd.getEndPos());
         if (!(here <= gd.getGridPos() && gd.getGridPos() <= gd.getEndPos() && blocksInOrder))
-            throw Unreadable{"it is damaged (" + grid + "'s offsets are out of order)"};
+            throw Unreadable{"it is damaged (" + grid + ": its offsets are out of order)"};
         if (gd.getEndPos() > sizeBytes)
             throw Unreadable{"it is truncated (" + grid + " ends at byte " + std::to_string(gd.getEndPos()) +
                              ", past the end of the file at byte " + std::to_string(sizeBytes) + ")"};
