@@ -313,14 +313,17 @@ Volume loadVdbVolume(const VolumeSpec& spec) {
                                        (overflows ? std::string("more than 2^64") : std::to_string(voxels)) +
                                        "), above the limit of " + std::to_string(kMaxVolumeVoxels) +
                                        " (256 MiB of floats)");
-    constexpr std::int64_t kIndexMin = std::numeric_limits<std::int32_t>::min();
-    constexpr std::int64_t kIndexMax = std::numeric_limits<std::int32_t>::max();
+    // OpenVDB's copyToDense splits its box for TBB at (min + max) >> 1 and steps to
+    // a node's max + 1 in int32: both overflow for a box beyond +-2^30 (a voxel at
+    // 2^31 - 4097 crashed it), and the padding voxel beyond INT32_MAX has no index.
+    constexpr std::int64_t kIndexMin = -(std::int64_t(1) << 30);
+    constexpr std::int64_t kIndexMax = (std::int64_t(1) << 30) - 1;
     for (int a = 0; a < 3; ++a)
         if (lo[a] < kIndexMin || hi[a] > kIndexMax)
             throw fail(spec.gridWhere,
-                       gridDesc + " has active voxels at the edge of OpenVDB's index range (" + "xyz"[a] + " = " +
+                       gridDesc + " has active voxels too far from the index origin (" + "xyz"[a] + " = " +
                            std::to_string(lo[a] < kIndexMin ? lo[a] + 1 : hi[a] - 1) +
-                           "), where the voxel of background around them has no index");
+                           ", beyond +-2^30, where OpenVDB's dense copy overflows its 32-bit indices)");
     const openvdb::CoordBBox box{openvdb::Coord(int(lo[0]), int(lo[1]), int(lo[2])),
                                  openvdb::Coord(int(hi[0]), int(hi[1]), int(hi[2]))};
     Volume v;

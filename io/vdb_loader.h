@@ -26,8 +26,8 @@
 //   convert); an empty grid; a non-zero background (a medium filling all
 //   space); a non-linear or non-finite or singular transform; non-finite
 //   values; a dense copy above kMaxVolumeVoxels voxels (its size counted in
-//   64 bits); active voxels at the edge of the 32-bit index range, where the
-//   padding voxel has no index.
+//   64 bits); active voxels beyond +-2^30 in index, where OpenVDB's dense copy
+//   overflows its 32-bit indices.
 // OpenVDB prints nothing meanwhile: std::cout and std::cerr discard while it
 // reads (its log4cplus console writes warnings to stdout).
 //

@@ -266,16 +266,27 @@ TEST(VdbLoader, ActiveBoxTooWideForThirtyTwoBitSizesIsRefusedBeforeAnyCopy) {
 }
 
 // The padding voxel beyond index INT32_MAX (or below INT32_MIN) has no 32-bit
-// coordinate: growing the box by one there overflowed.
-TEST(VdbLoader, ActiveVoxelsAtTheEdgeOfTheIndexRangeAreRefused) {
+// coordinate: growing the box by one there overflowed. Found by
+// fuzz/vdb_fuzzer.cpp, the range is narrower: OpenVDB's copyToDense splits its
+// box for TBB at (min + max) >> 1 and steps to a node's max + 1 in int32,
+// which overflow for a box beyond +-2^30 (a voxel at 2^31 - 4097 crashed the
+// loader, SIGSEGV). A voxel just inside loads.
+TEST(VdbLoader, ActiveVoxelsBeyondTheDenseCopysIndexRangeAreRefused) {
     const fs::path dir = vpltest::freshTempDir("vdb");
-    for (const int edge : {INT_MAX, INT_MIN}) {
+    for (const int x : {INT_MAX, INT_MIN, INT_MAX - 4096, (1 << 30) - 1, -(1 << 30)}) {
         auto g = openvdb::FloatGrid::create(0.f);
         g->setName("density");
-        g->tree().setValueOn(openvdb::Coord(edge, 0, 0), 1.f);
+        g->tree().setValueOn(openvdb::Coord(x, 0, 0), 1.f);
         write(dir / "edge.vdb", {g});
         const std::string why = refusal(specFor(dir / "edge.vdb"), 8);
-        EXPECT_NE(why.find("edge of OpenVDB's index range"), std::string::npos) << why;
+        EXPECT_NE(why.find("x = " + std::to_string(x) + ", beyond +-2^30"), std::string::npos) << why;
+    }
+    for (const int x : {(1 << 30) - 2, -(1 << 30) + 1}) {
+        auto g = openvdb::FloatGrid::create(0.f);
+        g->setName("density");
+        g->tree().setValueOn(openvdb::Coord(x, 0, 0), 1.f);
+        write(dir / "inside.vdb", {g});
+        EXPECT_FLOAT_EQ(loadVdbVolume(specFor(dir / "inside.vdb")).maxDensity(), 1.f) << x;
     }
 }
 
