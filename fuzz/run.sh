@@ -48,6 +48,8 @@ shared=()
 "$build/fuzz/fuzz_seeds" "$work/gltf" --max-bytes 262144 "${shared[@]}" >&2
 # Config seeds: the shipped configs and every YAML example of the user reference.
 cp "$root"/configs/*.yaml "$work/config/"
+# And the configs that crashed, hung or misled a release (fuzz/seeds/config/, each says which).
+cp "$root"/fuzz/seeds/config/*.yaml "$work/config/"
 awk -v out="$work/config/doc_" '/^```yaml$/ { n++; on = 1; next } /^```$/ { on = 0 } on { print > (out n ".yaml") }' \
   "$root/docs/config.md"
 # And the shipped configs under command-line overrides (config_fuzzer.cpp reads a

@@ -95,7 +95,9 @@ inline constexpr int kMaxFramesPerRun = 10000000;
 // scene's units (metres in glTF): 10,000 km. Within it every product the
 // renderers form in single precision (a keyframe curve's overshoot, a squared
 // distance, a view matrix) stays finite; past it a camera key at 3e38 would
-// overflow into a misleading "target equals position".
+// overflow into a misleading "target equals position". A volume's placement has
+// a tighter bound of its own (kMaxVolumeExtent, io/config_volumes.cpp): its
+// transform is inverted.
 inline constexpr double kMaxCoordinate = 1e7;
 
 struct FrameRange {
