@@ -102,23 +102,12 @@ std::string indexList(const std::vector<int>& tasks) {
 }
 
 // Anything written into a script is one line of plain text: a control character (a newline
-// above all) would end the #SBATCH header or run as a command of its own. `text` is shown
-// with every control character escaped.
+// above all) would end the #SBATCH header or run as a command of its own.
 void refuseControlCharacters(const std::string& text, const SourceLoc& where) {
-    std::string shown, first;
-    for (const char ch : text) {
-        if ((unsigned char)ch >= 0x20 && ch != 0x7f) {
-            shown += ch;
-            continue;
-        }
-        char code[8];
-        std::snprintf(code, sizeof code, "\\x%02x", unsigned((unsigned char)ch));
-        shown += code;
-        if (first.empty()) first = code;
-    }
-    if (!first.empty())
-        throw InputError(where, "'" + printableText(shown) + "' holds a control character (" + first +
-                                    "), which a line of the job's scripts cannot hold");
+    const auto at = std::find_if(text.begin(), text.end(), [](char ch) { return (unsigned char)ch < 0x20 || ch == 0x7f; });
+    if (at == text.end()) return;
+    throw InputError(where, "'" + printableName(text) + "' holds a control character (" +
+                                printableName(std::string(1, *at)) + "), which a line of the job's scripts cannot hold");
 }
 
 // Slurm's largest array: indices 0..MaxArraySize-1, from the cluster's configuration

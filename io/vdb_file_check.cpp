@@ -1,5 +1,7 @@
 #include "io/vdb_file_check.h"
 
+#include "pipeline/text.h"
+
 #include <openvdb/Grid.h>
 #include <openvdb/MetaMap.h>
 #include <openvdb/Metadata.h>
@@ -125,7 +127,7 @@ public:
 
 private:
     [[noreturn]] void damaged(const std::string& what) const {
-        throw Unreadable{"it is damaged (grid '" + printable(grid_) + "': " + what + ")"};
+        throw Unreadable{"it is damaged (grid '" + printableName(grid_) + "': " + what + ")"};
     }
 
     // An internal node's topology (log2Dim 5 or 4) and its children's; the leaves below it.
@@ -216,7 +218,7 @@ void metadata(Bytes& b) {
         if (type != openvdb::StringMetadata::staticTypeName() && openvdb::Metadata::isRegisteredType(type)) {
             const openvdb::Index32 expected = openvdb::Metadata::createMetadata(type)->size();
             if (bytes != expected)
-                throw Unreadable{"it is damaged (a " + printable(type) + " metadata value of " + std::to_string(bytes) +
+                throw Unreadable{"it is damaged (a " + printableName(type) + " metadata value of " + std::to_string(bytes) +
                                  " bytes, not " + std::to_string(expected) + ")"};
             if (type == openvdb::BoolMetadata::staticTypeName() && b.get<std::uint8_t>("a metadata value") > 1)
                 throw Unreadable{"it is damaged (a bool metadata value that is not 0 or 1)"};
@@ -227,20 +229,6 @@ void metadata(Bytes& b) {
 }
 
 }  // namespace
-
-std::string printable(const std::string& bytes) {
-    std::string out;
-    for (const unsigned char c : bytes) {
-        if (c >= 0x20 && c < 0x7f) {
-            out += char(c);
-        } else {
-            char hex[5];
-            std::snprintf(hex, sizeof hex, "\\x%02x", c);
-            out += hex;
-        }
-    }
-    return out;
-}
 
 void initializeOpenVdb() {
     openvdb::initialize();
@@ -276,7 +264,7 @@ void checkFloatGridRecord(std::istream& in, std::int64_t sizeBytes, const openvd
     openvdb::MetaMap meta;
     meta.readMeta(in);
     if (b.at() != metadataEnd)
-        throw Unreadable{"it is damaged (grid '" + printable(name) + "': its metadata does not read as checked)"};
+        throw Unreadable{"it is damaged (grid '" + printableName(name) + "': its metadata does not read as checked)"};
     const openvdb::Metadata::ConstPtr halfFlag = meta[openvdb::GridBase::META_SAVE_HALF_FLOAT];
     const bool half = halfFlag && halfFlag->asBool();
     // Only linear maps are volumes here; each reads a fixed number of doubles.
@@ -290,8 +278,8 @@ void checkFloatGridRecord(std::istream& in, std::int64_t sizeBytes, const openvd
         throw NotAVolume{"has a non-linear (NonlinearFrustumMap) transform; only linear (affine) transforms are "
                          "supported"};
     if (std::none_of(std::begin(kLinearMaps), std::end(kLinearMaps), [&](const char* m) { return type == m; }))
-        throw Unreadable{"it is damaged (grid '" + printable(name) + "' has a transform of unknown type '" +
-                         printable(type) + "')"};
+        throw Unreadable{"it is damaged (grid '" + printableName(name) + "' has a transform of unknown type '" +
+                         printableName(type) + "')"};
     in.seekg(transformAt);
     openvdb::math::Transform().read(in);
     if (gd.isInstance()) return;  // an instance's tree is its parent's

@@ -37,10 +37,6 @@ struct NotAVolume {
     std::string why;
 };
 
-// Bytes from the file (grid names) as a message may show them: anything but
-// printable ASCII as \xNN, so that a file cannot write control codes to a terminal.
-std::string printable(const std::string& bytes);
-
 // The oldest format version the checks know (OPENVDB_FILE_VERSION_NODE_MASK_COMPRESSION).
 inline constexpr std::uint32_t kOldestCheckedFileVersion = 222;
 

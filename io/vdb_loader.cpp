@@ -2,6 +2,7 @@
 
 #include "io/vdb_file_check.h"
 #include "pipeline/error.h"
+#include "pipeline/text.h"
 
 #include <openvdb/io/Archive.h>
 #include <openvdb/io/GridDescriptor.h>
@@ -30,7 +31,6 @@ namespace vpl {
 namespace {
 
 using vdb::NotAVolume;
-using vdb::printable;
 using vdb::Unreadable;
 
 // OpenVDB files start with this 64-bit magic number (little-endian on disk).
@@ -39,7 +39,7 @@ constexpr unsigned char kVdbMagic[8] = {0x20, 0x42, 0x44, 0x56, 0, 0, 0, 0};
 std::string listNames(const std::vector<std::string>& names) {
     if (names.empty()) return "none";
     std::string s;
-    for (const auto& n : names) s += (s.empty() ? "'" : ", '") + printable(n) + "'";
+    for (const auto& n : names) s += (s.empty() ? "'" : ", '") + printableName(n) + "'";
     return s;
 }
 
@@ -115,7 +115,7 @@ public:
                 // io::Stream's files have no offsets: the next descriptor follows the record.
                 if (!isFloat(gd))
                     throw Unreadable{"it has no grid offsets (io::Stream's format), and grid '" +
-                                     printable(gd.gridName()) + "' is not a float grid, which this reader cannot "
+                                     printableName(gd.gridName()) + "' is not a float grid, which this reader cannot "
                                      "step over"};
                 const std::int64_t start = in.tellg();
                 vdb::checkFloatGridRecord(in, sizeBytes, gd);
@@ -142,7 +142,7 @@ public:
         if (wanted->gd.isInstance()) {
             const auto parent = find(wanted->gd.instanceParentName(), false);
             if (parent == records.end() || parent == wanted || !isFloat(parent->gd) || parent->gd.isInstance())
-                throw Unreadable{"it is damaged (grid '" + printable(wanted->gd.gridName()) +
+                throw Unreadable{"it is damaged (grid '" + printableName(wanted->gd.gridName()) +
                                  "' shares the tree of a float grid it does not hold)"};
             out.grid->setTree(readRecord(in, sizeBytes, *parent)->baseTreePtr());
         }
@@ -167,7 +167,7 @@ private:
     }
 
     static void checkOffsets(const openvdb::io::GridDescriptor& gd, std::int64_t here, std::int64_t sizeBytes) {
-        const std::string grid = "grid '" + printable(gd.gridName()) + "'";
+        const std::string grid = "grid '" + printableName(gd.gridName()) + "'";
         // An instance has no blocks of its own: its block offset stays 0.
         const bool blocksInOrder =
             gd.isInstance() || (gd.getGridPos() <= gd.getBlockPos() && gd.getBlockPos() <= gd.getEndPos());
@@ -180,7 +180,7 @@ private:
 
     // Checks a float grid's record, then lets OpenVDB read it.
     static openvdb::GridBase::Ptr readRecord(std::istream& in, std::int64_t sizeBytes, const Record& r) {
-        const std::string grid = "grid '" + printable(r.gd.gridName()) + "'";
+        const std::string grid = "grid '" + printableName(r.gd.gridName()) + "'";
         in.seekg(r.start);
         vdb::checkFloatGridRecord(in, sizeBytes, r.gd);
         // A record that does not end where its descriptor says would be misread: its values cannot be trusted.
@@ -260,7 +260,7 @@ Volume loadVdbVolume(const VolumeSpec& spec) {
     const std::string gridDesc = "grid '" + spec.grid + "'";
     auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
     if (!grid)
-        throw fail(spec.gridWhere, gridDesc + " holds " + printable(base->valueType()) +
+        throw fail(spec.gridWhere, gridDesc + " holds " + printableName(base->valueType()) +
                                        " values; a volume needs a float fog (density) grid");
     if (grid->getGridClass() == openvdb::GRID_LEVEL_SET)
         throw fail(spec.gridWhere, gridDesc + " is a level set (a surface), not a fog volume; convert it to fog "

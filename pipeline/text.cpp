@@ -42,7 +42,9 @@ bool isUtf8(std::string_view text) {
     return true;
 }
 
-std::string printableText(std::string_view text) {
+namespace {
+
+std::string escaped(std::string_view text, bool keepNewlines) {
     std::string out;
     out.reserve(text.size());
     const auto escape = [&](unsigned char b) {
@@ -58,7 +60,8 @@ std::string printableText(std::string_view text) {
             ++i;
             continue;
         }
-        const bool control = (cp < 0x20 && cp != '\n' && cp != '\t') || cp == 0x7f || (cp >= 0x80 && cp <= 0x9f);
+        const bool kept = keepNewlines && (cp == '\n' || cp == '\t');
+        const bool control = (cp < 0x20 && !kept) || cp == 0x7f || (cp >= 0x80 && cp <= 0x9f);
         if (control)
             for (std::size_t k = 0; k < n; ++k) escape(static_cast<unsigned char>(text[i + k]));
         else
@@ -67,5 +70,11 @@ std::string printableText(std::string_view text) {
     }
     return out;
 }
+
+}  // namespace
+
+std::string printableText(std::string_view text) { return escaped(text, true); }
+
+std::string printableName(std::string_view text) { return escaped(text, false); }
 
 }  // namespace vpl

@@ -19,4 +19,8 @@ bool isUtf8(std::string_view text);
 // UTF-8 written as \xNN.
 std::string printableText(std::string_view text);
 
+// For a name or value quoted in a message (a grid name, a --sbatch option): as
+// printableText, with newline and tab escaped too.
+std::string printableName(std::string_view text);
+
 }  // namespace vpl

@@ -16,6 +16,9 @@ TEST(Text, PrintableTextShowsControlsAndBrokenBytesAsEscapes) {
     EXPECT_EQ(printableText("\xc2\x9b" "31m"), "\\xc2\\x9b31m");            // C1 CSI, as UTF-8
     EXPECT_EQ(printableText("\x7f"), "\\x7f");
     EXPECT_EQ(printableText("Löwe 獅子 🦁"), "Löwe 獅子 🦁");
+    // A name quoted in a message loses its line breaks too.
+    EXPECT_EQ(printableName("--partition=x\ntouch pwned\t"), "--partition=x\\x0atouch pwned\\x09");
+    EXPECT_EQ(printableName("Löwe"), "Löwe");
 }
 
 TEST(Text, IsUtf8RefusesMalformedSequences) {
