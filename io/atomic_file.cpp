@@ -1,6 +1,7 @@
 #include "io/atomic_file.h"
 
 #include "io/fd_write.h"
+#include "io/regular_file.h"
 
 #include "pipeline/error.h"
 
@@ -62,16 +63,6 @@ private:
 
 constexpr const char* kTempTag = ".tmp-";
 
-// What a non-regular file is, for the message refusing to replace it.
-const char* kindOf(mode_t mode) {
-    if (S_ISLNK(mode)) return "a symbolic link";
-    if (S_ISDIR(mode)) return "a folder";
-    if (S_ISCHR(mode)) return "a character device";
-    if (S_ISBLK(mode)) return "a block device";
-    if (S_ISFIFO(mode)) return "a FIFO";
-    if (S_ISSOCK(mode)) return "a socket";
-    return "not a regular file";
-}
 
 }  // namespace
 
@@ -90,7 +81,7 @@ void writeFileAtomic(const std::string& path, std::string_view bytes) {
     // reads, a symbolic link. Only a regular file (or nothing) is ours to replace.
     struct stat st {};
     if (::lstat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
-        throw RuntimeFailure("cannot write '" + path + "': it is " + kindOf(st.st_mode) +
+        throw RuntimeFailure("cannot write '" + path + "': it is " + kindOfFile(st.st_mode) +
                              ", and vplpool replaces only regular files (remove it, or write to another path)");
     const std::string tmp = temporaryNameOf(path);
     // Tracked before it exists, so that no moment has an untracked temporary file.

@@ -16,15 +16,6 @@ namespace vpl {
 
 namespace {
 
-const char* kindOf(mode_t mode) {
-    if (S_ISDIR(mode)) return "a folder";
-    if (S_ISCHR(mode)) return "a character device";
-    if (S_ISBLK(mode)) return "a block device";
-    if (S_ISFIFO(mode)) return "a FIFO";
-    if (S_ISSOCK(mode)) return "a socket";
-    return "not a regular file";
-}
-
 // Opens `path` for reading, checked regular and within the bound; -1 with `out` saying why.
 int openChecked(const std::string& path, std::uint64_t maxBytes, RegularFileRead& out) {
     // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer.
@@ -44,7 +35,7 @@ int openChecked(const std::string& path, std::uint64_t maxBytes, RegularFileRead
     }
     if (!S_ISREG(st.st_mode)) {
         out.problem = RegularFileRead::Problem::NotRegular;
-        out.why = std::string("is ") + kindOf(st.st_mode) + ", not a regular file";
+        out.why = std::string("is ") + kindOfFile(st.st_mode) + ", not a regular file";
         ::close(fd);
         return -1;
     }
@@ -62,6 +53,16 @@ int openChecked(const std::string& path, std::uint64_t maxBytes, RegularFileRead
 }
 
 }  // namespace
+
+const char* kindOfFile(unsigned mode) {
+    if (S_ISLNK(mode)) return "a symbolic link";
+    if (S_ISDIR(mode)) return "a folder";
+    if (S_ISCHR(mode)) return "a character device";
+    if (S_ISBLK(mode)) return "a block device";
+    if (S_ISFIFO(mode)) return "a FIFO";
+    if (S_ISSOCK(mode)) return "a socket";
+    return "not a regular file";
+}
 
 std::string describeBytes(std::uint64_t bytes) {
     char buf[48];

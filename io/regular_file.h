@@ -50,6 +50,10 @@ std::optional<RegularFileRead> regularFileProblem(const std::string& path, std::
 // `problem` filled.
 int openRegularFile(const std::string& path, std::uint64_t maxBytes, RegularFileRead& problem);
 
+// What a file that is not a regular one is, from its st_mode, for messages:
+// "a symbolic link", "a folder", "a FIFO", "a character device", ...
+const char* kindOfFile(unsigned mode);
+
 // "1.5 GiB", "12 MiB", "300 bytes": a size for messages.
 std::string describeBytes(std::uint64_t bytes);
 
