@@ -169,3 +169,27 @@ TEST(OcioCli, LutErrorsNeverQuoteTheFilesBytesAndAFifoLutIsRefused) {
               std::string::npos)
         << e->output;
 }
+
+// The farm's chunks compared the OpenColorIO config's path too: a LUT edited
+// between two tasks made one sequence of two looks. The merge refuses them.
+TEST(OcioCli, ChunksRenderedWithAnotherLutAreNotMerged) {
+    const fs::path dir = freshTempDir("ocio_farm");
+    fs::create_directories(dir / "luts");
+    writeText(dir / "ocio.yaml", kLutConfig);
+    writeText(dir / "luts" / "curve.spi1d", curve(1.0));
+    writeText(dir / "c.yaml", "scene: generated:relic_room\nresolution: [32, 32]\nframes: {start: 0, end: 1}\n"
+                              "render: {mode: direct}\n");
+    const Result prep = run("farm prepare c.yaml --chunk 1 --out out --job-dir job --ocio ocio.yaml --display test "
+                            "--view curve",
+                            dir);
+    if (prep.code == 2 && prep.output.find("built without OpenColorIO") != std::string::npos) GTEST_SKIP() << prep.output;
+    ASSERT_EQ(prep.code, 0) << prep.output;
+    ASSERT_EQ(run("farm task job 0", dir).code, 0);
+    writeText(dir / "luts" / "curve.spi1d", curve(0.5));
+    ASSERT_EQ(run("farm task job 1", dir).code, 0);
+    const Result merge = run("farm merge job", dir);
+    EXPECT_EQ(merge.code, 1) << merge.output;
+    EXPECT_NE(merge.output.find("was not rendered as the one in"), std::string::npos) << merge.output;
+    EXPECT_NE(merge.output.find("/ocio_fingerprint"), std::string::npos) << merge.output;
+    EXPECT_FALSE(fs::exists(dir / "out" / "frame_0000.png"));
+}
