@@ -29,6 +29,8 @@ RunOutcome referenceOne(Config cfg, const ReferenceOptions& o, OutputFolders& fo
     const std::optional<Scene> checked = loadCheckedScene(cfg);
     if (!checked) return {false, 0};
     const Scene& scene = *checked;
+    // The folder rules and another writer's lock, before the ray tracer's scene is built.
+    folders.check(cfg, scene.sourceFiles);
     // The metrics need radiance, so the EXR is always written.
     cfg.output.exr = true;
 
