@@ -57,13 +57,18 @@ struct ReferenceOptions {
 int runReference(const ReferenceOptions& options);
 
 // `vplpool compare A B`: image metrics between two images or two folders of
-// frames (docs/reference.md). Returns 0 within the thresholds, 3 past one,
-// 2 for bad input (missing file, size mismatch).
+// frames (docs/reference.md). A run folder's frames are the files its
+// run.json's output pattern names (a render's contact sheet is no frame);
+// the frames both folders hold are compared, and those one side holds alone
+// are counted in a note, or refused with `strict`. Returns 0 within the
+// thresholds, 3 past one, 2 for bad input (missing file, size mismatch, no
+// frame in both folders).
 struct CompareOptions {
     std::string image, reference;
     std::optional<double> maxRelMse;  // per frame, on the EXRs
     std::optional<double> maxDe00;    // per frame mean CIEDE2000, on the PNGs
     std::string diff;                 // false-colour difference image (file) or folder of them
+    bool strict = false;              // --strict: a frame in one folder only is bad input
 };
 inline constexpr int kExitPastThreshold = 3;
 int runCompare(const CompareOptions& options);

@@ -8,7 +8,11 @@
 #include "io/folder_rules.h"
 #include "io/image_any.h"
 #include "io/image_io.h"
+#include "io/run_folder.h"
 #include "pipeline/metrics.h"
+#include "pipeline/sequence.h"
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -16,6 +20,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 
 namespace vpl::cli {
 
@@ -96,8 +101,25 @@ FrameResult compareFrame(const std::string& name, const FramePaths& a, const Fra
     return r;
 }
 
-// The frames of a folder: its .exr and .png files by stem.
+// A run folder's output settings, from the output pattern its run.json records (render,
+// reference and farm merge write one); nullopt for a folder that holds no run.json.
+std::optional<OutputSettings> runOutputOf(const std::string& folder) {
+    std::error_code ec;
+    if (!fs::exists(fs::symlink_status(fs::path(folder) / "run.json", ec))) return std::nullopt;
+    const nlohmann::json run = nlohmann::json::parse(readRunJsonText(folder + "/run.json"), nullptr, false);
+    const nlohmann::json::json_pointer at("/resolved_config/output/pattern");
+    if (!run.is_object() || !run.contains(at) || !run[at].is_string())
+        throw InputError(SourceLoc{folder + "/run.json"}, "records no output pattern (resolved_config.output.pattern): "
+                                                          "not a run report this vplpool wrote");
+    OutputSettings output;
+    output.pattern = run[at].get<std::string>();
+    return output;
+}
+
+// The frames of a folder by stem: for a run folder, the .exr and .png files its output pattern
+// names; for any other, its .exr and .png files but difference images.
 std::map<std::string, FramePaths> framesIn(const std::string& folder) {
+    const std::optional<OutputSettings> run = runOutputOf(folder);
     std::map<std::string, FramePaths> out;
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(folder, ec)) {
@@ -105,11 +127,18 @@ std::map<std::string, FramePaths> framesIn(const std::string& folder) {
         const std::string ext = lower(e.path().extension().string());
         if (ext != ".exr" && ext != ".png") continue;
         const std::string stem = e.path().stem().string();
-        if (stem.size() > 5 && stem.compare(stem.size() - 5, 5, "_diff") == 0) continue;  // our own output
+        if (run ? frameOfFileName(*run, e.path().filename().string()) < 0
+                : stem.size() > 5 && stem.compare(stem.size() - 5, 5, "_diff") == 0)
+            continue;
         (ext == ".exr" ? out[stem].exr : out[stem].png) = e.path().string();
     }
     if (ec) throw InputError(SourceLoc{folder}, "cannot list the folder: " + ec.message());
     return out;
+}
+
+// "frame_0004 ... frame_0035" (or the one name), for notes.
+std::string spanOf(const std::vector<std::string>& stems) {
+    return stems.size() == 1 ? stems.front() : stems.front() + " ... " + stems.back();
 }
 
 std::string fmt(double v) {
@@ -181,16 +210,32 @@ int runCompare(const CompareOptions& o) {
         const auto fa = framesIn(o.image), fb = framesIn(o.reference);
         if (fa.empty() && fb.empty()) throw InputError(SourceLoc{o.image}, "no .exr or .png frames in either folder");
         int exrOnlyOneSide = 0, pngOnlyOneSide = 0;
+        // The frames both hold are compared; one side's alone are counted (--strict refuses them).
+        std::vector<std::string> onlyA, onlyB;
         for (const auto& [stem, a] : fa)
-            if (!fb.count(stem))
-                throw InputError(SourceLoc{(fs::path(o.reference) / stem).string() + (a.exr.empty() ? ".png" : ".exr")},
-                                 "missing: " + o.image + " has frame '" + stem + "'");
+            if (!fb.count(stem)) {
+                if (o.strict)
+                    throw InputError(SourceLoc{(fs::path(o.reference) / stem).string() + (a.exr.empty() ? ".png" : ".exr")},
+                                     "missing: " + o.image + " has frame '" + stem + "' (--strict)");
+                onlyA.push_back(stem);
+            }
         for (const auto& [stem, b] : fb)
-            if (!fa.count(stem))
-                throw InputError(SourceLoc{(fs::path(o.image) / stem).string() + (b.exr.empty() ? ".png" : ".exr")},
-                                 "missing: " + o.reference + " has frame '" + stem + "'");
+            if (!fa.count(stem)) {
+                if (o.strict)
+                    throw InputError(SourceLoc{(fs::path(o.image) / stem).string() + (b.exr.empty() ? ".png" : ".exr")},
+                                     "missing: " + o.reference + " has frame '" + stem + "' (--strict)");
+                onlyB.push_back(stem);
+            }
+        if (onlyA.size() == fa.size())
+            throw InputError(SourceLoc{o.image}, "no frame is in both folders (" + o.image + " holds " + spanOf(onlyA) +
+                                                     ", " + o.reference + " " + (onlyB.empty() ? "none" : spanOf(onlyB)) + ")");
+        for (const auto& [only, side] : {std::pair{&onlyA, &o.image}, std::pair{&onlyB, &o.reference}})
+            if (!only->empty())
+                notes.push_back(std::to_string(only->size()) + " frame(s) only in " + *side + " (" + spanOf(*only) +
+                                "): not compared (--strict refuses them)");
         if (!o.diff.empty()) ensureWritableFolder(fs::absolute(o.diff).string());
         for (const auto& [stem, a] : fa) {
+            if (!fb.count(stem)) continue;
             const FramePaths& b = fb.at(stem);
             const bool exr = !a.exr.empty() && !b.exr.empty(), png = !a.png.empty() && !b.png.empty();
             if (!exr && !png)

@@ -167,6 +167,8 @@ int main(int argc, char** argv) {
     compareCmd->add_option("--max-relmse", compare.maxRelMse, "fail (exit 3) when a frame's relative MSE exceeds this");
     compareCmd->add_option("--max-de00", compare.maxDe00, "fail (exit 3) when a frame's mean CIEDE2000 exceeds this");
     compareCmd->add_option("--diff", compare.diff, "write false-colour difference image(s): a .png for two images, a folder for two folders");
+    compareCmd->add_flag("--strict", compare.strict,
+                         "two folders: refuse (exit 2) a frame that one of them holds and the other does not");
 
     std::string inspectScene;
     CLI::App* inspectCmd = app.add_subcommand("inspect", "Describe a glTF scene: nodes, meshes, lights, bounds");

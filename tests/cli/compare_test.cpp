@@ -94,11 +94,18 @@ TEST(Compare, MismatchedFoldersAreBadInputNamingTheFile) {
     EXPECT_NE(size.output.find("16x16"), std::string::npos) << size.output;
     EXPECT_NE(size.output.find("frame_0000"), std::string::npos) << size.output;
 
-    // A frame missing on one side: the missing file is named.
+    // A frame missing on one side: the frames both hold are compared and the other counted;
+    // --strict refuses it, naming the missing file.
     fs::copy(dir / "a", dir / "c");
     fs::remove(dir / "c" / "frame_0001.exr");
     fs::remove(dir / "c" / "frame_0001.png");
-    const Ended missing = compare((dir / "a").string() + " " + (dir / "c").string(), dir / "missing.log");
+    const std::string ac = (dir / "a").string() + " " + (dir / "c").string();
+    const Ended partial = compare(ac + " --max-relmse 0", dir / "partial.log");
+    EXPECT_EQ(partial.exitCode, 0) << partial.output;
+    EXPECT_NE(partial.output.find("1 frame(s) only in " + (dir / "a").string() + " (frame_0001): not compared"),
+              std::string::npos)
+        << partial.output;
+    const Ended missing = compare(ac + " --strict", dir / "missing.log");
     EXPECT_EQ(missing.exitCode, 2) << missing.output;
     EXPECT_NE(missing.output.find((dir / "c" / "frame_0001.exr").string()), std::string::npos) << missing.output;
 
@@ -112,6 +119,39 @@ TEST(Compare, MismatchedFoldersAreBadInputNamingTheFile) {
     const Ended needsPng = compare(aExr + " --max-de00 1", dir / "needs_png.log");
     EXPECT_EQ(needsPng.exitCode, 2) << needsPng.output;
     EXPECT_NE(needsPng.output.find("--max-de00"), std::string::npos) << needsPng.output;
+}
+
+// `reference --frames 4` then `compare` with the 36-frame render, as the README
+// shows, exited 2: "contact_sheet.png: missing" (the render's contact sheet was
+// taken for a frame) and "a frame in one folder only". A run folder's frames are
+// the files its run.json's pattern names, and the frames both hold are compared.
+TEST(Compare, TwoRunFoldersArePairedByTheirFrames) {
+    const auto dir = freshTempDir("compare_runs");
+    const Ended render = runVplpool(words("render --resolution 16x16 --frames 4 --mode direct --exr --out " +
+                                          (dir / "render").string()),
+                                    dir / "render.log");
+    ASSERT_EQ(render.exitCode, 0) << render.output;
+    ASSERT_TRUE(fs::exists(dir / "render" / "contact_sheet.png"));
+    ASSERT_EQ(reference(dir / "ref", 1).exitCode, 0);  // frames 0 and 1
+    const Ended r = compare((dir / "render").string() + " " + (dir / "ref").string() + " --max-relmse 1e9", dir / "c.log");
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_NE(r.output.find("all (2 frames)"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("contact_sheet"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("2 frame(s) only in " + (dir / "render").string() + " (frame_0002 ... frame_0003)"),
+              std::string::npos)
+        << r.output;
+    // No frame in common is bad input, as a run.json without its pattern is.
+    ASSERT_EQ(runVplpool(words("reference --resolution 16x16 --frames 10-11 --spp 1 --out " + (dir / "late").string()),
+                         dir / "late.log")
+                  .exitCode,
+              0);
+    const Ended none = compare((dir / "render").string() + " " + (dir / "late").string(), dir / "none.log");
+    EXPECT_EQ(none.exitCode, 2) << none.output;
+    EXPECT_NE(none.output.find("no frame is in both folders"), std::string::npos) << none.output;
+    writeText(dir / "ref" / "run.json", "{\"status\": \"complete\"}");
+    const Ended broken = compare((dir / "render").string() + " " + (dir / "ref").string(), dir / "broken.log");
+    EXPECT_EQ(broken.exitCode, 2) << broken.output;
+    EXPECT_NE(broken.output.find("records no output pattern"), std::string::npos) << broken.output;
 }
 
 TEST(Compare, UnreadableOrMismatchedFilesAreBadInput) {
