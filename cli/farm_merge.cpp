@@ -61,32 +61,6 @@ std::string stringOf(const nlohmann::json& j, const char* key) {
     return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : std::string();
 }
 
-// What must be equal in every chunk's run.json for the chunks to be one sequence.
-nlohmann::json chunkIdentity(nlohmann::json run) {
-    nlohmann::json id;
-    for (const char* key : {"vplpool_version", "build_type", "backend", "gl_renderer", "gl_version", "scene_fingerprint",
-                            "ocio_fingerprint", "resolved_config", "effects"})
-        if (run.contains(key)) id[key] = run[key];
-    if (id.contains("resolved_config") && id["resolved_config"].is_object()) {
-        id["resolved_config"].erase("frames");
-        if (id["resolved_config"].contains("output") && id["resolved_config"]["output"].is_object())
-            id["resolved_config"]["output"].erase("folder");
-    }
-    return id;
-}
-
-// The first place two identities differ, as "/json/pointer: A vs B".
-std::string firstDifference(const nlohmann::json& a, const nlohmann::json& b) {
-    for (const auto& op : nlohmann::json::diff(a, b)) {
-        const std::string path = op.value("path", "");
-        const nlohmann::json::json_pointer ptr(path);
-        const std::string was = a.contains(ptr) ? a.at(ptr).dump() : "(none)";
-        const std::string now = b.contains(ptr) ? b.at(ptr).dump() : "(none)";
-        return path + ": " + was + " vs " + now;
-    }
-    return "";
-}
-
 // Why a chunk's run.json cannot be one this program wrote for a complete chunk, or "".
 std::string runJsonProblem(const nlohmann::json& run) {
     for (const char* key : {"status", "vplpool_version", "backend", "gl_renderer"})
@@ -270,13 +244,14 @@ MergeWaiting mergeConfig(const FarmJob& job, int c) {
         rows.insert(rows.end(), chunkRows.begin(), chunkRows.end());
     }
     if (!waiting.empty()) return waiting;
-    // Frames from another renderer, build, config or look would not be one sequence.
-    const nlohmann::json identity = chunkIdentity(runs.front());
+    // Frames from another renderer, build, config or look would not be one sequence (io/run_folder.h).
+    const std::string identity = runIdentity(runs.front().dump());
     for (std::size_t k = 1; k < runs.size(); ++k) {
-        const std::string diff = firstDifference(identity, chunkIdentity(runs[k]));
+        const std::vector<std::string> diff =
+            renderDifferences(runIdentity(runs[k].dump()), identity, kChunkIgnores, "there", "in the first");
         if (!diff.empty())
             throw RuntimeFailure(name + ": the chunk in " + tasks[k]->folder + " was not rendered as the one in " +
-                                 tasks.front()->folder + " was (" + diff +
+                                 tasks.front()->folder + " was (" + diff.front() +
                                  "): its frames would not continue the sequence; render both on the same kind of "
                                  "node (`sbatch --constraint`), or delete one and resubmit its task");
     }

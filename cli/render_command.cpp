@@ -39,13 +39,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// What may differ between a run and the one it resumes: where the files and the
-// config are (not what they say), the back end asked for (the one used is
-// compared), and the last frame (a resumed run may go further; findResumePoint
-// checks that the frames written so far are the first ones the selection picks).
-const std::vector<std::string> kResumeIgnores = {"/resolved_config/config", "/resolved_config/output/folder",
-                                                 "/resolved_config/render/backend", "/resolved_config/frames/end",
-                                                 "/resolved_config/frames/selected"};
 
 
 void showProgress(int done, int total, const FrameStats& s, bool tty) {
@@ -216,7 +209,7 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
     // The look, by its bytes: the same config path may hold another look tomorrow.
     if (ocio) run["ocio_fingerprint"] = ocio->fingerprint();
     ResumePoint resumeAt;
-    if (resume) resumeAt = findResumePoint(folder, run.dump(), kResumeIgnores, cfg.output, cfg.frames);
+    if (resume) resumeAt = findResumePoint(folder, runIdentity(run.dump()), kResumeIgnores, cfg.output, cfg.frames);
     const int done = int(resumeAt.completed.size()), total = cfg.frames.count();
     const bool carry = framesCarryState(cfg.render.mode);
     const bool replay = done > 0 && done < total && carry;

@@ -65,30 +65,36 @@ std::string shortJson(const nlohmann::json& j) {
 
 // "/a/b" -> "a.b", as the messages name values.
 std::string dotted(const std::string& pointer) {
+    if (pointer.empty()) return "the record";
     std::string s = pointer.substr(1);
     std::replace(s.begin(), s.end(), '/', '.');
     return s;
 }
 
-// Every leaf of `now` and `before` that differs, as "a.b.c is X now, Y in run.json".
-void collectDifferences(const nlohmann::json& now, const nlohmann::json& before, const std::string& pointer,
-                        const std::vector<std::string>& ignored, std::vector<std::string>& out) {
-    if (std::find(ignored.begin(), ignored.end(), pointer) != ignored.end()) return;
-    if (now.is_object() && before.is_object()) {
-        for (const auto& [key, value] : now.items()) {
+bool isIgnored(const std::vector<std::string>& ignored, const std::string& pointer) {
+    return std::find(ignored.begin(), ignored.end(), pointer) != ignored.end();
+}
+
+// Every leaf of `a` and `b` that differs, as "a.b.c is X <aIs>, Y <bIs>".
+void collectDifferences(const nlohmann::json& a, const nlohmann::json& b, const std::string& pointer,
+                        const std::vector<std::string>& ignored, const std::string& aIs, const std::string& bIs,
+                        std::vector<std::string>& out) {
+    if (isIgnored(ignored, pointer)) return;
+    if (a.is_object() && b.is_object()) {
+        for (const auto& [key, value] : a.items()) {
             const std::string child = pointer + "/" + key;
-            if (before.contains(key)) collectDifferences(value, before[key], child, ignored, out);
-            else if (std::find(ignored.begin(), ignored.end(), child) == ignored.end())
-                out.push_back(dotted(child) + " is " + shortJson(value) + " now, absent in run.json");
+            if (b.contains(key)) collectDifferences(value, b[key], child, ignored, aIs, bIs, out);
+            else if (!isIgnored(ignored, child))
+                out.push_back(dotted(child) + " is " + shortJson(value) + " " + aIs + ", absent " + bIs);
         }
-        for (const auto& [key, value] : before.items()) {
+        for (const auto& [key, value] : b.items()) {
             const std::string child = pointer + "/" + key;
-            if (!now.contains(key) && std::find(ignored.begin(), ignored.end(), child) == ignored.end())
-                out.push_back(dotted(child) + " is absent now, " + shortJson(value) + " in run.json");
+            if (!a.contains(key) && !isIgnored(ignored, child))
+                out.push_back(dotted(child) + " is absent " + aIs + ", " + shortJson(value) + " " + bIs);
         }
         return;
     }
-    if (now != before) out.push_back(dotted(pointer) + " is " + shortJson(now) + " now, " + shortJson(before) + " in run.json");
+    if (a != b) out.push_back(dotted(pointer) + " is " + shortJson(a) + " " + aIs + ", " + shortJson(b) + " " + bIs);
 }
 
 }  // namespace
@@ -236,6 +242,23 @@ std::vector<std::string> removeOwnFiles(const std::string& folder, const OutputS
     return left;
 }
 
+std::string runIdentity(const std::string& runJson) {
+    const nlohmann::json run = nlohmann::json::parse(runJson, nullptr, false);
+    nlohmann::json id = nlohmann::json::object();
+    if (run.is_object())
+        for (const std::string& key : kRunIdentityKeys)
+            if (run.contains(key)) id[key] = run[key];
+    return id.dump();
+}
+
+std::vector<std::string> renderDifferences(const std::string& a, const std::string& b,
+                                           const std::vector<std::string>& ignored, const std::string& aIs,
+                                           const std::string& bIs) {
+    std::vector<std::string> out;
+    collectDifferences(nlohmann::json::parse(a), nlohmann::json::parse(b), "", ignored, aIs, bIs, out);
+    return out;
+}
+
 ResumePoint findResumePoint(const std::string& folder, const std::string& identityJson,
                             const std::vector<std::string>& ignored, const OutputSettings& output,
                             const FrameRange& frames) {
@@ -248,17 +271,14 @@ ResumePoint findResumePoint(const std::string& folder, const std::string& identi
     if (!before.is_object()) throw InputError(where, "not a run report (invalid JSON); delete it or render without --resume");
     if (before.contains("status") && before["status"].is_string()) point.previousStatus = before["status"].get<std::string>();
 
+    // The earlier run's identity: its members of this one's names and of kRunIdentityKeys.
     const auto now = nlohmann::json::parse(identityJson);
-    std::vector<std::string> differences;
-    for (const auto& [key, value] : now.items()) {
-        const std::string pointer = "/" + key;
-        if (!before.contains(key)) {
-            if (std::find(ignored.begin(), ignored.end(), pointer) == ignored.end())
-                differences.push_back(key + " is " + shortJson(value) + " now, absent in run.json");
-            continue;
-        }
-        collectDifferences(value, before[key], pointer, ignored, differences);
-    }
+    nlohmann::json earlier = nlohmann::json::object();
+    for (const auto& [key, value] : before.items())
+        if (now.contains(key) || std::find(kRunIdentityKeys.begin(), kRunIdentityKeys.end(), key) != kRunIdentityKeys.end())
+            earlier[key] = value;
+    const std::vector<std::string> differences =
+        renderDifferences(identityJson, earlier.dump(), ignored, "now", "in run.json");
     if (!differences.empty()) {
         std::string msg = "cannot resume: this folder holds a different render (";
         for (size_t i = 0; i < differences.size(); ++i) msg += (i ? "; " : "") + differences[i];

@@ -92,6 +92,33 @@ bool isOwnOutputName(const OutputSettings& output, const std::string& name);
 std::vector<std::string> removeOwnFiles(const std::string& folder, const OutputSettings& output,
                                         const std::vector<std::string>& alsoOurs = {});
 
+// Which two runs are the same render, stated once (docs/cli.md "--resume",
+// docs/farm.md): the members of run.json the images and statistics depend on
+// (kRunIdentityKeys: the program, the GL device used, the scene's and the
+// look's bytes, the resolved config, the effects decided) agree, apart from
+// the values at the JSON pointers a comparison ignores: --resume ignores
+// where the files are, the back end asked for and the range's end
+// (kResumeIgnores); the chunks of a farm job ignore their frames and folders
+// (kChunkIgnores).
+inline const std::vector<std::string> kRunIdentityKeys = {
+    "vplpool_version", "build_type", "backend",         "gl_renderer", "gl_version",
+    "scene_fingerprint", "ocio_fingerprint", "resolved_config", "effects"};
+inline const std::vector<std::string> kResumeIgnores = {"/resolved_config/config", "/resolved_config/output/folder",
+                                                        "/resolved_config/render/backend", "/resolved_config/frames/end",
+                                                        "/resolved_config/frames/selected"};
+inline const std::vector<std::string> kChunkIgnores = {"/resolved_config/frames", "/resolved_config/output/folder"};
+
+// The identity of a run: the kRunIdentityKeys members of the run.json text
+// `runJson`, as a JSON object text (no member it lacks).
+std::string runIdentity(const std::string& runJson);
+
+// Every value in which the JSON object texts `a` and `b` differ, but those at
+// the pointers in `ignored` (and below them): "a.b is X <aIs>, Y <bIs>", or
+// "is absent <aIs>" where one side lacks it.
+std::vector<std::string> renderDifferences(const std::string& a, const std::string& b,
+                                           const std::vector<std::string>& ignored, const std::string& aIs,
+                                           const std::string& bIs);
+
 struct ResumePoint {
     bool previousRun = false;           // folder/run.json existed
     std::string previousStatus;         // its "status": running, interrupted, complete, failed
@@ -101,10 +128,10 @@ struct ResumePoint {
 };
 
 // Where a run into `folder` continues (--resume). `identityJson` is a JSON
-// object of everything the images and statistics depend on (resolved config,
-// version, back end, GL renderer, scene fingerprint); each of its members must
-// equal the previous run.json's member of the same name, apart from the values
-// at the JSON pointers in `ignored` (e.g. "/resolved_config/output/folder").
+// object of everything the images and statistics depend on (runIdentity of
+// the run's record); it and the previous run.json's members of its names and
+// of kRunIdentityKeys must agree (renderDifferences), apart from the values at
+// the JSON pointers in `ignored` (kResumeIgnores).
 // Without run.json there is nothing to resume: previousRun is false.
 // Throws InputError naming folder/run.json and every differing value when the
 // runs differ, when run.json is not JSON, or when the previous run completed

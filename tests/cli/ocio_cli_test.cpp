@@ -190,6 +190,6 @@ TEST(OcioCli, ChunksRenderedWithAnotherLutAreNotMerged) {
     const Result merge = run("farm merge job", dir);
     EXPECT_EQ(merge.code, 1) << merge.output;
     EXPECT_NE(merge.output.find("was not rendered as the one in"), std::string::npos) << merge.output;
-    EXPECT_NE(merge.output.find("/ocio_fingerprint"), std::string::npos) << merge.output;
+    EXPECT_NE(merge.output.find("(ocio_fingerprint is \""), std::string::npos) << merge.output;
     EXPECT_FALSE(fs::exists(dir / "out" / "frame_0000.png"));
 }
