@@ -26,8 +26,8 @@ TEST(GoldenCheck, CiSmokeMatchesItsGoldens) {
     EXPECT_FALSE(fs::exists(dir / "out" / "frame_0000_diff.png"));
 }
 
-// indirect_clamp 0.02 -> 0.05 stands for a change to the renderer: small in
-// the PNGs (mean dE00 under 0.005), caught by the EXRs' relative MSE.
+// indirect_clamp 0.02 -> 0.2 stands for a change to the renderer: small in the
+// PNGs, caught by the EXRs' relative MSE (0.02 -> 0.05 moved no pixel here).
 TEST(GoldenCheck, AChangedClampFailsTheSmokeCheck) {
     const auto dir = vpltest::freshTempDir("golden");
     std::string config = slurp(smokeConfig());

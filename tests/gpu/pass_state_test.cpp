@@ -10,6 +10,7 @@
 #include "io/scene_source.h"
 #include "pipeline/frame.h"
 #include "gl_fixture.h"
+#include "gpu/two_rooms_spot.h"
 
 #include <glad/gl.h>
 
@@ -20,24 +21,10 @@ namespace {
 constexpr int kSize = 48;
 
 Config twoRoomsConfig(RenderMode mode, bool tiled) {
-    Config cfg;
-    cfg.width = cfg.height = kSize;
-    cfg.camera.kind = CameraSpec::Kind::Gltf;
-    cfg.camera.gltfName = "Camera";
-    LightSpec spot;
-    spot.name = "left_room_spot";
-    spot.type = LightType::Spot;
-    spot.position = glm::vec3(-1.5f, 2.4f, 0.f);
-    spot.direction = glm::vec3(0.f, -1.f, 0.f);
-    spot.intensity = 40.f;
-    spot.innerConeRad = glm::radians(30.f);
-    spot.outerConeRad = glm::radians(50.f);
-    cfg.lights.push_back(spot);
-    cfg.render.mode = mode;
+    Config cfg = vpltest::twoRoomsSpotConfig(mode, kSize);
     cfg.render.tiled = tiled;
     cfg.render.vplCount = 32;
     cfg.render.shadowMapSize = 128;
-    cfg.render.toneMap = ToneMap::Clamp;
     return cfg;
 }
 
