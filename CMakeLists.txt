@@ -21,10 +21,10 @@ find_package(nlohmann_json CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 # stb (libstb-dev) for its headers only: its library, with every stb_image decoder, is not linked (io/CMakeLists.txt).
 pkg_check_modules(STB REQUIRED stb)
-# zlib deflates the PNGs stb_image_write frames (io/image_io.cpp says why).
+# zlib deflates the PNGs stb_image_write frames (io/formats/image_io.cpp says why).
 find_package(ZLIB REQUIRED)
 # The CPU reference (reference/: Embree, TBB) and reading any image format
-# (io/image_any: OpenImageIO) serve `reference`, `compare`, `sweep` and the
+# (io/formats/image_any: OpenImageIO) serve `reference`, `compare`, `sweep` and the
 # tests, not rendering: a build without them renders, and those commands say
 # what to install. VPLPOOL_FULL=ON (what `./vplpool test` configures) makes
 # them required. OpenImageIO is found through pkg-config: its CMake package
@@ -39,7 +39,7 @@ endif()
 find_package(TBB CONFIG ${vplpool_optional})
 find_package(embree 3 CONFIG ${vplpool_optional})
 pkg_check_modules(OIIO ${vplpool_optional} IMPORTED_TARGET OpenImageIO)
-# OpenVDB reads .vdb volumes (io/vdb_loader.cpp); without it the build
+# OpenVDB reads .vdb volumes (io/formats/vdb_loader.cpp); without it the build
 # renders, and a config with a .vdb volume says what to install. It has only a
 # find module, which needs TBB found first, stops the configure (REQUIRED
 # inside it) where zlib (found above) or Boost.Iostreams is missing, and sets
@@ -81,6 +81,8 @@ add_subdirectory(gpu)
 if(VPLPOOL_HAVE_REFERENCE)
   add_subdirectory(reference)
 endif()
+add_subdirectory(run)
+add_subdirectory(farm)
 add_subdirectory(cli)
 add_subdirectory(bench)
 if(VPLPOOL_FUZZ)

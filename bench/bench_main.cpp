@@ -26,9 +26,9 @@
 // so it runs where the CLI's OpenImageIO and Embree are not installed.
 #include "gpu/context.h"
 #include "gpu/renderer.h"
-#include "io/config_yaml.h"
-#include "io/host_info.h"
-#include "io/scene_source.h"
+#include "io/formats/config_yaml.h"
+#include "io/formats/scene_source.h"
+#include "io/sys/host_info.h"
 #include "pipeline/error.h"
 #include "pipeline/frame.h"
 #include "pipeline/metrics.h"

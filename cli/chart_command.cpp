@@ -2,12 +2,11 @@
 // Markdown report, the source of docs/accuracy.md's colour tables.
 #include "cli/colour_chart_run.h"
 #include "cli/commands.h"
-#include "cli/config_overrides.h"
-
 #include "gpu/context.h"
-#include "io/atomic_file.h"
+#include "io/sys/atomic_file.h"
 #include "pipeline/error.h"
 #include "pipeline/render_limits.h"
+#include "run/config_overrides.h"
 
 #include <cstdio>
 

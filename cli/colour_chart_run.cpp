@@ -1,7 +1,7 @@
 #include "cli/colour_chart_run.h"
 
 #include "gpu/renderer.h"
-#include "io/scene_source.h"
+#include "io/formats/scene_source.h"
 #include "pipeline/display.h"
 #include "pipeline/error.h"
 #include "pipeline/frame.h"

@@ -1,11 +1,11 @@
 #include "cli/commands.h"
 
 #include "gpu/context.h"
-#include "io/atomic_file.h"
-#include "io/config_yaml.h"
-#include "io/gltf_loader.h"
-#include "io/scene_gen.h"
-#include "io/scene_source.h"
+#include "io/formats/config_yaml.h"
+#include "io/formats/gltf_loader.h"
+#include "io/formats/scene_gen.h"
+#include "io/formats/scene_source.h"
+#include "io/sys/atomic_file.h"
 #include "pipeline/text.h"
 
 #include <cstdio>

@@ -3,14 +3,14 @@
 // Radiance metrics come from float images (EXR), CIEDE2000 from display images
 // (PNG). Exit codes: 0 within the thresholds, 3 past one, 2 bad input.
 #include "cli/commands.h"
-
-#include "io/atomic_file.h"
-#include "io/folder_rules.h"
-#include "io/image_any.h"
-#include "io/image_io.h"
-#include "io/run_folder.h"
+#include "io/formats/image_any.h"
+#include "io/formats/image_io.h"
+#include "io/record/run_folder.h"
+#include "io/sys/atomic_file.h"
+#include "io/sys/folder_rules.h"
 #include "pipeline/metrics.h"
 #include "pipeline/sequence.h"
+#include "run/batch.h"
 
 #include <nlohmann/json.hpp>
 
@@ -149,7 +149,7 @@ std::string fmt(double v) {
 
 // The difference images must not land on an input (it would be replaced) or, for folders, in
 // or around a folder compared (the next compare of it would find them among its frames): the
-// rule of every folder a command writes (io/folder_rules.h).
+// rule of every folder a command writes (io/sys/folder_rules.h).
 void checkDiffTarget(const std::string& diff, const std::string& a, const std::string& b, bool folders) {
     const SourceLoc where{"--diff"};
     if (folders) {

@@ -1,8 +1,8 @@
 #include "cli/golden_check.h"
 
-#include "io/atomic_file.h"
-#include "io/image_io.h"
-#include "io/regular_file.h"
+#include "io/formats/image_io.h"
+#include "io/sys/atomic_file.h"
+#include "io/sys/regular_file.h"
 #include "pipeline/error.h"
 #include "pipeline/metrics.h"
 

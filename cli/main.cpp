@@ -1,7 +1,8 @@
 // vplpool: command-line entry point. Only this layer turns errors into
 // messages and exit codes (0 ok, 2 bad input or usage, 1 other failure).
 #include "cli/commands.h"
-#include "io/scene_gen.h"
+#include "farm/farm.h"
+#include "io/formats/scene_gen.h"
 #include "pipeline/error.h"
 #include "pipeline/text.h"
 
@@ -46,7 +47,7 @@ constexpr const char* kFramesHelp =
 namespace {
 
 // The options that change a config, shared by render and farm: --scene ... --allow-folder.
-void addRenderOverrides(CLI::App* cmd, vpl::cli::ConfigOverrides& o) {
+void addRenderOverrides(CLI::App* cmd, vpl::ConfigOverrides& o) {
     cmd->add_option("--scene", o.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
     cmd->add_option("--turntable", o.turntable,
                     "N: the object turns once under the camera and lights over N frames (0..N-1)");
@@ -78,6 +79,7 @@ void addRenderOverrides(CLI::App* cmd, vpl::cli::ConfigOverrides& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    using namespace vpl;
     using namespace vpl::cli;
     // A file size limit (ulimit -f) and a closed pipe would otherwise end the
     // process by SIGXFSZ or SIGPIPE with no word and a temporary file left: the

@@ -4,12 +4,13 @@
 
 #include "cli/commands.h"
 #include "cli/effect_probe.h"
-
 #include "gpu/context.h"
 #include "gpu/renderer.h"
-#include "pipeline/effect_plan.h"
 #include "pipeline/effect_choice.h"
+#include "pipeline/effect_plan.h"
 #include "pipeline/text.h"
+#include "run/render_inputs.h"
+#include "run/signal_stop.h"
 
 #include <cstdio>
 #include <string>

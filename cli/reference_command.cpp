@@ -2,13 +2,16 @@
 // `vplpool render` writes (frame PNGs and linear EXRs, run.json), so that
 // `vplpool compare` can pair the two folders frame by frame.
 #include "cli/commands.h"
-#include "cli/config_json.h"
-
-#include "io/atomic_file.h"
-#include "io/image_io.h"
-#include "io/scene_source.h"
+#include "io/formats/config_json.h"
+#include "io/formats/image_io.h"
+#include "io/formats/scene_source.h"
+#include "io/sys/atomic_file.h"
 #include "pipeline/sequence.h"
 #include "reference/reference_renderer.h"
+#include "run/batch.h"
+#include "run/output_folders.h"
+#include "run/render_inputs.h"
+#include "run/signal_stop.h"
 
 #include <nlohmann/json.hpp>
 

@@ -1,27 +1,30 @@
 // `vplpool render`: config and overrides in, frames and statistics out.
 #include "cli/commands.h"
-#include "cli/config_json.h"
 #include "cli/effect_probe.h"
 #include "cli/plan_command.h"
-#include "cli/run_summary.h"
-
 #include "gpu/context.h"
 #include "gpu/renderer.h"
-#include "io/atomic_file.h"
-#include "io/config_yaml.h"
-#include "io/contact_sheet.h"
-#include "io/image_io.h"
-#include "io/ocio_display.h"
-#include "io/run_folder.h"
-#include "io/host_info.h"
-#include "io/run_report.h"
-#include "io/video.h"
-#include "io/scene_source.h"
+#include "io/formats/config_json.h"
+#include "io/formats/config_yaml.h"
+#include "io/formats/image_io.h"
+#include "io/formats/ocio_display.h"
+#include "io/formats/scene_source.h"
+#include "io/record/contact_sheet.h"
+#include "io/record/run_folder.h"
+#include "io/record/run_report.h"
+#include "io/record/run_summary.h"
+#include "io/record/video.h"
+#include "io/sys/atomic_file.h"
+#include "io/sys/host_info.h"
 #include "pipeline/effect_choice.h"
 #include "pipeline/exposure.h"
 #include "pipeline/frame.h"
 #include "pipeline/render_limits.h"
 #include "pipeline/sequence.h"
+#include "run/batch.h"
+#include "run/output_folders.h"
+#include "run/render_inputs.h"
+#include "run/signal_stop.h"
 
 #include <nlohmann/json.hpp>
 #include <unistd.h>
@@ -150,7 +153,7 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
     if (!inputs) return {false, 0};
     Scene& scene = inputs->scene;
     const std::unique_ptr<OcioDisplay> ocio = std::move(inputs->ocio);
-    // Where this run writes, before it spends time on a probe or on metering (io/folder_rules.h).
+    // Where this run writes, before it spends time on a probe or on metering (io/sys/folder_rules.h).
     std::vector<FolderUse> apart;
     if (!check.folder.empty()) {
         const FolderUse goldens{check.folder, SourceLoc{"--check-against"}, "goldens folder"};

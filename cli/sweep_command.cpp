@@ -3,20 +3,22 @@
 // reference; a CSV, a Markdown table and an SVG plot of error against time
 // with the Pareto front (docs/accuracy.md shows what it says).
 #include "cli/commands.h"
-
 #include "gpu/context.h"
 #include "gpu/renderer.h"
-#include "io/atomic_file.h"
-#include "io/image_io.h"
-#include "io/host_info.h"
-#include "io/scene_source.h"
-#include "io/run_report.h"
-#include "io/sweep_report.h"
+#include "io/formats/image_io.h"
+#include "io/formats/scene_source.h"
+#include "io/record/run_report.h"
+#include "io/record/sweep_report.h"
+#include "io/sys/atomic_file.h"
+#include "io/sys/host_info.h"
 #include "pipeline/metrics.h"
 #include "pipeline/render_limits.h"
 #include "pipeline/sequence.h"
 #include "pipeline/sweep.h"
 #include "reference/reference_renderer.h"
+#include "run/output_folders.h"
+#include "run/render_inputs.h"
+#include "run/signal_stop.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -66,7 +68,7 @@ int runSweep(const SweepOptions& o) {
         checkRenderFits(c, ctx->info().limits);
     }
     const std::string folder = cfg.output.folder;
-    // The folder rules and the lock of every output folder (io/folder_rules.h, docs/cli.md).
+    // The folder rules and the lock of every output folder (io/sys/folder_rules.h, docs/cli.md).
     OutputFolders folders;
     folders.open(cfg, o.config, scene.sourceFiles);
     const SignalStop signals;  // Ctrl-C ends the sweep after the run in progress, with a report of those done

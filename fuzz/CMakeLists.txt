@@ -3,15 +3,15 @@
 # coverage instrumentation and ASan/UBSan; these add libFuzzer's main.
 foreach(name gltf_fuzzer config_fuzzer)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE vplpool_io vplpool_pipeline)
+  target_link_libraries(${name} PRIVATE vplpool_formats vplpool_pipeline)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
 # The config fuzzer applies command-line overrides as `vplpool render` does.
-target_link_libraries(config_fuzzer PRIVATE vplpool_cli_config)
+target_link_libraries(config_fuzzer PRIVATE vplpool_run)
 # The .vdb reader's fuzzer exists where the build reads .vdb files.
 if(VPLPOOL_HAVE_OPENVDB)
   add_executable(vdb_fuzzer vdb_fuzzer.cpp)
-  target_link_libraries(vdb_fuzzer PRIVATE vplpool_io_vdb vplpool_pipeline)
+  target_link_libraries(vdb_fuzzer PRIVATE vplpool_vdb vplpool_pipeline)
   target_link_options(vdb_fuzzer PRIVATE -fsanitize=fuzzer)
 endif()
 
@@ -19,7 +19,7 @@ endif()
 # GLB, and given .glb/.gltf files with external buffers and images embedded;
 # with --vdb, small .vdb files written with OpenVDB (where the build has it).
 add_executable(fuzz_seeds fuzz_seeds.cpp)
-target_link_libraries(fuzz_seeds PRIVATE vplpool_io vplpool_pipeline nlohmann_json::nlohmann_json)
+target_link_libraries(fuzz_seeds PRIVATE vplpool_formats vplpool_pipeline nlohmann_json::nlohmann_json)
 if(VPLPOOL_HAVE_OPENVDB)
   target_link_libraries(fuzz_seeds PRIVATE OpenVDB::openvdb)
 endif()

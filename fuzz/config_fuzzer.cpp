@@ -6,14 +6,14 @@
 // lines and columns stay as they are) applies command-line options on top, as
 // `vplpool render CONFIG --mode ...` does, and the pool that the settings ask
 // for is built. Bad input must be an InputError; anything else is a finding.
-#include "cli/config_overrides.h"
-#include "io/config_yaml.h"
-#include "io/glb_writer.h"
-#include "io/gltf_loader.h"
+#include "io/formats/config_yaml.h"
+#include "io/formats/glb_writer.h"
+#include "io/formats/gltf_loader.h"
 #include "pipeline/error.h"
 #include "pipeline/frame.h"
 #include "pipeline/procedural.h"
 #include "pipeline/vpl.h"
+#include "run/config_overrides.h"
 
 #include <climits>
 #include <cstddef>
@@ -56,8 +56,8 @@ const vpl::Scene& fuzzScene() {
 
 // The options of a first line "# overrides: --OPTION VALUE ...": those that do
 // not touch the file system. An unknown option or a missing value ends the list.
-vpl::cli::ConfigOverrides overridesOf(const std::string& text) {
-    vpl::cli::ConfigOverrides o;
+vpl::ConfigOverrides overridesOf(const std::string& text) {
+    vpl::ConfigOverrides o;
     static const std::string kPrefix = "# overrides:";
     if (text.compare(0, kPrefix.size(), kPrefix) != 0) return o;
     std::istringstream line(text.substr(kPrefix.size(), text.find('\n') - kPrefix.size()));
@@ -90,7 +90,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string text(reinterpret_cast<const char*>(data), size);
     try {
         vpl::Config config = vpl::parseConfigText(text, "fuzz.yaml", "/fuzz");
-        vpl::cli::applyOverrides(config, overridesOf(text), "fuzz.yaml");
+        vpl::applyOverrides(config, overridesOf(text), "fuzz.yaml");
         if (config.render.mode == vpl::RenderMode::Pooled) {
             // What the renderer builds from the settings (gpu/vpl_lighting.cpp).
             vpl::PoolSettings pool;

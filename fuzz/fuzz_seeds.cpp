@@ -11,8 +11,8 @@
 // sizes, a voxel at the index range's edge, a cut file, the magic number then
 // garbage), and each FILE (.vdb) of at most --max-bytes.
 // Usage: fuzz_seeds [--vdb] OUT_DIR [--max-bytes N] [FILE...]
-#include "io/glb_writer.h"
-#include "io/scene_gen.h"
+#include "io/formats/glb_writer.h"
+#include "io/formats/scene_gen.h"
 #include "pipeline/procedural.h"
 
 #include <nlohmann/json.hpp>
@@ -177,7 +177,7 @@ int writeVdbSeeds(const fs::path& out) {
         openvdb::io::Stream(stream).write({tilesAndVoxels("density")});
         ++written;
     }
-    // The reader's repro cases (tests/io/vdb_loader_test.cpp).
+    // The reader's repro cases (tests/io/formats/vdb_loader_test.cpp).
     auto wide = fog("density");
     wide->tree().setValueOn(openvdb::Coord(-1073741823), 1.f);
     wide->tree().setValueOn(openvdb::Coord(1073741822), 1.f);

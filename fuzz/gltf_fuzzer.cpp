@@ -2,7 +2,7 @@
 // (the GLB magic decides), and through describeScene when they load. Bad input
 // must come back as an InputError; anything else (a crash, another exception,
 // a sanitizer report, a leak, an allocation past libFuzzer's limit) is a finding.
-#include "io/gltf_loader.h"
+#include "io/formats/gltf_loader.h"
 #include "pipeline/error.h"
 
 #include <cstddef>

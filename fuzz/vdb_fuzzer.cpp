@@ -1,9 +1,9 @@
 // libFuzzer target: any bytes as a .vdb file through the OpenVDB volume reader
-// (io/vdb_loader.cpp), grid "density". The reader takes a path, so each input
+// (io/formats/vdb_loader.cpp), grid "density". The reader takes a path, so each input
 // is written over one temporary file first. Bad input must be an InputError,
 // and a volume that loads must pass Volume::validate; anything else (a crash,
 // a sanitizer report, another exception) is a finding.
-#include "io/vdb_loader.h"
+#include "io/formats/vdb_loader.h"
 #include "pipeline/error.h"
 
 #include <unistd.h>

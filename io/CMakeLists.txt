@@ -1,42 +1,12 @@
-# File formats: glTF/Draco scenes in and out, YAML configs, PNG/EXR images,
-# statistics files. Depends on pipeline/ only.
-file(GLOB IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/gltf/*.cpp)
-# image_any.cpp reads any image through OpenImageIO; it is its own target so
-# that vplpool_io (and everything the GPU bench links) never loads OIIO.
-list(FILTER IO_SOURCES EXCLUDE REGEX "/image_any\\.cpp$")
-# The .vdb reader links OpenVDB where the build has it; otherwise its stand-in
-# refuses .vdb volumes and names the packages (see the top CMakeLists.txt).
-list(FILTER IO_SOURCES EXCLUDE REGEX "/vdb_(loader|loader_missing|file_check)\\.cpp$")
-if(VPLPOOL_HAVE_OPENVDB)
-  add_library(vplpool_io_vdb STATIC vdb_loader.cpp vdb_file_check.cpp)
-  target_link_libraries(vplpool_io_vdb PUBLIC vplpool_pipeline PRIVATE OpenVDB::openvdb)
-else()
-  add_library(vplpool_io_vdb STATIC vdb_loader_missing.cpp)
-  target_link_libraries(vplpool_io_vdb PUBLIC vplpool_pipeline)
-endif()
-# OpenColorIO display transforms (--ocio) link OpenColorIO where the build has
-# it, into the vplpool binary alone; otherwise the stand-in refuses --ocio.
-list(FILTER IO_SOURCES EXCLUDE REGEX "/ocio_display(_missing)?\\.cpp$")
-if(OCIO_FOUND)
-  add_library(vplpool_io_ocio STATIC ocio_display.cpp)
-  target_link_libraries(vplpool_io_ocio PUBLIC vplpool_pipeline PRIVATE vplpool_io PkgConfig::OCIO)
-else()
-  add_library(vplpool_io_ocio STATIC ocio_display_missing.cpp)
-  target_link_libraries(vplpool_io_ocio PUBLIC vplpool_pipeline)
-endif()
-add_library(vplpool_io STATIC ${IO_SOURCES})
-target_link_libraries(vplpool_io
-  PUBLIC vplpool_pipeline
-  PRIVATE draco::draco yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB vplpool_io_vdb)
-# stb's headers only: stb_image (PNG and JPEG decoders only) and tinygltf are
-# compiled in io/third_party.cpp, stb_image_write in io/image_io.cpp. Debian's
-# libstb (every stb_image decoder: GIF, BMP, PSD, HDR, ...) is not linked, and
-# neither is its prebuilt libtinygltf; Draco primitives are decoded in
-# io/gltf/draco.cpp with draco::draco directly rather than through tinygltf's
-# unchecked Draco path. The glTF loader's other files are under io/gltf/.
-target_include_directories(vplpool_io SYSTEM PRIVATE ${STB_INCLUDE_DIRS})
-
-if(VPLPOOL_HAVE_REFERENCE)
-  add_library(vplpool_io_oiio STATIC image_any.cpp)
-  target_link_libraries(vplpool_io_oiio PUBLIC vplpool_pipeline PRIVATE vplpool_io PkgConfig::OIIO)
-endif()
+# What the program reads and writes, in three rooms, each a target whose link
+# line allows only the arrows below (docs/architecture.md):
+#   sys/     OS plumbing: whole-file and appended writes, regular-file reads,
+#            subprocesses, host facts, the folder rules   -> pipeline
+#   formats/ file formats: YAML configs, glTF/Draco in and GLB out, images,
+#            .vdb, OpenColorIO, URI policy, the generated scenes -> sys, pipeline
+#   record/  what a run leaves behind: the run folder and run.json, the
+#            report and its plots, the contact sheet, the video, the sweep
+#            report                                         -> formats, sys, pipeline
+add_subdirectory(sys)
+add_subdirectory(formats)
+add_subdirectory(record)

@@ -1,6 +1,6 @@
 #pragma once
 // The 24-patch ColorChecker Classic as a measurement: its published colours,
-// where each patch sits on the project's generated chart (io/scene_gen.cpp,
+// where each patch sits on the project's generated chart (io/formats/scene_gen.cpp,
 // `colour_chart`), and the CIEDE2000 of a displayed patch against its published
 // colour at the exposure that shows the white patch at its own lightness.
 // Plain math on GLM: the renders come from cli/colour_chart_run.
@@ -44,7 +44,7 @@ glm::vec3 patchAlbedo(int patch);
 
 // The generated chart's geometry, metres, Y up: the patches lie in a plane
 // z = kChartPatchZ facing +Z; patch i's centre is patchCentre(i), its side
-// kChartPatchSideM. io/scene_gen.cpp builds the scene from these.
+// kChartPatchSideM. io/formats/scene_gen.cpp builds the scene from these.
 inline constexpr float kChartPatchSideM = 0.05f, kChartPitchM = 0.06f;
 inline constexpr float kChartPatchZ = 0.004f, kChartCentreY = 0.3f;
 glm::vec3 patchCentre(int patch);

@@ -1,6 +1,6 @@
 #pragma once
 // What a render is asked to do: the parsed YAML config plus command-line
-// overrides. io/config_yaml.cpp fills it; it holds no YAML types.
+// overrides. io/formats/config_yaml.cpp fills it; it holds no YAML types.
 #include "pipeline/error.h"
 #include "pipeline/keyframes.h"
 #include "pipeline/scene.h"
@@ -96,7 +96,7 @@ inline constexpr int kMaxFramesPerRun = 10000000;
 // renderers form in single precision (a keyframe curve's overshoot, a squared
 // distance, a view matrix) stays finite; past it a camera key at 3e38 would
 // overflow into a misleading "target equals position". A volume's placement has
-// a tighter bound of its own (kMaxVolumeExtent, io/config_volumes.cpp): its
+// a tighter bound of its own (kMaxVolumeExtent, io/formats/config_volumes.cpp): its
 // transform is inverted.
 inline constexpr double kMaxCoordinate = 1e7;
 
@@ -126,7 +126,7 @@ struct FrameRange {
 };
 
 // render.ocio / --ocio CONFIG --display D --view V: an OpenColorIO display and
-// view in place of the tone map for the PNGs (io/ocio_display.h); config "" = none.
+// view in place of the tone map for the PNGs (io/formats/ocio_display.h); config "" = none.
 struct OcioSettings {
     std::string config, display, view;  // config: absolute or as given
     SourceLoc configWhere, displayWhere, viewWhere;
@@ -202,7 +202,7 @@ struct SweepSpec {
 
 // A participating medium in the config's `volumes:` list (docs/volumes.md):
 // an OpenVDB fog grid read from `file`, or a constant-density box the project
-// generates itself. io/scene_source turns each into a pipeline Volume.
+// generates itself. io/formats/scene_source turns each into a pipeline Volume.
 struct VolumeSpec {
     enum class Kind { Vdb, Box };
     Kind kind = Kind::Box;

@@ -1,7 +1,7 @@
 #pragma once
 // Triangle meshes built from a few parameters (boxes, rooms, quads, surfaces of
 // revolution) for the project's own generated scenes. Pure math on GLM: no file
-// format here; io/glb_writer turns a MeshData into glTF.
+// format here; io/formats/glb_writer turns a MeshData into glTF.
 //
 // Every generator returns unit normals on the side a surface is meant to be
 // seen from, and counter-clockwise triangles when seen from that side, i.e.

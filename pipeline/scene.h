@@ -145,7 +145,7 @@ struct Scene {
     std::string sourcePath;  // file it came from, or "generated:NAME"
     // Every file the loader read, canonical and absolute, each once: the scene
     // file (none when loaded from memory), then the buffers and images its URIs
-    // name, then the config's .vdb volume files (io/scene_source). Data URIs and
+    // name, then the config's .vdb volume files (io/formats/scene_source). Data URIs and
     // GLB chunks are inside the scene file.
     std::vector<std::string> sourceFiles;
     std::vector<Node> nodes;

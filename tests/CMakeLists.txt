@@ -1,5 +1,8 @@
 # Every tests/<area>/*_test.cpp is one GoogleTest executable. The folder gives
-# the label: pipeline -> unit, io -> io, gpu -> gpu, cli -> cli, reference -> golden. Tests find the
+# the label: pipeline, run, farm, tree -> unit; io/* -> io; gpu -> gpu; hard -> hard;
+# cli -> cli (the binary, driven); goldens -> golden (renders held against the
+# committed goldens); reference -> reference (analytic and convergence checks of
+# every mode against the path tracer). Tests find the
 # shared scenes through $VPLPOOL_SCENES (default: the configured VPLPOOL_SCENES)
 # and skip with a message where it is absent; the binary through $VPLPOOL_BIN.
 # Each test gets its area's TIMEOUT in seconds: several times the slowest
@@ -18,27 +21,35 @@ function(vplpool_add_tests area label timeout)
       VPLPOOL_TEST_SCENES="${VPLPOOL_SCENES}" VPLPOOL_TEST_BIN="${CMAKE_BINARY_DIR}/vplpool"
       VPLPOOL_TEST_SOURCE="${CMAKE_SOURCE_DIR}" VPLPOOL_TEST_TMP="${CMAKE_BINARY_DIR}/test_tmp")
     gtest_discover_tests(${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout} DISCOVERY_TIMEOUT 60)
-    # The cli tests run the binary: building them builds it, so they never test a stale one.
-    if(label STREQUAL "cli")
+    # The cli and golden tests run the binary: building them builds it, so they never test a stale one.
+    if(label STREQUAL "cli" OR label STREQUAL "golden")
       add_dependencies(${name} vplpool)
     endif()
   endforeach()
 endfunction()
 
 vplpool_add_tests(pipeline unit 60 vplpool_pipeline)
-vplpool_add_tests(io io 120 vplpool_io vplpool_pipeline)
+# The rooms' arrows, read from the sources (docs/architecture.md).
+vplpool_add_tests(tree unit 60)
+vplpool_add_tests(io/sys io 120 vplpool_sys vplpool_pipeline)
+vplpool_add_tests(io/formats io 120 vplpool_formats vplpool_sys vplpool_pipeline)
+vplpool_add_tests(io/record io 120 vplpool_record vplpool_formats vplpool_sys vplpool_pipeline)
 # The .vdb reader's test writes its grids with OpenVDB itself (no python, no third-party file).
+target_link_libraries(vdb_loader_test PRIVATE vplpool_vdb)
 if(VPLPOOL_HAVE_OPENVDB)
   target_link_libraries(vdb_loader_test PRIVATE OpenVDB::openvdb)
 endif()
 target_compile_definitions(vdb_loader_test PRIVATE VPLPOOL_TEST_HAVE_OPENVDB=$<BOOL:${VPLPOOL_HAVE_OPENVDB}>)
+vplpool_add_tests(run unit 60 vplpool_run vplpool_pipeline)
+vplpool_add_tests(farm unit 60 vplpool_farm vplpool_pipeline)
 # gpu tests reach GL directly (object names, state) through the same glad loader.
-vplpool_add_tests(gpu gpu 300 vplpool_gpu vplpool_glad vplpool_io vplpool_pipeline)
-vplpool_add_tests(hard hard 300 vplpool_gpu vplpool_io vplpool_pipeline)
-# cli tests drive the binary; vplpool_io writes the odd images they feed it (NaN EXRs);
-# vplpool_cli_config lets them apply command-line overrides in process.
-vplpool_add_tests(cli cli 300 vplpool_cli_config vplpool_io vplpool_pipeline)
-vplpool_add_tests(reference golden 300 vplpool_reference vplpool_gpu vplpool_io vplpool_pipeline)
+vplpool_add_tests(gpu gpu 300 vplpool_gpu vplpool_glad vplpool_formats vplpool_pipeline)
+vplpool_add_tests(hard hard 300 vplpool_gpu vplpool_formats vplpool_pipeline)
+# cli tests drive the binary; vplpool_formats writes the odd images they feed it (NaN EXRs);
+# vplpool_run lets them apply command-line overrides in process.
+vplpool_add_tests(cli cli 300 vplpool_run vplpool_record vplpool_formats vplpool_pipeline)
+vplpool_add_tests(goldens golden 300 vplpool_pipeline)
+vplpool_add_tests(reference reference 300 vplpool_reference vplpool_gpu vplpool_formats vplpool_pipeline)
 target_link_libraries(colour_chart_render_test PRIVATE vplpool_chart)
 # The farm merge's kill test preloads this into vplpool: SIGKILL before the N-th file-system change.
 add_library(kill_at_call SHARED cli/kill_at_call.cpp)

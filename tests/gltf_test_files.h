@@ -3,10 +3,10 @@
 // into its chunks and put back together, a tiny glTF of one mesh (Mini), the
 // project's own scenes as GLB bytes, and the check that a load fails with an
 // InputError at a JSON path (EXPECT_INPUT_ERROR). Used by
-// tests/io/gltf_loader*_test.cpp.
-#include "io/glb_writer.h"
-#include "io/gltf_loader.h"
-#include "io/scene_gen.h"
+// tests/io/formats/gltf_loader*_test.cpp.
+#include "io/formats/glb_writer.h"
+#include "io/formats/gltf_loader.h"
+#include "io/formats/scene_gen.h"
 #include "pipeline/error.h"
 #include "pipeline/procedural.h"
 

@@ -4,7 +4,7 @@
 // itself at 16x16, so every case is a few tenths of a second.
 #include "process_util.h"
 
-#include "io/image_io.h"
+#include "io/formats/image_io.h"
 
 #include <gtest/gtest.h>
 

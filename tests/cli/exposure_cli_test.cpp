@@ -2,7 +2,7 @@
 // --scene alone (the automatic key light, metered exposure) come out well
 // exposed, the metered EV is in run.json, and --exposure / --tonemap and the
 // config's `exposure_ev: auto` are read as documented (docs/config.md).
-#include "io/image_io.h"
+#include "io/formats/image_io.h"
 #include "process_util.h"
 #include "shared_scenes.h"
 

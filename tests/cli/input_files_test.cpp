@@ -1,5 +1,5 @@
 // Every file vplpool reads is a regular file, checked on the opened descriptor
-// (io/regular_file.h). The second hostile probe (issue 24) hung it for ever,
+// (io/sys/regular_file.h). The second hostile probe (issue 24) hung it for ever,
 // deaf to SIGTERM, with a FIFO as the --ocio config, as run.json or
 // stats.jsonl under --resume and as tasks.json under farm merge. Each case here
 // must end, exit 2 and name the file within a few seconds; a hang is killed

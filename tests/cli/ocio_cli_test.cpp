@@ -1,9 +1,9 @@
-// --ocio CONFIG --display D --view V and render.ocio (io/ocio_display.h): an
+// --ocio CONFIG --display D --view V and render.ocio (io/formats/ocio_display.h): an
 // OpenColorIO display/view in place of the tone map. The test writes its own
 // small config whose one view is a pure 1/2.2 power, so every PNG value must
 // be round(255 (radiance x 2^EV)^(1/2.2)) of the EXR beside it; and the
 // config's errors exit 2 naming the file, the display or the view.
-#include "io/image_io.h"
+#include "io/formats/image_io.h"
 #include "process_util.h"
 
 #include <gtest/gtest.h>

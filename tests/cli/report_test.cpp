@@ -7,8 +7,8 @@
 // fail does not pass for one that holds. Skips with a message without chromium.
 #include "process_util.h"
 
-#include "io/image_io.h"
-#include "io/host_info.h"
+#include "io/formats/image_io.h"
+#include "io/sys/host_info.h"
 
 #include <cstdlib>
 #include <regex>
@@ -67,7 +67,7 @@ int pixelsOfColour(const vpl::ImageRgba8& img, const Rect& r, const std::string&
 }
 
 // The report's plots, in page order, with the series colours whose lines must
-// show in each (io/run_report.cpp's palette): pool size and unpooled VPLs;
+// show in each (io/record/run_report.cpp's palette): pool size and unpooled VPLs;
 // VPLs added, removed as occluded, removed as aged, shadow maps; mean age (the
 // oldest is grey, the colour of anti-aliased text); wall time per frame (the
 // passes lie on one another near zero).

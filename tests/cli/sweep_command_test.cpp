@@ -2,7 +2,7 @@
 // scene: the report files appear, one row per run, and the numbers say what
 // the method is about (pooled leaks far less red light through the wall
 // than rsm). 48x36 pixels, two frames, a 16-spp reference: a few seconds.
-#include "io/image_io.h"
+#include "io/formats/image_io.h"
 #include "pipeline/metrics.h"
 #include "process_util.h"
 #include "shared_scenes.h"

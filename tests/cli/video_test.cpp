@@ -4,7 +4,7 @@
 // without ffmpeg (./vplpool test installs it).
 #include "process_util.h"
 
-#include "io/host_info.h"
+#include "io/sys/host_info.h"
 
 #include <cstdio>
 

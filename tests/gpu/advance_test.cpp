@@ -6,7 +6,7 @@
 // The spot moves, holds still (the RSM is kept), turns off (the pool drains)
 // and moves again; with reuse on and off.
 #include "gpu/renderer.h"
-#include "io/scene_source.h"
+#include "io/formats/scene_source.h"
 #include "pipeline/frame.h"
 #include "pipeline/sequence.h"
 #include "gl_fixture.h"

@@ -13,7 +13,7 @@
 #include "gpu/renderer.h"
 #include "gpu/scene_gpu.h"
 #include "hard/hard_util.h"
-#include "io/scene_source.h"
+#include "io/formats/scene_source.h"
 #include "pipeline/caster_clusters.h"
 #include "pipeline/frame.h"
 #include "gl_fixture.h"

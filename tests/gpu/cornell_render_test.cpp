@@ -5,7 +5,7 @@
 // triangles, so the test does not depend on where the blocks happen to be.
 #include "gpu/context.h"
 #include "gpu/renderer.h"
-#include "io/gltf_loader.h"
+#include "io/formats/gltf_loader.h"
 #include "pipeline/frame.h"
 #include "gl_fixture.h"
 #include "test_util.h"

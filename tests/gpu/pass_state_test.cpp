@@ -7,7 +7,7 @@
 // project's generated two_rooms, which has a spot light (2D shadow map).
 #include "gpu/context.h"
 #include "gpu/renderer.h"
-#include "io/scene_source.h"
+#include "io/formats/scene_source.h"
 #include "pipeline/frame.h"
 #include "gl_fixture.h"
 #include "gpu/two_rooms_spot.h"

@@ -7,7 +7,7 @@
 // primary light) and a point light, so one light's shadow map is kept while
 // the other's is drawn again. 64x64 with 48 VPLs keeps a frame near 50 ms on llvmpipe.
 #include "gpu/renderer.h"
-#include "io/scene_source.h"
+#include "io/formats/scene_source.h"
 #include "pipeline/frame.h"
 #include "gl_fixture.h"
 #include "relic_room_two_lights.h"

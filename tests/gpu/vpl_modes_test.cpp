@@ -6,7 +6,7 @@
 // the camera in the right room, a wall with a door between them.
 #include "gpu/context.h"
 #include "gpu/renderer.h"
-#include "io/scene_source.h"
+#include "io/formats/scene_source.h"
 #include "pipeline/frame.h"
 #include "gl_fixture.h"
 #include "gpu/two_rooms_spot.h"

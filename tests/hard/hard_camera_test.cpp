@@ -8,7 +8,7 @@
 // enclosure (the near plane must not clip it) at a finite position inside it.
 #include "hard_util.h"
 
-#include "io/scene_source.h"
+#include "io/formats/scene_source.h"
 
 using namespace vpl;
 using namespace vplhard;

@@ -8,8 +8,8 @@
 // the same transforms applied by hand give.
 #include "hard_util.h"
 
-#include "io/glb_writer.h"
-#include "io/gltf_loader.h"
+#include "io/formats/glb_writer.h"
+#include "io/formats/gltf_loader.h"
 
 #include <glm/gtc/quaternion.hpp>
 

@@ -9,7 +9,7 @@
 // fresh render.
 #include "hard_util.h"
 
-#include "io/scene_source.h"
+#include "io/formats/scene_source.h"
 
 using namespace vpl;
 using namespace vplhard;

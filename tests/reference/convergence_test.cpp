@@ -2,7 +2,7 @@
 // independent samples the error of the one-bounce estimate falls as
 // 1/sqrt(spp), so quadrupling spp about halves the RMSE against a high-spp
 // render (made with another seed, so its own noise is independent).
-#include "io/scene_source.h"
+#include "io/formats/scene_source.h"
 #include "pipeline/frame.h"
 #include "pipeline/metrics.h"
 #include "reference/reference_renderer.h"

@@ -10,7 +10,7 @@
 // corners) are left out.
 #include "gpu/context.h"
 #include "gpu/renderer.h"
-#include "io/scene_source.h"
+#include "io/formats/scene_source.h"
 #include "pipeline/frame.h"
 #include "reference/reference_renderer.h"
 #include "gl_fixture.h"

@@ -3,7 +3,7 @@
 // indirect light goes. With one seed the paths are the same in every run, so
 // a split of the first bounce's length into near and far adds up to the whole,
 // pixel by pixel, and the GPU's clamp applied to the truth can only remove light.
-#include "io/scene_source.h"
+#include "io/formats/scene_source.h"
 #include "pipeline/error.h"
 #include "pipeline/frame.h"
 #include "reference/reference_renderer.h"

@@ -1,0 +1,730 @@
+// The scene builder: the checked tinygltf model becomes a vpl::Scene (pass 3 of io/formats/gltf_loader.cpp).
+// Nodes, materials and textures, geometry baked into world space at the rest pose, lights, cameras, animations.
+#include "io/formats/gltf/internal.h"
+
+#include "pipeline/geometry.h"
+#include "pipeline/keyframes.h"
+
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <optional>
+#include <set>
+
+namespace vpl::gltf {
+
+namespace {
+
+std::vector<std::uint32_t> iota(std::size_t n) {
+    std::vector<std::uint32_t> v(n);
+    std::iota(v.begin(), v.end(), 0u);
+    return v;
+}
+
+struct LocalPrimitive {
+    bool valid = false;
+    std::vector<glm::vec3> positions, normals;
+    std::vector<glm::vec4> tangents;
+    std::vector<glm::vec2> uv0, uv1;
+    std::vector<std::uint32_t> indices;
+};
+
+class SceneBuilder {
+public:
+    SceneBuilder(const std::string& file, const Prepared& prep, tinygltf::Model& model, Scene& scene)
+        : file_(file), prep_(prep), model_(model), scene_(scene), accessors_(file, model) {}
+
+    void build() {
+        scene_.sourcePath = file_;
+        scene_.meshCount = int(model_.meshes.size());
+        scene_.extensionsUsed = model_.extensionsUsed;
+        scene_.extensionsRequired = model_.extensionsRequired;
+        buildNodes();
+        buildMaterials();
+        buildGeometry();
+        buildLightsAndCameras();
+        buildAnimations();
+        if (generatedNormals_ > 0)
+            warn(std::to_string(generatedNormals_) +
+                 " primitive(s) have no NORMAL: area-weighted smooth normals were generated");
+    }
+
+private:
+    [[noreturn]] void failAt(const std::string& path, const std::string& message) const { fail(file_, path, message); }
+    void warn(const std::string& w) { scene_.warnings.push_back(w); }
+
+    // Accessors (io/formats/gltf/accessors.cpp) and Draco data (io/formats/gltf/draco.cpp), read through the model's reader.
+    void checkRule(int accessor, const TypeRule& rule, const std::string& use) const {
+        accessors_.checkRule(accessor, rule, use);
+    }
+    std::vector<float> readFloats(int accessor) const { return accessors_.readFloats(accessor); }
+    std::vector<std::uint32_t> readIndices(int accessor, const std::string& use) const {
+        return accessors_.readIndices(accessor, use);
+    }
+    DracoDecoded decodeDraco(int m, int p, const DracoPrimitive& d) const {
+        return decodeDracoPrimitive(accessors_, model_, file_, m, p, d);
+    }
+
+    // ---- nodes
+
+    void buildNodes() {
+        scene_.nodes.resize(model_.nodes.size());
+        for (std::size_t i = 0; i < model_.nodes.size(); ++i) {
+            const auto& src = model_.nodes[i];
+            Node& n = scene_.nodes[i];
+            n.name = src.name;
+            n.mesh = src.mesh;
+            n.children = src.children;
+            if (src.matrix.size() == 16) {
+                n.hasMatrix = true;
+                for (int k = 0; k < 16; ++k) glm::value_ptr(n.matrix)[k] = float(src.matrix[std::size_t(k)]);
+            } else {
+                if (src.translation.size() == 3)
+                    n.translation = glm::vec3(float(src.translation[0]), float(src.translation[1]), float(src.translation[2]));
+                if (src.scale.size() == 3) n.scale = glm::vec3(float(src.scale[0]), float(src.scale[1]), float(src.scale[2]));
+                if (src.rotation.size() == 4) {
+                    glm::dvec4 q(src.rotation[0], src.rotation[1], src.rotation[2], src.rotation[3]);
+                    double len = glm::length(q);
+                    if (!(len > 1e-12)) {
+                        warn("nodes[" + std::to_string(i) + "].rotation is a zero quaternion; identity used");
+                    } else {
+                        if (std::abs(len - 1.0) > 1e-3)
+                            warn("nodes[" + std::to_string(i) + "].rotation is not unit length; normalised");
+                        q /= len;
+                        n.rotation = glm::quat(float(q.w), float(q.x), float(q.y), float(q.z));
+                    }
+                }
+            }
+            if (src.skin >= 0) hasSkin_ = true;
+        }
+        for (std::size_t i = 0; i < scene_.nodes.size(); ++i)
+            for (int c : scene_.nodes[i].children) scene_.nodes[std::size_t(c)].parent = int(i);
+
+        int sceneIndex = model_.defaultScene >= 0 ? model_.defaultScene : (model_.scenes.empty() ? -1 : 0);
+        if (sceneIndex >= 0) {
+            scene_.rootNodes = model_.scenes[std::size_t(sceneIndex)].nodes;
+        } else {
+            for (std::size_t i = 0; i < scene_.nodes.size(); ++i)
+                if (scene_.nodes[i].parent < 0) scene_.rootNodes.push_back(int(i));
+        }
+        // World transforms at rest, parents before children; only the displayed scene.
+        world_.assign(scene_.nodes.size(), glm::mat4(1.f));
+        reachable_.assign(scene_.nodes.size(), 0);
+        std::vector<int> stack(scene_.rootNodes.rbegin(), scene_.rootNodes.rend());
+        for (int r : scene_.rootNodes) world_[std::size_t(r)] = localFromNodeRest(scene_.nodes[std::size_t(r)]);
+        while (!stack.empty()) {
+            int n = stack.back();
+            stack.pop_back();
+            if (reachable_[std::size_t(n)]) continue;  // a root listed twice
+            reachable_[std::size_t(n)] = 1;
+            order_.push_back(n);
+            const auto& node = scene_.nodes[std::size_t(n)];
+            for (auto it = node.children.rbegin(); it != node.children.rend(); ++it) {
+                world_[std::size_t(*it)] = world_[std::size_t(n)] * localFromNodeRest(scene_.nodes[std::size_t(*it)]);
+                stack.push_back(*it);
+            }
+        }
+        std::sort(order_.begin(), order_.end());
+        if (hasSkin_) warn("skins are not supported: skinned meshes are drawn unskinned at their rest pose");
+    }
+
+    // ---- materials and textures
+
+    glm::mat3 uvTransform(const tinygltf::ExtensionMap& ext, int& texCoord) const {
+        auto it = ext.find("KHR_texture_transform");
+        if (it == ext.end()) return glm::mat3(1.f);
+        const tinygltf::Value& t = it->second;
+        auto num = [](const tinygltf::Value& v, double def) { return v.IsNumber() ? v.GetNumberAsDouble() : def; };
+        glm::vec2 offset(0.f), scale(1.f);
+        if (t.Has("offset")) offset = glm::vec2(float(num(t.Get("offset").Get(0), 0)), float(num(t.Get("offset").Get(1), 0)));
+        if (t.Has("scale")) scale = glm::vec2(float(num(t.Get("scale").Get(0), 1)), float(num(t.Get("scale").Get(1), 1)));
+        float rotation = float(num(t.Get("rotation"), 0));
+        if (t.Has("texCoord") && t.Get("texCoord").IsNumber()) texCoord = t.Get("texCoord").GetNumberAsInt();
+        // KHR_texture_transform: T * R * S, column-major as in the extension's GLSL.
+        float c = std::cos(rotation), s = std::sin(rotation);
+        glm::mat3 T(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1);
+        glm::mat3 R(c, -s, 0, s, c, 0, 0, 0, 1);
+        glm::mat3 S(scale.x, 0, 0, 0, scale.y, 0, 0, 0, 1);
+        return T * R * S;
+    }
+
+    int sceneTexture(int gltfTexture, const std::string& path) {
+        const auto& t = model_.textures[std::size_t(gltfTexture)];
+        // glTF textures with the same image and sampler become one Scene texture.
+        const auto key = std::make_pair(t.source, t.sampler);
+        if (auto it = textureMap_.find(key); it != textureMap_.end()) return it->second;
+        int result = -1;
+        if (t.source < 0) {
+            warn(path + ": textures[" + std::to_string(gltfTexture) +
+                 "] has no source image we can decode (extension-only images are not supported); ignored");
+        } else {
+            auto& img = model_.images[std::size_t(t.source)];
+            Texture tex;
+            tex.name = !img.name.empty() ? img.name : (!img.uri.empty() ? img.uri : "images[" + std::to_string(t.source) + "]");
+            tex.width = img.width;
+            tex.height = img.height;
+            // Several glTF textures may share an image (with different samplers).
+            if (auto prev = imageTexture_.find(t.source); prev != imageTexture_.end()) {
+                tex.rgba8 = scene_.textures[std::size_t(prev->second)].rgba8;
+            } else {
+                if (img.width <= 0 || img.height <= 0 ||
+                    img.image.size() != std::size_t(img.width) * std::size_t(img.height) * 4)
+                    failAt("images[" + std::to_string(t.source) + "]", "image was not decoded");
+                tex.rgba8 = std::move(img.image);
+                imageTexture_[t.source] = int(scene_.textures.size());
+            }
+            if (t.sampler >= 0) {
+                const auto& s = model_.samplers[std::size_t(t.sampler)];
+                std::string sp = "samplers[" + std::to_string(t.sampler) + "]";
+                auto pick = [&](int value, std::initializer_list<int> allowed, int& dst, const char* what) {
+                    if (value < 0) return;  // absent: keep the default
+                    if (std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
+                        warn(sp + "." + what + " " + std::to_string(value) + " is not a valid value; default used");
+                        return;
+                    }
+                    dst = value;
+                };
+                pick(s.wrapS, {33071, 33648, 10497}, tex.wrapS, "wrapS");
+                pick(s.wrapT, {33071, 33648, 10497}, tex.wrapT, "wrapT");
+                pick(s.minFilter, {9728, 9729, 9984, 9985, 9986, 9987}, tex.minFilter, "minFilter");
+                pick(s.magFilter, {9728, 9729}, tex.magFilter, "magFilter");
+            }
+            result = int(scene_.textures.size());
+            scene_.textures.push_back(std::move(tex));
+        }
+        textureMap_[key] = result;
+        return result;
+    }
+
+    TextureRef textureRef(int index, int texCoord, const tinygltf::ExtensionMap& ext, const std::string& path) {
+        TextureRef ref;
+        if (index < 0) return ref;
+        ref.texCoord = texCoord;
+        ref.uvFromTexCoord = uvTransform(ext, ref.texCoord);
+        if (ref.texCoord > 1) {
+            warn(path + " uses TEXCOORD_" + std::to_string(ref.texCoord) + "; only TEXCOORD_0 and TEXCOORD_1 are supported, texture ignored");
+            return TextureRef{};
+        }
+        ref.texture = sceneTexture(index, path);
+        return ref;
+    }
+
+    void buildMaterials() {
+        for (std::size_t i = 0; i < model_.materials.size(); ++i) {
+            const auto& src = model_.materials[i];
+            std::string p = "materials[" + std::to_string(i) + "]";
+            Material m;
+            m.name = src.name;
+            const auto& pbr = src.pbrMetallicRoughness;
+            if (pbr.baseColorFactor.size() == 4)
+                m.baseColorFactor = glm::vec4(float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]),
+                                              float(pbr.baseColorFactor[2]), float(pbr.baseColorFactor[3]));
+            m.baseColorTexture = textureRef(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                                            pbr.baseColorTexture.extensions, p + ".pbrMetallicRoughness.baseColorTexture");
+            float strength = 1.f;
+            if (auto it = src.extensions.find("KHR_materials_emissive_strength"); it != src.extensions.end()) {
+                const auto& v = it->second.Get("emissiveStrength");
+                if (v.IsNumber()) strength = float(v.GetNumberAsDouble());
+                if (strength < 0.f) {
+                    warn(p + ".extensions.KHR_materials_emissive_strength.emissiveStrength is negative; 0 used");
+                    strength = 0.f;
+                }
+            }
+            if (src.emissiveFactor.size() == 3)
+                m.emissiveFactor = glm::vec3(float(src.emissiveFactor[0]), float(src.emissiveFactor[1]),
+                                             float(src.emissiveFactor[2])) * strength;
+            m.emissiveTexture = textureRef(src.emissiveTexture.index, src.emissiveTexture.texCoord,
+                                           src.emissiveTexture.extensions, p + ".emissiveTexture");
+            m.normalTexture = textureRef(src.normalTexture.index, src.normalTexture.texCoord,
+                                         src.normalTexture.extensions, p + ".normalTexture");
+            m.normalTexture.scale = float(src.normalTexture.scale);
+            m.unlit = src.extensions.count("KHR_materials_unlit") > 0;
+            m.doubleSided = src.doubleSided;
+            if (src.alphaMode == "MASK") m.alphaMode = AlphaMode::Mask;
+            else if (src.alphaMode == "BLEND") m.alphaMode = AlphaMode::Blend;
+            else if (src.alphaMode != "OPAQUE" && !src.alphaMode.empty())
+                warn(p + ".alphaMode " + inQuotes(src.alphaMode) + " is unknown; OPAQUE used");
+            m.alphaCutoff = float(src.alphaCutoff);
+            if (m.alphaCutoff < 0.f) {
+                warn(p + ".alphaCutoff is negative; 0 used");
+                m.alphaCutoff = 0.f;
+            }
+            scene_.materials.push_back(std::move(m));
+        }
+    }
+
+    // ---- geometry
+
+    static const TypeRule& ruleFor(const std::string& name, bool quantization) {
+        using C = int;
+        constexpr C B = TINYGLTF_COMPONENT_TYPE_BYTE, UB = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                    S = TINYGLTF_COMPONENT_TYPE_SHORT, US = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+        static const TypeRule position{TINYGLTF_TYPE_VEC3, true, {}, {}};
+        static const TypeRule normal{TINYGLTF_TYPE_VEC3, true, {}, {}};
+        static const TypeRule tangent{TINYGLTF_TYPE_VEC4, true, {}, {}};
+        static const TypeRule texcoord{TINYGLTF_TYPE_VEC2, true, {UB, US}, {}};
+        // KHR_mesh_quantization widens the allowed types.
+        static const TypeRule qPosition{TINYGLTF_TYPE_VEC3, true, {B, UB, S, US}, {B, UB, S, US}};
+        static const TypeRule qNormal{TINYGLTF_TYPE_VEC3, true, {B, S}, {}};
+        static const TypeRule qTangent{TINYGLTF_TYPE_VEC4, true, {B, S}, {}};
+        static const TypeRule qTexcoord{TINYGLTF_TYPE_VEC2, true, {B, UB, S, US}, {B, UB, S, US}};
+        if (name == "POSITION") return quantization ? qPosition : position;
+        if (name == "NORMAL") return quantization ? qNormal : normal;
+        if (name == "TANGENT") return quantization ? qTangent : tangent;
+        return quantization ? qTexcoord : texcoord;
+    }
+
+    LocalPrimitive buildLocal(int m, int p) {
+        const auto& mesh = model_.meshes[std::size_t(m)];
+        const auto& prim = mesh.primitives[std::size_t(p)];
+        const std::string path = "meshes[" + std::to_string(m) + "].primitives[" + std::to_string(p) + "]";
+        LocalPrimitive out;
+        static const char* modeNames[] = {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP"};
+        if (prim.mode >= 0 && prim.mode <= 3) {
+            warn(path + ": mode " + modeNames[prim.mode] + " is not drawn (triangles only); primitive skipped");
+            return out;
+        }
+        if (prim.mode < 4 || prim.mode > 6) failAt(path + ".mode", "unknown primitive mode " + std::to_string(prim.mode));
+        if (!prim.targets.empty()) hasMorphTargets_ = true;
+
+        const auto& draco = prep_.draco[std::size_t(m)][std::size_t(p)];
+        std::optional<DracoDecoded> decoded;
+        if (draco) decoded = decodeDraco(m, p, *draco);
+        const std::string dracoPath = path + ".extensions.KHR_draco_mesh_compression";
+
+        if (!prim.attributes.count("POSITION")) {
+            warn(path + " has no POSITION; primitive skipped");
+            return out;
+        }
+        // Attribute values as floats and the path that names them in messages.
+        auto attribute = [&](const std::string& name, std::string& where) -> std::optional<std::vector<float>> {
+            auto it = prim.attributes.find(name);
+            if (it == prim.attributes.end()) return std::nullopt;
+            checkRule(it->second, ruleFor(name, prep_.quantization), path + ".attributes." + name);
+            if (decoded && decoded->attributes.count(name)) {
+                where = dracoPath + ".attributes." + name;
+                return std::move(decoded->attributes[name]);
+            }
+            if (draco && model_.accessors[std::size_t(it->second)].count != decoded->points)
+                failAt(path + ".attributes." + name,
+                       "has " + std::to_string(model_.accessors[std::size_t(it->second)].count) +
+                           " elements but the Draco data decodes to " + std::to_string(decoded->points) + " vertices");
+            where = "accessors[" + std::to_string(it->second) + "]";
+            return readFloats(it->second);
+        };
+
+        std::string posWhere;
+        std::vector<float> pos = *attribute("POSITION", posWhere);
+        const std::size_t n = pos.size() / 3;
+        out.positions.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            out.positions[i] = glm::vec3(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
+            if (!isFinite(out.positions[i]))
+                failAt(posWhere, "POSITION of vertex " + std::to_string(i) + " is not finite (used by " + path + ")");
+        }
+        auto sameCount = [&](const std::string& name, std::size_t count) {
+            if (count != n)
+                failAt(path + ".attributes." + name, "has " + std::to_string(count) + " elements but POSITION has " +
+                                                         std::to_string(n));
+        };
+        std::string where;
+        if (auto v = attribute("NORMAL", where)) {
+            sameCount("NORMAL", v->size() / 3);
+            out.normals.resize(n);
+            bool bad = false;
+            for (std::size_t i = 0; i < n; ++i) {
+                glm::vec3 nv((*v)[3 * i], (*v)[3 * i + 1], (*v)[3 * i + 2]);
+                float len = glm::length(nv);
+                if (!isFinite(nv) || !(len > 1e-20f) || !std::isfinite(len)) {
+                    bad = true;
+                    break;
+                }
+                out.normals[i] = nv / len;
+            }
+            if (bad) {
+                warn(path + ": NORMAL holds non-finite or zero vectors; normals regenerated");
+                out.normals.clear();
+            }
+        }
+        for (int set = 0; set < 2; ++set) {
+            std::string name = "TEXCOORD_" + std::to_string(set);
+            auto v = attribute(name, where);
+            if (!v) continue;
+            sameCount(name, v->size() / 2);
+            auto& uv = set == 0 ? out.uv0 : out.uv1;
+            uv.resize(n);
+            bool repaired = false;
+            for (std::size_t i = 0; i < n; ++i) {
+                uv[i] = glm::vec2((*v)[2 * i], (*v)[2 * i + 1]);
+                if (!isFinite(uv[i])) {
+                    uv[i] = glm::vec2(0.f);
+                    repaired = true;
+                }
+            }
+            if (repaired) warn(path + ": " + name + " holds non-finite values; replaced by 0");
+        }
+        if (auto v = attribute("TANGENT", where)) {
+            sameCount("TANGENT", v->size() / 4);
+            out.tangents.resize(n);
+            bool bad = false;
+            for (std::size_t i = 0; i < n && !bad; ++i) {
+                glm::vec4 t((*v)[4 * i], (*v)[4 * i + 1], (*v)[4 * i + 2], (*v)[4 * i + 3]);
+                if (!isFinite(t) || !(glm::length(glm::vec3(t)) > 1e-20f)) bad = true;
+                out.tangents[i] = t;
+            }
+            if (bad) {
+                warn(path + ": TANGENT holds non-finite or zero vectors; tangents dropped");
+                out.tangents.clear();
+            }
+        }
+
+        // Triangle list.
+        std::vector<std::uint32_t> idx;
+        std::string idxPath;
+        if (decoded) {
+            idx = std::move(decoded->indices);
+            idxPath = dracoPath;
+        } else if (prim.indices >= 0) {
+            idxPath = path + ".indices";
+            idx = readIndices(prim.indices, idxPath);
+        } else {
+            idxPath = path + ".attributes.POSITION";
+            idx = iota(n);
+        }
+        for (std::size_t i = 0; i < idx.size(); ++i)
+            if (idx[i] >= n)
+                failAt(idxPath, "index " + std::to_string(idx[i]) + " at position " + std::to_string(i) +
+                                    " is out of range (the primitive has " + std::to_string(n) + " vertices)");
+        if (decoded || prim.mode == TINYGLTF_MODE_TRIANGLES) {
+            if (idx.size() % 3 != 0)
+                failAt(idxPath, std::to_string(idx.size()) + " indices is not a multiple of 3 for TRIANGLES");
+            out.indices = std::move(idx);
+        } else if (prim.mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+            out.indices = triangleListFromStrip(idx);
+        } else {
+            out.indices = triangleListFromFan(idx);
+        }
+        if (out.indices.empty()) {
+            warn(path + " has no triangles; primitive skipped");
+            return out;
+        }
+
+        if (out.normals.empty()) {
+            if (!prim.attributes.count("NORMAL")) ++generatedNormals_;
+            out.normals = generateSmoothNormals(out.positions, out.indices);
+        }
+        // Tangents are needed only by normal maps; generate them in the normal map's UV frame.
+        const Material* material =
+            prim.material >= 0 ? &scene_.materials[std::size_t(prim.material)] : nullptr;
+        if (out.tangents.empty() && material && material->normalTexture.valid()) {
+            const auto& ref = material->normalTexture;
+            const auto& uvSrc = ref.texCoord == 0 ? out.uv0 : out.uv1;
+            std::vector<glm::vec2> uv(uvSrc.size());
+            for (std::size_t i = 0; i < uv.size(); ++i) uv[i] = glm::vec2(ref.uvFromTexCoord * glm::vec3(uvSrc[i], 1.f));
+            if (uv.empty())
+                warn(path + ": the normal map uses TEXCOORD_" + std::to_string(ref.texCoord) +
+                     ", which the primitive lacks; tangents are arbitrary");
+            out.tangents = generateTangents(out.positions, out.normals, uv, out.indices);
+        } else if (!out.tangents.empty()) {
+            for (std::size_t i = 0; i < n; ++i) out.tangents[i] = orthonormalizeTangent(out.normals[i], out.tangents[i]);
+        }
+        out.valid = true;
+        return out;
+    }
+
+    void buildGeometry() {
+        std::map<std::pair<int, int>, LocalPrimitive> cache;
+        for (int nodeIndex : order_) {
+            const Node& node = scene_.nodes[std::size_t(nodeIndex)];
+            if (node.mesh < 0) continue;
+            const auto& mesh = model_.meshes[std::size_t(node.mesh)];
+            const glm::mat4& world = world_[std::size_t(nodeIndex)];
+            const glm::mat3 linear(world);
+            const float det = glm::determinant(linear);
+            const bool singular = !(std::abs(det) > 0.f) || !std::isfinite(det);
+            const glm::mat3 normalMatrix = singular ? glm::mat3(1.f) : glm::inverseTranspose(linear);
+            for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+                auto key = std::make_pair(node.mesh, int(p));
+                auto it = cache.find(key);
+                if (it == cache.end()) it = cache.emplace(key, buildLocal(node.mesh, int(p))).first;
+                const LocalPrimitive& local = it->second;
+                if (!local.valid) continue;
+                std::string path = "meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(p) + "]";
+
+                Primitive prim;
+                prim.name = "mesh " + (mesh.name.empty() ? std::to_string(node.mesh) : inQuotes(mesh.name)) +
+                            " primitive " + std::to_string(p);
+                prim.mesh = node.mesh;
+                prim.node = nodeIndex;
+                prim.material = mesh.primitives[p].material;
+                const std::size_t n = local.positions.size();
+                prim.positions.resize(n);
+                for (std::size_t i = 0; i < n; ++i) {
+                    glm::vec3 w = glm::vec3(world * glm::vec4(local.positions[i], 1.f));
+                    if (!isFinite(w))
+                        failAt("nodes[" + std::to_string(nodeIndex) + "]",
+                               "the node transform makes vertex " + std::to_string(i) + " of " + path + " non-finite");
+                    prim.positions[i] = w;
+                    prim.bounds.extend(w);
+                }
+                prim.indices = local.indices;
+                // A mirroring transform turns counter-clockwise triangles clockwise.
+                if (det < 0.f) flipWinding(prim.indices);
+                bool normalsOk = !singular;
+                if (normalsOk) {
+                    prim.normals.resize(n);
+                    for (std::size_t i = 0; i < n && normalsOk; ++i) {
+                        glm::vec3 v = normalMatrix * local.normals[i];
+                        float len = glm::length(v);
+                        normalsOk = isFinite(v) && len > 1e-30f && std::isfinite(len);
+                        prim.normals[i] = v / len;
+                    }
+                }
+                if (!normalsOk) {
+                    warn(path + " on nodes[" + std::to_string(nodeIndex) +
+                         "]: the node transform is singular; normals regenerated in world space");
+                    prim.normals = generateSmoothNormals(prim.positions, prim.indices);
+                }
+                if (!local.tangents.empty()) {
+                    prim.tangents.resize(n);
+                    float handedness = det < 0.f ? -1.f : 1.f;
+                    for (std::size_t i = 0; i < n; ++i) {
+                        glm::vec3 t = linear * glm::vec3(local.tangents[i]);
+                        prim.tangents[i] = orthonormalizeTangent(prim.normals[i], glm::vec4(t, local.tangents[i].w * handedness));
+                    }
+                }
+                prim.uv0 = local.uv0;
+                prim.uv1 = local.uv1;
+                scene_.bounds.extend(prim.bounds);
+                scene_.primitives.push_back(std::move(prim));
+            }
+        }
+        if (hasMorphTargets_) warn("morph targets are not supported: meshes are drawn with their base shape");
+    }
+
+    // ---- lights and cameras
+
+    void buildLightsAndCameras() {
+        std::vector<char> lightUsed(model_.lights.size(), 0);
+        for (std::size_t i = 0; i < model_.nodes.size(); ++i) {
+            const auto& src = model_.nodes[i];
+            auto ext = src.extensions.find("KHR_lights_punctual");
+            if (ext != src.extensions.end()) {
+                int li = ext->second.Get("light").GetNumberAsInt();
+                lightUsed[std::size_t(li)] = 1;
+                if (reachable_[i]) {
+                    scene_.nodes[i].light = int(scene_.lights.size());
+                    scene_.lights.push_back(makeLight(li, int(i)));
+                }
+            }
+            if (src.camera >= 0 && reachable_[i]) {
+                scene_.nodes[i].camera = int(scene_.cameras.size());
+                scene_.cameras.push_back(makeCamera(src.camera, int(i)));
+            }
+        }
+        for (std::size_t l = 0; l < lightUsed.size(); ++l)
+            if (!lightUsed[l])
+                warn("extensions.KHR_lights_punctual.lights[" + std::to_string(l) + "] is on no node; ignored");
+    }
+
+    Light makeLight(int index, int node) {
+        const auto& src = model_.lights[std::size_t(index)];
+        std::string p = "extensions.KHR_lights_punctual.lights[" + std::to_string(index) + "]";
+        Light l;
+        l.name = src.name.empty() ? "light " + std::to_string(index) : src.name;
+        l.node = node;
+        l.type = src.type == "spot" ? LightType::Spot : (src.type == "directional" ? LightType::Directional : LightType::Point);
+        if (src.color.size() == 3) l.color = glm::vec3(float(src.color[0]), float(src.color[1]), float(src.color[2]));
+        if (glm::any(glm::lessThan(l.color, glm::vec3(0.f)))) {
+            warn(p + ".color has negative components; clamped to 0");
+            l.color = glm::max(l.color, glm::vec3(0.f));
+        }
+        l.intensity = float(src.intensity);
+        if (l.intensity < 0.f) {
+            warn(p + ".intensity is negative; 0 used");
+            l.intensity = 0.f;
+        }
+        l.range = float(src.range);
+        if (l.range < 0.f) {
+            warn(p + ".range is negative; infinite range used");
+            l.range = 0.f;
+        }
+        if (l.type == LightType::Directional) l.range = 0.f;
+        if (l.type == LightType::Spot) {
+            float inner = float(src.spot.innerConeAngle), outer = float(src.spot.outerConeAngle);
+            const float halfPi = float(kPi / 2);
+            if (!(outer > 0.f) || outer > halfPi) {
+                warn(p + ".spot.outerConeAngle " + std::to_string(outer) + " is outside (0, pi/2]; clamped");
+                outer = std::clamp(outer, 1e-4f, halfPi);
+            }
+            if (inner < 0.f || inner >= outer) {
+                warn(p + ".spot.innerConeAngle " + std::to_string(inner) + " is outside [0, outerConeAngle); clamped");
+                inner = std::clamp(inner, 0.f, outer * 0.999f);
+            }
+            l.innerConeRad = inner;
+            l.outerConeRad = outer;
+        }
+        return l;
+    }
+
+    Camera makeCamera(int index, int node) {
+        const auto& src = model_.cameras[std::size_t(index)];
+        std::string p = "cameras[" + std::to_string(index) + "]";
+        Camera c;
+        c.name = src.name.empty() ? "camera " + std::to_string(index) : src.name;
+        c.node = node;
+        c.perspective = src.type == "perspective";
+        if (c.perspective) {
+            const auto& s = src.perspective;
+            if (!(s.yfov > 0.0) || s.yfov >= kPi) failAt(p + ".perspective.yfov", "must be in (0, pi)");
+            if (!(s.znear > 0.0)) failAt(p + ".perspective.znear", "must be positive");
+            if (s.zfar != 0.0 && !(s.zfar > s.znear)) failAt(p + ".perspective.zfar", "must be greater than znear");
+            if (s.aspectRatio < 0.0) failAt(p + ".perspective.aspectRatio", "must be positive");
+            c.yfovRad = float(s.yfov);
+            c.aspect = float(s.aspectRatio);
+            c.znear = float(s.znear);
+            c.zfar = float(s.zfar);  // 0 when absent: infinite
+        } else {
+            const auto& s = src.orthographic;
+            if (s.xmag == 0.0 || s.ymag == 0.0) failAt(p + ".orthographic", "xmag and ymag must not be zero");
+            if (s.znear < 0.0) failAt(p + ".orthographic.znear", "must not be negative");
+            if (!(s.zfar > s.znear)) failAt(p + ".orthographic.zfar", "must be greater than znear");
+            c.xmag = float(s.xmag);
+            c.ymag = float(s.ymag);
+            c.znear = float(s.znear);
+            c.zfar = float(s.zfar);
+        }
+        return c;
+    }
+
+    // ---- animations
+
+    void buildAnimations() {
+        std::set<int> animatedNodes;
+        for (std::size_t a = 0; a < model_.animations.size(); ++a) {
+            const auto& src = model_.animations[a];
+            std::string p = "animations[" + std::to_string(a) + "]";
+            Animation anim;
+            anim.name = src.name.empty() ? "animation " + std::to_string(a) : src.name;
+            anim.samplers.resize(src.samplers.size());
+            std::vector<int> samplerPath(src.samplers.size(), -1);  // path that decides how a sampler is read
+            int skippedWeights = 0;
+            for (std::size_t c = 0; c < src.channels.size(); ++c) {
+                const auto& ch = src.channels[c];
+                std::string cp = p + ".channels[" + std::to_string(c) + "]";
+                if (ch.target_node < 0) continue;  // no target: nothing to animate (the spec allows this)
+                AnimationPath path;
+                if (ch.target_path == "translation") path = AnimationPath::Translation;
+                else if (ch.target_path == "rotation") path = AnimationPath::Rotation;
+                else if (ch.target_path == "scale") path = AnimationPath::Scale;
+                else if (ch.target_path == "weights") { ++skippedWeights; continue; }
+                else failAt(cp + ".target.path", "unknown animation path " + inQuotes(ch.target_path));
+                if (scene_.nodes[std::size_t(ch.target_node)].hasMatrix) {
+                    warn(cp + " animates nodes[" + std::to_string(ch.target_node) +
+                         "], which has a matrix (glTF forbids this); channel ignored");
+                    continue;
+                }
+                int& sp = samplerPath[std::size_t(ch.sampler)];
+                if (sp < 0) {
+                    sp = int(path);
+                    anim.samplers[std::size_t(ch.sampler)] = readSampler(src.samplers[std::size_t(ch.sampler)], path,
+                                                                         p + ".samplers[" + std::to_string(ch.sampler) + "]");
+                } else if ((sp == int(AnimationPath::Rotation)) != (path == AnimationPath::Rotation)) {
+                    failAt(cp, "shares a sampler with a channel of another value type");
+                }
+                anim.channels.push_back(AnimationChannel{ch.sampler, ch.target_node, path});
+                animatedNodes.insert(ch.target_node);
+            }
+            if (skippedWeights > 0)
+                warn(p + ": " + std::to_string(skippedWeights) +
+                     " morph-target weights channel(s) skipped (morph targets are not supported)");
+            for (const auto& s : anim.samplers)
+                if (!s.timesSec.empty()) anim.durationSec = std::max(anim.durationSec, s.timesSec.back());
+            scene_.animations.push_back(std::move(anim));
+        }
+        // Geometry is baked at rest: say so once if an animation moves a mesh.
+        int movedMeshNodes = 0;
+        std::string example;
+        std::vector<char> seen(scene_.nodes.size(), 0);
+        std::vector<int> stack(animatedNodes.begin(), animatedNodes.end());
+        while (!stack.empty()) {
+            int n = stack.back();
+            stack.pop_back();
+            if (seen[std::size_t(n)]) continue;
+            seen[std::size_t(n)] = 1;
+            const Node& node = scene_.nodes[std::size_t(n)];
+            if (node.mesh >= 0 && reachable_[std::size_t(n)]) {
+                ++movedMeshNodes;
+                if (example.empty()) example = node.name.empty() ? "nodes[" + std::to_string(n) + "]" : inQuotes(node.name);
+            }
+            for (int c : node.children) stack.push_back(c);
+        }
+        if (movedMeshNodes > 0)
+            warn("animations move " + std::to_string(movedMeshNodes) + " node(s) with meshes (e.g. " + example +
+                 "); geometry is static and is rendered at its rest pose (animations drive only lights and cameras)");
+    }
+
+    AnimationSampler readSampler(const tinygltf::AnimationSampler& src, AnimationPath path, const std::string& p) {
+        AnimationSampler s;
+        if (src.interpolation == "STEP") s.interpolation = Interpolation::Step;
+        else if (src.interpolation == "CUBICSPLINE") s.interpolation = Interpolation::CubicSpline;
+        else s.interpolation = Interpolation::Linear;
+        static const TypeRule timeRule{TINYGLTF_TYPE_SCALAR, true, {}, {}};
+        checkRule(src.input, timeRule, p + ".input");
+        s.timesSec = readFloats(src.input);
+        for (std::size_t i = 0; i < s.timesSec.size(); ++i) {
+            if (!std::isfinite(s.timesSec[i]) || s.timesSec[i] < 0.f)
+                failAt(p + ".input", "key time " + std::to_string(i) + " is negative or not finite");
+            if (i > 0 && s.timesSec[i] < s.timesSec[i - 1])
+                failAt(p + ".input", "key times decrease at key " + std::to_string(i));
+        }
+        using C = int;
+        constexpr C B = TINYGLTF_COMPONENT_TYPE_BYTE, UB = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                    S = TINYGLTF_COMPONENT_TYPE_SHORT, US = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+        static const TypeRule vec3Rule{TINYGLTF_TYPE_VEC3, true, {}, {}};
+        static const TypeRule rotationRule{TINYGLTF_TYPE_VEC4, true, {B, UB, S, US}, {}};
+        const bool rotation = path == AnimationPath::Rotation;
+        checkRule(src.output, rotation ? rotationRule : vec3Rule, p + ".output");
+        std::vector<float> v = readFloats(src.output);
+        const std::size_t comps = rotation ? 4 : 3;
+        const std::size_t keys = s.timesSec.size();
+        const std::size_t perKey = s.interpolation == Interpolation::CubicSpline ? 3 : 1;
+        if (v.size() / comps != keys * perKey)
+            failAt(p + ".output", std::to_string(v.size() / comps) + " values for " + std::to_string(keys) + " keys (" +
+                                      (perKey == 3 ? "CUBICSPLINE needs 3 per key" : "needs 1 per key") + ")");
+        s.values.resize(v.size() / comps);
+        for (std::size_t i = 0; i < s.values.size(); ++i) {
+            glm::vec4 value(v[comps * i], v[comps * i + 1], v[comps * i + 2], rotation ? v[comps * i + 3] : 0.f);
+            if (!isFinite(value)) failAt(p + ".output", "value " + std::to_string(i) + " is not finite");
+            s.values[i] = value;
+        }
+        return s;
+    }
+
+    const std::string& file_;
+    const Prepared& prep_;
+    tinygltf::Model& model_;
+    Scene& scene_;
+    AccessorReader accessors_;
+    std::vector<glm::mat4> world_;
+    std::vector<char> reachable_;
+    std::vector<int> order_;  // reachable nodes, by index
+    std::map<std::pair<int, int>, int> textureMap_;  // (glTF image, sampler) -> Scene::textures
+    std::map<int, int> imageTexture_;  // glTF image -> first Scene::textures using its pixels
+    int generatedNormals_ = 0;
+    bool hasSkin_ = false, hasMorphTargets_ = false;
+};
+
+}  // namespace
+
+void buildScene(const std::string& file, const Prepared& prep, tinygltf::Model& model, Scene& scene) {
+    SceneBuilder(file, prep, model, scene).build();
+}
+
+}  // namespace vpl::gltf

@@ -1,0 +1,32 @@
+#pragma once
+// Images of any format OpenImageIO reads (OpenEXR with any compression, as
+// Blender writes them; PNG, TIFF, HDR, JPEG, ...), for comparing renders made
+// elsewhere. Its own target (vplpool_io_oiio): nothing else links OIIO.
+#include "io/formats/image_io.h"
+
+#include <string>
+
+namespace vpl {
+
+struct ImageFileInfo {
+    int width = 0, height = 0, channels = 0;
+    bool floatingPoint = false;  // half, float or double samples (radiance); else integer (display-referred)
+    std::string format;          // OIIO's format name, e.g. "openexr", "png"
+};
+
+// Reads the header only. Throws InputError naming the file when it is
+// missing or not a readable image.
+ImageFileInfo readImageInfo(const std::string& path);
+
+// RGB as stored, as floats: radiance for float formats; integer formats as
+// value / max (no colour-space conversion). Channels named R, G, B (or
+// <layer>.R, .G, .B: the first layer that has all three) are used, else the
+// first three; a one- or two-channel image is grey and repeats its first.
+// Throws InputError naming the file.
+ImageRgbF readImageRgbF(const std::string& path);
+
+// The same channels as 8-bit RGBA (alpha 255), converted by OIIO (float
+// values clamped to [0, 1] and scaled, no colour-space conversion).
+ImageRgba8 readImageRgba8(const std::string& path);
+
+}  // namespace vpl

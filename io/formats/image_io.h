@@ -1,0 +1,36 @@
+#pragma once
+// Frame images: 8-bit sRGB PNG and linear float OpenEXR (uncompressed
+// scanlines, R, G, B as 32-bit float), both written atomically.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace vpl {
+
+struct ImageRgbF {
+    int width = 0, height = 0;
+    std::vector<float> rgb;  // top row first
+};
+
+struct ImageRgba8 {
+    int width = 0, height = 0;
+    std::vector<std::uint8_t> rgba;  // top row first
+};
+
+void writePng(const std::string& path, const ImageRgba8& image);
+void writeExr(const std::string& path, const ImageRgbF& image);
+
+// Encodes without writing (tests, hashing).
+std::vector<std::uint8_t> encodePng(const ImageRgba8& image);
+std::vector<std::uint8_t> encodeExr(const ImageRgbF& image);
+
+// Readers. readExr understands the files writeExr writes (uncompressed
+// scanline, FLOAT or HALF channels named R, G, B, optional A) and throws
+// InputError for anything else; readPng takes any PNG stb_image decodes of
+// at most 2^28 pixels (16384x16384), and refuses a larger one, a file that is
+// not a PNG whatever its name (GIF, BMP, JPEG, ...), and one too short for the
+// pixels its header declares, before decoding (io/formats/image_decode.h).
+ImageRgbF readExr(const std::string& path);
+ImageRgba8 readPng(const std::string& path);
+
+}  // namespace vpl
