@@ -1,5 +1,6 @@
 #include "cli/effect_probe.h"
 
+#include "gpu/exposure_meter.h"
 #include "gpu/renderer.h"
 #include "pipeline/effect_plan.h"
 #include "pipeline/exposure.h"
@@ -59,9 +60,7 @@ ProbeResult runProbe(const Scene& scene, const Config& cfg, bool indirectOn) {
     // are measured in the image that render would show, not in one left black or blown out.
     if (rs.exposureAuto) {
         rs.reuse = false;
-        gpu::Renderer meter(scene, rs, p.width, p.height);
-        const auto image = meter.render(setup);
-        if (const auto ev = meteredExposureEv(image.linearRgb, meter.readWorldPositions())) rs.exposureEv = *ev;
+        if (const auto ev = gpu::meterExposureEv(scene, rs, p.width, p.height, setup)) rs.exposureEv = *ev;
     }
     p.exposureEv = rs.exposureEv;
     const ProbeFrame all = probeFrame(scene, rs, setup, p.width, p.height);

@@ -3,6 +3,7 @@
 #include "cli/effect_probe.h"
 #include "cli/plan_command.h"
 #include "gpu/context.h"
+#include "gpu/exposure_meter.h"
 #include "gpu/renderer.h"
 #include "io/formats/config_json.h"
 #include "io/formats/config_yaml.h"
@@ -120,18 +121,12 @@ void writeVideo(const Config& cfg, const std::string& ffmpeg, nlohmann::json& ru
 }
 
 // exposure_ev: auto: the sequence's first frame (frames.sequenceStart(), whatever
-// --frames picks) rendered once by a renderer of its own (a pooled renderer's
-// state is left untouched for the sequence), its radiance metered
-// (pipeline/exposure.h), and the EV held for every frame. Deterministic, so
+// --frames picks) metered (gpu/exposure_meter.h), and the EV held for every frame. Deterministic, so
 // --resume and every chunk of a farm job meter the same EV.
 void meterExposure(const Scene& scene, Config& cfg) {
     const auto t0 = std::chrono::steady_clock::now();
-    std::optional<float> ev;
-    {
-        gpu::Renderer meter(scene, cfg.render, cfg.width, cfg.height);
-        const auto image = meter.render(resolveFrame(scene, cfg, cfg.frames.sequenceStart()));
-        ev = meteredExposureEv(image.linearRgb, meter.readWorldPositions());
-    }
+    const std::optional<float> ev = gpu::meterExposureEv(scene, cfg.render, cfg.width, cfg.height,
+                                                         resolveFrame(scene, cfg, cfg.frames.sequenceStart()));
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (ev) {
         cfg.render.exposureEv = *ev;
