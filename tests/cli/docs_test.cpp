@@ -111,3 +111,20 @@ TEST(Docs, TheBlocksMarkedRunRunAsWritten) {
             EXPECT_TRUE(fs::exists(dir / named)) << where << " names " << named << ", which it did not write";
     }
 }
+
+TEST(Docs, TheReadmesOptionTableNamesRendersOptions) {
+    // Each row of the README's table of render options opens with options that
+    // `vplpool render --help` lists, so the table cannot keep an option that went.
+    const std::string help = run("render --help").output;
+    ASSERT_NE(help.find("--resolution"), std::string::npos) << help;
+    const std::regex row(R"(^\| `(--[a-z-]+))"), more(R"(`(--[a-z-]+))");
+    int rows = 0;
+    for (const std::string& line : lines(slurp(fs::path(sourceDir()) / "README.md"))) {
+        if (!std::regex_search(line, row)) continue;
+        ++rows;
+        for (std::sregex_iterator it(line.begin(), line.end(), more), end; it != end; ++it)
+            EXPECT_NE(help.find("  " + (*it)[1].str() + " "), std::string::npos)
+                << "README.md names " << (*it)[1] << ", which `render --help` does not list:\n" << line;
+    }
+    EXPECT_GE(rows, 10) << "the README's table of render options is gone";
+}
