@@ -5,11 +5,11 @@
 #include "io/formats/config_json.h"
 #include "io/formats/image_io.h"
 #include "io/formats/scene_source.h"
-#include "io/sys/atomic_file.h"
 #include "pipeline/sequence.h"
 #include "reference/reference_renderer.h"
 #include "run/batch.h"
 #include "run/output_folders.h"
+#include "run/run_record.h"
 #include "run/render_inputs.h"
 #include "run/signal_stop.h"
 
@@ -75,7 +75,7 @@ RunOutcome referenceOne(Config cfg, const ReferenceOptions& o, OutputFolders& fo
 
     const std::string& folder = cfg.output.folder;
     folders.open(cfg, configPath, scene.sourceFiles);
-    nlohmann::json run = {
+    RunRecord record(folder, {
         {"vplpool_version", VPLPOOL_VERSION},
         {"build_type", VPLPOOL_BUILD_TYPE},
         {"renderer", "reference"},
@@ -89,10 +89,9 @@ RunOutcome referenceOne(Config cfg, const ReferenceOptions& o, OutputFolders& fo
         {"indirect_clamp", o.indirectClamp},
         {"scene_triangles", scene.triangleCount()},
         {"frames", nlohmann::json::array()},
-        {"status", "running"},
-    };
-    const std::string runPath = folder + "/run.json";
-    writeFileAtomic(runPath, run.dump(2) + "\n");
+    });
+    record.start();
+    nlohmann::json& run = record.members();
 
     double renderSeconds = 0;
     std::uint64_t totalRays = 0;
@@ -109,7 +108,7 @@ RunOutcome referenceOne(Config cfg, const ReferenceOptions& o, OutputFolders& fo
                                  {"seconds", img.seconds},
                                  {"rays", img.rays},
                                  {"rays_per_second", img.seconds > 0 ? double(img.rays) / img.seconds : 0.0}});
-        writeFileAtomic(runPath, run.dump(2) + "\n");
+        record.write();
         FrameStats s;
         s.frameMs = img.seconds * 1000.0;
         return s;
@@ -120,30 +119,15 @@ RunOutcome referenceOne(Config cfg, const ReferenceOptions& o, OutputFolders& fo
         std::fprintf(stderr, "vplpool: reference frame %d (%d/%d) %.2f s, %.2f M rays/s\n", s.frame, n, of,
                      last["seconds"].get<double>(), last["rays_per_second"].get<double>() * 1e-6);
     };
-    const auto t0 = std::chrono::steady_clock::now();
-    std::vector<FrameStats> stats;
-    try {
-        stats = runSequence(scene, cfg, hooks);
-    } catch (const std::exception& e) {
-        run["status"] = "failed";
-        run["error"] = e.what();
-        try {
-            writeFileAtomic(runPath, run.dump(2) + "\n");
-        } catch (const RuntimeFailure&) {
-        }
-        throw;
-    }
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const bool stopped = int(stats.size()) < cfg.frames.count();
-    run["status"] = stopped ? "interrupted" : "complete";
-    run["frames_written"] = stats.size();
-    run["wall_seconds"] = seconds;
+    const RunRecord::Frames ran = record.runFrames([&] { return runSequence(scene, cfg, hooks); }, cfg.frames.count(),
+                                                   [&] { return run["frames"].size(); });
+    const std::vector<FrameStats>& stats = ran.stats;
+    const bool stopped = ran.stopped;
+    const double seconds = ran.seconds;
     run["render_seconds"] = renderSeconds;
     run["rays"] = totalRays;
     run["rays_per_second"] = renderSeconds > 0 ? double(totalRays) / renderSeconds : 0.0;
-    const int sig = SignalStop::signal();
-    if (stopped) run["signal"] = signalName(sig);
-    writeFileAtomic(runPath, run.dump(2) + "\n");
+    record.write();
     std::fprintf(stderr, "vplpool: %s %zu of %d reference frames to %s (%.2f s, %d spp, %d bounce%s, %.2f M rays/s)\n",
                  stopped ? "interrupted: wrote" : "wrote", stats.size(), cfg.frames.count(), folder.c_str(), seconds,
                  rs.samplesPerPixel, rs.bounces, rs.bounces == 1 ? "" : "s",

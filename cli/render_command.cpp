@@ -24,6 +24,7 @@
 #include "pipeline/sequence.h"
 #include "run/batch.h"
 #include "run/output_folders.h"
+#include "run/run_record.h"
 #include "run/render_inputs.h"
 #include "run/signal_stop.h"
 
@@ -251,7 +252,6 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
     run["platform"] = info.platform;
     run["gl_vendor"] = info.glVendor;
     run["scene_triangles"] = scene.triangleCount();
-    run["status"] = "running";
     if (resume) {
         run["resumed_frames"] = done;
         run["replayed_frames"] = replay ? done : 0;
@@ -259,8 +259,8 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
     // The statistics files list exactly the complete frames from now on, before run.json names
     // this run: rows another render left there must never pass for this one's on --resume.
     StatsFiles statsFiles(folder, gpu::Renderer::passNames(), resumeAt.completed);
-    const std::string runPath = folder + "/run.json";
-    writeFileAtomic(runPath, run.dump(2) + "\n");
+    RunRecord record(folder, std::move(run));
+    record.start();
 
     const bool tty = ::isatty(STDERR_FILENO);
     size_t framesOnDisk = size_t(done);
@@ -303,47 +303,37 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
         framesOnDisk = all.size();
     };
     hooks.progress = [&](int n, int of, const FrameStats& s) { showProgress(n, of, s, tty); };
-    const auto t0 = std::chrono::steady_clock::now();
-    std::vector<FrameStats> stats;
-    try {
-        stats = runSequence(scene, cfg, hooks, resumeAt.completed);
-    } catch (const std::exception& e) {
-        if (tty) std::fputc('\n', stderr);
-        // Best effort: the run report says how the run ended, unless the disk refuses that too.
-        run["status"] = "failed";
-        run["error"] = e.what();
-        run["frames_written"] = framesOnDisk;
-        try {
-            writeFileAtomic(runPath, run.dump(2) + "\n");
-        } catch (const RuntimeFailure&) {
-        }
-        throw;
-    }
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-    const bool stopped = int(stats.size()) < total;
+    const RunRecord::Frames ran = record.runFrames(
+        [&] {
+            try {
+                return runSequence(scene, cfg, hooks, resumeAt.completed);
+            } catch (const std::exception&) {
+                if (tty) std::fputc('\n', stderr);
+                throw;
+            }
+        },
+        total, [&] { return framesOnDisk; });
+    const std::vector<FrameStats>& stats = ran.stats;
+    const bool stopped = ran.stopped;
+    const double seconds = ran.seconds;
     if (stopped && tty) std::fputc('\n', stderr);
-    run["status"] = stopped ? "interrupted" : "complete";
-    run["frames_written"] = stats.size();
-    run["wall_seconds"] = seconds;
-    if (replay) run["replay_seconds"] = replaySeconds;
+    if (replay) record.members()["replay_seconds"] = replaySeconds;
     if (steppedFrames > 0) {
-        run["stepped_frames"] = steppedFrames;
-        run["step_seconds"] = stepSeconds;
+        record.members()["stepped_frames"] = steppedFrames;
+        record.members()["step_seconds"] = stepSeconds;
     }
-    if (stopped) run["signal"] = signalName(SignalStop::signal());
-    writeFileAtomic(runPath, run.dump(2) + "\n");
+    record.write();
     const std::string sheet = !stopped && cfg.output.png ? writeContactSheet(cfg) : std::string();
-    writeReport(cfg, configPath, run, stats, sheet);
+    writeReport(cfg, configPath, record.members(), stats, sheet);
     if (!stopped && !ffmpeg.empty()) {
         // The frames are complete whatever the encoder does; run.json says what became of the video.
         try {
-            writeVideo(cfg, ffmpeg, run);
+            writeVideo(cfg, ffmpeg, record.members());
         } catch (const RuntimeFailure&) {
-            writeFileAtomic(runPath, run.dump(2) + "\n");
+            record.write();
             throw;
         }
-        writeFileAtomic(runPath, run.dump(2) + "\n");
+        record.write();
     }
     const int rendered = int(stats.size()) - done;
     if (stopped)

@@ -1,7 +1,8 @@
 # A run, below the commands that start one and GL-free: the config a command
 # line asks for (a config, a scene or the embedded default, then the options on
 # top), the output folders' rules and locks, Ctrl-C and SIGTERM, a batch of
-# configs and its exit code, what a GPU render reads, loaded and checked. The
+# configs and its exit code, what a GPU render reads, loaded and checked, and
+# run.json's record while a run writes its frames. The
 # config fuzzer and the unit tests link it without GL.
 file(GLOB CONFIG_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/configs/*.yaml)
 set(CONFIGS_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_configs.cpp)
@@ -15,5 +16,4 @@ add_custom_command(
 file(GLOB RUN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(vplpool_run STATIC ${RUN_SOURCES} ${CONFIGS_CPP})
 target_link_libraries(vplpool_run
-  PUBLIC vplpool_record vplpool_formats vplpool_ocio vplpool_sys vplpool_pipeline
-  PRIVATE nlohmann_json::nlohmann_json)
+  PUBLIC vplpool_record vplpool_formats vplpool_ocio vplpool_sys vplpool_pipeline nlohmann_json::nlohmann_json)
