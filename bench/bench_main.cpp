@@ -135,7 +135,7 @@ void runInterleaved(std::vector<Variant>& variants, const Scene& scene, const Co
             if (f >= warmup) {
                 v.frameMs.push_back(out.frameMs);
                 for (const auto& [pass, ms] : out.passMs) v.passMs[pass].push_back(ms);
-                v.shadowMaps.push_back(out.shadowMapsRendered);
+                v.shadowMaps.push_back(out.pool.shadowMaps);
             }
             v.last = std::move(out);
         }
@@ -201,7 +201,7 @@ std::string benchGather(const Options& o, Backend backend, std::vector<Row>& row
             if (f >= 2) {
                 v.frameMs.push_back(out.frameMs);
                 for (const auto& [pass, ms] : out.passMs) v.passMs[pass].push_back(ms);
-                v.shadowMaps.push_back(out.shadowMapsRendered);
+                v.shadowMaps.push_back(out.pool.shadowMaps);
             }
             v.last = std::move(out);
         }

@@ -62,15 +62,7 @@ FrameStats statsOf(const gpu::RenderedFrame& img) {
     FrameStats s;
     s.frameMs = img.frameMs;
     s.passMs = img.passMs;
-    s.poolSize = img.poolSize;
-    s.vplAdded = img.vplAdded;
-    s.vplRemovedOccluded = img.vplRemovedOccluded;
-    s.vplRemovedAged = img.vplRemovedAged;
-    s.shadowMapsRendered = img.shadowMapsRendered;
-    s.unpooledVpls = img.unpooledVpls;
-    s.meanVplAge = img.meanVplAge;
-    s.maxVplAge = img.maxVplAge;
-    s.totalVplFlux = img.totalVplFlux;
+    s.pool = img.pool;
     const auto joined = [](const std::vector<std::string>& names) {
         std::string out;
         for (const auto& n : names) out += (out.empty() ? "" : "+") + n;

@@ -251,7 +251,7 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
     // same VPLs, so the buffer and the shadow atlases of the frame before stand.
     if (primary && reuse.vpls) {
         st = bounce->lastIndirect;
-        st.shadowMaps = st.shadowMapsDrawn = 0;
+        st.pool.shadowMaps = st.shadowMapsDrawn = 0;
         st.validationMs = 0;
         st.rsmKept = st.vplsKept = true;
         st.vplsUnchanged = true;
@@ -274,7 +274,7 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
         const std::uint64_t seed = settings.seed;
         if (settings.mode == RenderMode::Rsm) {
             for (const auto& v : sampleVpls(rsm, settings.vplCount, seed)) gpu.push_back(toGpu(v, -1));
-            st.unpooled = int(gpu.size());
+            st.pool.unpooled = int(gpu.size());
         } else if (settings.mode == RenderMode::AllSm) {
             const auto vpls = sampleVpls(rsm, settings.vplCount, seed);
             begin(kPassVplShadow);
@@ -284,7 +284,7 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
                 gpu.push_back(toGpu(vpls[i], int(i)));
             }
             end();
-            st.shadowMaps = st.shadowMapsDrawn = int(vpls.size());
+            st.pool.shadowMaps = st.shadowMapsDrawn = int(vpls.size());
         } else {
             const auto t0 = std::chrono::steady_clock::now();
             const bool moved = !bounce->hasLastPrimary || !sameLightPose(bounce->lastPrimary, *primary) ||
@@ -315,14 +315,14 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
             }
             for (const auto& p : bounce->pool->vpls()) gpu.push_back(toGpu(p.vpl, p.slot));
             for (const auto& v : unpooled) gpu.push_back(toGpu(v, -1));
-            st.poolSize = report.size;
-            st.added = int(report.addedSlots.size());
-            st.shadowMaps = st.added;  // what the pool's rules asked for this frame (the statistics)
-            st.removedOccluded = report.removedOccluded;
-            st.removedAged = report.removedAged;
-            st.unpooled = int(unpooled.size());
-            st.meanAge = report.meanAge;
-            st.maxAge = report.maxAge;
+            st.pool.size = report.size;
+            st.pool.added = int(report.addedSlots.size());
+            st.pool.shadowMaps = st.pool.added;  // what the pool's rules asked for this frame (the statistics)
+            st.pool.removedOccluded = report.removedOccluded;
+            st.pool.removedAged = report.removedAged;
+            st.pool.unpooled = int(unpooled.size());
+            st.pool.meanAge = report.meanAge;
+            st.pool.maxAge = report.maxAge;
         }
         bounce->lastPrimary = *primary;
         bounce->hasLastPrimary = true;
@@ -330,13 +330,13 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
         // No light is on, so no pooled VPL's surface is lit: all are invalid
         // (rule 1) and the pool drains, as it would for an RSM without flux.
         const PoolFrameReport report = bounce->pool->update(std::vector<bool>(bounce->pool->vpls().size(), false), {}, true);
-        st.poolSize = report.size;
-        st.removedOccluded = report.removedOccluded;
-        st.removedAged = report.removedAged;
+        st.pool.size = report.size;
+        st.pool.removedOccluded = report.removedOccluded;
+        st.pool.removedAged = report.removedAged;
         bounce->hasLastPrimary = false;
     }
-    for (const auto& v : gpu) st.totalFlux += 0.2126 * v.flux.x + 0.7152 * v.flux.y + 0.0722 * v.flux.z;
-    st.vplsUnchanged = settings.reuse && st.shadowMaps == 0 && st.shadowMapsDrawn == 0 &&
+    for (const auto& v : gpu) st.pool.totalFlux += 0.2126 * v.flux.x + 0.7152 * v.flux.y + 0.0722 * v.flux.z;
+    st.vplsUnchanged = settings.reuse && st.pool.shadowMaps == 0 && st.shadowMapsDrawn == 0 &&
                        bounce->countThisFrame == int(gpu.size()) &&
                        bounce->lastGpuVpls.size() == gpu.size() &&
                        (gpu.empty() || std::memcmp(gpu.data(), bounce->lastGpuVpls.data(), gpu.size() * sizeof(GpuVpl)) == 0);

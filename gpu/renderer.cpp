@@ -101,7 +101,7 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
     if (reuse.frame) {
         keepWhole();
         indirect = bounce ? bounce->lastIndirect : IndirectStats{};
-        indirect.shadowMaps = indirect.shadowMapsDrawn = 0;
+        indirect.pool.shadowMaps = indirect.shadowMapsDrawn = 0;
         indirect.validationMs = 0;
     } else {
         // Shadow maps for every light that casts onto the scene.
@@ -192,16 +192,8 @@ void Impl::finishFrame(RenderedFrame& out, const IndirectStats& indirect) {
         if (passRan[p]) out.passesRun.push_back(kPassNames[p]);
         if (passReused[p]) out.passesReused.push_back(kPassNames[p]);
     }
-    out.poolSize = indirect.poolSize;
-    out.vplAdded = indirect.added;
-    out.vplRemovedOccluded = indirect.removedOccluded;
-    out.vplRemovedAged = indirect.removedAged;
-    out.shadowMapsRendered = indirect.shadowMaps;
+    out.pool = indirect.pool;
     out.vplShadowMapsDrawn = indirect.shadowMapsDrawn;
-    out.unpooledVpls = indirect.unpooled;
-    out.meanVplAge = indirect.meanAge;
-    out.maxVplAge = indirect.maxAge;
-    out.totalVplFlux = indirect.totalFlux;
     ++framesRendered;
 }
 

@@ -4,6 +4,7 @@
 #include "pipeline/config.h"
 #include "pipeline/frame.h"
 #include "pipeline/scene.h"
+#include "pipeline/stats.h"
 
 #include <cstdint>
 #include <memory>
@@ -19,13 +20,10 @@ struct RenderedFrame {
     std::vector<std::uint8_t> displayRgba8;   // tone-mapped sRGB, top row first
     std::vector<std::pair<std::string, double>> passMs;  // GPU time per pass
     double frameMs = 0;                        // wall time, submission to read-back
-    // What the VPL stages did (zero in direct mode).
-    int poolSize = 0, vplAdded = 0, vplRemovedOccluded = 0, vplRemovedAged = 0;
-    int shadowMapsRendered = 0, unpooledVpls = 0;
-    // VPL shadow maps drawn: shadowMapsRendered (what the pool's rules add), and
+    PoolCounters pool;  // what the VPL stages did (zero in direct mode)
+    // VPL shadow maps drawn: pool.shadowMaps (what the pool's rules add), and
     // after advance() the maps of the VPLs it added (not in the statistics).
     int vplShadowMapsDrawn = 0;
-    double meanVplAge = 0, maxVplAge = 0, totalVplFlux = 0;
     // Passes that did work this frame, and passes whose result was kept from
     // the frame before (pipeline/effect_plan.h), in pass order (passNames()).
     // A pass may be in both: shadow when some lights' maps were drawn and others kept.

@@ -8,6 +8,7 @@
 #include "gpu/shaders/host_device_shared.h"
 #include "pipeline/config.h"
 #include "pipeline/frame.h"
+#include "pipeline/stats.h"
 #include "pipeline/vpl.h"
 
 #include <cmath>
@@ -18,9 +19,8 @@ namespace vpl::gpu {
 
 // What the VPL stages did this frame, for the statistics.
 struct IndirectStats {
-    int poolSize = 0, added = 0, removedOccluded = 0, removedAged = 0, shadowMaps = 0, unpooled = 0;
-    int shadowMapsDrawn = 0;  // VPL shadow maps drawn: shadowMaps, and in pooled mode those advance() left
-    double meanAge = 0, maxAge = 0, totalFlux = 0;
+    PoolCounters pool;
+    int shadowMapsDrawn = 0;  // VPL shadow maps drawn: pool.shadowMaps, and in pooled mode those advance() left
     double validationMs = 0;
     bool rsmKept = false;   // the RSM of the frame before (pipeline/effect_plan.h)
     bool vplsKept = false;  // rsm, allsm: the VPLs (allsm: and their shadow maps) of the frame before

@@ -10,20 +10,26 @@
 
 namespace vpl {
 
+// What the VPL stages did on a frame (zero in direct mode): the counters the
+// GPU renderer reports (gpu::RenderedFrame) and the statistics files record,
+// one struct from the pass that counts them to the file.
+struct PoolCounters {
+    int size = 0;             // VPLs in the pool (pool_size)
+    int added = 0;            // VPLs the pool's rules added this frame (vpl_added)
+    int removedOccluded = 0;  // retired as occluded from the light (vpl_removed_occluded)
+    int removedAged = 0;      // retired by age (vpl_removed_aged)
+    int shadowMaps = 0;       // VPL shadow maps the pool's rules asked for (shadow_maps_rendered)
+    int unpooled = 0;         // unpooled VPLs shaded without visibility (unpooled_vpls)
+    double meanAge = 0, maxAge = 0;  // frames resident, over the pool
+    double totalFlux = 0;            // luminance flux of every VPL shaded
+};
+
 struct FrameStats {
     int frame = 0;
     double timeSec = 0;
     std::string mode;
-    // VPL pool (zero in direct mode).
-    int poolSize = 0;
-    int vplAdded = 0;
-    int vplRemovedOccluded = 0;
-    int vplRemovedAged = 0;
-    int shadowMapsRendered = 0;
-    int unpooledVpls = 0;
+    PoolCounters pool;
     double frameMs = 0;  // wall time of the frame's rendering and read-back
-    double meanVplAge = 0, maxVplAge = 0;  // frames resident, over the pool
-    double totalVplFlux = 0;               // luminance flux of every VPL shaded
     // GPU time per pass (timer queries), in milliseconds.
     std::vector<std::pair<std::string, double>> passMs;
     // Passes that did work, and passes whose result was kept from the frame

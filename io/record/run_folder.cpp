@@ -151,16 +151,16 @@ std::vector<FrameStats> readStatsJsonl(const std::string& path, std::uint64_t ma
             s.frame = j.at("frame").get<int>();
             s.timeSec = j.at("time_s").get<double>();
             s.mode = j.at("mode").get<std::string>();
-            s.poolSize = j.at("pool_size").get<int>();
-            s.vplAdded = j.at("vpl_added").get<int>();
-            s.vplRemovedOccluded = j.at("vpl_removed_occluded").get<int>();
-            s.vplRemovedAged = j.at("vpl_removed_aged").get<int>();
-            s.shadowMapsRendered = j.at("shadow_maps_rendered").get<int>();
-            s.unpooledVpls = j.at("unpooled_vpls").get<int>();
+            s.pool.size = j.at("pool_size").get<int>();
+            s.pool.added = j.at("vpl_added").get<int>();
+            s.pool.removedOccluded = j.at("vpl_removed_occluded").get<int>();
+            s.pool.removedAged = j.at("vpl_removed_aged").get<int>();
+            s.pool.shadowMaps = j.at("shadow_maps_rendered").get<int>();
+            s.pool.unpooled = j.at("unpooled_vpls").get<int>();
             s.frameMs = j.at("frame_ms").get<double>();
-            s.meanVplAge = j.at("vpl_age_mean").get<double>();
-            s.maxVplAge = j.at("vpl_age_max").get<double>();
-            s.totalVplFlux = j.at("vpl_flux_total").get<double>();
+            s.pool.meanAge = j.at("vpl_age_mean").get<double>();
+            s.pool.maxAge = j.at("vpl_age_max").get<double>();
+            s.pool.totalFlux = j.at("vpl_flux_total").get<double>();
             for (const auto& [key, value] : j.items())
                 if (key.rfind("ms_", 0) == 0) s.passMs.emplace_back(key.substr(3), value.get<double>());
             s.passesRun = j.at("passes_run").get<std::string>();

@@ -78,18 +78,18 @@ std::vector<std::string> runReportPlots(const std::vector<FrameStats>& stats) {
     pool.title = "VPL pool";
     pool.xLabel = "frame";
     pool.yLabel = "VPLs";
-    pool.series = {series("pool size", 0, stats, [](const FrameStats& f) { return double(f.poolSize); }),
-                   series("unpooled VPLs", 1, stats, [](const FrameStats& f) { return double(f.unpooledVpls); })};
+    pool.series = {series("pool size", 0, stats, [](const FrameStats& f) { return double(f.pool.size); }),
+                   series("unpooled VPLs", 1, stats, [](const FrameStats& f) { return double(f.pool.unpooled); })};
     plots.push_back(svgPlot(pool));
 
     PlotSpec churn;
     churn.title = "VPLs added and removed per frame";
     churn.xLabel = "frame";
     churn.yLabel = "VPLs";
-    churn.series = {series("added", 2, stats, [](const FrameStats& f) { return double(f.vplAdded); }),
-                    series("removed: occluded", 3, stats, [](const FrameStats& f) { return double(f.vplRemovedOccluded); }),
-                    series("removed: aged", 4, stats, [](const FrameStats& f) { return double(f.vplRemovedAged); }),
-                    series("shadow maps", 5, stats, [](const FrameStats& f) { return double(f.shadowMapsRendered); })};
+    churn.series = {series("added", 2, stats, [](const FrameStats& f) { return double(f.pool.added); }),
+                    series("removed: occluded", 3, stats, [](const FrameStats& f) { return double(f.pool.removedOccluded); }),
+                    series("removed: aged", 4, stats, [](const FrameStats& f) { return double(f.pool.removedAged); }),
+                    series("shadow maps", 5, stats, [](const FrameStats& f) { return double(f.pool.shadowMaps); })};
     churn.series.back().dashed = true;  // pooled mode renders a shadow map per VPL added: the lines coincide
     plots.push_back(svgPlot(churn));
 
@@ -97,8 +97,8 @@ std::vector<std::string> runReportPlots(const std::vector<FrameStats>& stats) {
     ages.title = "VPL ages in the pool";
     ages.xLabel = "frame";
     ages.yLabel = "frames resident";
-    ages.series = {series("mean age", 6, stats, [](const FrameStats& f) { return f.meanVplAge; }),
-                   series("oldest", 7, stats, [](const FrameStats& f) { return f.maxVplAge; })};
+    ages.series = {series("mean age", 6, stats, [](const FrameStats& f) { return f.pool.meanAge; }),
+                   series("oldest", 7, stats, [](const FrameStats& f) { return f.pool.maxAge; })};
     plots.push_back(svgPlot(ages));
 
     PlotSpec times;

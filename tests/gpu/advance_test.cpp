@@ -48,15 +48,15 @@ FrameStats statsOf(const gpu::RenderedFrame& r, int frame) {
     s.frame = frame;
     s.mode = "pooled";
     s.passMs = r.passMs;
-    s.poolSize = r.poolSize;
-    s.vplAdded = r.vplAdded;
-    s.vplRemovedOccluded = r.vplRemovedOccluded;
-    s.vplRemovedAged = r.vplRemovedAged;
-    s.shadowMapsRendered = r.shadowMapsRendered;
-    s.unpooledVpls = r.unpooledVpls;
-    s.meanVplAge = r.meanVplAge;
-    s.maxVplAge = r.maxVplAge;
-    s.totalVplFlux = r.totalVplFlux;
+    s.pool.size = r.pool.size;
+    s.pool.added = r.pool.added;
+    s.pool.removedOccluded = r.pool.removedOccluded;
+    s.pool.removedAged = r.pool.removedAged;
+    s.pool.shadowMaps = r.pool.shadowMaps;
+    s.pool.unpooled = r.pool.unpooled;
+    s.pool.meanAge = r.pool.meanAge;
+    s.pool.maxAge = r.pool.maxAge;
+    s.pool.totalFlux = r.pool.totalFlux;
     return s;
 }
 
@@ -92,9 +92,9 @@ TEST_P(Advance, FramesAfterSteppedOnesAreTheWholeSequencesBytes) {
             // The first frame drawn also draws the maps of the VPLs the steps added that are still
             // in the pool (none at 7: the pool drained while the spot was off).
             if (f == start && start != 7)
-                EXPECT_GT(out.vplShadowMapsDrawn, out.shadowMapsRendered) << "chunk at " << start;
+                EXPECT_GT(out.vplShadowMapsDrawn, out.pool.shadowMaps) << "chunk at " << start;
             else if (f > start)
-                EXPECT_EQ(out.vplShadowMapsDrawn, out.shadowMapsRendered) << "chunk at " << start << ", frame " << f;
+                EXPECT_EQ(out.vplShadowMapsDrawn, out.pool.shadowMaps) << "chunk at " << start << ", frame " << f;
         }
     }
     {

@@ -192,7 +192,7 @@ TEST_P(Interleave, AStaticPooledSequenceStaysBitIdentical) {
     const auto first = r.render(f);
     const auto second = r.render(f);
     EXPECT_EQ(first.linearRgb, second.linearRgb);
-    EXPECT_EQ(second.vplAdded, 0);
+    EXPECT_EQ(second.pool.added, 0);
 }
 
 VPL_ON_BOTH_BACKENDS(Interleave);

@@ -89,7 +89,7 @@ TEST_P(Reuse, CameraMovingUnderStillLightsKeepsShadowMapsAndTheRsmExactly) {
             EXPECT_TRUE(has(k.passesReused, "rsm")) << f;
             EXPECT_FALSE(has(k.passesRun, "rsm")) << f;
         }
-        if (GetParam() == RenderMode::AllSm) EXPECT_EQ(k.shadowMapsRendered, 0) << f;
+        if (GetParam() == RenderMode::AllSm) EXPECT_EQ(k.pool.shadowMaps, 0) << f;
     }
 }
 

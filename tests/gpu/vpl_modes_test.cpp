@@ -88,13 +88,13 @@ TEST_P(VplModes, ShadowMapWorkMatchesEachMode) {
     const Scene scene = loadScene("generated:two_rooms");
     const Config cfg = twoRoomsConfig(RenderMode::Pooled);
     const Render allsm = renderMode(scene, cfg, RenderMode::AllSm);
-    EXPECT_EQ(allsm.frame.shadowMapsRendered, cfg.render.vplCount);
+    EXPECT_EQ(allsm.frame.pool.shadowMaps, cfg.render.vplCount);
     const Render rsm = renderMode(scene, cfg, RenderMode::Rsm);
-    EXPECT_EQ(rsm.frame.shadowMapsRendered, 0);
-    EXPECT_EQ(rsm.frame.unpooledVpls, cfg.render.vplCount);
+    EXPECT_EQ(rsm.frame.pool.shadowMaps, 0);
+    EXPECT_EQ(rsm.frame.pool.unpooled, cfg.render.vplCount);
     const Render pooled = renderMode(scene, cfg, RenderMode::Pooled);
-    EXPECT_EQ(pooled.frame.shadowMapsRendered, pooled.frame.vplAdded);
-    EXPECT_EQ(pooled.frame.poolSize, cfg.render.poolCapacity());  // filled before the first frame
+    EXPECT_EQ(pooled.frame.pool.shadowMaps, pooled.frame.pool.added);
+    EXPECT_EQ(pooled.frame.pool.size, cfg.render.poolCapacity());  // filled before the first frame
 }
 
 TEST_P(VplModes, StaticLightCausesNoChurnAndIdenticalFrames) {
@@ -105,10 +105,10 @@ TEST_P(VplModes, StaticLightCausesNoChurnAndIdenticalFrames) {
     const auto first = r.render(f);
     const auto second = r.render(f);
     const auto third = r.render(f);
-    EXPECT_EQ(second.vplAdded, 0);
-    EXPECT_EQ(second.vplRemovedOccluded + second.vplRemovedAged, 0);
+    EXPECT_EQ(second.pool.added, 0);
+    EXPECT_EQ(second.pool.removedOccluded + second.pool.removedAged, 0);
     EXPECT_EQ(second.linearRgb, third.linearRgb);
-    EXPECT_EQ(first.poolSize, third.poolSize);
+    EXPECT_EQ(first.pool.size, third.pool.size);
 }
 
 // The pool's weights keep the image from drifting as it ages: after the light
@@ -137,7 +137,7 @@ TEST_P(VplModes, MovingAwayAndBackKeepsTheEnergy) {
         return s;
     };
     std::printf("image total: fresh %.4f after moving away and back %.4f (VPL flux %.4f vs %.4f)\n", total(reference),
-                total(back), reference.totalVplFlux, back.totalVplFlux);
+                total(back), reference.pool.totalFlux, back.pool.totalFlux);
     EXPECT_NEAR(total(back), total(reference), 0.05 * total(reference));
 }
 
@@ -307,7 +307,7 @@ TEST_P(VplModesSharedScene, RendersInEveryModeWithNothingNonFinite) {
                 for (auto& l : f.lights) l.position += glm::vec3(0.03f * scene.bounds.radius());
             const auto out = r.render(f);
             for (float v : out.linearRgb) ASSERT_TRUE(std::isfinite(v)) << path << " " << toString(mode);
-            ASSERT_TRUE(std::isfinite(out.totalVplFlux)) << path << " " << toString(mode);
+            ASSERT_TRUE(std::isfinite(out.pool.totalFlux)) << path << " " << toString(mode);
         }
     }
 }

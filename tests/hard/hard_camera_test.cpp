@@ -41,7 +41,7 @@ void expectDarkInside(const Scene& scene, const Config& cfg, const Bounds& insid
         const auto frames = renderChecked(scene, withMode(cfg.render, modes[m]), {setup});
         const Frame& f = frames[0];
         if (modes[m] != RenderMode::Direct) {
-            EXPECT_GT(f.img.totalVplFlux, 0.0) << "the room outside should be lit";
+            EXPECT_GT(f.img.pool.totalFlux, 0.0) << "the room outside should be lit";
         }
         int outside = 0, uncovered = 0, litBeyondEdges = 0;
         for (int i = 0; i < kSize * kSize; ++i) {

@@ -73,7 +73,7 @@ TEST_P(HardCorner, FloorVplsNextToTheWallMatchTheAnalyticIrradiance) {
         const Frame& f = frames[0];
         // All of the floor's reflected flux is in the VPLs: rho E A.
         const double floorFlux = rhoFloor * floorE * (x1 - x0) * (z1 - zWall);
-        EXPECT_NEAR(f.img.totalVplFlux, floorFlux, 0.03 * floorFlux);
+        EXPECT_NEAR(f.img.pool.totalFlux, floorFlux, 0.03 * floorFlux);
 
         double wallGot = 0, wallWant = 0, cornerGot = 0, cornerWant = 0, worstRatio = 0, floorErr = 0;
         int wallPixels = 0, cornerPixels = 0, floorPixels = 0;

@@ -33,26 +33,26 @@ TEST_P(HardEnclosed, LightInsideABlackBoxDrainsThePoolAndLeavesBlack) {
         SCOPED_TRACE(toString(mode));
         const RenderSettings rs = withMode(cfg.render, mode);
         const auto frames = renderChecked(scene, rs, setups);
-        EXPECT_GT(frames[0].img.totalVplFlux, 0.0);
+        EXPECT_GT(frames[0].img.pool.totalFlux, 0.0);
         EXPECT_GT(imageSum(frames[0].img), 0.0);
         for (int k : {1, 2}) {
             SCOPED_TRACE(k);
             const auto& f = frames[std::size_t(k)].img;
-            EXPECT_EQ(f.totalVplFlux, 0.0);
-            EXPECT_EQ(f.poolSize, 0);
-            EXPECT_EQ(f.unpooledVpls, 0);
-            EXPECT_EQ(f.vplAdded, 0);
+            EXPECT_EQ(f.pool.totalFlux, 0.0);
+            EXPECT_EQ(f.pool.size, 0);
+            EXPECT_EQ(f.pool.unpooled, 0);
+            EXPECT_EQ(f.pool.added, 0);
             double maxValue = 0;
             for (float v : f.linearRgb) maxValue = std::max(maxValue, double(v));
             EXPECT_EQ(maxValue, 0.0) << "light escapes the closed box";
         }
         if (mode == RenderMode::Pooled) {
-            EXPECT_EQ(frames[1].img.vplRemovedOccluded, frames[0].img.poolSize);
+            EXPECT_EQ(frames[1].img.pool.removedOccluded, frames[0].img.pool.size);
             // Back out: the pool grows by U a frame; the unpooled VPLs carry the
             // remainder, so the total flux is the full RSM's at once.
-            EXPECT_EQ(frames[3].img.vplAdded, rs.poolMaxAdded);
-            EXPECT_EQ(frames[4].img.poolSize, 2 * rs.poolMaxAdded);  // static light: nothing retired
-            EXPECT_NEAR(frames[3].img.totalVplFlux, frames[0].img.totalVplFlux, 1e-4 * frames[0].img.totalVplFlux);
+            EXPECT_EQ(frames[3].img.pool.added, rs.poolMaxAdded);
+            EXPECT_EQ(frames[4].img.pool.size, 2 * rs.poolMaxAdded);  // static light: nothing retired
+            EXPECT_NEAR(frames[3].img.pool.totalFlux, frames[0].img.pool.totalFlux, 1e-4 * frames[0].img.pool.totalFlux);
         } else {
             EXPECT_EQ(frames[3].img.linearRgb, frames[0].img.linearRgb);
         }
@@ -84,8 +84,8 @@ TEST_P(HardEnclosed, LightsLyingOnASurface) {
             const auto frames = renderChecked(scene, withMode(cfg.render, mode), resolveFrames(scene, cfg, 1));
             const Frame& f = frames[0];
             const double want = rho * intensity * c.solidAngle;
-            std::printf("%s, %s: VPL flux %.4f, analytic %.4f\n", c.name, toString(mode), f.img.totalVplFlux, want);
-            EXPECT_NEAR(f.img.totalVplFlux, want, 0.002 * want);  // measured 6e-5
+            std::printf("%s, %s: VPL flux %.4f, analytic %.4f\n", c.name, toString(mode), f.img.pool.totalFlux, want);
+            EXPECT_NEAR(f.img.pool.totalFlux, want, 0.002 * want);  // measured 6e-5
             if (c.darkAxis < 0) continue;
             // The surface under the light gets indirect light only: compare with a direct render.
             const auto direct = renderFrames(scene, withMode(cfg.render, RenderMode::Direct), resolveFrames(scene, cfg, 1));

@@ -58,7 +58,7 @@ TEST_P(HardGeometry, DegenerateTrianglesChangeNothing) {
         const auto b = renderChecked(hard, cfg.render, resolveFrames(hard, cfg, 1));
         EXPECT_TRUE(a[0].img.linearRgb == b[0].img.linearRgb) << "L1 " << relativeL1(b[0].img, a[0].img);
         EXPECT_TRUE(a[0].positions == b[0].positions);
-        EXPECT_EQ(a[0].img.totalVplFlux, b[0].img.totalVplFlux);
+        EXPECT_EQ(a[0].img.pool.totalFlux, b[0].img.pool.totalFlux);
     }
 }
 
@@ -82,11 +82,11 @@ TEST_P(HardGeometry, FacesWithoutUsableNormalsUseTheirGeometricNormal) {
         const auto b = renderChecked(hard, cfg.render, resolveFrames(hard, cfg, 1));
         const double err = relativeL1(b[0].img, a[0].img);
         std::printf("%s: L1 to the plain room %.6f, VPL flux %.4f vs %.4f\n", toString(mode), err,
-                    b[0].img.totalVplFlux, a[0].img.totalVplFlux);
+                    b[0].img.pool.totalFlux, a[0].img.pool.totalFlux);
         // Face normals from derivatives round differently from the stored ones:
         // measured 6e-5 (0.36 before the geometric-normal fallback).
         EXPECT_LT(err, 5e-4);
-        EXPECT_NEAR(b[0].img.totalVplFlux, a[0].img.totalVplFlux, 1e-3 * a[0].img.totalVplFlux);
+        EXPECT_NEAR(b[0].img.pool.totalFlux, a[0].img.pool.totalFlux, 1e-3 * a[0].img.pool.totalFlux);
     }
 }
 

@@ -43,17 +43,17 @@ TEST_P(HardIntensity, ZeroIntensityAndBlackLightLeaveBlackAndAConsistentPool) {
             SCOPED_TRACE(k);
             const auto& f = frames[std::size_t(k)].img;
             EXPECT_EQ(*std::max_element(f.linearRgb.begin(), f.linearRgb.end()), 0.f);
-            EXPECT_EQ(f.totalVplFlux, 0.0);
+            EXPECT_EQ(f.pool.totalFlux, 0.0);
             // Before the fix a dark frame left the pool as it was but reported size 0.
-            EXPECT_EQ(f.poolSize, 0) << "a pool nobody can see counted as resident";
-            EXPECT_EQ(f.unpooledVpls, 0);
+            EXPECT_EQ(f.pool.size, 0) << "a pool nobody can see counted as resident";
+            EXPECT_EQ(f.pool.unpooled, 0);
         }
         if (mode != RenderMode::Direct) {
-            EXPECT_GT(frames[2].img.totalVplFlux, 0.0);
+            EXPECT_GT(frames[2].img.pool.totalFlux, 0.0);
         }
         // Relit at the first pose: the RSM, and so the VPLs' total flux, are the first frame's.
-        EXPECT_NEAR(frames[2].img.totalVplFlux, frames[0].img.totalVplFlux, 1e-5 * frames[0].img.totalVplFlux);
-        EXPECT_NEAR(frames[5].img.totalVplFlux, frames[0].img.totalVplFlux, 1e-5 * frames[0].img.totalVplFlux);
+        EXPECT_NEAR(frames[2].img.pool.totalFlux, frames[0].img.pool.totalFlux, 1e-5 * frames[0].img.pool.totalFlux);
+        EXPECT_NEAR(frames[5].img.pool.totalFlux, frames[0].img.pool.totalFlux, 1e-5 * frames[0].img.pool.totalFlux);
     }
 }
 
@@ -74,7 +74,7 @@ TEST_P(HardIntensity, HugeIntensityScalesExactlyAndNeverOverflows) {
         bright.lights[0].intensity = float(intensity);
         const auto frames = renderChecked(scene, rs, {bright});
         const Frame& f = frames[0];
-        EXPECT_NEAR(f.img.totalVplFlux / intensity, base[0].img.totalVplFlux, 1e-4 * base[0].img.totalVplFlux);
+        EXPECT_NEAR(f.img.pool.totalFlux / intensity, base[0].img.pool.totalFlux, 1e-4 * base[0].img.pool.totalFlux);
         double worst = 0;
         int glowPixels = 0, white = 0, lit = 0;
         for (int i = 0; i < kSize * kSize; ++i) {
@@ -129,8 +129,8 @@ TEST_P(HardIntensity, SpotConesAtTheirLimitsCarryTheirFlux) {
         const FrameLight& l = setups[0].lights[0];
         const double want = rho * c.intensity * spotSolidAngleIntegral(l.innerConeRad, l.outerConeRad);
         std::printf("cone %g-%g deg: VPL flux %.6g, analytic %.6g\n", c.innerDeg, c.outerDeg,
-                    frames[0].img.totalVplFlux, want);
-        EXPECT_NEAR(frames[0].img.totalVplFlux, want, c.tolerance * want + 1e-9);
+                    frames[0].img.pool.totalFlux, want);
+        EXPECT_NEAR(frames[0].img.pool.totalFlux, want, c.tolerance * want + 1e-9);
         // Direct light on the floor follows the cone: E = I s^2 cos / d^2.
         const auto direct = renderChecked(scene, withMode(cfg.render, RenderMode::Direct), setups);
         const double scale = 1.0 / std::max(1e-3, std::cos(double(l.innerConeRad)) - std::cos(double(l.outerConeRad)));

@@ -72,29 +72,29 @@ TEST_P(HardKeyframes, DuplicateTimesSingleKeysAndHeldEndsThroughThePool) {
             SCOPED_TRACE("held frame " + std::to_string(f));
             const auto& img = frames[at(f)].img;
             const auto& prev = frames[at(f) - 1].img;
-            EXPECT_EQ(img.vplRemovedOccluded + img.vplRemovedAged, 0) << "VPLs retired under a still light";
+            EXPECT_EQ(img.pool.removedOccluded + img.pool.removedAged, 0) << "VPLs retired under a still light";
             // A full pool stays as it is; one still refilling after the jump grows by U.
-            if (prev.poolSize == rs.poolCapacity()) {
-                EXPECT_EQ(img.vplAdded, 0);
+            if (prev.pool.size == rs.poolCapacity()) {
+                EXPECT_EQ(img.pool.added, 0);
                 if (f != 9) {
                     EXPECT_TRUE(img.linearRgb == prev.linearRgb) << "a still light changed the image";
                 }
             } else {
-                EXPECT_EQ(img.vplAdded, std::min(rs.poolMaxAdded, rs.poolCapacity() - prev.poolSize));
+                EXPECT_EQ(img.pool.added, std::min(rs.poolMaxAdded, rs.poolCapacity() - prev.pool.size));
             }
         }
-        EXPECT_EQ(frames[at(0)].img.poolSize, rs.poolCapacity());
+        EXPECT_EQ(frames[at(0)].img.pool.size, rs.poolCapacity());
         // The jump: the left room's VPLs are unlit now and leave at once.
         const auto& before = frames[at(3)].img;
         const auto& after = frames[at(4)].img;
         std::printf("interp %d: jump removes %d of %d pooled VPLs, adds %d; VPL flux %.4f\n", int(interp),
-                    after.vplRemovedOccluded, before.poolSize, after.vplAdded, after.totalVplFlux);
+                    after.pool.removedOccluded, before.pool.size, after.pool.added, after.pool.totalFlux);
         // Only the floor by the door is lit from both rooms (measured: 95-99% go).
-        EXPECT_GT(after.vplRemovedOccluded, before.poolSize * 9 / 10);
-        EXPECT_LE(after.vplAdded, rs.poolMaxAdded);
+        EXPECT_GT(after.pool.removedOccluded, before.pool.size * 9 / 10);
+        EXPECT_LE(after.pool.added, rs.poolMaxAdded);
         // Against a fresh renderer whose pool was filled at the new pose.
         const auto fresh = renderFrames(scene, rs, {setups[at(4)]});
-        EXPECT_NEAR(after.totalVplFlux, fresh[0].img.totalVplFlux, 1e-4 * fresh[0].img.totalVplFlux);
+        EXPECT_NEAR(after.pool.totalFlux, fresh[0].img.pool.totalFlux, 1e-4 * fresh[0].img.pool.totalFlux);
         const double err = relativeL1(after, fresh[0].img);
         std::printf("interp %d: image right after the jump vs a fresh pool: L1 %.4f\n", int(interp), err);
         // The unpooled VPLs (no visibility) carry what the 8 new pooled ones

@@ -68,12 +68,12 @@ TEST_P(HardScale, ScaledAndDistantScenesGiveThePlainImage) {
                 far += glm::length(local - glm::vec3(q[0], q[1], q[2])) > 0.02f;
             }
             std::printf("%s, %s: image L1 %.5f, VPL flux / units^2 %.5f vs %.5f, %d of %d positions off by > 2 cm\n",
-                        at.name, toString(mode), err, f.img.totalVplFlux / (at.scale * at.scale),
-                        ref[0].img.totalVplFlux, far, covered);
+                        at.name, toString(mode), err, f.img.pool.totalFlux / (at.scale * at.scale),
+                        ref[0].img.pool.totalFlux, far, covered);
             EXPECT_EQ(covered, kSize * kSize);
             EXPECT_LE(far, kSize * kSize / 100) << "G-buffer positions off the plain scene's";
-            EXPECT_NEAR(f.img.totalVplFlux / (at.scale * at.scale), ref[0].img.totalVplFlux,
-                        1e-3 * ref[0].img.totalVplFlux);
+            EXPECT_NEAR(f.img.pool.totalFlux / (at.scale * at.scale), ref[0].img.pool.totalFlux,
+                        1e-3 * ref[0].img.pool.totalFlux);
             // Measured: direct <= 6e-4; pooled <= 5e-3 (a few VPLs drawn
             // differently at 1e4). Before render-space coordinates the scene
             // 1e5 from the origin was 0.77 off, with no VPL flux at all.

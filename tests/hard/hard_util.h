@@ -176,9 +176,9 @@ inline void expectFinite(const Frame& f, const std::string& what) {
     SCOPED_TRACE(what);
     EXPECT_TRUE(allFinite(f.img.linearRgb)) << "non-finite radiance";
     EXPECT_TRUE(allFinite(f.positions)) << "non-finite world position";
-    EXPECT_TRUE(std::isfinite(f.img.totalVplFlux) && f.img.totalVplFlux >= 0) << f.img.totalVplFlux;
-    EXPECT_TRUE(std::isfinite(f.img.meanVplAge) && f.img.meanVplAge >= 0) << f.img.meanVplAge;
-    EXPECT_TRUE(std::isfinite(f.img.maxVplAge) && f.img.maxVplAge >= f.img.meanVplAge) << f.img.maxVplAge;
+    EXPECT_TRUE(std::isfinite(f.img.pool.totalFlux) && f.img.pool.totalFlux >= 0) << f.img.pool.totalFlux;
+    EXPECT_TRUE(std::isfinite(f.img.pool.meanAge) && f.img.pool.meanAge >= 0) << f.img.pool.meanAge;
+    EXPECT_TRUE(std::isfinite(f.img.pool.maxAge) && f.img.pool.maxAge >= f.img.pool.meanAge) << f.img.pool.maxAge;
     EXPECT_TRUE(std::isfinite(f.img.frameMs) && f.img.frameMs >= 0);
     for (const auto& [name, ms] : f.img.passMs) EXPECT_TRUE(std::isfinite(ms) && ms >= 0) << name << " " << ms;
 }
@@ -189,39 +189,39 @@ inline void expectPoolInvariants(const std::vector<Frame>& frames, const RenderS
     for (std::size_t k = 0; k < frames.size(); ++k) {
         SCOPED_TRACE("frame " + std::to_string(k));
         const gpu::RenderedFrame& f = frames[k].img;
-        EXPECT_GE(f.poolSize, 0);
-        EXPECT_LE(f.poolSize, capacity);
-        EXPECT_GE(f.unpooledVpls, 0);
-        EXPECT_GE(f.vplAdded, 0);
-        EXPECT_GE(f.vplRemovedOccluded, 0);
-        EXPECT_GE(f.vplRemovedAged, 0);
-        EXPECT_LE(f.maxVplAge, double(k));
+        EXPECT_GE(f.pool.size, 0);
+        EXPECT_LE(f.pool.size, capacity);
+        EXPECT_GE(f.pool.unpooled, 0);
+        EXPECT_GE(f.pool.added, 0);
+        EXPECT_GE(f.pool.removedOccluded, 0);
+        EXPECT_GE(f.pool.removedAged, 0);
+        EXPECT_LE(f.pool.maxAge, double(k));
         switch (rs.mode) {
             case RenderMode::Direct:
-                EXPECT_EQ(f.poolSize + f.vplAdded + f.unpooledVpls + f.shadowMapsRendered, 0);
-                EXPECT_EQ(f.totalVplFlux, 0.0);
+                EXPECT_EQ(f.pool.size + f.pool.added + f.pool.unpooled + f.pool.shadowMaps, 0);
+                EXPECT_EQ(f.pool.totalFlux, 0.0);
                 break;
             case RenderMode::Rsm:
-                EXPECT_EQ(f.poolSize, 0);
-                EXPECT_EQ(f.shadowMapsRendered, 0);
-                EXPECT_TRUE(f.unpooledVpls == 0 || f.unpooledVpls == rs.vplCount) << f.unpooledVpls;
+                EXPECT_EQ(f.pool.size, 0);
+                EXPECT_EQ(f.pool.shadowMaps, 0);
+                EXPECT_TRUE(f.pool.unpooled == 0 || f.pool.unpooled == rs.vplCount) << f.pool.unpooled;
                 break;
             case RenderMode::AllSm:
-                EXPECT_EQ(f.poolSize, 0);
-                EXPECT_TRUE(f.shadowMapsRendered == 0 || f.shadowMapsRendered == rs.vplCount) << f.shadowMapsRendered;
+                EXPECT_EQ(f.pool.size, 0);
+                EXPECT_TRUE(f.pool.shadowMaps == 0 || f.pool.shadowMaps == rs.vplCount) << f.pool.shadowMaps;
                 break;
             case RenderMode::Pooled: {
-                EXPECT_EQ(f.shadowMapsRendered, f.vplAdded);
-                EXPECT_LE(f.unpooledVpls, rs.unpooledVpls);
-                const int before = k == 0 ? 0 : frames[k - 1].img.poolSize;
-                EXPECT_LE(f.vplRemovedOccluded + f.vplRemovedAged, before);
-                EXPECT_EQ(f.poolSize, before - f.vplRemovedOccluded - f.vplRemovedAged + f.vplAdded)
+                EXPECT_EQ(f.pool.shadowMaps, f.pool.added);
+                EXPECT_LE(f.pool.unpooled, rs.unpooledVpls);
+                const int before = k == 0 ? 0 : frames[k - 1].img.pool.size;
+                EXPECT_LE(f.pool.removedOccluded + f.pool.removedAged, before);
+                EXPECT_EQ(f.pool.size, before - f.pool.removedOccluded - f.pool.removedAged + f.pool.added)
                     << "pool size does not follow from last frame's and this frame's removals and additions";
                 // U bounds the additions after the pre-process fill of the first frame that has VPLs.
                 bool filledBefore = false;
-                for (std::size_t j = 0; j < k; ++j) filledBefore |= frames[j].img.vplAdded > 0;
+                for (std::size_t j = 0; j < k; ++j) filledBefore |= frames[j].img.pool.added > 0;
                 if (filledBefore) {
-                    EXPECT_LE(f.vplAdded, rs.poolMaxAdded);
+                    EXPECT_LE(f.pool.added, rs.poolMaxAdded);
                 }
                 break;
             }
@@ -255,9 +255,9 @@ inline std::vector<Frame> renderChecked(const Scene& scene, const RenderSettings
         EXPECT_TRUE(a[k].img.linearRgb == b[k].img.linearRgb) << "two runs differ";
         EXPECT_TRUE(a[k].img.displayRgba8 == b[k].img.displayRgba8) << "two runs differ (display)";
         EXPECT_TRUE(a[k].positions == b[k].positions) << "two runs differ (positions)";
-        EXPECT_EQ(a[k].img.poolSize, b[k].img.poolSize);
-        EXPECT_EQ(a[k].img.vplAdded, b[k].img.vplAdded);
-        EXPECT_EQ(a[k].img.totalVplFlux, b[k].img.totalVplFlux);
+        EXPECT_EQ(a[k].img.pool.size, b[k].img.pool.size);
+        EXPECT_EQ(a[k].img.pool.added, b[k].img.pool.added);
+        EXPECT_EQ(a[k].img.pool.totalFlux, b[k].img.pool.totalFlux);
     }
     expectPoolInvariants(a, rs);
     return a;

@@ -196,7 +196,7 @@ TEST(Stats, RowsAndJsonCarryTheSameValues) {
     s.frame = 3;
     s.timeSec = 0.125;
     s.mode = "direct";
-    s.poolSize = 5;
+    s.pool.size = 5;
     s.frameMs = 12.5;
     s.passMs = {{"gbuffer", 1.25}};
     s.passesRun = "gbuffer";
@@ -243,7 +243,7 @@ struct CountingRenderer {
     std::vector<int> written, replayed;
     FrameStats frame(const FrameSetup&) {
         FrameStats s;
-        s.poolSize = ++framesSeen;
+        s.pool.size = ++framesSeen;
         s.frameMs = 1000.0 + framesSeen;  // a timing: may differ between runs
         s.passMs = {{"gbuffer", 0.5 * framesSeen}};
         return s;
@@ -312,7 +312,7 @@ TEST(RunSequence, ReplayThatDivergesIsAFailure) {
     CountingRenderer whole;
     auto completed = runSequence(boxScene(), fiveFrames(), whole.hooks());
     completed.resize(3);
-    completed[1].poolSize = 99;
+    completed[1].pool.size = 99;
     CountingRenderer resumed;
     try {
         runSequence(boxScene(), fiveFrames(), resumed.hooks(), completed);
@@ -429,7 +429,7 @@ TEST(RunSequence, AChunkStepsACarryingRendererFromTheSequencesFirstFrame) {
 TEST(StatsDifference, IgnoresTimingsAndPassesRunOrReusedOnly) {
     FrameStats a;
     a.mode = "pooled";
-    a.poolSize = 3;
+    a.pool.size = 3;
     a.frameMs = 1;
     a.passMs = {{"gbuffer", 1.0}};
     FrameStats b = a;
@@ -438,7 +438,7 @@ TEST(StatsDifference, IgnoresTimingsAndPassesRunOrReusedOnly) {
     b.passesRun = "gbuffer";
     b.passesReused = "shadow";
     EXPECT_EQ(statsDifference(a, b), "");
-    b.totalVplFlux = 0.5;
+    b.pool.totalFlux = 0.5;
     EXPECT_EQ(statsDifference(a, b), "vpl_flux_total 0.0000 vs 0.5000");
     b = a;
     b.passMs[0].first = "direct";

@@ -187,6 +187,6 @@ TEST_F(VolumeGpu, TheRsmSeesTheVolumesShadowSoVplsCarryLessLight) {
     rs.vplCount = 64;
     const auto a = gpu::Renderer(with, rs, kSize, kSize).render(frameWith(l));
     const auto b = gpu::Renderer(without, rs, kSize, kSize).render(frameWith(l));
-    ASSERT_GT(b.totalVplFlux, 0.0);
-    EXPECT_NEAR(a.totalVplFlux / b.totalVplFlux, std::exp(-tau), 1e-3);
+    ASSERT_GT(b.pool.totalFlux, 0.0);
+    EXPECT_NEAR(a.pool.totalFlux / b.pool.totalFlux, std::exp(-tau), 1e-3);
 }

@@ -21,11 +21,11 @@ FrameStats row(int frame, double frameMs = 12.25) {
     s.frame = frame;
     s.timeSec = frame / 24.0;
     s.mode = "pooled";
-    s.poolSize = 10 + frame;
-    s.vplAdded = 3;
+    s.pool.size = 10 + frame;
+    s.pool.added = 3;
     s.frameMs = frameMs;
-    s.meanVplAge = 1.5;
-    s.totalVplFlux = 0.125;
+    s.pool.meanAge = 1.5;
+    s.pool.totalFlux = 0.125;
     s.passMs = {{"gbuffer", 0.5}, {"direct", 1.75}};
     return s;
 }
