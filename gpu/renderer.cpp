@@ -125,32 +125,15 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
         if (still && settings.mode == RenderMode::Pooled && indirect.vplsUnchanged) {
             keepWhole();
         } else {
-            if (reuse.gbuffer) {
-                passReused[kPassGBuffer] = true;
-            } else {
-                begin(kPassGBuffer);
-                gbuffer.render(frame, sceneGpu);
-                end();
-                passRan[kPassGBuffer] = true;
-            }
-
-            begin(kPassDirect);
-            renderDirect(frame);
-            if (volumeOn) renderVolumeScatter(frame);  // timed with direct light
-            end();
-            passRan[kPassDirect] = true;
-
-            if (indirectMode && vplCountThisFrame() > 0) {
-                begin(kPassIndirect);
-                gatherIndirect(vplCountThisFrame(), frame);
-                end();
-                passRan[kPassIndirect] = true;
-            }
-
-            begin(kPassResolve);
-            resolve(frame);
-            end();
-            passRan[kPassResolve] = true;
+            if (reuse.gbuffer) passReused[kPassGBuffer] = true;
+            else runPass(kPassGBuffer, [&] { gbuffer.render(frame, sceneGpu); });
+            runPass(kPassDirect, [&] {
+                renderDirect(frame);
+                if (volumeOn) renderVolumeScatter(frame);  // timed with direct light
+            });
+            if (indirectMode && vplCountThisFrame() > 0)
+                runPass(kPassIndirect, [&] { gatherIndirect(vplCountThisFrame(), frame); });
+            runPass(kPassResolve, [&] { resolve(frame); });
         }
     }
 

@@ -130,6 +130,14 @@ struct Renderer::Impl {
         : scene(s), settings(rs), width(w), height(h), space(s.bounds), gbuffer(w, h), sceneGpu(s, space.origin) {}
     void begin(Pass p);
     void end();
+    // One timed pass that does its work whenever it is called: begin, work, end, counted as run.
+    template <class Work>
+    void runPass(Pass p, Work&& work) {
+        begin(p);
+        work();
+        end();
+        passRan[p] = true;
+    }
     void resolve(const FrameSetup& frame);
     // Reads the resolve targets back into `out` (linear RGB, display RGBA8), top row first.
     void readBack(RenderedFrame& out);
