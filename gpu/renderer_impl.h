@@ -1,6 +1,11 @@
 #pragma once
 // Internals of gpu::Renderer, shared by its translation units (not installed,
-// not included outside gpu/). Each pass's GL objects live with it:
+// not included outside gpu/). One rule gives a pass its form: a pass that
+// reads only its own GL objects and the scene is a method of the class that
+// owns them (GBuffer::render, LightShadows::render); a pass that reads other
+// passes' targets is an Impl method in a file of its own (direct light, the
+// indirect sources and gather, the near field, the volume, the resolve), so
+// that what it reads stays visible in the Impl. Each pass's GL objects live with it:
 //   render_space.h   render space (an origin near the scene) and light views; no GL
 //   scene_gpu.h      the scene's buffers and textures, and drawing them
 //   light_shadows.h  the lights' shadow maps
