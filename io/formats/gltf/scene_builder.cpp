@@ -53,9 +53,45 @@ public:
         if (generatedNormals_ > 0)
             warn(std::to_string(generatedNormals_) +
                  " primitive(s) have no NORMAL: area-weighted smooth normals were generated");
+        warnNotDrawnAsAuthored();
     }
 
 private:
+    // What the file holds that is drawn otherwise than its author made it: one
+    // warning per kind, naming where it first occurs and how many more, so that
+    // no file renders unlike its author's picture without saying why.
+    void warnNotDrawnAsAuthored() {
+        std::vector<std::pair<std::string, std::vector<std::string>>> kinds;  // what, where (in file order)
+        const auto seen = [&](const std::string& what, const std::string& where) {
+            auto it = std::find_if(kinds.begin(), kinds.end(), [&](const auto& k) { return k.first == what; });
+            if (it == kinds.end()) it = kinds.insert(kinds.end(), {what, {}});
+            it->second.push_back(where);
+        };
+        // Material extensions the renderer reads; KHR_texture_transform sits on texture references.
+        static const std::set<std::string> kRendered = {"KHR_materials_emissive_strength", "KHR_materials_unlit"};
+        for (std::size_t i = 0; i < model_.materials.size(); ++i) {
+            const auto& m = model_.materials[i];
+            const std::string p = "materials[" + std::to_string(i) + "]";
+            if (m.alphaMode == "BLEND") seen("alphaMode BLEND is drawn opaque (alpha blending is not supported)", p);
+            for (const auto& [name, value] : m.extensions)
+                if (!kRendered.count(name))
+                    seen(name + " is not rendered: the material is drawn with its base colour alone",
+                         p + ".extensions." + name);
+        }
+        for (std::size_t m = 0; m < model_.meshes.size(); ++m)
+            for (std::size_t q = 0; q < model_.meshes[m].primitives.size(); ++q)
+                if (model_.meshes[m].primitives[q].attributes.count("COLOR_0"))
+                    seen("COLOR_0 (vertex colours) is not applied: drawn with the material's colour alone",
+                         "meshes[" + std::to_string(m) + "].primitives[" + std::to_string(q) + "].attributes.COLOR_0");
+        for (std::size_t n = 0; n < model_.nodes.size(); ++n)
+            if (model_.nodes[n].extensions.count("EXT_mesh_gpu_instancing"))
+                seen("EXT_mesh_gpu_instancing is not applied: the mesh is drawn once, at the node, not at each instance",
+                     "nodes[" + std::to_string(n) + "].extensions.EXT_mesh_gpu_instancing");
+        for (const auto& [what, where] : kinds)
+            warn(where.front() + (where.size() > 1 ? " and " + std::to_string(where.size() - 1) + " more" : "") + ": " +
+                 what);
+    }
+
     [[noreturn]] void failAt(const std::string& path, const std::string& message) const { fail(file_, path, message); }
     void warn(const std::string& w) { scene_.warnings.push_back(w); }
 

@@ -514,3 +514,44 @@ TEST(GltfLoader, GltfJsonFromMemory) {
 
 
 }  // namespace
+
+// What a file holds that is not drawn as its author made it is said, once per
+// kind, at the first place it occurs; a file without any of it says nothing.
+TEST(GltfLoader, WhatIsNotDrawnAsAuthoredIsWarnedOncePerKind) {
+    auto tmp = vpltest::freshTempDir("gltf");
+    const auto withNormals = [] {
+        Mini t = Mini::triangle();
+        t.doc["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = t.addPositions({{0, 0, 1}, {0, 0, 1}, {0, 0, 1}});
+        return t;
+    };
+    Mini plain = withNormals();
+    plain.doc["materials"] = {{{"name", "plain"}}};
+    plain.doc["meshes"][0]["primitives"][0]["material"] = 0;
+    const vpl::Scene quiet = vpl::loadGltfFile(plain.writeGltf(tmp, "plain").string());
+    EXPECT_TRUE(quiet.warnings.empty()) << quiet.warnings.front();
+
+    Mini m = withNormals();
+    const std::vector<glm::vec4> colours = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}};
+    const int colour = m.addAccessor(colours.data(), colours.size() * 16, 5126, 3, "VEC4");
+    m.doc["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = colour;
+    m.doc["meshes"][0]["primitives"][0]["material"] = 1;
+    m.doc["materials"] = {{{"name", "glass"}, {"alphaMode", "BLEND"}},
+                          {{"name", "velvet"},
+                           {"alphaMode", "BLEND"},
+                           {"extensions", {{"KHR_materials_sheen", {{"sheenColorFactor", {1, 0, 0}}}},
+                                           {"KHR_materials_unlit", Json::object()}}}}};
+    m.doc["nodes"][0]["extensions"] = {{"EXT_mesh_gpu_instancing", {{"attributes", Json::object()}}}};
+    const vpl::Scene s = vpl::loadGltfFile(m.writeGltf(tmp, "authored").string());
+    const auto warned = [&](const std::string& start, const std::string& what) {
+        int n = 0;
+        for (const auto& w : s.warnings) n += w.rfind(start, 0) == 0 && w.find(what) != std::string::npos;
+        return n;
+    };
+    EXPECT_EQ(warned("materials[0] and 1 more: ", "alphaMode BLEND is drawn opaque"), 1);
+    EXPECT_EQ(warned("materials[1].extensions.KHR_materials_sheen: ", "is not rendered"), 1);
+    EXPECT_EQ(warned("meshes[0].primitives[0].attributes.COLOR_0: ", "vertex colours) is not applied"), 1);
+    EXPECT_EQ(warned("nodes[0].extensions.EXT_mesh_gpu_instancing: ", "drawn once"), 1);
+    // KHR_materials_unlit is rendered: no warning names it.
+    for (const auto& w : s.warnings) EXPECT_EQ(w.find("KHR_materials_unlit"), std::string::npos) << w;
+    EXPECT_EQ(s.warnings.size(), 4u);
+}
