@@ -24,8 +24,9 @@
 #include "pipeline/sequence.h"
 #include "run/batch.h"
 #include "run/output_folders.h"
-#include "run/run_record.h"
+#include "run/recorded_video.h"
 #include "run/render_inputs.h"
+#include "run/run_record.h"
 #include "run/signal_stop.h"
 
 #include <nlohmann/json.hpp>
@@ -43,8 +44,6 @@ namespace vpl::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-
 
 void showProgress(int done, int total, const FrameStats& s, bool tty) {
     if (tty) {
@@ -81,36 +80,6 @@ std::string frameSpan(int first, int last) {
 std::string firstFrames(const FrameRange& frames, int n) {
     if (frames.picked.empty() || n == 1) return frameSpan(frames.start, frames.at(n - 1));
     return std::to_string(n) + " frames (" + std::to_string(frames.start) + " to " + std::to_string(frames.at(n - 1)) + ")";
-}
-
-// video.mp4 from the sequence's PNG frames, in order (--video). Records in `run` what exists:
-// "video" when it was written; "video_error" when a Ctrl-C (or SIGTERM) stopped the encoder,
-// which `--resume --video` runs again. Throws RuntimeFailure when ffmpeg fails.
-void writeVideo(const Config& cfg, const std::string& ffmpeg, nlohmann::json& run) {
-    std::vector<std::string> pngs;
-    for (int i = 0; i < cfg.frames.count(); ++i)
-        pngs.push_back(cfg.output.folder + "/" + frameFileStem(cfg.output, cfg.frames.at(i)) + ".png");
-    const auto t0 = std::chrono::steady_clock::now();
-    run.erase("video");
-    run.erase("video_error");
-    bool written = false;
-    try {
-        written = encodeVideo(ffmpeg, pngs, cfg.frames.fps, cfg.output.folder + "/" + kVideoName,
-                              &SignalStop::stopRequested);
-    } catch (const RuntimeFailure& e) {
-        run["video_error"] = e.what();
-        throw;
-    }
-    if (!written) {
-        run["video_error"] = std::string("stopped by ") + signalName(SignalStop::signal()) +
-                             " before the video was finished; `render --resume --video` encodes it";
-        std::fprintf(stderr, "vplpool: %s: no video (the frames are complete)\n", run["video_error"].get<std::string>().c_str());
-        return;
-    }
-    run["video"] = kVideoName;
-    std::fprintf(stderr, "vplpool: wrote %s/%s (%zu frames at %g fps, H.264, %.2f s)\n", cfg.output.folder.c_str(),
-                 kVideoName, pngs.size(), double(cfg.frames.fps),
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 
 // exposure_ev: auto: the sequence's first frame (frames.sequenceStart(), whatever
