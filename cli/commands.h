@@ -3,14 +3,9 @@
 // 0 success, 2 bad input or usage, 1 any other failure. Errors are thrown as
 // vpl::InputError / vpl::RuntimeFailure and turned into messages in main.cpp.
 #include "cli/golden_check.h"
-#include "io/formats/ocio_display.h"
-#include "io/sys/folder_rules.h"
 #include "pipeline/config.h"
 #include "run/config_overrides.h"
 
-#include <functional>
-#include <map>
-#include <memory>
 #include <optional>
 #include <string>
 #include <vector>

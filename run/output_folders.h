@@ -10,6 +10,10 @@
 
 namespace vpl {
 
+// The PID of the vplpool process holding `folder`'s lock (as text, "unknown"
+// when the lock file holds none), or nullopt when none does.
+std::optional<std::string> folderLockHolder(const std::string& folder);
+
 // The output folders of a batch. open() readies one config's folder right
 // before its first file is written (a config that failed earlier wrote
 // nothing and holds no folder), and refuses with an InputError at what chose
@@ -27,10 +31,6 @@ namespace vpl {
 // temporary files of this program's outputs (isOwnOutputName) that a killed
 // run left are removed; frame files of an earlier run that this one will not overwrite are
 // named in a warning: they stay, but run.json and the statistics describe this run.
-// The PID of the vplpool process holding `folder`'s lock (as text, "unknown"
-// when the lock file holds none), or nullopt when none does.
-std::optional<std::string> folderLockHolder(const std::string& folder);
-
 class OutputFolders {
 public:
     OutputFolders() = default;
