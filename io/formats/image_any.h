@@ -1,7 +1,7 @@
 #pragma once
 // Images of any format OpenImageIO reads (OpenEXR with any compression, as
 // Blender writes them; PNG, TIFF, HDR, JPEG, ...), for comparing renders made
-// elsewhere. Its own target (vplpool_io_oiio): nothing else links OIIO.
+// elsewhere. Its own target (vplpool_oiio): nothing else links OIIO.
 #include "io/formats/image_io.h"
 
 #include <string>

@@ -77,6 +77,9 @@ struct Prepared {
 // The container's JSON, its nesting bounded; a syntax error names its line and column.
 Json parseJson(const Container& c);
 
+// The extensions a file may require: the ones the loader reads and the renderer draws.
+const std::vector<std::string>& supportedRequiredExtensions();
+
 // Checks every index, byte range, count and required extension against the real sizes of the data.
 Prepared checkJson(const Container& c, const Json& doc);
 

@@ -22,12 +22,6 @@ constexpr std::uint64_t kMaxZeroAccessorElements = 1ull << 24;
 constexpr std::uint64_t kMaxBufferBytes = std::uint64_t(1) << 31;
 constexpr std::size_t kMaxJsonDepth = 64;
 
-const std::vector<std::string>& supportedRequiredExtensions() {
-    static const std::vector<std::string> names = {
-        "KHR_draco_mesh_compression", "KHR_materials_unlit",       "KHR_texture_transform",
-        "KHR_lights_punctual",        "KHR_materials_emissive_strength", "KHR_mesh_quantization"};
-    return names;
-}
 
 std::string idx(const std::string& base, const char* array, std::size_t i) {
     std::string s = base;
@@ -81,6 +75,13 @@ void checkNesting(const Container& c, const Json& doc) {
 }
 
 }  // namespace
+
+const std::vector<std::string>& supportedRequiredExtensions() {
+    static const std::vector<std::string> names = {
+        "KHR_draco_mesh_compression", "KHR_materials_unlit",       "KHR_texture_transform",
+        "KHR_lights_punctual",        "KHR_materials_emissive_strength", "KHR_mesh_quantization"};
+    return names;
+}
 
 Json parseJson(const Container& c) {
     try {

@@ -67,14 +67,14 @@ private:
             if (it == kinds.end()) it = kinds.insert(kinds.end(), {what, {}});
             it->second.push_back(where);
         };
-        // Material extensions the renderer reads; KHR_texture_transform sits on texture references.
-        static const std::set<std::string> kRendered = {"KHR_materials_emissive_strength", "KHR_materials_unlit"};
+        // A material extension is drawn when a file may require it (unlit, emissive_strength).
+        const auto& rendered = supportedRequiredExtensions();
         for (std::size_t i = 0; i < model_.materials.size(); ++i) {
             const auto& m = model_.materials[i];
             const std::string p = "materials[" + std::to_string(i) + "]";
             if (m.alphaMode == "BLEND") seen("alphaMode BLEND is drawn opaque (alpha blending is not supported)", p);
             for (const auto& [name, value] : m.extensions)
-                if (!kRendered.count(name))
+                if (std::find(rendered.begin(), rendered.end(), name) == rendered.end())
                     seen(name + " is not rendered: the material is drawn with its base colour alone",
                          p + ".extensions." + name);
         }
