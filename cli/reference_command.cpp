@@ -9,7 +9,7 @@
 #include "reference/reference_renderer.h"
 #include "run/batch.h"
 #include "run/output_folders.h"
-#include "run/run_record.h"
+#include "run/run_session.h"
 #include "run/render_inputs.h"
 #include "run/signal_stop.h"
 
@@ -26,7 +26,6 @@ namespace vpl::cli {
 
 namespace {
 
-namespace fs = std::filesystem;
 
 RunOutcome referenceOne(Config cfg, const ReferenceOptions& o, OutputFolders& folders, const std::string& configPath) {
     const std::optional<Scene> checked = loadCheckedScene(cfg);
@@ -74,8 +73,8 @@ RunOutcome referenceOne(Config cfg, const ReferenceOptions& o, OutputFolders& fo
     const ref::ReferenceRenderer renderer(scene, cfg.render, rs, cfg.width, cfg.height);
 
     const std::string& folder = cfg.output.folder;
-    folders.open(cfg, configPath, scene.sourceFiles);
-    RunRecord record(folder, {
+    RunSession session(cfg, configPath, folders, scene.sourceFiles);
+    session.start({
         {"vplpool_version", VPLPOOL_VERSION},
         {"build_type", VPLPOOL_BUILD_TYPE},
         {"renderer", "reference"},
@@ -89,8 +88,8 @@ RunOutcome referenceOne(Config cfg, const ReferenceOptions& o, OutputFolders& fo
         {"indirect_clamp", o.indirectClamp},
         {"scene_triangles", scene.triangleCount()},
         {"frames", nlohmann::json::array()},
-    });
-    record.start();
+    }, std::nullopt);
+    RunRecord& record = session.record();
     nlohmann::json& run = record.members();
 
     double renderSeconds = 0;
@@ -119,15 +118,14 @@ RunOutcome referenceOne(Config cfg, const ReferenceOptions& o, OutputFolders& fo
         std::fprintf(stderr, "vplpool: reference frame %d (%d/%d) %.2f s, %.2f M rays/s\n", s.frame, n, of,
                      last["seconds"].get<double>(), last["rays_per_second"].get<double>() * 1e-6);
     };
-    const RunRecord::Frames ran = record.runFrames([&] { return runSequence(scene, cfg, hooks); }, cfg.frames.count(),
-                                                   [&] { return run["frames"].size(); });
+    const RunRecord::Frames ran = session.runFrames(scene, hooks);
     const std::vector<FrameStats>& stats = ran.stats;
     const bool stopped = ran.stopped;
     const double seconds = ran.seconds;
     run["render_seconds"] = renderSeconds;
     run["rays"] = totalRays;
     run["rays_per_second"] = renderSeconds > 0 ? double(totalRays) / renderSeconds : 0.0;
-    record.write();
+    session.finish(ran, /*report=*/false, /*ffmpeg=*/"");
     std::fprintf(stderr, "vplpool: %s %zu of %d reference frames to %s (%.2f s, %d spp, %d bounce%s, %.2f M rays/s)\n",
                  stopped ? "interrupted: wrote" : "wrote", stats.size(), cfg.frames.count(), folder.c_str(), seconds,
                  rs.samplesPerPixel, rs.bounces, rs.bounces == 1 ? "" : "s",

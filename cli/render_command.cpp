@@ -10,12 +10,8 @@
 #include "io/formats/image_io.h"
 #include "io/formats/ocio_display.h"
 #include "io/formats/scene_source.h"
-#include "io/record/contact_sheet.h"
 #include "io/record/run_folder.h"
 #include "io/record/run_report.h"
-#include "io/record/run_summary.h"
-#include "io/record/video.h"
-#include "io/sys/atomic_file.h"
 #include "io/sys/host_info.h"
 #include "pipeline/effect_choice.h"
 #include "pipeline/exposure.h"
@@ -24,9 +20,8 @@
 #include "pipeline/sequence.h"
 #include "run/batch.h"
 #include "run/output_folders.h"
-#include "run/recorded_video.h"
 #include "run/render_inputs.h"
-#include "run/run_record.h"
+#include "run/run_session.h"
 #include "run/signal_stop.h"
 
 #include <nlohmann/json.hpp>
@@ -43,7 +38,6 @@ namespace vpl::cli {
 
 namespace {
 
-namespace fs = std::filesystem;
 
 void showProgress(int done, int total, const FrameStats& s, bool tty) {
     if (tty) {
@@ -70,16 +64,6 @@ FrameStats statsOf(const gpu::RenderedFrame& img) {
     s.passesRun = joined(img.passesRun);
     s.passesReused = joined(img.passesReused);
     return s;
-}
-
-std::string frameSpan(int first, int last) {
-    return first == last ? "frame " + std::to_string(first) : "frames " + std::to_string(first) + "-" + std::to_string(last);
-}
-
-// The first n frames a range writes, for messages: "frames 0-4", or with gaps "3 frames (0 to 10)".
-std::string firstFrames(const FrameRange& frames, int n) {
-    if (frames.picked.empty() || n == 1) return frameSpan(frames.start, frames.at(n - 1));
-    return std::to_string(n) + " frames (" + std::to_string(frames.start) + " to " + std::to_string(frames.at(n - 1)) + ")";
 }
 
 // exposure_ev: auto: the sequence's first frame (frames.sequenceStart(), whatever
@@ -151,7 +135,7 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
     gpu::Renderer renderer(scene, cfg.render, cfg.width, cfg.height);
 
     const std::string& folder = cfg.output.folder;
-    folders.open(cfg, configPath, scene.sourceFiles, apart);
+    RunSession session(cfg, configPath, folders, scene.sourceFiles, apart);
 
     // Everything the images and statistics depend on; --resume compares it with the earlier run's.
     nlohmann::json run = {
@@ -168,42 +152,16 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
     };
     // The look, by its bytes: the same config path may hold another look tomorrow.
     if (ocio) run["ocio_fingerprint"] = ocio->fingerprint();
-    ResumePoint resumeAt;
-    if (resume) resumeAt = findResumePoint(folder, runIdentity(run.dump()), kResumeIgnores, cfg.output, cfg.frames);
-    const int done = int(resumeAt.completed.size()), total = cfg.frames.count();
     const bool carry = framesCarryState(cfg.render.mode);
-    const bool replay = done > 0 && done < total && carry;
-    if (resume) {
-        if (!resumeAt.previousRun)
-            std::fprintf(stderr, "vplpool: nothing to resume in %s (no run.json): rendering from frame %d\n", folder.c_str(),
-                         cfg.frames.start);
-        else if (done == total)
-            std::fprintf(stderr, "vplpool: all %d frames in %s are already complete\n", total, folder.c_str());
-        else if (done == 0)
-            std::fprintf(stderr, "vplpool: no frame in %s is complete: rendering from frame %d\n", folder.c_str(),
-                         cfg.frames.start);
-        else
-            std::fprintf(stderr, "vplpool: resuming at frame %d: %s complete%s\n", cfg.frames.at(done),
-                         firstFrames(cfg.frames, done).c_str(),
-                         replay ? " (stepping the VPL pool through them again, nothing drawn)" : "");
-    }
+    if (resume) session.resume(run, kResumeIgnores, carry);
     // A finished sequence stays as it is, its report included; --video adds a missing video,
     // and its record to the run.json that describes the folder.
-    if (done == total && resumeAt.previousStatus == "complete") {
-        std::error_code ec;
-        if (!ffmpeg.empty() && !fs::exists(folder + "/" + kVideoName, ec)) {
-            nlohmann::json previous = nlohmann::json::parse(readRunJsonText(folder + "/run.json"));
-            const auto record = [&] { writeFileAtomic(folder + "/run.json", previous.dump(2) + "\n"); };
-            try {
-                writeVideo(cfg, ffmpeg, previous);
-            } catch (const RuntimeFailure&) {
-                record();
-                throw;
-            }
-            record();
-        }
+    if (session.finishedBefore()) {
+        session.addMissingVideo(ffmpeg);
         return {true, 0};
     }
+    const int done = session.framesDone(), total = cfg.frames.count();
+    const bool replay = session.replays();
     // The plan, after the resume check: how frames are computed is not what they are.
     annotatePlan(plan, effects);
     nlohmann::json planRecord = planJson(plan);
@@ -217,14 +175,9 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
         run["resumed_frames"] = done;
         run["replayed_frames"] = replay ? done : 0;
     }
-    // The statistics files list exactly the complete frames from now on, before run.json names
-    // this run: rows another render left there must never pass for this one's on --resume.
-    StatsFiles statsFiles(folder, gpu::Renderer::passNames(), resumeAt.completed);
-    RunRecord record(folder, std::move(run));
-    record.start();
+    session.start(std::move(run), gpu::Renderer::passNames());
 
     const bool tty = ::isatty(STDERR_FILENO);
-    size_t framesOnDisk = size_t(done);
     SequenceHooks hooks;
     hooks.renderFrame = [&](const FrameSetup& setup) {
         gpu::RenderedFrame img = renderer.render(setup);
@@ -258,44 +211,25 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
                      "other frames of %d-%d, drawing nothing (docs/cli.md#frame-selections)\n",
                      toString(cfg.render.mode), cfg.frames.carriedSpanCount() - total, cfg.frames.sequenceStart(), cfg.frames.end);
     hooks.stopRequested = &SignalStop::stopRequested;
-    // A row is appended after every frame, so a stop at any point leaves the statistics matching the frames on disk.
-    hooks.statsChanged = [&](const std::vector<FrameStats>& all) {
-        statsFiles.append(all.back());
-        framesOnDisk = all.size();
-    };
     hooks.progress = [&](int n, int of, const FrameStats& s) { showProgress(n, of, s, tty); };
-    const RunRecord::Frames ran = record.runFrames(
-        [&] {
-            try {
-                return runSequence(scene, cfg, hooks, resumeAt.completed);
-            } catch (const std::exception&) {
-                if (tty) std::fputc('\n', stderr);
-                throw;
-            }
-        },
-        total, [&] { return framesOnDisk; });
+    RunRecord::Frames ran;
+    try {
+        ran = session.runFrames(scene, hooks);
+    } catch (const std::exception&) {
+        if (tty) std::fputc('\n', stderr);
+        throw;
+    }
     const std::vector<FrameStats>& stats = ran.stats;
     const bool stopped = ran.stopped;
     const double seconds = ran.seconds;
     if (stopped && tty) std::fputc('\n', stderr);
+    RunRecord& record = session.record();
     if (replay) record.members()["replay_seconds"] = replaySeconds;
     if (steppedFrames > 0) {
         record.members()["stepped_frames"] = steppedFrames;
         record.members()["step_seconds"] = stepSeconds;
     }
-    record.write();
-    const std::string sheet = !stopped && cfg.output.png ? writeContactSheet(cfg) : std::string();
-    writeReport(cfg, configPath, record.members(), stats, sheet);
-    if (!stopped && !ffmpeg.empty()) {
-        // The frames are complete whatever the encoder does; run.json says what became of the video.
-        try {
-            writeVideo(cfg, ffmpeg, record.members());
-        } catch (const RuntimeFailure&) {
-            record.write();
-            throw;
-        }
-        record.write();
-    }
+    session.finish(ran, /*report=*/true, ffmpeg);
     const int rendered = int(stats.size()) - done;
     if (stopped)
         std::fprintf(stderr, "vplpool: interrupted by %s: %s complete in %s; continue with --resume\n",

@@ -7,6 +7,7 @@
 #include "io/sys/regular_file.h"
 #include "pipeline/sequence.h"
 #include "run/output_folders.h"
+#include "run/run_record.h"
 
 #include <nlohmann/json.hpp>
 #include <sys/stat.h>
@@ -279,7 +280,8 @@ MergeWaiting mergeConfig(const FarmJob& job, int c) {
         for (const auto& [pass, ms] : rows.front().passMs) passNames.push_back(pass);
         writeStatsFiles(staging, passNames, rows);
 
-        nlohmann::json run = runs.front();
+        RunRecord record(staging, runs.front());
+        nlohmann::json& run = record.members();
         run["resolved_config"]["frames"] = configJson(cfg)["frames"];
         run["resolved_config"]["output"]["folder"] = fc.outputFolder;
         for (const char* key : {"effect_plan", "resumed_frames", "replayed_frames", "replay_seconds", "stepped_frames",
@@ -296,13 +298,12 @@ MergeWaiting mergeConfig(const FarmJob& job, int c) {
                 if (r.contains(key)) chunk[key] = r[key];
             chunks.push_back(chunk);
         }
-        run["status"] = "complete";
-        run["frames_written"] = rows.size();
-        run["wall_seconds"] = wall;  // summed over the tasks: the node time, not the time it took
+        // wall_seconds summed over the tasks: the node time, not the time it took
+        record.ended(rows.size(), wall, /*stopped=*/false);
         run["farm"] = {{"job_folder", job.jobFolder}, {"chunk", job.chunk}, {"tasks", chunks}};
         const std::string sheet = cfg.output.png ? writeContactSheet(cfg, staging) : std::string();
         writeReport(cfg, fc.config, run, rows, sheet, staging);
-        writeFileAtomic(staging + "/run.json", run.dump(2) + "\n");
+        record.write();
         std::error_code ec;
         for (fs::directory_iterator it(staging, ec), end; !ec && it != end; it.increment(ec)) {
             const std::string place = fc.outputFolder + "/" + it->path().filename().string();

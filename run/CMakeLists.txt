@@ -2,7 +2,9 @@
 # line asks for (a config, a scene or the embedded default, then the options on
 # top), the output folders' rules and locks, Ctrl-C and SIGTERM, a batch of
 # configs and its exit code, what a GPU render reads, loaded and checked, and
-# run.json's record while a run writes its frames. The
+# a run's session (its folder, resume point, frame loop, record, report and
+# video: run_session.h, which render and reference run through) with run.json's
+# record. The
 # config fuzzer and the unit tests link it without GL.
 file(GLOB CONFIG_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/configs/*.yaml)
 set(CONFIGS_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_configs.cpp)

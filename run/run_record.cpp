@@ -37,11 +37,15 @@ RunRecord::Frames RunRecord::runFrames(const std::function<std::vector<FrameStat
     }
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     out.stopped = int(out.stats.size()) < total;
-    run_["status"] = out.stopped ? "interrupted" : "complete";
-    run_["frames_written"] = out.stats.size();
-    run_["wall_seconds"] = out.seconds;
-    if (out.stopped) run_["signal"] = signalName(SignalStop::signal());
+    ended(out.stats.size(), out.seconds, out.stopped);
     return out;
+}
+
+void RunRecord::ended(std::size_t framesWritten, double wallSeconds, bool stopped) {
+    run_["status"] = stopped ? "interrupted" : "complete";
+    run_["frames_written"] = framesWritten;
+    run_["wall_seconds"] = wallSeconds;
+    if (stopped) run_["signal"] = signalName(SignalStop::signal());
 }
 
 }  // namespace vpl

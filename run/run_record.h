@@ -4,7 +4,8 @@
 // status goes "running" -> "complete", or "interrupted" (a signal stopped the
 // run: the signal's name beside it), or "failed" (the error beside it), and
 // which says how many frames are on disk and how long the frames took.
-// `render` and `reference` both keep theirs through it; the other members
+// `render` and `reference` keep theirs through it (run/run_session.h), and
+// the farm's merge writes the merged sequence's with it; the other members
 // (what the run is, for --resume: io/record/run_folder.h runIdentity; what it
 // measured) are each command's own.
 #include "pipeline/stats.h"
@@ -43,6 +44,9 @@ public:
     // calls write().
     Frames runFrames(const std::function<std::vector<FrameStats>()>& loop, int total,
                      const std::function<std::size_t()>& framesOnDisk);
+    // How the frames ended, as runFrames records it: "complete", or "interrupted" with the
+    // signal when `stopped`; frames_written and wall_seconds. Leaves the record unwritten.
+    void ended(std::size_t framesWritten, double wallSeconds, bool stopped);
 
 private:
     std::string path_;
