@@ -287,8 +287,12 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
             st.pool.shadowMaps = st.shadowMapsDrawn = int(vpls.size());
         } else {
             const auto t0 = std::chrono::steady_clock::now();
+            // Meshes that moved are a change of the light's view as a moving light is (pipeline/motion.h):
+            // the pool validates its VPLs against the new RSM, and retires as for a moving light.
+            const bool geometryMoved = bounce->lastMotion != frame.motion;
             const bool moved = !bounce->hasLastPrimary || !sameLightPose(bounce->lastPrimary, *primary) ||
-                               bounce->lastPrimary.intensity != primary->intensity || bounce->lastPrimary.color != primary->color;
+                               bounce->lastPrimary.intensity != primary->intensity ||
+                               bounce->lastPrimary.color != primary->color || geometryMoved;
             // The pool's rules (pipeline/vpl.h): validate, add, retire, re-weight, unpooled VPLs.
             const PoolStep step = stepPool(*bounce->pool, rsm, moved, framesRendered,
                                            {settings.unpooledVpls, settings.reweightCells, seed});
@@ -296,10 +300,14 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
             const std::vector<Vpl>& unpooled = step.unpooled;
             st.validationMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
             st.stepped = true;
-            // A slot's map depends on its VPL alone (the scene holds still), so one drawn
-            // late, for the VPL the slot holds now, is the one the frame that added it drew.
+            // A slot's map depends on its VPL and the geometry, so one drawn late, for the VPL
+            // the slot holds now, is the one the frame that added it drew; after the meshes
+            // moved, every pooled VPL's map is drawn again.
             std::vector<int>& pending = bounce->shadowsPending;
             pending.insert(pending.end(), report.addedSlots.begin(), report.addedSlots.end());
+            if (geometryMoved)
+                for (const auto& p : bounce->pool->vpls()) pending.push_back(p.slot);
+            bounce->lastMotion = frame.motion;
             std::sort(pending.begin(), pending.end());
             pending.erase(std::unique(pending.begin(), pending.end()), pending.end());
             if (draw) {

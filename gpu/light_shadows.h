@@ -23,6 +23,7 @@ struct ShadowMap {
     bool ortho = false;
     bool valid = false;
     FrameLight renderedFor;
+    std::vector<glm::mat4> renderedMotion;  // the geometry it was drawn over (FrameSetup::motion)
 };
 
 // The light's uniforms (uLight*, uSpot*; light.glsl) on `p`.
@@ -32,7 +33,7 @@ class LightShadows {
 public:
     LightShadows();  // compiles the shadow programs
     // Draws the map of every light that is on at `size` texels, or keeps the one
-    // last drawn when the light's pose is the same (keepsShadowMap) and `reuse` is on.
+    // last drawn when the light's pose and the geometry are the same (keepsShadowMap) and `reuse` is on.
     void render(const FrameSetup& frame, const RenderSpace& space, const SceneGpu& scene, int size, bool reuse);
     int drawn() const { return drawn_; }  // of the last render()
     int kept() const { return kept_; }
@@ -41,7 +42,8 @@ public:
     void bind(const Program& p, const FrameLight& l, std::size_t index) const;
 
 private:
-    void update(ShadowMap& sm, const FrameLight& light, const RenderSpace& space, const SceneGpu& scene, int size,
+    void update(ShadowMap& sm, const FrameLight& light, const std::vector<glm::mat4>& motion, const RenderSpace& space,
+                const SceneGpu& scene, int size,
                 bool reuse);
 
     CasterPrograms programs_;

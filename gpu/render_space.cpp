@@ -27,6 +27,10 @@ FrameSetup RenderSpace::toRenderSpace(const FrameSetup& worldFrame) const {
     // product would lose what the translation by origin cancels.
     f.camera.viewFromWorld = glm::mat4(glm::dmat4(worldFrame.camera.viewFromWorld) *
                                        glm::translate(glm::dmat4(1.0), origin));
+    // A mesh's motion in render space: renderFromWorld x motion x worldFromRender, in double.
+    const glm::dmat4 toWorld = glm::translate(glm::dmat4(1.0), origin), fromWorld = glm::translate(glm::dmat4(1.0), -origin);
+    for (auto& m : f.motion)
+        if (m != glm::mat4(1.f)) m = glm::mat4(fromWorld * glm::dmat4(m) * toWorld);
     return f;
 }
 

@@ -2,8 +2,11 @@
 
 #include "gpu/render_targets.h"
 
+#include <glm/gtc/matrix_inverse.hpp>
+
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 namespace vpl::gpu {
@@ -62,6 +65,13 @@ SceneGpu::SceneGpu(const Scene& scene, const glm::dvec3& origin) : scene_(scene)
         g.clusterIndices = Buffer(ids[2]);
         glNamedBufferStorage(g.vertices.get(), GLsizeiptr(std::max<size_t>(v.size(), 1) * sizeof(float)),
                              v.empty() ? nullptr : v.data(), 0);
+        // COLOR_0 in a buffer of its own, only where the primitive has it (uVertexColors).
+        if (p.colors.size() == n && n > 0) {
+            GLuint id = 0;
+            glCreateBuffers(1, &id);
+            g.colors = Buffer(id);
+            glNamedBufferStorage(id, GLsizeiptr(n * sizeof(glm::vec4)), p.colors.data(), 0);
+        }
         glNamedBufferStorage(g.indices.get(),
                              GLsizeiptr(std::max<size_t>(p.indices.size(), 1) * sizeof(std::uint32_t)),
                              p.indices.empty() ? nullptr : p.indices.data(), 0);
@@ -82,6 +92,12 @@ SceneGpu::SceneGpu(const Scene& scene, const glm::dvec3& origin) : scene_(scene)
                 glVertexArrayAttribFormat(vao, a, sizes[a], GL_FLOAT, GL_FALSE, offsets[a] * sizeof(float));
                 glVertexArrayAttribBinding(vao, a, 0);
             }
+            if (g.colors.get()) {
+                glVertexArrayVertexBuffer(vao, 1, g.colors.get(), 0, sizeof(glm::vec4));
+                glEnableVertexArrayAttrib(vao, kColorAttribute);
+                glVertexArrayAttribFormat(vao, kColorAttribute, 4, GL_FLOAT, GL_FALSE, 0);
+                glVertexArrayAttribBinding(vao, kColorAttribute, 1);
+            }
             return VertexArray(vao);
         };
         g.vao = makeVao(g.indices);
@@ -93,11 +109,35 @@ SceneGpu::SceneGpu(const Scene& scene, const glm::dvec3& origin) : scene_(scene)
     checkGlError("geometry upload");
 }
 
+void SceneGpu::setMotion(const std::vector<glm::mat4>& motion) {
+    if (!motion.empty() && motion.size() != primitives_.size())
+        throw std::invalid_argument("SceneGpu::setMotion: " + std::to_string(motion.size()) + " motions for " +
+                                    std::to_string(primitives_.size()) + " primitives");
+    motion_ = motion;
+    motionNormal_.resize(motion.size());
+    for (std::size_t i = 0; i < motion.size(); ++i) motionNormal_[i] = glm::inverseTranspose(glm::mat3(motion[i]));
+}
+
+void SceneGpu::applyMotion(const Program& p, std::size_t index) const {
+    const bool moved = index < motion_.size() && motion_[index] != glm::mat4(1.f);
+    p.set("uMoved", moved ? 1 : 0);
+    if (!moved) return;
+    p.set("uMotion", motion_[index]);
+    p.set("uMotionNormal", motionNormal_[index]);
+}
+
 void SceneGpu::drawWithMaterials(const Program& p) const {
-    for (const auto& g : primitives_) {
+    glCullFace(GL_BACK);
+    for (std::size_t i = 0; i < primitives_.size(); ++i) {
+        const GpuPrimitive& g = primitives_[i];
         if (g.indexCount == 0) continue;
+        applyMotion(p, i);
         const Material& m = materialAt(g.material);
+        // glTF's front faces wind counter-clockwise (the loader keeps them so under mirroring transforms).
+        if (m.doubleSided) glDisable(GL_CULL_FACE);
+        else glEnable(GL_CULL_FACE);
         bindBaseColor(p, m);
+        p.set("uVertexColors", g.colors.get() ? 1 : 0);
         p.set("uEmissiveFactor", m.emissiveFactor);
         p.set("uUnlit", m.unlit ? 1 : 0);
         p.set("uNormalScale", m.normalTexture.scale);
@@ -106,13 +146,17 @@ void SceneGpu::drawWithMaterials(const Program& p) const {
         glBindVertexArray(g.vao.get());
         glDrawElements(GL_TRIANGLES, g.indexCount, GL_UNSIGNED_INT, nullptr);
     }
+    glDisable(GL_CULL_FACE);
 }
 
 void SceneGpu::drawWithBaseColor(const Program& p) const {
-    for (const auto& g : primitives_) {
+    for (std::size_t i = 0; i < primitives_.size(); ++i) {
+        const GpuPrimitive& g = primitives_[i];
         if (g.indexCount == 0) continue;
+        applyMotion(p, i);
         const Material& m = materialAt(g.material);
         bindBaseColor(p, m);
+        p.set("uVertexColors", g.colors.get() ? 1 : 0);
         p.set("uUnlit", m.unlit ? 1 : 0);
         glBindVertexArray(g.vao.get());
         glDrawElements(GL_TRIANGLES, g.indexCount, GL_UNSIGNED_INT, nullptr);
@@ -138,21 +182,28 @@ void SceneGpu::drawCasters(const GpuPrimitive& g, const CasterView* view) const 
 
 void SceneGpu::drawShadowCasters(const CasterPrograms& p, const CasterView* view) const {
     bool anyMasked = false;
-    for (const auto& g : primitives_) {
+    // A moved primitive is drawn whole: its clusters' bounds are the rest pose's.
+    const auto viewFor = [&](std::size_t i) { return i < motion_.size() && motion_[i] != glm::mat4(1.f) ? nullptr : view; };
+    for (std::size_t i = 0; i < primitives_.size(); ++i) {
+        const GpuPrimitive& g = primitives_[i];
         if (g.indexCount == 0) continue;
         if (materialAt(g.material).alphaMode == AlphaMode::Mask) {
             anyMasked = true;
             continue;
         }
-        drawCasters(g, view);
+        applyMotion(p.opaque, i);
+        drawCasters(g, viewFor(i));
     }
     if (!anyMasked) return;
     p.masked.use();
-    for (const auto& g : primitives_) {
+    for (std::size_t i = 0; i < primitives_.size(); ++i) {
+        const GpuPrimitive& g = primitives_[i];
         const Material& m = materialAt(g.material);
         if (g.indexCount == 0 || m.alphaMode != AlphaMode::Mask) continue;
         bindBaseColor(p.masked, m);
-        drawCasters(g, view);
+        p.masked.set("uVertexColors", g.colors.get() ? 1 : 0);
+        applyMotion(p.masked, i);
+        drawCasters(g, viewFor(i));
     }
     p.opaque.use();
 }

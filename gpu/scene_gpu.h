@@ -12,6 +12,10 @@
 namespace vpl::gpu {
 
 inline constexpr int kVertexFloats = 14;  // position 3, normal 3, tangent 4, uv0 2, uv1 2
+// COLOR_0's vertex attribute (aColor in gbuffer.vert.glsl, shadow.vert.glsl), from a
+// buffer of its own where a primitive has vertex colours; material.glsl reads it
+// only there (uVertexColors), so a primitive without keeps its base colour exactly.
+inline constexpr int kColorAttribute = 5;
 
 // A shadow pass's two programs: the plain one for opaque casters and the one
 // that tests alpha masks (shader files *_masked.*.glsl), drawn only for masked
@@ -34,6 +38,7 @@ inline constexpr int kCasterClusterTriangles = 128;
 struct GpuPrimitive {
     VertexArray vao;
     Buffer vertices, indices;
+    Buffer colors;  // COLOR_0 as vec4, or none
     GLsizei indexCount = 0;
     int material = -1;
     // The same triangles in clusters, for culled shadow draws: their own index
@@ -49,12 +54,22 @@ public:
     // (exact: the origin lies on a coarse grid, RenderSpace).
     SceneGpu(const Scene& scene, const glm::dvec3& origin);
 
+    // Where the primitives are for the draws that follow: FrameSetup::motion in
+    // render space (empty: all at rest). Each draw sets the primitive's motion
+    // on its program (motion.glsl); a moved primitive's shadow draws skip the
+    // caster clusters' culling, whose bounds are the rest pose's.
+    void setMotion(const std::vector<glm::mat4>& motion);
+
     // The material of primitive material index `index` (-1 or out of range: glTF's default).
     const Material& materialAt(int index) const;
     // The uniforms and texture unit 0 of materialBaseColor() (material.glsl) on `p`.
     void bindBaseColor(const Program& p, const Material& m) const;
     // Every primitive with its material bound on `p`, the G-buffer program
-    // (base colour on unit 0, emissive 1, normal map 2).
+    // (base colour on unit 0, emissive 1, normal map 2), for the camera: the
+    // back faces of single-sided materials (doubleSided false) are culled, as
+    // glTF asks; leaves face culling off. The light's passes (RSM, shadow maps)
+    // draw both sides: a single-sided wall still casts its shadow and reflects
+    // light from its back, in the reference too (reference_renderer.h).
     void drawWithMaterials(const Program& p) const;
     // Every primitive with its base colour and unlit flag bound on `p` (the RSM).
     void drawWithBaseColor(const Program& p) const;
@@ -70,9 +85,13 @@ private:
     void bindTextureSlot(const Program& p, const char* prefix, int unit, const TextureRef& ref, bool linear) const;
 
     void drawCasters(const GpuPrimitive& g, const CasterView* view) const;
+    // The motion uniforms of primitive `index` on `p` (motion.glsl).
+    void applyMotion(const Program& p, std::size_t index) const;
 
     const Scene& scene_;
     std::vector<GpuPrimitive> primitives_;
+    std::vector<glm::mat4> motion_;      // per primitive, render space; empty: all at rest
+    std::vector<glm::mat3> motionNormal_;
     // drawCasters' scratch: the visible ranges, and their offsets as glMultiDrawElements takes them
     mutable DrawRanges ranges_;
     mutable std::vector<const void*> offsets_;

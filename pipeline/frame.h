@@ -34,9 +34,12 @@ struct FrameSetup {
     float timeSec = 0.f;
     FrameCamera camera;
     std::vector<FrameLight> lights;
+    // Per primitive, its motion from the rest pose at this time (pipeline/motion.h);
+    // empty when no primitive moves: the geometry is the scene's as loaded.
+    std::vector<glm::mat4> motion;
 };
 
-// Resolves camera and lights for a frame at time frame / fps. Throws InputError
+// Resolves camera, lights and the meshes' motion for a frame at time frame / fps. Throws InputError
 // (with the config's location) when the config names a glTF camera or light the
 // scene lacks, overrides a glTF light twice, adds a light without a type, aims a
 // light at its own position, or leaves a spot's cone invalid. When no light

@@ -114,7 +114,8 @@ void checkNode(const Scene& scene, int node) {
                                 std::to_string(scene.nodes.size()) + ")");
 }
 
-// The node's local transform at timeSec with every animation channel that targets it applied.
+}  // namespace
+
 glm::mat4 localFromNodeAt(const Scene& scene, int nodeIndex, float timeSec) {
     const Node& node = scene.nodes[std::size_t(nodeIndex)];
     glm::vec3 translation = node.translation, scale = node.scale;
@@ -150,8 +151,6 @@ glm::mat4 localFromNodeAt(const Scene& scene, int nodeIndex, float timeSec) {
     posed.scale = scale;
     return localFromNodeRest(posed);
 }
-
-}  // namespace
 
 template <class T>
 T Track<T>::eval(float timeSec) const {
@@ -191,6 +190,15 @@ glm::mat4 localFromNodeRest(const Node& node) {
     const float len = glm::length(node.rotation);
     if (len > 0.f && std::isfinite(len)) m = m * glm::mat4_cast(node.rotation / len);
     return glm::scale(m, node.scale);
+}
+
+glm::mat4 worldFromNodeAtRest(const Scene& scene, int node) {
+    glm::mat4 world(1.f);
+    std::size_t steps = 0;  // bounded: a hand-made Scene could hold a parent cycle
+    for (int n = node; n >= 0 && std::size_t(n) < scene.nodes.size() && steps <= scene.nodes.size();
+         n = scene.nodes[std::size_t(n)].parent, ++steps)
+        world = localFromNodeRest(scene.nodes[std::size_t(n)]) * world;
+    return world;
 }
 
 glm::mat4 worldFromNode(const Scene& scene, int node, float timeSec) {

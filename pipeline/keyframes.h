@@ -32,12 +32,19 @@ extern template struct Track<glm::vec4>;  // component-wise; used for glTF sampl
 // normalized slerp / normalized cubic spline as the glTF spec says.
 glm::vec4 evalSampler(const AnimationSampler& sampler, float timeSec, bool isRotation);
 
+// Local transform of a node at timeSec: its TRS with every animation's channels
+// that target it applied (its rest transform when none does).
+glm::mat4 localFromNodeAt(const Scene& scene, int node, float timeSec);
+
 // World transform of a node at timeSec, with every animation's channels applied
-// to the node and its ancestors (animations drive lights and cameras; geometry
-// is baked at rest pose).
+// to the node and its ancestors (animations drive lights, cameras and the meshes
+// of pipeline/motion.h).
 glm::mat4 worldFromNode(const Scene& scene, int node, float timeSec);
 
 // Local transform of a node from its TRS or matrix, ignoring animation.
 glm::mat4 localFromNodeRest(const Node& node);
+
+// World transform of a node at the rest pose (its and its ancestors' TRS or matrix, no animation).
+glm::mat4 worldFromNodeAtRest(const Scene& scene, int node);
 
 }  // namespace vpl

@@ -63,8 +63,9 @@ struct Material {
     float alphaCutoff = 0.5f;
 };
 
-// One triangle list in world space (geometry is static: node transforms are
-// baked at load time). Attribute arrays are either empty or positions.size() long.
+// One triangle list in world space at the rest pose (node transforms are baked
+// at load time; animations move it rigidly from there: pipeline/motion.h).
+// Attribute arrays are either empty or positions.size() long.
 struct Primitive {
     std::string name;      // "mesh 'Name' primitive 0" for messages
     int mesh = -1;         // glTF mesh index
@@ -75,6 +76,9 @@ struct Primitive {
     std::vector<glm::vec4> tangents;  // xyz unit, w = handedness; generated when a normal map needs them
     std::vector<glm::vec2> uv0;
     std::vector<glm::vec2> uv1;
+    // COLOR_0, linear RGBA (alpha 1 where the file gives RGB), multiplied into the
+    // base colour wherever albedo is read; empty: white.
+    std::vector<glm::vec4> colors;
     std::vector<std::uint32_t> indices;  // triangle list
     Bounds bounds;
 };
@@ -113,6 +117,7 @@ struct Node {
     glm::mat4 matrix{1.f};
     bool hasMatrix = false;
     int mesh = -1, camera = -1, light = -1;
+    int skin = -1;  // glTF skin index; skinned meshes are drawn at rest (pipeline/motion.h)
 };
 
 // Interpolation shared by glTF animation samplers and config keyframe paths.

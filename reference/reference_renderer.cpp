@@ -2,6 +2,7 @@
 
 #include "pipeline/display.h"
 #include "pipeline/error.h"
+#include "pipeline/motion.h"
 #include "pipeline/volume.h"
 
 #include <embree3/rtcore.h>
@@ -166,9 +167,16 @@ struct Geometry {
         const glm::vec2 uv = set[i[0]] * (1.f - u - v) + set[i[1]] * u + set[i[2]] * v;
         return glm::vec2(ref.uvFromTexCoord * glm::vec3(uv, 1.f));
     }
+    // Factor times texture times COLOR_0, as material.glsl has it.
     glm::vec4 baseColorAt(unsigned tri, float u, float v) const {
         glm::vec4 base = material->baseColorFactor;
         if (baseColor) base *= baseColor->sample(uvAt(material->baseColorTexture, tri, u, v));
+        if (!primitive->colors.empty()) {
+            const std::uint32_t* i = &indices[std::size_t(tri) * 3];
+            // From the first corner, so a colour the three corners share is that colour exactly.
+            const glm::vec4 c0 = primitive->colors[i[0]];
+            base *= c0 + (primitive->colors[i[1]] - c0) * u + (primitive->colors[i[2]] - c0) * v;
+        }
         return base;
     }
 };
@@ -296,15 +304,15 @@ struct ReferenceRenderer::Impl {
         return std::max(m * 1e-5f, offsetFloor);
     }
 
-    // Nearest hit along the ray in (0, tfar]; returns the Embree geometry ID or -1.
+    // Nearest hit along the ray in (tnear, tfar]; returns the Embree geometry ID or -1.
     int intersect(const glm::vec3& origin, const glm::vec3& dir, float tfar, unsigned& tri, float& u, float& v,
-                  float& t) const {
+                  float& t, float tnear = 0.f) const {
         RTCIntersectContext ctx;
         rtcInitIntersectContext(&ctx);
         RTCRayHit rh{};
         rh.ray.org_x = origin.x, rh.ray.org_y = origin.y, rh.ray.org_z = origin.z;
         rh.ray.dir_x = dir.x, rh.ray.dir_y = dir.y, rh.ray.dir_z = dir.z;
-        rh.ray.tnear = 0.f;
+        rh.ray.tnear = tnear;
         rh.ray.tfar = tfar;
         rh.ray.mask = ~0u;
         rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
@@ -316,6 +324,29 @@ struct ReferenceRenderer::Impl {
         v = rh.hit.v;
         t = rh.ray.tfar;
         return int(rh.hit.geomID);
+    }
+
+    // A camera ray's nearest hit, as the G-buffer draws it: the back faces of
+    // single-sided materials are not seen (gpu/scene_gpu.h drawWithMaterials);
+    // the ray goes on past them. Bounce and shadow rays see both sides, as the
+    // light's passes draw them.
+    int intersectFromCamera(const glm::vec3& origin, const glm::vec3& dir, float tfar, unsigned& tri, float& u,
+                            float& v, float& t) const {
+        float tnear = 0.f;
+        for (int crossed = 0;; ++crossed) {
+            const int id = intersect(origin, dir, tfar, tri, u, v, t, tnear);
+            if (id < 0) return id;
+            const Geometry& g = geometries[std::size_t(id)];
+            if (g.material->doubleSided) return id;
+            const Primitive& p = *g.primitive;
+            const std::uint32_t* i = &g.indices[std::size_t(tri) * 3];
+            const glm::vec3 a = p.positions[i[0]], b = p.positions[i[1]], c = p.positions[i[2]];
+            // Counter-clockwise seen from the front: a front face's winding normal points back along the ray.
+            if (glm::dot(glm::cross(b - a, c - a), dir) <= 0.f) return id;
+            // A bounded number of back faces, so a pathological stack of them ends the ray.
+            if (crossed == 255) return -1;
+            tnear = std::nextafter(t, kInf);
+        }
     }
 
     bool occluded(const glm::vec3& origin, const glm::vec3& dir, float tfar) const {
@@ -587,7 +618,7 @@ struct ReferenceRenderer::Impl {
             unsigned tri;
             float u, v, t;
             ++rays;
-            const int id = intersect(origin, dir, tfar, tri, u, v, t);
+            const int id = intersectFromCamera(origin, dir, tfar, tri, u, v, t);
             // The media in front: what they scatter toward the camera, and how
             // much of what lies behind them (surface or background) gets through.
             glm::vec3 scattered(0.f);
@@ -644,6 +675,19 @@ struct ReferenceRenderer::Impl {
     }
 };
 
+// A frame whose meshes moved (pipeline/motion.h, the GPU's pose): the scene posed
+// for it, a renderer of that scene with its own BVH, and the frame at rest there.
+struct ReferenceRenderer::Posed {
+    Scene scene;
+    ReferenceRenderer renderer;
+    FrameSetup still;
+    Posed(const Impl& m, const FrameSetup& frame)
+        : scene(posedScene(m.scene, frame.motion)), renderer(scene, m.display, m.settings, m.width, m.height),
+          still(frame) {
+        still.motion.clear();
+    }
+};
+
 ReferenceRenderer::ReferenceRenderer(const Scene& scene, const RenderSettings& display,
                                      const ReferenceSettings& settings, int width, int height)
     : impl_(std::make_unique<Impl>(scene, display, settings, width, height)) {
@@ -663,6 +707,10 @@ ReferenceRenderer::ReferenceRenderer(const Scene& scene, const RenderSettings& d
 ReferenceRenderer::~ReferenceRenderer() = default;
 
 ReferenceImage ReferenceRenderer::render(const FrameSetup& frame) const {
+    if (!frame.motion.empty()) {
+        const Posed posed(*impl_, frame);
+        return posed.renderer.render(posed.still);
+    }
     const Impl& m = *impl_;
     const auto t0 = std::chrono::steady_clock::now();
     const Impl::FrameContext fc = m.frameContext(frame);
@@ -688,6 +736,10 @@ ReferenceImage ReferenceRenderer::render(const FrameSetup& frame) const {
 }
 
 std::vector<PixelProbe> ReferenceRenderer::probe(const FrameSetup& frame) const {
+    if (!frame.motion.empty()) {
+        const Posed posed(*impl_, frame);
+        return posed.renderer.probe(posed.still);
+    }
     const Impl& m = *impl_;
     const Impl::FrameContext fc = m.frameContext(frame);
     std::vector<PixelProbe> out(std::size_t(m.width) * m.height);
@@ -700,7 +752,7 @@ std::vector<PixelProbe> ReferenceRenderer::probe(const FrameSetup& frame) const 
                         dir, tfar);
             unsigned tri;
             float u, v, t;
-            const int id = m.intersect(origin, dir, tfar, tri, u, v, t);
+            const int id = m.intersectFromCamera(origin, dir, tfar, tri, u, v, t);
             if (id < 0) continue;
             const Surface s = m.surfaceAt(id, tri, u, v, fc.cameraPos);
             PixelProbe& p = out[std::size_t(y) * m.width + x];

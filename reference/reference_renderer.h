@@ -3,7 +3,7 @@
 // light transport the GPU renderer approximates, from the same scene model and
 // the same resolved frame (pipeline/frame.h): the camera, Lambertian materials
 // (baseColorFactor x sRGB-decoded baseColorTexture with its uv set and
-// KHR_texture_transform, alpha-mask cut-off, normal maps, unlit, emission),
+// KHR_texture_transform x COLOR_0, alpha-mask cut-off, normal maps, unlit, emission),
 // the punctual lights in glTF units with the shaders' range window and spot
 // falloff, the background, and the resolve pass's exposure, tone map and sRGB
 // encoding (pipeline/display.h). docs/reference.md lists what it computes and
@@ -87,6 +87,8 @@ public:
     ReferenceRenderer(const ReferenceRenderer&) = delete;
     ReferenceRenderer& operator=(const ReferenceRenderer&) = delete;
 
+    // A frame whose meshes moved (FrameSetup::motion) is traced on the scene posed
+    // for it (pipeline/motion.h posedScene), its BVH built for that frame.
     ReferenceImage render(const FrameSetup& frame) const;
     std::vector<PixelProbe> probe(const FrameSetup& frame) const;
 
@@ -96,6 +98,7 @@ public:
     struct Impl;
 
 private:
+    struct Posed;
     std::unique_ptr<Impl> impl_;
 };
 

@@ -1,8 +1,9 @@
 // Surface inputs shared by the G-buffer and RSM passes: the material uniforms
 // the renderer sets per primitive (render_resources.cpp bindMaterial,
 // indirect_passes.cpp renderRsm), the base-colour lookup and the shading
-// normal. Expects vUv0 / vUv1 inputs in the including shader.
+// normal. Expects vUv0 / vUv1 and vColor (COLOR_0) inputs in the including shader.
 uniform vec4 uBaseColorFactor;
+uniform int uVertexColors;  // the primitive has COLOR_0 (vColor); else vColor is not read
 uniform int uUnlit;
 uniform int uAlphaMask;
 uniform float uAlphaCutoff;
@@ -18,9 +19,9 @@ vec2 uvFor(int set, mat3 xform) {
     return (xform * vec3(uv, 1.0)).xy;
 }
 
-// Base colour (factor times texture); discards alpha-masked fragments.
+// Base colour (factor times texture times vertex colour); discards alpha-masked fragments.
 vec4 materialBaseColor() {
-    vec4 base = uBaseColorFactor;
+    vec4 base = uVertexColors != 0 ? uBaseColorFactor * vColor : uBaseColorFactor;
     if (uHasBaseColorTex != 0) base *= texture(uBaseColorTex, uvFor(uBaseColorUvSet, uBaseColorUvXform));
     if (uAlphaMask != 0 && base.a < uAlphaCutoff) discard;
     return base;

@@ -9,6 +9,7 @@ in vec3 vNormal;
 in vec4 vTangent;
 in vec2 vUv0;
 in vec2 vUv1;
+in vec4 vColor;
 
 layout(location = 0) out vec4 outPosition;  // xyz world, w = 1
 layout(location = 1) out vec4 outNormal;

@@ -5,6 +5,7 @@ in vec3 vWorldPos;
 #ifdef ALPHA_MASKED
 in vec2 vUv0;
 in vec2 vUv1;
+in vec4 vColor;
 #include "material.glsl"
 #endif
 uniform vec3 uVplPos;  // set per VPL (indirect_passes.cpp renderVplShadow)

@@ -222,15 +222,6 @@ std::string fmt(const glm::vec3& v) { return fmtList({v.x, v.y, v.z}); }
 std::string fmt(const glm::vec4& v) { return fmtList({v.x, v.y, v.z, v.w}); }
 std::string degrees(float rad) { return fmt(rad * float(180.0 / kPi)) + "°"; }
 
-glm::mat4 restWorld(const Scene& scene, int node) {
-    glm::mat4 m(1.f);
-    std::size_t steps = 0;  // bounded: a hand-made Scene could hold a parent cycle
-    for (int n = node; n >= 0 && std::size_t(n) < scene.nodes.size() && steps <= scene.nodes.size();
-         n = scene.nodes[std::size_t(n)].parent, ++steps)
-        m = localFromNodeRest(scene.nodes[std::size_t(n)]) * m;
-    return m;
-}
-
 std::string named(const std::string& name) { return name.empty() ? "(unnamed)" : inQuotes(name); }
 
 }  // namespace
@@ -241,8 +232,11 @@ std::string describeScene(const Scene& scene) {
     for (const auto& p : scene.primitives) vertices += p.positions.size();
     o << "file: " << scene.sourcePath << "\n";
     o << "nodes: " << scene.nodes.size() << " (" << scene.rootNodes.size() << " root(s) in the displayed scene)\n";
+    std::size_t coloured = 0;
+    for (const auto& p : scene.primitives) coloured += !p.colors.empty();
     o << "meshes: " << scene.meshCount << ", primitives drawn: " << scene.primitives.size()
       << ", triangles: " << scene.triangleCount() << ", vertices: " << vertices << "\n";
+    if (coloured > 0) o << "vertex colours (COLOR_0): " << coloured << " of the primitives drawn\n";
 
     o << "materials: " << scene.materials.size() << "\n";
     for (std::size_t i = 0; i < scene.materials.size(); ++i) {
@@ -276,7 +270,7 @@ std::string describeScene(const Scene& scene) {
             o << ", cone inner " << degrees(l.innerConeRad) << " outer " << degrees(l.outerConeRad);
         if (l.range > 0.f) o << ", range " << fmt(l.range);
         if (l.node >= 0) {
-            glm::mat4 w = restWorld(scene, l.node);
+            glm::mat4 w = worldFromNodeAtRest(scene, l.node);
             glm::vec3 dir = glm::vec3(w * glm::vec4(0, 0, -1, 0));
             if (glm::length(dir) > 0.f) dir = glm::normalize(dir);
             if (l.type != LightType::Directional) o << ", at " << fmt(glm::vec3(w[3]));
@@ -298,7 +292,7 @@ std::string describeScene(const Scene& scene) {
               << ", zfar " << fmt(c.zfar);
         }
         if (c.node >= 0) {
-            glm::mat4 w = restWorld(scene, c.node);
+            glm::mat4 w = worldFromNodeAtRest(scene, c.node);
             glm::vec3 dir = glm::vec3(w * glm::vec4(0, 0, -1, 0));
             if (glm::length(dir) > 0.f) dir = glm::normalize(dir);
             o << ", at " << fmt(glm::vec3(w[3])) << ", looking " << fmt(dir);

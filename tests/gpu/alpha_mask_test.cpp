@@ -42,11 +42,7 @@ Scene curtainScene(int curtainAlpha) {
 Config curtainConfig(RenderMode mode) {
     Config cfg = lookAtConfig({0, 6, 2.5f}, {0, 0, -0.5f}, 60.f);
     cfg.lights.push_back(spotLight({0, 0.6f, 1.f}, {0, 0.6f, -2.f}, 10.f, 50.f, 60.f));
-    cfg.render.mode = mode;
-    cfg.render.shadowMapSize = 256;
-    cfg.render.rsmSize = 64;
-    cfg.render.vplCount = 64;
-    cfg.render.unpooledVpls = 8;
+    cfg.render = smallIndirect(cfg.render, mode);
     return cfg;
 }
 

@@ -28,6 +28,14 @@ float edgeDistance(const glm::vec3& p, const Bounds& b) {
     return best;
 }
 
+// Seen from inside, an enclosure's faces are back faces: its materials are made
+// double-sided, as glTF has a surface meant to be seen from both sides (a
+// single-sided one is culled and the camera sees through it: AuthoredSurfaces).
+Scene doubleSided(Scene scene) {
+    for (auto& m : scene.materials) m.doubleSided = true;
+    return scene;
+}
+
 void expectDarkInside(const Scene& scene, const Config& cfg, const Bounds& inside) {
     // The spot's 2D shadow map spans its cone plus 2 degrees a side (gpu/render_space.cpp).
     const FrameSetup setup = resolveFrame(scene, cfg, 0);
@@ -90,14 +98,14 @@ TEST_P(HardCamera, InsideAClosedBoxInALitRoom) {
     Scene scene = closedRoom({-2, 0, -2}, {2, 3, 2}, glm::vec3(0.7f));
     const Bounds box{glm::vec3(-0.4f, 0.8f, -0.3f), glm::vec3(0.4f, 1.4f, 0.3f)};
     addMesh(scene, makeBox(box.min, box.max), addMaterial(scene, glm::vec3(0.8f), "box"), "box");
-    expectDarkInside(scene,
+    expectDarkInside(doubleSided(scene),
                      insideConfig({0.1f, 1.1f, 0.05f}, {-0.3f, 0.9f, -1.f}, 90.f,
                                   spotLight({1.2f, 2.8f, 1.2f}, {0, 0, 0}, 40.f, 30, 60)),
                      box);
 }
 
 TEST_P(HardCamera, InsideTheDividingWallOfTwoRooms) {
-    const Scene scene = loadScene("generated:two_rooms");
+    const Scene scene = doubleSided(loadScene("generated:two_rooms"));
     // Pier z in [0.4, 1.5] of the wall x in [-0.05, 0.05], looking at either face.
     const Bounds pier{glm::vec3(-0.05f, 0.f, 0.4f), glm::vec3(0.05f, 2.5f, 1.5f)};
     for (float lookX : {1.f, -1.f}) {

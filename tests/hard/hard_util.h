@@ -274,6 +274,17 @@ inline RenderSettings withMode(RenderSettings rs, RenderMode mode) {
     return rs;
 }
 
+// `mode` with maps and VPLs small enough for a test frame on llvmpipe: 256^2
+// shadow maps, a 64^2 RSM, 64 VPLs of which 8 unpooled.
+inline RenderSettings smallIndirect(RenderSettings rs, RenderMode mode) {
+    rs.mode = mode;
+    rs.shadowMapSize = 256;
+    rs.rsmSize = 64;
+    rs.vplCount = 64;
+    rs.unpooledVpls = 8;
+    return rs;
+}
+
 // One context per test; a back end that cannot open skips the test.
 using HardTest = vpltest::GlBackendTest;
 

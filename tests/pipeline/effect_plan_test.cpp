@@ -179,13 +179,36 @@ TEST(FrameReuse, KeepsExactlyWhatDidNotChange) {
 TEST(FrameReuse, AShadowMapIsKeptAgainstThePoseItWasLastDrawnFor) {
     FrameLight l;
     l.position = {1, 2, 3};
-    EXPECT_FALSE(keepsShadowMap(nullptr, l));
+    const std::vector<glm::mat4> still;
+    EXPECT_FALSE(keepsShadowMap(nullptr, l, still, still));
     FrameLight brighter = l;
     brighter.intensity = 100.f;
-    EXPECT_TRUE(keepsShadowMap(&l, brighter));
+    EXPECT_TRUE(keepsShadowMap(&l, brighter, still, still));
     FrameLight moved = l;
     moved.outerConeRad *= 0.5f;
-    EXPECT_FALSE(keepsShadowMap(&l, moved));
+    EXPECT_FALSE(keepsShadowMap(&l, moved, still, still));
+    // The same light over meshes that moved since the map was drawn keeps nothing.
+    const std::vector<glm::mat4> rest(2, glm::mat4(1.f));
+    std::vector<glm::mat4> turned = rest;
+    turned[1][3] = glm::vec4(0.f, 1.f, 0.f, 1.f);
+    EXPECT_TRUE(keepsShadowMap(&l, brighter, rest, rest));
+    EXPECT_FALSE(keepsShadowMap(&l, brighter, rest, turned));
+}
+
+TEST(FrameReuse, MeshesThatMovedKeepNothing) {
+    FrameSetup a;
+    a.lights.push_back(FrameLight{});
+    a.lights[0].intensity = 1.f;
+    a.motion.assign(3, glm::mat4(1.f));
+    FrameSetup b = a;
+    const FrameReuse same = frameReuse(RenderMode::AllSm, &a, b);
+    EXPECT_TRUE(same.geometrySame && same.gbuffer && same.rsm && same.vpls && same.frame);
+    b.motion[2][3] = glm::vec4(0.5f, 0.f, 0.f, 1.f);
+    for (RenderMode mode : {RenderMode::Direct, RenderMode::Rsm, RenderMode::Pooled, RenderMode::AllSm}) {
+        const FrameReuse r = frameReuse(mode, &a, b);
+        EXPECT_FALSE(r.geometrySame || r.gbuffer || r.rsm || r.vpls || r.frame || r.lightsSame) << toString(mode);
+        EXPECT_EQ(r.shadowMap, std::vector<bool>{false}) << toString(mode);
+    }
 }
 
 TEST(EffectPlan, FrameListsReadAsRanges) {

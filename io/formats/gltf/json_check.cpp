@@ -79,7 +79,8 @@ void checkNesting(const Container& c, const Json& doc) {
 const std::vector<std::string>& supportedRequiredExtensions() {
     static const std::vector<std::string> names = {
         "KHR_draco_mesh_compression", "KHR_materials_unlit",       "KHR_texture_transform",
-        "KHR_lights_punctual",        "KHR_materials_emissive_strength", "KHR_mesh_quantization"};
+        "KHR_lights_punctual",        "KHR_materials_emissive_strength", "KHR_mesh_quantization",
+        "EXT_mesh_gpu_instancing",    "KHR_materials_pbrSpecularGlossiness"};
     return names;
 }
 
@@ -550,6 +551,14 @@ private:
             if (const Json* ext = object(m, "extensions", p)) {
                 if (const Json* es = object(*ext, "KHR_materials_emissive_strength", p + ".extensions"))
                     numberField(*es, "emissiveStrength", p + ".extensions.KHR_materials_emissive_strength");
+                if (const Json* sg = object(*ext, "KHR_materials_pbrSpecularGlossiness", p + ".extensions")) {
+                    const std::string sp = p + ".extensions.KHR_materials_pbrSpecularGlossiness";
+                    numberArray(*sg, "diffuseFactor", 4, sp);
+                    checkTextureInfo(*sg, "diffuseTexture", sp, true);
+                    numberArray(*sg, "specularFactor", 3, sp);
+                    numberField(*sg, "glossinessFactor", sp);
+                    checkTextureInfo(*sg, "specularGlossinessTexture", sp, false);
+                }
             }
         }
     }
@@ -659,6 +668,15 @@ private:
             if (const Json* ext = object(node, "extensions", p)) {
                 if (const Json* lp = object(*ext, "KHR_lights_punctual", p + ".extensions"))
                     indexField(*lp, "light", lightCount_, p + ".extensions.KHR_lights_punctual", "lights", true);
+                const std::string gp = p + ".extensions.EXT_mesh_gpu_instancing";
+                if (const Json* gi = object(*ext, "EXT_mesh_gpu_instancing", p + ".extensions")) {
+                    const Json* attrs = object(*gi, "attributes", gp);
+                    if (!attrs) failAt(gp + ".attributes", "is required");
+                    for (auto it = attrs->begin(); it != attrs->end(); ++it) {
+                        checkAttributeAccessor(*attrs, gp + ".attributes", it.key());
+                        checkBacked(it.value().get<std::size_t>(), gp + ".attributes." + it.key());
+                    }
+                }
             }
             const Json* children = member(node, "children");
             if (!children) continue;

@@ -4,8 +4,10 @@
 
 #include "pipeline/geometry.h"
 #include "pipeline/keyframes.h"
+#include "pipeline/motion.h"
 
 #include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
@@ -32,6 +34,7 @@ struct LocalPrimitive {
     std::vector<glm::vec3> positions, normals;
     std::vector<glm::vec4> tangents;
     std::vector<glm::vec2> uv0, uv1;
+    std::vector<glm::vec4> colors;
     std::vector<std::uint32_t> indices;
 };
 
@@ -74,19 +77,14 @@ private:
             const std::string p = "materials[" + std::to_string(i) + "]";
             if (m.alphaMode == "BLEND") seen("alphaMode BLEND is drawn opaque (alpha blending is not supported)", p);
             for (const auto& [name, value] : m.extensions)
-                if (std::find(rendered.begin(), rendered.end(), name) == rendered.end())
+                if (name == "KHR_materials_pbrSpecularGlossiness")
+                    seen(name + " is drawn as its diffuse colour alone (diffuseFactor x diffuseTexture, the base "
+                                "colour of a diffuse surface); specular and glossiness are not rendered",
+                         p + ".extensions." + name);
+                else if (std::find(rendered.begin(), rendered.end(), name) == rendered.end())
                     seen(name + " is not rendered: the material is drawn with its base colour alone",
                          p + ".extensions." + name);
         }
-        for (std::size_t m = 0; m < model_.meshes.size(); ++m)
-            for (std::size_t q = 0; q < model_.meshes[m].primitives.size(); ++q)
-                if (model_.meshes[m].primitives[q].attributes.count("COLOR_0"))
-                    seen("COLOR_0 (vertex colours) is not applied: drawn with the material's colour alone",
-                         "meshes[" + std::to_string(m) + "].primitives[" + std::to_string(q) + "].attributes.COLOR_0");
-        for (std::size_t n = 0; n < model_.nodes.size(); ++n)
-            if (model_.nodes[n].extensions.count("EXT_mesh_gpu_instancing"))
-                seen("EXT_mesh_gpu_instancing is not applied: the mesh is drawn once, at the node, not at each instance",
-                     "nodes[" + std::to_string(n) + "].extensions.EXT_mesh_gpu_instancing");
         for (const auto& [what, where] : kinds)
             warn(where.front() + (where.size() > 1 ? " and " + std::to_string(where.size() - 1) + " more" : "") + ": " +
                  what);
@@ -116,6 +114,7 @@ private:
             Node& n = scene_.nodes[i];
             n.name = src.name;
             n.mesh = src.mesh;
+            n.skin = src.skin;
             n.children = src.children;
             if (src.matrix.size() == 16) {
                 n.hasMatrix = true;
@@ -251,6 +250,28 @@ private:
         return ref;
     }
 
+    // KHR_materials_pbrSpecularGlossiness (older exporters): its diffuse colour is
+    // what a diffuse surface reflects, so it becomes the base colour (factor and
+    // texture, sRGB as base colour is). The published conversions to
+    // metallic-roughness (the extension's own appendix, glTF-Transform's) differ
+    // only in the specular part, which no pass draws: the renderer is diffuse.
+    void diffuseAsBaseColour(const tinygltf::Value& sg, const std::string& path, Material& m) {
+        m.baseColorFactor = glm::vec4(1.f);
+        if (sg.Has("diffuseFactor")) {
+            const tinygltf::Value& f = sg.Get("diffuseFactor");
+            for (int k = 0; k < 4; ++k) m.baseColorFactor[k] = float(f.Get(k).GetNumberAsDouble());
+        }
+        m.baseColorTexture = TextureRef{};
+        if (!sg.Has("diffuseTexture")) return;
+        const tinygltf::Value& t = sg.Get("diffuseTexture");
+        tinygltf::ExtensionMap extensions;
+        if (t.Has("extensions"))
+            for (const std::string& key : t.Get("extensions").Keys()) extensions[key] = t.Get("extensions").Get(key);
+        m.baseColorTexture = textureRef(t.Get("index").GetNumberAsInt(),
+                                        t.Has("texCoord") ? t.Get("texCoord").GetNumberAsInt() : 0, extensions,
+                                        path + ".diffuseTexture");
+    }
+
     void buildMaterials() {
         for (std::size_t i = 0; i < model_.materials.size(); ++i) {
             const auto& src = model_.materials[i];
@@ -263,6 +284,8 @@ private:
                                               float(pbr.baseColorFactor[2]), float(pbr.baseColorFactor[3]));
             m.baseColorTexture = textureRef(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
                                             pbr.baseColorTexture.extensions, p + ".pbrMetallicRoughness.baseColorTexture");
+            if (auto it = src.extensions.find("KHR_materials_pbrSpecularGlossiness"); it != src.extensions.end())
+                diffuseAsBaseColour(it->second, p + ".extensions.KHR_materials_pbrSpecularGlossiness", m);
             float strength = 1.f;
             if (auto it = src.extensions.find("KHR_materials_emissive_strength"); it != src.extensions.end()) {
                 const auto& v = it->second.Get("emissiveStrength");
@@ -297,7 +320,8 @@ private:
 
     // ---- geometry
 
-    static const TypeRule& ruleFor(const std::string& name, bool quantization) {
+    // The types an attribute's accessor may have (`type`: the accessor's, which picks COLOR_0's VEC3 or VEC4).
+    static const TypeRule& ruleFor(const std::string& name, bool quantization, int type) {
         using C = int;
         constexpr C B = TINYGLTF_COMPONENT_TYPE_BYTE, UB = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
                     S = TINYGLTF_COMPONENT_TYPE_SHORT, US = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
@@ -310,6 +334,9 @@ private:
         static const TypeRule qNormal{TINYGLTF_TYPE_VEC3, true, {B, S}, {}};
         static const TypeRule qTangent{TINYGLTF_TYPE_VEC4, true, {B, S}, {}};
         static const TypeRule qTexcoord{TINYGLTF_TYPE_VEC2, true, {B, UB, S, US}, {B, UB, S, US}};
+        static const TypeRule colour3{TINYGLTF_TYPE_VEC3, true, {UB, US}, {}};
+        static const TypeRule colour4{TINYGLTF_TYPE_VEC4, true, {UB, US}, {}};
+        if (name == "COLOR_0") return type == TINYGLTF_TYPE_VEC3 ? colour3 : colour4;
         if (name == "POSITION") return quantization ? qPosition : position;
         if (name == "NORMAL") return quantization ? qNormal : normal;
         if (name == "TANGENT") return quantization ? qTangent : tangent;
@@ -342,7 +369,8 @@ private:
         auto attribute = [&](const std::string& name, std::string& where) -> std::optional<std::vector<float>> {
             auto it = prim.attributes.find(name);
             if (it == prim.attributes.end()) return std::nullopt;
-            checkRule(it->second, ruleFor(name, prep_.quantization), path + ".attributes." + name);
+            checkRule(it->second, ruleFor(name, prep_.quantization, model_.accessors[std::size_t(it->second)].type),
+                      path + ".attributes." + name);
             if (decoded && decoded->attributes.count(name)) {
                 where = dracoPath + ".attributes." + name;
                 return std::move(decoded->attributes[name]);
@@ -404,6 +432,20 @@ private:
                 }
             }
             if (repaired) warn(path + ": " + name + " holds non-finite values; replaced by 0");
+        }
+        if (auto v = attribute("COLOR_0", where)) {
+            const std::size_t comps = model_.accessors[std::size_t(prim.attributes.at("COLOR_0"))].type == TINYGLTF_TYPE_VEC3 ? 3 : 4;
+            sameCount("COLOR_0", v->size() / comps);
+            out.colors.assign(n, glm::vec4(1.f));
+            bool repaired = false;
+            for (std::size_t i = 0; i < n; ++i)
+                for (std::size_t c = 0; c < comps; ++c) {
+                    const float x = (*v)[comps * i + c];
+                    // Linear, in [0, 1] (normalised integers are; floats are clamped as base colour is).
+                    if (std::isfinite(x)) out.colors[i][int(c)] = std::clamp(x, 0.f, 1.f);
+                    else repaired = true;
+                }
+            if (repaired) warn(path + ": COLOR_0 holds non-finite values; replaced by 1");
         }
         if (auto v = attribute("TANGENT", where)) {
             sameCount("TANGENT", v->size() / 4);
@@ -474,74 +516,144 @@ private:
         return out;
     }
 
+    // EXT_mesh_gpu_instancing: the node's instances, each a transform in the
+    // node's space (translation, rotation, scale, as a node's own); one identity
+    // transform for a node without the extension.
+    std::vector<glm::mat4> instancesOf(int nodeIndex) {
+        const auto& node = model_.nodes[std::size_t(nodeIndex)];
+        const auto ext = node.extensions.find("EXT_mesh_gpu_instancing");
+        if (ext == node.extensions.end()) return {glm::mat4(1.f)};
+        const std::string path = "nodes[" + std::to_string(nodeIndex) + "].extensions.EXT_mesh_gpu_instancing";
+        constexpr int B = TINYGLTF_COMPONENT_TYPE_BYTE, S = TINYGLTF_COMPONENT_TYPE_SHORT;
+        static const TypeRule vec3{TINYGLTF_TYPE_VEC3, true, {}, {}};
+        static const TypeRule rotation{TINYGLTF_TYPE_VEC4, true, {B, S}, {}};
+        const tinygltf::Value& attributes = ext->second.Get("attributes");
+        std::optional<std::size_t> count;
+        std::map<std::string, std::vector<float>> values;
+        for (const char* name : {"TRANSLATION", "ROTATION", "SCALE"}) {
+            if (!attributes.Has(name)) continue;
+            const int accessor = attributes.Get(name).GetNumberAsInt();
+            const std::string use = path + ".attributes." + name;
+            checkRule(accessor, std::string(name) == "ROTATION" ? rotation : vec3, use);
+            const std::size_t n = model_.accessors[std::size_t(accessor)].count;
+            if (count && n != *count)
+                failAt(use, "has " + std::to_string(n) + " instances where the other attributes have " +
+                                std::to_string(*count) + " (they must agree)");
+            count = n;
+            values[name] = readFloats(accessor);
+        }
+        if (!count) {
+            warn(path + " gives no TRANSLATION, ROTATION or SCALE: the mesh is drawn once, at the node");
+            return {glm::mat4(1.f)};
+        }
+        std::vector<glm::mat4> out(*count);
+        for (std::size_t i = 0; i < *count; ++i) {
+            glm::vec3 t(0.f), s(1.f);
+            glm::quat r(1.f, 0.f, 0.f, 0.f);
+            if (const auto it = values.find("TRANSLATION"); it != values.end())
+                t = glm::vec3(it->second[3 * i], it->second[3 * i + 1], it->second[3 * i + 2]);
+            if (const auto it = values.find("SCALE"); it != values.end())
+                s = glm::vec3(it->second[3 * i], it->second[3 * i + 1], it->second[3 * i + 2]);
+            if (const auto it = values.find("ROTATION"); it != values.end()) {
+                const glm::vec4 q(it->second[4 * i], it->second[4 * i + 1], it->second[4 * i + 2], it->second[4 * i + 3]);
+                const float len = glm::length(q);
+                if (!(len > 1e-12f) || !std::isfinite(len))
+                    failAt(path + ".attributes.ROTATION", "instance " + std::to_string(i) + " is not a rotation");
+                r = glm::quat(q.w / len, q.x / len, q.y / len, q.z / len);
+            }
+            out[i] = glm::translate(glm::mat4(1.f), t) * glm::mat4_cast(r) * glm::scale(glm::mat4(1.f), s);
+        }
+        return out;
+    }
+
     void buildGeometry() {
         std::map<std::pair<int, int>, LocalPrimitive> cache;
+        std::size_t bakedTriangles = 0;
         for (int nodeIndex : order_) {
             const Node& node = scene_.nodes[std::size_t(nodeIndex)];
             if (node.mesh < 0) continue;
-            const auto& mesh = model_.meshes[std::size_t(node.mesh)];
-            const glm::mat4& world = world_[std::size_t(nodeIndex)];
-            const glm::mat3 linear(world);
-            const float det = glm::determinant(linear);
-            const bool singular = !(std::abs(det) > 0.f) || !std::isfinite(det);
-            const glm::mat3 normalMatrix = singular ? glm::mat3(1.f) : glm::inverseTranspose(linear);
-            for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
-                auto key = std::make_pair(node.mesh, int(p));
-                auto it = cache.find(key);
-                if (it == cache.end()) it = cache.emplace(key, buildLocal(node.mesh, int(p))).first;
-                const LocalPrimitive& local = it->second;
-                if (!local.valid) continue;
-                std::string path = "meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(p) + "]";
-
-                Primitive prim;
-                prim.name = "mesh " + (mesh.name.empty() ? std::to_string(node.mesh) : inQuotes(mesh.name)) +
-                            " primitive " + std::to_string(p);
-                prim.mesh = node.mesh;
-                prim.node = nodeIndex;
-                prim.material = mesh.primitives[p].material;
-                const std::size_t n = local.positions.size();
-                prim.positions.resize(n);
-                for (std::size_t i = 0; i < n; ++i) {
-                    glm::vec3 w = glm::vec3(world * glm::vec4(local.positions[i], 1.f));
-                    if (!isFinite(w))
-                        failAt("nodes[" + std::to_string(nodeIndex) + "]",
-                               "the node transform makes vertex " + std::to_string(i) + " of " + path + " non-finite");
-                    prim.positions[i] = w;
-                    prim.bounds.extend(w);
-                }
-                prim.indices = local.indices;
-                // A mirroring transform turns counter-clockwise triangles clockwise.
-                if (det < 0.f) flipWinding(prim.indices);
-                bool normalsOk = !singular;
-                if (normalsOk) {
-                    prim.normals.resize(n);
-                    for (std::size_t i = 0; i < n && normalsOk; ++i) {
-                        glm::vec3 v = normalMatrix * local.normals[i];
-                        float len = glm::length(v);
-                        normalsOk = isFinite(v) && len > 1e-30f && std::isfinite(len);
-                        prim.normals[i] = v / len;
-                    }
-                }
-                if (!normalsOk) {
-                    warn(path + " on nodes[" + std::to_string(nodeIndex) +
-                         "]: the node transform is singular; normals regenerated in world space");
-                    prim.normals = generateSmoothNormals(prim.positions, prim.indices);
-                }
-                if (!local.tangents.empty()) {
-                    prim.tangents.resize(n);
-                    float handedness = det < 0.f ? -1.f : 1.f;
-                    for (std::size_t i = 0; i < n; ++i) {
-                        glm::vec3 t = linear * glm::vec3(local.tangents[i]);
-                        prim.tangents[i] = orthonormalizeTangent(prim.normals[i], glm::vec4(t, local.tangents[i].w * handedness));
-                    }
-                }
-                prim.uv0 = local.uv0;
-                prim.uv1 = local.uv1;
-                scene_.bounds.extend(prim.bounds);
-                scene_.primitives.push_back(std::move(prim));
-            }
+            const std::vector<glm::mat4> instances = instancesOf(nodeIndex);
+            for (std::size_t instance = 0; instance < instances.size(); ++instance)
+                bakeNode(nodeIndex, world_[std::size_t(nodeIndex)] * instances[instance], instances.size() > 1 ? int(instance) : -1,
+                         cache, bakedTriangles);
         }
         if (hasMorphTargets_) warn("morph targets are not supported: meshes are drawn with their base shape");
+    }
+
+    // The most triangles the scene's meshes may bake into world space, instances
+    // counted (some 6 GB of vertex data): beyond it a file is refused, not swapped to death.
+    static constexpr std::size_t kMaxBakedTriangles = std::size_t(100) << 20;
+
+    // The node's mesh baked into world space by `world` (its instance's, `instance` >= 0, under EXT_mesh_gpu_instancing).
+    void bakeNode(int nodeIndex, const glm::mat4& world, int instance, std::map<std::pair<int, int>, LocalPrimitive>& cache,
+                  std::size_t& bakedTriangles) {
+        const Node& node = scene_.nodes[std::size_t(nodeIndex)];
+        const auto& mesh = model_.meshes[std::size_t(node.mesh)];
+        const glm::mat3 linear(world);
+        const float det = glm::determinant(linear);
+        const bool singular = !(std::abs(det) > 0.f) || !std::isfinite(det);
+        const glm::mat3 normalMatrix = singular ? glm::mat3(1.f) : glm::inverseTranspose(linear);
+        for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+            auto key = std::make_pair(node.mesh, int(p));
+            auto it = cache.find(key);
+            if (it == cache.end()) it = cache.emplace(key, buildLocal(node.mesh, int(p))).first;
+            const LocalPrimitive& local = it->second;
+            if (!local.valid) continue;
+            std::string path = "meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(p) + "]";
+            bakedTriangles += local.indices.size() / 3;
+            if (bakedTriangles > kMaxBakedTriangles)
+                failAt("nodes[" + std::to_string(nodeIndex) + "]",
+                       "the scene's meshes, drawn at every node and instance, exceed " +
+                           std::to_string(kMaxBakedTriangles) + " triangles");
+
+            Primitive prim;
+            prim.name = "mesh " + (mesh.name.empty() ? std::to_string(node.mesh) : inQuotes(mesh.name)) +
+                        " primitive " + std::to_string(p) + (instance >= 0 ? " instance " + std::to_string(instance) : "");
+            prim.mesh = node.mesh;
+            prim.node = nodeIndex;
+            prim.material = mesh.primitives[p].material;
+            const std::size_t n = local.positions.size();
+            prim.positions.resize(n);
+            for (std::size_t i = 0; i < n; ++i) {
+                glm::vec3 w = glm::vec3(world * glm::vec4(local.positions[i], 1.f));
+                if (!isFinite(w))
+                    failAt("nodes[" + std::to_string(nodeIndex) + "]" + (instance >= 0 ? ".extensions.EXT_mesh_gpu_instancing" : ""),
+                           "the node transform makes vertex " + std::to_string(i) + " of " + path + " non-finite");
+                prim.positions[i] = w;
+                prim.bounds.extend(w);
+            }
+            prim.indices = local.indices;
+            // A mirroring transform turns counter-clockwise triangles clockwise.
+            if (det < 0.f) flipWinding(prim.indices);
+            bool normalsOk = !singular;
+            if (normalsOk) {
+                prim.normals.resize(n);
+                for (std::size_t i = 0; i < n && normalsOk; ++i) {
+                    glm::vec3 v = normalMatrix * local.normals[i];
+                    float len = glm::length(v);
+                    normalsOk = isFinite(v) && len > 1e-30f && std::isfinite(len);
+                    prim.normals[i] = v / len;
+                }
+            }
+            if (!normalsOk) {
+                warn(path + " on nodes[" + std::to_string(nodeIndex) +
+                     "]: the node transform is singular; normals regenerated in world space");
+                prim.normals = generateSmoothNormals(prim.positions, prim.indices);
+            }
+            if (!local.tangents.empty()) {
+                prim.tangents.resize(n);
+                float handedness = det < 0.f ? -1.f : 1.f;
+                for (std::size_t i = 0; i < n; ++i) {
+                    glm::vec3 t = linear * glm::vec3(local.tangents[i]);
+                    prim.tangents[i] = orthonormalizeTangent(prim.normals[i], glm::vec4(t, local.tangents[i].w * handedness));
+                }
+            }
+            prim.uv0 = local.uv0;
+            prim.uv1 = local.uv1;
+            prim.colors = local.colors;
+            scene_.bounds.extend(prim.bounds);
+            scene_.primitives.push_back(std::move(prim));
+        }
     }
 
     // ---- lights and cameras
@@ -684,26 +796,33 @@ private:
                 if (!s.timesSec.empty()) anim.durationSec = std::max(anim.durationSec, s.timesSec.back());
             scene_.animations.push_back(std::move(anim));
         }
-        // Geometry is baked at rest: say so once if an animation moves a mesh.
-        int movedMeshNodes = 0;
+        // Animations move their meshes (pipeline/motion.h), but for a node that is singular at
+        // rest (its baked shape is a point) or skinned (the skin warning says so): say so once.
+        const std::vector<bool> moved = primitivesMoved(scene_);
+        int frozen = 0;
         std::string example;
         std::vector<char> seen(scene_.nodes.size(), 0);
-        std::vector<int> stack(animatedNodes.begin(), animatedNodes.end());
-        while (!stack.empty()) {
-            int n = stack.back();
-            stack.pop_back();
-            if (seen[std::size_t(n)]) continue;
+        for (std::size_t i = 0; i < scene_.primitives.size(); ++i) {
+            const int n = scene_.primitives[i].node;
+            if (moved[i] || seen[std::size_t(n)] || scene_.nodes[std::size_t(n)].skin >= 0) continue;
+            if (!animatedBelow(n, animatedNodes)) continue;
             seen[std::size_t(n)] = 1;
-            const Node& node = scene_.nodes[std::size_t(n)];
-            if (node.mesh >= 0 && reachable_[std::size_t(n)]) {
-                ++movedMeshNodes;
-                if (example.empty()) example = node.name.empty() ? "nodes[" + std::to_string(n) + "]" : inQuotes(node.name);
-            }
-            for (int c : node.children) stack.push_back(c);
+            ++frozen;
+            if (example.empty()) example = "nodes[" + std::to_string(n) + "]";
         }
-        if (movedMeshNodes > 0)
-            warn("animations move " + std::to_string(movedMeshNodes) + " node(s) with meshes (e.g. " + example +
-                 "); geometry is static and is rendered at its rest pose (animations drive only lights and cameras)");
+        if (frozen > 0)
+            warn(example + (frozen > 1 ? " and " + std::to_string(frozen - 1) + " more" : "") +
+                 ": animated, but its transform at rest is singular (scale 0), so its mesh was baked to a point: "
+                 "drawn at rest, not moved");
+        scene_.bounds.extend(boundsOverMotion(scene_));
+    }
+
+    // Whether `node` or one of its ancestors is the target of an animation channel.
+    bool animatedBelow(int node, const std::set<int>& animated) const {
+        std::size_t steps = 0;
+        for (int n = node; n >= 0 && steps <= scene_.nodes.size(); n = scene_.nodes[std::size_t(n)].parent, ++steps)
+            if (animated.count(n)) return true;
+        return false;
     }
 
     AnimationSampler readSampler(const tinygltf::AnimationSampler& src, AnimationPath path, const std::string& p) {

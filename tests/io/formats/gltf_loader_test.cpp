@@ -2,12 +2,14 @@
 // scenes README documents, and (b) files built in code, one feature each.
 // Broken files: gltf_loader_errors_test.cpp; URI policy: gltf_loader_uris_test.cpp.
 #include "gltf_test_files.h"
+#include "pipeline/motion.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <map>
+#include <set>
 
 using namespace gltftest;
 
@@ -180,7 +182,7 @@ TEST(GltfLoader, LightsSphereLightsAndDefaults) {
 }
 
 // Animated wheels: animations are read, and one warning says geometry stays at rest.
-TEST(GltfLoader, AnimationsAndStaticGeometryWarning) {
+TEST(GltfLoader, AnimationsMoveTheTrucksWheels) {
     VPL_REQUIRE_SCENES(dir);
     vpl::Scene s = vpl::loadGltfFile(dir + "/cesium_milk_truck/CesiumMilkTruck.gltf");
     ASSERT_EQ(s.animations.size(), 1u);
@@ -191,10 +193,15 @@ TEST(GltfLoader, AnimationsAndStaticGeometryWarning) {
         const auto& sampler = s.animations[0].samplers[std::size_t(ch.sampler)];
         EXPECT_EQ(sampler.values.size(), sampler.timesSec.size());
     }
-    int staticWarnings = 0;
-    for (const auto& w : s.warnings)
-        if (w.find("rest pose") != std::string::npos) ++staticWarnings;
-    EXPECT_EQ(staticWarnings, 1);
+    // Its two wheel nodes turn (pipeline/motion.h): their primitives move, the body's do not, and no
+    // warning says otherwise.
+    const std::vector<bool> moved = vpl::primitivesMoved(s);
+    std::set<int> movedNodes;
+    for (std::size_t i = 0; i < moved.size(); ++i)
+        if (moved[i]) movedNodes.insert(s.primitives[i].node);
+    EXPECT_EQ(movedNodes.size(), 2u);
+    EXPECT_LT(std::count(moved.begin(), moved.end(), true), std::ptrdiff_t(moved.size()));
+    EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
     // Both glTF textures use the same image and sampler: one decoded texture.
     EXPECT_EQ(s.textures.size(), 1u);
 }
@@ -427,10 +434,10 @@ TEST(GltfLoader, AnimationSamplersFromBuiltFile) {
     int weightWarnings = 0, staticWarnings = 0;
     for (const auto& w : s.warnings) {
         if (w.find("weights") != std::string::npos) ++weightWarnings;
-        if (w.find("rest pose") != std::string::npos) ++staticWarnings;
+        if (w.find("rest") != std::string::npos) ++staticWarnings;
     }
     EXPECT_EQ(weightWarnings, 1);
-    EXPECT_EQ(staticWarnings, 1);
+    EXPECT_EQ(staticWarnings, 0) << "the animated mesh moves: nothing is drawn at rest";
     // Decreasing key times are refused with the sampler's path.
     std::vector<float> bad = {0, 2, 1};
     std::memcpy(m.bin.data() + std::size_t(m.doc["bufferViews"][std::size_t(m.doc["accessors"][std::size_t(t)]["bufferView"])]["byteOffset"]), bad.data(), 12);
@@ -549,9 +556,109 @@ TEST(GltfLoader, WhatIsNotDrawnAsAuthoredIsWarnedOncePerKind) {
     };
     EXPECT_EQ(warned("materials[0] and 1 more: ", "alphaMode BLEND is drawn opaque"), 1);
     EXPECT_EQ(warned("materials[1].extensions.KHR_materials_sheen: ", "is not rendered"), 1);
-    EXPECT_EQ(warned("meshes[0].primitives[0].attributes.COLOR_0: ", "vertex colours) is not applied"), 1);
-    EXPECT_EQ(warned("nodes[0].extensions.EXT_mesh_gpu_instancing: ", "drawn once"), 1);
+    EXPECT_EQ(warned("nodes[0].extensions.EXT_mesh_gpu_instancing gives no TRANSLATION", "drawn once, at the node"), 1);
     // KHR_materials_unlit is rendered: no warning names it.
     for (const auto& w : s.warnings) EXPECT_EQ(w.find("KHR_materials_unlit"), std::string::npos) << w;
-    EXPECT_EQ(s.warnings.size(), 4u);
+    EXPECT_EQ(s.warnings.size(), 3u);
+}
+
+// EXT_mesh_gpu_instancing: the mesh drawn once per instance, each instance's
+// translation, rotation (float or normalised short) and scale applied in the
+// node's space under the node's own transform; attributes whose counts differ
+// are refused at their path.
+TEST(GltfLoader, InstancesDrawTheMeshAtEachInstanceTransform) {
+    auto tmp = vpltest::freshTempDir("gltf");
+    Mini m = Mini::triangle();  // (0,0,0) (1,0,0) (0,1,0)
+    m.doc["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = m.addPositions({{0, 0, 1}, {0, 0, 1}, {0, 0, 1}});
+    const std::vector<glm::vec3> t = {{0, 0, 0}, {10, 0, 0}, {0, 0, -4}};
+    const std::vector<glm::vec3> sc = {{1, 1, 1}, {2, 2, 2}, {1, 1, 1}};
+    // Instance 2 turns a quarter turn about +z: (1,0,0) -> (0,1,0). As normalised shorts.
+    const float h = std::sqrt(0.5f);
+    const std::vector<std::int16_t> rot = {0, 0, 0, 32767, 0, 0, 0, 32767, 0, 0, std::int16_t(h * 32767), std::int16_t(h * 32767)};
+    const int ta = m.addPositions(t), sa = m.addPositions(sc);
+    const int ra = m.addAccessor(rot.data(), rot.size() * 2, 5122, 3, "VEC4");
+    m.doc["accessors"][std::size_t(ra)]["normalized"] = true;
+    m.doc["nodes"] = {{{"mesh", 0}, {"translation", {0, 5, 0}},
+                       {"extensions", {{"EXT_mesh_gpu_instancing",
+                                        {{"attributes", {{"TRANSLATION", ta}, {"ROTATION", ra}, {"SCALE", sa}}}}}}}}};
+    m.doc["extensionsUsed"] = {"EXT_mesh_gpu_instancing"};
+    m.doc["extensionsRequired"] = {"EXT_mesh_gpu_instancing"};
+    const vpl::Scene s = vpl::loadGltfFile(m.writeGltf(tmp, "instanced").string());
+    EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+    ASSERT_EQ(s.primitives.size(), 3u);
+    EXPECT_EQ(s.triangleCount(), 3u);
+    const auto near = [](glm::vec3 a, glm::vec3 b) { return glm::length(a - b) < 1e-4f; };
+    EXPECT_TRUE(near(s.primitives[0].positions[1], {1, 5, 0}));
+    EXPECT_TRUE(near(s.primitives[1].positions[1], {12, 5, 0})) << "scaled by 2, then moved by 10";
+    EXPECT_TRUE(near(s.primitives[2].positions[1], {0, 6, -4})) << "turned a quarter about +z";
+    EXPECT_TRUE(near(s.primitives[2].normals[0], {0, 0, 1}));
+    EXPECT_NE(s.primitives[1].name.find("instance 1"), std::string::npos) << s.primitives[1].name;
+    EXPECT_TRUE(near(s.bounds.max, {12, 7, 0}));
+
+    const std::vector<glm::vec3> two = {{0, 0, 0}, {1, 1, 1}};
+    m.doc["nodes"][0]["extensions"]["EXT_mesh_gpu_instancing"]["attributes"]["SCALE"] = m.addPositions(two);
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile(m.writeGltf(tmp, "counts").string()),
+                       "nodes[0].extensions.EXT_mesh_gpu_instancing.attributes.SCALE", "must agree");
+    m.doc["nodes"][0]["extensions"]["EXT_mesh_gpu_instancing"]["attributes"]["SCALE"] = 99;
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile(m.writeGltf(tmp, "index").string()),
+                       "nodes[0].extensions.EXT_mesh_gpu_instancing.attributes.SCALE", "accessor index");
+}
+
+// KHR_materials_pbrSpecularGlossiness, required as older exporters write it: loaded,
+// its diffuse colour the base colour, and warned as drawn in part.
+TEST(GltfLoader, SpecularGlossinessIsDrawnAsItsDiffuseColourWithAWarning) {
+    auto tmp = vpltest::freshTempDir("gltf");
+    Mini m = Mini::triangle();
+    m.doc["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = m.addPositions({{0, 0, 1}, {0, 0, 1}, {0, 0, 1}});
+    m.doc["meshes"][0]["primitives"][0]["material"] = 0;
+    m.doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 1, 1}}}},
+                           {"extensions",
+                            {{"KHR_materials_pbrSpecularGlossiness",
+                              {{"diffuseFactor", {0.2, 0.4, 0.6, 1}}, {"specularFactor", {1, 1, 1}}, {"glossinessFactor", 0.5}}}}}}};
+    m.doc["extensionsUsed"] = {"KHR_materials_pbrSpecularGlossiness"};
+    m.doc["extensionsRequired"] = {"KHR_materials_pbrSpecularGlossiness"};
+    const vpl::Scene s = vpl::loadGltfFile(m.writeGltf(tmp, "specgloss").string());
+    ASSERT_EQ(s.materials.size(), 1u);
+    EXPECT_EQ(s.materials[0].baseColorFactor, glm::vec4(0.2f, 0.4f, 0.6f, 1.f));
+    ASSERT_EQ(s.warnings.size(), 1u);
+    EXPECT_EQ(s.warnings[0].rfind("materials[0].extensions.KHR_materials_pbrSpecularGlossiness: ", 0), 0u) << s.warnings[0];
+    EXPECT_NE(s.warnings[0].find("specular and glossiness are not rendered"), std::string::npos) << s.warnings[0];
+
+    m.doc["materials"][0]["extensions"]["KHR_materials_pbrSpecularGlossiness"]["diffuseTexture"] = {{"index", 7}};
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile(m.writeGltf(tmp, "badtexture").string()),
+                       "materials[0].extensions.KHR_materials_pbrSpecularGlossiness.diffuseTexture.index", "out of range");
+}
+
+// COLOR_0 as linear RGBA, whichever of glTF's types holds it: float RGB (alpha 1),
+// normalised unsigned byte RGBA; through node transforms unchanged; a type glTF
+// does not allow is refused at its path.
+TEST(GltfLoader, VertexColoursAreReadAsLinearRgba) {
+    auto tmp = vpltest::freshTempDir("gltf");
+    Mini rgb = Mini::triangle();
+    const std::vector<glm::vec3> floats = {{1, 0, 0}, {0, 0.5f, 0}, {0.25f, 0.25f, 2}};
+    rgb.doc["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = rgb.addPositions(floats);
+    rgb.doc["nodes"][0]["translation"] = {0, 0, 5};
+    const vpl::Scene a = vpl::loadGltfFile(rgb.writeGltf(tmp, "rgb").string());
+    ASSERT_EQ(a.primitives.size(), 1u);
+    ASSERT_EQ(a.primitives[0].colors.size(), 3u);
+    EXPECT_EQ(a.primitives[0].colors[0], glm::vec4(1, 0, 0, 1));
+    EXPECT_EQ(a.primitives[0].colors[1], glm::vec4(0, 0.5f, 0, 1));
+    EXPECT_EQ(a.primitives[0].colors[2], glm::vec4(0.25f, 0.25f, 1, 1)) << "clamped to [0, 1] as base colour is";
+    for (const auto& w : a.warnings) EXPECT_EQ(w.find("COLOR_0"), std::string::npos) << w;
+    EXPECT_NE(vpl::describeScene(a).find("vertex colours (COLOR_0): 1 of the primitives drawn"), std::string::npos);
+
+    Mini bytes = Mini::triangle();
+    const std::uint8_t rgba[] = {255, 0, 0, 255, 0, 255, 0, 128, 51, 102, 153, 0};
+    const int acc = bytes.addAccessor(rgba, sizeof rgba, 5121, 3, "VEC4");
+    bytes.doc["accessors"][std::size_t(acc)]["normalized"] = true;
+    bytes.doc["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = acc;
+    const vpl::Scene b = vpl::loadGltfFile(bytes.writeGltf(tmp, "bytes").string());
+    ASSERT_EQ(b.primitives[0].colors.size(), 3u);
+    EXPECT_EQ(b.primitives[0].colors[1], glm::vec4(0, 1, 0, 128.f / 255.f));
+    EXPECT_NEAR(b.primitives[0].colors[2].z, 0.6f, 1e-6f);
+    EXPECT_EQ(b.primitives[0].colors[2].w, 0.f);
+
+    bytes.doc["accessors"][std::size_t(acc)]["normalized"] = false;
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile(bytes.writeGltf(tmp, "plain_bytes").string()),
+                       "meshes[0].primitives[0].attributes.COLOR_0", "expected VEC4 of FLOAT");
 }

@@ -1,0 +1,193 @@
+#include "pipeline/motion.h"
+
+#include "pipeline/keyframes.h"
+
+#include <glm/gtc/matrix_inverse.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace vpl {
+
+namespace {
+
+bool invertible(const glm::mat4& m) {
+    const float det = glm::determinant(glm::mat3(m));
+    return std::abs(det) > 0.f && std::isfinite(det);
+}
+
+// Nodes an animation channel targets, and their descendants.
+std::vector<bool> nodesMoved(const Scene& scene) {
+    std::vector<bool> moved(scene.nodes.size(), false);
+    std::vector<int> stack;
+    for (const auto& a : scene.animations)
+        for (const auto& c : a.channels)
+            if (c.node >= 0 && std::size_t(c.node) < scene.nodes.size()) stack.push_back(c.node);
+    while (!stack.empty()) {
+        const int n = stack.back();
+        stack.pop_back();
+        if (moved[std::size_t(n)]) continue;
+        moved[std::size_t(n)] = true;
+        for (int c : scene.nodes[std::size_t(n)].children)
+            if (c >= 0 && std::size_t(c) < scene.nodes.size()) stack.push_back(c);
+    }
+    return moved;
+}
+
+}  // namespace
+
+std::vector<bool> primitivesMoved(const Scene& scene) {
+    std::vector<bool> out(scene.primitives.size(), false);
+    if (scene.animations.empty()) return out;
+    const std::vector<bool> nodes = nodesMoved(scene);
+    for (std::size_t i = 0; i < scene.primitives.size(); ++i) {
+        const int n = scene.primitives[i].node;
+        if (n < 0 || std::size_t(n) >= nodes.size() || !nodes[std::size_t(n)]) continue;
+        if (scene.nodes[std::size_t(n)].skin >= 0) continue;
+        out[i] = invertible(worldFromNodeAtRest(scene, n));
+    }
+    return out;
+}
+
+namespace {
+
+// Every node's world transform at `timeSec` (animated: targets of a channel
+// evaluated once each) or at rest; parents before children by memoised walk.
+std::vector<glm::mat4> nodeWorlds(const Scene& scene, const std::vector<bool>& targets, bool atRest, float timeSec) {
+    const std::size_t n = scene.nodes.size();
+    std::vector<glm::mat4> world(n);
+    std::vector<char> done(n, 0);
+    std::vector<int> chain;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (done[i]) continue;
+        chain.clear();
+        for (int k = int(i); k >= 0 && std::size_t(k) < n && !done[std::size_t(k)] && chain.size() <= n;
+             k = scene.nodes[std::size_t(k)].parent)
+            chain.push_back(k);
+        for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+            const int k = *it, parent = scene.nodes[std::size_t(k)].parent;
+            const glm::mat4 local = !atRest && targets[std::size_t(k)] ? localFromNodeAt(scene, k, timeSec)
+                                                                       : localFromNodeRest(scene.nodes[std::size_t(k)]);
+            const bool hasParent = parent >= 0 && std::size_t(parent) < n && done[std::size_t(parent)];
+            world[std::size_t(k)] = hasParent ? world[std::size_t(parent)] * local : local;
+            done[std::size_t(k)] = 1;
+        }
+    }
+    return world;
+}
+
+std::vector<bool> channelTargets(const Scene& scene) {
+    std::vector<bool> out(scene.nodes.size(), false);
+    for (const auto& a : scene.animations)
+        for (const auto& c : a.channels)
+            if (c.node >= 0 && std::size_t(c.node) < out.size()) out[std::size_t(c.node)] = true;
+    return out;
+}
+
+// primitiveMotion with the moved primitives and the rest worlds already known.
+std::vector<glm::mat4> motionAt(const Scene& scene, const std::vector<bool>& moved, const std::vector<bool>& targets,
+                                const std::vector<glm::mat4>& restFromWorld, float timeSec) {
+    const std::vector<glm::mat4> now = nodeWorlds(scene, targets, false, timeSec);
+    std::vector<glm::mat4> out(scene.primitives.size(), glm::mat4(1.f));
+    for (std::size_t i = 0; i < scene.primitives.size(); ++i)
+        if (moved[i]) {
+            const std::size_t node = std::size_t(scene.primitives[i].node);
+            out[i] = now[node] * restFromWorld[node];
+        }
+    return out;
+}
+
+std::vector<glm::mat4> restFromWorldOf(const Scene& scene, const std::vector<bool>& targets) {
+    std::vector<glm::mat4> rest = nodeWorlds(scene, targets, true, 0.f);
+    for (auto& m : rest) m = invertible(m) ? glm::inverse(m) : glm::mat4(1.f);
+    return rest;
+}
+
+}  // namespace
+
+std::vector<glm::mat4> primitiveMotion(const Scene& scene, float timeSec) {
+    const std::vector<bool> moved = primitivesMoved(scene);
+    if (std::find(moved.begin(), moved.end(), true) == moved.end()) return {};
+    const std::vector<bool> targets = channelTargets(scene);
+    return motionAt(scene, moved, targets, restFromWorldOf(scene, targets), timeSec);
+}
+
+Scene posedScene(const Scene& scene, const std::vector<glm::mat4>& motion) {
+    if (motion.empty()) return scene;
+    if (motion.size() != scene.primitives.size())
+        throw std::invalid_argument("posedScene: " + std::to_string(motion.size()) + " motions for " +
+                                    std::to_string(scene.primitives.size()) + " primitives");
+    Scene out = scene;
+    for (std::size_t i = 0; i < out.primitives.size(); ++i) {
+        const glm::mat4& m = motion[i];
+        if (m == glm::mat4(1.f)) continue;
+        Primitive& p = out.primitives[i];
+        const glm::mat3 linear(m);
+        const glm::mat3 normal = glm::inverseTranspose(linear);
+        p.bounds = Bounds();
+        for (auto& v : p.positions) {
+            v = glm::vec3(m * glm::vec4(v, 1.f));
+            p.bounds.extend(v);
+        }
+        for (auto& n : p.normals) {
+            const glm::vec3 t = normal * n;
+            const float len = glm::length(t);
+            if (len > 0.f && std::isfinite(len)) n = t / len;
+        }
+        for (auto& t : p.tangents) {
+            const glm::vec3 d = linear * glm::vec3(t);
+            const float len = glm::length(d);
+            if (len > 0.f && std::isfinite(len)) t = glm::vec4(d / len, t.w);
+        }
+    }
+    return out;
+}
+
+Bounds boundsOverMotion(const Scene& scene) {
+    Bounds out;
+    const std::vector<bool> moved = primitivesMoved(scene);
+    if (std::find(moved.begin(), moved.end(), true) == moved.end()) return out;
+    std::vector<float> keys;
+    for (const auto& a : scene.animations)
+        for (const auto& s : a.samplers)
+            for (float t : s.timesSec)
+                if (std::isfinite(t)) keys.push_back(t);
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    constexpr std::size_t kMaxTimes = 1024;
+    constexpr int kSteps = 8;
+    std::vector<float> times;
+    if (keys.empty()) times.push_back(0.f);
+    else if (keys.size() * kSteps > kMaxTimes) {
+        for (std::size_t k = 0; k < kMaxTimes; ++k)
+            times.push_back(keys.front() + (keys.back() - keys.front()) * float(k) / float(kMaxTimes - 1));
+    } else {
+        for (std::size_t k = 0; k + 1 < keys.size(); ++k)
+            for (int s = 0; s < kSteps; ++s) times.push_back(keys[k] + (keys[k + 1] - keys[k]) * float(s) / kSteps);
+        times.push_back(keys.back());
+    }
+    const std::vector<bool> targets = channelTargets(scene);
+    const std::vector<glm::mat4> restFromWorld = restFromWorldOf(scene, targets);
+    for (float t : times) {
+        const std::vector<glm::mat4> motion = motionAt(scene, moved, targets, restFromWorld, t);
+        for (std::size_t i = 0; i < scene.primitives.size(); ++i) {
+            const Bounds& b = scene.primitives[i].bounds;
+            if (!moved[i] || b.empty()) continue;
+            Bounds box;
+            for (int c = 0; c < 8; ++c) {
+                const glm::vec3 corner(c & 1 ? b.max.x : b.min.x, c & 2 ? b.max.y : b.min.y, c & 4 ? b.max.z : b.min.z);
+                const glm::vec3 w(motion[i] * glm::vec4(corner, 1.f));
+                if (std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z)) box.extend(w);
+            }
+            if (box.empty()) continue;
+            const glm::vec3 pad(0.02f * box.radius());
+            box.extend(box.min - pad);
+            box.extend(box.max + pad);
+            out.extend(box);
+        }
+    }
+    return out;
+}
+
+}  // namespace vpl

@@ -1,0 +1,118 @@
+// Meshes that animations move (pipeline/motion.h): which primitives move, their
+// motion from the rest pose, the posed scene both renderers draw, and the
+// bounds over the animation.
+#include "pipeline/frame.h"
+#include "pipeline/motion.h"
+
+#include <gtest/gtest.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+using namespace vpl;
+
+namespace {
+
+// A unit triangle on node 1 (a child of node 0, which sits at x = 2), a second
+// one on node 2, unanimated; an animation slides node 0 along +z by 4 over 2 s.
+Scene slidingScene() {
+    Scene s;
+    s.nodes.resize(3);
+    s.nodes[0].translation = {2, 0, 0};
+    s.nodes[0].children = {1};
+    s.nodes[1].parent = 0;
+    s.nodes[1].mesh = 0;
+    s.nodes[2].mesh = 1;
+    s.rootNodes = {0, 2};
+    for (int n : {1, 2}) {
+        Primitive p;
+        p.node = n;
+        const glm::vec3 at = n == 1 ? glm::vec3(2, 0, 0) : glm::vec3(-5, 0, 0);  // baked at rest
+        p.positions = {at, at + glm::vec3(1, 0, 0), at + glm::vec3(0, 1, 0)};
+        p.normals.assign(3, glm::vec3(0, 0, 1));
+        p.tangents.assign(3, glm::vec4(1, 0, 0, 1));
+        p.indices = {0, 1, 2};
+        for (const auto& v : p.positions) p.bounds.extend(v);
+        s.bounds.extend(p.bounds);
+        s.primitives.push_back(p);
+    }
+    Animation a;
+    AnimationSampler sampler;
+    sampler.timesSec = {0.f, 2.f};
+    sampler.values = {glm::vec4(2, 0, 0, 0), glm::vec4(2, 0, 4, 0)};
+    a.samplers.push_back(sampler);
+    a.channels.push_back(AnimationChannel{0, 0, AnimationPath::Translation});
+    a.durationSec = 2.f;
+    s.animations.push_back(a);
+    return s;
+}
+
+TEST(Motion, AnAnimatedAncestorMovesItsMeshesAndNoOther) {
+    const Scene s = slidingScene();
+    EXPECT_EQ(primitivesMoved(s), (std::vector<bool>{true, false}));
+    const std::vector<glm::mat4> half = primitiveMotion(s, 1.f);
+    ASSERT_EQ(half.size(), 2u);
+    EXPECT_EQ(half[1], glm::mat4(1.f));
+    const glm::vec3 moved(half[0] * glm::vec4(2, 0, 0, 1));
+    EXPECT_NEAR(glm::length(moved - glm::vec3(2, 0, 2)), 0.f, 1e-6f);
+    // At rest (t = 0) the motion is the identity, to rounding.
+    const glm::mat4 rest = primitiveMotion(s, 0.f)[0];
+    for (int c = 0; c < 4; ++c) EXPECT_NEAR(glm::length(rest[c] - glm::mat4(1.f)[c]), 0.f, 1e-6f);
+}
+
+TEST(Motion, AStillSceneHasNoMotionAndItsFramesNone) {
+    Scene s = slidingScene();
+    s.animations.clear();
+    EXPECT_TRUE(primitiveMotion(s, 1.f).empty());
+    Config cfg;
+    cfg.width = cfg.height = 8;
+    EXPECT_TRUE(resolveFrame(s, cfg, 3).motion.empty());
+    EXPECT_EQ(posedScene(s, {}).primitives[0].positions, s.primitives[0].positions);
+}
+
+TEST(Motion, SkinnedOrSingularNodesStayAtRest) {
+    Scene skinned = slidingScene();
+    skinned.nodes[1].skin = 0;
+    EXPECT_EQ(primitivesMoved(skinned), (std::vector<bool>{false, false}));
+    Scene flat = slidingScene();
+    flat.nodes[1].scale = {0, 1, 1};
+    EXPECT_EQ(primitivesMoved(flat), (std::vector<bool>{false, false}));
+}
+
+TEST(Motion, ThePosedSceneMovesPositionsNormalsTangentsAndBounds) {
+    Scene s = slidingScene();
+    // Turn node 0 a quarter about +y at t = 2 as well.
+    AnimationSampler turn;
+    turn.timesSec = {0.f, 2.f};
+    const glm::quat q = glm::angleAxis(glm::radians(90.f), glm::vec3(0, 1, 0));
+    turn.values = {glm::vec4(0, 0, 0, 1), glm::vec4(q.x, q.y, q.z, q.w)};
+    s.animations[0].samplers.push_back(turn);
+    s.animations[0].channels.push_back(AnimationChannel{1, 0, AnimationPath::Rotation});
+    const std::vector<glm::mat4> motion = primitiveMotion(s, 2.f);
+    const Scene posed = posedScene(s, motion);
+    const Primitive& p = posed.primitives[0];
+    // Node 0 at (2, 0, 4), turned: local +x becomes -z, local +z becomes +x.
+    EXPECT_NEAR(glm::length(p.positions[0] - glm::vec3(2, 0, 4)), 0.f, 1e-5f);
+    EXPECT_NEAR(glm::length(p.positions[1] - glm::vec3(2, 0, 3)), 0.f, 1e-5f);
+    EXPECT_NEAR(glm::length(p.normals[0] - glm::vec3(1, 0, 0)), 0.f, 1e-5f);
+    EXPECT_NEAR(glm::length(glm::vec3(p.tangents[0]) - glm::vec3(0, 0, -1)), 0.f, 1e-5f);
+    EXPECT_NEAR(p.bounds.max.z, 4.f, 1e-5f);
+    EXPECT_EQ(posed.primitives[1].positions, s.primitives[1].positions);
+    EXPECT_EQ(posed.bounds.min, s.bounds.min) << "the scene's bounds are kept";
+    EXPECT_THROW(posedScene(s, std::vector<glm::mat4>(1)), std::invalid_argument);
+}
+
+TEST(Motion, TheBoundsOverTheAnimationHoldEveryPose) {
+    const Scene s = slidingScene();
+    const Bounds b = boundsOverMotion(s);
+    ASSERT_FALSE(b.empty());
+    for (float t : {0.f, 0.3f, 1.f, 1.7f, 2.f, 5.f}) {
+        const Scene posed = posedScene(s, primitiveMotion(s, t));
+        for (const auto& v : posed.primitives[0].positions) {
+            EXPECT_TRUE(glm::all(glm::greaterThanEqual(v, b.min)) && glm::all(glm::lessThanEqual(v, b.max))) << t;
+        }
+    }
+    EXPECT_GE(b.max.z, 4.f);
+    EXPECT_LT(b.max.z, 4.2f) << "padded by a few percent, no more";
+}
+
+}  // namespace
