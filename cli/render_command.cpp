@@ -68,20 +68,35 @@ FrameStats statsOf(const gpu::RenderedFrame& img) {
 
 // exposure_ev: auto: the sequence's first frame (frames.sequenceStart(), whatever
 // --frames picks) metered (gpu/exposure_meter.h), and the EV held for every frame. Deterministic, so
-// --resume and every chunk of a farm job meter the same EV.
-void meterExposure(const Scene& scene, Config& cfg) {
+// --resume and every chunk of a farm job meter the same EV. A run that starts at that frame meters
+// it as it renders it (`renderer`, then Renderer::reexpose: no second render) and returns the
+// frame to write; any other (--resume, a chunk, a selection that starts later) renders it apart.
+std::optional<gpu::RenderedFrame> meterExposure(const Scene& scene, Config& cfg, gpu::Renderer* renderer) {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::optional<float> ev = gpu::meterExposureEv(scene, cfg.render, cfg.width, cfg.height,
-                                                         resolveFrame(scene, cfg, cfg.frames.sequenceStart()));
+    const FrameSetup setup = resolveFrame(scene, cfg, cfg.frames.sequenceStart());
+    std::optional<gpu::RenderedFrame> first;
+    std::optional<float> ev;
+    if (renderer) {
+        first = renderer->render(setup);
+        ev = gpu::meterRenderedFrame(*renderer, *first);
+        if (ev) {
+            gpu::RenderedFrame shown = renderer->reexpose(setup, *ev);
+            first->linearRgb = std::move(shown.linearRgb);
+            first->displayRgba8 = std::move(shown.displayRgba8);
+        }
+    } else {
+        ev = gpu::meterExposureEv(scene, cfg.render, cfg.width, cfg.height, setup);
+    }
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (ev) {
         cfg.render.exposureEv = *ev;
-        std::fprintf(stderr, "vplpool: exposure auto: EV %+.2f, metered from frame %d (%.2f s)\n", double(*ev),
-                     cfg.frames.sequenceStart(), sec);
+        std::fprintf(stderr, "vplpool: exposure auto: EV %+.2f, metered from frame %d (%.2f s%s)\n", double(*ev),
+                     cfg.frames.sequenceStart(), sec, renderer ? ", the frame the run writes first" : "");
     } else {
         std::fprintf(stderr, "vplpool: exposure auto: frame %d shows no lit geometry to meter: EV %+.2f kept\n",
                      cfg.frames.sequenceStart(), double(cfg.render.exposureEv));
     }
+    return first;
 }
 
 // Renders one config; `ffmpeg` (its path, or "" without --video) encodes the finished sequence.
@@ -128,11 +143,17 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
         if (effects.skips(SwitchableEffect::Volumes)) scene.volumes.clear();
         plan = planEffects(scene, cfg, &SignalStop::stopRequested);
     }
-    if (cfg.render.exposureAuto) {
-        meterExposure(scene, cfg);
-        asked.render.exposureEv = cfg.render.exposureEv;
-    }
+    const bool meterFirstFrame = cfg.render.exposureAuto && !resume && cfg.frames.at(0) == cfg.frames.sequenceStart();
+    if (cfg.render.exposureAuto && !meterFirstFrame) meterExposure(scene, cfg, nullptr);
     gpu::Renderer renderer(scene, cfg.render, cfg.width, cfg.height);
+    std::optional<gpu::RenderedFrame> first;  // the run's first frame, drawn to meter it
+    double firstSeconds = 0;                  // its drawing and metering, part of the frames' wall time
+    if (meterFirstFrame) {
+        const auto t0 = std::chrono::steady_clock::now();
+        first = meterExposure(scene, cfg, &renderer);
+        firstSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    if (cfg.render.exposureAuto) asked.render.exposureEv = cfg.render.exposureEv;
 
     const std::string& folder = cfg.output.folder;
     RunSession session(cfg, configPath, folders, scene.sourceFiles, apart);
@@ -180,7 +201,8 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
     const bool tty = ::isatty(STDERR_FILENO);
     SequenceHooks hooks;
     hooks.renderFrame = [&](const FrameSetup& setup) {
-        gpu::RenderedFrame img = renderer.render(setup);
+        gpu::RenderedFrame img = first ? std::move(*first) : renderer.render(setup);
+        first.reset();
         const std::string stem = folder + "/" + frameFileStem(cfg.output, setup.frame);
         FrameStats s = statsOf(img);
         if (ocio && cfg.output.png) img.displayRgba8 = ocio->displayRgba8(img.linearRgb, cfg.render.exposureEv);
@@ -221,9 +243,10 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
     }
     const std::vector<FrameStats>& stats = ran.stats;
     const bool stopped = ran.stopped;
-    const double seconds = ran.seconds;
+    const double seconds = ran.seconds + firstSeconds;
     if (stopped && tty) std::fputc('\n', stderr);
     RunRecord& record = session.record();
+    if (firstSeconds > 0) record.members()["wall_seconds"] = seconds;
     if (replay) record.members()["replay_seconds"] = replaySeconds;
     if (steppedFrames > 0) {
         record.members()["stepped_frames"] = steppedFrames;

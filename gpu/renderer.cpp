@@ -150,6 +150,16 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
     return out;
 }
 
+RenderedFrame Impl::reexpose(const FrameSetup& worldFrame, float exposureEv) {
+    if (!hasLastFrame || !targetsCurrent || lastFrame.frame != worldFrame.frame || lastFrame.timeSec != worldFrame.timeSec)
+        throw std::logic_error("Renderer::reexpose: the targets do not hold that frame");
+    settings.exposureEv = exposureEv;
+    resolve(space.toRenderSpace(worldFrame));
+    RenderedFrame out;
+    readBack(out);
+    return out;
+}
+
 RenderedFrame Impl::advance(const FrameSetup& worldFrame) {
     if (settings.mode != RenderMode::Pooled)
         throw std::logic_error("Renderer::advance: only pooled mode carries state from frame to frame");
@@ -228,9 +238,22 @@ std::vector<float> Renderer::readWorldPositions() const {
     return out;
 }
 
+std::vector<std::uint8_t> Renderer::readUnlitPixels() const {
+    const int w = impl_->width, h = impl_->height;
+    std::vector<float> raw(size_t(w) * h * 4);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glGetTextureImage(impl_->gbuffer.emission.get(), 0, GL_RGBA, GL_FLOAT, GLsizei(raw.size() * sizeof(float)), raw.data());
+    std::vector<std::uint8_t> out(size_t(w) * h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) out[size_t(y) * w + x] = raw[(size_t(h - 1 - y) * w + x) * 4 + 3] != 0.f;
+    return out;
+}
+
 RenderedFrame Renderer::render(const FrameSetup& frame) { return impl_->render(frame); }
 
 RenderedFrame Renderer::advance(const FrameSetup& frame) { return impl_->advance(frame); }
+
+RenderedFrame Renderer::reexpose(const FrameSetup& frame, float exposureEv) { return impl_->reexpose(frame, exposureEv); }
 
 void Renderer::useGatherFloorForBench() {
     if (impl_->settings.mode == RenderMode::Direct) return;

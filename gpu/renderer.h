@@ -41,6 +41,15 @@ public:
 
     RenderedFrame render(const FrameSetup& frame);
 
+    // The frame render() just drew (`frame`, the same setup) shown at exposure
+    // `exposureEv`, without drawing it again: only the resolve runs (exposure
+    // enters nothing else), and the exposure holds for the frames after. The
+    // images are those a renderer made with that exposure would have drawn;
+    // the statistics are the caller's to keep from render(). `exposure_ev:
+    // auto` meters a run's first frame this way. Throws std::logic_error when
+    // the targets do not hold `frame` (another frame, or advance() since).
+    RenderedFrame reexpose(const FrameSetup& frame, float exposureEv);
+
     // Pooled mode: steps what the renderer carries from frame to frame (the VPL
     // pool) as render(frame) would, drawing only the primary light's RSM (kept
     // while the light holds still) and no image: no shadow map, G-buffer,
@@ -55,6 +64,8 @@ public:
     // World position (xyz) and coverage (w: 1 where geometry) of every pixel of
     // the last rendered frame, top row first: lets tests relate pixels to the scene.
     std::vector<float> readWorldPositions() const;
+    // 1 where the last rendered frame shows an unlit material (KHR_materials_unlit), else 0, top row first.
+    std::vector<std::uint8_t> readUnlitPixels() const;
 
     // vplpool-bench only: gather with the floor kernel (vpl_gather_floor.frag.glsl,
     // per pixel, no visibility) instead of the real one, to measure what the

@@ -151,6 +151,7 @@ struct Renderer::Impl {
     FrameReuse beginFrame(const FrameSetup& worldFrame);
     RenderedFrame render(const FrameSetup& worldFrame);
     RenderedFrame advance(const FrameSetup& worldFrame);
+    RenderedFrame reexpose(const FrameSetup& worldFrame, float exposureEv);
     // Timings, passes run and kept, and the VPL statistics into `out`; counts the frame.
     void finishFrame(RenderedFrame& out, const IndirectStats& indirect);
 };

@@ -408,7 +408,8 @@ struct ReferenceRenderer::Impl {
 
         const glm::vec4 base = g.baseColorAt(tri, u, v);
         if (m.unlit) {
-            s.emission = finiteOrZero(glm::vec3(base));
+            // Its base colour at any exposure, as the GPU's resolve has it.
+            s.emission = finiteOrZero(glm::vec3(base) / std::exp2(display.exposureEv));
         } else {
             s.albedo = glm::clamp(glm::vec3(base), 0.f, 1.f);
             glm::vec3 e = m.emissiveFactor;

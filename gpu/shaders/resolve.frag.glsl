@@ -48,7 +48,10 @@ void main() {
     if (texture(uGPosition, vUv).w == 0.0) {
         radiance = uBackground;
     } else {
-        radiance = texture(uReflected, vUv).rgb + texture(uGEmission, vUv).rgb;
+        // An unlit surface (emission w = 1, gbuffer.frag) shows its base colour at any
+        // exposure: its radiance is the colour over the exposure the display applies.
+        vec4 emission = texture(uGEmission, vUv);
+        radiance = texture(uReflected, vUv).rgb + (emission.w != 0.0 ? emission.rgb / uExposure : emission.rgb);
     }
     if (uVolumeOn != 0) {
         // What lies behind the volume is seen through it; then what it scatters toward the camera.

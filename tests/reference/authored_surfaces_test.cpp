@@ -4,8 +4,10 @@
 // under a base colour factor of those colours, byte for byte, the bounce
 // included), and single-sided materials show no back face to the camera
 // (seen from behind, a single-sided panel leaves the image as if it were not
-// there, while it still casts its shadow).
+// there, while it still casts its shadow), and an unlit material shows its
+// colour at any exposure (KHR_materials_unlit: "show this colour").
 #include "gpu/context.h"
+#include "gpu/exposure_meter.h"
 #include "gpu/renderer.h"
 #include "pipeline/frame.h"
 #include "reference/reference_renderer.h"
@@ -127,6 +129,38 @@ TEST_F(AuthoredSurfaces, ASingleSidedPanelSeenFromBehindIsNotDrawnButCastsItsSha
     EXPECT_NE(refCulled, refDrawn);
     const Config front = config(true, RenderMode::Direct);
     EXPECT_EQ(referenceImage(single, front), referenceImage(twoSided, front));
+}
+
+TEST_F(AuthoredSurfaces, AnUnlitMaterialShowsItsColourAtAnyExposure) {
+    // Orange, sRGB (255, 128, 0), filling the view; no light is needed to see it.
+    Scene s;
+    s.sourcePath = "test:unlit";
+    const int orange = addMaterial(s, glm::vec3(1.f, 0.2158605f, 0.f), "orange");
+    s.materials[std::size_t(orange)].unlit = true;
+    addMesh(s, makeQuad({-3, -3, 0}, {6, 0, 0}, {0, 6, 0}), orange, "panel");
+    for (float ev : {-2.f, 0.f, 1.44f}) {
+        SCOPED_TRACE(ev);
+        Config cfg = lookAtConfig({0, 0, 3}, {0, 0, 0}, 40.f);
+        cfg.width = cfg.height = 16;
+        cfg.lights.push_back(pointLight({0, 0, 2}, 5.f));
+        cfg.render.exposureEv = ev;
+        gpu::Renderer r(s, cfg.render, cfg.width, cfg.height);
+        const gpu::RenderedFrame f = r.render(resolveFrame(s, cfg, 0));
+        ref::ReferenceSettings rs;
+        rs.samplesPerPixel = 1;
+        rs.threads = 1;
+        const ref::ReferenceImage g = ref::ReferenceRenderer(s, cfg.render, rs, cfg.width, cfg.height).render(resolveFrame(s, cfg, 0));
+        const std::size_t centre = (std::size_t(8) * 16 + 8) * 4;
+        for (const auto* rgba : {&f.displayRgba8, &g.displayRgba8}) {
+            EXPECT_EQ(int((*rgba)[centre]), 255);
+            EXPECT_NEAR(int((*rgba)[centre + 1]), 128, 1);
+            EXPECT_EQ(int((*rgba)[centre + 2]), 0);
+        }
+    }
+    // Automatic exposure meters lit surfaces alone: an unlit scene leaves nothing to meter.
+    Config cfg = lookAtConfig({0, 0, 3}, {0, 0, 0}, 40.f);
+    cfg.lights.push_back(pointLight({0, 0, 2}, 5.f));
+    EXPECT_FALSE(gpu::meterExposureEv(s, cfg.render, 16, 16, resolveFrame(s, cfg, 0)).has_value());
 }
 
 }  // namespace
