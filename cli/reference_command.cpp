@@ -87,6 +87,7 @@ RunOutcome referenceOne(Config cfg, const ReferenceOptions& o, OutputFolders& fo
         {"bounce_range", o.bounceRange.empty() ? nlohmann::json() : nlohmann::json(o.bounceRange)},
         {"indirect_clamp", o.indirectClamp},
         {"scene_triangles", scene.triangleCount()},
+        {"scene_warnings", printableWarnings(scene)},
         {"frames", nlohmann::json::array()},
     }, std::nullopt);
     RunRecord& record = session.record();

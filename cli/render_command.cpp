@@ -192,6 +192,7 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
     run["platform"] = info.platform;
     run["gl_vendor"] = info.glVendor;
     run["scene_triangles"] = scene.triangleCount();
+    run["scene_warnings"] = printableWarnings(scene);
     if (resume) {
         run["resumed_frames"] = done;
         run["replayed_frames"] = replay ? done : 0;

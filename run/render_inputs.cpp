@@ -29,6 +29,12 @@ std::optional<Scene> loadCheckedScene(const Config& cfg) {
     return scene;
 }
 
+std::vector<std::string> printableWarnings(const Scene& scene) {
+    std::vector<std::string> out;
+    for (const auto& w : scene.warnings) out.push_back(printableText(w));
+    return out;
+}
+
 std::optional<RenderInputs> loadRenderInputs(const Config& cfg) {
     std::optional<Scene> scene = loadCheckedScene(cfg);
     if (!scene) return std::nullopt;

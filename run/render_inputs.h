@@ -6,6 +6,8 @@
 
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 namespace vpl {
 
@@ -22,6 +24,9 @@ std::optional<Scene> loadCheckedScene(const Config& cfg);
 // (checkRenderFits without the device's limits, which render checks again once
 // its context is up), and the OpenColorIO display/view, built. Throws
 // InputError at the setting's place; nullopt when a signal stopped the check.
+// The scene's warnings (what is drawn otherwise than its file describes) as run.json lists them.
+std::vector<std::string> printableWarnings(const Scene& scene);
+
 struct RenderInputs {
     Scene scene;
     std::unique_ptr<OcioDisplay> ocio;  // null without render.ocio

@@ -139,6 +139,14 @@ std::string runReportHtml(const RunReportInfo& info, const std::vector<FrameStat
     if (stats.empty()) body += "<p>No frame was written.</p>\n";
     else
         for (const auto& svg : runReportPlots(stats)) body += svg;
+    body += "<h2>The scene as drawn</h2>\n";
+    if (info.sceneWarnings.empty()) {
+        body += "<p>The scene loaded without a warning: it is drawn as its file describes (docs/gltf.md).</p>\n";
+    } else {
+        body += "<p>Drawn otherwise than its file describes (docs/gltf.md):</p>\n<ul>\n";
+        for (const auto& w : info.sceneWarnings) body += "<li>" + htmlEscape(w) + "</li>\n";
+        body += "</ul>\n";
+    }
     body += "<h2>Settings</h2>\n<p>The resolved config, as run.json records it.</p>\n<pre>" +
             htmlEscape(info.settingsJson) + "</pre>\n";
     return page(info.title, body);

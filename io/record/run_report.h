@@ -23,6 +23,8 @@ struct RunReportInfo {
     std::string settingsJson;     // the resolved config, as run.json holds it (shown as text)
     std::string contactSheetPng;  // PNG file bytes; empty: the page says there is none and why
     std::string contactSheetNote; // why there is none (e.g. "the run writes no PNG frames")
+    // What of the scene is drawn otherwise than its file describes (the loader's warnings, run.json's scene_warnings).
+    std::vector<std::string> sceneWarnings;
 };
 
 // Standard base64 (RFC 4648, with padding) of bytes, for data: URIs.

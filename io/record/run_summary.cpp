@@ -52,6 +52,9 @@ void writeReport(const Config& cfg, const std::string& configPath, const nlohman
         info.facts.emplace_back("wall time of this run", buf);
     }
     info.settingsJson = run["resolved_config"].dump(2);
+    if (run.contains("scene_warnings") && run["scene_warnings"].is_array())
+        for (const auto& w : run["scene_warnings"])
+            if (w.is_string()) info.sceneWarnings.push_back(w.get<std::string>());
     info.contactSheetPng = sheetPng;
     if (sheetPng.empty()) info.contactSheetNote = !cfg.output.png ? "the run writes no PNG frames (output.png: false)"
                                                  : "the run stopped before its last frame";

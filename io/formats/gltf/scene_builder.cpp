@@ -72,10 +72,18 @@ private:
         };
         // A material extension is drawn when a file may require it (unlit, emissive_strength).
         const auto& rendered = supportedRequiredExtensions();
+        std::set<std::string> warnedExtensions;
         for (std::size_t i = 0; i < model_.materials.size(); ++i) {
             const auto& m = model_.materials[i];
             const std::string p = "materials[" + std::to_string(i) + "]";
             if (m.alphaMode == "BLEND") seen("alphaMode BLEND is drawn opaque (alpha blending is not supported)", p);
+            // glTF's metallicFactor is 1 where the file gives none; unlit and spec-gloss materials have no metal.
+            if (m.pbrMetallicRoughness.metallicFactor > 0 && !m.extensions.count("KHR_materials_unlit") &&
+                !m.extensions.count("KHR_materials_pbrSpecularGlossiness"))
+                seen("metallic (metallicFactor > 0, glTF's default where none is given): drawn as a diffuse surface "
+                     "of its base colour; vplpool renders diffuse reflection alone",
+                     p + ".pbrMetallicRoughness.metallicFactor");
+            for (const auto& [name, value] : m.extensions) warnedExtensions.insert(name);
             for (const auto& [name, value] : m.extensions)
                 if (name == "KHR_materials_pbrSpecularGlossiness")
                     seen(name + " is drawn as its diffuse colour alone (diffuseFactor x diffuseTexture, the base "
@@ -84,6 +92,26 @@ private:
                 else if (std::find(rendered.begin(), rendered.end(), name) == rendered.end())
                     seen(name + " is not rendered: the material is drawn with its base colour alone",
                          p + ".extensions." + name);
+        }
+        // Extensions the file uses elsewhere than on its materials, and what becomes of them.
+        for (const std::string& name : model_.extensionsUsed) {
+            if (warnedExtensions.count(name) ||
+                std::find(rendered.begin(), rendered.end(), name) != rendered.end())
+                continue;
+            // Metadata (rights, feature IDs, properties): nothing to draw.
+            static const std::set<std::string> kMetadata = {"KHR_xmp_json_ld", "KHR_xmp", "EXT_mesh_features",
+                                                            "EXT_structural_metadata", "EXT_instance_features"};
+            if (kMetadata.count(name)) continue;
+            if (name == "KHR_materials_variants")
+                seen(name + ": its variants are not offered; every primitive is drawn with its default material",
+                     "extensionsUsed");
+            else
+            if (name == "KHR_texture_basisu" || name == "EXT_texture_webp" || name == "EXT_texture_avif")
+                seen(name + " images are not decoded: its textures are drawn with their fallback image, or "
+                            "without a texture where the file gives none",
+                     "extensionsUsed");
+            else
+                seen(name + " is not drawn: the scene is drawn without it", "extensionsUsed");
         }
         for (const auto& [what, where] : kinds)
             warn(where.front() + (where.size() > 1 ? " and " + std::to_string(where.size() - 1) + " more" : "") + ": " +

@@ -532,7 +532,8 @@ TEST(GltfLoader, WhatIsNotDrawnAsAuthoredIsWarnedOncePerKind) {
         return t;
     };
     Mini plain = withNormals();
-    plain.doc["materials"] = {{{"name", "plain"}}};
+    plain.doc["materials"] = {{{"name", "plain"}, {"pbrMetallicRoughness", {{"metallicFactor", 0}}}}};
+    plain.doc["extensionsUsed"] = {"KHR_xmp_json_ld"};  // metadata: nothing to draw
     plain.doc["meshes"][0]["primitives"][0]["material"] = 0;
     const vpl::Scene quiet = vpl::loadGltfFile(plain.writeGltf(tmp, "plain").string());
     EXPECT_TRUE(quiet.warnings.empty()) << quiet.warnings.front();
@@ -548,6 +549,8 @@ TEST(GltfLoader, WhatIsNotDrawnAsAuthoredIsWarnedOncePerKind) {
                            {"extensions", {{"KHR_materials_sheen", {{"sheenColorFactor", {1, 0, 0}}}},
                                            {"KHR_materials_unlit", Json::object()}}}}};
     m.doc["nodes"][0]["extensions"] = {{"EXT_mesh_gpu_instancing", {{"attributes", Json::object()}}}};
+    m.doc["extensionsUsed"] = {"KHR_materials_sheen", "KHR_materials_unlit", "EXT_mesh_gpu_instancing",
+                               "KHR_animation_pointer"};
     const vpl::Scene s = vpl::loadGltfFile(m.writeGltf(tmp, "authored").string());
     const auto warned = [&](const std::string& start, const std::string& what) {
         int n = 0;
@@ -559,7 +562,10 @@ TEST(GltfLoader, WhatIsNotDrawnAsAuthoredIsWarnedOncePerKind) {
     EXPECT_EQ(warned("nodes[0].extensions.EXT_mesh_gpu_instancing gives no TRANSLATION", "drawn once, at the node"), 1);
     // KHR_materials_unlit is rendered: no warning names it.
     for (const auto& w : s.warnings) EXPECT_EQ(w.find("KHR_materials_unlit"), std::string::npos) << w;
-    EXPECT_EQ(s.warnings.size(), 3u);
+    // glass gives no metallicFactor: glTF's default, 1, is a metal, drawn diffuse; velvet is unlit.
+    EXPECT_EQ(warned("materials[0].pbrMetallicRoughness.metallicFactor: ", "drawn as a diffuse surface"), 1);
+    EXPECT_EQ(warned("extensionsUsed: ", "KHR_animation_pointer is not drawn"), 1);
+    EXPECT_EQ(s.warnings.size(), 5u);
 }
 
 // EXT_mesh_gpu_instancing: the mesh drawn once per instance, each instance's

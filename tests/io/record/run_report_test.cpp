@@ -89,6 +89,19 @@ TEST(RunReport, SaysWhyThereIsNoSheetOrNoFrame) {
     EXPECT_EQ(html.find("<img"), std::string::npos);
 }
 
+// What the scene's file describes and the render does not draw is listed (run.json's scene_warnings);
+// a scene without warnings says it is drawn as its file describes.
+TEST(RunReport, ListsWhatOfTheSceneIsNotDrawnAsItsFileDescribes) {
+    RunReportInfo info;
+    info.title = "t";
+    EXPECT_NE(runReportHtml(info, {}).find("it is drawn as its file describes"), std::string::npos);
+    info.sceneWarnings = {"materials[0]: alphaMode BLEND is drawn opaque", "nodes[2] & <3>: skins"};
+    const std::string html = runReportHtml(info, {});
+    EXPECT_EQ(html.find("it is drawn as its file describes"), std::string::npos);
+    EXPECT_NE(html.find("<li>materials[0]: alphaMode BLEND is drawn opaque</li>"), std::string::npos);
+    EXPECT_NE(html.find("<li>nodes[2] &amp; &lt;3&gt;: skins</li>"), std::string::npos);
+}
+
 TEST(RunReport, SweepPlotJoinsTheParetoFrontInOrderOfTime) {
     std::vector<SweepResult> results(4);
     const double ms[] = {50, 10, 20, 40}, err[] = {0.001, 0.1, 0.01, 0.05};
