@@ -574,6 +574,9 @@ private:
             warn(path + " gives no TRANSLATION, ROTATION or SCALE: the mesh is drawn once, at the node");
             return {glm::mat4(1.f)};
         }
+        if (*count > kMaxPrimitives)
+            failAt(path, std::to_string(*count) + " instances: at most " + std::to_string(kMaxPrimitives) +
+                             " primitives are drawn in all");
         std::vector<glm::mat4> out(*count);
         for (std::size_t i = 0; i < *count; ++i) {
             glm::vec3 t(0.f), s(1.f);
@@ -609,8 +612,10 @@ private:
     }
 
     // The most triangles the scene's meshes may bake into world space, instances
-    // counted (some 6 GB of vertex data): beyond it a file is refused, not swapped to death.
+    // counted (some 6 GB of vertex data), and the most primitives (each a draw
+    // call with buffers of its own): beyond either a file is refused, not swapped to death.
     static constexpr std::size_t kMaxBakedTriangles = std::size_t(100) << 20;
+    static constexpr std::size_t kMaxPrimitives = std::size_t(1) << 20;
 
     // The node's mesh baked into world space by `world` (its instance's, `instance` >= 0, under EXT_mesh_gpu_instancing).
     void bakeNode(int nodeIndex, const glm::mat4& world, int instance, std::map<std::pair<int, int>, LocalPrimitive>& cache,
@@ -629,10 +634,11 @@ private:
             if (!local.valid) continue;
             std::string path = "meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(p) + "]";
             bakedTriangles += local.indices.size() / 3;
-            if (bakedTriangles > kMaxBakedTriangles)
+            if (bakedTriangles > kMaxBakedTriangles || scene_.primitives.size() >= kMaxPrimitives)
                 failAt("nodes[" + std::to_string(nodeIndex) + "]",
                        "the scene's meshes, drawn at every node and instance, exceed " +
-                           std::to_string(kMaxBakedTriangles) + " triangles");
+                           std::to_string(kMaxBakedTriangles) + " triangles or " + std::to_string(kMaxPrimitives) +
+                           " primitives");
 
             Primitive prim;
             prim.name = "mesh " + (mesh.name.empty() ? std::to_string(node.mesh) : inQuotes(mesh.name)) +

@@ -608,6 +608,11 @@ TEST(GltfLoader, InstancesDrawTheMeshAtEachInstanceTransform) {
     m.doc["nodes"][0]["extensions"]["EXT_mesh_gpu_instancing"]["attributes"]["SCALE"] = 99;
     EXPECT_INPUT_ERROR(vpl::loadGltfFile(m.writeGltf(tmp, "index").string()),
                        "nodes[0].extensions.EXT_mesh_gpu_instancing.attributes.SCALE", "accessor index");
+    // More instances than primitives may be drawn: refused before they are made.
+    const std::vector<glm::vec3> many((std::size_t(1) << 20) + 1, glm::vec3(0.f));
+    m.doc["nodes"][0]["extensions"]["EXT_mesh_gpu_instancing"]["attributes"] = {{"TRANSLATION", m.addPositions(many)}};
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile(m.writeGltf(tmp, "many").string()), "nodes[0].extensions.EXT_mesh_gpu_instancing",
+                       "1048577 instances");
 }
 
 // KHR_materials_pbrSpecularGlossiness, required as older exporters write it: loaded,
