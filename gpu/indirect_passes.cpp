@@ -289,7 +289,7 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
             const auto t0 = std::chrono::steady_clock::now();
             // Meshes that moved are a change of the light's view as a moving light is (pipeline/motion.h):
             // the pool validates its VPLs against the new RSM, and retires as for a moving light.
-            const bool geometryMoved = bounce->lastMotion != frame.motion;
+            const bool geometryMoved = !(bounce->lastPose == frame.pose);
             const bool moved = !bounce->hasLastPrimary || !sameLightPose(bounce->lastPrimary, *primary) ||
                                bounce->lastPrimary.intensity != primary->intensity ||
                                bounce->lastPrimary.color != primary->color || geometryMoved;
@@ -307,7 +307,7 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
             pending.insert(pending.end(), report.addedSlots.begin(), report.addedSlots.end());
             if (geometryMoved)
                 for (const auto& p : bounce->pool->vpls()) pending.push_back(p.slot);
-            bounce->lastMotion = frame.motion;
+            bounce->lastPose = frame.pose;
             std::sort(pending.begin(), pending.end());
             pending.erase(std::unique(pending.begin(), pending.end()), pending.end());
             if (draw) {

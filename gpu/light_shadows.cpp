@@ -56,20 +56,20 @@ void LightShadows::render(const FrameSetup& frame, const RenderSpace& space, con
     drawn_ = kept_ = 0;
     maps_.resize(frame.lights.size());
     for (size_t i = 0; i < frame.lights.size(); ++i)
-        if (frame.lights[i].intensity > 0.f) update(maps_[i], frame.lights[i], frame.motion, space, scene, size, reuse);
+        if (frame.lights[i].intensity > 0.f) update(maps_[i], frame.lights[i], frame.pose, space, scene, size, reuse);
 }
 
 bool LightShadows::anyValid() const {
     return std::any_of(maps_.begin(), maps_.end(), [](const ShadowMap& sm) { return sm.valid; });
 }
 
-void LightShadows::update(ShadowMap& sm, const FrameLight& light, const std::vector<glm::mat4>& motion,
+void LightShadows::update(ShadowMap& sm, const FrameLight& light, const GeometryPose& pose,
                           const RenderSpace& space, const SceneGpu& scene,
                           int size, bool reuse) {
     const LightViews views = space.lightViews(light, size);
     const int kind = views.cube ? SHADOW_CUBE : SHADOW_2D;
     if (sm.kind != kind) allocateShadow(sm, kind, size);
-    if (reuse && sm.valid && keepsShadowMap(&sm.renderedFor, light, sm.renderedMotion, motion)) {
+    if (reuse && sm.valid && keepsShadowMap(&sm.renderedFor, light, sm.renderedPose, pose)) {
         ++kept_;
         return;
     }
@@ -110,7 +110,7 @@ void LightShadows::update(ShadowMap& sm, const FrameLight& light, const std::vec
     sm.ortho = views.ortho;
     sm.valid = true;
     sm.renderedFor = light;
-    sm.renderedMotion = motion;
+    sm.renderedPose = pose;
 }
 
 void LightShadows::bind(const Program& p, const FrameLight& l, std::size_t index) const {

@@ -23,7 +23,7 @@ struct ShadowMap {
     bool ortho = false;
     bool valid = false;
     FrameLight renderedFor;
-    std::vector<glm::mat4> renderedMotion;  // the geometry it was drawn over (FrameSetup::motion)
+    GeometryPose renderedPose;  // the geometry it was drawn over (FrameSetup::pose)
 };
 
 // The light's uniforms (uLight*, uSpot*; light.glsl) on `p`.
@@ -42,7 +42,7 @@ public:
     void bind(const Program& p, const FrameLight& l, std::size_t index) const;
 
 private:
-    void update(ShadowMap& sm, const FrameLight& light, const std::vector<glm::mat4>& motion, const RenderSpace& space,
+    void update(ShadowMap& sm, const FrameLight& light, const GeometryPose& pose, const RenderSpace& space,
                 const SceneGpu& scene, int size,
                 bool reuse);
 

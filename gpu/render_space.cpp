@@ -29,8 +29,11 @@ FrameSetup RenderSpace::toRenderSpace(const FrameSetup& worldFrame) const {
                                        glm::translate(glm::dmat4(1.0), origin));
     // A mesh's motion in render space: renderFromWorld x motion x worldFromRender, in double.
     const glm::dmat4 toWorld = glm::translate(glm::dmat4(1.0), origin), fromWorld = glm::translate(glm::dmat4(1.0), -origin);
-    for (auto& m : f.motion)
+    for (auto& m : f.pose.motion)
         if (m != glm::mat4(1.f)) m = glm::mat4(fromWorld * glm::dmat4(m) * toWorld);
+    // A skin's matrices take mesh space to world space: render space is one translation after.
+    for (auto& skin : f.pose.skinning)
+        for (auto& m : skin) m = glm::mat4(fromWorld * glm::dmat4(m));
     return f;
 }
 

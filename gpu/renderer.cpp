@@ -88,7 +88,7 @@ FrameReuse Impl::beginFrame(const FrameSetup& worldFrame) {
 RenderedFrame Impl::render(const FrameSetup& worldFrame) {
     const auto t0 = std::chrono::steady_clock::now();
     const FrameSetup frame = space.toRenderSpace(worldFrame);
-    sceneGpu.setMotion(frame.motion);
+    sceneGpu.setPose(frame.pose);
     const bool indirectMode = settings.mode != RenderMode::Direct;
     const FrameReuse reuse = beginFrame(worldFrame);
     // The resolve targets still hold the last frame: nothing since its resolve wrote them.
@@ -165,7 +165,7 @@ RenderedFrame Impl::advance(const FrameSetup& worldFrame) {
         throw std::logic_error("Renderer::advance: only pooled mode carries state from frame to frame");
     const auto t0 = std::chrono::steady_clock::now();
     const FrameSetup frame = space.toRenderSpace(worldFrame);
-    sceneGpu.setMotion(frame.motion);
+    sceneGpu.setPose(frame.pose);
     const IndirectStats indirect = renderIndirectSources(frame, beginFrame(worldFrame), false);
     passRan[kPassRsm] = passUsed[kPassRsm];
     passReused[kPassRsm] = indirect.rsmKept;
@@ -212,10 +212,12 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, int width
     if (settings.mode != RenderMode::Direct) m.bounce.emplace(settings, m.linearOut);
     if (settings.mode != RenderMode::Direct && settings.nearFieldRays > 0) {
         const std::vector<bool> moved = primitivesMoved(scene);
-        if (std::find(moved.begin(), moved.end(), true) != moved.end())
+        const bool skinned = std::any_of(scene.primitives.begin(), scene.primitives.end(),
+                                         [](const Primitive& p) { return p.skin >= 0; });
+        if (skinned || std::find(moved.begin(), moved.end(), true) != moved.end())
             throw InputError(SourceLoc{"render.near_field_rays"},
-                             "the near field traces the meshes at rest, and this scene's animations move some of "
-                             "them: not supported yet; set render.near_field_rays: 0");
+                             "the near field traces the meshes at rest, and this scene's animations move or "
+                             "skin some of them: not supported yet; set render.near_field_rays: 0");
         m.nearField.emplace(scene, m.space.origin);
     }
     m.createVolumeResources();  // nothing for a scene without volumes

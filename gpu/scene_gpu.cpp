@@ -44,27 +44,19 @@ SceneGpu::SceneGpu(const Scene& scene, const glm::dvec3& origin) : scene_(scene)
 
     for (const auto& p : scene.primitives) {
         const size_t n = p.positions.size();
-        std::vector<float> v(n * kVertexFloats, 0.f);
         std::vector<glm::vec3> drawn(n);  // the positions the GPU gets, for the clusters' bounds
-        for (size_t i = 0; i < n; ++i) {
-            float* d = &v[i * kVertexFloats];
-            const glm::vec3 local(glm::dvec3(p.positions[i]) - origin);  // exact: origin is on a coarse grid
-            drawn[i] = local;
-            d[0] = local.x, d[1] = local.y, d[2] = local.z;
-            if (i < p.normals.size()) d[3] = p.normals[i].x, d[4] = p.normals[i].y, d[5] = p.normals[i].z;
-            if (i < p.tangents.size())
-                d[6] = p.tangents[i].x, d[7] = p.tangents[i].y, d[8] = p.tangents[i].z, d[9] = p.tangents[i].w;
-            if (i < p.uv0.size()) d[10] = p.uv0[i].x, d[11] = p.uv0[i].y;
-            if (i < p.uv1.size()) d[12] = p.uv1[i].x, d[13] = p.uv1[i].y;
-        }
+        for (size_t i = 0; i < n; ++i)
+            drawn[i] = glm::vec3(glm::dvec3(p.positions[i]) - origin);  // exact: origin is on a coarse grid
+        const std::vector<float> v = interleaved(p, drawn, p.normals, p.tangents);
         GpuPrimitive g;
         GLuint ids[3];
         glCreateBuffers(3, ids);
         g.vertices = Buffer(ids[0]);
         g.indices = Buffer(ids[1]);
         g.clusterIndices = Buffer(ids[2]);
+        // A skinned primitive's vertices are written again as its skin moves (setPose).
         glNamedBufferStorage(g.vertices.get(), GLsizeiptr(std::max<size_t>(v.size(), 1) * sizeof(float)),
-                             v.empty() ? nullptr : v.data(), 0);
+                             v.empty() ? nullptr : v.data(), p.skin >= 0 ? GL_DYNAMIC_STORAGE_BIT : 0);
         // COLOR_0 in a buffer of its own, only where the primitive has it (uVertexColors).
         if (p.colors.size() == n && n > 0) {
             GLuint id = 0;
@@ -109,13 +101,43 @@ SceneGpu::SceneGpu(const Scene& scene, const glm::dvec3& origin) : scene_(scene)
     checkGlError("geometry upload");
 }
 
-void SceneGpu::setMotion(const std::vector<glm::mat4>& motion) {
+std::vector<float> SceneGpu::interleaved(const Primitive& p, const std::vector<glm::vec3>& positions,
+                                         const std::vector<glm::vec3>& normals, const std::vector<glm::vec4>& tangents) {
+    const size_t n = positions.size();
+    std::vector<float> v(n * kVertexFloats, 0.f);
+    for (size_t i = 0; i < n; ++i) {
+        float* d = &v[i * kVertexFloats];
+        d[0] = positions[i].x, d[1] = positions[i].y, d[2] = positions[i].z;
+        if (i < normals.size()) d[3] = normals[i].x, d[4] = normals[i].y, d[5] = normals[i].z;
+        if (i < tangents.size()) d[6] = tangents[i].x, d[7] = tangents[i].y, d[8] = tangents[i].z, d[9] = tangents[i].w;
+        if (i < p.uv0.size()) d[10] = p.uv0[i].x, d[11] = p.uv0[i].y;
+        if (i < p.uv1.size()) d[12] = p.uv1[i].x, d[13] = p.uv1[i].y;
+    }
+    return v;
+}
+
+void SceneGpu::setPose(const GeometryPose& pose) {
+    const std::vector<glm::mat4>& motion = pose.motion;
     if (!motion.empty() && motion.size() != primitives_.size())
-        throw std::invalid_argument("SceneGpu::setMotion: " + std::to_string(motion.size()) + " motions for " +
+        throw std::invalid_argument("SceneGpu::setPose: " + std::to_string(motion.size()) + " motions for " +
                                     std::to_string(primitives_.size()) + " primitives");
     motion_ = motion;
     motionNormal_.resize(motion.size());
     for (std::size_t i = 0; i < motion.size(); ++i) motionNormal_[i] = glm::inverseTranspose(glm::mat3(motion[i]));
+    if (pose.skinning == skinning_) return;
+    // The skinned primitives deformed on the CPU (pipeline/motion.h skinVertices, in render
+    // space: the joint matrices are), written into their vertex buffers.
+    std::vector<glm::vec3> positions, normals;
+    std::vector<glm::vec4> tangents;
+    for (std::size_t i = 0; i < primitives_.size(); ++i) {
+        const Primitive& p = scene_.primitives[i];
+        if (p.skin < 0 || std::size_t(p.skin) >= pose.skinning.size() || primitives_[i].indexCount == 0) continue;
+        skinVertices(p, pose.skinning[std::size_t(p.skin)], positions, normals, tangents);
+        const std::vector<float> v = interleaved(p, positions, normals, tangents);
+        glNamedBufferSubData(primitives_[i].vertices.get(), 0, GLsizeiptr(v.size() * sizeof(float)), v.data());
+    }
+    skinning_ = pose.skinning;
+    checkGlError("skinned vertex upload");
 }
 
 void SceneGpu::applyMotion(const Program& p, std::size_t index) const {
@@ -182,8 +204,11 @@ void SceneGpu::drawCasters(const GpuPrimitive& g, const CasterView* view) const 
 
 void SceneGpu::drawShadowCasters(const CasterPrograms& p, const CasterView* view) const {
     bool anyMasked = false;
-    // A moved primitive is drawn whole: its clusters' bounds are the rest pose's.
-    const auto viewFor = [&](std::size_t i) { return i < motion_.size() && motion_[i] != glm::mat4(1.f) ? nullptr : view; };
+    // A moved or skinned primitive is drawn whole: its clusters' bounds are the rest pose's.
+    const auto viewFor = [&](std::size_t i) {
+        const bool moved = (i < motion_.size() && motion_[i] != glm::mat4(1.f)) || scene_.primitives[i].skin >= 0;
+        return moved ? nullptr : view;
+    };
     for (std::size_t i = 0; i < primitives_.size(); ++i) {
         const GpuPrimitive& g = primitives_[i];
         if (g.indexCount == 0) continue;

@@ -5,6 +5,7 @@
 // colour alone (the RSM), or as shadow casters. Requires a current context.
 #include "gpu/gl_util.h"
 #include "pipeline/caster_clusters.h"
+#include "pipeline/motion.h"
 #include "pipeline/scene.h"
 
 #include <vector>
@@ -54,11 +55,13 @@ public:
     // (exact: the origin lies on a coarse grid, RenderSpace).
     SceneGpu(const Scene& scene, const glm::dvec3& origin);
 
-    // Where the primitives are for the draws that follow: FrameSetup::motion in
+    // Where the primitives are for the draws that follow: FrameSetup::pose in
     // render space (empty: all at rest). Each draw sets the primitive's motion
-    // on its program (motion.glsl); a moved primitive's shadow draws skip the
-    // caster clusters' culling, whose bounds are the rest pose's.
-    void setMotion(const std::vector<glm::mat4>& motion);
+    // on its program (motion.glsl); skinned primitives are deformed on the CPU
+    // and their vertex buffers written again when the skins' matrices change; a
+    // moved or skinned primitive's shadow draws skip the caster clusters'
+    // culling, whose bounds are the rest pose's.
+    void setPose(const GeometryPose& pose);
 
     // The material of primitive material index `index` (-1 or out of range: glTF's default).
     const Material& materialAt(int index) const;
@@ -87,11 +90,15 @@ private:
     void drawCasters(const GpuPrimitive& g, const CasterView* view) const;
     // The motion uniforms of primitive `index` on `p` (motion.glsl).
     void applyMotion(const Program& p, std::size_t index) const;
+    // The vertex buffer's floats (kVertexFloats per vertex) of `p` with these positions, normals and tangents.
+    static std::vector<float> interleaved(const Primitive& p, const std::vector<glm::vec3>& positions,
+                                          const std::vector<glm::vec3>& normals, const std::vector<glm::vec4>& tangents);
 
     const Scene& scene_;
     std::vector<GpuPrimitive> primitives_;
     std::vector<glm::mat4> motion_;      // per primitive, render space; empty: all at rest
     std::vector<glm::mat3> motionNormal_;
+    std::vector<std::vector<glm::mat4>> skinning_;  // the skins' matrices the vertex buffers hold (render space)
     // drawCasters' scratch: the visible ranges, and their offsets as glMultiDrawElements takes them
     mutable DrawRanges ranges_;
     mutable std::vector<const void*> offsets_;

@@ -60,7 +60,7 @@ struct VplLighting {
     std::unique_ptr<VplPool> pool;
     FrameLight lastPrimary;
     bool hasLastPrimary = false;
-    std::vector<glm::mat4> lastMotion;  // the geometry the pool last stepped over (FrameSetup::motion)
+    GeometryPose lastPose;  // the geometry the pool last stepped over (FrameSetup::pose)
     int countThisFrame = 0;  // VPLs in vplBuffer for the gather
     // Reuse: the primary light's RSM as read back (pooled mode steps its pool
     // on it again while the light holds still), the VPLs last uploaded, and

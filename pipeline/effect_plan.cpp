@@ -47,7 +47,7 @@ FrameReuse frameReuse(RenderMode mode, const FrameSetup* previous, const FrameSe
     r.shadowMap.assign(current.lights.size(), false);
     if (!previous) return r;
     const FrameSetup& prev = *previous;
-    r.geometrySame = prev.motion == current.motion;
+    r.geometrySame = prev.pose == current.pose;
     if (!r.geometrySame) return r;  // every view of the meshes changed: nothing is kept
     r.gbuffer = sameCamera(prev.camera, current.camera);
     const bool sameCount = prev.lights.size() == current.lights.size();
@@ -65,9 +65,9 @@ FrameReuse frameReuse(RenderMode mode, const FrameSetup* previous, const FrameSe
     return r;
 }
 
-bool keepsShadowMap(const FrameLight* lastDrawn, const FrameLight& now, const std::vector<glm::mat4>& motionDrawn,
-                    const std::vector<glm::mat4>& motionNow) {
-    return lastDrawn && sameLightPose(*lastDrawn, now) && motionDrawn == motionNow;
+bool keepsShadowMap(const FrameLight* lastDrawn, const FrameLight& now, const GeometryPose& poseDrawn,
+                    const GeometryPose& poseNow) {
+    return lastDrawn && sameLightPose(*lastDrawn, now) && poseDrawn == poseNow;
 }
 
 namespace {
@@ -165,7 +165,7 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
     FrameRanges indirectComputed, volumeComputed;
     FrameRanges maskedComputed;  // frames where a pass that tests alpha masks draws
     std::vector<FrameLight> lastDrawn;
-    std::vector<std::vector<glm::mat4>> motionDrawn;  // per light: the geometry its map was last drawn over
+    std::vector<GeometryPose> poseDrawn;  // per light: the geometry its map was last drawn over
     std::vector<bool> drawn;
     FrameSetup previous;
     bool hasPrevious = false;
@@ -185,7 +185,7 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
             litFrames.assign(cur.lights.size(), 0);
             maxIntensity.assign(cur.lights.size(), 0.f);
             lastDrawn.resize(cur.lights.size());
-            motionDrawn.resize(cur.lights.size());
+            poseDrawn.resize(cur.lights.size());
             drawn.assign(cur.lights.size(), false);
         }
         addFrame(plan.frames, f);
@@ -220,12 +220,12 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
             maxIntensity[i] = std::max(maxIntensity[i], l.intensity);
             if (!r.frame) addFrame(directComputed[i], f);
             if (!hasGeometry) continue;
-            if (!(plan.reuse && keepsShadowMap(drawn[i] ? &lastDrawn[i] : nullptr, l, motionDrawn[i], cur.motion))) {
+            if (!(plan.reuse && keepsShadowMap(drawn[i] ? &lastDrawn[i] : nullptr, l, poseDrawn[i], cur.pose))) {
                 addFrame(shadowComputed[i], f);
                 masksDrawn = true;
             }
             lastDrawn[i] = l;
-            motionDrawn[i] = cur.motion;
+            poseDrawn[i] = cur.pose;
             drawn[i] = true;
         }
         const bool primaryOn = primaryLightIndex(cur) >= 0;

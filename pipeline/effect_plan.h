@@ -8,7 +8,7 @@
 // Reuse is exact by construction: a result is kept only when everything it is
 // computed from is bit for bit what it was, so keeping it gives the same bytes
 // as computing it again. What decides is the camera, the lights, the geometry
-// (FrameSetup::motion: a frame whose meshes moved keeps nothing drawn of them;
+// (FrameSetup::pose: a frame whose meshes moved keeps nothing drawn of them;
 // a turntable moves the camera and the lights instead), and the state a mode
 // carries from frame to frame.
 //
@@ -58,17 +58,17 @@ struct FrameReuse {
     bool vpls = false;            // rsm and allsm: the VPLs drawn from the kept RSM and their shadow maps (same seed)
     bool lightsSame = false;      // every light unchanged in every respect (sameLight), none added or gone, over the same geometry
     bool frame = false;           // the whole image: camera and every light unchanged, in a mode without carried state
-    bool geometrySame = false;    // every primitive where it was (FrameSetup::motion equal); false: nothing above is kept
+    bool geometrySame = false;    // every primitive where it was (FrameSetup::pose equal); false: nothing above is kept
 };
 FrameReuse frameReuse(RenderMode mode, const FrameSetup* previous, const FrameSetup& current);
 
 // Keeps a light's shadow map when the pose it was last drawn for (null: never
-// drawn) is the light's pose now, over the same geometry (`motionDrawn`, the
-// FrameSetup::motion it was drawn for, equals `motionNow`). The renderer keeps
+// drawn) is the light's pose now, over the same geometry (`poseDrawn`, the
+// FrameSetup::pose it was drawn for, equals `poseNow`). The renderer keeps
 // a map across frames in which the light was off, so this compares with the
 // last drawn pose, not the previous frame's.
-bool keepsShadowMap(const FrameLight* lastDrawn, const FrameLight& now, const std::vector<glm::mat4>& motionDrawn,
-                    const std::vector<glm::mat4>& motionNow);
+bool keepsShadowMap(const FrameLight* lastDrawn, const FrameLight& now, const GeometryPose& poseDrawn,
+                    const GeometryPose& poseNow);
 
 // Inclusive ranges of frame numbers, increasing, for "frames 0-9, 20".
 using FrameRanges = std::vector<std::pair<int, int>>;

@@ -386,7 +386,7 @@ FrameSetup resolveFrame(const Scene& scene, const Config& config, int frame) {
     const glm::mat4 rig = studioRig(scene, config.turntable, frame);
     setup.camera = resolveCamera(scene, config, setup.timeSec, rig);
     setup.lights = resolveLights(scene, config, setup.timeSec, setup.camera, rig);
-    setup.motion = primitiveMotion(scene, setup.timeSec);
+    setup.pose = geometryPose(scene, setup.timeSec);
     return setup;
 }
 

@@ -2,6 +2,7 @@
 // One frame, fully resolved: where the camera is and what every light does at
 // this frame's time. The renderer needs nothing else from the config.
 #include "pipeline/config.h"
+#include "pipeline/motion.h"
 #include "pipeline/scene.h"
 
 #include <functional>
@@ -34,9 +35,10 @@ struct FrameSetup {
     float timeSec = 0.f;
     FrameCamera camera;
     std::vector<FrameLight> lights;
-    // Per primitive, its motion from the rest pose at this time (pipeline/motion.h);
-    // empty when no primitive moves: the geometry is the scene's as loaded.
-    std::vector<glm::mat4> motion;
+    // Where the meshes are at this time (pipeline/motion.h): each primitive's
+    // rigid motion from the rest pose, each skin's joint matrices; empty when
+    // nothing moves or deforms: the geometry is the scene's as loaded.
+    GeometryPose pose;
 };
 
 // Resolves camera, lights and the meshes' motion for a frame at time frame / fps. Throws InputError

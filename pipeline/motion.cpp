@@ -113,16 +113,82 @@ std::vector<glm::mat4> primitiveMotion(const Scene& scene, float timeSec) {
     return motionAt(scene, moved, targets, restFromWorldOf(scene, targets), timeSec);
 }
 
-Scene posedScene(const Scene& scene, const std::vector<glm::mat4>& motion) {
-    if (motion.empty()) return scene;
-    if (motion.size() != scene.primitives.size())
+std::vector<std::vector<glm::mat4>> skinMatrices(const Scene& scene, float timeSec, bool atRest) {
+    std::vector<std::vector<glm::mat4>> out;
+    if (scene.skins.empty()) return out;
+    const std::vector<glm::mat4> world = nodeWorlds(scene, channelTargets(scene), atRest, timeSec);
+    for (const Skin& skin : scene.skins) {
+        std::vector<glm::mat4> m(skin.joints.size(), glm::mat4(1.f));
+        for (std::size_t j = 0; j < skin.joints.size(); ++j) {
+            const int node = skin.joints[j];
+            if (node >= 0 && std::size_t(node) < world.size())
+                m[j] = world[std::size_t(node)] * (j < skin.inverseBind.size() ? skin.inverseBind[j] : glm::mat4(1.f));
+        }
+        out.push_back(std::move(m));
+    }
+    return out;
+}
+
+GeometryPose geometryPose(const Scene& scene, float timeSec) {
+    GeometryPose pose;
+    pose.motion = primitiveMotion(scene, timeSec);
+    pose.skinning = skinMatrices(scene, timeSec);
+    return pose;
+}
+
+void skinVertices(const Primitive& p, const std::vector<glm::mat4>& joints, std::vector<glm::vec3>& positions,
+                  std::vector<glm::vec3>& normals, std::vector<glm::vec4>& tangents) {
+    const std::size_t n = p.bindPositions.size(), k = std::size_t(p.influences);
+    positions.resize(n);
+    normals.resize(p.bindNormals.size());
+    tangents.resize(p.bindTangents.size());
+    for (std::size_t v = 0; v < n; ++v) {
+        glm::mat4 m(0.f);
+        float sum = 0.f;
+        for (std::size_t i = 0; i < k; ++i) {
+            const float w = p.jointWeights[v * k + i];
+            const std::size_t j = p.jointIndices[v * k + i];
+            if (w == 0.f || j >= joints.size()) continue;
+            m += joints[j] * w;
+            sum += w;
+        }
+        if (sum > 0.f) m /= sum;
+        else m = glm::mat4(1.f);
+        positions[v] = glm::vec3(m * glm::vec4(p.bindPositions[v], 1.f));
+        const glm::mat3 linear(m);
+        if (v < normals.size()) {
+            const glm::vec3 d = linear * p.bindNormals[v];
+            const float len = glm::length(d);
+            normals[v] = len > 0.f && std::isfinite(len) ? d / len : p.bindNormals[v];
+        }
+        if (v < tangents.size()) {
+            const glm::vec3 d = linear * glm::vec3(p.bindTangents[v]);
+            const float len = glm::length(d);
+            tangents[v] = len > 0.f && std::isfinite(len) ? glm::vec4(d / len, p.bindTangents[v].w) : p.bindTangents[v];
+        }
+    }
+}
+
+Scene posedScene(const Scene& scene, const GeometryPose& pose) {
+    if (pose.empty()) return scene;
+    const std::vector<glm::mat4>& motion = pose.motion;
+    if (!motion.empty() && motion.size() != scene.primitives.size())
         throw std::invalid_argument("posedScene: " + std::to_string(motion.size()) + " motions for " +
                                     std::to_string(scene.primitives.size()) + " primitives");
+    if (!pose.skinning.empty() && pose.skinning.size() != scene.skins.size())
+        throw std::invalid_argument("posedScene: " + std::to_string(pose.skinning.size()) + " skins posed, the scene has " +
+                                    std::to_string(scene.skins.size()));
     Scene out = scene;
     for (std::size_t i = 0; i < out.primitives.size(); ++i) {
-        const glm::mat4& m = motion[i];
-        if (m == glm::mat4(1.f)) continue;
         Primitive& p = out.primitives[i];
+        if (p.skin >= 0 && std::size_t(p.skin) < pose.skinning.size()) {
+            skinVertices(p, pose.skinning[std::size_t(p.skin)], p.positions, p.normals, p.tangents);
+            p.bounds = Bounds();
+            for (const auto& v : p.positions) p.bounds.extend(v);
+            continue;
+        }
+        if (motion.empty() || motion[i] == glm::mat4(1.f)) continue;
+        const glm::mat4& m = motion[i];
         const glm::mat3 linear(m);
         const glm::mat3 normal = glm::inverseTranspose(linear);
         p.bounds = Bounds();
@@ -147,7 +213,9 @@ Scene posedScene(const Scene& scene, const std::vector<glm::mat4>& motion) {
 Bounds boundsOverMotion(const Scene& scene) {
     Bounds out;
     const std::vector<bool> moved = primitivesMoved(scene);
-    if (std::find(moved.begin(), moved.end(), true) == moved.end()) return out;
+    bool skinned = false;
+    for (const auto& p : scene.primitives) skinned = skinned || p.skin >= 0;
+    if (!skinned && std::find(moved.begin(), moved.end(), true) == moved.end()) return out;
     std::vector<float> keys;
     for (const auto& a : scene.animations)
         for (const auto& s : a.samplers)
@@ -169,7 +237,34 @@ Bounds boundsOverMotion(const Scene& scene) {
     }
     const std::vector<bool> targets = channelTargets(scene);
     const std::vector<glm::mat4> restFromWorld = restFromWorldOf(scene, targets);
-    for (float t : times) {
+    if (skinned) {
+        constexpr std::size_t kSkinnedTimes = 64;
+        const std::size_t stride = std::max<std::size_t>(1, (times.size() + kSkinnedTimes - 1) / kSkinnedTimes);
+        std::vector<glm::vec3> positions, normals;
+        std::vector<glm::vec4> tangents;
+        for (std::size_t k = 0; k < times.size(); k += stride) {
+            const auto skins = skinMatrices(scene, times[k]);
+            for (const auto& p : scene.primitives) {
+                if (p.skin < 0 || std::size_t(p.skin) >= skins.size()) continue;
+                Primitive shape;
+                shape.bindPositions = p.bindPositions;
+                shape.influences = p.influences;
+                shape.jointIndices = p.jointIndices;
+                shape.jointWeights = p.jointWeights;
+                skinVertices(shape, skins[std::size_t(p.skin)], positions, normals, tangents);
+                Bounds box;
+                for (const auto& v : positions)
+                    if (std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)) box.extend(v);
+                if (box.empty()) continue;
+                const glm::vec3 pad(0.02f * box.radius());
+                box.extend(box.min - pad);
+                box.extend(box.max + pad);
+                out.extend(box);
+            }
+        }
+    }
+    const bool anyMoved = std::find(moved.begin(), moved.end(), true) != moved.end();
+    for (float t : anyMoved ? times : std::vector<float>{}) {
         const std::vector<glm::mat4> motion = motionAt(scene, moved, targets, restFromWorld, t);
         for (std::size_t i = 0; i < scene.primitives.size(); ++i) {
             const Bounds& b = scene.primitives[i].bounds;

@@ -81,6 +81,23 @@ struct Primitive {
     std::vector<glm::vec4> colors;
     std::vector<std::uint32_t> indices;  // triangle list
     Bounds bounds;
+    // A skinned primitive (skin >= 0, an index into Scene::skins): the mesh-space
+    // vertices its skin deforms (positions, normals, tangents above are them
+    // skinned at the rest pose), and per vertex `influences` (4 or 8) joints, as
+    // indices into the skin's joints, with their weights (JOINTS_n, WEIGHTS_n).
+    int skin = -1;
+    std::vector<glm::vec3> bindPositions, bindNormals;
+    std::vector<glm::vec4> bindTangents;
+    int influences = 0;
+    std::vector<std::uint16_t> jointIndices;  // positions.size() x influences
+    std::vector<float> jointWeights;          // positions.size() x influences
+};
+
+// A glTF skin: its joints (node indices) and their inverse bind matrices.
+struct Skin {
+    std::string name;
+    std::vector<int> joints;
+    std::vector<glm::mat4> inverseBind;  // one per joint; identity where the file gives none
 };
 
 enum class LightType { Point, Spot, Directional };
@@ -161,6 +178,7 @@ struct Scene {
     std::vector<Light> lights;
     std::vector<Camera> cameras;
     std::vector<Animation> animations;
+    std::vector<Skin> skins;
     // Participating media from the config's `volumes:` (pipeline/volume.h);
     // empty for a scene without volumes, which then runs no volume code.
     std::vector<Volume> volumes;

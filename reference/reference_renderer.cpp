@@ -683,9 +683,9 @@ struct ReferenceRenderer::Posed {
     ReferenceRenderer renderer;
     FrameSetup still;
     Posed(const Impl& m, const FrameSetup& frame)
-        : scene(posedScene(m.scene, frame.motion)), renderer(scene, m.display, m.settings, m.width, m.height),
+        : scene(posedScene(m.scene, frame.pose)), renderer(scene, m.display, m.settings, m.width, m.height),
           still(frame) {
-        still.motion.clear();
+        still.pose = GeometryPose{};
     }
 };
 
@@ -708,7 +708,7 @@ ReferenceRenderer::ReferenceRenderer(const Scene& scene, const RenderSettings& d
 ReferenceRenderer::~ReferenceRenderer() = default;
 
 ReferenceImage ReferenceRenderer::render(const FrameSetup& frame) const {
-    if (!frame.motion.empty()) {
+    if (!frame.pose.empty()) {
         const Posed posed(*impl_, frame);
         return posed.renderer.render(posed.still);
     }
@@ -737,7 +737,7 @@ ReferenceImage ReferenceRenderer::render(const FrameSetup& frame) const {
 }
 
 std::vector<PixelProbe> ReferenceRenderer::probe(const FrameSetup& frame) const {
-    if (!frame.motion.empty()) {
+    if (!frame.pose.empty()) {
         const Posed posed(*impl_, frame);
         return posed.renderer.probe(posed.still);
     }

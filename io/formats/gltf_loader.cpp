@@ -306,6 +306,11 @@ std::string describeScene(const Scene& scene) {
         o << "  [" << i << "] " << named(a.name) << ": " << a.channels.size() << " channel(s), " << fmt(a.durationSec)
           << " s\n";
     }
+    if (!scene.skins.empty()) {
+        std::size_t skinned = 0;
+        for (const auto& p : scene.primitives) skinned += p.skin >= 0;
+        o << "skins: " << scene.skins.size() << " (" << skinned << " primitive(s) skinned)\n";
+    }
 
     auto list = [](const std::vector<std::string>& v) {
         std::string s;

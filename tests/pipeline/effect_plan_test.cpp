@@ -179,7 +179,7 @@ TEST(FrameReuse, KeepsExactlyWhatDidNotChange) {
 TEST(FrameReuse, AShadowMapIsKeptAgainstThePoseItWasLastDrawnFor) {
     FrameLight l;
     l.position = {1, 2, 3};
-    const std::vector<glm::mat4> still;
+    const GeometryPose still;
     EXPECT_FALSE(keepsShadowMap(nullptr, l, still, still));
     FrameLight brighter = l;
     brighter.intensity = 100.f;
@@ -188,9 +188,10 @@ TEST(FrameReuse, AShadowMapIsKeptAgainstThePoseItWasLastDrawnFor) {
     moved.outerConeRad *= 0.5f;
     EXPECT_FALSE(keepsShadowMap(&l, moved, still, still));
     // The same light over meshes that moved since the map was drawn keeps nothing.
-    const std::vector<glm::mat4> rest(2, glm::mat4(1.f));
-    std::vector<glm::mat4> turned = rest;
-    turned[1][3] = glm::vec4(0.f, 1.f, 0.f, 1.f);
+    GeometryPose rest;
+    rest.motion.assign(2, glm::mat4(1.f));
+    GeometryPose turned = rest;
+    turned.motion[1][3] = glm::vec4(0.f, 1.f, 0.f, 1.f);
     EXPECT_TRUE(keepsShadowMap(&l, brighter, rest, rest));
     EXPECT_FALSE(keepsShadowMap(&l, brighter, rest, turned));
 }
@@ -199,11 +200,11 @@ TEST(FrameReuse, MeshesThatMovedKeepNothing) {
     FrameSetup a;
     a.lights.push_back(FrameLight{});
     a.lights[0].intensity = 1.f;
-    a.motion.assign(3, glm::mat4(1.f));
+    a.pose.motion.assign(3, glm::mat4(1.f));
     FrameSetup b = a;
     const FrameReuse same = frameReuse(RenderMode::AllSm, &a, b);
     EXPECT_TRUE(same.geometrySame && same.gbuffer && same.rsm && same.vpls && same.frame);
-    b.motion[2][3] = glm::vec4(0.5f, 0.f, 0.f, 1.f);
+    b.pose.motion[2][3] = glm::vec4(0.5f, 0.f, 0.f, 1.f);
     for (RenderMode mode : {RenderMode::Direct, RenderMode::Rsm, RenderMode::Pooled, RenderMode::AllSm}) {
         const FrameReuse r = frameReuse(mode, &a, b);
         EXPECT_FALSE(r.geometrySame || r.gbuffer || r.rsm || r.vpls || r.frame || r.lightsSame) << toString(mode);

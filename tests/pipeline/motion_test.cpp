@@ -3,6 +3,7 @@
 // bounds over the animation.
 #include "pipeline/frame.h"
 #include "pipeline/motion.h"
+#include "two_bone_skin.h"
 
 #include <gtest/gtest.h>
 
@@ -65,8 +66,8 @@ TEST(Motion, AStillSceneHasNoMotionAndItsFramesNone) {
     EXPECT_TRUE(primitiveMotion(s, 1.f).empty());
     Config cfg;
     cfg.width = cfg.height = 8;
-    EXPECT_TRUE(resolveFrame(s, cfg, 3).motion.empty());
-    EXPECT_EQ(posedScene(s, {}).primitives[0].positions, s.primitives[0].positions);
+    EXPECT_TRUE(resolveFrame(s, cfg, 3).pose.empty());
+    EXPECT_EQ(posedScene(s, GeometryPose{}).primitives[0].positions, s.primitives[0].positions);
 }
 
 TEST(Motion, SkinnedOrSingularNodesStayAtRest) {
@@ -87,8 +88,7 @@ TEST(Motion, ThePosedSceneMovesPositionsNormalsTangentsAndBounds) {
     turn.values = {glm::vec4(0, 0, 0, 1), glm::vec4(q.x, q.y, q.z, q.w)};
     s.animations[0].samplers.push_back(turn);
     s.animations[0].channels.push_back(AnimationChannel{1, 0, AnimationPath::Rotation});
-    const std::vector<glm::mat4> motion = primitiveMotion(s, 2.f);
-    const Scene posed = posedScene(s, motion);
+    const Scene posed = posedScene(s, geometryPose(s, 2.f));
     const Primitive& p = posed.primitives[0];
     // Node 0 at (2, 0, 4), turned: local +x becomes -z, local +z becomes +x.
     EXPECT_NEAR(glm::length(p.positions[0] - glm::vec3(2, 0, 4)), 0.f, 1e-5f);
@@ -98,7 +98,9 @@ TEST(Motion, ThePosedSceneMovesPositionsNormalsTangentsAndBounds) {
     EXPECT_NEAR(p.bounds.max.z, 4.f, 1e-5f);
     EXPECT_EQ(posed.primitives[1].positions, s.primitives[1].positions);
     EXPECT_EQ(posed.bounds.min, s.bounds.min) << "the scene's bounds are kept";
-    EXPECT_THROW(posedScene(s, std::vector<glm::mat4>(1)), std::invalid_argument);
+    GeometryPose wrong;
+    wrong.motion.resize(1);
+    EXPECT_THROW(posedScene(s, wrong), std::invalid_argument);
 }
 
 TEST(Motion, TheBoundsOverTheAnimationHoldEveryPose) {
@@ -106,13 +108,57 @@ TEST(Motion, TheBoundsOverTheAnimationHoldEveryPose) {
     const Bounds b = boundsOverMotion(s);
     ASSERT_FALSE(b.empty());
     for (float t : {0.f, 0.3f, 1.f, 1.7f, 2.f, 5.f}) {
-        const Scene posed = posedScene(s, primitiveMotion(s, t));
+        const Scene posed = posedScene(s, geometryPose(s, t));
         for (const auto& v : posed.primitives[0].positions) {
             EXPECT_TRUE(glm::all(glm::greaterThanEqual(v, b.min)) && glm::all(glm::lessThanEqual(v, b.max))) << t;
         }
     }
     EXPECT_GE(b.max.z, 4.f);
     EXPECT_LT(b.max.z, 4.2f) << "padded by a few percent, no more";
+}
+
+// A bar along +x skinned to two joints: joint 0 at the origin, joint 1 at x = 1
+// (its child), which turns a quarter about +z over 1 s. The mesh's node sits at
+// x = 100, which a skin ignores (glTF).
+Scene twoBoneBar() {
+    Scene s;
+    vpltest::addTwoBoneRig(s, 90.f);
+    s.nodes[0].translation = {100, 0, 0};
+    Primitive p;
+    p.node = 0;
+    p.skin = 0;
+    p.bindPositions = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+    p.bindNormals.assign(3, glm::vec3(0, 1, 0));
+    p.influences = 4;
+    p.jointIndices = {0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0};
+    p.jointWeights = {1, 0, 0, 0, 0.5f, 0.5f, 0, 0, 1, 0, 0, 0};
+    p.indices = {0, 1, 2};
+    skinVertices(p, skinMatrices(s, 0.f, true)[0], p.positions, p.normals, p.tangents);
+    for (const auto& v : p.positions) p.bounds.extend(v);
+    s.bounds = p.bounds;
+    s.primitives.push_back(p);
+    return s;
+}
+
+TEST(Motion, ATwoBoneSkinBendsABarToItsAnalyticPose) {
+    const Scene s = twoBoneBar();
+    // At rest the skin leaves the bar where its mesh space has it (the node's x = 100 ignored).
+    EXPECT_EQ(s.primitives[0].positions, s.primitives[0].bindPositions);
+    EXPECT_FALSE(primitivesMoved(s)[0]) << "a skinned primitive is deformed, not moved";
+    const GeometryPose bent = geometryPose(s, 1.f);
+    ASSERT_EQ(bent.skinning.size(), 1u);
+    EXPECT_TRUE(bent.motion.empty());
+    const Scene posed = posedScene(s, bent);
+    const Primitive& p = posed.primitives[0];
+    const auto near = [](glm::vec3 a, glm::vec3 b) { return glm::length(a - b) < 1e-5f; };
+    EXPECT_TRUE(near(p.positions[0], {0, 0, 0}));
+    EXPECT_TRUE(near(p.positions[1], {1, 0, 0})) << "the joint itself, half on each bone";
+    EXPECT_TRUE(near(p.positions[2], {1, 1, 0})) << "the far end, turned a quarter about the joint";
+    EXPECT_TRUE(near(p.normals[2], {-1, 0, 0}));
+    EXPECT_TRUE(near(p.normals[1], glm::normalize(glm::vec3(-1, 1, 0)))) << "half way";
+    const Bounds b = boundsOverMotion(s);
+    EXPECT_GE(b.max.y, 1.f);
+    EXPECT_FALSE(geometryPose(s, 0.f) == bent);
 }
 
 }  // namespace

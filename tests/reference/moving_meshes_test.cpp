@@ -12,6 +12,7 @@
 #include "pipeline/motion.h"
 #include "reference/reference_renderer.h"
 #include "hard/hard_util.h"
+#include "two_bone_skin.h"
 
 using namespace vpl;
 using namespace vplhard;
@@ -90,14 +91,14 @@ TEST_F(MovingMeshes, EachFrameDrawsThePoseTheReferenceTraces) {
     const Scene scene = slidingBox(true);
     const Config cfg = config(RenderMode::Direct, false);
     const FrameSetup first = resolveFrame(scene, cfg, 0), last = resolveFrame(scene, cfg, kFrames - 1);
-    ASSERT_EQ(last.motion.size(), scene.primitives.size());
+    ASSERT_EQ(last.pose.motion.size(), scene.primitives.size());
     gpu::Renderer r(scene, cfg.render, cfg.width, cfg.height);
     const gpu::RenderedFrame atFirst = r.render(first), atLast = r.render(last);
     EXPECT_GT(relativeL1(atFirst, atLast), 0.01) << "the box should have moved, and its shadow with it";
     // The same pose, drawn from the posed scene at rest: the vertex shaders' motion is the CPU's.
-    const Scene posed = posedScene(scene, last.motion);
+    const Scene posed = posedScene(scene, last.pose);
     FrameSetup still = last;
-    still.motion.clear();
+    still.pose = GeometryPose{};
     gpu::Renderer p(posed, cfg.render, cfg.width, cfg.height);
     EXPECT_LT(relativeL1(atLast, p.render(still)), 1e-4);
     // And the GPU agrees with the reference as well at the last pose as at the first.
@@ -140,6 +141,63 @@ TEST_F(MovingMeshes, APooledSequenceFollowsASlidingOccluder) {
                 "box sliding %.4f\n",
                 err[0], err[1]);
     EXPECT_LT(err[1], 1.25 * err[0] + 0.01);
+}
+
+// A panel skinned to two joints (x = 0..2, y = 0..1 at z = 0, facing the camera),
+// its right half bending a third of a turn about z over one second.
+Scene skinnedPanel() {
+    Scene s;
+    s.sourcePath = "test:skinned_panel";
+    const int grey = addMaterial(s, glm::vec3(0.8f), "grey");
+    addMesh(s, makeQuad({-3, -1, -1}, {6, 0, 0}, {0, 4, 0}), grey, "wall");
+    vpltest::addTwoBoneRig(s, 120.f);
+    Primitive p;
+    p.name = "panel";
+    p.node = 0;
+    p.skin = 0;
+    p.material = grey;
+    p.influences = 4;
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 3; ++x) {
+            p.bindPositions.push_back(glm::vec3(float(x), float(y), 0.f));
+            p.bindNormals.push_back(glm::vec3(0, 0, 1));
+            const float w1 = x == 0 ? 0.f : x == 1 ? 0.5f : 1.f;
+            p.jointIndices.insert(p.jointIndices.end(), {0, 1, 0, 0});
+            p.jointWeights.insert(p.jointWeights.end(), {1.f - w1, w1, 0.f, 0.f});
+        }
+    p.indices = {0, 1, 4, 0, 4, 3, 1, 2, 5, 1, 5, 4};
+    skinVertices(p, skinMatrices(s, 0.f, true)[0], p.positions, p.normals, p.tangents);
+    s.primitives.push_back(p);
+    recomputeBounds(s);
+    s.bounds.extend(boundsOverMotion(s));
+    return s;
+}
+
+TEST_F(MovingMeshes, ASkinnedMeshIsDrawnWhereItsSkinPutsIt) {
+    const Scene scene = skinnedPanel();
+    Config cfg = lookAtConfig({1.f, 0.8f, 4.f}, {1.f, 0.8f, 0.f}, 60.f);
+    cfg.width = cfg.height = kPx;
+    cfg.frames.fps = 24.f;
+    cfg.lights.push_back(pointLight({1.f, 1.5f, 2.5f}, 8.f));
+    cfg.render = smallIndirect(cfg.render, RenderMode::Pooled);
+    const FrameSetup rest = resolveFrame(scene, cfg, 0), bent = resolveFrame(scene, cfg, 24);
+    ASSERT_EQ(bent.pose.skinning.size(), 1u);
+    gpu::Renderer r(scene, cfg.render, cfg.width, cfg.height);
+    const gpu::RenderedFrame atRest = r.render(rest), atBent = r.render(bent);
+    EXPECT_GT(relativeL1(atRest, atBent), 0.01) << "the panel should have bent";
+    FrameSetup still = bent;
+    still.pose = GeometryPose{};
+    gpu::Renderer p(posedScene(scene, bent.pose), cfg.render, cfg.width, cfg.height);
+    const gpu::RenderedFrame posed = p.render(still);
+    EXPECT_LT(relativeL1(atBent, posed), 0.02) << "the pooled frame after a bend, against a first frame of the pose";
+    // Direct light alone has no history: the two agree to rounding.
+    cfg.render.mode = RenderMode::Direct;
+    gpu::Renderer d(scene, cfg.render, cfg.width, cfg.height), dp(posedScene(scene, bent.pose), cfg.render, cfg.width,
+                                                                  cfg.height);
+    EXPECT_LT(relativeL1(d.render(bent), dp.render(still)), 1e-4);
+    const double errRest = radianceErrors(d.render(rest).linearRgb, reference(scene, rest, cfg)).relMse();
+    const double errBent = radianceErrors(d.render(bent).linearRgb, reference(scene, bent, cfg)).relMse();
+    EXPECT_LT(errBent, 1.5 * errRest + 1e-3) << "rest " << errRest << ", bent " << errBent;
 }
 
 // The near field traces a BVH of the meshes at rest: with moving meshes it is refused, naming the setting.

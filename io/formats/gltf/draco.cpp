@@ -31,7 +31,8 @@ DracoDecoded decodeDracoPrimitive(const AccessorReader& accessors, const tinyglt
     out.points = mesh->num_points();
     for (const auto& [name, id] : d.attributeIds) {
         bool used = name == "POSITION" || name == "NORMAL" || name == "TANGENT" || name == "TEXCOORD_0" ||
-                    name == "TEXCOORD_1" || name == "COLOR_0";
+                    name == "TEXCOORD_1" || name == "COLOR_0" || name == "JOINTS_0" || name == "JOINTS_1" ||
+                    name == "WEIGHTS_0" || name == "WEIGHTS_1";
         if (!used) continue;
         const std::string ap = path + ".attributes." + name;
         const draco::PointAttribute* attr = mesh->GetAttributeByUniqueId(std::uint32_t(id));

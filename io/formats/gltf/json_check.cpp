@@ -164,6 +164,7 @@ public:
         checkMeshes();
         checkCameras();
         checkNodes();
+        checkSkins();
         checkScenes();
         checkAnimations();
         return std::move(prep_);
@@ -632,6 +633,26 @@ private:
                    "has no bufferView and declares " + std::to_string(accessorCounts_[accessor]) +
                        " elements (used by " + use + "); at most " + std::to_string(kMaxZeroAccessorElements) +
                        " zero elements are accepted");
+    }
+
+    void checkSkins() {
+        const Json& skins = elements("skins");
+        for (std::size_t i = 0; i < skins.size(); ++i) {
+            const std::string p = idx("", "skins", i);
+            const Json& skin = skins[i];
+            if (!skin.is_object()) failAt(p, "must be an object");
+            indexField(skin, "inverseBindMatrices", count("accessors"), p, "accessors");
+            indexField(skin, "skeleton", count("nodes"), p, "nodes");
+            const Json* joints = member(skin, "joints");
+            if (!joints) failAt(p + ".joints", "is required");
+            if (!joints->is_array() || joints->empty()) failAt(p + ".joints", "must be a non-empty array of node indices");
+            if (joints->size() > 65536) failAt(p + ".joints", "holds more than 65536 joints");
+            for (std::size_t k = 0; k < joints->size(); ++k) {
+                const Json& j = (*joints)[k];
+                if (!isUInt(j) || j.get<std::uint64_t>() >= count("nodes"))
+                    failAt(p + ".joints[" + std::to_string(k) + "]", "must be a node index below " + std::to_string(count("nodes")));
+            }
+        }
     }
 
     void checkCameras() {

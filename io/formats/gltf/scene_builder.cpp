@@ -36,6 +36,10 @@ struct LocalPrimitive {
     std::vector<glm::vec2> uv0, uv1;
     std::vector<glm::vec4> colors;
     std::vector<std::uint32_t> indices;
+    int influences = 0;  // JOINTS_n / WEIGHTS_n sets read, times 4
+    std::vector<std::uint16_t> jointIndices;
+    std::vector<float> jointWeights;
+    std::string jointsPath;  // where JOINTS_0 is, for messages
 };
 
 class SceneBuilder {
@@ -49,6 +53,7 @@ public:
         scene_.extensionsUsed = model_.extensionsUsed;
         scene_.extensionsRequired = model_.extensionsRequired;
         buildNodes();
+        buildSkins();
         buildMaterials();
         buildGeometry();
         buildLightsAndCameras();
@@ -164,7 +169,6 @@ private:
                     }
                 }
             }
-            if (src.skin >= 0) hasSkin_ = true;
         }
         for (std::size_t i = 0; i < scene_.nodes.size(); ++i)
             for (int c : scene_.nodes[i].children) scene_.nodes[std::size_t(c)].parent = int(i);
@@ -194,7 +198,6 @@ private:
             }
         }
         std::sort(order_.begin(), order_.end());
-        if (hasSkin_) warn("skins are not supported: skinned meshes are drawn unskinned at their rest pose");
     }
 
     // ---- materials and textures
@@ -346,6 +349,36 @@ private:
         }
     }
 
+    // ---- skins
+
+    void buildSkins() {
+        for (std::size_t i = 0; i < model_.skins.size(); ++i) {
+            const auto& src = model_.skins[i];
+            const std::string p = "skins[" + std::to_string(i) + "]";
+            Skin skin;
+            skin.name = src.name;
+            skin.joints = src.joints;
+            skin.inverseBind.assign(skin.joints.size(), glm::mat4(1.f));
+            if (src.inverseBindMatrices >= 0) {
+                static const TypeRule mat4{TINYGLTF_TYPE_MAT4, true, {}, {}};
+                checkRule(src.inverseBindMatrices, mat4, p + ".inverseBindMatrices");
+                const std::vector<float> m = readFloats(src.inverseBindMatrices);
+                if (m.size() / 16 < skin.joints.size())
+                    failAt(p + ".inverseBindMatrices", "holds " + std::to_string(m.size() / 16) + " matrices for " +
+                                                           std::to_string(skin.joints.size()) + " joints");
+                for (std::size_t j = 0; j < skin.joints.size(); ++j) {
+                    for (int k = 0; k < 16; ++k) {
+                        const float x = m[j * 16 + std::size_t(k)];
+                        if (!std::isfinite(x))
+                            failAt(p + ".inverseBindMatrices", "matrix " + std::to_string(j) + " is not finite");
+                        glm::value_ptr(skin.inverseBind[j])[k] = x;
+                    }
+                }
+            }
+            scene_.skins.push_back(std::move(skin));
+        }
+    }
+
     // ---- geometry
 
     // The types an attribute's accessor may have (`type`: the accessor's, which picks COLOR_0's VEC3 or VEC4).
@@ -365,6 +398,10 @@ private:
         static const TypeRule colour3{TINYGLTF_TYPE_VEC3, true, {UB, US}, {}};
         static const TypeRule colour4{TINYGLTF_TYPE_VEC4, true, {UB, US}, {}};
         if (name == "COLOR_0") return type == TINYGLTF_TYPE_VEC3 ? colour3 : colour4;
+        static const TypeRule joints{TINYGLTF_TYPE_VEC4, false, {}, {UB, US}};
+        static const TypeRule weights{TINYGLTF_TYPE_VEC4, true, {UB, US}, {}};
+        if (name.rfind("JOINTS_", 0) == 0) return joints;
+        if (name.rfind("WEIGHTS_", 0) == 0) return weights;
         if (name == "POSITION") return quantization ? qPosition : position;
         if (name == "NORMAL") return quantization ? qNormal : normal;
         if (name == "TANGENT") return quantization ? qTangent : tangent;
@@ -474,6 +511,31 @@ private:
                     else repaired = true;
                 }
             if (repaired) warn(path + ": COLOR_0 holds non-finite values; replaced by 1");
+        }
+        // JOINTS_n and WEIGHTS_n in pairs, the sets side by side (4 influences per set).
+        std::vector<std::vector<float>> jointSets, weightSets;
+        for (int set = 0; set < 2; ++set) {
+            const std::string jn = "JOINTS_" + std::to_string(set), wn = "WEIGHTS_" + std::to_string(set);
+            if (!prim.attributes.count(jn) || !prim.attributes.count(wn)) break;
+            std::string jw, ww;
+            jointSets.push_back(*attribute(jn, jw));
+            weightSets.push_back(*attribute(wn, ww));
+            sameCount(jn, jointSets.back().size() / 4);
+            sameCount(wn, weightSets.back().size() / 4);
+            if (set == 0) out.jointsPath = path + ".attributes." + jn;
+        }
+        out.influences = int(jointSets.size()) * 4;
+        if (out.influences > 0) {
+            const std::size_t k = std::size_t(out.influences);
+            out.jointIndices.resize(n * k);
+            out.jointWeights.resize(n * k);
+            for (std::size_t set = 0; set < jointSets.size(); ++set)
+                for (std::size_t v = 0; v < n; ++v)
+                    for (std::size_t c = 0; c < 4; ++c) {
+                        out.jointIndices[v * k + set * 4 + c] = std::uint16_t(jointSets[set][v * 4 + c]);
+                        const float x = weightSets[set][v * 4 + c];
+                        out.jointWeights[v * k + set * 4 + c] = std::isfinite(x) && x > 0.f ? x : 0.f;
+                    }
         }
         if (auto v = attribute("TANGENT", where)) {
             sameCount("TANGENT", v->size() / 4);
@@ -603,12 +665,48 @@ private:
         for (int nodeIndex : order_) {
             const Node& node = scene_.nodes[std::size_t(nodeIndex)];
             if (node.mesh < 0) continue;
-            const std::vector<glm::mat4> instances = instancesOf(nodeIndex);
+            // A skin places its mesh (its node's transform and instances do not: glTF).
+            const std::vector<glm::mat4> instances =
+                node.skin >= 0 ? std::vector<glm::mat4>{glm::mat4(1.f)} : instancesOf(nodeIndex);
             for (std::size_t instance = 0; instance < instances.size(); ++instance)
                 bakeNode(nodeIndex, world_[std::size_t(nodeIndex)] * instances[instance], instances.size() > 1 ? int(instance) : -1,
                          cache, bakedTriangles);
         }
         if (hasMorphTargets_) warn("morph targets are not supported: meshes are drawn with their base shape");
+        if (unskinned_ > 0)
+            warn(unskinnedWhere_ + (unskinned_ > 1 ? " and " + std::to_string(unskinned_ - 1) + " more" : "") +
+                 ": on a skinned node but without JOINTS_0 and WEIGHTS_0: drawn unskinned, at the node");
+    }
+
+    // The node's primitive `p` (its mesh-space `local`) skinned: its skin's vertices,
+    // joints and weights, placed at the rest pose (pipeline/motion.h skinVertices).
+    Primitive skinnedPrimitive(int nodeIndex, const LocalPrimitive& local) {
+        const int skin = scene_.nodes[std::size_t(nodeIndex)].skin;
+        const std::size_t joints = scene_.skins[std::size_t(skin)].joints.size();
+        for (std::size_t i = 0; i < local.jointIndices.size(); ++i)
+            if (local.jointIndices[i] >= joints && local.jointWeights[i] > 0.f)
+                failAt(local.jointsPath, "vertex " + std::to_string(i / std::size_t(local.influences)) + " names joint " +
+                                             std::to_string(local.jointIndices[i]) + "; skins[" + std::to_string(skin) +
+                                             "] has " + std::to_string(joints));
+        if (restSkins_.empty()) restSkins_ = skinMatrices(scene_, 0.f, true);
+        Primitive prim;
+        prim.skin = skin;
+        prim.bindPositions = local.positions;
+        prim.bindNormals = local.normals;
+        prim.bindTangents = local.tangents;
+        prim.influences = local.influences;
+        prim.jointIndices = local.jointIndices;
+        prim.jointWeights = local.jointWeights;
+        skinVertices(prim, restSkins_[std::size_t(skin)], prim.positions, prim.normals, prim.tangents);
+        for (const auto& v : prim.positions) {
+            if (!isFinite(v)) failAt("skins[" + std::to_string(skin) + "]", "its joints at rest make a vertex non-finite");
+            prim.bounds.extend(v);
+        }
+        prim.indices = local.indices;
+        prim.uv0 = local.uv0;
+        prim.uv1 = local.uv1;
+        prim.colors = local.colors;
+        return prim;
     }
 
     // The most triangles the scene's meshes may bake into world space, instances
@@ -640,12 +738,19 @@ private:
                            std::to_string(kMaxBakedTriangles) + " triangles or " + std::to_string(kMaxPrimitives) +
                            " primitives");
 
-            Primitive prim;
+            const bool skinned = node.skin >= 0 && local.influences > 0;
+            if (node.skin >= 0 && !skinned && unskinned_++ == 0) unskinnedWhere_ = path;
+            Primitive prim = skinned ? skinnedPrimitive(nodeIndex, local) : Primitive();
             prim.name = "mesh " + (mesh.name.empty() ? std::to_string(node.mesh) : inQuotes(mesh.name)) +
                         " primitive " + std::to_string(p) + (instance >= 0 ? " instance " + std::to_string(instance) : "");
             prim.mesh = node.mesh;
             prim.node = nodeIndex;
             prim.material = mesh.primitives[p].material;
+            if (skinned) {
+                scene_.bounds.extend(prim.bounds);
+                scene_.primitives.push_back(std::move(prim));
+                continue;
+            }
             const std::size_t n = local.positions.size();
             prim.positions.resize(n);
             for (std::size_t i = 0; i < n; ++i) {
@@ -907,7 +1012,10 @@ private:
     std::map<std::pair<int, int>, int> textureMap_;  // (glTF image, sampler) -> Scene::textures
     std::map<int, int> imageTexture_;  // glTF image -> first Scene::textures using its pixels
     int generatedNormals_ = 0;
-    bool hasSkin_ = false, hasMorphTargets_ = false;
+    bool hasMorphTargets_ = false;
+    std::vector<std::vector<glm::mat4>> restSkins_;  // every skin's matrices at rest, once a skinned primitive needs them
+    int unskinned_ = 0;           // primitives of skinned nodes without JOINTS_0 and WEIGHTS_0
+    std::string unskinnedWhere_;  // the first of them
 };
 
 }  // namespace

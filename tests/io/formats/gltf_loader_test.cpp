@@ -640,6 +640,49 @@ TEST(GltfLoader, SpecularGlossinessIsDrawnAsItsDiffuseColourWithAWarning) {
                        "materials[0].extensions.KHR_materials_pbrSpecularGlossiness.diffuseTexture.index", "out of range");
 }
 
+// A skin: JOINTS_0 (unsigned byte) and WEIGHTS_0 (float) read, the mesh placed by
+// its joints at rest (its node's own transform ignored), the bind-space vertices
+// kept for the animation; a joint index past the skin's joints is refused at its path.
+TEST(GltfLoader, SkinsPlaceTheirMeshesByTheirJoints) {
+    auto tmp = vpltest::freshTempDir("gltf");
+    Mini m = Mini::triangle();
+    m.doc["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = m.addPositions({{0, 0, 1}, {0, 0, 1}, {0, 0, 1}});
+    const std::uint8_t joints[] = {0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+    const std::vector<glm::vec4> weights = {{1, 0, 0, 0}, {1, 0, 0, 0}, {0.5f, 0.5f, 0, 0}};
+    const int ja = m.addAccessor(joints, sizeof joints, 5121, 3, "VEC4");
+    const int wa = m.addAccessor(weights.data(), weights.size() * 16, 5126, 3, "VEC4");
+    m.doc["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"] = ja;
+    m.doc["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"] = wa;
+    const std::vector<glm::mat4> inverseBind = {glm::mat4(1.f), glm::mat4(1.f)};
+    const int ib = m.addAccessor(inverseBind.data(), inverseBind.size() * 64, 5126, 2, "MAT4");
+    m.doc["nodes"] = {{{"mesh", 0}, {"skin", 0}, {"translation", {100, 0, 0}}},
+                      {{"translation", {0, 0, 5}}},
+                      {{"translation", {0, 2, 5}}}};
+    m.doc["scenes"][0]["nodes"] = {0, 1, 2};
+    m.doc["skins"] = {{{"joints", {1, 2}}, {"inverseBindMatrices", ib}}};
+    const vpl::Scene s = vpl::loadGltfFile(m.writeGltf(tmp, "skinned").string());
+    for (const auto& w : s.warnings) EXPECT_EQ(w.find("skin"), std::string::npos) << w;
+    ASSERT_EQ(s.skins.size(), 1u);
+    ASSERT_EQ(s.primitives.size(), 1u);
+    const vpl::Primitive& p = s.primitives[0];
+    EXPECT_EQ(p.skin, 0);
+    EXPECT_EQ(p.influences, 4);
+    EXPECT_EQ(p.bindPositions[1], glm::vec3(1, 0, 0));
+    const auto near = [](glm::vec3 a, glm::vec3 b) { return glm::length(a - b) < 1e-5f; };
+    EXPECT_TRUE(near(p.positions[0], {0, 0, 5})) << "joint 0 moves it by +5 z";
+    EXPECT_TRUE(near(p.positions[1], {1, 2, 5})) << "joint 1 by (0, 2, 5)";
+    EXPECT_TRUE(near(p.positions[2], {0, 2, 5})) << "half of each";
+    EXPECT_GE(s.bounds.max.z, 5.f);
+    EXPECT_NE(vpl::describeScene(s).find("skins: 1 (1 primitive(s) skinned)"), std::string::npos);
+
+    const std::uint8_t bad[] = {0, 0, 0, 0, 3, 0, 0, 0, 1, 0, 0, 0};
+    m.doc["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"] = m.addAccessor(bad, sizeof bad, 5121, 3, "VEC4");
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile(m.writeGltf(tmp, "badjoint").string()),
+                       "meshes[0].primitives[0].attributes.JOINTS_0", "names joint 3");
+    m.doc["skins"][0]["joints"] = {1, 7};
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile(m.writeGltf(tmp, "badnode").string()), "skins[0].joints[1]", "node index");
+}
+
 // COLOR_0 as linear RGBA, whichever of glTF's types holds it: float RGB (alpha 1),
 // normalised unsigned byte RGBA; through node transforms unchanged; a type glTF
 // does not allow is refused at its path.
