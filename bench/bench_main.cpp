@@ -18,6 +18,10 @@
 //           Renderer::advance (the pool step alone, as chunks, --resume and
 //           frame selections step over frames they do not write), and what
 //           the first frame drawn after the steps costs above its twin.
+//   skinning: a skinned grid of 29,768 triangles (two joints bending it,
+//           pipeline/motion.h) in pooled mode: frames whose joints move
+//           against the same grid with its joints still, and the CPU
+//           deformation alone (skinVertices) per frame.
 //
 // Frames are interleaved (frame k of every variant, then frame k+1) so that
 // load from elsewhere on the machine hits every variant alike; warm-up frames
@@ -32,10 +36,12 @@
 #include "pipeline/error.h"
 #include "pipeline/frame.h"
 #include "pipeline/metrics.h"
+#include "pipeline/motion.h"
 #include "pipeline/render_limits.h"
 
 #include <CLI/CLI.hpp>
 #include <glm/gtc/constants.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -69,10 +75,11 @@ struct Options {
     int warmup = 2;
     int tilingFrames = 3;
     std::string backend = "auto";
-    std::string only;  // "", "modes", "tiling" or "gather"
+    std::string only;  // "", "modes", "tiling", "gather", "replay" or "skinning"
     std::string config = VPLPOOL_BENCH_DEFAULT_CONFIG;  // the gather bench's render
     int gatherFrames = 6;
     int replayFrames = 12;
+    int skinFrames = 4;
     std::string csv;
 };
 
@@ -298,6 +305,133 @@ std::string benchReplay(const Options& o, Backend backend, std::vector<Row>& row
     return buf;
 }
 
+// A grid of cells x cells quads over x in [0, 2], y in [0, 1] (z = 0, facing +z),
+// skinned to two joints that bend it about x = 1: joint 1 turns 90 degrees about
+// +z over the first second. Over a floor, under a spot.
+Scene skinnedGrid(int cells) {
+    Scene s;
+    s.sourcePath = "generated:skinned_grid";
+    Material grey;
+    grey.baseColorFactor = glm::vec4(0.8f, 0.8f, 0.8f, 1.f);
+    s.materials.push_back(grey);
+    Primitive floor;
+    floor.positions = {{-2, -0.5f, 2}, {4, -0.5f, 2}, {4, -0.5f, -2}, {-2, -0.5f, -2}};
+    floor.normals.assign(4, glm::vec3(0, 1, 0));
+    floor.indices = {0, 1, 2, 0, 2, 3};
+    floor.material = 0;
+    s.nodes.resize(3);
+    s.nodes[0].mesh = 0;
+    s.nodes[0].skin = 0;
+    s.nodes[1].children = {2};
+    s.nodes[2].parent = 1;
+    s.nodes[2].translation = {1, 0, 0};
+    s.rootNodes = {0, 1};
+    Skin skin;
+    skin.joints = {1, 2};
+    skin.inverseBind = {glm::mat4(1.f), glm::translate(glm::mat4(1.f), glm::vec3(-1, 0, 0))};
+    s.skins.push_back(skin);
+    Primitive grid;
+    grid.node = 0;
+    grid.skin = 0;
+    grid.material = 0;
+    grid.influences = 4;
+    for (int y = 0; y <= cells; ++y)
+        for (int x = 0; x <= cells; ++x) {
+            const float px = 2.f * float(x) / float(cells), py = float(y) / float(cells);
+            grid.bindPositions.push_back({px, py, 0.f});
+            grid.bindNormals.push_back({0, 0, 1});
+            const float w1 = std::clamp((px - 0.8f) / 0.4f, 0.f, 1.f);
+            grid.jointIndices.insert(grid.jointIndices.end(), {0, 1, 0, 0});
+            grid.jointWeights.insert(grid.jointWeights.end(), {1.f - w1, w1, 0.f, 0.f});
+        }
+    const auto at = [&](int x, int y) { return std::uint32_t(y * (cells + 1) + x); };
+    for (int y = 0; y < cells; ++y)
+        for (int x = 0; x < cells; ++x)
+            grid.indices.insert(grid.indices.end(),
+                                {at(x, y), at(x + 1, y), at(x + 1, y + 1), at(x, y), at(x + 1, y + 1), at(x, y + 1)});
+    skinVertices(grid, skinMatrices(s, 0.f, true)[0], grid.positions, grid.normals, grid.tangents);
+    s.primitives = {floor, grid};
+    Animation a;
+    AnimationSampler turn;
+    turn.timesSec = {0.f, 1.f};
+    const glm::quat q = glm::angleAxis(glm::radians(90.f), glm::vec3(0, 0, 1));
+    turn.values = {glm::vec4(0, 0, 0, 1), glm::vec4(q.x, q.y, q.z, q.w)};
+    a.samplers.push_back(turn);
+    a.channels.push_back(AnimationChannel{0, 2, AnimationPath::Rotation});
+    a.durationSec = 1.f;
+    s.animations.push_back(a);
+    for (auto& p : s.primitives) {
+        p.bounds = Bounds();
+        for (const auto& v : p.positions) p.bounds.extend(v);
+        s.bounds.extend(p.bounds);
+    }
+    s.bounds.extend(boundsOverMotion(s));
+    return s;
+}
+
+std::string benchSkinning(const Options& o, Backend backend, const RenderSettings& counts, int w, int h,
+                          std::vector<Row>& rows) {
+    const Scene scene = skinnedGrid(122);
+    Config cfg;
+    cfg.width = w, cfg.height = h;
+    cfg.camera.kind = CameraSpec::Kind::LookAt;
+    cfg.camera.position = {1.f, 1.2f, 3.5f};
+    cfg.camera.target = {1.f, 0.4f, 0.f};
+    cfg.gltfLights = false;
+    LightSpec spot;
+    spot.name = "spot";
+    spot.type = LightType::Spot;
+    spot.position = {1.f, 2.5f, 2.f};
+    spot.target = {1.f, 0.f, 0.f};
+    spot.intensity = 20.f;
+    spot.innerConeRad = glm::radians(40.f);
+    spot.outerConeRad = glm::radians(60.f);
+    cfg.lights.push_back(spot);
+    cfg.frames.fps = 24.f;
+    cfg.render = counts;
+    cfg.render.backend = backend;
+    std::fprintf(stderr, "vplpool-bench: skinned grid of %zu triangles, joints moving against still, at %dx%d\n",
+                 scene.triangleCount(), w, h);
+    std::vector<Variant> vs(2);
+    vs[0].name = "skinned, joints moving";
+    vs[1].name = "skinned, joints still";
+    for (auto& v : vs) {
+        v.settings = cfg.render;
+        v.renderer = std::make_unique<gpu::Renderer>(scene, v.settings, w, h);
+    }
+    std::vector<double> deformMs;
+    std::vector<glm::vec3> positions, normals;
+    std::vector<glm::vec4> tangents;
+    const int total = 2 + o.skinFrames;
+    for (int f = 0; f < total; ++f) {
+        for (int i = 0; i < 2; ++i) {
+            FrameSetup setup = resolveFrame(scene, cfg, i == 0 ? f : 0);
+            setup.frame = f;
+            gpu::RenderedFrame out = vs[std::size_t(i)].renderer->render(setup);
+            if (f >= 2) {
+                vs[std::size_t(i)].frameMs.push_back(out.frameMs);
+                for (const auto& [pass, ms] : out.passMs) vs[std::size_t(i)].passMs[pass].push_back(ms);
+                vs[std::size_t(i)].shadowMaps.push_back(out.vplShadowMapsDrawn);
+            }
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        skinVertices(scene.primitives[1], skinMatrices(scene, float(f) / cfg.frames.fps)[0], positions, normals, tangents);
+        if (f >= 2) deformMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        std::fprintf(stderr, "\r  frame %d/%d", f + 1, total);
+        std::fflush(stderr);
+    }
+    std::fputc('\n', stderr);
+    for (const auto& v : vs) rows.push_back(rowOf("skinning", "skinned_grid", w, h, v));
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "- skinned grid (%zu triangles) %dx%d pooled: a frame whose joints move %.1f ms against %.1f ms with "
+                  "them still (kept whole); of the moving frame, drawing every pooled VPL's shadow map again (%.0f "
+                  "maps) %.1f ms, the CPU deformation %.2f ms\n",
+                  scene.triangleCount(), w, h, median(vs[0].frameMs), median(vs[1].frameMs), median(vs[0].shadowMaps),
+                  passMedian(vs[0], "vpl_shadow"), median(deformMs));
+    return buf;
+}
+
 int run(const Options& o) {
     int w = 0, h = 0, tw = 0, th = 0;
     parseResolution(o.resolution, w, h);
@@ -315,7 +449,9 @@ int run(const Options& o) {
     Backend backend;
     if (!parseBackend(o.backend, backend)) throw InputError(SourceLoc{"--backend"}, "auto, egl or osmesa");
     const std::vector<std::string> scenes =
-        o.only == "gather" || o.only == "replay" ? std::vector<std::string>{} : o.scenes.empty() ? defaultScenes() : o.scenes;
+        o.only == "gather" || o.only == "replay" || o.only == "skinning" ? std::vector<std::string>{}
+        : o.scenes.empty()                                               ? defaultScenes()
+                                                                         : o.scenes;
 
     const auto ctx = gpu::GlContext::create(backend);
     const auto& info = ctx->info();
@@ -425,6 +561,7 @@ int run(const Options& o) {
 
     if (o.only.empty() || o.only == "gather") summary += benchGather(o, backend, rows);
     if (o.only.empty() || o.only == "replay") summary += benchReplay(o, backend, rows);
+    if (o.only.empty() || o.only == "skinning") summary += benchSkinning(o, backend, counts, w, h, rows);
 
     std::printf("| bench | scene | resolution | variant | frame ms | indirect ms | vpl_shadow ms | validation ms | rsm ms | shadow maps/frame |\n");
     std::printf("|---|---|---|---|---:|---:|---:|---:|---:|---:|\n");
@@ -464,13 +601,15 @@ int main(int argc, char** argv) {
     app.add_option("--warmup", o.warmup, "frames rendered first and not measured (modes)")->capture_default_str();
     app.add_option("--tiling-frames", o.tilingFrames, "measured frames per variant (tiling; one warm-up)")->capture_default_str();
     app.add_option("--backend", o.backend, "auto | egl | osmesa")->capture_default_str();
-    app.add_option("--only", o.only, "modes | tiling | gather | replay")
-        ->check(CLI::IsMember({"modes", "tiling", "gather", "replay"}));
+    app.add_option("--only", o.only, "modes | tiling | gather | replay | skinning")
+        ->check(CLI::IsMember({"modes", "tiling", "gather", "replay", "skinning"}));
     app.add_option("--config", o.config, "the gather and replay benches' config (its scene, camera, lights, settings)")
         ->capture_default_str();
     app.add_option("--gather-frames", o.gatherFrames, "measured frames per variant (gather; two warm-up)")
         ->capture_default_str();
     app.add_option("--replay-frames", o.replayFrames, "measured frames per variant (replay; two warm-up)")
+        ->capture_default_str();
+    app.add_option("--skin-frames", o.skinFrames, "measured frames per variant (skinning; two warm-up)")
         ->capture_default_str();
     app.add_option("--csv", o.csv, "also write the table as CSV");
     try {
