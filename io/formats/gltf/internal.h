@@ -151,4 +151,14 @@ DracoDecoded decodeDracoPrimitive(const AccessorReader& accessors, const tinyglt
 
 void buildScene(const std::string& file, const Prepared& prep, tinygltf::Model& model, Scene& scene);
 
+// The scene builder's geometry pass (io/formats/gltf/geometry_builder.cpp): scene.primitives
+// from the meshes of the nodes in `order` (reachable, by index) at their rest world
+// transforms `world`, after the nodes, skins and materials are built.
+struct GeometryBuilt {
+    int generatedNormals = 0;  // primitives given smooth normals for want of NORMAL
+};
+GeometryBuilt buildGeometry(const std::string& file, const Prepared& prep, tinygltf::Model& model,
+                            const AccessorReader& accessors, const std::vector<glm::mat4>& world,
+                            const std::vector<int>& order, Scene& scene);
+
 }  // namespace vpl::gltf
