@@ -187,13 +187,13 @@ TEST_F(MovingMeshes, ASkinnedMeshIsDrawnWhereItsSkinPutsIt) {
     EXPECT_GT(relativeL1(atRest, atBent), 0.01) << "the panel should have bent";
     FrameSetup still = bent;
     still.pose = GeometryPose{};
-    gpu::Renderer p(posedScene(scene, bent.pose), cfg.render, cfg.width, cfg.height);
+    const Scene posedPanel = posedScene(scene, bent.pose);  // a renderer holds its scene: it must outlive it
+    gpu::Renderer p(posedPanel, cfg.render, cfg.width, cfg.height);
     const gpu::RenderedFrame posed = p.render(still);
     EXPECT_LT(relativeL1(atBent, posed), 0.02) << "the pooled frame after a bend, against a first frame of the pose";
     // Direct light alone has no history: the two agree to rounding.
     cfg.render.mode = RenderMode::Direct;
-    gpu::Renderer d(scene, cfg.render, cfg.width, cfg.height), dp(posedScene(scene, bent.pose), cfg.render, cfg.width,
-                                                                  cfg.height);
+    gpu::Renderer d(scene, cfg.render, cfg.width, cfg.height), dp(posedPanel, cfg.render, cfg.width, cfg.height);
     EXPECT_LT(relativeL1(d.render(bent), dp.render(still)), 1e-4);
     const double errRest = radianceErrors(d.render(rest).linearRgb, reference(scene, rest, cfg)).relMse();
     const double errBent = radianceErrors(d.render(bent).linearRgb, reference(scene, bent, cfg)).relMse();
@@ -204,8 +204,9 @@ TEST_F(MovingMeshes, ASkinnedMeshIsDrawnWhereItsSkinPutsIt) {
 TEST_F(MovingMeshes, TheNearFieldIsRefusedForMovingMeshes) {
     Config cfg = config(RenderMode::Pooled, false);
     cfg.render.nearFieldRays = 16;
+    const Scene sliding = slidingBox(true);
     try {
-        gpu::Renderer r(slidingBox(true), cfg.render, cfg.width, cfg.height);
+        gpu::Renderer r(sliding, cfg.render, cfg.width, cfg.height);
         ADD_FAILURE() << "a near field over moving meshes should be refused";
     } catch (const InputError& e) {
         EXPECT_EQ(e.where().file, "render.near_field_rays");
