@@ -89,8 +89,7 @@ private:
             if (name == "KHR_materials_variants")
                 seen(name + ": its variants are not offered; every primitive is drawn with its default material",
                      "extensionsUsed");
-            else
-            if (name == "KHR_texture_basisu" || name == "EXT_texture_webp" || name == "EXT_texture_avif")
+            else if (name == "KHR_texture_basisu" || name == "EXT_texture_webp" || name == "EXT_texture_avif")
                 seen(name + " images are not decoded: its textures are drawn with their fallback image, or "
                             "without a texture where the file gives none",
                      "extensionsUsed");
