@@ -260,10 +260,11 @@ private:
     }
 
     // KHR_materials_pbrSpecularGlossiness (older exporters): its diffuse colour is
-    // what a diffuse surface reflects, so it becomes the base colour (factor and
-    // texture, sRGB as base colour is). The published conversions to
-    // metallic-roughness (the extension's own appendix, glTF-Transform's) differ
-    // only in the specular part, which no pass draws: the renderer is diffuse.
+    // what its diffuse lobe reflects, so it becomes the base colour (factor and
+    // texture, sRGB as base colour is). The extension's published conversion to
+    // metallic-roughness mixes the specular colour into the base colour of
+    // metallic-looking materials; a renderer that draws diffuse reflection alone
+    // shows the model most faithfully by its diffuse colour.
     void diffuseAsBaseColour(const tinygltf::Value& sg, const std::string& path, Material& m) {
         m.baseColorFactor = glm::vec4(1.f);
         if (sg.Has("diffuseFactor")) {
