@@ -212,6 +212,14 @@ Scene posedScene(const Scene& scene, const GeometryPose& pose) {
 
 Bounds boundsOverMotion(const Scene& scene) {
     Bounds out;
+    // A pose's box, padded by 2% of its radius for what moves between the sampled times.
+    const auto extendPadded = [&out](Bounds box) {
+        if (box.empty()) return;
+        const glm::vec3 pad(0.02f * box.radius());
+        box.extend(box.min - pad);
+        box.extend(box.max + pad);
+        out.extend(box);
+    };
     const std::vector<bool> moved = primitivesMoved(scene);
     bool skinned = false;
     for (const auto& p : scene.primitives) skinned = skinned || p.skin >= 0;
@@ -255,11 +263,7 @@ Bounds boundsOverMotion(const Scene& scene) {
                 Bounds box;
                 for (const auto& v : positions)
                     if (std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)) box.extend(v);
-                if (box.empty()) continue;
-                const glm::vec3 pad(0.02f * box.radius());
-                box.extend(box.min - pad);
-                box.extend(box.max + pad);
-                out.extend(box);
+                extendPadded(box);
             }
         }
     }
@@ -275,11 +279,7 @@ Bounds boundsOverMotion(const Scene& scene) {
                 const glm::vec3 w(motion[i] * glm::vec4(corner, 1.f));
                 if (std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z)) box.extend(w);
             }
-            if (box.empty()) continue;
-            const glm::vec3 pad(0.02f * box.radius());
-            box.extend(box.min - pad);
-            box.extend(box.max + pad);
-            out.extend(box);
+            extendPadded(box);
         }
     }
     return out;
