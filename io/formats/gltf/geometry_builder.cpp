@@ -40,11 +40,11 @@ struct LocalPrimitive {
     std::string jointsPath;  // where JOINTS_0 is, for messages
 };
 
-class GeometryBuilder {
+class GeometryBuilder : BuilderPass {
 public:
-    GeometryBuilder(const std::string& file, const Prepared& prep, tinygltf::Model& model, const AccessorReader& accessors,
+    GeometryBuilder(const std::string& file, const Prepared& prep, tinygltf::Model& model,
                     const std::vector<glm::mat4>& world, const std::vector<int>& order, Scene& scene)
-        : file_(file), prep_(prep), model_(model), accessors_(accessors), world_(world), order_(order), scene_(scene) {}
+        : BuilderPass(file, model, scene), prep_(prep), world_(world), order_(order) {}
 
     int generatedNormals() const { return generatedNormals_; }
 
@@ -463,26 +463,9 @@ public:
     }
 
 private:
-    [[noreturn]] void failAt(const std::string& path, const std::string& message) const { fail(file_, path, message); }
-    void warn(const std::string& w) { scene_.warnings.push_back(w); }
-    void checkRule(int accessor, const TypeRule& rule, const std::string& use) const {
-        accessors_.checkRule(accessor, rule, use);
-    }
-    std::vector<float> readFloats(int accessor) const { return accessors_.readFloats(accessor); }
-    std::vector<std::uint32_t> readIndices(int accessor, const std::string& use) const {
-        return accessors_.readIndices(accessor, use);
-    }
-    DracoDecoded decodeDraco(int m, int p, const DracoPrimitive& d) const {
-        return decodeDracoPrimitive(accessors_, model_, file_, m, p, d);
-    }
-
-    const std::string& file_;
     const Prepared& prep_;
-    tinygltf::Model& model_;
-    const AccessorReader& accessors_;
     const std::vector<glm::mat4>& world_;
     const std::vector<int>& order_;
-    Scene& scene_;
     int generatedNormals_ = 0;
     bool hasMorphTargets_ = false;
     std::vector<std::vector<glm::mat4>> restSkins_;  // every skin's matrices at rest, once a skinned primitive needs them
@@ -493,9 +476,8 @@ private:
 }  // namespace
 
 GeometryBuilt buildGeometry(const std::string& file, const Prepared& prep, tinygltf::Model& model,
-                            const AccessorReader& accessors, const std::vector<glm::mat4>& world,
-                            const std::vector<int>& order, Scene& scene) {
-    GeometryBuilder builder(file, prep, model, accessors, world, order, scene);
+                            const std::vector<glm::mat4>& world, const std::vector<int>& order, Scene& scene) {
+    GeometryBuilder builder(file, prep, model, world, order, scene);
     builder.buildGeometry();
     return {builder.generatedNormals()};
 }

@@ -151,6 +151,34 @@ DracoDecoded decodeDracoPrimitive(const AccessorReader& accessors, const tinyglt
 
 void buildScene(const std::string& file, const Prepared& prep, tinygltf::Model& model, Scene& scene);
 
+// What the scene builder's passes share: the file (for messages), the model,
+// its accessor reader and the scene they fill, with the reads and messages each
+// pass makes (io/formats/gltf/scene_builder.cpp, geometry_builder.cpp).
+class BuilderPass {
+protected:
+    BuilderPass(const std::string& file, tinygltf::Model& model, Scene& scene)
+        : file_(file), model_(model), scene_(scene), accessors_(file, model) {}
+
+    [[noreturn]] void failAt(const std::string& path, const std::string& message) const { fail(file_, path, message); }
+    void warn(const std::string& w) { scene_.warnings.push_back(w); }
+    // Accessors (io/formats/gltf/accessors.cpp) and Draco data (io/formats/gltf/draco.cpp), read through the model's reader.
+    void checkRule(int accessor, const TypeRule& rule, const std::string& use) const {
+        accessors_.checkRule(accessor, rule, use);
+    }
+    std::vector<float> readFloats(int accessor) const { return accessors_.readFloats(accessor); }
+    std::vector<std::uint32_t> readIndices(int accessor, const std::string& use) const {
+        return accessors_.readIndices(accessor, use);
+    }
+    DracoDecoded decodeDraco(int m, int p, const DracoPrimitive& d) const {
+        return decodeDracoPrimitive(accessors_, model_, file_, m, p, d);
+    }
+
+    const std::string& file_;
+    tinygltf::Model& model_;
+    Scene& scene_;
+    AccessorReader accessors_;
+};
+
 // The scene builder's geometry pass (io/formats/gltf/geometry_builder.cpp): scene.primitives
 // from the meshes of the nodes in `order` (reachable, by index) at their rest world
 // transforms `world`, after the nodes, skins and materials are built.
@@ -158,7 +186,6 @@ struct GeometryBuilt {
     int generatedNormals = 0;  // primitives given smooth normals for want of NORMAL
 };
 GeometryBuilt buildGeometry(const std::string& file, const Prepared& prep, tinygltf::Model& model,
-                            const AccessorReader& accessors, const std::vector<glm::mat4>& world,
-                            const std::vector<int>& order, Scene& scene);
+                            const std::vector<glm::mat4>& world, const std::vector<int>& order, Scene& scene);
 
 }  // namespace vpl::gltf

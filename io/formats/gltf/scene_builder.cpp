@@ -21,10 +21,10 @@ namespace vpl::gltf {
 
 namespace {
 
-class SceneBuilder {
+class SceneBuilder : BuilderPass {
 public:
     SceneBuilder(const std::string& file, const Prepared& prep, tinygltf::Model& model, Scene& scene)
-        : file_(file), prep_(prep), model_(model), scene_(scene), accessors_(file, model) {}
+        : BuilderPass(file, model, scene), prep_(prep) {}
 
     void build() {
         scene_.sourcePath = file_;
@@ -34,7 +34,7 @@ public:
         buildNodes();
         buildSkins();
         buildMaterials();
-        const GeometryBuilt geometry = buildGeometry(file_, prep_, model_, accessors_, world_, order_, scene_);
+        const GeometryBuilt geometry = buildGeometry(file_, prep_, model_, world_, order_, scene_);
         buildLightsAndCameras();
         buildAnimations();
         if (geometry.generatedNormals > 0)
@@ -101,20 +101,6 @@ private:
                  what);
     }
 
-    [[noreturn]] void failAt(const std::string& path, const std::string& message) const { fail(file_, path, message); }
-    void warn(const std::string& w) { scene_.warnings.push_back(w); }
-
-    // Accessors (io/formats/gltf/accessors.cpp) and Draco data (io/formats/gltf/draco.cpp), read through the model's reader.
-    void checkRule(int accessor, const TypeRule& rule, const std::string& use) const {
-        accessors_.checkRule(accessor, rule, use);
-    }
-    std::vector<float> readFloats(int accessor) const { return accessors_.readFloats(accessor); }
-    std::vector<std::uint32_t> readIndices(int accessor, const std::string& use) const {
-        return accessors_.readIndices(accessor, use);
-    }
-    DracoDecoded decodeDraco(int m, int p, const DracoPrimitive& d) const {
-        return decodeDracoPrimitive(accessors_, model_, file_, m, p, d);
-    }
 
     // ---- nodes
 
@@ -564,11 +550,7 @@ private:
         return s;
     }
 
-    const std::string& file_;
     const Prepared& prep_;
-    tinygltf::Model& model_;
-    Scene& scene_;
-    AccessorReader accessors_;
     std::vector<glm::mat4> world_;
     std::vector<char> reachable_;
     std::vector<int> order_;  // reachable nodes, by index
