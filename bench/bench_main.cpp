@@ -20,8 +20,9 @@
 //           the first frame drawn after the steps costs above its twin.
 //   skinning: a skinned grid of 29,768 triangles (two joints bending it,
 //           pipeline/motion.h) in pooled mode: frames whose joints move
-//           against the same grid with its joints still, and the CPU
-//           deformation alone (skinVertices) per frame.
+//           against the same grid with its joints still, the same grid
+//           morphed instead (one target, its weight animated), and the CPU
+//           deformation alone (deformVertices) per frame, skin and morph.
 //
 // Frames are interleaved (frame k of every variant, then frame k+1) so that
 // load from elsewhere on the machine hits every variant alike; warm-up frames
@@ -307,8 +308,10 @@ std::string benchReplay(const Options& o, Backend backend, std::vector<Row>& row
 
 // A grid of cells x cells quads over x in [0, 2], y in [0, 1] (z = 0, facing +z),
 // skinned to two joints that bend it about x = 1: joint 1 turns 90 degrees about
-// +z over the first second. Over a floor, under a spot.
-Scene skinnedGrid(int cells) {
+// +z over the first second. Over a floor, under a spot. `morphed`: unskinned
+// instead, with one morph target (a wave of 0.3 in z) whose weight goes from 0
+// to 1 over the first second.
+Scene skinnedGrid(int cells, bool morphed) {
     Scene s;
     s.sourcePath = "generated:skinned_grid";
     Material grey;
@@ -349,7 +352,19 @@ Scene skinnedGrid(int cells) {
         for (int x = 0; x < cells; ++x)
             grid.indices.insert(grid.indices.end(),
                                 {at(x, y), at(x + 1, y), at(x + 1, y + 1), at(x, y), at(x + 1, y + 1), at(x, y + 1)});
-    skinVertices(grid, skinMatrices(s, 0.f, true)[0], grid.positions, grid.normals, grid.tangents);
+    deformVertices(grid, {}, skinMatrices(s, 0.f, true)[0], grid.positions, grid.normals, grid.tangents);
+    if (morphed) {
+        grid.skin = -1;
+        grid.influences = 0;
+        grid.jointIndices.clear();
+        grid.jointWeights.clear();
+        s.nodes[0].skin = -1;
+        s.skins.clear();
+        MorphTarget wave;
+        for (const auto& v : grid.bindPositions) wave.positions.push_back({0.f, 0.f, 0.3f * std::sin(3.14159265f * v.x)});
+        grid.morphTargets = {wave};
+        grid.morphWeights = {0.f};
+    }
     s.primitives = {floor, grid};
     Animation a;
     AnimationSampler turn;
@@ -357,7 +372,16 @@ Scene skinnedGrid(int cells) {
     const glm::quat q = glm::angleAxis(glm::radians(90.f), glm::vec3(0, 0, 1));
     turn.values = {glm::vec4(0, 0, 0, 1), glm::vec4(q.x, q.y, q.z, q.w)};
     a.samplers.push_back(turn);
-    a.channels.push_back(AnimationChannel{0, 2, AnimationPath::Rotation});
+    if (morphed) {
+        AnimationSampler weight;
+        weight.timesSec = {0.f, 1.f};
+        weight.weightCount = 1;
+        weight.weights = {0.f, 1.f};
+        a.samplers = {weight};
+        a.morphChannels.push_back(MorphChannel{0, 0});
+    } else {
+        a.channels.push_back(AnimationChannel{0, 2, AnimationPath::Rotation});
+    }
     a.durationSec = 1.f;
     s.animations.push_back(a);
     for (auto& p : s.primitives) {
@@ -371,7 +395,7 @@ Scene skinnedGrid(int cells) {
 
 std::string benchSkinning(const Options& o, Backend backend, const RenderSettings& counts, int w, int h,
                           std::vector<Row>& rows) {
-    const Scene scene = skinnedGrid(122);
+    const Scene scene = skinnedGrid(122, false), morphScene = skinnedGrid(122, true);
     Config cfg;
     cfg.width = w, cfg.height = h;
     cfg.camera.kind = CameraSpec::Kind::LookAt;
@@ -392,20 +416,21 @@ std::string benchSkinning(const Options& o, Backend backend, const RenderSetting
     cfg.render.backend = backend;
     std::fprintf(stderr, "vplpool-bench: skinned grid of %zu triangles, joints moving against still, at %dx%d\n",
                  scene.triangleCount(), w, h);
-    std::vector<Variant> vs(2);
+    std::vector<Variant> vs(3);
     vs[0].name = "skinned, joints moving";
     vs[1].name = "skinned, joints still";
-    for (auto& v : vs) {
-        v.settings = cfg.render;
-        v.renderer = std::make_unique<gpu::Renderer>(scene, v.settings, w, h);
+    vs[2].name = "morphed, weight moving";
+    for (std::size_t i = 0; i < vs.size(); ++i) {
+        vs[i].settings = cfg.render;
+        vs[i].renderer = std::make_unique<gpu::Renderer>(i == 2 ? morphScene : scene, vs[i].settings, w, h);
     }
-    std::vector<double> deformMs;
+    std::vector<double> deformMs, morphMs;
     std::vector<glm::vec3> positions, normals;
     std::vector<glm::vec4> tangents;
     const int total = 2 + o.skinFrames;
     for (int f = 0; f < total; ++f) {
-        for (int i = 0; i < 2; ++i) {
-            FrameSetup setup = resolveFrame(scene, cfg, i == 0 ? f : 0);
+        for (int i = 0; i < 3; ++i) {
+            FrameSetup setup = resolveFrame(i == 2 ? morphScene : scene, cfg, i == 1 ? 0 : f);
             setup.frame = f;
             gpu::RenderedFrame out = vs[std::size_t(i)].renderer->render(setup);
             if (f >= 2) {
@@ -415,20 +440,28 @@ std::string benchSkinning(const Options& o, Backend backend, const RenderSetting
             }
         }
         const auto t0 = std::chrono::steady_clock::now();
-        skinVertices(scene.primitives[1], skinMatrices(scene, float(f) / cfg.frames.fps)[0], positions, normals, tangents);
+        deformVertices(scene.primitives[1], {}, skinMatrices(scene, float(f) / cfg.frames.fps)[0], positions, normals, tangents);
         if (f >= 2) deformMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        const auto t1 = std::chrono::steady_clock::now();
+        deformVertices(morphScene.primitives[1], primitiveMorphWeights(morphScene, float(f) / cfg.frames.fps)[1], {},
+                       positions, normals, tangents);
+        if (f >= 2) morphMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count());
         std::fprintf(stderr, "\r  frame %d/%d", f + 1, total);
         std::fflush(stderr);
     }
     std::fputc('\n', stderr);
-    for (const auto& v : vs) rows.push_back(rowOf("skinning", "skinned_grid", w, h, v));
-    char buf[512];
+    for (std::size_t i = 0; i < vs.size(); ++i)
+        rows.push_back(rowOf("skinning", i == 2 ? "morphed_grid" : "skinned_grid", w, h, vs[i]));
+    char buf[1024];
     std::snprintf(buf, sizeof buf,
                   "- skinned grid (%zu triangles) %dx%d pooled: a frame whose joints move %.1f ms against %.1f ms with "
                   "them still (kept whole); of the moving frame, drawing every pooled VPL's shadow map again (%.0f "
-                  "maps) %.1f ms, the CPU deformation %.2f ms\n",
+                  "maps) %.1f ms, the CPU deformation %.2f ms\n"
+                  "- the same grid morphed (one target): a frame whose weight moves %.1f ms, drawing the VPL maps "
+                  "again %.1f ms, the CPU deformation %.2f ms\n",
                   scene.triangleCount(), w, h, median(vs[0].frameMs), median(vs[1].frameMs), median(vs[0].shadowMaps),
-                  passMedian(vs[0], "vpl_shadow"), median(deformMs));
+                  passMedian(vs[0], "vpl_shadow"), median(deformMs), median(vs[2].frameMs),
+                  passMedian(vs[2], "vpl_shadow"), median(morphMs));
     return buf;
 }
 

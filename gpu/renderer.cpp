@@ -211,13 +211,14 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, int width
     m.createTargets();
     if (settings.mode != RenderMode::Direct) m.bounce.emplace(settings, m.linearOut);
     if (settings.mode != RenderMode::Direct && settings.nearFieldRays > 0) {
-        const std::vector<bool> moved = primitivesMoved(scene);
+        const std::vector<bool> moved = primitivesMoved(scene), morphed = primitivesMorphed(scene);
         const bool skinned = std::any_of(scene.primitives.begin(), scene.primitives.end(),
                                          [](const Primitive& p) { return p.skin >= 0; });
-        if (skinned || std::find(moved.begin(), moved.end(), true) != moved.end())
+        if (skinned || std::find(moved.begin(), moved.end(), true) != moved.end() ||
+            std::find(morphed.begin(), morphed.end(), true) != morphed.end())
             throw InputError(SourceLoc{"render.near_field_rays"},
-                             "the near field traces the meshes at rest, and this scene's animations move or "
-                             "skin some of them: not supported yet; set render.near_field_rays: 0");
+                             "the near field traces the meshes at rest, and this scene's animations move, "
+                             "skin or morph some of them: not supported yet; set render.near_field_rays: 0");
         m.nearField.emplace(scene, m.space.origin);
     }
     m.createVolumeResources();  // nothing for a scene without volumes

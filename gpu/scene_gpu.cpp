@@ -11,7 +11,7 @@
 
 namespace vpl::gpu {
 
-SceneGpu::SceneGpu(const Scene& scene, const glm::dvec3& origin) : scene_(scene) {
+SceneGpu::SceneGpu(const Scene& scene, const glm::dvec3& origin) : scene_(scene), origin_(origin) {
     for (const auto& tex : scene_.textures) {
         auto upload = [&](GLenum format) {
             Texture t = makeTexture(GL_TEXTURE_2D);
@@ -54,9 +54,9 @@ SceneGpu::SceneGpu(const Scene& scene, const glm::dvec3& origin) : scene_(scene)
         g.vertices = Buffer(ids[0]);
         g.indices = Buffer(ids[1]);
         g.clusterIndices = Buffer(ids[2]);
-        // A skinned primitive's vertices are written again as its skin moves (setPose).
+        // A skinned or morphed primitive's vertices are written again as it deforms (setPose).
         glNamedBufferStorage(g.vertices.get(), GLsizeiptr(std::max<size_t>(v.size(), 1) * sizeof(float)),
-                             v.empty() ? nullptr : v.data(), p.skin >= 0 ? GL_DYNAMIC_STORAGE_BIT : 0);
+                             v.empty() ? nullptr : v.data(), p.deforms() ? GL_DYNAMIC_STORAGE_BIT : 0);
         // COLOR_0 in a buffer of its own, only where the primitive has it (uVertexColors).
         if (p.colors.size() == n && n > 0) {
             GLuint id = 0;
@@ -124,20 +124,41 @@ void SceneGpu::setPose(const GeometryPose& pose) {
     motion_ = motion;
     motionNormal_.resize(motion.size());
     for (std::size_t i = 0; i < motion.size(); ++i) motionNormal_[i] = glm::inverseTranspose(glm::mat3(motion[i]));
-    if (pose.skinning == skinning_) return;
-    // The skinned primitives deformed on the CPU (pipeline/motion.h skinVertices, in render
-    // space: the joint matrices are), written into their vertex buffers.
+    if (pose.skinning == skinning_ && pose.morphWeights == morphWeights_) return;
+    // The skinned and morphed primitives deformed on the CPU (pipeline/motion.h
+    // deformVertices) and written into their vertex buffers: in render space, as
+    // the joint matrices are; an unskinned primitive's bind shape is in world
+    // space, so its positions are moved by -origin as the upload's were. One
+    // the pose leaves undeformed gets its rest shape back if it was deformed.
     std::vector<glm::vec3> positions, normals;
     std::vector<glm::vec4> tangents;
     for (std::size_t i = 0; i < primitives_.size(); ++i) {
         const Primitive& p = scene_.primitives[i];
-        if (p.skin < 0 || std::size_t(p.skin) >= pose.skinning.size() || primitives_[i].indexCount == 0) continue;
-        skinVertices(p, pose.skinning[std::size_t(p.skin)], positions, normals, tangents);
+        if (!p.deforms() || primitives_[i].indexCount == 0) continue;
+        const bool skinned = p.skin >= 0 && std::size_t(p.skin) < pose.skinning.size();
+        const bool morphed = i < pose.morphWeights.size() && !pose.morphWeights[i].empty();
+        if (skinned || morphed) {
+            deformVertices(p, morphed ? pose.morphWeights[i] : std::vector<float>{},
+                           skinned ? pose.skinning[std::size_t(p.skin)] : std::vector<glm::mat4>{}, positions, normals,
+                           tangents);
+            if (!skinned)
+                for (auto& v : positions) v = glm::vec3(glm::dvec3(v) - origin_);
+        } else if (deformedBuffers_.count(i)) {
+            positions = p.positions;
+            for (auto& v : positions) v = glm::vec3(glm::dvec3(v) - origin_);
+            normals = p.normals;
+            tangents = p.tangents;
+        } else {
+            continue;
+        }
+        if (skinned || morphed) deformedBuffers_.insert(i);
+        else deformedBuffers_.erase(i);
         const std::vector<float> v = interleaved(p, positions, normals, tangents);
         glNamedBufferSubData(primitives_[i].vertices.get(), 0, GLsizeiptr(v.size() * sizeof(float)), v.data());
     }
     skinning_ = pose.skinning;
-    checkGlError("skinned vertex upload");
+    morphWeights_ = pose.morphWeights;
+    checkGlError("deformed vertex upload");
 }
 
 void SceneGpu::applyMotion(const Program& p, std::size_t index) const {
@@ -204,9 +225,9 @@ void SceneGpu::drawCasters(const GpuPrimitive& g, const CasterView* view) const 
 
 void SceneGpu::drawShadowCasters(const CasterPrograms& p, const CasterView* view) const {
     bool anyMasked = false;
-    // A moved or skinned primitive is drawn whole: its clusters' bounds are the rest pose's.
+    // A moved or deformed primitive is drawn whole: its clusters' bounds are the rest pose's.
     const auto viewFor = [&](std::size_t i) {
-        const bool moved = (i < motion_.size() && motion_[i] != glm::mat4(1.f)) || scene_.primitives[i].skin >= 0;
+        const bool moved = (i < motion_.size() && motion_[i] != glm::mat4(1.f)) || deformedBuffers_.count(i) > 0;
         return moved ? nullptr : view;
     };
     for (std::size_t i = 0; i < primitives_.size(); ++i) {

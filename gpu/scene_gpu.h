@@ -8,6 +8,7 @@
 #include "pipeline/motion.h"
 #include "pipeline/scene.h"
 
+#include <set>
 #include <vector>
 
 namespace vpl::gpu {
@@ -57,10 +58,10 @@ public:
 
     // Where the primitives are for the draws that follow: FrameSetup::pose in
     // render space (empty: all at rest). Each draw sets the primitive's motion
-    // on its program (motion.glsl); skinned primitives are deformed on the CPU
-    // and their vertex buffers written again when the skins' matrices change; a
-    // moved or skinned primitive's shadow draws skip the caster clusters'
-    // culling, whose bounds are the rest pose's.
+    // on its program (motion.glsl); skinned and morphed primitives are deformed
+    // on the CPU and their vertex buffers written again when the skins'
+    // matrices or the morph weights change; a moved or deformed primitive's
+    // shadow draws skip the caster clusters' culling, whose bounds are the rest pose's.
     void setPose(const GeometryPose& pose);
 
     // The material of primitive material index `index` (-1 or out of range: glTF's default).
@@ -98,7 +99,10 @@ private:
     std::vector<GpuPrimitive> primitives_;
     std::vector<glm::mat4> motion_;      // per primitive, render space; empty: all at rest
     std::vector<glm::mat3> motionNormal_;
+    glm::dvec3 origin_;
     std::vector<std::vector<glm::mat4>> skinning_;  // the skins' matrices the vertex buffers hold (render space)
+    std::vector<std::vector<float>> morphWeights_;  // and the morph weights
+    std::set<std::size_t> deformedBuffers_;         // primitives whose vertex buffers hold a deformed shape
     // drawCasters' scratch: the visible ranges, and their offsets as glMultiDrawElements takes them
     mutable DrawRanges ranges_;
     mutable std::vector<const void*> offsets_;

@@ -116,6 +116,19 @@ void checkNode(const Scene& scene, int node) {
 
 }  // namespace
 
+std::vector<float> evalWeights(const AnimationSampler& sampler, float timeSec) {
+    const std::size_t n = sampler.weightCount, keys = sampler.timesSec.size();
+    std::vector<float> out(n, 0.f);
+    const std::size_t perKey = sampler.interpolation == Interpolation::CubicSpline ? 3 : 1;
+    if (n == 0 || keys == 0 || sampler.weights.size() != keys * perKey * n) return out;
+    Track<float> track{sampler.interpolation, sampler.timesSec, std::vector<float>(keys * perKey)};
+    for (std::size_t w = 0; w < n; ++w) {
+        for (std::size_t k = 0; k < keys * perKey; ++k) track.values[k] = sampler.weights[k * n + w];
+        out[w] = track.eval(timeSec);
+    }
+    return out;
+}
+
 glm::mat4 localFromNodeAt(const Scene& scene, int nodeIndex, float timeSec) {
     const Node& node = scene.nodes[std::size_t(nodeIndex)];
     glm::vec3 translation = node.translation, scale = node.scale;

@@ -32,6 +32,11 @@ extern template struct Track<glm::vec4>;  // component-wise; used for glTF sampl
 // normalized slerp / normalized cubic spline as the glTF spec says.
 glm::vec4 evalSampler(const AnimationSampler& sampler, float timeSec, bool isRotation);
 
+// Evaluates a morph-weights sampler (AnimationSampler::weights) at timeSec
+// (clamped): weightCount weights, each interpolated as a scalar track. A
+// sampler whose weights do not fill its keys gives weightCount zeros.
+std::vector<float> evalWeights(const AnimationSampler& sampler, float timeSec);
+
 // Local transform of a node at timeSec: its TRS with every animation's channels
 // that target it applied (its rest transform when none does).
 glm::mat4 localFromNodeAt(const Scene& scene, int node, float timeSec);

@@ -133,36 +133,92 @@ GeometryPose geometryPose(const Scene& scene, float timeSec) {
     GeometryPose pose;
     pose.motion = primitiveMotion(scene, timeSec);
     pose.skinning = skinMatrices(scene, timeSec);
+    pose.morphWeights = primitiveMorphWeights(scene, timeSec);
     return pose;
 }
 
-void skinVertices(const Primitive& p, const std::vector<glm::mat4>& joints, std::vector<glm::vec3>& positions,
-                  std::vector<glm::vec3>& normals, std::vector<glm::vec4>& tangents) {
-    const std::size_t n = p.bindPositions.size(), k = std::size_t(p.influences);
-    positions.resize(n);
-    normals.resize(p.bindNormals.size());
-    tangents.resize(p.bindTangents.size());
-    for (std::size_t v = 0; v < n; ++v) {
-        glm::mat4 m(0.f);
-        float sum = 0.f;
-        for (std::size_t i = 0; i < k; ++i) {
-            const float w = p.jointWeights[v * k + i];
-            const std::size_t j = p.jointIndices[v * k + i];
-            if (w == 0.f || j >= joints.size()) continue;
-            m += joints[j] * w;
-            sum += w;
+namespace {
+
+// Per node, the weights its `weights` channels give it at `timeSec` (empty where none does).
+std::vector<std::vector<float>> nodeMorphWeights(const Scene& scene, float timeSec) {
+    std::vector<std::vector<float>> out;
+    for (const Animation& a : scene.animations)
+        for (const MorphChannel& c : a.morphChannels) {
+            if (c.node < 0 || std::size_t(c.node) >= scene.nodes.size() || c.sampler < 0 ||
+                std::size_t(c.sampler) >= a.samplers.size())
+                continue;
+            if (out.empty()) out.resize(scene.nodes.size());
+            out[std::size_t(c.node)] = evalWeights(a.samplers[std::size_t(c.sampler)], timeSec);
         }
-        if (sum > 0.f) m /= sum;
-        else m = glm::mat4(1.f);
-        positions[v] = glm::vec3(m * glm::vec4(p.bindPositions[v], 1.f));
-        const glm::mat3 linear(m);
+    return out;
+}
+
+}  // namespace
+
+std::vector<std::vector<float>> primitiveMorphWeights(const Scene& scene, float timeSec) {
+    const std::vector<std::vector<float>> nodes = nodeMorphWeights(scene, timeSec);
+    std::vector<std::vector<float>> out;
+    for (std::size_t i = 0; i < scene.primitives.size(); ++i) {
+        const Primitive& p = scene.primitives[i];
+        if (p.morphTargets.empty() || p.node < 0 || std::size_t(p.node) >= nodes.size() ||
+            nodes[std::size_t(p.node)].empty())
+            continue;
+        if (out.empty()) out.resize(scene.primitives.size());
+        out[i] = nodes[std::size_t(p.node)];
+    }
+    return out;
+}
+
+std::vector<bool> primitivesMorphed(const Scene& scene) {
+    std::vector<bool> out(scene.primitives.size(), false);
+    const std::vector<std::vector<float>> weights = primitiveMorphWeights(scene, 0.f);
+    for (std::size_t i = 0; i < weights.size(); ++i) out[i] = !weights[i].empty();
+    return out;
+}
+
+void deformVertices(const Primitive& p, const std::vector<float>& morphWeights, const std::vector<glm::mat4>& joints,
+                    std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals,
+                    std::vector<glm::vec4>& tangents) {
+    const std::size_t n = p.bindPositions.size(), k = std::size_t(p.influences);
+    positions = p.bindPositions;
+    normals = p.bindNormals;
+    tangents = p.bindTangents;
+    // Morph targets first (glTF: the skin deforms the morphed mesh).
+    const std::vector<float>& weights = morphWeights.empty() ? p.morphWeights : morphWeights;
+    for (std::size_t t = 0; t < p.morphTargets.size() && t < weights.size(); ++t) {
+        const float w = weights[t];
+        if (w == 0.f || !std::isfinite(w)) continue;
+        const MorphTarget& target = p.morphTargets[t];
+        for (std::size_t v = 0; v < target.positions.size() && v < n; ++v) positions[v] += w * target.positions[v];
+        for (std::size_t v = 0; v < target.normals.size() && v < normals.size(); ++v) normals[v] += w * target.normals[v];
+        for (std::size_t v = 0; v < target.tangents.size() && v < tangents.size(); ++v)
+            tangents[v] += glm::vec4(w * target.tangents[v], 0.f);
+    }
+    const bool skinned = p.skin >= 0 && !joints.empty();
+    for (std::size_t v = 0; v < n; ++v) {
+        glm::mat3 linear(1.f);
+        if (skinned) {
+            glm::mat4 m(0.f);
+            float sum = 0.f;
+            for (std::size_t i = 0; i < k; ++i) {
+                const float w = p.jointWeights[v * k + i];
+                const std::size_t j = p.jointIndices[v * k + i];
+                if (w == 0.f || j >= joints.size()) continue;
+                m += joints[j] * w;
+                sum += w;
+            }
+            if (sum > 0.f) m /= sum;
+            else m = glm::mat4(1.f);
+            positions[v] = glm::vec3(m * glm::vec4(positions[v], 1.f));
+            linear = glm::mat3(m);
+        }
         if (v < normals.size()) {
-            const glm::vec3 d = linear * p.bindNormals[v];
+            const glm::vec3 d = linear * normals[v];
             const float len = glm::length(d);
             normals[v] = len > 0.f && std::isfinite(len) ? d / len : p.bindNormals[v];
         }
         if (v < tangents.size()) {
-            const glm::vec3 d = linear * glm::vec3(p.bindTangents[v]);
+            const glm::vec3 d = linear * glm::vec3(tangents[v]);
             const float len = glm::length(d);
             tangents[v] = len > 0.f && std::isfinite(len) ? glm::vec4(d / len, p.bindTangents[v].w) : p.bindTangents[v];
         }
@@ -178,14 +234,22 @@ Scene posedScene(const Scene& scene, const GeometryPose& pose) {
     if (!pose.skinning.empty() && pose.skinning.size() != scene.skins.size())
         throw std::invalid_argument("posedScene: " + std::to_string(pose.skinning.size()) + " skins posed, the scene has " +
                                     std::to_string(scene.skins.size()));
+    if (!pose.morphWeights.empty() && pose.morphWeights.size() != scene.primitives.size())
+        throw std::invalid_argument("posedScene: " + std::to_string(pose.morphWeights.size()) +
+                                    " primitives' morph weights for " + std::to_string(scene.primitives.size()) +
+                                    " primitives");
     Scene out = scene;
     for (std::size_t i = 0; i < out.primitives.size(); ++i) {
         Primitive& p = out.primitives[i];
-        if (p.skin >= 0 && std::size_t(p.skin) < pose.skinning.size()) {
-            skinVertices(p, pose.skinning[std::size_t(p.skin)], p.positions, p.normals, p.tangents);
+        const bool skinned = p.skin >= 0 && std::size_t(p.skin) < pose.skinning.size();
+        const bool morphed = i < pose.morphWeights.size() && !pose.morphWeights[i].empty();
+        if (skinned || morphed) {
+            deformVertices(p, morphed ? pose.morphWeights[i] : std::vector<float>{},
+                           skinned ? pose.skinning[std::size_t(p.skin)] : std::vector<glm::mat4>{}, p.positions,
+                           p.normals, p.tangents);
             p.bounds = Bounds();
             for (const auto& v : p.positions) p.bounds.extend(v);
-            continue;
+            if (p.skin >= 0) continue;  // a skin places its mesh; no node motion on top
         }
         if (motion.empty() || motion[i] == glm::mat4(1.f)) continue;
         const glm::mat4& m = motion[i];
@@ -220,10 +284,12 @@ Bounds boundsOverMotion(const Scene& scene) {
         box.extend(box.max + pad);
         out.extend(box);
     };
-    const std::vector<bool> moved = primitivesMoved(scene);
-    bool skinned = false;
-    for (const auto& p : scene.primitives) skinned = skinned || p.skin >= 0;
-    if (!skinned && std::find(moved.begin(), moved.end(), true) == moved.end()) return out;
+    const std::vector<bool> moved = primitivesMoved(scene), morphed = primitivesMorphed(scene);
+    // The primitives whose shape changes: skinned, or morphed by an animation.
+    std::vector<std::size_t> deformed;
+    for (std::size_t i = 0; i < scene.primitives.size(); ++i)
+        if (scene.primitives[i].skin >= 0 || morphed[i]) deformed.push_back(i);
+    if (deformed.empty() && std::find(moved.begin(), moved.end(), true) == moved.end()) return out;
     std::vector<float> keys;
     for (const auto& a : scene.animations)
         for (const auto& s : a.samplers)
@@ -245,24 +311,39 @@ Bounds boundsOverMotion(const Scene& scene) {
     }
     const std::vector<bool> targets = channelTargets(scene);
     const std::vector<glm::mat4> restFromWorld = restFromWorldOf(scene, targets);
-    if (skinned) {
-        constexpr std::size_t kSkinnedTimes = 64;
-        const std::size_t stride = std::max<std::size_t>(1, (times.size() + kSkinnedTimes - 1) / kSkinnedTimes);
+    if (!deformed.empty()) {
+        // Their shapes without normals and tangents: the bounds need positions only.
+        std::vector<Primitive> shapes;
+        for (std::size_t i : deformed) {
+            const Primitive& p = scene.primitives[i];
+            Primitive& shape = shapes.emplace_back();
+            shape.skin = p.skin;
+            shape.bindPositions = p.bindPositions;
+            shape.influences = p.influences;
+            shape.jointIndices = p.jointIndices;
+            shape.jointWeights = p.jointWeights;
+            for (const MorphTarget& t : p.morphTargets) shape.morphTargets.push_back(MorphTarget{t.positions, {}, {}});
+            shape.morphWeights = p.morphWeights;
+        }
+        constexpr std::size_t kDeformedTimes = 64;
+        const std::size_t stride = std::max<std::size_t>(1, (times.size() + kDeformedTimes - 1) / kDeformedTimes);
         std::vector<glm::vec3> positions, normals;
         std::vector<glm::vec4> tangents;
         for (std::size_t k = 0; k < times.size(); k += stride) {
-            const auto skins = skinMatrices(scene, times[k]);
-            for (const auto& p : scene.primitives) {
-                if (p.skin < 0 || std::size_t(p.skin) >= skins.size()) continue;
-                Primitive shape;
-                shape.bindPositions = p.bindPositions;
-                shape.influences = p.influences;
-                shape.jointIndices = p.jointIndices;
-                shape.jointWeights = p.jointWeights;
-                skinVertices(shape, skins[std::size_t(p.skin)], positions, normals, tangents);
+            const GeometryPose pose = geometryPose(scene, times[k]);
+            for (std::size_t d = 0; d < deformed.size(); ++d) {
+                const std::size_t i = deformed[d];
+                const Primitive& shape = shapes[d];
+                if (shape.skin >= 0 && std::size_t(shape.skin) >= pose.skinning.size()) continue;
+                deformVertices(shape, i < pose.morphWeights.size() ? pose.morphWeights[i] : std::vector<float>{},
+                               shape.skin >= 0 ? pose.skinning[std::size_t(shape.skin)] : std::vector<glm::mat4>{},
+                               positions, normals, tangents);
+                const glm::mat4 m = shape.skin < 0 && i < pose.motion.size() ? pose.motion[i] : glm::mat4(1.f);
                 Bounds box;
-                for (const auto& v : positions)
-                    if (std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)) box.extend(v);
+                for (const auto& v : positions) {
+                    const glm::vec3 w(m * glm::vec4(v, 1.f));
+                    if (std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z)) box.extend(w);
+                }
                 extendPadded(box);
             }
         }
@@ -272,7 +353,7 @@ Bounds boundsOverMotion(const Scene& scene) {
         const std::vector<glm::mat4> motion = motionAt(scene, moved, targets, restFromWorld, t);
         for (std::size_t i = 0; i < scene.primitives.size(); ++i) {
             const Bounds& b = scene.primitives[i].bounds;
-            if (!moved[i] || b.empty()) continue;
+            if (!moved[i] || morphed[i] || b.empty()) continue;  // morphed: bounded with the deformed above
             Bounds box;
             for (int c = 0; c < 8; ++c) {
                 const glm::vec3 corner(c & 1 ? b.max.x : b.min.x, c & 2 ? b.max.y : b.min.y, c & 4 ? b.max.z : b.min.z);

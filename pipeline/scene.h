@@ -63,6 +63,13 @@ struct Material {
     float alphaCutoff = 0.5f;
 };
 
+// A morph target: displacements of its primitive's vertices (each array empty
+// or one per vertex), in the space of Primitive::bindPositions.
+struct MorphTarget {
+    std::vector<glm::vec3> positions, normals, tangents;
+    bool operator==(const MorphTarget&) const = default;
+};
+
 // One triangle list in world space at the rest pose (node transforms are baked
 // at load time; animations move it rigidly from there: pipeline/motion.h).
 // Attribute arrays are either empty or positions.size() long.
@@ -81,16 +88,27 @@ struct Primitive {
     std::vector<glm::vec4> colors;
     std::vector<std::uint32_t> indices;  // triangle list
     Bounds bounds;
-    // A skinned primitive (skin >= 0, an index into Scene::skins): the mesh-space
-    // vertices its skin deforms (positions, normals, tangents above are them
-    // skinned at the rest pose), and per vertex `influences` (4 or 8) joints, as
-    // indices into the skin's joints, with their weights (JOINTS_n, WEIGHTS_n).
+    // A deformed primitive (deforms(): skinned, or with morph targets) keeps the
+    // shape its deformation starts from in bindPositions, bindNormals and
+    // bindTangents (pipeline/motion.h deformVertices): in mesh space for a
+    // skinned one, at its rest placement in world space for an unskinned one
+    // (the node transform baked in, as positions are). positions, normals and
+    // tangents above are it deformed at the rest pose.
+    // A skinned primitive (skin >= 0, an index into Scene::skins) has per vertex
+    // `influences` (4 or 8) joints, as indices into the skin's joints, with
+    // their weights (JOINTS_n, WEIGHTS_n).
     int skin = -1;
     std::vector<glm::vec3> bindPositions, bindNormals;
     std::vector<glm::vec4> bindTangents;
     int influences = 0;
     std::vector<std::uint16_t> jointIndices;  // positions.size() x influences
     std::vector<float> jointWeights;          // positions.size() x influences
+    // Morph targets (added to the bind shape before skinning, glTF's order),
+    // and their weights at rest: the node's `weights`, else the mesh's, else 0.
+    std::vector<MorphTarget> morphTargets;
+    std::vector<float> morphWeights;  // one per target
+
+    bool deforms() const { return skin >= 0 || !morphTargets.empty(); }
 };
 
 // A glTF skin: its joints (node indices) and their inverse bind matrices.
@@ -134,7 +152,7 @@ struct Node {
     glm::mat4 matrix{1.f};
     bool hasMatrix = false;
     int mesh = -1, camera = -1, light = -1;
-    int skin = -1;  // glTF skin index; skinned meshes are drawn at rest (pipeline/motion.h)
+    int skin = -1;  // glTF skin index (its meshes are deformed: pipeline/motion.h)
 };
 
 // Interpolation shared by glTF animation samplers and config keyframe paths.
@@ -146,6 +164,10 @@ struct AnimationSampler {
     // One vec4 per key (vec3 paths use xyz; rotations are x,y,z,w as in glTF).
     // CUBICSPLINE stores in-tangent, value, out-tangent per key (3 per key).
     std::vector<glm::vec4> values;
+    // A morph-weights sampler's values instead: per key (3 per key for
+    // CUBICSPLINE, as above) `weightCount` weights, one per morph target.
+    std::vector<float> weights;
+    std::size_t weightCount = 0;
 };
 
 enum class AnimationPath { Translation, Rotation, Scale };
@@ -156,10 +178,18 @@ struct AnimationChannel {
     AnimationPath path = AnimationPath::Translation;
 };
 
+// A channel of morph-target weights: its sampler's `weights` drive the morph
+// targets of the node's mesh (pipeline/motion.h).
+struct MorphChannel {
+    int sampler = -1;
+    int node = -1;
+};
+
 struct Animation {
     std::string name;
     std::vector<AnimationSampler> samplers;
-    std::vector<AnimationChannel> channels;
+    std::vector<AnimationChannel> channels;  // translation, rotation, scale
+    std::vector<MorphChannel> morphChannels;
     float durationSec = 0.f;
 };
 

@@ -303,14 +303,19 @@ std::string describeScene(const Scene& scene) {
     o << "animations: " << scene.animations.size() << "\n";
     for (std::size_t i = 0; i < scene.animations.size(); ++i) {
         const Animation& a = scene.animations[i];
-        o << "  [" << i << "] " << named(a.name) << ": " << a.channels.size() << " channel(s), " << fmt(a.durationSec)
-          << " s\n";
+        o << "  [" << i << "] " << named(a.name) << ": " << a.channels.size() + a.morphChannels.size()
+          << " channel(s)";
+        if (!a.morphChannels.empty()) o << " (" << a.morphChannels.size() << " of morph weights)";
+        o << ", " << fmt(a.durationSec) << " s\n";
     }
     if (!scene.skins.empty()) {
         std::size_t skinned = 0;
         for (const auto& p : scene.primitives) skinned += p.skin >= 0;
         o << "skins: " << scene.skins.size() << " (" << skinned << " primitive(s) skinned)\n";
     }
+    std::size_t morphed = 0;
+    for (const auto& p : scene.primitives) morphed += !p.morphTargets.empty();
+    if (morphed > 0) o << "morph targets: " << morphed << " primitive(s)\n";
 
     auto list = [](const std::vector<std::string>& v) {
         std::string s;

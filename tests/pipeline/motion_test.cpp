@@ -133,7 +133,7 @@ Scene twoBoneBar() {
     p.jointIndices = {0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0};
     p.jointWeights = {1, 0, 0, 0, 0.5f, 0.5f, 0, 0, 1, 0, 0, 0};
     p.indices = {0, 1, 2};
-    skinVertices(p, skinMatrices(s, 0.f, true)[0], p.positions, p.normals, p.tangents);
+    deformVertices(p, {}, skinMatrices(s, 0.f, true)[0], p.positions, p.normals, p.tangents);
     for (const auto& v : p.positions) p.bounds.extend(v);
     s.bounds = p.bounds;
     s.primitives.push_back(p);
@@ -162,3 +162,121 @@ TEST(Motion, ATwoBoneSkinBendsABarToItsAnalyticPose) {
 }
 
 }  // namespace
+
+namespace {
+
+// A unit quad on node 0 (at rest at the origin, facing +z), baked as the loader
+// bakes an unskinned morphed primitive: its bind shape in world space. Target 0
+// lifts the right edge (x = 1) by +1 z and turns its normals toward -x; target 1
+// moves every vertex by +2 y. An animation drives the weights from (0, 0) to
+// (1, 0.5) over 1 s (`interpolation`) and, with `slides`, moves node 0 by +3 x.
+Scene morphedQuad(Interpolation interpolation, bool slides) {
+    Scene s;
+    s.nodes.resize(1);
+    s.nodes[0].mesh = 0;
+    s.rootNodes = {0};
+    Primitive p;
+    p.node = 0;
+    p.bindPositions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    p.bindNormals.assign(4, glm::vec3(0, 0, 1));
+    p.indices = {0, 1, 2, 0, 2, 3};
+    MorphTarget lift, up;
+    lift.positions = {{0, 0, 0}, {0, 0, 1}, {0, 0, 1}, {0, 0, 0}};
+    lift.normals = {{0, 0, 0}, {-1, 0, 0}, {-1, 0, 0}, {0, 0, 0}};
+    up.positions.assign(4, glm::vec3(0, 2, 0));
+    p.morphTargets = {lift, up};
+    p.morphWeights = {0.f, 0.f};
+    p.positions = p.bindPositions;
+    p.normals = p.bindNormals;
+    for (const auto& v : p.positions) p.bounds.extend(v);
+    s.bounds = p.bounds;
+    s.primitives.push_back(p);
+    Animation a;
+    AnimationSampler w;
+    w.interpolation = interpolation;
+    w.timesSec = {0.f, 1.f};
+    w.weightCount = 2;
+    if (interpolation == Interpolation::CubicSpline)
+        w.weights = {0, 0, 0, 0, 0, 0, /* key 1: */ 0, 0, 1, 0.5f, 0, 0};  // zero tangents
+    else
+        w.weights = {0, 0, 1, 0.5f};
+    a.samplers.push_back(w);
+    a.morphChannels.push_back(MorphChannel{0, 0});
+    if (slides) {
+        AnimationSampler t;
+        t.timesSec = {0.f, 1.f};
+        t.values = {glm::vec4(0), glm::vec4(3, 0, 0, 0)};
+        a.samplers.push_back(t);
+        a.channels.push_back(AnimationChannel{1, 0, AnimationPath::Translation});
+    }
+    a.durationSec = 1.f;
+    s.animations.push_back(a);
+    return s;
+}
+
+}  // namespace
+
+// A morph target at weight 0.5 puts each vertex halfway; normals follow their displacements, normalised.
+TEST(Motion, AMorphTargetAtHalfWeightPutsEachVertexHalfway) {
+    const Scene s = morphedQuad(Interpolation::Linear, false);
+    const Primitive& p = s.primitives[0];
+    EXPECT_TRUE(p.deforms());
+    std::vector<glm::vec3> positions, normals;
+    std::vector<glm::vec4> tangents;
+    deformVertices(p, {0.5f, 0.f}, {}, positions, normals, tangents);
+    ASSERT_EQ(positions.size(), 4u);
+    for (std::size_t v = 0; v < 4; ++v)
+        EXPECT_EQ(positions[v], p.bindPositions[v] + 0.5f * p.morphTargets[0].positions[v]) << v;
+    EXPECT_NEAR(glm::length(normals[1] - glm::normalize(glm::vec3(-0.5f, 0, 1))), 0.f, 1e-6f);
+    EXPECT_EQ(normals[0], glm::vec3(0, 0, 1));
+    deformVertices(p, {0.5f, 0.25f}, {}, positions, normals, tangents);
+    EXPECT_EQ(positions[3], glm::vec3(0, 1.5f, 0)) << "the targets add";
+    deformVertices(p, {}, {}, positions, normals, tangents);
+    EXPECT_EQ(positions, p.bindPositions) << "no weights given: the weights at rest (0)";
+}
+
+// The weights channel drives the weights in each of glTF's interpolations.
+TEST(Motion, MorphWeightsFollowTheirChannel) {
+    const std::vector<float> half = primitiveMorphWeights(morphedQuad(Interpolation::Linear, false), 0.5f).at(0);
+    ASSERT_EQ(half.size(), 2u);
+    EXPECT_FLOAT_EQ(half[0], 0.5f);
+    EXPECT_FLOAT_EQ(half[1], 0.25f);
+    const auto step = primitiveMorphWeights(morphedQuad(Interpolation::Step, false), 0.99f).at(0);
+    EXPECT_EQ(step, (std::vector<float>{0.f, 0.f}));
+    // Cubic Hermite with zero tangents: smoothstep, 0.5 at the middle and 0.15625 at a quarter.
+    const auto cubic = primitiveMorphWeights(morphedQuad(Interpolation::CubicSpline, false), 0.25f).at(0);
+    EXPECT_NEAR(cubic[0], 0.15625f, 1e-6f);
+    EXPECT_NEAR(cubic[1], 0.078125f, 1e-6f);
+    EXPECT_EQ(primitiveMorphWeights(morphedQuad(Interpolation::Linear, false), 7.f).at(0),
+              (std::vector<float>{1.f, 0.5f}))
+        << "clamped after the last key";
+    Scene still = morphedQuad(Interpolation::Linear, false);
+    still.animations.clear();
+    EXPECT_TRUE(primitiveMorphWeights(still, 0.5f).empty());
+    EXPECT_TRUE(geometryPose(still, 0.5f).empty()) << "a morph without an animation is still";
+    EXPECT_EQ(primitivesMorphed(morphedQuad(Interpolation::Linear, false)), std::vector<bool>{true});
+}
+
+// The posed scene morphs first, then moves the morphed shape by the node's motion; the bounds hold every pose.
+TEST(Motion, APosedMorphIsMorphedThenMoved) {
+    const Scene s = morphedQuad(Interpolation::Linear, true);
+    const GeometryPose pose = geometryPose(s, 1.f);
+    ASSERT_EQ(pose.morphWeights.size(), 1u);
+    const Scene posed = posedScene(s, pose);
+    const Primitive& p = posed.primitives[0];
+    EXPECT_EQ(p.positions[0], glm::vec3(3, 1, 0)) << "+1 y (half of target 1), then +3 x";
+    EXPECT_EQ(p.positions[2], glm::vec3(4, 2, 1)) << "lifted, raised, moved";
+    EXPECT_EQ(p.bounds.max, glm::vec3(4, 2, 1));
+    const Bounds over = boundsOverMotion(s);
+    for (float t : {0.f, 0.3f, 0.7f, 1.f}) {
+        const Scene at = posedScene(s, geometryPose(s, t));
+        for (const auto& v : at.primitives[0].positions)
+            for (int c = 0; c < 3; ++c) {
+                EXPECT_LE(over.min[c], v[c]) << t;
+                EXPECT_GE(over.max[c], v[c]) << t;
+            }
+    }
+    GeometryPose wrong = pose;
+    wrong.morphWeights.push_back({});
+    EXPECT_THROW(posedScene(s, wrong), std::invalid_argument);
+}

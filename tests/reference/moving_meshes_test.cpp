@@ -65,16 +65,6 @@ Config config(RenderMode mode, bool wallOnly) {
     return cfg;
 }
 
-// sum |a - b| / sum |b|.
-double relativeL1Of(const std::vector<float>& a, const std::vector<float>& b) {
-    double diff = 0, ref = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        diff += std::abs(a[i] - b[i]);
-        ref += std::abs(b[i]);
-    }
-    return diff / ref;
-}
-
 std::vector<float> reference(const Scene& scene, const FrameSetup& setup, const Config& cfg) {
     ref::ReferenceSettings rs;
     rs.samplesPerPixel = 16;
@@ -166,7 +156,7 @@ Scene skinnedPanel() {
             p.jointWeights.insert(p.jointWeights.end(), {1.f - w1, w1, 0.f, 0.f});
         }
     p.indices = {0, 1, 4, 0, 4, 3, 1, 2, 5, 1, 5, 4};
-    skinVertices(p, skinMatrices(s, 0.f, true)[0], p.positions, p.normals, p.tangents);
+    deformVertices(p, {}, skinMatrices(s, 0.f, true)[0], p.positions, p.normals, p.tangents);
     s.primitives.push_back(p);
     recomputeBounds(s);
     s.bounds.extend(boundsOverMotion(s));
@@ -198,6 +188,77 @@ TEST_F(MovingMeshes, ASkinnedMeshIsDrawnWhereItsSkinPutsIt) {
     const double errRest = radianceErrors(d.render(rest).linearRgb, reference(scene, rest, cfg)).relMse();
     const double errBent = radianceErrors(d.render(bent).linearRgb, reference(scene, bent, cfg)).relMse();
     EXPECT_LT(errBent, 1.5 * errRest + 1e-3) << "rest " << errRest << ", bent " << errBent;
+}
+
+// A panel (x = 0..2, y = 0..1 at z = 0, facing the camera) whose morph target
+// folds its right edge toward the camera and whose node slides it by +0.5 x,
+// both over one second: the loader's form of an unskinned morphed primitive,
+// its bind shape in world space.
+Scene morphedPanel() {
+    Scene s;
+    s.sourcePath = "test:morphed_panel";
+    const int grey = addMaterial(s, glm::vec3(0.8f), "grey");
+    addMesh(s, makeQuad({-3, -1, -1}, {6, 0, 0}, {0, 4, 0}), grey, "wall");
+    s.nodes.resize(1);
+    s.nodes[0].mesh = 0;
+    s.rootNodes = {0};
+    Primitive p;
+    p.name = "panel";
+    p.node = 0;
+    p.material = grey;
+    MorphTarget fold;
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 3; ++x) {
+            p.bindPositions.push_back(glm::vec3(float(x), float(y), 0.f));
+            p.bindNormals.push_back(glm::vec3(0, 0, 1));
+            fold.positions.push_back(x == 2 ? glm::vec3(-0.5f, 0, 1.2f) : glm::vec3(0.f));
+        }
+    p.morphTargets = {fold};
+    p.morphWeights = {0.f};
+    p.indices = {0, 1, 4, 0, 4, 3, 1, 2, 5, 1, 5, 4};
+    p.positions = p.bindPositions;
+    p.normals = p.bindNormals;
+    s.primitives.push_back(p);
+    Animation a;
+    AnimationSampler weights, slide;
+    weights.timesSec = slide.timesSec = {0.f, 1.f};
+    weights.weightCount = 1;
+    weights.weights = {0.f, 1.f};
+    slide.values = {glm::vec4(0), glm::vec4(0.5f, 0, 0, 0)};
+    a.samplers = {weights, slide};
+    a.morphChannels.push_back(MorphChannel{0, 0});
+    a.channels.push_back(AnimationChannel{1, 0, AnimationPath::Translation});
+    a.durationSec = 1.f;
+    s.animations.push_back(a);
+    recomputeBounds(s);
+    s.bounds.extend(boundsOverMotion(s));
+    return s;
+}
+
+// The morphed panel, as the skinned one: each frame draws the pose the reference traces.
+TEST_F(MovingMeshes, AMorphedMeshIsDrawnInTheShapeItsWeightsGive) {
+    const Scene scene = morphedPanel();
+    Config cfg = lookAtConfig({1.f, 0.8f, 4.f}, {1.f, 0.8f, 0.f}, 60.f);
+    cfg.width = cfg.height = kPx;
+    cfg.frames.fps = 24.f;
+    cfg.lights.push_back(pointLight({1.f, 1.5f, 2.5f}, 8.f));
+    cfg.render = smallIndirect(cfg.render, RenderMode::Pooled);
+    const FrameSetup rest = resolveFrame(scene, cfg, 0), folded = resolveFrame(scene, cfg, 24);
+    ASSERT_EQ(folded.pose.morphWeights.size(), scene.primitives.size());
+    gpu::Renderer r(scene, cfg.render, cfg.width, cfg.height);
+    const gpu::RenderedFrame atRest = r.render(rest), atFolded = r.render(folded);
+    EXPECT_GT(relativeL1(atRest, atFolded), 0.01) << "the panel should have folded";
+    FrameSetup still = folded;
+    still.pose = GeometryPose{};
+    const Scene posedPanel = posedScene(scene, folded.pose);
+    gpu::Renderer p(posedPanel, cfg.render, cfg.width, cfg.height);
+    EXPECT_LT(relativeL1(atFolded, p.render(still)), 0.02) << "the pooled frame after a fold, against a first frame of the pose";
+    cfg.render.mode = RenderMode::Direct;
+    gpu::Renderer d(scene, cfg.render, cfg.width, cfg.height), dp(posedPanel, cfg.render, cfg.width, cfg.height);
+    EXPECT_LT(relativeL1(d.render(folded), dp.render(still)), 1e-4);
+    const double errRest = radianceErrors(d.render(rest).linearRgb, reference(scene, rest, cfg)).relMse();
+    const double errFolded = radianceErrors(d.render(folded).linearRgb, reference(scene, folded, cfg)).relMse();
+    EXPECT_LT(errFolded, 1.5 * errRest + 1e-3) << "rest " << errRest << ", folded " << errFolded;
 }
 
 // The near field traces a BVH of the meshes at rest: with moving meshes it is refused, naming the setting.

@@ -2,7 +2,8 @@
 // every mesh primitive read once in its mesh's space (attributes, Draco, index
 // lists, normals and tangents made where missing), then baked into world space
 // at each node that draws it: by the node's transform at rest, at each
-// EXT_mesh_gpu_instancing instance, or through its skin's joints.
+// EXT_mesh_gpu_instancing instance, or through its skin's joints; morph
+// targets go with it, placed likewise, and its weights at rest are applied.
 #include "io/formats/gltf/internal.h"
 
 #include "pipeline/geometry.h"
@@ -38,6 +39,7 @@ struct LocalPrimitive {
     std::vector<std::uint16_t> jointIndices;
     std::vector<float> jointWeights;
     std::string jointsPath;  // where JOINTS_0 is, for messages
+    std::vector<MorphTarget> targets;  // displacements in mesh space
 };
 
 class GeometryBuilder : BuilderPass {
@@ -86,7 +88,6 @@ public:
             return out;
         }
         if (prim.mode < 4 || prim.mode > 6) failAt(path + ".mode", "unknown primitive mode " + std::to_string(prim.mode));
-        if (!prim.targets.empty()) hasMorphTargets_ = true;
 
         const auto& draco = prep_.draco[std::size_t(m)][std::size_t(p)];
         std::optional<DracoDecoded> decoded;
@@ -204,6 +205,7 @@ public:
                         out.jointWeights[v * k + set * 4 + c] = std::isfinite(x) && x > 0.f ? x : 0.f;
                     }
         }
+        readTargets(prim, path, n, bool(draco), out);
         if (auto v = attribute("TANGENT", where)) {
             sameCount("TANGENT", v->size() / 4);
             out.tangents.resize(n);
@@ -273,6 +275,70 @@ public:
         return out;
     }
 
+    // The primitive's morph targets (POSITION, NORMAL and TANGENT displacements),
+    // `n` vertices each, into out.targets. A Draco primitive's targets are
+    // dropped with a warning: the decoded vertices' order is Draco's, not the
+    // targets' accessors'.
+    void readTargets(const tinygltf::Primitive& prim, const std::string& path, std::size_t n, bool draco,
+                     LocalPrimitive& out) {
+        if (prim.targets.empty()) return;
+        if (draco) {
+            warn(path + ": morph targets on a Draco-compressed primitive are not drawn (Draco reorders its "
+                        "vertices); drawn with its base shape");
+            return;
+        }
+        constexpr int B = TINYGLTF_COMPONENT_TYPE_BYTE, S = TINYGLTF_COMPONENT_TYPE_SHORT;
+        // KHR_mesh_quantization allows (normalised) bytes and shorts for displacements.
+        static const TypeRule delta{TINYGLTF_TYPE_VEC3, true, {}, {}};
+        static const TypeRule qPosition{TINYGLTF_TYPE_VEC3, true, {B, S}, {B, S}};
+        static const TypeRule qDirection{TINYGLTF_TYPE_VEC3, true, {B, S}, {}};
+        for (std::size_t t = 0; t < prim.targets.size(); ++t) {
+            MorphTarget target;
+            for (const auto& [name, accessor] : prim.targets[t]) {
+                const std::string use = path + ".targets[" + std::to_string(t) + "]." + name;
+                std::vector<glm::vec3>* into = name == "POSITION" ? &target.positions
+                                               : name == "NORMAL" ? &target.normals
+                                               : name == "TANGENT" ? &target.tangents
+                                                                   : nullptr;
+                if (!into) {
+                    if (undrawnTargetAttribute_.empty()) undrawnTargetAttribute_ = use;
+                    continue;
+                }
+                checkRule(accessor, !prep_.quantization ? delta : name == "POSITION" ? qPosition : qDirection, use);
+                const std::vector<float> v = readFloats(accessor);
+                if (v.size() / 3 != n)
+                    failAt(use, "has " + std::to_string(v.size() / 3) + " elements but POSITION has " + std::to_string(n));
+                into->resize(n);
+                for (std::size_t i = 0; i < n; ++i) {
+                    (*into)[i] = glm::vec3(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+                    if (!isFinite((*into)[i])) failAt(use, "displacement " + std::to_string(i) + " is not finite");
+                }
+            }
+            out.targets.push_back(std::move(target));
+        }
+    }
+
+    // The weights at rest of `nodeIndex`'s morph targets (`count` per primitive):
+    // the node's, else its mesh's, else zeros; refused when they do not match.
+    std::vector<float> restWeights(int nodeIndex, std::size_t count) {
+        const auto& node = model_.nodes[std::size_t(nodeIndex)];
+        const auto& mesh = model_.meshes[std::size_t(node.mesh)];
+        const bool own = !node.weights.empty();
+        const std::vector<double>& given = own ? node.weights : mesh.weights;
+        if (given.empty()) return std::vector<float>(count, 0.f);
+        const std::string where = own ? "nodes[" + std::to_string(nodeIndex) + "].weights"
+                                      : "meshes[" + std::to_string(node.mesh) + "].weights";
+        if (given.size() != count)
+            failAt(where, "has " + std::to_string(given.size()) + " weights for " + std::to_string(count) +
+                              " morph targets (they must agree)");
+        std::vector<float> out;
+        for (std::size_t i = 0; i < given.size(); ++i) {
+            if (!std::isfinite(given[i])) failAt(where, "weight " + std::to_string(i) + " is not finite");
+            out.push_back(float(given[i]));
+        }
+        return out;
+    }
+
     // EXT_mesh_gpu_instancing: the node's instances, each a transform in the
     // node's space (translation, rotation, scale, as a node's own); one identity
     // transform for a node without the extension.
@@ -339,14 +405,16 @@ public:
                 bakeNode(nodeIndex, world_[std::size_t(nodeIndex)] * instances[instance], instances.size() > 1 ? int(instance) : -1,
                          cache, bakedTriangles);
         }
-        if (hasMorphTargets_) warn("morph targets are not supported: meshes are drawn with their base shape");
+        if (!undrawnTargetAttribute_.empty())
+            warn(undrawnTargetAttribute_ + ": morph targets of attributes other than POSITION, NORMAL and TANGENT "
+                                           "are not drawn (the base values are)");
         if (unskinned_ > 0)
             warn(unskinnedWhere_ + (unskinned_ > 1 ? " and " + std::to_string(unskinned_ - 1) + " more" : "") +
                  ": on a skinned node but without JOINTS_0 and WEIGHTS_0: drawn unskinned, at the node");
     }
 
     // The node's primitive `p` (its mesh-space `local`) skinned: its skin's vertices,
-    // joints and weights, placed at the rest pose (pipeline/motion.h skinVertices).
+    // joints and weights, placed at the rest pose (pipeline/motion.h deformVertices).
     Primitive skinnedPrimitive(int nodeIndex, const LocalPrimitive& local) {
         const int skin = scene_.nodes[std::size_t(nodeIndex)].skin;
         const std::size_t joints = scene_.skins[std::size_t(skin)].joints.size();
@@ -364,7 +432,9 @@ public:
         prim.influences = local.influences;
         prim.jointIndices = local.jointIndices;
         prim.jointWeights = local.jointWeights;
-        skinVertices(prim, restSkins_[std::size_t(skin)], prim.positions, prim.normals, prim.tangents);
+        prim.morphTargets = local.targets;
+        prim.morphWeights = restWeights(nodeIndex, local.targets.size());
+        deformVertices(prim, {}, restSkins_[std::size_t(skin)], prim.positions, prim.normals, prim.tangents);
         for (const auto& v : prim.positions) {
             if (!isFinite(v)) failAt("skins[" + std::to_string(skin) + "]", "its joints at rest make a vertex non-finite");
             prim.bounds.extend(v);
@@ -457,8 +527,50 @@ public:
             prim.uv0 = local.uv0;
             prim.uv1 = local.uv1;
             prim.colors = local.colors;
+            if (!local.targets.empty()) placeTargets(nodeIndex, local, linear, normalsOk ? normalMatrix : glm::mat3(0.f), prim);
             scene_.bounds.extend(prim.bounds);
             scene_.primitives.push_back(std::move(prim));
+        }
+    }
+
+    // An unskinned primitive's morph targets placed in world space with it: its
+    // baked shape becomes the bind shape (Primitive::bindPositions), each
+    // displacement goes through the node's linear part (`normalMatrix` for
+    // normals, scaled as the baked normal was when it was normalised; zero when
+    // the normals were regenerated: their displacements are dropped), and the
+    // shape is deformed by the weights at rest.
+    void placeTargets(int nodeIndex, const LocalPrimitive& local, const glm::mat3& linear, const glm::mat3& normalMatrix,
+                      Primitive& prim) {
+        const std::size_t n = prim.positions.size();
+        prim.bindPositions = prim.positions;
+        prim.bindNormals = prim.normals;
+        prim.bindTangents = prim.tangents;
+        for (const MorphTarget& t : local.targets) {
+            MorphTarget& w = prim.morphTargets.emplace_back();
+            for (const auto& d : t.positions) w.positions.push_back(linear * d);
+            if (!t.normals.empty() && normalMatrix != glm::mat3(0.f)) {
+                w.normals.resize(n);
+                for (std::size_t i = 0; i < n; ++i) {
+                    const float len = glm::length(normalMatrix * local.normals[i]);
+                    w.normals[i] = len > 0.f && std::isfinite(len) ? normalMatrix * t.normals[i] / len : glm::vec3(0.f);
+                }
+            }
+            if (!t.tangents.empty() && !prim.tangents.empty() && !local.tangents.empty()) {
+                w.tangents.resize(n);
+                for (std::size_t i = 0; i < n; ++i) {
+                    const float len = glm::length(linear * glm::vec3(local.tangents[i]));
+                    w.tangents[i] = len > 0.f && std::isfinite(len) ? linear * t.tangents[i] / len : glm::vec3(0.f);
+                }
+            }
+        }
+        prim.morphWeights = restWeights(nodeIndex, local.targets.size());
+        deformVertices(prim, {}, {}, prim.positions, prim.normals, prim.tangents);
+        prim.bounds = Bounds();
+        for (std::size_t i = 0; i < n; ++i) {
+            if (!isFinite(prim.positions[i]))
+                failAt("nodes[" + std::to_string(nodeIndex) + "]", "its morph weights at rest make vertex " +
+                                                                    std::to_string(i) + " non-finite");
+            prim.bounds.extend(prim.positions[i]);
         }
     }
 
@@ -467,7 +579,7 @@ private:
     const std::vector<glm::mat4>& world_;
     const std::vector<int>& order_;
     int generatedNormals_ = 0;
-    bool hasMorphTargets_ = false;
+    std::string undrawnTargetAttribute_;  // the first morph target of an attribute not drawn (TEXCOORD_n, COLOR_n)
     std::vector<std::vector<glm::mat4>> restSkins_;  // every skin's matrices at rest, once a skinned primitive needs them
     int unskinned_ = 0;           // primitives of skinned nodes without JOINTS_0 and WEIGHTS_0
     std::string unskinnedWhere_;  // the first of them

@@ -450,7 +450,7 @@ private:
             anim.name = src.name.empty() ? "animation " + std::to_string(a) : src.name;
             anim.samplers.resize(src.samplers.size());
             std::vector<int> samplerPath(src.samplers.size(), -1);  // path that decides how a sampler is read
-            int skippedWeights = 0;
+            constexpr int kWeightsPath = 100;                       // samplerPath of a morph-weights sampler
             for (std::size_t c = 0; c < src.channels.size(); ++c) {
                 const auto& ch = src.channels[c];
                 std::string cp = p + ".channels[" + std::to_string(c) + "]";
@@ -459,7 +459,25 @@ private:
                 if (ch.target_path == "translation") path = AnimationPath::Translation;
                 else if (ch.target_path == "rotation") path = AnimationPath::Rotation;
                 else if (ch.target_path == "scale") path = AnimationPath::Scale;
-                else if (ch.target_path == "weights") { ++skippedWeights; continue; }
+                else if (ch.target_path == "weights") {
+                    const std::size_t targets = morphTargetCount(ch.target_node);
+                    if (targets == 0) {
+                        warn(cp + " animates the morph weights of nodes[" + std::to_string(ch.target_node) +
+                             "], whose mesh has no morph targets; channel ignored");
+                        continue;
+                    }
+                    int& sp = samplerPath[std::size_t(ch.sampler)];
+                    const std::string where = p + ".samplers[" + std::to_string(ch.sampler) + "]";
+                    if (sp < 0) {
+                        sp = kWeightsPath;
+                        anim.samplers[std::size_t(ch.sampler)] =
+                            readWeightsSampler(src.samplers[std::size_t(ch.sampler)], targets, where);
+                    } else if (sp != kWeightsPath || anim.samplers[std::size_t(ch.sampler)].weightCount != targets) {
+                        failAt(cp, "shares a sampler with a channel of another value type");
+                    }
+                    anim.morphChannels.push_back(MorphChannel{ch.sampler, ch.target_node});
+                    continue;
+                }
                 else failAt(cp + ".target.path", "unknown animation path " + inQuotes(ch.target_path));
                 if (scene_.nodes[std::size_t(ch.target_node)].hasMatrix) {
                     warn(cp + " animates nodes[" + std::to_string(ch.target_node) +
@@ -467,6 +485,7 @@ private:
                     continue;
                 }
                 int& sp = samplerPath[std::size_t(ch.sampler)];
+                if (sp == kWeightsPath) failAt(cp, "shares a sampler with a channel of another value type");
                 if (sp < 0) {
                     sp = int(path);
                     anim.samplers[std::size_t(ch.sampler)] = readSampler(src.samplers[std::size_t(ch.sampler)], path,
@@ -477,9 +496,6 @@ private:
                 anim.channels.push_back(AnimationChannel{ch.sampler, ch.target_node, path});
                 animatedNodes.insert(ch.target_node);
             }
-            if (skippedWeights > 0)
-                warn(p + ": " + std::to_string(skippedWeights) +
-                     " morph-target weights channel(s) skipped (morph targets are not supported)");
             for (const auto& s : anim.samplers)
                 if (!s.timesSec.empty()) anim.durationSec = std::max(anim.durationSec, s.timesSec.back());
             scene_.animations.push_back(std::move(anim));
@@ -513,7 +529,36 @@ private:
         return false;
     }
 
-    AnimationSampler readSampler(const tinygltf::AnimationSampler& src, AnimationPath path, const std::string& p) {
+    // The morph targets of `node`'s mesh (its first primitive's: glTF asks every
+    // primitive of a mesh for the same number), 0 without a mesh.
+    std::size_t morphTargetCount(int node) const {
+        const int mesh = model_.nodes[std::size_t(node)].mesh;
+        if (mesh < 0 || model_.meshes[std::size_t(mesh)].primitives.empty()) return 0;
+        return model_.meshes[std::size_t(mesh)].primitives[0].targets.size();
+    }
+
+    // A sampler of morph weights: `count` per key (3 x count for CUBICSPLINE).
+    AnimationSampler readWeightsSampler(const tinygltf::AnimationSampler& src, std::size_t count, const std::string& p) {
+        AnimationSampler s = readTimes(src, p);
+        constexpr int B = TINYGLTF_COMPONENT_TYPE_BYTE, UB = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                      S = TINYGLTF_COMPONENT_TYPE_SHORT, US = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+        static const TypeRule weightRule{TINYGLTF_TYPE_SCALAR, true, {B, UB, S, US}, {}};
+        checkRule(src.output, weightRule, p + ".output");
+        s.weights = readFloats(src.output);
+        s.weightCount = count;
+        const std::size_t keys = s.timesSec.size();
+        const std::size_t perKey = s.interpolation == Interpolation::CubicSpline ? 3 : 1;
+        if (s.weights.size() != keys * perKey * count)
+            failAt(p + ".output", std::to_string(s.weights.size()) + " weights for " + std::to_string(keys) + " keys of " +
+                                      std::to_string(count) + " morph targets (needs " +
+                                      std::to_string(keys * perKey * count) + ")");
+        for (std::size_t i = 0; i < s.weights.size(); ++i)
+            if (!std::isfinite(s.weights[i])) failAt(p + ".output", "weight " + std::to_string(i) + " is not finite");
+        return s;
+    }
+
+    // A sampler's interpolation and key times (checked: finite, not negative, not decreasing).
+    AnimationSampler readTimes(const tinygltf::AnimationSampler& src, const std::string& p) {
         AnimationSampler s;
         if (src.interpolation == "STEP") s.interpolation = Interpolation::Step;
         else if (src.interpolation == "CUBICSPLINE") s.interpolation = Interpolation::CubicSpline;
@@ -527,6 +572,11 @@ private:
             if (i > 0 && s.timesSec[i] < s.timesSec[i - 1])
                 failAt(p + ".input", "key times decrease at key " + std::to_string(i));
         }
+        return s;
+    }
+
+    AnimationSampler readSampler(const tinygltf::AnimationSampler& src, AnimationPath path, const std::string& p) {
+        AnimationSampler s = readTimes(src, p);
         using C = int;
         constexpr C B = TINYGLTF_COMPONENT_TYPE_BYTE, UB = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
                     S = TINYGLTF_COMPONENT_TYPE_SHORT, US = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;

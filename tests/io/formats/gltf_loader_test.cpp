@@ -716,3 +716,53 @@ TEST(GltfLoader, VertexColoursAreReadAsLinearRgba) {
     EXPECT_INPUT_ERROR(vpl::loadGltfFile(bytes.writeGltf(tmp, "plain_bytes").string()),
                        "meshes[0].primitives[0].attributes.COLOR_0", "expected VEC4 of FLOAT");
 }
+
+// Morph targets: the weights at rest (the node's over the mesh's) shape the
+// baked mesh, displacements go through the node's transform with it, a
+// `weights` channel drives them; counts that disagree are refused at their path.
+TEST(GltfLoader, MorphTargetsShapeTheMeshAndTheirChannelsDriveThem) {
+    auto tmp = vpltest::freshTempDir("gltf");
+    Mini m = Mini::triangle();
+    auto& prim = m.doc["meshes"][0]["primitives"][0];
+    prim["targets"] = {{{"POSITION", m.addPositions({{0, 0, 1}, {0, 0, 1}, {0, 0, 0}})}},
+                       {{"POSITION", m.addPositions({{0, 0, 0}, {0, 2, 0}, {0, 0, 0}})}}};
+    m.doc["meshes"][0]["weights"] = {0.5, 0};
+    m.doc["nodes"][0]["scale"] = {2, 2, 2};
+    const std::vector<float> times = {0, 1}, weights = {0, 0, 1, 0.5f};
+    const int t = m.addAccessor(times.data(), 8, 5126, 2, "SCALAR");
+    const int w = m.addAccessor(weights.data(), 16, 5126, 4, "SCALAR");
+    m.doc["animations"] = {{{"samplers", {{{"input", t}, {"output", w}}}},
+                            {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "weights"}}}}}}}};
+    const vpl::Scene s = vpl::loadGltfFile(m.writeGltf(tmp, "morph").string());
+    for (const auto& warning : s.warnings) EXPECT_EQ(warning.find("morph"), std::string::npos) << warning;
+    ASSERT_EQ(s.primitives.size(), 1u);
+    const vpl::Primitive& p = s.primitives[0];
+    ASSERT_EQ(p.morphTargets.size(), 2u);
+    EXPECT_EQ(p.morphWeights, (std::vector<float>{0.5f, 0.f}));
+    EXPECT_EQ(p.bindPositions[1], glm::vec3(2, 0, 0)) << "the bind shape is baked at the node";
+    EXPECT_EQ(p.morphTargets[0].positions[0], glm::vec3(0, 0, 2)) << "and so are the displacements";
+    EXPECT_EQ(p.positions[0], glm::vec3(0, 0, 1)) << "the mesh's weights at rest: half of target 0";
+    EXPECT_GE(s.bounds.max.z, 2.f) << "the bounds hold the animation's poses (target 0 at weight 1)";
+    const auto driven = vpl::primitiveMorphWeights(s, 0.5f);
+    ASSERT_EQ(driven.size(), 1u);
+    EXPECT_EQ(driven[0], (std::vector<float>{0.5f, 0.25f}));
+    const std::string described = vpl::describeScene(s);
+    EXPECT_NE(described.find("1 channel(s) (1 of morph weights)"), std::string::npos) << described;
+    EXPECT_NE(described.find("morph targets: 1 primitive(s)"), std::string::npos) << described;
+
+    m.doc["nodes"][0]["weights"] = {0, 1};
+    const vpl::Scene own = vpl::loadGltfFile(m.writeGltf(tmp, "nodeweights").string());
+    EXPECT_EQ(own.primitives[0].positions[1], glm::vec3(2, 4, 0)) << "the node's weights win over the mesh's";
+
+    m.doc["nodes"][0]["weights"] = {0, 1, 0};
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile(m.writeGltf(tmp, "badweights").string()), "nodes[0].weights",
+                       "3 weights for 2 morph targets");
+    m.doc["nodes"][0].erase("weights");
+    m.doc["animations"][0]["samplers"][0]["output"] = m.addAccessor(weights.data(), 12, 5126, 3, "SCALAR");
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile(m.writeGltf(tmp, "badoutput").string()), "animations[0].samplers[0].output",
+                       "3 weights for 2 keys of 2 morph targets");
+    m.doc.erase("animations");
+    prim["targets"][1]["POSITION"] = m.addPositions({{0, 0, 0}, {0, 2, 0}});
+    EXPECT_INPUT_ERROR(vpl::loadGltfFile(m.writeGltf(tmp, "badtarget").string()),
+                       "meshes[0].primitives[0].targets[1].POSITION", "has 2 elements but POSITION has 3");
+}
