@@ -41,6 +41,9 @@ constexpr const char* kEffectsHelp =
     "all (every effect the scene calls for), auto (probe the first frame small, skip what adds below "
     "effects_probe's thresholds) or a list to run: indirect,volumes (none = neither)";
 
+constexpr const char* kAnimationHelp =
+    "the glTF animation that plays: all (together; the default), its index (inspect lists them) or its name";
+
 constexpr const char* kFramesHelp =
     "N (the first N frames), A-B (frames A..B), A-B:STEP (every STEP-th), or a list: 1,5,10-20,30-90:10";
 
@@ -49,6 +52,7 @@ namespace {
 // The options that change a config, shared by render and farm: --scene ... --allow-folder.
 void addRenderOverrides(CLI::App* cmd, vpl::ConfigOverrides& o) {
     cmd->add_option("--scene", o.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
+    cmd->add_option("--animation", o.animation, kAnimationHelp);
     cmd->add_option("--turntable", o.turntable,
                     "N: the object turns once under the camera and lights over N frames (0..N-1)");
     cmd->add_option("--frames", o.frames, kFramesHelp);
@@ -116,6 +120,7 @@ int main(int argc, char** argv) {
                              "YAML config file(s), or glTF scenes (.gltf/.glb) as with --scene; "
                              "none = the embedded configs/default.yaml");
     referenceCmd->add_option("--scene", reference.overrides.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
+    referenceCmd->add_option("--animation", reference.overrides.animation, kAnimationHelp);
     referenceCmd->add_option("--turntable", reference.overrides.turntable,
                     "N: the object turns once under the camera and lights over N frames (0..N-1)");
     referenceCmd->add_option("--frames", reference.overrides.frames, kFramesHelp);
@@ -145,6 +150,7 @@ int main(int argc, char** argv) {
         "sweep", "Every mode across the config's sweep grid: times, errors against the reference, Pareto plot");
     sweepCmd->add_option("config", sweep.config, "YAML config with a sweep: section")->required();
     sweepCmd->add_option("--scene", sweep.overrides.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
+    sweepCmd->add_option("--animation", sweep.overrides.animation, kAnimationHelp);
     sweepCmd->add_option("--frames", sweep.overrides.frames, kFramesHelp);
     sweepCmd->add_option("--resolution", sweep.overrides.resolution, "WxH, e.g. 128x128");
     sweepCmd->add_option("--backend", sweep.overrides.backend, "auto | egl | osmesa");
@@ -190,6 +196,7 @@ int main(int argc, char** argv) {
         "plan", "Print the effect plan: each effect on or off and why, where it is computed or kept, the work");
     planCmd->add_option("config", plan.configs, "YAML config file(s) or glTF scenes; none = the embedded default config");
     planCmd->add_option("--scene", plan.overrides.scene, "glTF scene (.gltf/.glb), replaces the config's scene");
+    planCmd->add_option("--animation", plan.overrides.animation, kAnimationHelp);
     planCmd->add_option("--turntable", plan.overrides.turntable, "N: the object turns once over N frames");
     planCmd->add_option("--frames", plan.overrides.frames, kFramesHelp);
     planCmd->add_option("--resolution", plan.overrides.resolution, "WxH, e.g. 640x480");

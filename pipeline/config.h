@@ -1,6 +1,7 @@
 #pragma once
 // What a render is asked to do: the parsed YAML config plus command-line
 // overrides. io/formats/config_yaml.cpp fills it; it holds no YAML types.
+#include "pipeline/animation_choice.h"
 #include "pipeline/error.h"
 #include "pipeline/keyframes.h"
 #include "pipeline/scene.h"
@@ -243,6 +244,7 @@ struct Config {
     // --allow-folder: folders besides the scene's own that its buffer and image
     // URIs may lead into (absolute); not a config key, and not part of the render.
     std::vector<std::string> sceneAllowFolders;
+    AnimationChoice animation;  // the glTF animations that play (pipeline/animation_choice.h)
     CameraSpec camera;
     bool gltfLights = true;   // keep the glTF's lights that are not overridden
     std::vector<LightSpec> lights;

@@ -232,6 +232,11 @@ void applyOverrides(Config& cfg, const ConfigOverrides& o, const std::string& co
         throw InputError(SourceLoc{"--tonemap"},
                          "unknown tone map '" + *o.toneMap + "' (aces, reinhard, clamp, pbr_neutral)");
     if (o.noReuse) cfg.render.reuse = false;
+    if (o.animation) {
+        if (o.animation->empty())
+            throw InputError(SourceLoc{"--animation"}, "must not be empty (all, an animation's index or its name)");
+        cfg.animation = AnimationChoice{*o.animation, SourceLoc{"--animation"}};
+    }
     if (o.effects) {
         std::string error;
         if (!parseEffectsSpec(*o.effects, cfg.effects, error)) throw InputError(SourceLoc{"--effects"}, error);

@@ -1,6 +1,6 @@
 #pragma once
 // The command-line overrides that commands rendering a config share (a config
-// file, --scene alone or the embedded default, then --scene, --turntable, --frames,
+// file, --scene alone or the embedded default, then --scene, --animation, --turntable, --frames,
 // --resolution, --mode, --backend, --out, --seed, --vpls, --interleave, --near-field-rays, --exr,
 // --exposure, --tonemap, --no-reuse, --effects, --allow-folder on top). --scene alone (no config) meters its exposure (exposure_ev: auto).
 // Used by `vplpool render`, `reference` and `sweep`, so they read configs alike.
@@ -15,6 +15,7 @@ namespace vpl {
 
 struct ConfigOverrides {
     std::string scene;       // "" = the config's; "generated:NAME" or a path (made absolute)
+    std::optional<std::string> animation;  // --animation: the config's `animation:`
     std::optional<int> turntable;  // N frames of one revolution of the object (before --frames picks from them)
     std::string frames;      // "N" or "A-B"
     std::string resolution;  // "WxH"

@@ -120,6 +120,7 @@ nlohmann::json configJson(const Config& c) {
     return {
         {"config", c.sourcePath},
         {"scene", c.scenePath},
+        {"animation", c.animation.spec},
         {"camera", camera},
         {"gltf_lights", c.gltfLights},
         {"lights", lights},

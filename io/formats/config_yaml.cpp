@@ -655,8 +655,8 @@ Config Parser::parse(const std::string& text) {
     Val rootVal{root, loc(root, SourceLoc{file_, 1, 1, {}}), ""};
     if (!root.IsMap()) fail(rootVal.where, "expected a map of settings at the top level, got " + describe(root));
     Fields f = fields(rootVal,
-                      {"scene", "camera", "gltf_lights", "lights", "frames", "turntable", "resolution", "render", "output",
-                       "sweep", "volumes", "effects", "effects_probe"});
+                      {"scene", "animation", "camera", "gltf_lights", "lights", "frames", "turntable", "resolution",
+                       "render", "output", "sweep", "volumes", "effects", "effects_probe"});
 
     Config config;
     config.sourcePath = file_;
@@ -683,6 +683,12 @@ Config Parser::parse(const std::string& text) {
     config.scenePath = resolvePath(scenePath);
     config.sceneWhere = scene->where;
 
+    config.animation.where = SourceLoc{file_, 0, 0, "animation"};
+    if (const Val* p = f.get("animation")) {
+        config.animation.spec = scalar(*p, "all, an animation's index or its name");
+        config.animation.where = p->where;
+        if (config.animation.spec.empty()) fail(*p, "must not be empty (all, an animation's index or its name)");
+    }
     if (const Val* p = f.get("camera")) {
         config.camera.where = p->where;
         if (!p->node.IsNull()) parseCamera(*p, config.camera);

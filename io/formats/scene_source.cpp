@@ -35,6 +35,7 @@ Scene loadScene(const Config& config) {
             throw InputError(config.sceneWhere, "scene " + path + " is not a regular file; a scene must be a .gltf/.glb file");
     }
     Scene scene = loadScene(path, UriPolicy{config.sceneAllowFolders});
+    chooseAnimation(scene, config.animation);
     scene.volumes = loadVolumes(config.volumes);
     // The .vdb files are inputs like the scene's buffers: run.json's fingerprint and
     // the output-folder checks cover them.

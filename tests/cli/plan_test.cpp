@@ -140,3 +140,19 @@ TEST(Plan, TheProbeMeasuresWhatTheBounceAndTheVolumeAdd) {
 }
 
 }  // namespace
+
+// --animation: a choice the scene can meet plans as render would; one past its animations, or a
+// name it lacks, is exit 2 naming the option and what the scene has (docs/cli.md#--animation).
+TEST(Plan, TheAnimationOptionIsCheckedAgainstTheScene) {
+    VPL_REQUIRE_SCENES(scenes);
+    const std::string cube = scenes + "/animated_cube/03_animated_cube.gltf";
+    const Result first = run("plan --scene " + cube + " --frames 3 --animation 0");
+    EXPECT_EQ(first.code, 0) << first.output;
+    const Result past = run("plan --scene " + cube + " --animation 1");
+    EXPECT_EQ(past.code, 2) << past.output;
+    EXPECT_NE(past.output.find("--animation: animation 1: the scene has 1 animation(s), 0..0"), std::string::npos)
+        << past.output;
+    const Result unknown = run("plan --scene " + cube + " --animation Jump");
+    EXPECT_EQ(unknown.code, 2) << unknown.output;
+    EXPECT_NE(unknown.output.find("no animation named 'Jump'; the scene has 0 '"), std::string::npos) << unknown.output;
+}

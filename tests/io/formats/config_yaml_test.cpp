@@ -174,6 +174,10 @@ TEST(Config, MinimalConfigKeepsDefaults) {
     Config c = parse("scene: generated:relic_room\n");
     Config d;
     EXPECT_EQ(c.scenePath, "generated:relic_room");
+    EXPECT_EQ(c.animation.spec, "all");
+    const Config walk = parse("scene: generated:relic_room\nanimation: Walk\n");
+    EXPECT_EQ(walk.animation.spec, "Walk");
+    EXPECT_EQ(walk.animation.where.line, 2);
     EXPECT_EQ(c.camera.kind, CameraSpec::Kind::Auto);
     EXPECT_TRUE(c.gltfLights);
     EXPECT_TRUE(c.lights.empty());
@@ -359,7 +363,7 @@ const BadCase kBadCases[] = {
     {"turntable period", "scene: a.glb\nturntable:\n  period_s: 0\n", "0\n", "turntable.period_s: must be in (0"},
     {"turntable axis", "scene: a.glb\nturntable: {axis: [0, 0, 0]}\n", "[0, 0, 0]", "turntable.axis"},
     {"turntable key", "scene: a.glb\nturntable: {speed: 2}\n", "speed", "allowed keys: period_s, start_deg, axis, pivot"},
-    {"unknown top-level key", "scene: a.glb\nscenes: b.glb\n", "scenes:", "allowed keys: scene, camera"},
+    {"unknown top-level key", "scene: a.glb\nscenes: b.glb\n", "scenes:", "allowed keys: scene, animation, camera"},
     {"unknown nested key", "scene: a.glb\nrender:\n  mode: direct\n  exposure: 1\n", "exposure:",
      "unknown key 'exposure' in render; allowed keys: mode, backend, exposure_ev"},
     {"unknown light key", "scene: a.glb\nlights:\n  - name: a\n    type: spot\n    colour: [1, 1, 1]\n", "colour",
@@ -496,6 +500,8 @@ const BadCase kBadCases[] = {
      "sweep.near_field_rays[1]: must be in 0..64, got 65"},
     {"tiled not a bool", "scene: a.glb\nrender: {tiled: 2}\n", "2}", "render.tiled: expected true or false, got '2'"},
     {"quoted bool", "scene: a.glb\ngltf_lights: \"false\"\n", "\"false\"", "expected true or false, got the string"},
+    {"animation empty", "scene: a.glb\nanimation: \"\"\n", "\"\"", "animation: must not be empty"},
+    {"animation a list", "scene: a.glb\nanimation: [0, 1]\n", "[0, 1]", "all, an animation's index or its name"},
     {"exposure out of range", "scene: a.glb\nrender: {exposure_ev: 65}\n", "65", "render.exposure_ev: must be in [-64, 64]"},
     {"filter radius negative", "scene: a.glb\nrender: {shadow_filter_radius: -1}\n", "-1", "render.shadow_filter_radius"},
     {"integer overflow", "scene: a.glb\nrender: {shadow_map_size: 99999999999999999999}\n", "9999", "is out of range"},
