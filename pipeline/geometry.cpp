@@ -27,12 +27,6 @@ dvec3 perpendicularTo(const dvec3& n) {
     return normalizedOr(glm::cross(n, axis), dvec3(1, 0, 0));
 }
 
-// The vertex normal used for a tangent frame: unit, finite.
-dvec3 frameNormal(const std::vector<glm::vec3>& normals, std::size_t i) {
-    if (i >= normals.size()) return dvec3(kFallbackNormal);
-    return normalizedOr(dvec3(normals[i]), dvec3(kFallbackNormal));
-}
-
 }  // namespace
 
 bool isFinite(const glm::vec2& v) { return std::isfinite(v.x) && std::isfinite(v.y); }
@@ -77,58 +71,6 @@ glm::vec4 orthonormalizeTangent(const glm::vec3& normal, const glm::vec4& tangen
     if (unit == dvec3(0) || glm::length(ortho) <= 1e-6 * glm::length(t)) unit = perpendicularTo(nd);
     float w = (std::isfinite(tangent.w) && tangent.w < 0.f) ? -1.f : 1.f;
     return glm::vec4(glm::vec3(unit), w);
-}
-
-std::vector<glm::vec4> generateTangents(const std::vector<glm::vec3>& positions,
-                                        const std::vector<glm::vec3>& normals,
-                                        const std::vector<glm::vec2>& uvs,
-                                        const std::vector<std::uint32_t>& triangleIndices) {
-    const std::size_t n = positions.size();
-    std::vector<dvec3> sumU(n, dvec3(0));  // area-weighted dP/du directions
-    std::vector<dvec3> sumV(n, dvec3(0));  // area-weighted dP/dv directions
-    const bool haveUv = uvs.size() >= n;
-    if (haveUv) {
-        for (std::size_t t = 0; t + 2 < triangleIndices.size(); t += 3) {
-            std::uint32_t i0 = triangleIndices[t], i1 = triangleIndices[t + 1], i2 = triangleIndices[t + 2];
-            if (i0 >= n || i1 >= n || i2 >= n) continue;
-            dvec3 e1 = dvec3(positions[i1]) - dvec3(positions[i0]);
-            dvec3 e2 = dvec3(positions[i2]) - dvec3(positions[i0]);
-            glm::dvec2 d1 = glm::dvec2(uvs[i1]) - glm::dvec2(uvs[i0]);
-            glm::dvec2 d2 = glm::dvec2(uvs[i2]) - glm::dvec2(uvs[i0]);
-            double det = d1.x * d2.y - d2.x * d1.y;  // twice the signed UV area
-            double area = 0.5 * glm::length(glm::cross(e1, e2));
-            if (!std::isfinite(det) || !std::isfinite(area) || area <= 0.0) continue;
-            // Relative threshold: UV area negligible against the UV extent of the triangle.
-            double uvScale = glm::dot(d1, d1) + glm::dot(d2, d2);
-            if (!(std::abs(det) > 1e-12 * uvScale) || uvScale <= 0.0) continue;
-            dvec3 dPdu = (e1 * d2.y - e2 * d1.y) / det;
-            dvec3 dPdv = (e2 * d1.x - e1 * d2.x) / det;
-            if (!finite3(dPdu) || !finite3(dPdv)) continue;
-            // Weight by geometric area, independent of how large the UV island is.
-            dvec3 u = normalizedOr(dPdu, dvec3(0)) * area;
-            dvec3 v = normalizedOr(dPdv, dvec3(0)) * area;
-            for (std::uint32_t i : {i0, i1, i2}) {
-                sumU[i] += u;
-                sumV[i] += v;
-            }
-        }
-    }
-    std::vector<glm::vec4> out(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        dvec3 nd = frameNormal(normals, i);
-        dvec3 t = sumU[i] - nd * glm::dot(nd, sumU[i]);
-        double len = glm::length(t);
-        double ref = glm::length(sumU[i]);
-        if (!std::isfinite(len) || !(len > 1e-6 * ref) || ref <= 0.0) {
-            out[i] = glm::vec4(glm::vec3(perpendicularTo(nd)), 1.f);
-            continue;
-        }
-        t /= len;
-        // glTF: cross(N, T) * w must point towards decreasing v, i.e. along -dP/dv.
-        double side = glm::dot(glm::cross(nd, t), sumV[i]);
-        out[i] = glm::vec4(glm::vec3(t), side > 0.0 ? -1.f : 1.f);
-    }
-    return out;
 }
 
 std::vector<std::uint32_t> triangleListFromStrip(const std::vector<std::uint32_t>& strip) {

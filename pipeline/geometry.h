@@ -1,6 +1,7 @@
 #pragma once
-// Pure mesh math for indexed triangle lists: vertex normals, tangent frames and
-// primitive-mode conversion. No file format, no GL. Every function accepts
+// Pure mesh math for indexed triangle lists: vertex normals, tangent
+// orthonormalisation and primitive-mode conversion (tangent frames:
+// pipeline/mikktspace.h). No file format, no GL. Every function accepts
 // degenerate triangles, out-of-range indices and non-finite data and still
 // returns finite, unit-length results (never throws, never divides by zero).
 #include <glm/glm.hpp>
@@ -30,21 +31,6 @@ glm::vec3 anyPerpendicular(const glm::vec3& n);
 // contribution get kFallbackNormal. Result has positions.size() entries.
 std::vector<glm::vec3> generateSmoothNormals(const std::vector<glm::vec3>& positions,
                                              const std::vector<std::uint32_t>& triangleIndices);
-
-// Per-vertex tangents from UV derivatives (Lengyel): each triangle's dP/du is
-// accumulated per vertex weighted by the triangle's area, then Gram-Schmidt
-// orthogonalised against the vertex normal. w is the handedness in the glTF
-// (MikkTSpace) convention: bitangent = cross(normal, tangent.xyz) * w points
-// towards decreasing v, because glTF's UV origin is the image's top-left
-// corner. Where the UVs are degenerate (zero UV area, missing or non-finite)
-// the tangent is anyPerpendicular(normal) with w = +1. `uvs` may be empty (all
-// degenerate); `normals` must be unit length where finite (non-finite or zero
-// normals are replaced by kFallbackNormal for the frame). Result has
-// positions.size() entries; xyz unit and perpendicular to the normal used.
-std::vector<glm::vec4> generateTangents(const std::vector<glm::vec3>& positions,
-                                        const std::vector<glm::vec3>& normals,
-                                        const std::vector<glm::vec2>& uvs,
-                                        const std::vector<std::uint32_t>& triangleIndices);
 
 // Makes `tangent` unit and perpendicular to unit `normal` (Gram-Schmidt),
 // falling back to anyPerpendicular(normal) when it is parallel, zero or

@@ -1,4 +1,5 @@
-// Normal and tangent generation on shapes whose answer is known in closed form,
+// Normal generation and tangent orthonormalisation on shapes whose answer is known in closed form,
+// (the tangents themselves: tests/pipeline/mikktspace_test.cpp),
 // plus the degenerate inputs scans and broken files really contain.
 #include "pipeline/geometry.h"
 
@@ -10,7 +11,6 @@
 namespace {
 
 using vpl::generateSmoothNormals;
-using vpl::generateTangents;
 
 constexpr float kEps = 1e-5f;
 
@@ -81,97 +81,6 @@ TEST(Geometry, DegenerateAndBrokenTrianglesGiveFiniteNormals) {
         expectVec(v, vpl::kFallbackNormal);
     }
     EXPECT_TRUE(generateSmoothNormals({}, {0, 1, 2}).empty());
-}
-
-// Quad with UVs in glTF orientation (origin top-left, v grows down the image,
-// so v decreases along +Y): dP/du = +X and cross(N, T) = +Y points to
-// decreasing v, which is handedness +1.
-TEST(Geometry, TangentFrameOfStandardLayoutIsRightHanded) {
-    std::vector<glm::vec2> uv = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
-    auto n = generateSmoothNormals(kQuad, kQuadIndices);
-    auto t = generateTangents(kQuad, n, uv, kQuadIndices);
-    ASSERT_EQ(t.size(), 4u);
-    for (std::size_t i = 0; i < 4; ++i) {
-        expectVec(glm::vec3(t[i]), {1, 0, 0});
-        EXPECT_EQ(t[i].w, 1.f);
-        EXPECT_NEAR(glm::dot(glm::vec3(t[i]), n[i]), 0.f, kEps);
-    }
-}
-
-// Mirrored in U (u = 1 - x), as mirrored halves of scanned or modelled objects
-// are: the tangent flips to -X and the frame becomes left-handed (w = -1) so
-// that the bitangent still points to decreasing v (+Y).
-TEST(Geometry, TangentFrameOfMirroredLayoutIsLeftHanded) {
-    std::vector<glm::vec2> uv = {{1, 1}, {0, 1}, {0, 0}, {1, 0}};
-    auto n = generateSmoothNormals(kQuad, kQuadIndices);
-    auto t = generateTangents(kQuad, n, uv, kQuadIndices);
-    for (std::size_t i = 0; i < 4; ++i) {
-        expectVec(glm::vec3(t[i]), {-1, 0, 0});
-        EXPECT_EQ(t[i].w, -1.f);
-        glm::vec3 bitangent = glm::cross(n[i], glm::vec3(t[i])) * t[i].w;
-        expectVec(bitangent, {0, 1, 0});  // towards decreasing v
-    }
-    // Mirrored in V instead (v grows with +Y): tangent stays +X, handedness flips.
-    std::vector<glm::vec2> uvV = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-    auto tv = generateTangents(kQuad, n, uvV, kQuadIndices);
-    for (std::size_t i = 0; i < 4; ++i) {
-        expectVec(glm::vec3(tv[i]), {1, 0, 0});
-        EXPECT_EQ(tv[i].w, -1.f);
-    }
-}
-
-// A curved patch: normals not axis-aligned, so Gram-Schmidt has work to do.
-TEST(Geometry, TangentsAreOrthonormalToCurvedNormals) {
-    std::vector<glm::vec3> p;
-    std::vector<glm::vec2> uv;
-    const int N = 6;
-    for (int j = 0; j <= N; ++j)
-        for (int i = 0; i <= N; ++i) {
-            float u = float(i) / N, v = float(j) / N;
-            float a = u * 1.2f, b = v * 1.2f;
-            p.push_back({std::sin(a) * std::cos(b), std::sin(b), std::cos(a) * std::cos(b)});
-            uv.push_back({u, 1.f - v});
-        }
-    std::vector<std::uint32_t> idx;
-    for (int j = 0; j < N; ++j)
-        for (int i = 0; i < N; ++i) {
-            std::uint32_t a = std::uint32_t(j * (N + 1) + i), b = a + 1, c = a + N + 1, d = c + 1;
-            idx.insert(idx.end(), {a, b, d, a, d, c});
-        }
-    auto n = generateSmoothNormals(p, idx);
-    auto t = generateTangents(p, n, uv, idx);
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        expectUnitFinite(glm::vec3(t[i]));
-        EXPECT_NEAR(glm::dot(glm::vec3(t[i]), n[i]), 0.f, 1e-5f);
-        EXPECT_TRUE(t[i].w == 1.f || t[i].w == -1.f);
-    }
-}
-
-TEST(Geometry, DegenerateUvsFallBackToAPerpendicular) {
-    auto n = generateSmoothNormals(kQuad, kQuadIndices);
-    std::vector<glm::vec2> same(4, glm::vec2(0.5f));
-    for (const auto& uvs : {same, std::vector<glm::vec2>{}}) {
-        auto t = generateTangents(kQuad, n, uvs, kQuadIndices);
-        ASSERT_EQ(t.size(), 4u);
-        for (std::size_t i = 0; i < 4; ++i) {
-            expectUnitFinite(glm::vec3(t[i]));
-            EXPECT_NEAR(glm::dot(glm::vec3(t[i]), n[i]), 0.f, kEps);
-            EXPECT_EQ(t[i].w, 1.f);
-        }
-    }
-}
-
-TEST(Geometry, TangentsStayFiniteForBrokenInput) {
-    const float nan = std::numeric_limits<float>::quiet_NaN();
-    std::vector<glm::vec3> p = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {nan, 1, 0}};
-    std::vector<glm::vec3> n = {{0, 0, 1}, {0, 0, 0}, {nan, 0, 0}, {0, 1, 0}};
-    std::vector<glm::vec2> uv = {{0, 0}, {1, 0}, {nan, 1}, {0, 1}};
-    auto t = generateTangents(p, n, uv, {0, 1, 2, 0, 3, 1, 0, 1, 7});
-    ASSERT_EQ(t.size(), 4u);
-    for (const auto& v : t) {
-        expectUnitFinite(glm::vec3(v));
-        EXPECT_TRUE(v.w == 1.f || v.w == -1.f);
-    }
 }
 
 TEST(Geometry, OrthonormalizeTangent) {

@@ -7,6 +7,7 @@
 #include "io/formats/gltf/internal.h"
 
 #include "pipeline/geometry.h"
+#include "pipeline/mikktspace.h"
 #include "pipeline/motion.h"
 
 #include <glm/gtc/matrix_inverse.hpp>
@@ -267,7 +268,11 @@ public:
             if (uv.empty())
                 warn(path + ": the normal map uses TEXCOORD_" + std::to_string(ref.texCoord) +
                      ", which the primitive lacks; tangents are arbitrary");
-            out.tangents = generateTangents(out.positions, out.normals, uv, out.indices);
+            // MikkTSpace, as glTF asks: the frame the normal map was baked in.
+            MikkTSpaceResult frame = mikkTSpaceTangents(out.positions, out.normals, uv, out.indices);
+            appendSplitVertices(out, frame.sourceVertex);
+            out.indices = std::move(frame.indices);
+            out.tangents = std::move(frame.tangents);
         } else if (!out.tangents.empty()) {
             for (std::size_t i = 0; i < n; ++i) out.tangents[i] = orthonormalizeTangent(out.normals[i], out.tangents[i]);
         }
@@ -337,6 +342,29 @@ public:
             out.push_back(float(given[i]));
         }
         return out;
+    }
+
+    // The vertices MikkTSpace split (sourceVertex past the primitive's own:
+    // copies of those vertices) appended to every per-vertex array.
+    static void appendSplitVertices(LocalPrimitive& out, const std::vector<std::uint32_t>& sourceVertex) {
+        const std::size_t n = out.positions.size();
+        const auto append = [&](auto& values, std::size_t perVertex) {
+            if (values.size() != n * perVertex) return;
+            for (std::size_t v = n; v < sourceVertex.size(); ++v)
+                for (std::size_t k = 0; k < perVertex; ++k) values.push_back(values[sourceVertex[v] * perVertex + k]);
+        };
+        append(out.positions, 1);
+        append(out.normals, 1);
+        append(out.uv0, 1);
+        append(out.uv1, 1);
+        append(out.colors, 1);
+        append(out.jointIndices, std::size_t(out.influences));
+        append(out.jointWeights, std::size_t(out.influences));
+        for (MorphTarget& t : out.targets) {
+            append(t.positions, 1);
+            append(t.normals, 1);
+            append(t.tangents, 1);
+        }
     }
 
     // EXT_mesh_gpu_instancing: the node's instances, each a transform in the
