@@ -33,6 +33,11 @@ vplpool_add_tests(pipeline unit 60 vplpool_pipeline)
 vplpool_add_tests(tree unit 60)
 vplpool_add_tests(io/sys io 120 vplpool_sys vplpool_pipeline)
 vplpool_add_tests(io/formats io 120 vplpool_formats vplpool_sys vplpool_pipeline)
+# The meshopt test encodes its files with meshoptimizer itself, where the build has it.
+target_compile_definitions(gltf_meshopt_test PRIVATE VPLPOOL_TEST_HAVE_MESHOPT=$<BOOL:${VPLPOOL_HAVE_MESHOPT}>)
+if(VPLPOOL_HAVE_MESHOPT)
+  target_link_libraries(gltf_meshopt_test PRIVATE meshoptimizer::meshoptimizer)
+endif()
 vplpool_add_tests(io/record io 120 vplpool_record vplpool_formats vplpool_sys vplpool_pipeline)
 # The .vdb reader's test writes its grids with OpenVDB itself (no python, no third-party file).
 target_link_libraries(vdb_loader_test PRIVATE vplpool_vdb)

@@ -35,6 +35,10 @@ target_link_libraries(vplpool_formats
 # in io/formats/gltf/draco.cpp with draco::draco directly rather than through
 # tinygltf's unchecked Draco path. The glTF loader's other files are under gltf/.
 target_include_directories(vplpool_formats SYSTEM PRIVATE ${STB_INCLUDE_DIRS})
+if(VPLPOOL_HAVE_MESHOPT)
+  target_link_libraries(vplpool_formats PRIVATE meshoptimizer::meshoptimizer)
+  target_compile_definitions(vplpool_formats PRIVATE VPLPOOL_HAVE_MESHOPT=1)
+endif()
 
 if(VPLPOOL_HAVE_REFERENCE)
   add_library(vplpool_oiio STATIC image_any.cpp)

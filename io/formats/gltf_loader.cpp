@@ -118,7 +118,8 @@ Scene loadContainer(const std::vector<std::uint8_t>& bytes, Container c) {
     tinygltf::Model model;
     std::string err, warn;
     bool ok = false;
-    if (prep.hasDraco || c.jsonTrimmed) {
+    const bool hasFallback = std::find(prep.fallbackBuffers.begin(), prep.fallbackBuffers.end(), 1) != prep.fallbackBuffers.end();
+    if (prep.hasDraco || hasFallback || c.jsonTrimmed) {
         std::string json = jsonForTinygltf(doc, prep);
         if (c.binary) {
             std::vector<std::uint8_t> glb = buildGlb(json, c);
@@ -134,6 +135,7 @@ Scene loadContainer(const std::vector<std::uint8_t>& bytes, Container c) {
     if (!imageCtx.errorMessage.empty()) fail(c.file, imageCtx.errorPath, imageCtx.errorMessage);
     if (!ok) fail(c.file, "", "glTF parser: " + trimmed(err.empty() ? "unknown error" : err));
     if (!warn.empty()) fail(c.file, "", "glTF parser: " + trimmed(warn));
+    decodeMeshoptViews(c.file, prep, model);
 
     Scene scene;
     buildScene(c.file, prep, model, scene);

@@ -64,9 +64,24 @@ struct DracoPrimitive {
     int indicesAccessor = -1;                 // the primitive's "indices" (counts checked against it)
 };
 
+// A bufferView compressed by EXT_meshopt_compression: where its compressed
+// bytes are and how they decode (io/formats/gltf/meshopt.cpp).
+struct MeshoptView {
+    enum class Mode { Attributes, Triangles, Indices };
+    enum class Filter { None, Octahedral, Quaternion, Exponential };
+    int view = -1;
+    int buffer = -1;
+    std::uint64_t byteOffset = 0, byteLength = 0, byteStride = 0, count = 0;
+    Mode mode = Mode::Attributes;
+    Filter filter = Filter::None;
+    std::string path;  // "bufferViews[i].extensions.EXT_meshopt_compression", for messages
+};
+
 // What pass 1 learnt and later passes need.
 struct Prepared {
     std::vector<std::vector<std::optional<DracoPrimitive>>> draco;  // [mesh][primitive]
+    std::vector<MeshoptView> meshopt;                               // compressed bufferViews
+    std::vector<char> fallbackBuffers;                              // per buffer: an EXT_meshopt_compression fallback (no data)
     std::vector<char> imageNeeded;                                  // images decoded to pixels
     std::vector<std::uint64_t> bufferSizes;                         // declared byteLength
     std::vector<std::string> filesRead;                             // buffer and image files, canonical, each once
@@ -85,8 +100,28 @@ Prepared checkJson(const Container& c, const Json& doc);
 
 // The JSON handed to tinygltf: Draco primitives lose their extension and their
 // indices (the fallback accessors have no data), so tinygltf neither decodes
-// Draco itself nor rejects the data-less index accessor.
+// Draco itself nor rejects the data-less index accessor; EXT_meshopt_compression's
+// fallback buffers (no data, often no URI) become 4 bytes of a data URI.
 std::string jsonForTinygltf(const Json& doc, const Prepared& prep);
+
+// ---------------------------------------------------------------------------
+// EXT_meshopt_compression (io/formats/gltf/meshopt.cpp).
+
+// Whether this build decodes EXT_meshopt_compression (Debian's libmeshoptimizer-dev).
+bool meshoptDecoderBuilt();
+// Whether buffer `b` is marked as an EXT_meshopt_compression fallback (it may have no data).
+bool isMeshoptFallbackBuffer(const Json& b);
+// The extension of bufferView `view` (at `path`), checked: its source range
+// within its buffer (not a fallback), mode, filter, stride and count against
+// the view's byteLength. Nothing when the view has no such extension.
+std::optional<MeshoptView> checkMeshoptView(const std::string& file, const Json& view, int viewIndex,
+                                            const std::string& path, std::uint64_t viewLength,
+                                            const std::vector<std::uint64_t>& bufferSizes,
+                                            const std::vector<char>& fallbackBuffers);
+// Decodes every compressed view into a buffer of its own and points the view at
+// it (after tinygltf read the buffers); throws InputError at the view's
+// extension for data that does not decode.
+void decodeMeshoptViews(const std::string& file, const Prepared& prep, tinygltf::Model& model);
 
 // ---------------------------------------------------------------------------
 // Accessors (io/formats/gltf/accessors.cpp).

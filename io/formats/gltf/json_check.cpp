@@ -77,10 +77,14 @@ void checkNesting(const Container& c, const Json& doc) {
 }  // namespace
 
 const std::vector<std::string>& supportedRequiredExtensions() {
-    static const std::vector<std::string> names = {
-        "KHR_draco_mesh_compression", "KHR_materials_unlit",       "KHR_texture_transform",
-        "KHR_lights_punctual",        "KHR_materials_emissive_strength", "KHR_mesh_quantization",
-        "EXT_mesh_gpu_instancing",    "KHR_materials_pbrSpecularGlossiness"};
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> n = {"KHR_draco_mesh_compression",      "KHR_materials_unlit",
+                                      "KHR_texture_transform",           "KHR_lights_punctual",
+                                      "KHR_materials_emissive_strength", "KHR_mesh_quantization",
+                                      "EXT_mesh_gpu_instancing",         "KHR_materials_pbrSpecularGlossiness"};
+        if (meshoptDecoderBuilt()) n.push_back("EXT_meshopt_compression");
+        return n;
+    }();
     return names;
 }
 
@@ -288,7 +292,11 @@ private:
                     if (std::find(ok.begin(), ok.end(), name) == ok.end()) {
                         std::string list;
                         for (const auto& s : ok) list += (list.empty() ? "" : ", ") + s;
-                        failAt(p, "required extension " + inQuotes(name) + " is not supported (supported: " + list + ")");
+                        const std::string why = name == "EXT_meshopt_compression"
+                                                    ? "; this build has no decoder for it (Debian: libmeshoptimizer-dev)"
+                                                    : "";
+                        failAt(p, "required extension " + inQuotes(name) + " is not supported (supported: " + list +
+                                      ")" + why);
                     }
                 }
             }
@@ -314,7 +322,9 @@ private:
             std::uint64_t len = *uintField(b, "byteLength", p, true);
             if (len == 0) failAt(p + ".byteLength", "must be at least 1");
             prep_.bufferSizes.push_back(len);
+            prep_.fallbackBuffers.push_back(isMeshoptFallbackBuffer(b) ? 1 : 0);
             std::string uri = stringField(b, "uri", p);
+            if (prep_.fallbackBuffers.back()) continue;  // never read: its views decode from their compressed sources
             if (!member(b, "uri")) {
                 if (!c_.binary) failAt(p + ".uri", "is required outside GLB files");
                 if (i != 0) failAt(p + ".uri", "only the first buffer of a GLB may use the BIN chunk");
@@ -373,6 +383,16 @@ private:
                 if (*stride < 4 || *stride > 252 || *stride % 4 != 0)
                     failAt(p + ".byteStride", "must be a multiple of 4 in [4, 252], got " + std::to_string(*stride));
             }
+            std::optional<MeshoptView> compressed;
+            if (meshoptDecoderBuilt())
+                compressed = checkMeshoptView(c_.file, v, int(i), p, len, prep_.bufferSizes, prep_.fallbackBuffers);
+            if (compressed) prep_.meshopt.push_back(*compressed);
+            else if (prep_.fallbackBuffers[std::size_t(buffer)])
+                failAt(p, "reads buffers[" + std::to_string(buffer) + "], an EXT_meshopt_compression fallback buffer "
+                          "that holds no data" +
+                              (meshoptDecoderBuilt() ? std::string(", without a compressed source of its own")
+                                                     : std::string(": this build has no EXT_meshopt_compression "
+                                                                   "decoder (Debian: libmeshoptimizer-dev)")));
             viewLengths_.push_back(len);
             viewStrides_.push_back(uintField(v, "byteStride", p).value_or(0));
         }
@@ -797,6 +817,8 @@ Prepared checkJson(const Container& c, const Json& doc) { return JsonChecker(c, 
 
 std::string jsonForTinygltf(const Json& doc, const Prepared& prep) {
     Json copy = doc;
+    for (std::size_t b = 0; b < prep.fallbackBuffers.size(); ++b)
+        if (prep.fallbackBuffers[b]) copy["buffers"][b] = {{"byteLength", 4}, {"uri", "data:application/octet-stream;base64,AAAAAA=="}};
     for (std::size_t m = 0; m < prep.draco.size(); ++m) {
         for (std::size_t p = 0; p < prep.draco[m].size(); ++p) {
             if (!prep.draco[m][p]) continue;

@@ -551,10 +551,10 @@ TEST(GltfLoaderErrors, GeneratedGlbAbsurdCountsAllocateNothing) {
 
 TEST(GltfLoaderErrors, GeneratedGlbUnsupportedRequiredExtension) {
     Glb g = Glb::parse(relicRoom());
-    g.json["extensionsUsed"].push_back("EXT_meshopt_compression");
-    g.json["extensionsRequired"].push_back("EXT_meshopt_compression");
+    g.json["extensionsUsed"].push_back("KHR_texture_basisu");
+    g.json["extensionsRequired"].push_back("KHR_texture_basisu");
     const std::string at = "extensionsRequired[" + std::to_string(g.json["extensionsRequired"].size() - 1) + "]";
-    EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(g.bytes(), "ext.glb"), at, "'EXT_meshopt_compression' is not supported");
+    EXPECT_INPUT_ERROR(vpl::loadGlbFromMemory(g.bytes(), "ext.glb"), at, "'KHR_texture_basisu' is not supported");
     // Draco itself is required by the generated scenes and supported.
     EXPECT_EQ(Glb::parse(relicRoom()).json["extensionsRequired"], Json::array({"KHR_draco_mesh_compression"}));
 }
