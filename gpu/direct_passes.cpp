@@ -1,5 +1,6 @@
 // Direct light: one additive full-screen pass per light that is on, shadowed
-// by its map (light_shadows.h), on the G-buffer's surfaces.
+// by its map (light_shadows.h), on the G-buffer's surfaces, and on the blend
+// layer's (gbuffer.h) into a target of its own.
 #include "gpu/renderer_impl.h"
 
 namespace vpl::gpu {
@@ -7,9 +8,14 @@ namespace vpl::gpu {
 using Impl = Renderer::Impl;
 
 void Impl::renderDirect(const FrameSetup& frame) {
+    lightSurfaces(frame, gbuffer, reflectedFbo);
+    if (blendLayer) lightSurfaces(frame, *blendLayer, blendReflectedFbo);
+}
+
+void Impl::lightSurfaces(const FrameSetup& frame, const GBuffer& surfaces, const Framebuffer& target) {
     // One additive full-screen triangle per light.
     PassState state;
-    state.framebuffer = reflectedFbo.get();
+    state.framebuffer = target.get();
     state.viewport = {0, 0, width, height};
     state.program = directProgram.id();
     state.vertexArray = emptyVao.get();
@@ -24,9 +30,9 @@ void Impl::renderDirect(const FrameSetup& frame) {
     directProgram.set("uShadowCube", 4);
     directProgram.set("uFilterRadius", settings.shadowFilterRadius);
     setVolumeUniforms(directProgram);  // the volume's shadow on surfaces
-    glBindTextureUnit(0, gbuffer.position.get());
-    glBindTextureUnit(1, gbuffer.normal.get());
-    glBindTextureUnit(2, gbuffer.albedo.get());
+    glBindTextureUnit(0, surfaces.position.get());
+    glBindTextureUnit(1, surfaces.normal.get());
+    glBindTextureUnit(2, surfaces.albedo.get());
     for (size_t i = 0; i < frame.lights.size(); ++i) {
         const FrameLight& l = frame.lights[i];
         if (l.intensity <= 0.f) continue;

@@ -31,12 +31,17 @@ Texture view(const Buffer& b) {
 NearField::NearField(const Scene& scene, const glm::dvec3& origin) {
     program = Program("fullscreen.vert.glsl", "near_field.frag.glsl");
     std::vector<glm::vec3> corners;
-    for (const auto& p : scene.primitives)
+    for (const auto& p : scene.primitives) {
+        // BLEND surfaces occlude nothing (scene_gpu.h): not in the near field's BVH either.
+        if (p.material >= 0 && std::size_t(p.material) < scene.materials.size() &&
+            scene.materials[std::size_t(p.material)].alphaMode == AlphaMode::Blend)
+            continue;
         for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3) {
             const std::uint32_t* i = &p.indices[t];
             if (i[0] >= p.positions.size() || i[1] >= p.positions.size() || i[2] >= p.positions.size()) continue;
             for (int k = 0; k < 3; ++k) corners.emplace_back(glm::dvec3(p.positions[i[k]]) - origin);
         }
+    }
     const Bvh bvh = buildBvh(corners);
     triangleCount = bvh.triangles.size();
     // The shader reads `first` and `count` as floats: exact below 2^24.

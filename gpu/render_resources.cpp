@@ -12,6 +12,12 @@ void Impl::createTargets() {
     reflectedFbo = makeFbo();
     glNamedFramebufferTexture(reflectedFbo.get(), GL_COLOR_ATTACHMENT0, reflected.get(), 0);
     checkFramebuffer(reflectedFbo.get(), "reflected light");
+    if (blendLayer) {
+        blendReflected = makeTarget(GL_RGBA32F);
+        blendReflectedFbo = makeFbo();
+        glNamedFramebufferTexture(blendReflectedFbo.get(), GL_COLOR_ATTACHMENT0, blendReflected.get(), 0);
+        checkFramebuffer(blendReflectedFbo.get(), "the blend layer's reflected light");
+    }
 
     linearOut = makeTarget(GL_RGBA32F);
     displayOut = makeTarget(GL_RGBA8);

@@ -41,6 +41,17 @@ void Impl::resolve(const FrameSetup& frame) {
     glBindTextureUnit(0, reflected.get());
     glBindTextureUnit(1, gbuffer.position.get());
     glBindTextureUnit(2, gbuffer.emission.get());
+    resolveProgram.set("uBlendOn", blendLayer ? 1 : 0);
+    if (blendLayer) {
+        resolveProgram.set("uBlendPosition", 3);
+        resolveProgram.set("uBlendNormal", 4);
+        resolveProgram.set("uBlendReflected", 5);
+        resolveProgram.set("uBlendEmission", 6);
+        glBindTextureUnit(3, blendLayer->position.get());
+        glBindTextureUnit(4, blendLayer->normal.get());
+        glBindTextureUnit(5, blendReflected.get());
+        glBindTextureUnit(6, blendLayer->emission.get());
+    }
     setResolveVolumeUniforms(frame);
     glDrawArrays(GL_TRIANGLES, 0, 3);
 }
@@ -130,7 +141,11 @@ RenderedFrame Impl::render(const FrameSetup& worldFrame) {
             keepWhole();
         } else {
             if (reuse.gbuffer) passReused[kPassGBuffer] = true;
-            else runPass(kPassGBuffer, [&] { gbuffer.render(frame, sceneGpu); });
+            else
+                runPass(kPassGBuffer, [&] {
+                    gbuffer.render(frame, sceneGpu);
+                    if (blendLayer) blendLayer->renderBlendLayer(frame, sceneGpu, gbuffer);
+                });
             runPass(kPassDirect, [&] {
                 renderDirect(frame);
                 if (volumeOn) renderVolumeScatter(frame);  // timed with direct light
@@ -208,6 +223,7 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, int width
         glCreateQueries(GL_TIMESTAMP, 1, &id);
         q = Query(id);
     }
+    if (m.sceneGpu.hasBlendLayer()) m.blendLayer.emplace(width, height);
     m.createTargets();
     if (settings.mode != RenderMode::Direct) m.bounce.emplace(settings, m.linearOut);
     if (settings.mode != RenderMode::Direct && settings.nearFieldRays > 0) {

@@ -62,10 +62,16 @@ struct Renderer::Impl {
     SceneGpu sceneGpu;
     LightShadows lightShadows;
 
+    // The blend layer (alphaMode BLEND; gbuffer.h), when the scene has one:
+    // its G-buffer and the direct light it reflects, composited by the resolve.
+    std::optional<GBuffer> blendLayer;
+
     // --- render_resources.cpp: the targets passes share ---------------------
     VertexArray emptyVao;
     Framebuffer reflectedFbo;
     Texture reflected;  // reflected light: direct, then the indirect bounce added
+    Framebuffer blendReflectedFbo;
+    Texture blendReflected;  // the blend layer's reflected light (direct only)
     Framebuffer resolveFbo;
     Texture linearOut, displayOut;
     Texture makeTarget(GLenum format) const { return gpu::makeTarget(format, width, height); }
@@ -73,8 +79,10 @@ struct Renderer::Impl {
 
     // --- direct_passes.cpp: direct light --------------------------------------
     Program directProgram;
-    // Clears the reflected-light buffer and adds every light's direct light.
+    // Clears the reflected-light buffer and adds every light's direct light;
+    // the same for the blend layer, when there is one.
     void renderDirect(const FrameSetup& frame);
+    void lightSurfaces(const FrameSetup& frame, const GBuffer& surfaces, const Framebuffer& target);
 
     // --- indirect_passes.cpp: RSM, VPLs, pool, gathering -------------------
     std::optional<VplLighting> bounce;  // modes rsm, pooled, allsm

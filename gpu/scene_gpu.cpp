@@ -96,6 +96,7 @@ SceneGpu::SceneGpu(const Scene& scene, const glm::dvec3& origin) : scene_(scene)
         g.clusterVao = makeVao(g.clusterIndices);
         g.indexCount = GLsizei(p.indices.size());
         g.material = p.material;
+        hasBlend_ = hasBlend_ || (g.indexCount > 0 && isBlend(g));
         primitives_.push_back(std::move(g));
     }
     checkGlError("geometry upload");
@@ -169,11 +170,11 @@ void SceneGpu::applyMotion(const Program& p, std::size_t index) const {
     p.set("uMotionNormal", motionNormal_[index]);
 }
 
-void SceneGpu::drawWithMaterials(const Program& p) const {
+void SceneGpu::drawWithMaterials(const Program& p, Layer layer) const {
     glCullFace(GL_BACK);
     for (std::size_t i = 0; i < primitives_.size(); ++i) {
         const GpuPrimitive& g = primitives_[i];
-        if (g.indexCount == 0) continue;
+        if (g.indexCount == 0 || isBlend(g) != (layer == Layer::Blend)) continue;
         applyMotion(p, i);
         const Material& m = materialAt(g.material);
         // glTF's front faces wind counter-clockwise (the loader keeps them so under mirroring transforms).
@@ -195,7 +196,7 @@ void SceneGpu::drawWithMaterials(const Program& p) const {
 void SceneGpu::drawWithBaseColor(const Program& p) const {
     for (std::size_t i = 0; i < primitives_.size(); ++i) {
         const GpuPrimitive& g = primitives_[i];
-        if (g.indexCount == 0) continue;
+        if (g.indexCount == 0 || isBlend(g)) continue;
         applyMotion(p, i);
         const Material& m = materialAt(g.material);
         bindBaseColor(p, m);
@@ -232,7 +233,7 @@ void SceneGpu::drawShadowCasters(const CasterPrograms& p, const CasterView* view
     };
     for (std::size_t i = 0; i < primitives_.size(); ++i) {
         const GpuPrimitive& g = primitives_[i];
-        if (g.indexCount == 0) continue;
+        if (g.indexCount == 0 || isBlend(g)) continue;
         if (materialAt(g.material).alphaMode == AlphaMode::Mask) {
             anyMasked = true;
             continue;

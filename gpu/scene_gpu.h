@@ -68,16 +68,21 @@ public:
     const Material& materialAt(int index) const;
     // The uniforms and texture unit 0 of materialBaseColor() (material.glsl) on `p`.
     void bindBaseColor(const Program& p, const Material& m) const;
-    // Every primitive with its material bound on `p`, the G-buffer program
+    // The primitives drawn as a layer over the rest (alphaMode BLEND) or not.
+    enum class Layer { Opaque, Blend };
+    bool hasBlendLayer() const { return hasBlend_; }
+    // Every primitive of `layer` with its material bound on `p`, the G-buffer program
     // (base colour on unit 0, emissive 1, normal map 2), for the camera: the
     // back faces of single-sided materials (doubleSided false) are culled, as
     // glTF asks; leaves face culling off. The light's passes (RSM, shadow maps)
     // draw both sides: a single-sided wall still casts its shadow and reflects
     // light from its back, in the reference too (reference_renderer.h).
-    void drawWithMaterials(const Program& p) const;
-    // Every primitive with its base colour and unlit flag bound on `p` (the RSM).
+    // BLEND primitives are drawn only in their own layer (gbuffer.h), and by no
+    // light pass below: they cast no shadow and reflect no light into the scene.
+    void drawWithMaterials(const Program& p, Layer layer = Layer::Opaque) const;
+    // Every primitive but the BLEND ones with its base colour and unlit flag bound on `p` (the RSM).
     void drawWithBaseColor(const Program& p) const;
-    // Every primitive for a shadow pass whose opaque program is in use: the
+    // Every primitive but the BLEND ones for a shadow pass whose opaque program is in use: the
     // opaque ones with it, then the alpha-masked ones with the masked program
     // and their base colour bound, so the mask's holes cast no shadow (light
     // shadow maps, VPL shadow maps). Leaves the opaque program in use.
@@ -95,8 +100,11 @@ private:
     static std::vector<float> interleaved(const Primitive& p, const std::vector<glm::vec3>& positions,
                                           const std::vector<glm::vec3>& normals, const std::vector<glm::vec4>& tangents);
 
+    bool isBlend(const GpuPrimitive& g) const { return materialAt(g.material).alphaMode == AlphaMode::Blend; }
+
     const Scene& scene_;
     std::vector<GpuPrimitive> primitives_;
+    bool hasBlend_ = false;
     std::vector<glm::mat4> motion_;      // per primitive, render space; empty: all at rest
     std::vector<glm::mat3> motionNormal_;
     glm::dvec3 origin_;

@@ -193,6 +193,23 @@ void alphaMaskFilter(const RTCFilterFunctionNArguments* args) {
     }
 }
 
+// What a ray may hit: only camera rays see alphaMode BLEND surfaces (the blend
+// layer, gpu/gbuffer.h); bounce and shadow rays pass through them, as the GPU's
+// light passes do not draw them.
+struct RayContext {
+    RTCIntersectContext embree;  // first: Embree hands the filters a pointer to it
+    bool seeBlend = false;
+};
+
+void blendIntersectFilter(const RTCFilterFunctionNArguments* args) {
+    if (reinterpret_cast<const RayContext*>(args->context)->seeBlend) return;
+    for (unsigned i = 0; i < args->N; ++i) args->valid[i] = 0;
+}
+
+void blendOccludedFilter(const RTCFilterFunctionNArguments* args) {
+    for (unsigned i = 0; i < args->N; ++i) args->valid[i] = 0;
+}
+
 void recordEmbreeError(void* user, RTCError, const char* message) {
     auto* out = static_cast<std::string*>(user);
     if (out->empty()) *out = message ? message : "unknown Embree error";
@@ -209,6 +226,7 @@ struct ReferenceRenderer::Impl {
     RTCScene rtcScene = nullptr;
     std::string embreeError;
     std::vector<Geometry> geometries;     // by Embree geometry ID
+    bool hasBlend = false;                // some geometry's material is alphaMode BLEND (the blend layer)
     std::vector<FloatTexture> srgbTextures, linearTextures;
     Material defaultMaterial;
     float offsetFloor = 1e-6f;            // smallest ray-origin offset, from the scene's size
@@ -287,6 +305,10 @@ struct ReferenceRenderer::Impl {
             if (geometries.back().material->alphaMode == AlphaMode::Mask) {
                 rtcSetGeometryIntersectFilterFunction(geom, alphaMaskFilter);
                 rtcSetGeometryOccludedFilterFunction(geom, alphaMaskFilter);
+            } else if (geometries.back().material->alphaMode == AlphaMode::Blend) {
+                hasBlend = true;
+                rtcSetGeometryIntersectFilterFunction(geom, blendIntersectFilter);
+                rtcSetGeometryOccludedFilterFunction(geom, blendOccludedFilter);
             }
             rtcCommitGeometry(geom);
             const unsigned id = rtcAttachGeometry(rtcScene, geom);
@@ -305,10 +327,13 @@ struct ReferenceRenderer::Impl {
     }
 
     // Nearest hit along the ray in (tnear, tfar]; returns the Embree geometry ID or -1.
+    // BLEND surfaces are hit only `seeBlend` (camera rays).
     int intersect(const glm::vec3& origin, const glm::vec3& dir, float tfar, unsigned& tri, float& u, float& v,
-                  float& t, float tnear = 0.f) const {
-        RTCIntersectContext ctx;
-        rtcInitIntersectContext(&ctx);
+                  float& t, float tnear = 0.f, bool seeBlend = false) const {
+        RayContext context;
+        rtcInitIntersectContext(&context.embree);
+        context.seeBlend = seeBlend;
+        RTCIntersectContext& ctx = context.embree;
         RTCRayHit rh{};
         rh.ray.org_x = origin.x, rh.ray.org_y = origin.y, rh.ray.org_z = origin.z;
         rh.ray.dir_x = dir.x, rh.ray.dir_y = dir.y, rh.ray.dir_z = dir.z;
@@ -329,12 +354,12 @@ struct ReferenceRenderer::Impl {
     // A camera ray's nearest hit, as the G-buffer draws it: the back faces of
     // single-sided materials are not seen (gpu/scene_gpu.h drawWithMaterials);
     // the ray goes on past them. Bounce and shadow rays see both sides, as the
-    // light's passes draw them.
+    // light's passes draw them. BLEND surfaces are seen `seeBlend` (the blend
+    // layer's hit), else passed through (the G-buffer's), from `tnear` on.
     int intersectFromCamera(const glm::vec3& origin, const glm::vec3& dir, float tfar, unsigned& tri, float& u,
-                            float& v, float& t) const {
-        float tnear = 0.f;
+                            float& v, float& t, bool seeBlend = false, float tnear = 0.f) const {
         for (int crossed = 0;; ++crossed) {
-            const int id = intersect(origin, dir, tfar, tri, u, v, t, tnear);
+            const int id = intersect(origin, dir, tfar, tri, u, v, t, tnear, seeBlend);
             if (id < 0) return id;
             const Geometry& g = geometries[std::size_t(id)];
             if (g.material->doubleSided) return id;
@@ -612,7 +637,21 @@ struct ReferenceRenderer::Impl {
             return glm::dvec2((double(px) + sx) / width * 2.0 - 1.0, 1.0 - (double(py) + sy) / height * 2.0);
         };
         glm::dvec3 sum(0.0);
-        auto visible = [&](glm::dvec2 c, glm::vec3& radiance) -> bool {
+        // A surface's emission, direct light and (bounces > 0) indirect light toward the camera.
+        auto shade = [&](const Surface& s) {
+            glm::vec3 radiance = s.emission + directLight(s, fc.lights, 0, fc.lights.size() - 1, rays);
+            if (settings.bounces > 0 && (s.albedo.x > 0.f || s.albedo.y > 0.f || s.albedo.z > 0.f)) {
+                // Without jitter the visible surface is the same for every
+                // sample: trace it once, then average spp indirect paths.
+                const int paths = settings.jitter ? 1 : spp;
+                glm::dvec3 ind(0.0);
+                for (int k = 0; k < paths; ++k)
+                    ind += glm::dvec3(indirect(s, fc.lights, fc.firstBounced, fc.lastBounced, rng, rays));
+                radiance += glm::vec3(ind / double(paths));
+            }
+            return radiance;
+        };
+        auto visible = [&](glm::dvec2 c, glm::vec3& radiance) {
             glm::vec3 origin, dir;
             float tfar;
             cameraRay(fc.worldFromClip, c.x, c.y, origin, dir, tfar);
@@ -632,23 +671,16 @@ struct ReferenceRenderer::Impl {
                 scattered /= float(estimates);
                 viewT = mediaTransmittance(origin, dir, tEnd);
             }
-            if (id < 0) {
-                radiance = display.background * viewT + scattered;
-                return false;
-            }
-            const Surface s = surfaceAt(id, tri, u, v, fc.cameraPos);
-            radiance = s.emission + directLight(s, fc.lights, 0, fc.lights.size() - 1, rays);
-            if (settings.bounces > 0 && (s.albedo.x > 0.f || s.albedo.y > 0.f || s.albedo.z > 0.f)) {
-                // Without jitter the visible surface is the same for every
-                // sample: trace it once, then average spp indirect paths.
-                const int paths = settings.jitter ? 1 : spp;
-                glm::dvec3 ind(0.0);
-                for (int k = 0; k < paths; ++k)
-                    ind += glm::dvec3(indirect(s, fc.lights, fc.firstBounced, fc.lastBounced, rng, rays));
-                radiance += glm::vec3(ind / double(paths));
-            }
-            radiance = radiance * viewT + scattered;
-            return true;
+            radiance = (id < 0 ? display.background : shade(surfaceAt(id, tri, u, v, fc.cameraPos))) * viewT + scattered;
+            if (!hasBlend) return;
+            // The blend layer: the nearest BLEND surface in front of that, over it by its coverage.
+            unsigned btri;
+            float bu, bv, bt;
+            ++rays;
+            const int bid = intersectFromCamera(origin, dir, id < 0 ? tfar : t, btri, bu, bv, bt, true);
+            if (bid < 0 || geometries[std::size_t(bid)].material->alphaMode != AlphaMode::Blend) return;
+            const float coverage = std::clamp(geometries[std::size_t(bid)].baseColorAt(btri, bu, bv).w, 0.f, 1.f);
+            radiance += (shade(surfaceAt(bid, btri, bu, bv, fc.cameraPos)) - radiance) * coverage;
         };
         if (!settings.jitter) {
             glm::vec3 r;

@@ -8,7 +8,7 @@ in vec2 vUv1;
 in vec4 vColor;
 
 layout(location = 0) out vec4 outPosition;  // xyz world, w = 1 where there is geometry
-layout(location = 1) out vec4 outNormal;    // xyz unit shading normal facing the viewer
+layout(location = 1) out vec4 outNormal;    // xyz unit shading normal facing the viewer; w: coverage (blend layer)
 layout(location = 2) out vec4 outAlbedo;    // rgb linear diffuse albedo (0 for unlit)
 layout(location = 3) out vec4 outEmission;  // rgb emitted radiance (unlit: the base colour)
 
@@ -25,6 +25,7 @@ uniform int uHasNormalTex;
 uniform int uNormalUvSet;
 uniform mat3 uNormalUvXform;
 uniform float uNormalScale;
+uniform int uBlendLayer;  // drawing the blend layer (gbuffer.h): w of the normal is the base colour's alpha
 
 void main() {
     vec3 n = surfaceNormal(vNormal, vWorldPos);  // before any discard: it takes derivatives
@@ -44,7 +45,7 @@ void main() {
     if (uHasEmissiveTex != 0) emission *= texture(uEmissiveTex, uvFor(uEmissiveUvSet, uEmissiveUvXform)).rgb;
 
     outPosition = vec4(vWorldPos, 1.0);
-    outNormal = vec4(n, 0.0);
+    outNormal = vec4(n, uBlendLayer != 0 ? clamp(base.a, 0.0, 1.0) : 0.0);
     if (uUnlit != 0) {
         outAlbedo = vec4(0.0);
         outEmission = vec4(finiteOrZero(base.rgb), 1.0);

@@ -14,6 +14,13 @@ uniform int uToneMap;      // TONE_MAP_ACES (fitted), TONE_MAP_REINHARD, TONE_MA
 
 #include "volume.glsl"
 uniform sampler2D uVolumeScatter;  // in-scattered light (volume_scatter.frag), when uVolumeOn
+// The blend layer (gpu/gbuffer.h), when uBlendOn: its surfaces (position w: 1
+// where one is; normal w: its coverage), their reflected light and emission.
+uniform int uBlendOn;
+uniform sampler2D uBlendPosition;
+uniform sampler2D uBlendNormal;
+uniform sampler2D uBlendReflected;
+uniform sampler2D uBlendEmission;
 uniform mat4 uWorldFromClip;       // render space from clip space, when uVolumeOn
 
 vec3 acesFitted(vec3 x) {
@@ -62,6 +69,13 @@ void main() {
         float tEnd = pos.w != 0.0 ? length(pos.xyz - near) : length(far - near);
         radiance = radiance * volumeTransmittance(near, normalize(far - near), tEnd) +
                    texture(uVolumeScatter, vUv).rgb;
+    }
+    if (uBlendOn != 0 && texture(uBlendPosition, vUv).w != 0.0) {
+        // Over what lies behind (the volume included), by the layer's coverage.
+        float coverage = texture(uBlendNormal, vUv).w;
+        vec4 emission = texture(uBlendEmission, vUv);
+        vec3 layer = texture(uBlendReflected, vUv).rgb + (emission.w != 0.0 ? emission.rgb / uExposure : emission.rgb);
+        radiance = mix(radiance, layer, coverage);
     }
     radiance = finiteOrZero(radiance);
     outLinear = vec4(radiance, 1.0);

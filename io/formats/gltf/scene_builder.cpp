@@ -60,7 +60,11 @@ private:
         for (std::size_t i = 0; i < model_.materials.size(); ++i) {
             const auto& m = model_.materials[i];
             const std::string p = "materials[" + std::to_string(i) + "]";
-            if (m.alphaMode == "BLEND") seen("alphaMode BLEND is drawn opaque (alpha blending is not supported)", p);
+            if (m.alphaMode == "BLEND")
+                seen("alphaMode BLEND is drawn as a see-through layer: the nearest blended surface of each pixel "
+                     "over what lies behind it, lit by direct light alone (no bounce on it); blended surfaces cast "
+                     "no shadow and reflect no light onto the scene",
+                     p);
             // glTF's metallicFactor is 1 where the file gives none; unlit and spec-gloss materials have no metal.
             if (m.pbrMetallicRoughness.metallicFactor > 0 && !m.extensions.count("KHR_materials_unlit") &&
                 !m.extensions.count("KHR_materials_pbrSpecularGlossiness"))

@@ -557,7 +557,7 @@ TEST(GltfLoader, WhatIsNotDrawnAsAuthoredIsWarnedOncePerKind) {
         for (const auto& w : s.warnings) n += w.rfind(start, 0) == 0 && w.find(what) != std::string::npos;
         return n;
     };
-    EXPECT_EQ(warned("materials[0] and 1 more: ", "alphaMode BLEND is drawn opaque"), 1);
+    EXPECT_EQ(warned("materials[0] and 1 more: ", "alphaMode BLEND is drawn as a see-through layer"), 1);
     EXPECT_EQ(warned("materials[1].extensions.KHR_materials_sheen: ", "is not rendered"), 1);
     EXPECT_EQ(warned("nodes[0].extensions.EXT_mesh_gpu_instancing gives no TRANSLATION", "drawn once, at the node"), 1);
     // KHR_materials_unlit is rendered: no warning names it.
