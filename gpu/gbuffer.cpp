@@ -33,9 +33,15 @@ GBuffer::GBuffer(int w, int h) : width(w), height(h) {
     checkFramebuffer(fbo.get(), "the G-buffer");
 }
 
-namespace {
-
-void setCamera(const Program& program, const FrameSetup& frame, bool blendLayer) {
+void GBuffer::begin(const FrameSetup& frame, bool blendLayer) const {
+    PassState state;
+    state.framebuffer = fbo.get();
+    state.viewport = {0, 0, width, height};
+    state.program = program.id();
+    state.depthTest = true;
+    applyPassState(state);
+    const float zero[4] = {0, 0, 0, 0};
+    for (int a = 0; a < 4; ++a) glClearBufferfv(GL_COLOR, a, zero);
     program.set("uClipFromWorld", frame.camera.clipFromView * frame.camera.viewFromWorld);
     program.set("uCameraPos", frame.camera.position);
     program.set("uBaseColorTex", 0);
@@ -44,36 +50,18 @@ void setCamera(const Program& program, const FrameSetup& frame, bool blendLayer)
     program.set("uBlendLayer", blendLayer ? 1 : 0);
 }
 
-}  // namespace
+void GBuffer::render(const FrameSetup& frame, const SceneGpu& scene) const {
+    begin(frame, false);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    scene.drawWithMaterials(program, SceneGpu::Layer::Opaque);
+}
 
 void GBuffer::renderBlendLayer(const FrameSetup& frame, const SceneGpu& scene, const GBuffer& opaque) const {
-    PassState state;
-    state.framebuffer = fbo.get();
-    state.viewport = {0, 0, width, height};
-    state.program = program.id();
-    state.depthTest = true;
-    applyPassState(state);
-    const float zero[4] = {0, 0, 0, 0};
-    for (int a = 0; a < 4; ++a) glClearBufferfv(GL_COLOR, a, zero);
+    begin(frame, true);
     // Only what lies in front of the opaque surfaces is seen through.
     glBlitNamedFramebuffer(opaque.fbo.get(), fbo.get(), 0, 0, width, height, 0, 0, width, height,
                            GL_DEPTH_BUFFER_BIT, GL_NEAREST);
-    setCamera(program, frame, true);
     scene.drawWithMaterials(program, SceneGpu::Layer::Blend);
-}
-
-void GBuffer::render(const FrameSetup& frame, const SceneGpu& scene) const {
-    PassState state;
-    state.framebuffer = fbo.get();
-    state.viewport = {0, 0, width, height};
-    state.program = program.id();
-    state.depthTest = true;
-    applyPassState(state);
-    const float zero[4] = {0, 0, 0, 0};
-    for (int a = 0; a < 4; ++a) glClearBufferfv(GL_COLOR, a, zero);
-    glClear(GL_DEPTH_BUFFER_BIT);
-    setCamera(program, frame, false);
-    scene.drawWithMaterials(program, SceneGpu::Layer::Opaque);
 }
 
 }  // namespace vpl::gpu

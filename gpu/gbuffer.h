@@ -20,6 +20,8 @@ struct GBuffer {
 
     int width, height;
     Program program;
+    // Binds and clears the colour targets and sets the camera and layer uniforms.
+    void begin(const FrameSetup& frame, bool blendLayer) const;
     Framebuffer fbo;
     // Half floats only where values are bounded: unit normals, albedo in [0, 1].
     // Emission (KHR_materials_emissive_strength) can exceed half-float range (65504).

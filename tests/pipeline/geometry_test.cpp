@@ -3,6 +3,8 @@
 // plus the degenerate inputs scans and broken files really contain.
 #include "pipeline/geometry.h"
 
+#include "mesh_expect.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,22 +14,7 @@ namespace {
 
 using vpl::generateSmoothNormals;
 
-constexpr float kEps = 1e-5f;
-
-void expectVec(const glm::vec3& a, const glm::vec3& b, float eps = kEps) {
-    EXPECT_NEAR(a.x, b.x, eps) << "x";
-    EXPECT_NEAR(a.y, b.y, eps) << "y";
-    EXPECT_NEAR(a.z, b.z, eps) << "z";
-}
-
-void expectUnitFinite(const glm::vec3& v) {
-    ASSERT_TRUE(vpl::isFinite(v)) << v.x << " " << v.y << " " << v.z;
-    EXPECT_NEAR(glm::length(v), 1.f, 1e-5f);
-}
-
-// Unit square in the XY plane, counter-clockwise seen from +Z.
-const std::vector<glm::vec3> kQuad = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
-const std::vector<std::uint32_t> kQuadIndices = {0, 1, 2, 0, 2, 3};
+using namespace meshtest;
 
 TEST(Geometry, TriangleNormalFollowsCounterClockwiseWinding) {
     std::vector<glm::vec3> p = {{0, 0, 0}, {2, 0, 0}, {0, 3, 0}};

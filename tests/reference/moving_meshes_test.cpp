@@ -163,31 +163,40 @@ Scene skinnedPanel() {
     return s;
 }
 
-TEST_F(MovingMeshes, ASkinnedMeshIsDrawnWhereItsSkinPutsIt) {
-    const Scene scene = skinnedPanel();
+// A panel the animation deforms by frame 24 (one second at 24 fps), seen from
+// in front under a point light: the GPU draws it where its posed scene is
+// (pooled after the change: within 2% of a first frame of the pose; direct: to
+// rounding), and is as close to the reference deformed as at rest.
+void expectDrawnInThePoseOfEachFrame(const Scene& scene, const char* what) {
+    SCOPED_TRACE(what);
     Config cfg = lookAtConfig({1.f, 0.8f, 4.f}, {1.f, 0.8f, 0.f}, 60.f);
     cfg.width = cfg.height = kPx;
     cfg.frames.fps = 24.f;
     cfg.lights.push_back(pointLight({1.f, 1.5f, 2.5f}, 8.f));
     cfg.render = smallIndirect(cfg.render, RenderMode::Pooled);
-    const FrameSetup rest = resolveFrame(scene, cfg, 0), bent = resolveFrame(scene, cfg, 24);
-    ASSERT_EQ(bent.pose.skinning.size(), 1u);
+    const FrameSetup rest = resolveFrame(scene, cfg, 0), moved = resolveFrame(scene, cfg, 24);
+    ASSERT_FALSE(moved.pose.empty());
     gpu::Renderer r(scene, cfg.render, cfg.width, cfg.height);
-    const gpu::RenderedFrame atRest = r.render(rest), atBent = r.render(bent);
-    EXPECT_GT(relativeL1(atRest, atBent), 0.01) << "the panel should have bent";
-    FrameSetup still = bent;
+    const gpu::RenderedFrame atRest = r.render(rest), atMoved = r.render(moved);
+    EXPECT_GT(relativeL1(atRest, atMoved), 0.01) << "the panel should have changed shape";
+    FrameSetup still = moved;
     still.pose = GeometryPose{};
-    const Scene posedPanel = posedScene(scene, bent.pose);  // a renderer holds its scene: it must outlive it
+    const Scene posedPanel = posedScene(scene, moved.pose);  // a renderer holds its scene: it must outlive it
     gpu::Renderer p(posedPanel, cfg.render, cfg.width, cfg.height);
-    const gpu::RenderedFrame posed = p.render(still);
-    EXPECT_LT(relativeL1(atBent, posed), 0.02) << "the pooled frame after a bend, against a first frame of the pose";
+    EXPECT_LT(relativeL1(atMoved, p.render(still)), 0.02) << "the pooled frame after the change, against a first frame of the pose";
     // Direct light alone has no history: the two agree to rounding.
     cfg.render.mode = RenderMode::Direct;
     gpu::Renderer d(scene, cfg.render, cfg.width, cfg.height), dp(posedPanel, cfg.render, cfg.width, cfg.height);
-    EXPECT_LT(relativeL1(d.render(bent), dp.render(still)), 1e-4);
+    EXPECT_LT(relativeL1(d.render(moved), dp.render(still)), 1e-4);
     const double errRest = radianceErrors(d.render(rest).linearRgb, reference(scene, rest, cfg)).relMse();
-    const double errBent = radianceErrors(d.render(bent).linearRgb, reference(scene, bent, cfg)).relMse();
-    EXPECT_LT(errBent, 1.5 * errRest + 1e-3) << "rest " << errRest << ", bent " << errBent;
+    const double errMoved = radianceErrors(d.render(moved).linearRgb, reference(scene, moved, cfg)).relMse();
+    EXPECT_LT(errMoved, 1.5 * errRest + 1e-3) << "rest " << errRest << ", deformed " << errMoved;
+}
+
+TEST_F(MovingMeshes, ASkinnedMeshIsDrawnWhereItsSkinPutsIt) {
+    const Scene scene = skinnedPanel();
+    ASSERT_EQ(geometryPose(scene, 1.f).skinning.size(), 1u);
+    expectDrawnInThePoseOfEachFrame(scene, "skinned");
 }
 
 // A panel (x = 0..2, y = 0..1 at z = 0, facing the camera) whose morph target
@@ -238,27 +247,8 @@ Scene morphedPanel() {
 // The morphed panel, as the skinned one: each frame draws the pose the reference traces.
 TEST_F(MovingMeshes, AMorphedMeshIsDrawnInTheShapeItsWeightsGive) {
     const Scene scene = morphedPanel();
-    Config cfg = lookAtConfig({1.f, 0.8f, 4.f}, {1.f, 0.8f, 0.f}, 60.f);
-    cfg.width = cfg.height = kPx;
-    cfg.frames.fps = 24.f;
-    cfg.lights.push_back(pointLight({1.f, 1.5f, 2.5f}, 8.f));
-    cfg.render = smallIndirect(cfg.render, RenderMode::Pooled);
-    const FrameSetup rest = resolveFrame(scene, cfg, 0), folded = resolveFrame(scene, cfg, 24);
-    ASSERT_EQ(folded.pose.morphWeights.size(), scene.primitives.size());
-    gpu::Renderer r(scene, cfg.render, cfg.width, cfg.height);
-    const gpu::RenderedFrame atRest = r.render(rest), atFolded = r.render(folded);
-    EXPECT_GT(relativeL1(atRest, atFolded), 0.01) << "the panel should have folded";
-    FrameSetup still = folded;
-    still.pose = GeometryPose{};
-    const Scene posedPanel = posedScene(scene, folded.pose);
-    gpu::Renderer p(posedPanel, cfg.render, cfg.width, cfg.height);
-    EXPECT_LT(relativeL1(atFolded, p.render(still)), 0.02) << "the pooled frame after a fold, against a first frame of the pose";
-    cfg.render.mode = RenderMode::Direct;
-    gpu::Renderer d(scene, cfg.render, cfg.width, cfg.height), dp(posedPanel, cfg.render, cfg.width, cfg.height);
-    EXPECT_LT(relativeL1(d.render(folded), dp.render(still)), 1e-4);
-    const double errRest = radianceErrors(d.render(rest).linearRgb, reference(scene, rest, cfg)).relMse();
-    const double errFolded = radianceErrors(d.render(folded).linearRgb, reference(scene, folded, cfg)).relMse();
-    EXPECT_LT(errFolded, 1.5 * errRest + 1e-3) << "rest " << errRest << ", folded " << errFolded;
+    ASSERT_EQ(geometryPose(scene, 1.f).morphWeights.size(), scene.primitives.size());
+    expectDrawnInThePoseOfEachFrame(scene, "morphed");
 }
 
 // The near field traces a BVH of the meshes at rest: with moving meshes it is refused, naming the setting.
