@@ -19,12 +19,14 @@ namespace {
 struct Exposed {
     double meanDisplay = 0;   // mean sRGB value (0..1) over the pixels showing the object
     double clipped = 0;       // share of them with a channel at 255
+    double whiteClipped = 0;  // share of them whose luminance (x 2^EV) is past white
     int objectPixels = 0;
 };
 
 // The object's pixels are those whose radiance differs from the background's (0).
-Exposed measure(const fs::path& dir) {
+Exposed measure(const fs::path& dir, double ev) {
     const vpl::ImageRgbF exr = vpl::readExr((dir / "frame_0000.exr").string());
+    const double scale = std::exp2(ev);
     const vpl::ImageRgba8 png = vpl::readPng((dir / "frame_0000.png").string());
     Exposed e;
     for (std::size_t i = 0; i < std::size_t(exr.width) * exr.height; ++i) {
@@ -33,10 +35,13 @@ Exposed measure(const fs::path& dir) {
         const std::uint8_t* p = &png.rgba[i * 4];
         e.meanDisplay += (p[0] + p[1] + p[2]) / (3.0 * 255.0);
         e.clipped += (p[0] == 255 || p[1] == 255 || p[2] == 255) ? 1.0 : 0.0;
+        const double y = 0.2126 * exr.rgb[i * 3] + 0.7152 * exr.rgb[i * 3 + 1] + 0.0722 * exr.rgb[i * 3 + 2];
+        e.whiteClipped += y * scale >= 1.0 ? 1.0 : 0.0;
     }
     if (e.objectPixels) {
         e.meanDisplay /= e.objectPixels;
         e.clipped /= e.objectPixels;
+        e.whiteClipped /= e.objectPixels;
     }
     return e;
 }
@@ -49,9 +54,11 @@ nlohmann::json renderJson(const fs::path& dir) {
 
 // Each scan that --scene alone lights with auto_key or its own lights, at
 // 64x64 in direct mode (the exposure rule does not depend on the mode): the
-// object's mean display value lies in [0.3, 0.8] and at most 3% of its pixels
-// show a channel at 255 (the rule sends 1% of the luminance past white;
-// saturated colours and emitters reach a channel's limit sooner).
+// object's mean display value lies in [0.3, 0.8], at most 3% of its pixels are
+// past white in luminance (the rule sends 1% of the luminance past white), and
+// at most 10% show a channel at 255 (saturated colours and emitters reach a
+// channel's limit sooner: the engine's cyan caps, lit from the camera's side,
+// 7.2%).
 TEST(ExposureCli, SharedScansRenderedAloneAreWellExposed) {
     VPL_REQUIRE_SCENES(scenes);
     for (const char* scan : {"statue_bust_man_wreath/BustManWreath.glb", "stanford_bunny/bun_zipper.glb",
@@ -65,13 +72,14 @@ TEST(ExposureCli, SharedScansRenderedAloneAreWellExposed) {
         EXPECT_NE(r.output.find("exposure auto: EV"), std::string::npos) << r.output;
         const auto render = renderJson(out);
         EXPECT_EQ(render["exposure"], "auto");
-        const Exposed e = measure(out);
+        const Exposed e = measure(out, render["exposure_ev"].get<double>());
         ASSERT_GT(e.objectPixels, 64) << "the object is hardly in view";
-        std::printf("[ measured ] %s: EV %+.2f, mean display %.3f, clipped %.4f\n", scan,
-                    render["exposure_ev"].get<double>(), e.meanDisplay, e.clipped);
+        std::printf("[ measured ] %s: EV %+.2f, mean display %.3f, past white %.4f, a channel clipped %.4f\n", scan,
+                    render["exposure_ev"].get<double>(), e.meanDisplay, e.whiteClipped, e.clipped);
         EXPECT_GE(e.meanDisplay, 0.3);
         EXPECT_LE(e.meanDisplay, 0.8);
-        EXPECT_LE(e.clipped, 0.03);
+        EXPECT_LE(e.whiteClipped, 0.03);
+        EXPECT_LE(e.clipped, 0.10);
     }
 }
 

@@ -465,6 +465,35 @@ TEST(Frame, AutomaticKeyLightWhenNothingLights) {
     EXPECT_LE(l.innerConeRad, l.outerConeRad);
 }
 
+// The automatic key follows the camera's view: a camera looking along +Z (from
+// the scene's -Z side, as the Khronos Duck's does) gets its key on its own side,
+// above and to its right, as the automatic camera (looking along -Z) has it;
+// the exact offset of the automatic camera's key is kept for it.
+TEST(Frame, AutomaticKeyLightStandsOnTheCamerasSide) {
+    Scene scene = boxScene();
+    const glm::vec3 centre = scene.bounds.center();
+    Config fromBehind;
+    fromBehind.camera.kind = CameraSpec::Kind::LookAt;
+    fromBehind.camera.position = centre + glm::vec3(0.f, 1.f, -6.f) * scene.bounds.radius();
+    fromBehind.camera.target = centre;
+    const FrameSetup f = resolveFrame(scene, fromBehind, 0);
+    ASSERT_EQ(f.lights.size(), 1u);
+    const FrameLight& l = f.lights[0];
+    EXPECT_LT(l.position.z, centre.z) << "on the camera's side, not behind the object";
+    EXPECT_GT(l.position.y, scene.bounds.max.y);
+    EXPECT_LT(l.position.x, centre.x) << "to the camera's right, which is -X looking along +Z";
+    EXPECT_NEAR(glm::distance(l.direction, glm::normalize(centre - l.position)), 0.f, 1e-5f);
+    // The automatic camera's key: the offset (0.35, 1, 0.8) at twice the radius, exactly.
+    const FrameLight key = resolveFrame(scene, Config{}, 0).lights.at(0);
+    EXPECT_EQ(key.position, centre + glm::normalize(glm::vec3(0.35f, 1.f, 0.8f)) * (2.f * scene.bounds.radius()));
+    // Seen from above, straight down, the key stays where it always was.
+    Config above = fromBehind;
+    above.camera.position = centre + glm::vec3(0.f, 6.f, 0.f) * scene.bounds.radius();
+    above.camera.up = {0.f, 0.f, -1.f};
+    above.camera.upGiven = true;
+    EXPECT_EQ(resolveFrame(scene, above, 0).lights.at(0).position, key.position);
+}
+
 // A camera inside the bounds (a room): the automatic light comes from just
 // above the camera and looks where it looks, so it lights what the camera
 // sees instead of the outside of the walls.
