@@ -311,6 +311,7 @@ Bounds boundsOverMotion(const Scene& scene) {
     }
     const std::vector<bool> targets = channelTargets(scene);
     const std::vector<glm::mat4> restFromWorld = restFromWorldOf(scene, targets);
+    const bool anyMoved = std::find(moved.begin(), moved.end(), true) != moved.end();
     if (!deformed.empty()) {
         // Their shapes without normals and tangents: the bounds need positions only.
         std::vector<Primitive> shapes;
@@ -330,15 +331,19 @@ Bounds boundsOverMotion(const Scene& scene) {
         std::vector<glm::vec3> positions, normals;
         std::vector<glm::vec4> tangents;
         for (std::size_t k = 0; k < times.size(); k += stride) {
-            const GeometryPose pose = geometryPose(scene, times[k]);
+            // The pose's parts (geometryPose's), with what does not change over time computed once above.
+            const auto skinning = skinMatrices(scene, times[k]);
+            const auto weights = primitiveMorphWeights(scene, times[k]);
+            const std::vector<glm::mat4> motion =
+                anyMoved ? motionAt(scene, moved, targets, restFromWorld, times[k]) : std::vector<glm::mat4>{};
             for (std::size_t d = 0; d < deformed.size(); ++d) {
                 const std::size_t i = deformed[d];
                 const Primitive& shape = shapes[d];
-                if (shape.skin >= 0 && std::size_t(shape.skin) >= pose.skinning.size()) continue;
-                deformVertices(shape, i < pose.morphWeights.size() ? pose.morphWeights[i] : std::vector<float>{},
-                               shape.skin >= 0 ? pose.skinning[std::size_t(shape.skin)] : std::vector<glm::mat4>{},
+                if (shape.skin >= 0 && std::size_t(shape.skin) >= skinning.size()) continue;
+                deformVertices(shape, i < weights.size() ? weights[i] : std::vector<float>{},
+                               shape.skin >= 0 ? skinning[std::size_t(shape.skin)] : std::vector<glm::mat4>{},
                                positions, normals, tangents);
-                const glm::mat4 m = shape.skin < 0 && i < pose.motion.size() ? pose.motion[i] : glm::mat4(1.f);
+                const glm::mat4 m = shape.skin < 0 && i < motion.size() ? motion[i] : glm::mat4(1.f);
                 Bounds box;
                 for (const auto& v : positions) {
                     const glm::vec3 w(m * glm::vec4(v, 1.f));
@@ -348,7 +353,6 @@ Bounds boundsOverMotion(const Scene& scene) {
             }
         }
     }
-    const bool anyMoved = std::find(moved.begin(), moved.end(), true) != moved.end();
     for (float t : anyMoved ? times : std::vector<float>{}) {
         const std::vector<glm::mat4> motion = motionAt(scene, moved, targets, restFromWorld, t);
         for (std::size_t i = 0; i < scene.primitives.size(); ++i) {
