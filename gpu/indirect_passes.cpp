@@ -1,7 +1,8 @@
-// Indirect light: the primary light's reflective shadow map, VPLs drawn from
-// it per mode (rsm: fresh, no visibility; allsm: fresh, each with a shadow
-// map; pooled: the buffer pool of pipeline/vpl.h plus fresh unpooled ones),
-// the VPLs' hemisphere shadow atlases, and gathering (per pixel or tiled).
+// Indirect light: the reflective shadow map of every light that is on, VPLs
+// drawn from them (shared by their flux, pipeline/vpl_lights.h) per mode
+// (rsm: fresh, no visibility; allsm: fresh, each with a shadow map; pooled:
+// the buffer pool of pipeline/vpl.h plus fresh unpooled ones), the VPLs'
+// hemisphere shadow atlases, and gathering (per pixel or tiled).
 #include "gpu/renderer_impl.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -26,14 +27,11 @@ constexpr float kInterleavePlaneTolerance = 0.01f;
 // times the face size) below the VPL's horizon (renderVplShadow says why).
 constexpr float kVplHorizonCutTexels = 10.f;
 
-RsmData Impl::renderRsm(const FrameLight& light) {
+void Impl::drawRsm(const FrameLight& light, int lightIndex, const GeometryPose& pose) {
     const int size = settings.rsmSize;
     const LightViews views = space.lightViews(light, size);
-    RsmData rsm;
-    rsm.size = size;
-    rsm.layers = int(views.clipFromWorld.size());
-    rsm.clipFromWorld = views.clipFromWorld;
     bounce->rsmClipFromWorld = views.clipFromWorld;
+    bounce->rsmHeld = {lightIndex, light, pose};
     PassState state;
     state.framebuffer = bounce->rsmFbo.get();
     state.viewport = {0, 0, size, size};
@@ -44,7 +42,7 @@ RsmData Impl::renderRsm(const FrameLight& light) {
     bounce->rsmProgram.set("uTexelArea", views.planeTexelArea);
     setVolumeUniforms(bounce->rsmProgram);  // VPLs behind the volume carry what it lets through
     bounce->rsmProgram.set("uBaseColorTex", 0);
-    for (int layer = 0; layer < rsm.layers; ++layer) {
+    for (int layer = 0; layer < int(views.clipFromWorld.size()); ++layer) {
         glNamedFramebufferTextureLayer(bounce->rsmFbo.get(), GL_COLOR_ATTACHMENT0, bounce->rsmPosition.get(), 0, layer);
         glNamedFramebufferTextureLayer(bounce->rsmFbo.get(), GL_COLOR_ATTACHMENT1, bounce->rsmNormal.get(), 0, layer);
         glNamedFramebufferTextureLayer(bounce->rsmFbo.get(), GL_COLOR_ATTACHMENT2, bounce->rsmFlux.get(), 0, layer);
@@ -57,6 +55,21 @@ RsmData Impl::renderRsm(const FrameLight& light) {
         bounce->rsmProgram.set("uViewAxis", views.axis[layer]);
         sceneGpu.drawWithBaseColor(bounce->rsmProgram);  // the RSM needs base colour only
     }
+    checkGlError("the RSM pass");
+}
+
+bool Impl::rsmHeldIs(const FrameLight& light, int lightIndex, const GeometryPose& pose) const {
+    const auto& h = bounce->rsmHeld;
+    return h.light == lightIndex && sameLight(h.state, light) && h.geometry == pose;
+}
+
+RsmData Impl::renderRsm(const FrameLight& light, int lightIndex, const GeometryPose& pose) {
+    drawRsm(light, lightIndex, pose);
+    const int size = settings.rsmSize;
+    RsmData rsm;
+    rsm.size = size;
+    rsm.layers = int(bounce->rsmClipFromWorld.size());
+    rsm.clipFromWorld = bounce->rsmClipFromWorld;
     const size_t layerTexels = size_t(size) * size;
     const size_t n = layerTexels * rsm.layers;
     std::vector<float> raw(n * 4);
@@ -213,8 +226,14 @@ void Impl::gatherIndirect(int count, const FrameSetup& frame) {
         }
         forEachChunk(bounce->gatherProgram, draw);
     }
-    if (const int primary = primaryLightIndex(frame); nearField && primary >= 0)
-        addNearField(frame.lights[std::size_t(primary)], std::size_t(primary));
+    // The near field of every light that is on, each over its own RSM (drawn
+    // again into the RSM targets where they hold another light's).
+    if (nearField)
+        for (int i : litLights(frame)) {
+            const FrameLight& light = frame.lights[std::size_t(i)];
+            if (!rsmHeldIs(light, i, frame.pose)) drawRsm(light, i, frame.pose);
+            addNearField(light, std::size_t(i));
+        }
     if (interleave) filterInterleaved(frame.camera.position);
 }
 
@@ -245,38 +264,63 @@ void Impl::filterInterleaved(const glm::vec3& eye) {
 
 IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameReuse& reuse, bool draw) {
     IndirectStats st;
-    const int primaryIndex = primaryLightIndex(frame);
-    const FrameLight* primary = primaryIndex >= 0 ? &frame.lights[std::size_t(primaryIndex)] : nullptr;
-    // rsm, allsm: the same light gives the same RSM and, with the same seed, the
-    // same VPLs, so the buffer and the shadow atlases of the frame before stand.
-    if (primary && reuse.vpls) {
+    const std::vector<int> lit = litLights(frame);
+    const std::size_t lightCount = frame.lights.size();
+    bounce->lastLight.resize(lightCount);
+    bounce->keptRsm.resize(lightCount);
+    // Each light's state the VPLs were last drawn or stepped for; a light that is off has none.
+    const auto remember = [&] {
+        for (std::size_t i = 0; i < lightCount; ++i) bounce->lastLight[i].reset();
+        for (int i : lit) bounce->lastLight[std::size_t(i)] = frame.lights[std::size_t(i)];
+    };
+    // rsm, allsm: the same lights give the same RSMs and, with the same seed,
+    // the same VPLs, so the buffer and the shadow atlases of the frame before stand.
+    if (!lit.empty() && reuse.vpls) {
         st = bounce->lastIndirect;
         st.pool.shadowMaps = st.shadowMapsDrawn = 0;
         st.validationMs = 0;
         st.rsmKept = st.vplsKept = true;
         st.vplsUnchanged = true;
-        bounce->lastPrimary = *primary;
-        bounce->hasLastPrimary = true;
+        remember();
         return st;
     }
     std::vector<GpuVpl> gpu;
-    if (primary) {
-        // pooled: the pool steps on the RSM of the frame before while the light holds still.
-        RsmData rendered;
-        if (!reuse.rsm) {
-            begin(kPassRsm);
-            rendered = renderRsm(*primary);
-            end();
-            if (settings.reuse && settings.mode == RenderMode::Pooled) bounce->keptRsm = rendered;
+    if (!lit.empty()) {
+        // Every light that is on bounces: its RSM, kept while it holds still
+        // (for the frames after, when reuse is on), else rendered.
+        std::vector<RsmData> fresh(lit.size());
+        std::vector<LightRsm> sources;
+        bool opened = false;
+        const bool geometryMoved = !(bounce->lastPose == frame.pose);
+        for (std::size_t k = 0; k < lit.size(); ++k) {
+            const std::size_t i = std::size_t(lit[k]);
+            const FrameLight& light = frame.lights[i];
+            RsmData& rsm = settings.reuse ? bounce->keptRsm[i] : fresh[k];
+            const bool kept = reuse.rsmOf[i] && rsm.texelCount() > 0;
+            if (!kept) {
+                if (!opened) begin(kPassRsm);
+                opened = true;
+                rsm = renderRsm(light, int(i), frame.pose);
+            }
+            // pooled: a light's VPLs retire while it moves or changes, or while the meshes move
+            // (a change of the light's view as a moving light is: pipeline/motion.h).
+            const std::optional<FrameLight>& last = bounce->lastLight[i];
+            const bool moved = !last || !sameLightPose(*last, light) || last->intensity != light.intensity ||
+                               last->color != light.color || geometryMoved;
+            sources.push_back({int(i), &rsm, moved});
         }
-        st.rsmKept = reuse.rsm;
-        const RsmData& rsm = reuse.rsm ? bounce->keptRsm : rendered;
+        if (opened) end();
+        // The lights' RSMs not needed again are not kept.
+        for (std::size_t i = 0; i < lightCount; ++i)
+            if (!settings.reuse || frame.lights[i].intensity <= 0.f) bounce->keptRsm[i] = RsmData{};
+        st.rsmKept = !opened;
         const std::uint64_t seed = settings.seed;
         if (settings.mode == RenderMode::Rsm) {
-            for (const auto& v : sampleVpls(rsm, settings.vplCount, seed)) gpu.push_back(toGpu(v, -1));
+            for (const auto& v : sampleVplsOfLights(sources, shareByFlux(settings.vplCount, sources), seed))
+                gpu.push_back(toGpu(v, -1));
             st.pool.unpooled = int(gpu.size());
         } else if (settings.mode == RenderMode::AllSm) {
-            const auto vpls = sampleVpls(rsm, settings.vplCount, seed);
+            const auto vpls = sampleVplsOfLights(sources, shareByFlux(settings.vplCount, sources), seed);
             begin(kPassVplShadow);
             beginVplShadows();
             for (size_t i = 0; i < vpls.size(); ++i) {
@@ -287,15 +331,12 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
             st.pool.shadowMaps = st.shadowMapsDrawn = int(vpls.size());
         } else {
             const auto t0 = std::chrono::steady_clock::now();
-            // Meshes that moved are a change of the light's view as a moving light is (pipeline/motion.h):
-            // the pool validates its VPLs against the new RSM, and retires as for a moving light.
-            const bool geometryMoved = !(bounce->lastPose == frame.pose);
-            const bool moved = !bounce->hasLastPrimary || !sameLightPose(bounce->lastPrimary, *primary) ||
-                               bounce->lastPrimary.intensity != primary->intensity ||
-                               bounce->lastPrimary.color != primary->color || geometryMoved;
-            // The pool's rules (pipeline/vpl.h): validate, add, retire, re-weight, unpooled VPLs.
-            const PoolStep step = stepPool(*bounce->pool, rsm, moved, framesRendered,
-                                           {settings.unpooledVpls, settings.reweightCells, seed});
+            // The pool's rules (pipeline/vpl.h, per light: pipeline/vpl_lights.h): validate, add,
+            // retire, re-weight, unpooled VPLs; its capacity shared among the lights by their flux.
+            const std::vector<int>& quota =
+                bounce->budget.update(sources, int(lightCount), bounce->pool->settings().capacity);
+            const PoolStep step = stepPoolOfLights(*bounce->pool, sources, quota, framesRendered,
+                                                   {settings.unpooledVpls, settings.reweightCells, seed});
             const PoolFrameReport& report = step.report;
             const std::vector<Vpl>& unpooled = step.unpooled;
             st.validationMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -307,7 +348,6 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
             pending.insert(pending.end(), report.addedSlots.begin(), report.addedSlots.end());
             if (geometryMoved)
                 for (const auto& p : bounce->pool->vpls()) pending.push_back(p.slot);
-            bounce->lastPose = frame.pose;
             std::sort(pending.begin(), pending.end());
             pending.erase(std::unique(pending.begin(), pending.end()), pending.end());
             if (draw) {
@@ -332,8 +372,7 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
             st.pool.meanAge = report.meanAge;
             st.pool.maxAge = report.maxAge;
         }
-        bounce->lastPrimary = *primary;
-        bounce->hasLastPrimary = true;
+        bounce->lastPose = frame.pose;
     } else if (bounce->pool && !bounce->pool->vpls().empty()) {
         // No light is on, so no pooled VPL's surface is lit: all are invalid
         // (rule 1) and the pool drains, as it would for an RSM without flux.
@@ -341,8 +380,8 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
         st.pool.size = report.size;
         st.pool.removedOccluded = report.removedOccluded;
         st.pool.removedAged = report.removedAged;
-        bounce->hasLastPrimary = false;
     }
+    remember();
     for (const auto& v : gpu) st.pool.totalFlux += 0.2126 * v.flux.x + 0.7152 * v.flux.y + 0.0722 * v.flux.z;
     st.vplsUnchanged = settings.reuse && st.pool.shadowMaps == 0 && st.shadowMapsDrawn == 0 &&
                        bounce->countThisFrame == int(gpu.size()) &&

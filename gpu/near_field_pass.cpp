@@ -33,7 +33,7 @@ void Impl::addNearField(const FrameLight& light, std::size_t lightIndex) {
     p.set("uGPosition", 0);
     p.set("uGNormal", 1);
     p.set("uGAlbedo", 2);
-    // Units 3 and 4: the primary light's shadow map (LightShadows::bind).
+    // Units 3 and 4: the light's shadow map (LightShadows::bind).
     p.set("uShadow2D", 3);
     p.set("uShadowCube", 4);
     p.set("uFilterRadius", settings.shadowFilterRadius);

@@ -51,8 +51,8 @@ public:
     RenderedFrame reexpose(const FrameSetup& frame, float exposureEv);
 
     // Pooled mode: steps what the renderer carries from frame to frame (the VPL
-    // pool) as render(frame) would, drawing only the primary light's RSM (kept
-    // while the light holds still) and no image: no shadow map, G-buffer,
+    // pool) as render(frame) would, drawing only the RSMs of the lights that are
+    // on (each kept while it holds still) and no image: no shadow map, G-buffer,
     // gather or read-back. The next render() draws the shadow maps of the VPLs
     // added meanwhile, so its image and every later one are the bytes render()
     // gives after rendering each frame (a scene's geometry holds still). Returns

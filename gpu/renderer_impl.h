@@ -88,8 +88,12 @@ struct Renderer::Impl {
     std::optional<VplLighting> bounce;  // modes rsm, pooled, allsm
     bool cullCasters = true;            // Renderer::setCasterCulling
     int vplCountThisFrame() const { return bounce ? bounce->countThisFrame : 0; }
-    // Renders the primary light's RSM and reads it back.
-    RsmData renderRsm(const FrameLight& light);
+    // Renders a light's RSM (frame.lights[lightIndex], over the meshes in `pose`) into the RSM targets.
+    void drawRsm(const FrameLight& light, int lightIndex, const GeometryPose& pose);
+    // Whether the RSM targets hold that light's RSM, drawn for it as it is now over `pose`.
+    bool rsmHeldIs(const FrameLight& light, int lightIndex, const GeometryPose& pose) const;
+    // drawRsm, and the RSM read back.
+    RsmData renderRsm(const FrameLight& light, int lightIndex, const GeometryPose& pose);
     void beginVplShadows();
     // Renders the five hemisphere faces of a VPL's shadow atlas into `layer`.
     void renderVplShadow(const Vpl& v, int layer);
@@ -97,20 +101,22 @@ struct Renderer::Impl {
     static GpuVpl toGpu(const Vpl& v, int layer);
     // The gathers' uniforms but the chunk's own (uVplCount, uVplBase: gatherIndirect sets those per chunk).
     void setGatherUniforms(const Program& p) const;
-    // RSM, VPL selection (per mode) and VPL shadow maps; uploads this frame's VPLs.
-    // Keeps the RSM and (rsm, allsm) the VPLs where `reuse` says so. Without
+    // The RSMs of the lights that are on, VPL selection (per mode, the VPLs
+    // shared among the lights) and VPL shadow maps; uploads this frame's VPLs.
+    // Keeps each light's RSM and (rsm, allsm) the VPLs where `reuse` says so. Without
     // `draw` (advance(), pooled mode) it steps the pool only: the added VPLs'
     // shadow maps wait in bounce->shadowsPending, and nothing is uploaded.
     IndirectStats renderIndirectSources(const FrameSetup& frame, const FrameReuse& reuse, bool draw);
     // Adds albedo/pi * VPL irradiance to the reflected-light buffer, and the
-    // near field (if on) from the frame's primary light; the interleaved
+    // near field (if on) of every light that is on; the interleaved
     // filter measures depth from the frame's camera (render space).
     void gatherIndirect(int count, const FrameSetup& frame);
     void filterInterleaved(const glm::vec3& eye);
     // render.near_field_rays > 0: the light the clamp removes, traced over at
     // most the clamp distance (near_field.frag.glsl), added where the gather's went.
     std::optional<NearField> nearField;
-    void addNearField(const FrameLight& light, std::size_t lightIndex);  // the primary light, frame.lights[lightIndex]
+    // The near field of frame.lights[lightIndex], whose RSM the RSM targets hold.
+    void addNearField(const FrameLight& light, std::size_t lightIndex);
 
     // --- volume_pass.cpp: the scene's volume (none: nothing is created) ----
     Program volumeProgram;

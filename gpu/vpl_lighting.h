@@ -10,9 +10,11 @@
 #include "pipeline/frame.h"
 #include "pipeline/stats.h"
 #include "pipeline/vpl.h"
+#include "pipeline/vpl_lights.h"
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace vpl::gpu {
@@ -52,20 +54,29 @@ struct VplLighting {
     Framebuffer rsmFbo;
     Texture rsmPosition, rsmNormal, rsmFlux, rsmDepth;  // 2D arrays, one layer per light view
     std::vector<glm::mat4> rsmClipFromWorld;            // the views of the RSM they hold
+    // Whose RSM they hold (the near field reads them): the light's index, its
+    // state and the meshes' pose it was drawn for (light -1: none yet).
+    struct RsmHeld {
+        int light = -1;
+        FrameLight state;
+        GeometryPose geometry;
+    } rsmHeld;
     Framebuffer vplShadowFbo;
     Texture vplShadow;  // 2D array of 3x2-face atlases, one layer per shadowed VPL
     int vplShadowLayers = 0;
     Buffer vplBuffer;
     std::size_t vplBufferCapacity = 0;
     std::unique_ptr<VplPool> pool;
-    FrameLight lastPrimary;
-    bool hasLastPrimary = false;
-    GeometryPose lastPose;  // the geometry the pool last stepped over (FrameSetup::pose)
+    PoolBudget budget;  // pooled: the pool's capacity shared among the lights (pipeline/vpl_lights.h)
+    // Per light: its state when its VPLs were last drawn or stepped (none: it was off).
+    std::vector<std::optional<FrameLight>> lastLight;
+    GeometryPose lastPose;  // the geometry the VPLs were last drawn over (FrameSetup::pose)
     int countThisFrame = 0;  // VPLs in vplBuffer for the gather
-    // Reuse: the primary light's RSM as read back (pooled mode steps its pool
-    // on it again while the light holds still), the VPLs last uploaded, and
-    // what the VPL stages reported for them.
-    RsmData keptRsm;
+    // Reuse: each light's RSM as read back (kept while the light holds still:
+    // pooled mode steps its pool on it again, rsm and allsm draw its VPLs
+    // again when another light changed), the VPLs last uploaded, and what the
+    // VPL stages reported for them.
+    std::vector<RsmData> keptRsm;
     std::vector<GpuVpl> lastGpuVpls;
     IndirectStats lastIndirect;
 

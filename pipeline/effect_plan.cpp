@@ -40,11 +40,19 @@ int primaryLightIndex(const FrameSetup& frame) {
     return -1;
 }
 
+std::vector<int> litLights(const FrameSetup& frame) {
+    std::vector<int> out;
+    for (size_t i = 0; i < frame.lights.size(); ++i)
+        if (frame.lights[i].intensity > 0.f) out.push_back(int(i));
+    return out;
+}
+
 bool indirectCarriesState(RenderMode mode) { return mode == RenderMode::Pooled; }
 
 FrameReuse frameReuse(RenderMode mode, const FrameSetup* previous, const FrameSetup& current) {
     FrameReuse r;
     r.shadowMap.assign(current.lights.size(), false);
+    r.rsmOf.assign(current.lights.size(), false);
     if (!previous) return r;
     const FrameSetup& prev = *previous;
     r.geometrySame = prev.pose == current.pose;
@@ -56,10 +64,15 @@ FrameReuse frameReuse(RenderMode mode, const FrameSetup* previous, const FrameSe
         r.shadowMap[i] = sameLightPose(prev.lights[i], current.lights[i]);
         allSame = allSame && sameLight(prev.lights[i], current.lights[i]);
     }
-    const int pp = primaryLightIndex(prev), pc = primaryLightIndex(current);
-    r.rsm = mode != RenderMode::Direct && pc >= 0 && pp == pc && sameCount &&
-            sameLight(prev.lights[size_t(pp)], current.lights[size_t(pc)]);
-    r.vpls = r.rsm && (mode == RenderMode::Rsm || mode == RenderMode::AllSm);
+    const std::vector<int> lit = litLights(current);
+    const bool bounces = mode != RenderMode::Direct && sameCount;
+    r.rsm = bounces && !lit.empty();
+    for (int i : lit) {
+        r.rsmOf[size_t(i)] = bounces && prev.lights[size_t(i)].intensity > 0.f &&
+                             sameLight(prev.lights[size_t(i)], current.lights[size_t(i)]);
+        r.rsm = r.rsm && r.rsmOf[size_t(i)];
+    }
+    r.vpls = r.rsm && litLights(prev) == lit && (mode == RenderMode::Rsm || mode == RenderMode::AllSm);
     r.lightsSame = allSame;
     r.frame = r.gbuffer && allSame && !indirectCarriesState(mode);
     return r;
@@ -283,18 +296,19 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
     else if (!hasGeometry) ind.reason = "no geometry to bounce from";
     else if (!anyLit) ind.reason = "no light is on on any frame";
     else
-        ind.reason = std::string("mode ") + toString(mode) + " asks for one bounce from the first light that is on; "
-                     "structure cannot tell how much it adds";
+        ind.reason = std::string("mode ") + toString(mode) +
+                     " asks for one bounce from every light that is on, the VPLs shared among them by the flux they "
+                     "reflect; structure cannot tell how much it adds";
     ind.computed = indirectComputed;
     if (!plan.reuse) ind.reuse = "reuse off";
     else if (mode == RenderMode::Pooled)
-        ind.reuse = std::string("RSM kept while the first light that is on holds still (rendered on ") +
+        ind.reuse = std::string("each light's RSM kept while it holds still (RSMs rendered on ") +
                     framesWord(plan.rsmComputed) + "); the pool step runs every frame, since the pool changes on a "
                     "still frame too (ages advance, a pool not yet full adds VPLs), so the VPLs and the gather are not "
                     "kept by rule";
     else
         ind.reuse = "RSM and VPLs" + std::string(mode == RenderMode::AllSm ? " with their shadow maps" : "") +
-                    " kept while the first light that is on holds still (drawn on " + framesWord(plan.rsmComputed) +
+                    " kept while every light that is on holds still and no light turns on or off (RSMs drawn on " + framesWord(plan.rsmComputed) +
                     "); the gather runs unless the whole frame is kept";
     plan.effects.push_back(ind);
 

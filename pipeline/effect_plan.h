@@ -39,9 +39,10 @@ bool sameLightPose(const FrameLight& a, const FrameLight& b);
 bool sameLight(const FrameLight& a, const FrameLight& b);
 // Every field of the camera, exactly: what the G-buffer is computed from.
 bool sameCamera(const FrameCamera& a, const FrameCamera& b);
-// The light the indirect bounce comes from: the first light with intensity
-// > 0, or -1 when no light is on.
+// The first light with intensity > 0, or -1 when no light is on.
 int primaryLightIndex(const FrameSetup& frame);
+// The lights the indirect bounce comes from: every light with intensity > 0, in order.
+std::vector<int> litLights(const FrameSetup& frame);
 
 // Whether the mode's indirect result at a frame depends on the frames before it:
 // pooled carries its VPL pool, which keeps changing on a frame whose light holds
@@ -54,8 +55,10 @@ bool indirectCarriesState(RenderMode mode);
 struct FrameReuse {
     bool gbuffer = false;         // the same camera: the G-buffer (and what it holds: alpha test, normal maps, emission)
     std::vector<bool> shadowMap;  // per light: the same pose (a light whose map was never drawn has none to keep)
-    bool rsm = false;             // the same primary light, unchanged in every respect: its RSM
-    bool vpls = false;            // rsm and allsm: the VPLs drawn from the kept RSM and their shadow maps (same seed)
+    std::vector<bool> rsmOf;      // per light: on in both frames and unchanged in every respect: its RSM
+    bool rsm = false;             // a light is on, and every light that is on keeps its RSM (rsmOf)
+    bool vpls = false;            // rsm and allsm: rsm, over the same lights on: the VPLs drawn from the kept RSMs
+                                  // and their shadow maps (same seed)
     bool lightsSame = false;      // every light unchanged in every respect (sameLight), none added or gone, over the same geometry
     bool frame = false;           // the whole image: camera and every light unchanged, in a mode without carried state
     bool geometrySame = false;    // every primitive where it was (FrameSetup::pose equal); false: nothing above is kept

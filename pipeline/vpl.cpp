@@ -13,19 +13,17 @@
 
 namespace vpl {
 
-namespace {
-
-bool finite3(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-bool finite4(const glm::vec4& v) { return finite3(glm::vec3(v)) && std::isfinite(v.w); }
-
-// splitmix64 (Steele, Lea, Flood 2014): one step is enough to decorrelate
-// consecutive seeds, and it is the same on every standard library.
 std::uint64_t splitmix64(std::uint64_t x) {
     x += 0x9E3779B97F4A7C15ull;
     x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
     x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
     return x ^ (x >> 31);
 }
+
+namespace {
+
+bool finite3(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite4(const glm::vec4& v) { return finite3(glm::vec3(v)) && std::isfinite(v.w); }
 
 // Uniform in [0, 1) from the top 53 bits.
 double unitFromSeed(std::uint64_t seed) { return double(splitmix64(seed) >> 11) * 0x1.0p-53; }
@@ -66,6 +64,18 @@ std::vector<int> spreadOrder(int count) {
         if (r < std::uint64_t(count)) out.push_back(int(r));
     }
     return out;
+}
+
+double usableFlux(const RsmData& rsm, const std::vector<std::uint8_t>& allowedTexels) {
+    checkRsm(rsm, "usableFlux");
+    const std::size_t n = std::size_t(rsm.texelCount());
+    if (!allowedTexels.empty() && allowedTexels.size() != n)
+        throw std::invalid_argument("usableFlux: allowedTexels has " + std::to_string(allowedTexels.size()) +
+                                    " entries, RSM has " + std::to_string(n) + " texels");
+    double total = 0;
+    for (std::size_t t = 0; t < n; ++t)
+        if (allowedTexels.empty() || allowedTexels[t]) total += usableLuminance(rsm, t);
+    return total;
 }
 
 double luminance(const glm::vec3& rgb) { return 0.2126 * rgb.x + 0.7152 * rgb.y + 0.0722 * rgb.z; }
@@ -144,70 +154,110 @@ void VplPool::releaseSlot(int slot) {
 
 PoolFrameReport VplPool::update(const std::vector<bool>& valid, const std::vector<Vpl>& candidates,
                                 bool lightMoved) {
+    return update(valid, candidates, std::vector<bool>{lightMoved}, {});
+}
+
+PoolFrameReport VplPool::update(const std::vector<bool>& valid, const std::vector<Vpl>& candidates,
+                                const std::vector<bool>& lightMoved, const std::vector<int>& quota) {
     if (valid.size() != vpls_.size())
         throw std::invalid_argument("VplPool::update: valid has " + std::to_string(valid.size()) +
                                     " entries, pool holds " + std::to_string(vpls_.size()) + " VPLs");
+    for (std::size_t l = 0; l < quota.size(); ++l)
+        if (quota[l] < 0)
+            throw std::invalid_argument("VplPool::update: quota[" + std::to_string(l) + "] = " +
+                                        std::to_string(quota[l]) + " is negative");
+    const auto checkLight = [](const Vpl& v, const char* what) {
+        if (v.light < 0)
+            throw std::invalid_argument(std::string("VplPool::update: a ") + what + " has light " +
+                                        std::to_string(v.light));
+    };
+    for (const auto& p : vpls_) checkLight(p.vpl, "pooled VPL");
+    for (const auto& c : candidates) checkLight(c, "candidate");
     PoolFrameReport report;
     // The complete fill waits for the first frame that offers candidates (a
     // sequence may start with the light off).
     const bool firstCall = !filled_;
     if (!candidates.empty()) filled_ = true;
+    const auto quotaOf = [&](int light) -> std::size_t {
+        if (quota.empty()) return std::size_t(settings_.capacity);
+        return std::size_t(light) < quota.size() ? std::size_t(quota[std::size_t(light)]) : 0;
+    };
+    const auto moves = [&](int light) {
+        return settings_.churnWhenStatic || (std::size_t(light) < lightMoved.size() && lightMoved[std::size_t(light)]);
+    };
 
-    // Rule 1 (vpl.h). Validate: drop VPLs the light no longer reaches (order of the rest kept).
-    std::size_t kept = 0;
-    for (std::size_t i = 0; i < vpls_.size(); ++i) {
-        if (valid[i]) {
-            if (kept != i) vpls_[kept] = vpls_[i];
-            ++kept;
-        } else {
-            releaseSlot(vpls_[i].slot);
-            ++report.removedOccluded;
-        }
-    }
-    vpls_.resize(kept);
-
-    // Rule 2. Retire the longest-resident until L are gone this frame (occluded count).
-    // Only while the light moves: a static light keeps its VPLs (no jitter).
-    if (lightMoved || settings_.churnWhenStatic) {
-        int need = settings_.minRemoved - report.removedOccluded;
-        if (need > 0 && !vpls_.empty()) {
-            std::vector<std::size_t> order(vpls_.size());
-            std::iota(order.begin(), order.end(), 0);
-            std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-                if (vpls_[a].ageFrames != vpls_[b].ageFrames) return vpls_[a].ageFrames > vpls_[b].ageFrames;
-                return vpls_[a].id < vpls_[b].id;
-            });
-            const std::size_t retire = std::min(std::size_t(need), order.size());
-            std::vector<char> gone(vpls_.size(), 0);
-            for (std::size_t r = 0; r < retire; ++r) gone[order[r]] = 1;
-            kept = 0;
-            for (std::size_t i = 0; i < vpls_.size(); ++i) {
-                if (!gone[i]) {
-                    if (kept != i) vpls_[kept] = vpls_[i];
-                    ++kept;
-                } else {
-                    releaseSlot(vpls_[i].slot);
-                    ++report.removedAged;
-                }
+    // Removes the VPLs marked gone (order of the rest kept), counting them in `counter`.
+    const auto removeMarked = [&](const std::vector<char>& gone, int& counter) {
+        std::size_t kept = 0;
+        for (std::size_t i = 0; i < vpls_.size(); ++i) {
+            if (!gone[i]) {
+                if (kept != i) vpls_[kept] = vpls_[i];
+                ++kept;
+            } else {
+                releaseSlot(vpls_[i].slot);
+                ++counter;
             }
-            vpls_.resize(kept);
+        }
+        vpls_.resize(kept);
+    };
+
+    // Rule 1 (vpl.h). Validate: drop VPLs the light no longer reaches.
+    std::vector<char> gone(vpls_.size(), 0);
+    int lights = int(std::max(lightMoved.size(), quota.size()));
+    for (const auto& p : vpls_) lights = std::max(lights, p.vpl.light + 1);
+    std::vector<int> goneOfLight(std::size_t(lights), 0);
+    for (std::size_t i = 0; i < vpls_.size(); ++i)
+        if (!valid[i]) {
+            gone[i] = 1;
+            ++goneOfLight[std::size_t(vpls_[i].vpl.light)];
+        }
+    removeMarked(gone, report.removedOccluded);
+
+    // Rules 1b and 2, per light, over its VPLs longest-resident first.
+    std::vector<std::size_t> order(vpls_.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        if (vpls_[a].ageFrames != vpls_[b].ageFrames) return vpls_[a].ageFrames > vpls_[b].ageFrames;
+        return vpls_[a].id < vpls_[b].id;
+    });
+    std::vector<std::size_t> held(std::size_t(lights), 0);
+    for (const auto& p : vpls_) ++held[std::size_t(p.vpl.light)];
+    std::vector<std::size_t> retire(std::size_t(lights), 0);
+    for (int l = 0; l < lights; ++l) {
+        const std::size_t overQuota = held[std::size_t(l)] > quotaOf(l) ? held[std::size_t(l)] - quotaOf(l) : 0;
+        const int needMoving = moves(l) ? settings_.minRemoved - goneOfLight[std::size_t(l)] - int(overQuota) : 0;
+        retire[std::size_t(l)] = std::min(held[std::size_t(l)], overQuota + std::size_t(std::max(needMoving, 0)));
+    }
+    gone.assign(vpls_.size(), 0);
+    for (std::size_t i : order) {
+        std::size_t& r = retire[std::size_t(vpls_[i].vpl.light)];
+        if (r > 0) {
+            gone[i] = 1;
+            --r;
         }
     }
+    removeMarked(gone, report.removedAged);
 
     // Rule 3. Survivors age by one frame; VPLs added below start at 0, so
     // ageFrames = frames survived after the frame of addition.
     for (auto& p : vpls_) ++p.ageFrames;
 
-    // Rule 4. Add candidates in order, one VPL per RSM texel, up to capacity and U.
-    std::unordered_set<int> texelsInPool;
-    for (const auto& p : vpls_)
-        if (p.vpl.texel >= 0) texelsInPool.insert(p.vpl.texel);
+    // Rule 4. Add candidates in order, one VPL per light and RSM texel, up to capacity, U and the quotas.
+    const auto key = [](const Vpl& v) { return (std::int64_t(v.light) << 32) | std::uint32_t(v.texel); };
+    std::unordered_set<std::int64_t> texelsInPool;
+    std::vector<std::size_t> count(std::size_t(lights), 0);
+    for (const auto& p : vpls_) {
+        if (p.vpl.texel >= 0) texelsInPool.insert(key(p.vpl));
+        ++count[std::size_t(p.vpl.light)];
+    }
     const std::size_t capacity = std::size_t(settings_.capacity);
     const int maxAdded = firstCall ? settings_.capacity : settings_.maxAdded;
     int added = 0;
     for (const Vpl& c : candidates) {
         if (vpls_.size() >= capacity || added >= maxAdded) break;
-        if (c.texel >= 0 && !texelsInPool.insert(c.texel).second) continue;
+        if (std::size_t(c.light) >= count.size()) count.resize(std::size_t(c.light) + 1, 0);
+        if (count[std::size_t(c.light)] >= quotaOf(c.light)) continue;
+        if (c.texel >= 0 && !texelsInPool.insert(key(c)).second) continue;
         PooledVpl p;
         p.vpl = c;
         p.id = nextId_++;
@@ -216,6 +266,7 @@ PoolFrameReport VplPool::update(const std::vector<bool>& valid, const std::vecto
         p.ageFrames = 0;
         vpls_.push_back(p);
         report.addedSlots.push_back(p.slot);
+        ++count[std::size_t(c.light)];
         ++added;
     }
 
@@ -481,31 +532,6 @@ std::vector<std::uint8_t> uncoveredTexels(const RsmData& rsm, const std::vector<
     for (int t = 0; t < n; ++t)
         out[std::size_t(t)] = !covered[std::size_t(stratumOf(rsm, t, cells))] && usableLuminance(rsm, std::size_t(t)) > 0.0;
     return out;
-}
-
-PoolStep stepPool(VplPool& pool, const RsmData& rsm, bool lightMoved, int frame, const PoolStepSettings& settings) {
-    PoolStep step;
-    // Makes every pooled VPL's texel current, for the duplicate check and the weights.
-    const std::vector<bool> valid = validatePool(rsm, pool.vpls());
-
-    const std::uint64_t frameSeed = settings.seed + 0x9E3779B97F4A7C15ull * std::uint64_t(frame + 1);
-    const std::vector<std::uint8_t> uncovered = uncoveredTexels(rsm, pool.vpls(), valid, settings.cells);
-    std::vector<Vpl> candidates = sampleVpls(rsm, pool.settings().maxAdded, splitmix64(frameSeed), uncovered);
-    const std::vector<Vpl> anywhere = sampleVpls(rsm, pool.settings().capacity, frameSeed);
-    candidates.insert(candidates.end(), anywhere.begin(), anywhere.end());
-    step.report = pool.update(valid, candidates, lightMoved);
-
-    // Survivors hold their current texel (validatePool), new VPLs the texel
-    // they were drawn from in this RSM: both are what rsmTexelsOf would find.
-    std::vector<int> texels;
-    texels.reserve(pool.vpls().size());
-    for (const auto& p : pool.vpls()) texels.push_back(p.vpl.texel);
-    const std::vector<std::uint8_t> holes = reweightPool(rsm, pool.vpls(), texels, settings.cells);
-    step.unpooled = sampleVpls(rsm, settings.unpooled, settings.seed, holes);
-
-    for (const auto& p : pool.vpls()) step.pooledLuminance += luminance(p.vpl.flux);
-    for (int t = 0; t < rsm.texelCount(); ++t) step.totalLuminance += usableLuminance(rsm, std::size_t(t));
-    return step;
 }
 
 }  // namespace vpl

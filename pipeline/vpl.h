@@ -4,11 +4,12 @@
 // ../shared/docs/method.md). Plain C++: gpu/ renders the RSM and the VPL
 // shadow maps, reads the RSM back, and shades what these rules decide.
 //
-// One frame of the pooled mode is stepPool() (at the end of this header):
-// validate the pool against the current RSM, draw candidates (strata the
-// pool no longer covers first), update the pool, re-weight it for the
-// current light, and draw unpooled VPLs where it leaves holes. The pooled
-// VPLs' luminance plus the unpooled ones' equals the RSM's total.
+// One frame of the pooled mode is stepPool() (pipeline/vpl_lights.h, which
+// also shares it among several lights) of these rules: validate the pool
+// against the current RSM, draw candidates (strata the pool no longer covers
+// first), update the pool, re-weight it for the current light, and draw
+// unpooled VPLs where it leaves holes. The pooled VPLs' luminance plus the
+// unpooled ones' equals the RSM's total.
 //
 // Failures: every function here throws std::invalid_argument on inconsistent
 // input (a bug in the caller): RsmData vectors not of texelCount() entries,
@@ -36,9 +37,18 @@ struct RsmData {
     int texelCount() const { return size * size * layers; }
 };
 
+// splitmix64 (Steele, Lea, Flood 2014): one step decorrelates consecutive
+// seeds, and it is the same on every standard library.
+std::uint64_t splitmix64(std::uint64_t x);
+
 // Rec. 709 luminance 0.2126 r + 0.7152 g + 0.0722 b: what sampling and the
 // pool's weights distribute.
 double luminance(const glm::vec3& rgb);
+
+// The RSM's luminance flux over the texels sampleVpls would draw (seen,
+// finite, luminance > 0; with `allowedTexels`, only those marked nonzero):
+// what its VPLs carry between them. Throws as sampleVpls does.
+double usableFlux(const RsmData& rsm, const std::vector<std::uint8_t>& allowedTexels = {});
 
 struct Vpl {
     glm::vec3 position{0.f};
@@ -51,6 +61,7 @@ struct Vpl {
     // reweightPool divides by it (importance weights), so VPLs drawn where an
     // earlier light pose was bright are not counted as bright twice. 0: unknown.
     double birthDensity = 0;
+    int light = 0;  // the light whose RSM it was drawn from: its index in the frame's lights
 };
 
 // Draws `count` VPLs from the RSM by importance on flux luminance, stratified
@@ -100,16 +111,21 @@ struct PoolFrameReport {
     double meanAge = 0, maxAge = 0;
 };
 
-// Rules of update(), per frame, in this order:
+// Rules of update(), per frame, in this order (a VPL belongs to the light
+// vpl.light; "its light" below; with one light, every VPL is light 0's):
 //  1. every VPL with valid[i] == false is removed (removedOccluded);
-//  2. while the light moves (or churnWhenStatic), the longest-resident VPLs
-//     (largest ageFrames, ties: smaller id) are retired until minRemoved have
-//     gone this frame, occluded ones included (removedAged);
+//  1b. a light holding more VPLs than its quota retires its longest-resident
+//     ones (largest ageFrames, ties: smaller id) down to the quota (removedAged);
+//  2. for each light that moves (or every light, churnWhenStatic), its
+//     longest-resident VPLs are retired until minRemoved of its own have
+//     gone this frame, its occluded and over-quota ones included (removedAged);
+//     a light that holds still loses none here;
 //  3. survivors' ageFrames += 1;
 //  4. candidates are added in order, skipping any whose texel (>= 0) is
-//     already held by a pooled VPL (vpl.texel: validatePool makes it the
-//     current RSM's), until capacity or maxAdded (until the first call that
-//     has candidates: capacity only).
+//     already held by a pooled VPL of the same light (vpl.texel: validatePool
+//     makes it the current RSM's), until capacity or maxAdded (until the
+//     first call that has candidates: capacity only), and skipping those of a
+//     light that holds its quota.
 // Ages: a VPL added this frame has ageFrames 0 after the update; each later
 // update it survives adds 1, whether or not the light moved.
 // Slots: a VPL keeps its slot in [0, capacity) while resident; a new VPL takes
@@ -130,6 +146,14 @@ public:
     // candidates the pool is filled completely (up to capacity), ignoring maxAdded.
     // Throws std::invalid_argument when valid.size() != vpls().size().
     PoolFrameReport update(const std::vector<bool>& valid, const std::vector<Vpl>& candidates, bool lightMoved);
+    // The same over several lights: lightMoved[l] for light l (a light not in
+    // it holds still), quota[l] the most VPLs light l may hold (empty: no
+    // quotas; a light not in a non-empty quota may hold none). The
+    // single-light form is this with lightMoved = {lightMoved}, quota = {}.
+    // Throws std::invalid_argument when valid.size() != vpls().size(), a quota
+    // is negative, or a VPL's light is negative.
+    PoolFrameReport update(const std::vector<bool>& valid, const std::vector<Vpl>& candidates,
+                           const std::vector<bool>& lightMoved, const std::vector<int>& quota);
 
     const std::vector<PooledVpl>& vpls() const { return vpls_; }
     // Mutable for reweightPool (flux, texel). Do not add, remove or reorder
@@ -218,29 +242,5 @@ std::vector<std::uint8_t> reweightPool(const RsmData& rsm, std::vector<PooledVpl
 // valid.size() != pool.size() or the RSM is inconsistent.
 std::vector<std::uint8_t> uncoveredTexels(const RsmData& rsm, const std::vector<PooledVpl>& pool,
                                           const std::vector<bool>& valid, int cells);
-
-struct PoolStepSettings {
-    int unpooled = 32;   // further VPLs shaded without visibility, drawn from the holes
-    int cells = 8;       // strata per side and layer, for the weights and for coverage
-    std::uint64_t seed = 0;
-};
-
-struct PoolStep {
-    PoolFrameReport report;       // what update() did; render shadow maps for addedSlots
-    std::vector<Vpl> unpooled;    // shaded without visibility
-    double pooledLuminance = 0;   // luminance the pooled VPLs carry after re-weighting
-    double totalLuminance = 0;    // the RSM's (pooled + unpooled carry all of it)
-};
-
-// One frame of the pooled mode. `frame` counts the frames stepped so far (it
-// varies the candidates so the pool refreshes; unpooled VPLs use the same
-// seed every frame, so a static light gives identical frames).
-// Candidates: first up to maxAdded drawn only from uncoveredTexels() (else,
-// while the light moves, retirement thins the pool where the light has been
-// longest and the unpooled VPLs, without visibility, end up carrying most of
-// the light), then `capacity` drawn from the whole RSM. Drawing a stratum
-// first does not change how VPLs are distributed inside it, so the weights'
-// bias (reweightPool) is unchanged. Throws what the functions it calls throw.
-PoolStep stepPool(VplPool& pool, const RsmData& rsm, bool lightMoved, int frame, const PoolStepSettings& settings);
 
 }  // namespace vpl

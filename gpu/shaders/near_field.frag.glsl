@@ -7,9 +7,9 @@
 //   E_res(x) = integral over the hemisphere of L(y) cos(theta) (1 - d^2/c^2) [d < c] dw.
 // Sampled with cosine-weighted rays no longer than c through the scene's BVH
 // (pipeline/bvh.h, as texture buffers), E_res = pi/N sum L(y_i) (1 - d_i^2/c^2).
-// L(y) is the light y reflects of the primary light (the one the VPLs come
-// from): its irradiance at y, shadowed by its shadow map, times the albedo the
-// RSM holds there, over pi. Added like the gather's light: albedo/pi * E_res to the
+// L(y) is the light y reflects of one light (the pass runs once per light
+// that is on, each over that light's RSM): its irradiance at y, shadowed by
+// its shadow map, times the albedo the RSM holds there, over pi. Added like the gather's light: albedo/pi * E_res to the
 // reflected-light buffer, or (interleaved) E_res into the buffer the
 // interleaved filter averages, where it joins the same window's mean.
 in vec2 vUv;
@@ -113,7 +113,7 @@ vec3 rsmAlbedoAt(vec3 y) {
     return vec3(0.0);
 }
 
-// The primary light's radiance reflected at y (triangle normal nHit) back along
+// The light's radiance reflected at y (triangle normal nHit) back along
 // the ray's direction w: the light at y on the side the ray arrives at, shadowed
 // by the light's own shadow map (finer than the RSM), times the RSM's albedo.
 vec3 reflectedAt(vec3 y, vec3 w, vec3 nHit) {

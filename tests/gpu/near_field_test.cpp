@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 using namespace vpl;
 using namespace vplhard;
@@ -77,46 +78,68 @@ struct ResidualTable {
     }
 };
 
+// The pass's light on the wall (the image with it less the image without),
+// in bands of height, against the closed form for a floor of radiance
+// `floorRadiance`, within 6% in every band.
+void expectTheWallGetsTheClosedForm(const Scene& scene, const Config& without, const Config& with,
+                                    double floorRadiance, const std::string& what) {
+    const double c = kClampFraction * scene.bounds.radius();
+    static const ResidualTable residual;
+    gpu::Renderer off(scene, without.render, kPixels, kPixels);
+    const gpu::RenderedFrame base = off.render(resolveFrame(scene, without, 0));
+    gpu::Renderer on(scene, with.render, kPixels, kPixels);
+    const gpu::RenderedFrame image = on.render(resolveFrame(scene, with, 0));
+    const std::vector<float> pos = on.readWorldPositions();
+    ASSERT_TRUE(allFinite(image.linearRgb));
+    constexpr int kBands = 6;
+    double got[kBands] = {}, want[kBands] = {};
+    int count[kBands] = {};
+    for (int i = 0; i < kPixels * kPixels; ++i) {
+        const float* p = &pos[std::size_t(i) * 4];
+        if (p[3] == 0.f || std::abs(p[2]) > 1e-3f) continue;  // the wall alone
+        const double h = p[1];
+        if (h <= 0.02 * c || h >= c) continue;
+        const int band = std::min(kBands - 1, int(h / c * kBands));
+        // The outermost pixel columns: the interleaved filter's window is clamped there.
+        if (i % kPixels < 2 || i % kPixels >= kPixels - 2) continue;
+        got[band] += luminanceAt(image, i) - luminanceAt(base, i);
+        want[band] += kWallAlbedo / kPi * floorRadiance * residual(h / c);
+        ++count[band];
+    }
+    for (int b = 0; b < kBands; ++b) {
+        ASSERT_GT(count[b], 40) << "band " << b << ": the camera must see the wall's foot";
+        std::printf("%s band %d (h/c %.2f-%.2f, %d px): %.5g against %.5g (ratio %.3f)\n", what.c_str(), b,
+                    double(b) / kBands, double(b + 1) / kBands, count[b], got[b] / count[b], want[b] / count[b],
+                    got[b] / want[b]);
+        EXPECT_NEAR(got[b] / want[b], 1.0, 0.06) << what << " band " << b;
+    }
+}
+
 class NearField : public vpltest::GlBackendTest {};
 
 TEST_P(NearField, AddsWhatTheClampRemovesFromTheLightOfANearbyFloor) {
     const Scene scene = cornerScene();
-    const float radius = scene.bounds.radius();
-    const double c = kClampFraction * radius;
     const double floorRadiance = kFloorAlbedo * kSun / kPi;
-    const ResidualTable residual;
-    for (const auto& [interleave, tiled] : {std::pair{1, false}, {1, true}, {2, false}, {2, true}}) {
-        gpu::Renderer off(scene, cornerConfig(0, interleave, tiled).render, kPixels, kPixels);
-        const gpu::RenderedFrame base = off.render(resolveFrame(scene, cornerConfig(0, interleave, tiled), 0));
-        gpu::Renderer on(scene, cornerConfig(64, interleave, tiled).render, kPixels, kPixels);
-        const Config cfg = cornerConfig(64, interleave, tiled);
-        const gpu::RenderedFrame with = on.render(resolveFrame(scene, cfg, 0));
-        const std::vector<float> pos = on.readWorldPositions();
-        ASSERT_TRUE(allFinite(with.linearRgb));
-        // Wall pixels in bands of height: the mean over a band against the closed form at its mean height.
-        constexpr int kBands = 6;
-        double got[kBands] = {}, want[kBands] = {};
-        int count[kBands] = {};
-        for (int i = 0; i < kPixels * kPixels; ++i) {
-            const float* p = &pos[std::size_t(i) * 4];
-            if (p[3] == 0.f || std::abs(p[2]) > 1e-3f) continue;  // the wall alone
-            const double h = p[1];
-            if (h <= 0.02 * c || h >= c) continue;
-            const int band = std::min(kBands - 1, int(h / c * kBands));
-            // The outermost pixel columns: the interleaved filter's window is clamped there.
-            if (i % kPixels < 2 || i % kPixels >= kPixels - 2) continue;
-            got[band] += luminanceAt(with, i) - luminanceAt(base, i);
-            want[band] += kWallAlbedo / kPi * floorRadiance * residual(h / c);
-            ++count[band];
-        }
-        for (int b = 0; b < kBands; ++b) {
-            ASSERT_GT(count[b], 40) << "band " << b << ": the camera must see the wall's foot";
-            std::printf("k=%d %s band %d (h/c %.2f-%.2f, %d px): %.5g against %.5g (ratio %.3f)\n", interleave,
-                        tiled ? "tiled" : "per-pixel", b, double(b) / kBands, double(b + 1) / kBands, count[b],
-                        got[b] / count[b], want[b] / count[b], got[b] / want[b]);
-            EXPECT_NEAR(got[b] / want[b], 1.0, 0.06) << "k=" << interleave << (tiled ? " tiled" : "") << " band " << b;
-        }
-    }
+    for (const auto& [interleave, tiled] : {std::pair{1, false}, {1, true}, {2, false}, {2, true}})
+        expectTheWallGetsTheClosedForm(scene, cornerConfig(0, interleave, tiled), cornerConfig(64, interleave, tiled),
+                                       floorRadiance,
+                                       "k=" + std::to_string(interleave) + (tiled ? " tiled" : " per-pixel"));
+}
+
+// Every light that is on adds its near field, each over its own RSM: a second
+// sun slanted along the wall (so the wall stays edge-on to both) lights the
+// floor with the rest, and the wall gets the closed form of the floor's total.
+TEST_P(NearField, AddsTheNearFieldOfEveryLightThatIsOn) {
+    const Scene scene = cornerScene();
+    auto twoSuns = [](int rays) {
+        Config cfg = cornerConfig(rays, 1, false);
+        cfg.lights[0].intensity = 0.6f * kSun;
+        cfg.lights.push_back(directionalLight(glm::normalize(glm::vec3(0.6f, -0.8f, 0.f)), 0.5f * kSun));
+        cfg.lights[1].name = "slanted";
+        return cfg;
+    };
+    // The floor's irradiance: 0.6 E from above and 0.5 E x cos(36.9 degrees) = 0.4 E from the side.
+    expectTheWallGetsTheClosedForm(scene, twoSuns(0), twoSuns(64), kFloorAlbedo * kSun / kPi, "two suns");
 }
 
 // The open floor, farther than c from the wall, has no surface within reach of

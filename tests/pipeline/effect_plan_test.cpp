@@ -164,16 +164,26 @@ TEST(FrameReuse, KeepsExactlyWhatDidNotChange) {
     EXPECT_FALSE(b.frame);
     EXPECT_TRUE(b.gbuffer);
 
-    // The key going dark makes the fill the primary light: a different RSM.
+    EXPECT_EQ(b.rsmOf, (std::vector<bool>{false, true}));
+
+    // The key going dark: the fill keeps its RSM, but the VPLs of the key go, so none are kept whole.
     FrameSetup dark = a;
     dark.lights[0].intensity = 0.f;
-    EXPECT_FALSE(frameReuse(RenderMode::Rsm, &a, dark).rsm);
-    EXPECT_EQ(primaryLightIndex(dark), 1);
+    const FrameReuse d = frameReuse(RenderMode::Rsm, &a, dark);
+    EXPECT_EQ(d.rsmOf, (std::vector<bool>{false, true}));
+    EXPECT_TRUE(d.rsm);
+    EXPECT_FALSE(d.vpls);
+    EXPECT_EQ(litLights(dark), std::vector<int>{1});
+    // And back on: its RSM is rendered again (it was off in the frame before).
+    EXPECT_EQ(frameReuse(RenderMode::Rsm, &dark, a).rsmOf, (std::vector<bool>{false, true}));
 
+    // Every light that is on bounces: a turned fill needs its own RSM drawn again.
     FrameSetup turned = a;
     turned.lights[1].direction = glm::normalize(glm::vec3(0.f, -1.f, -1.f));
-    EXPECT_EQ(frameReuse(RenderMode::Rsm, &a, turned).shadowMap, (std::vector<bool>{true, false}));
-    EXPECT_TRUE(frameReuse(RenderMode::Rsm, &a, turned).rsm);  // only the primary light's RSM is rendered
+    const FrameReuse t = frameReuse(RenderMode::Rsm, &a, turned);
+    EXPECT_EQ(t.shadowMap, (std::vector<bool>{true, false}));
+    EXPECT_EQ(t.rsmOf, (std::vector<bool>{true, false}));
+    EXPECT_FALSE(t.rsm || t.vpls);
 }
 
 TEST(FrameReuse, AShadowMapIsKeptAgainstThePoseItWasLastDrawnFor) {

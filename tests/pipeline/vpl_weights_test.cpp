@@ -1,6 +1,7 @@
 // reweightPool and stepPool: the stratified weights that keep a pool's energy
 // equal to the current RSM's, and one pooled frame as the renderer runs it,
 // on synthetic RSMs (tests/synthetic_rsm.h).
+#include "pipeline/vpl_lights.h"
 #include "synthetic_rsm.h"
 
 #include <gtest/gtest.h>
