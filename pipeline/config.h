@@ -248,6 +248,9 @@ struct Config {
     CameraSpec camera;
     bool gltfLights = true;   // keep the glTF's lights that are not overridden
     std::vector<LightSpec> lights;
+    // lights: studio: the studio rig (pipeline/studio_rig.h) lights every frame,
+    // after the glTF's lights (as gltf_lights says); `lights` is then empty.
+    bool studioLights = false;
     FrameRange frames;
     TurntableSpec turntable;
     int width = 256, height = 256;

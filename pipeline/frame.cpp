@@ -3,6 +3,7 @@
 #include "pipeline/keyframes.h"
 #include "pipeline/motion.h"
 #include "pipeline/sequence.h"
+#include "pipeline/studio_rig.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -17,10 +18,6 @@ namespace vpl {
 namespace {
 
 constexpr float kHalfPi = 1.5707963267948966f;
-// Illuminance the automatic key light gives the bounds centre: pi lux, so a
-// Lambertian surface facing it shows radiance equal to its albedo, which ACES
-// at exposure_ev 0 keeps clear of clipping even for white marble scans.
-constexpr float kAutoLightLux = 3.14159265358979f;
 // Lengths below this (metres) count as zero when aiming cameras and lights.
 constexpr float kTinyLength = 1e-6f;
 
@@ -295,58 +292,6 @@ void applySpec(FrameLight& fl, const LightSpec& spec, float timeSec) {
         throw InputError(spec.where, "light '" + spec.name + "': intensity must be finite and >= 0");
 }
 
-// The key light used when nothing else lights the scene: a spot above the
-// bounds, on the camera's side and a little to its right (seen from the camera
-// before the turntable's turn, `unrigged`: the rig then turns it with the
-// camera), aimed at the centre, its cone just covering the bounding sphere,
-// giving kAutoLightLux at the centre (E = I / d^2 at normal incidence). For a
-// camera looking along -Z (the automatic camera's) that is the offset
-// (0.35, 1, 0.8) it always was; a camera looking along +Z gets it turned half
-// way round, so the file's own camera does not see its subject lit from behind.
-// A camera inside the bounds is taken for an interior (a room, a closed
-// vitrine), where a light outside would only light the walls' backs: the spot
-// then sits just above the camera and looks where it looks, with
-// kAutoLightLux at the bounds' centre, or one radius ahead when the centre is
-// behind the camera.
-FrameLight autoLight(const Scene& scene, const FrameCamera& camera, const FrameCamera& unrigged, const glm::mat4& rig) {
-    const glm::vec3 centre = scene.bounds.center();
-    const float radius = scene.bounds.radius() > 0.f ? scene.bounds.radius() : 1.f;
-    FrameLight fl;
-    fl.name = "auto_key";
-    fl.type = LightType::Spot;
-    const glm::vec3 inset = scene.bounds.size() * 0.01f;
-    const bool interior = !scene.bounds.empty() && glm::all(glm::greaterThan(camera.position, scene.bounds.min + inset)) &&
-                          glm::all(glm::lessThan(camera.position, scene.bounds.max - inset));
-    if (interior) {
-        const glm::mat4 worldFromView = glm::inverse(camera.viewFromWorld);
-        const glm::vec3 forward = glm::normalize(glm::vec3(worldFromView * glm::vec4(0, 0, -1, 0)));
-        const glm::vec3 up = glm::normalize(glm::vec3(worldFromView * glm::vec4(0, 1, 0, 0)));
-        fl.position = camera.position + up * (0.05f * radius);
-        fl.direction = forward;
-        const float ahead = glm::dot(centre - fl.position, forward);
-        const float distance = ahead > 0.05f * radius ? glm::distance(centre, fl.position) : radius;
-        fl.intensity = kAutoLightLux * distance * distance;
-        fl.outerConeRad = glm::radians(50.f);
-        fl.innerConeRad = glm::radians(35.f);
-        return fl;
-    }
-    const float distance = 2.f * radius;
-    // The offset turned about +Y from +Z to the camera's horizontal back direction
-    // (exactly unturned for a camera looking along -Z; unturned for one looking straight down).
-    const glm::vec3 forward(glm::inverse(unrigged.viewFromWorld) * glm::vec4(0, 0, -1, 0));
-    const bool level = std::hypot(forward.x, forward.z) > 1e-3f * glm::length(forward);
-    const float turn = level ? std::atan2(-forward.x, -forward.z) : 0.f;
-    const glm::vec3 offset = glm::normalize(glm::vec3(0.35f, 1.f, 0.8f));
-    const float c = std::cos(turn), sn = std::sin(turn);
-    const glm::vec3 towardCamera(c * offset.x + sn * offset.z, offset.y, -sn * offset.x + c * offset.z);
-    fl.position = movePoint(rig, centre + towardCamera * distance);
-    fl.direction = glm::normalize(movePoint(rig, centre) - fl.position);
-    fl.intensity = kAutoLightLux * distance * distance;
-    fl.outerConeRad = std::asin(radius / distance) + 0.1f;  // 30 degrees + margin
-    fl.innerConeRad = fl.outerConeRad * 0.75f;
-    return fl;
-}
-
 std::vector<FrameLight> resolveLights(const Scene& scene, const Config& config, float timeSec,
                                       const FrameCamera& camera, const glm::mat4& rig) {
     // Which config spec overrides which glTF light (by index).
@@ -386,10 +331,11 @@ std::vector<FrameLight> resolveLights(const Scene& scene, const Config& config, 
         fl.position = movePoint(rig, fl.position);
         fl.direction = moveVector(rig, fl.direction);  // a rotation: stays unit
     }
-    if (lights.empty())
-        lights.push_back(autoLight(scene, camera,
-                                   rig == glm::mat4(1.f) ? camera : resolveCamera(scene, config, timeSec, glm::mat4(1.f)),
-                                   rig));
+    // The studio rig (pipeline/studio_rig.h) when asked for, or when nothing else lights the frame.
+    if (lights.empty() || config.studioLights) {
+        const FrameCamera unrigged = rig == glm::mat4(1.f) ? camera : resolveCamera(scene, config, timeSec, glm::mat4(1.f));
+        for (FrameLight& fl : studioRig(scene, camera, unrigged, rig)) lights.push_back(std::move(fl));
+    }
     return lights;
 }
 

@@ -45,9 +45,11 @@ struct FrameSetup {
 // (with the config's location) when the config names a glTF camera or light the
 // scene lacks, overrides a glTF light twice, adds a light without a type, aims a
 // light at its own position, or leaves a spot's cone invalid. When no light
-// remains, an automatic spot light ("auto_key") lights the bounds from the camera's side (docs/config.md).
-// With a turntable, the camera and every light (auto_key included) revolve
-// together about its axis, so the object seems to turn under them.
+// remains, or the config asks for it (lights: studio), the studio rig
+// (pipeline/studio_rig.h: auto_key, auto_fill, auto_rim) lights the bounds from
+// the camera's view (docs/config.md). With a turntable, the camera and every
+// light (the rig's included) revolve together about its axis, so the object
+// seems to turn under them.
 FrameSetup resolveFrame(const Scene& scene, const Config& config, int frame);
 
 // Checks the config against the scene once before rendering (names exist,

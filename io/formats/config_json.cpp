@@ -123,7 +123,7 @@ nlohmann::json configJson(const Config& c) {
         {"animation", c.animation.spec},
         {"camera", camera},
         {"gltf_lights", c.gltfLights},
-        {"lights", lights},
+        {"lights", c.studioLights ? nlohmann::json("studio") : lights},
         {"frames", framesJson(c.frames)},
         {"turntable", turntableJson(c.turntable)},
         {"resolution", {c.width, c.height}},

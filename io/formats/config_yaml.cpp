@@ -695,8 +695,11 @@ Config Parser::parse(const std::string& text) {
     }
     if (const Val* p = f.get("gltf_lights")) config.gltfLights = boolean(*p);
     if (const Val* p = f.get("lights")) {
-        if (!p->node.IsNull()) {
-            if (!p->node.IsSequence()) fail(*p, "expected a list of lights, got " + describe(p->node));
+        if (p->node.IsScalar() && p->node.Scalar() == "studio") {
+            config.studioLights = true;
+        } else if (!p->node.IsNull()) {
+            if (!p->node.IsSequence())
+                fail(*p, "expected a list of lights or studio (the automatic key, fill and rim), got " + describe(p->node));
             for (std::size_t i = 0; i < p->node.size(); ++i) config.lights.push_back(parseLight(element(*p, i), i));
             // Two overrides of one glTF light would silently fight: refuse the second.
             for (std::size_t i = 0; i < config.lights.size(); ++i)

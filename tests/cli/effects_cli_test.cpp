@@ -32,13 +32,16 @@ void expectSameFrames(const fs::path& a, const fs::path& b, int frames) {
     for (const auto& name : framePngs(a)) EXPECT_EQ(slurp(a / name), slurp(b / name)) << name << " differs";
 }
 
-// The bunny under its automatic key light: the bounce adds a mean ΔE00 of about
-// 0.1 (docs/effects.md), under both default thresholds, so auto skips it; the
-// frames are then those of --mode direct, byte for byte (exposure metered alike).
+// The Cesium milk truck under the automatic studio rig, on no ground: the bounce
+// adds a mean ΔE00 of 0.05 and a 95th percentile of 0 at the probe (measured
+// 2026-12-25), under both default thresholds, so auto skips it; the frames are
+// then those of --mode direct, byte for byte (exposure metered alike). (The
+// bunny, which this test used, keeps its bounce under the rig: its fill and rim
+// light the folds the bounce fills, 95th percentile 1.06.)
 TEST(Effects, AutoSkipsTheBounceOfALoneScanAndRendersWhatModeDirectRenders) {
     VPL_REQUIRE_SCENES(scenes);
     const fs::path dir = freshTempDir("effects_auto_scan");
-    const std::string scene = scenes + "/stanford_bunny/bunny_npm.glb";
+    const std::string scene = scenes + "/cesium_milk_truck/CesiumMilkTruck.gltf";
     const std::string common = "render --scene " + scene + " --resolution 64x64 --frames 0-1 --exr --out ";
     const Result a = run(common + (dir / "auto").string() + " --effects auto");
     ASSERT_EQ(a.code, 0) << a.output;

@@ -261,6 +261,20 @@ TEST_P(VplModesCostly, StatuePooledKeepsTheSelfOcclusionThatRsmMisses) {
     cfg.render.vplCount = 128;
     cfg.render.unpooledVpls = 16;
     cfg.render.toneMap = ToneMap::Clamp;
+    // The studio rig's key alone (the automatic light this test was measured
+    // under): with the fill and rim the 128 VPLs are shared by three lights and
+    // the few near-field VPLs that light the bust at 64^2 move pooled / allsm
+    // by more than the 10% asked (0.81-1.12 at 128-384 VPLs, measured).
+    const FrameLight key = resolveFrame(scene, cfg, 0).lights.at(0);
+    LightSpec spot;
+    spot.name = "key";
+    spot.type = LightType::Spot;
+    spot.position = key.position;
+    spot.target = key.position + key.direction;
+    spot.intensity = key.intensity;
+    spot.innerConeRad = key.innerConeRad;
+    spot.outerConeRad = key.outerConeRad;
+    cfg.lights = {spot};
     // Every VPL at every pixel: the test is about visibility. The bust's
     // indirect light at 64^2 comes from a few near-field VPLs, and
     // interleaving them (which shades each at one pixel of a block) moves

@@ -2,6 +2,7 @@
 // name, orthographic, animated), lights (glTF nodes, overrides, config paths,
 // the automatic key light) and the errors that name the config's location.
 #include "pipeline/frame.h"
+#include "pipeline/studio_rig.h"
 
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -445,24 +446,65 @@ TEST(Frame, OverrideConeBeyondGltfOuterIsInputError) {
     EXPECT_THROW(validateConfigAgainstScene(scene, config), InputError);
 }
 
-TEST(Frame, AutomaticKeyLightWhenNothingLights) {
+// The studio rig (pipeline/studio_rig.h) lights a frame that has no light:
+// key, fill and rim, each aimed at the bounds' centre from twice the radius,
+// its cone covering the bounding sphere, at the illuminance its role gives.
+TEST(Frame, TheStudioRigLightsAFrameWithoutLights) {
     Scene scene = boxScene();
     Config config;
     FrameSetup f = resolveFrame(scene, config, 0);
-    ASSERT_EQ(f.lights.size(), 1u);
-    const FrameLight& l = f.lights[0];
-    EXPECT_EQ(l.name, "auto_key");
-    EXPECT_EQ(l.type, LightType::Spot);
-    glm::vec3 centre = scene.bounds.center();
-    EXPECT_GT(l.position.y, scene.bounds.max.y);  // above
-    EXPECT_GT(l.position.z, centre.z);            // in front
-    EXPECT_NEAR(glm::distance(l.direction, glm::normalize(centre - l.position)), 0.f, 1e-5f);
-    // Pi lux at the centre (E = I / d^2 on the axis): radiance = albedo there.
-    float d = glm::distance(l.position, centre);
-    EXPECT_NEAR(l.intensity / (d * d), 3.14159265f, 1e-3f);
-    // The cone covers the bounding sphere.
-    EXPECT_GE(l.outerConeRad, std::asin(scene.bounds.radius() / d));
-    EXPECT_LE(l.innerConeRad, l.outerConeRad);
+    ASSERT_EQ(f.lights.size(), 3u);
+    const glm::vec3 centre = scene.bounds.center();
+    const float lux[3] = {kStudioKeyLux, kStudioFillLux, kStudioRimLux};
+    const char* names[3] = {"auto_key", "auto_fill", "auto_rim"};
+    for (int i = 0; i < 3; ++i) {
+        const FrameLight& l = f.lights[std::size_t(i)];
+        EXPECT_EQ(l.name, names[i]);
+        EXPECT_EQ(l.type, LightType::Spot);
+        EXPECT_NEAR(glm::distance(l.direction, glm::normalize(centre - l.position)), 0.f, 1e-5f) << names[i];
+        const float d = glm::distance(l.position, centre);
+        EXPECT_NEAR(d, 2.f * scene.bounds.radius(), 1e-4f * d) << names[i];
+        EXPECT_NEAR(l.intensity / (d * d), lux[i], 1e-3f) << names[i];
+        EXPECT_GE(l.outerConeRad, std::asin(scene.bounds.radius() / d)) << names[i];
+        EXPECT_LE(l.innerConeRad, l.outerConeRad) << names[i];
+    }
+    // The automatic camera looks along -Z from +Z: the key above, in front and to
+    // the right; the fill in front and to the left, lower; the rim above and behind.
+    const FrameLight &key = f.lights[0], &fill = f.lights[1], &rim = f.lights[2];
+    EXPECT_GT(key.position.y, scene.bounds.max.y);
+    EXPECT_GT(key.position.z, centre.z);
+    EXPECT_GT(key.position.x, centre.x);
+    EXPECT_GT(fill.position.z, centre.z);
+    EXPECT_LT(fill.position.x, centre.x);
+    EXPECT_LT(fill.position.y, key.position.y);
+    EXPECT_LT(rim.position.z, centre.z);
+    EXPECT_GT(rim.position.y, centre.y + scene.bounds.radius());
+    // Pi lux from the key: a surface facing it shows radiance equal to its albedo.
+    EXPECT_NEAR(kStudioKeyLux, 3.14159265f, 1e-6f);
+    EXPECT_LT(kStudioFillLux, kStudioKeyLux);
+}
+
+// lights: studio asks for the rig over the file's own lights (gltf_lights decides
+// whether those stay) and the config's none.
+TEST(Frame, LightsStudioAddsTheRigAfterTheFilesLights) {
+    Scene scene = boxScene();
+    Light sun;
+    sun.name = "Sun";
+    sun.type = LightType::Directional;
+    sun.intensity = 2.f;
+    scene.lights.push_back(sun);
+    Config config;
+    config.studioLights = true;
+    const FrameSetup f = resolveFrame(scene, config, 0);
+    ASSERT_EQ(f.lights.size(), 4u);
+    EXPECT_EQ(f.lights[0].name, "Sun");
+    EXPECT_EQ(f.lights[1].name, "auto_key");
+    EXPECT_EQ(f.lights[3].name, "auto_rim");
+    config.gltfLights = false;
+    EXPECT_EQ(resolveFrame(scene, config, 0).lights.size(), 3u);
+    config.studioLights = false;
+    config.gltfLights = true;
+    EXPECT_EQ(resolveFrame(scene, config, 0).lights.size(), 1u);  // the file's light alone: no rig
 }
 
 // The automatic key follows the camera's view: a camera looking along +Z (from
@@ -477,9 +519,10 @@ TEST(Frame, AutomaticKeyLightStandsOnTheCamerasSide) {
     fromBehind.camera.position = centre + glm::vec3(0.f, 1.f, -6.f) * scene.bounds.radius();
     fromBehind.camera.target = centre;
     const FrameSetup f = resolveFrame(scene, fromBehind, 0);
-    ASSERT_EQ(f.lights.size(), 1u);
+    ASSERT_EQ(f.lights.size(), 3u);
     const FrameLight& l = f.lights[0];
     EXPECT_LT(l.position.z, centre.z) << "on the camera's side, not behind the object";
+    EXPECT_GT(f.lights[2].position.z, centre.z) << "the rim behind the object, seen from this camera";
     EXPECT_GT(l.position.y, scene.bounds.max.y);
     EXPECT_LT(l.position.x, centre.x) << "to the camera's right, which is -X looking along +Z";
     EXPECT_NEAR(glm::distance(l.direction, glm::normalize(centre - l.position)), 0.f, 1e-5f);
@@ -570,7 +613,7 @@ TEST(Turntable, OnePeriodLaterTheFrameRepeatsExactly) {
     const FrameSetup a = resolveFrame(scene, config, 3), b = resolveFrame(scene, config, 15);
     EXPECT_EQ(a.camera.position, b.camera.position);
     EXPECT_EQ(a.camera.viewFromWorld, b.camera.viewFromWorld);
-    ASSERT_EQ(a.lights.size(), 1u);  // the automatic key light
+    ASSERT_EQ(a.lights.size(), 3u);  // the studio rig
     EXPECT_EQ(a.lights[0].position, b.lights[0].position);
     EXPECT_EQ(a.lights[0].direction, b.lights[0].direction);
     // Frame 0 stands at start_deg: the same as no turntable with the object turned by it.

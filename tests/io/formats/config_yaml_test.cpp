@@ -207,6 +207,11 @@ TEST(Config, FrameCountAndOtherShortForms) {
     EXPECT_FLOAT_EQ(c.camera.znear.value(), 0.1f);
     // Booleans in the YAML 1.1 spellings yaml-cpp users expect.
     EXPECT_FALSE(parse("scene: a.glb\ngltf_lights: no\n").gltfLights);
+    // lights: studio asks for the automatic key, fill and rim (pipeline/studio_rig.h).
+    const Config studio = parse("scene: a.glb\nlights: studio\n");
+    EXPECT_TRUE(studio.studioLights);
+    EXPECT_TRUE(studio.lights.empty());
+    EXPECT_FALSE(parse("scene: a.glb\n").studioLights);
     // Mode names the renderer does not implement yet still parse.
     EXPECT_EQ(parse("scene: a.glb\nrender: {mode: allsm}\n").render.mode, RenderMode::AllSm);
     EXPECT_EQ(parse("scene: a.glb\nrender: {mode: rsm}\n").render.mode, RenderMode::Rsm);
@@ -513,6 +518,8 @@ const BadCase kBadCases[] = {
     {"output not a map", "scene: a.glb\noutput: [a, b]\n", "[a", "output: expected a map with keys folder"},
     {"camera not a map", "scene: a.glb\ncamera: [0, 0, 1]\n", "[0", "camera: expected a map"},
     {"light not a map", "scene: a.glb\nlights: [5]\n", "5]", "lights[0]: expected a map"},
+    {"lights another word", "scene: a.glb\nlights: studios\n", "studios",
+     "lights: expected a list of lights or studio (the automatic key, fill and rim), got"},
     {"path not a map", "scene: a.glb\nlights:\n  - {name: a, type: point, path: [1]}\n", "[1]}", "lights[0].path: expected a map"},
     {"key not a map", "scene: a.glb\nlights:\n  - {name: a, type: point, path: {keys: [3]}}\n", "3]", "lights[0].path.keys[0]: expected a map"},
     {"keys not a list", "scene: a.glb\nlights:\n  - {name: a, type: point, path: {keys: {time: 0}}}\n", "{time",
