@@ -70,6 +70,8 @@ void addRenderOverrides(CLI::App* cmd, vpl::ConfigOverrides& o) {
     cmd->add_option("--exposure", o.exposure,
                     "auto (metered from the first frame, then held) or an EV: radiance x 2^EV before tone mapping");
     cmd->add_option("--tonemap", o.toneMap, "aces | reinhard | clamp | pbr_neutral");
+    cmd->add_option("--background", o.background,
+                    "transparent (RGBA frames: PNG straight, EXR premultiplied alpha) or R,G,B (linear radiance)");
     cmd->add_option("--ocio", o.ocioConfig,
                     "CONFIG: an OpenColorIO config whose --display and --view replace the tone map in the PNGs");
     cmd->add_option("--display", o.ocioDisplay, "--ocio: the config's display");
@@ -127,6 +129,8 @@ int main(int argc, char** argv) {
     referenceCmd->add_option("--resolution", reference.overrides.resolution, "WxH, e.g. 640x480");
     referenceCmd->add_option("--out", reference.overrides.out, "output folder (default: the config's folder + _reference)");
     referenceCmd->add_option("--seed", reference.overrides.seed, "random seed");
+    referenceCmd->add_option("--background", reference.overrides.background,
+                             "transparent (RGBA frames: PNG straight, EXR premultiplied alpha) or R,G,B (linear radiance)");
     referenceCmd->add_flag("--exr", reference.overrides.exr, "accepted for symmetry with render: EXRs are always written");
     referenceCmd->add_option("--spp", reference.spp, "indirect paths per pixel (with --aa: camera rays per pixel)")
         ->default_val(64);

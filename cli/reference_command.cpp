@@ -100,7 +100,7 @@ RunOutcome referenceOne(Config cfg, const ReferenceOptions& o, OutputFolders& fo
         ref::ReferenceImage img = renderer.render(setup);
         const std::string stem = folder + "/" + frameFileStem(cfg.output, setup.frame);
         if (cfg.output.png) writePng(stem + ".png", ImageRgba8{img.width, img.height, std::move(img.displayRgba8)});
-        writeExr(stem + ".exr", ImageRgbF{img.width, img.height, std::move(img.linearRgb)});
+        writeExr(stem + ".exr", ImageRgbF{img.width, img.height, std::move(img.linearRgb), std::move(img.alpha)});
         renderSeconds += img.seconds;
         totalRays += img.rays;
         run["threads"] = img.threads;

@@ -13,6 +13,7 @@
 #include "io/record/run_folder.h"
 #include "io/record/run_report.h"
 #include "io/sys/host_info.h"
+#include "pipeline/display.h"
 #include "pipeline/effect_choice.h"
 #include "pipeline/exposure.h"
 #include "pipeline/frame.h"
@@ -206,9 +207,13 @@ RunOutcome renderOne(const Config& config, bool resume, OutputFolders& folders, 
         first.reset();
         const std::string stem = folder + "/" + frameFileStem(cfg.output, setup.frame);
         FrameStats s = statsOf(img);
-        if (ocio && cfg.output.png) img.displayRgba8 = ocio->displayRgba8(img.linearRgb, cfg.render.exposureEv);
+        if (ocio && cfg.output.png) {
+            img.displayRgba8 = ocio->displayRgba8(straightRgb(img.linearRgb, img.alpha), cfg.render.exposureEv);
+            putAlpha(img.displayRgba8, img.alpha);
+        }
         if (cfg.output.png) writePng(stem + ".png", ImageRgba8{img.width, img.height, std::move(img.displayRgba8)});
-        if (cfg.output.exr) writeExr(stem + ".exr", ImageRgbF{img.width, img.height, std::move(img.linearRgb)});
+        if (cfg.output.exr)
+            writeExr(stem + ".exr", ImageRgbF{img.width, img.height, std::move(img.linearRgb), std::move(img.alpha)});
         return s;
     };
     // Pooled mode steps its pool (Renderer::advance, no image) through the frames a resumed

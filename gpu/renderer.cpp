@@ -34,7 +34,8 @@ void Impl::resolve(const FrameSetup& frame) {
     resolveProgram.set("uReflected", 0);
     resolveProgram.set("uGPosition", 1);
     resolveProgram.set("uGEmission", 2);
-    resolveProgram.set("uBackground", settings.background);
+    resolveProgram.set("uBackground", settings.transparentBackground ? glm::vec3(0.f) : settings.background);
+    resolveProgram.set("uTransparent", settings.transparentBackground ? 1 : 0);
     resolveProgram.set("uExposure", std::exp2(settings.exposureEv));
     // TONE_MAP_* take their values from ToneMap (host_device_shared.h).
     resolveProgram.set("uToneMap", int(settings.toneMap));
@@ -72,11 +73,13 @@ void Impl::readBack(RenderedFrame& out) {
     // GL's rows run bottom-up; files run top-down.
     out.linearRgb.resize(size_t(width) * height * 3);
     out.displayRgba8.resize(display.size());
+    out.alpha.assign(settings.transparentBackground ? size_t(width) * height : 0, 0.f);
     for (int y = 0; y < height; ++y) {
         const int src = height - 1 - y;
         for (int x = 0; x < width; ++x) {
             for (int c = 0; c < 3; ++c)
                 out.linearRgb[(size_t(y) * width + x) * 3 + c] = rgba[(size_t(src) * width + x) * 4 + c];
+            if (!out.alpha.empty()) out.alpha[size_t(y) * width + x] = rgba[(size_t(src) * width + x) * 4 + 3];
         }
         std::copy_n(&display[size_t(src) * width * 4], size_t(width) * 4, &out.displayRgba8[size_t(y) * width * 4]);
     }

@@ -17,7 +17,10 @@ namespace vpl::gpu {
 struct RenderedFrame {
     int width = 0, height = 0;
     std::vector<float> linearRgb;             // scene-linear radiance, top row first
-    std::vector<std::uint8_t> displayRgba8;   // tone-mapped sRGB, top row first
+    std::vector<std::uint8_t> displayRgba8;   // tone-mapped sRGB, top row first (alpha straight)
+    // render.background: transparent: each pixel's coverage, top row first
+    // (linearRgb is premultiplied by it); empty otherwise (opaque).
+    std::vector<float> alpha;
     std::vector<std::pair<std::string, double>> passMs;  // GPU time per pass
     double frameMs = 0;                        // wall time, submission to read-back
     PoolCounters pool;  // what the VPL stages did (zero in direct mode)

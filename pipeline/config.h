@@ -145,6 +145,9 @@ struct RenderSettings {
     int shadowMapSize = 1024;     // per light (cube faces for point lights)
     float shadowFilterRadius = 1.5f;  // PCF radius in shadow-map texels
     glm::vec3 background{0.f};    // linear radiance behind the scene
+    // background: transparent: nothing behind the scene; the frames carry alpha
+    // (coverage: PNG straight, EXR premultiplied) and `background` is 0.
+    bool transparentBackground = false;
     std::uint64_t seed = 0;
 
     // Indirect light (modes rsm, pooled, allsm).

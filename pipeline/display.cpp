@@ -53,7 +53,29 @@ float srgbDecode(float c) {
     return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
 
-std::vector<std::uint8_t> displayRgba8(const std::vector<float>& linearRgb, float exposureEv, ToneMap op) {
+std::vector<float> straightRgb(const std::vector<float>& premultiplied, const std::vector<float>& alpha) {
+    std::vector<float> out(premultiplied);
+    for (std::size_t i = 0; i < alpha.size() && 3 * i + 2 < out.size(); ++i) {
+        const float a = std::isfinite(alpha[i]) ? std::clamp(alpha[i], 0.f, 1.f) : 0.f;
+        for (int c = 0; c < 3; ++c) out[3 * i + c] = a > 0.f ? out[3 * i + c] / a : 0.f;
+    }
+    return out;
+}
+
+void putAlpha(std::vector<std::uint8_t>& rgba8, const std::vector<float>& alpha) {
+    for (std::size_t i = 0; i < alpha.size() && 4 * i + 3 < rgba8.size(); ++i) {
+        const float a = std::isfinite(alpha[i]) ? std::clamp(alpha[i], 0.f, 1.f) : 0.f;
+        rgba8[4 * i + 3] = std::uint8_t(std::lround(a * 255.f));
+    }
+}
+
+std::vector<std::uint8_t> displayRgba8(const std::vector<float>& linearRgb, float exposureEv, ToneMap op,
+                                       const std::vector<float>& alpha) {
+    if (!alpha.empty()) {
+        std::vector<std::uint8_t> out = displayRgba8(straightRgb(linearRgb, alpha), exposureEv, op);
+        putAlpha(out, alpha);
+        return out;
+    }
     const float exposure = std::exp2(exposureEv);
     const std::size_t n = linearRgb.size() / 3;
     std::vector<std::uint8_t> out(n * 4, 255);

@@ -23,9 +23,20 @@ glm::vec3 toneMap(const glm::vec3& x, ToneMap op);
 float srgbEncode(float linear);
 float srgbDecode(float encoded);
 
+// Premultiplied radiance (3 floats a pixel) over `alpha` (one a pixel, clamped
+// to [0, 1], non-finite as 0) -> the covering colour itself, radiance / alpha
+// (0 where alpha is 0). Pixels past alpha's end are copied as they are.
+std::vector<float> straightRgb(const std::vector<float>& premultiplied, const std::vector<float>& alpha);
+// Sets each RGBA8 pixel's alpha byte to round(alpha * 255) (alpha clamped as above).
+void putAlpha(std::vector<std::uint8_t>& rgba8, const std::vector<float>& alpha);
+
 // Linear RGB (3 floats per pixel) -> RGBA8 (alpha 255): non-finite values
 // become 0 (as the shader's finiteOrZero), then radiance * 2^exposureEv is
-// tone mapped, sRGB encoded and rounded to the nearest 8-bit level.
-std::vector<std::uint8_t> displayRgba8(const std::vector<float>& linearRgb, float exposureEv, ToneMap op);
+// tone mapped, sRGB encoded and rounded to the nearest 8-bit level. With
+// `alpha` (one per pixel: a transparent background's coverage, the radiance
+// premultiplied by it), the colour shown is straightRgb's and the alpha byte
+// putAlpha's: straight alpha, as PNG has it (resolve.frag.glsl does the same).
+std::vector<std::uint8_t> displayRgba8(const std::vector<float>& linearRgb, float exposureEv, ToneMap op,
+                                       const std::vector<float>& alpha = {});
 
 }  // namespace vpl

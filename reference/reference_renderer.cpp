@@ -513,12 +513,15 @@ struct ReferenceRenderer::Impl {
         return fc;
     }
 
-    glm::vec3 pixelRadiance(const FrameContext& fc, int px, int py, Rng& rng, std::uint64_t& rays) const {
+    // The pixel's radiance and, in w, its coverage (1 on a surface, 0 on the
+    // background, a volume's or the blend layer's share between).
+    glm::vec4 pixelRadiance(const FrameContext& fc, int px, int py, Rng& rng, std::uint64_t& rays) const {
         const int spp = settings.samplesPerPixel;
         auto ndc = [&](float sx, float sy) {
             return glm::dvec2((double(px) + sx) / width * 2.0 - 1.0, 1.0 - (double(py) + sy) / height * 2.0);
         };
-        glm::dvec3 sum(0.0);
+        glm::dvec4 sum(0.0);
+        const glm::vec3 background = display.transparentBackground ? glm::vec3(0.f) : display.background;
         // A surface's emission, direct light and (bounces > 0) indirect light toward the camera.
         auto shade = [&](const Surface& s) {
             glm::vec3 radiance = s.emission + directLight(s, fc.lights, 0, fc.lights.size() - 1, rays);
@@ -533,7 +536,7 @@ struct ReferenceRenderer::Impl {
             }
             return radiance;
         };
-        auto visible = [&](glm::dvec2 c, glm::vec3& radiance) {
+        auto visible = [&](glm::dvec2 c, glm::vec3& radiance, float& alpha) {
             glm::vec3 origin, dir;
             float tfar;
             cameraRay(fc.worldFromClip, c.x, c.y, origin, dir, tfar);
@@ -553,7 +556,8 @@ struct ReferenceRenderer::Impl {
                 scattered /= float(estimates);
                 viewT = mediaTransmittance(origin, dir, tEnd);
             }
-            radiance = (id < 0 ? display.background : shade(surfaceAt(id, tri, u, v, fc.cameraPos))) * viewT + scattered;
+            radiance = (id < 0 ? background : shade(surfaceAt(id, tri, u, v, fc.cameraPos))) * viewT + scattered;
+            alpha = 1.f - (id < 0 ? 1.f : 0.f) * viewT;
             if (!hasBlend) return;
             // The blend layer: the nearest BLEND surface in front of that, over it by its coverage.
             unsigned btri;
@@ -563,19 +567,22 @@ struct ReferenceRenderer::Impl {
             if (bid < 0 || geometries[std::size_t(bid)].material->alphaMode != AlphaMode::Blend) return;
             const float coverage = std::clamp(geometries[std::size_t(bid)].baseColorAt(btri, bu, bv).w, 0.f, 1.f);
             radiance += (shade(surfaceAt(bid, btri, bu, bv, fc.cameraPos)) - radiance) * coverage;
+            alpha += (1.f - alpha) * coverage;
         };
         if (!settings.jitter) {
             glm::vec3 r;
-            visible(ndc(0.5f, 0.5f), r);
-            return finiteOrZero(r);
+            float a;
+            visible(ndc(0.5f, 0.5f), r, a);
+            return glm::vec4(finiteOrZero(r), a);
         }
         for (int k = 0; k < spp; ++k) {
             const float sx = rng.uniform(), sy = rng.uniform();
             glm::vec3 r;
-            visible(ndc(sx, sy), r);
-            sum += glm::dvec3(finiteOrZero(r));
+            float a;
+            visible(ndc(sx, sy), r, a);
+            sum += glm::dvec4(glm::dvec3(finiteOrZero(r)), a);
         }
-        return glm::vec3(sum / double(spp));
+        return glm::vec4(sum / double(spp));
     }
 
     template <class RowFn>
@@ -633,19 +640,21 @@ ReferenceImage ReferenceRenderer::render(const FrameSetup& frame) const {
     out.width = m.width;
     out.height = m.height;
     out.linearRgb.assign(std::size_t(m.width) * m.height * 3, 0.f);
+    out.alpha.assign(m.display.transparentBackground ? std::size_t(m.width) * m.height : 0, 0.f);
     std::vector<std::uint64_t> rowRays(std::size_t(m.height), 0);
     out.threads = m.forEachRow([&](int y) {
         std::uint64_t rays = 0;
         for (int x = 0; x < m.width; ++x) {
             const std::uint64_t pixel = std::uint64_t(y) * std::uint64_t(m.width) + std::uint64_t(x);
             Rng rng(m.settings.seed, frame.frame, pixel);
-            const glm::vec3 r = m.pixelRadiance(fc, x, y, rng, rays);
+            const glm::vec4 r = m.pixelRadiance(fc, x, y, rng, rays);
             for (int c = 0; c < 3; ++c) out.linearRgb[pixel * 3 + c] = r[c];
+            if (!out.alpha.empty()) out.alpha[pixel] = r.w;
         }
         rowRays[std::size_t(y)] = rays;
     });
     for (auto r : rowRays) out.rays += r;
-    out.displayRgba8 = displayRgba8(out.linearRgb, m.display.exposureEv, m.display.toneMap);
+    out.displayRgba8 = displayRgba8(out.linearRgb, m.display.exposureEv, m.display.toneMap, out.alpha);
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;
 }

@@ -61,7 +61,10 @@ struct ReferenceSettings {
 struct ReferenceImage {
     int width = 0, height = 0;
     std::vector<float> linearRgb;             // scene-linear radiance, top row first
-    std::vector<std::uint8_t> displayRgba8;   // tone-mapped sRGB, top row first
+    std::vector<std::uint8_t> displayRgba8;   // tone-mapped sRGB, top row first (alpha straight)
+    // background: transparent: each pixel's coverage (the share of its paths that
+    // meet a surface; linearRgb is premultiplied by it), as the GPU's; else empty.
+    std::vector<float> alpha;
     std::uint64_t rays = 0;                   // primary + shadow + bounce rays traced
     double seconds = 0;                       // wall time of render()
     int threads = 0;                          // worker threads it could use

@@ -108,7 +108,35 @@ void refuseNonUtf8(const std::string& configPath, const ConfigOverrides& o) {
     if (o.seed) check(*o.seed, "--seed");
     if (o.exposure) check(*o.exposure, "--exposure");
     if (o.toneMap) check(*o.toneMap, "--tonemap");
+    if (o.background) check(*o.background, "--background");
     if (o.effects) check(*o.effects, "--effects");
+}
+
+// --background transparent, or R,G,B: three finite numbers >= 0 (linear radiance).
+void applyBackground(const std::string& text, RenderSettings& render) {
+    if (text == "transparent") {
+        render.transparentBackground = true;
+        render.background = glm::vec3(0.f);
+        return;
+    }
+    const auto refuse = [&] {
+        throw InputError(SourceLoc{"--background"},
+                         "expected transparent or R,G,B (three numbers >= 0, linear radiance), got '" + text + "'");
+    };
+    glm::vec3 rgb(0.f);
+    std::size_t start = 0;
+    for (int c = 0; c < 3; ++c) {
+        const std::size_t end = c < 2 ? text.find(',', start) : text.size();
+        if (end == std::string::npos) refuse();
+        const std::string part = text.substr(start, end - start);
+        char* stop = nullptr;
+        const float v = std::strtof(part.c_str(), &stop);
+        if (part.empty() || stop != part.c_str() + part.size() || !std::isfinite(v) || v < 0.f) refuse();
+        rgb[c] = v;
+        start = end + 1;
+    }
+    render.transparentBackground = false;
+    render.background = rgb;
 }
 
 }  // namespace
@@ -231,6 +259,7 @@ void applyOverrides(Config& cfg, const ConfigOverrides& o, const std::string& co
     if (o.toneMap && !parseToneMap(*o.toneMap, cfg.render.toneMap))
         throw InputError(SourceLoc{"--tonemap"},
                          "unknown tone map '" + *o.toneMap + "' (aces, reinhard, clamp, pbr_neutral)");
+    if (o.background) applyBackground(*o.background, cfg.render);
     if (o.noReuse) cfg.render.reuse = false;
     if (o.animation) {
         if (o.animation->empty())

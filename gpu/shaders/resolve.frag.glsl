@@ -9,6 +9,7 @@ uniform sampler2D uReflected;
 uniform sampler2D uGPosition;
 uniform sampler2D uGEmission;
 uniform vec3 uBackground;
+uniform bool uTransparent;  // render.background: transparent: alpha is the coverage, the background 0
 uniform float uExposure;   // 2^EV
 uniform int uToneMap;      // TONE_MAP_ACES (fitted), TONE_MAP_REINHARD, TONE_MAP_CLAMP, TONE_MAP_PBR_NEUTRAL
 
@@ -52,8 +53,12 @@ vec3 srgbEncode(vec3 c) {
 
 void main() {
     vec3 radiance;
+    // Coverage: 1 on a surface, 0 on the background; a volume or the blend
+    // layer in front covers the background by what they hide of it.
+    float alpha = 1.0;
     if (texture(uGPosition, vUv).w == 0.0) {
         radiance = uBackground;
+        alpha = 0.0;
     } else {
         // An unlit surface (emission w = 1, gbuffer.frag) shows its base colour at any
         // exposure: its radiance is the colour over the exposure the display applies.
@@ -67,8 +72,9 @@ void main() {
         vec3 near = a.xyz / a.w, far = b.xyz / b.w;
         vec4 pos = texture(uGPosition, vUv);
         float tEnd = pos.w != 0.0 ? length(pos.xyz - near) : length(far - near);
-        radiance = radiance * volumeTransmittance(near, normalize(far - near), tEnd) +
-                   texture(uVolumeScatter, vUv).rgb;
+        float through = volumeTransmittance(near, normalize(far - near), tEnd);
+        radiance = radiance * through + texture(uVolumeScatter, vUv).rgb;
+        alpha = 1.0 - (1.0 - alpha) * through;
     }
     if (uBlendOn != 0 && texture(uBlendPosition, vUv).w != 0.0) {
         // Over what lies behind (the volume included), by the layer's coverage.
@@ -76,9 +82,15 @@ void main() {
         vec4 emission = texture(uBlendEmission, vUv);
         vec3 layer = texture(uBlendReflected, vUv).rgb + (emission.w != 0.0 ? emission.rgb / uExposure : emission.rgb);
         radiance = mix(radiance, layer, coverage);
+        alpha = mix(alpha, 1.0, coverage);
     }
     radiance = finiteOrZero(radiance);
-    outLinear = vec4(radiance, 1.0);
+    if (!uTransparent) alpha = 1.0;
+    // Over a transparent background the radiance is premultiplied by the
+    // coverage (the EXR's convention); the display is the covering colour
+    // itself with the coverage as its alpha (the PNG's, straight).
+    outLinear = vec4(radiance, alpha);
+    if (uTransparent) radiance = alpha > 0.0 ? radiance / alpha : vec3(0.0);
     // Bounded before tone mapping: ACES squares x (x^2 overflows above 1.8e19,
     // then Inf/Inf is NaN) and is already 1 from x = 7.3 on; Reinhard is 1
     // to float precision long before 1e30.
@@ -87,5 +99,5 @@ void main() {
                 : uToneMap == TONE_MAP_REINHARD   ? x / (1.0 + x)
                 : uToneMap == TONE_MAP_PBR_NEUTRAL ? clamp(pbrNeutral(x), 0.0, 1.0)
                                                    : clamp(x, 0.0, 1.0);
-    outDisplay = vec4(srgbEncode(mapped), 1.0);
+    outDisplay = vec4(srgbEncode(mapped), alpha);
 }

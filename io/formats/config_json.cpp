@@ -139,7 +139,7 @@ nlohmann::json configJson(const Config& c) {
           {"tonemap", toString(c.render.toneMap)},
           {"shadow_map_size", c.render.shadowMapSize},
           {"shadow_filter_radius", c.render.shadowFilterRadius},
-          {"background", vec(c.render.background)},
+          {"background", c.render.transparentBackground ? nlohmann::json("transparent") : vec(c.render.background)},
           {"seed", c.render.seed},
           {"vpls", c.render.vplCount},
           {"unpooled_vpls", c.render.unpooledVpls},

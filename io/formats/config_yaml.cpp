@@ -485,7 +485,12 @@ void Parser::parseRender(const Val& v, RenderSettings& render) const {
     }
     if (const Val* p = f.get("shadow_map_size")) render.shadowMapSize = intIn(*p, 16, 8192);
     if (const Val* p = f.get("shadow_filter_radius")) render.shadowFilterRadius = floatIn(*p, 0.0, 64.0);
-    if (const Val* p = f.get("background")) render.background = nonNegativeVec3(*p);
+    if (const Val* p = f.get("background")) {
+        render.transparentBackground = p->node.IsScalar() && p->node.Scalar() == "transparent";
+        if (render.transparentBackground) render.background = glm::vec3(0.f);
+        else if (p->node.IsScalar()) fail(*p, "expected transparent or [r, g, b] (linear radiance), got '" + p->node.Scalar() + "'");
+        else render.background = nonNegativeVec3(*p);
+    }
     if (const Val* p = f.get("vpls")) {
         render.vplCount = intIn(*p, kMinVpls, kMaxVpls);
         render.vplCountWhere = SourceLoc{p->where.file, p->where.line, p->where.column, p->path};

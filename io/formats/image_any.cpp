@@ -47,15 +47,24 @@ std::array<int, 3> rgbChannels(const OIIO::ImageSpec& spec) {
     return {0, 0, 0};
 }
 
+// The stored alpha channel (OIIO's alpha_channel, else one named A), or -1.
+int alphaChannel(const OIIO::ImageSpec& spec) {
+    if (spec.alpha_channel >= 0 && spec.alpha_channel < spec.nchannels) return spec.alpha_channel;
+    for (std::size_t i = 0; i < spec.channelnames.size(); ++i)
+        if (spec.channelnames[i] == "A") return int(i);
+    return -1;
+}
+
 template <class T>
 std::vector<T> readPixels(const std::string& path, OIIO::TypeDesc type, int& w, int& h, std::array<int, 3>& rgb,
-                          int& nchannels) {
+                          int& nchannels, int& alpha) {
     auto in = openImage(path);
     const OIIO::ImageSpec& spec = in->spec();
     w = spec.width;
     h = spec.height;
     nchannels = spec.nchannels;
     rgb = rgbChannels(spec);
+    alpha = alphaChannel(spec);
     std::vector<T> all(std::size_t(w) * h * nchannels);
     if (!in->read_image(0, 0, 0, nchannels, type, all.data()))
         throw InputError(SourceLoc{path}, "cannot read pixels: " + in->geterror());
@@ -78,22 +87,27 @@ ImageFileInfo readImageInfo(const std::string& path) {
 }
 
 ImageRgbF readImageRgbF(const std::string& path) {
-    int w = 0, h = 0, n = 0;
+    int w = 0, h = 0, n = 0, a = -1;
     std::array<int, 3> rgb{};
-    const auto all = readPixels<float>(path, OIIO::TypeDesc::FLOAT, w, h, rgb, n);
-    ImageRgbF img{w, h, std::vector<float>(std::size_t(w) * h * 3)};
-    for (std::size_t i = 0; i < std::size_t(w) * h; ++i)
+    const auto all = readPixels<float>(path, OIIO::TypeDesc::FLOAT, w, h, rgb, n, a);
+    ImageRgbF img{w, h, std::vector<float>(std::size_t(w) * h * 3), {}};
+    if (a >= 0) img.alpha.resize(std::size_t(w) * h);
+    for (std::size_t i = 0; i < std::size_t(w) * h; ++i) {
         for (int c = 0; c < 3; ++c) img.rgb[i * 3 + c] = all[i * n + rgb[c]];
+        if (a >= 0) img.alpha[i] = all[i * n + a];
+    }
     return img;
 }
 
 ImageRgba8 readImageRgba8(const std::string& path) {
-    int w = 0, h = 0, n = 0;
+    int w = 0, h = 0, n = 0, a = -1;
     std::array<int, 3> rgb{};
-    const auto all = readPixels<std::uint8_t>(path, OIIO::TypeDesc::UINT8, w, h, rgb, n);
+    const auto all = readPixels<std::uint8_t>(path, OIIO::TypeDesc::UINT8, w, h, rgb, n, a);
     ImageRgba8 img{w, h, std::vector<std::uint8_t>(std::size_t(w) * h * 4, 255)};
-    for (std::size_t i = 0; i < std::size_t(w) * h; ++i)
+    for (std::size_t i = 0; i < std::size_t(w) * h; ++i) {
         for (int c = 0; c < 3; ++c) img.rgba[i * 4 + c] = all[i * n + rgb[c]];
+        if (a >= 0) img.rgba[i * 4 + 3] = all[i * n + a];
+    }
     return img;
 }
 

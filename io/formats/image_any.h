@@ -22,11 +22,14 @@ ImageFileInfo readImageInfo(const std::string& path);
 // value / max (no colour-space conversion). Channels named R, G, B (or
 // <layer>.R, .G, .B: the first layer that has all three) are used, else the
 // first three; a one- or two-channel image is grey and repeats its first.
+// An alpha channel (OIIO's, or one named A) fills `alpha`. OIIO associates a
+// PNG's straight alpha on reading: its R, G, B come back multiplied by A.
 // Throws InputError naming the file.
 ImageRgbF readImageRgbF(const std::string& path);
 
-// The same channels as 8-bit RGBA (alpha 255), converted by OIIO (float
-// values clamped to [0, 1] and scaled, no colour-space conversion).
+// The same channels as 8-bit RGBA (alpha 255, or the image's alpha channel),
+// converted by OIIO (float values clamped to [0, 1] and scaled, no
+// colour-space conversion).
 ImageRgba8 readImageRgba8(const std::string& path);
 
 }  // namespace vpl

@@ -113,6 +113,8 @@ std::vector<std::uint8_t> encodePng(const ImageRgba8& image) {
 
 std::vector<std::uint8_t> encodeExr(const ImageRgbF& image) {
     checkPixels("encodeExr", image.rgb.size(), image.width, image.height, 3);
+    const bool withAlpha = !image.alpha.empty();
+    if (withAlpha) checkPixels("encodeExr", image.alpha.size(), image.width, image.height, 1);
     const int w = image.width, h = image.height;
     std::vector<std::uint8_t> out;
     const std::uint8_t magic[4] = {0x76, 0x2f, 0x31, 0x01};
@@ -120,7 +122,8 @@ std::vector<std::uint8_t> encodeExr(const ImageRgbF& image) {
     appendLe<std::uint32_t>(out, 2);  // version 2, single-part scanline
 
     std::vector<std::uint8_t> chlist;
-    for (const char* ch : {"B", "G", "R"}) {  // channels in alphabetical order
+    for (const char* ch : {"A", "B", "G", "R"}) {  // channels in alphabetical order
+        if (ch[0] == 'A' && !withAlpha) continue;
         append(chlist, ch, 2);
         appendLe<std::int32_t>(chlist, 2);  // FLOAT
         appendLe<std::uint32_t>(chlist, 0);  // pLinear + reserved
@@ -145,7 +148,7 @@ std::vector<std::uint8_t> encodeExr(const ImageRgbF& image) {
     appendAttr(out, "screenWindowWidth", "float", one);
     out.push_back(0);
 
-    const size_t lineBytes = size_t(w) * 3 * 4;
+    const size_t lineBytes = size_t(w) * (withAlpha ? 4 : 3) * 4;
     std::uint64_t offset = out.size() + size_t(h) * 8;
     for (int y = 0; y < h; ++y) {
         appendLe<std::uint64_t>(out, offset);
@@ -154,6 +157,8 @@ std::vector<std::uint8_t> encodeExr(const ImageRgbF& image) {
     for (int y = 0; y < h; ++y) {
         appendLe<std::int32_t>(out, y);
         appendLe<std::int32_t>(out, std::int32_t(lineBytes));
+        if (withAlpha)
+            for (int x = 0; x < w; ++x) appendLe<float>(out, image.alpha[size_t(y) * w + x]);
         for (int c : {2, 1, 0})
             for (int x = 0; x < w; ++x) appendLe<float>(out, image.rgb[(size_t(y) * w + x) * 3 + c]);
     }
@@ -269,7 +274,9 @@ ImageRgbF readExr(const std::string& path) {
         if (pos + n > bytes.size()) throw InputError(SourceLoc{path}, "truncated EXR file");
     };
     auto readI32 = [&]() { need(4); std::int32_t v; std::memcpy(&v, &bytes[pos], 4); pos += 4; return v; };
-    ImageRgbF img{w, h, std::vector<float>(size_t(w) * h * 3, 0.f)};
+    ImageRgbF img{w, h, std::vector<float>(size_t(w) * h * 3, 0.f), {}};
+    for (const auto& c : channels)
+        if (c.name == "A") img.alpha.assign(size_t(w) * h, 0.f);
     pos += size_t(h) * 8;  // offset table: lines are stored in order
     for (int y = 0; y < h; ++y) {
         const int ly = readI32() - box[1];
@@ -290,6 +297,7 @@ ImageRgbF readExr(const std::string& path) {
                     pos += 4;
                 }
                 if (target >= 0) img.rgb[(size_t(ly) * w + x) * 3 + target] = v;
+                else if (c.name == "A") img.alpha[size_t(ly) * w + x] = v;
             }
         }
     }

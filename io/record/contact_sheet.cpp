@@ -10,6 +10,7 @@ namespace {
 
 constexpr int kColumns = 8;
 constexpr int kPad = 4;
+constexpr int kCheckerPx = 8;  // the checker behind frames with alpha, in thumbnail pixels
 constexpr int kGlyphScale = 2;                  // 3x5 glyphs drawn at 6x10 pixels
 constexpr int kLabelHeight = 5 * kGlyphScale + 4;
 constexpr std::uint8_t kBackground = 40, kLabelBackground = 20, kInk = 230;
@@ -69,10 +70,15 @@ ImageRgba8 contactSheet(const std::vector<SheetFrame>& frames) {
         const int x0 = kPad + (i % columns) * (thumbW + kPad), y0 = kPad + (i / columns) * (thumbH + kLabelHeight + kPad);
         for (int ty = 0; ty < thumbH; ++ty)
             for (int tx = 0; tx < thumbW; ++tx) {
-                unsigned sum[4] = {0, 0, 0, 0};
+                // Frames with alpha (a transparent background) show over a grey checker
+                // of kCheckerPx squares; an opaque pixel shows as it is, byte for byte.
+                const unsigned checker = ((tx / kCheckerPx) + (ty / kCheckerPx)) % 2 ? 153 : 204;
+                unsigned sum[3] = {0, 0, 0};
                 for (int y = ty * factor; y < (ty + 1) * factor; ++y)
-                    for (int x = tx * factor; x < (tx + 1) * factor; ++x)
-                        for (int c = 0; c < 4; ++c) sum[c] += img.rgba[(std::size_t(y) * img.width + x) * 4 + c];
+                    for (int x = tx * factor; x < (tx + 1) * factor; ++x) {
+                        const std::uint8_t* q = &img.rgba[(std::size_t(y) * img.width + x) * 4];
+                        for (int c = 0; c < 3; ++c) sum[c] += (q[c] * q[3] + checker * (255u - q[3]) + 127u) / 255u;
+                    }
                 std::uint8_t* p = &sheet.rgba[(std::size_t(y0 + ty) * sheet.width + x0 + tx) * 4];
                 for (int c = 0; c < 3; ++c) p[c] = std::uint8_t((sum[c] + factor * factor / 2) / (factor * factor));
                 p[3] = 255;

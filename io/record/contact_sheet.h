@@ -27,7 +27,8 @@ std::vector<int> sheetFrameIndices(int count);
 
 // The sheet of `frames` (all the same size, at least one): up to 8 columns,
 // each thumbnail an area-averaged reduction of its frame (integer factor so
-// pixels stay square), a dark label strip under it with the frame number.
+// pixels stay square; a frame with alpha shown over a grey checker), a dark
+// label strip under it with the frame number.
 ImageRgba8 contactSheet(const std::vector<SheetFrame>& frames);
 
 }  // namespace vpl

@@ -132,6 +132,27 @@ TEST(ConfigOverrides, NearFieldRaysReplacesTheConfigsAndIsRangeChecked) {
     }
 }
 
+// --background replaces the config's: transparent, or R,G,B; anything else names the option.
+TEST(ConfigOverrides, BackgroundIsTransparentOrAColour) {
+    const std::string text = "scene: generated:relic_room\nrender: {background: [0.1, 0.2, 0.3]}\n";
+    Config cfg = vpl::parseConfigText(text, "c.yaml", "/tmp");
+    EXPECT_FALSE(cfg.render.transparentBackground);
+    ConfigOverrides o;
+    o.background = "transparent";
+    vpl::applyOverrides(cfg, o, "c.yaml");
+    EXPECT_TRUE(cfg.render.transparentBackground);
+    EXPECT_EQ(cfg.render.background, glm::vec3(0.f));
+    o.background = "0.5,0,2";
+    vpl::applyOverrides(cfg, o, "c.yaml");
+    EXPECT_FALSE(cfg.render.transparentBackground);
+    EXPECT_EQ(cfg.render.background, glm::vec3(0.5f, 0.f, 2.f));
+    for (const char* bad : {"clear", "1,2", "1,2,3,4", "1,-2,3", "1,,3", "nan,0,0", ""}) {
+        o.background = bad;
+        EXPECT_EQ(outcome(text, o), std::string("--background: expected transparent or R,G,B (three numbers >= 0, "
+                                                "linear radiance), got '") + bad + "'");
+    }
+}
+
 // --effects replaces the config's effects: (every form), keeps effects_probe's
 // thresholds, and names itself when it is wrong.
 TEST(ConfigOverrides, EffectsReplacesTheConfigsChoiceAndKeepsItsThresholds) {

@@ -212,6 +212,11 @@ TEST(Config, FrameCountAndOtherShortForms) {
     EXPECT_TRUE(studio.studioLights);
     EXPECT_TRUE(studio.lights.empty());
     EXPECT_FALSE(parse("scene: a.glb\n").studioLights);
+    // background: transparent (frames with alpha) or a colour.
+    const Config clear = parse("scene: a.glb\nrender: {background: transparent}\n");
+    EXPECT_TRUE(clear.render.transparentBackground);
+    EXPECT_EQ(clear.render.background, glm::vec3(0.f));
+    EXPECT_FALSE(parse("scene: a.glb\nrender: {background: [1, 0, 0]}\n").render.transparentBackground);
     // Mode names the renderer does not implement yet still parse.
     EXPECT_EQ(parse("scene: a.glb\nrender: {mode: allsm}\n").render.mode, RenderMode::AllSm);
     EXPECT_EQ(parse("scene: a.glb\nrender: {mode: rsm}\n").render.mode, RenderMode::Rsm);
@@ -518,6 +523,8 @@ const BadCase kBadCases[] = {
     {"output not a map", "scene: a.glb\noutput: [a, b]\n", "[a", "output: expected a map with keys folder"},
     {"camera not a map", "scene: a.glb\ncamera: [0, 0, 1]\n", "[0", "camera: expected a map"},
     {"light not a map", "scene: a.glb\nlights: [5]\n", "5]", "lights[0]: expected a map"},
+    {"background another word", "scene: a.glb\nrender: {background: clear}\n", "clear",
+     "render.background: expected transparent or [r, g, b] (linear radiance), got 'clear'"},
     {"lights another word", "scene: a.glb\nlights: studios\n", "studios",
      "lights: expected a list of lights or studio (the automatic key, fill and rim), got"},
     {"path not a map", "scene: a.glb\nlights:\n  - {name: a, type: point, path: [1]}\n", "[1]}", "lights[0].path: expected a map"},

@@ -43,6 +43,28 @@ TEST(ContactSheet, ThumbnailsAreAreaAveragesInAGridWithLabels) {
     EXPECT_LT(ink, thumbW * label / 2);
 }
 
+// A frame with alpha (a transparent background) shows over a grey checker:
+// transparent pixels are the checker's, opaque ones the frame's, half-covered
+// ones between.
+TEST(ContactSheet, AFrameWithAlphaShowsOverAChecker) {
+    ImageRgba8 img{32, 16, std::vector<std::uint8_t>(32 * 16 * 4, 0)};
+    for (int y = 0; y < 16; ++y)
+        for (int x = 16; x < 32; ++x) {
+            std::uint8_t* p = &img.rgba[(std::size_t(y) * 32 + x) * 4];
+            p[0] = 255, p[1] = 0, p[2] = 0, p[3] = x < 24 ? 255 : 128;
+        }
+    const ImageRgba8 sheet = vpl::contactSheet({{0, img}});
+    const int pad = 4;
+    auto at = [&](int x, int y) { return &sheet.rgba[(std::size_t(pad + y) * sheet.width + pad + x) * 4]; };
+    EXPECT_EQ(int(at(1, 1)[0]), 204);  // transparent: the checker's light square
+    EXPECT_EQ(int(at(9, 1)[0]), 153);  // and its dark one
+    EXPECT_EQ(int(at(9, 1)[1]), 153);
+    EXPECT_EQ(int(at(17, 1)[0]), 255);  // opaque red as it is
+    EXPECT_EQ(int(at(17, 1)[1]), 0);
+    EXPECT_EQ(int(at(25, 1)[0]), (255 * 128 + 153 * 127 + 127) / 255);  // half over the dark square
+    EXPECT_EQ(int(at(25, 1)[1]), (153 * 127 + 127) / 255);
+}
+
 TEST(ContactSheet, LongRunsShowEvenlySpacedFramesFirstAndLastIncluded) {
     EXPECT_EQ(vpl::sheetFrameIndices(1), std::vector<int>{0});
     EXPECT_EQ(vpl::sheetFrameIndices(64).size(), 64u);
