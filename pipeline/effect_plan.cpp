@@ -180,6 +180,7 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
     std::vector<FrameLight> lastDrawn;
     std::vector<GeometryPose> poseDrawn;  // per light: the geometry its map was last drawn over
     std::vector<bool> drawn;
+    std::vector<bool> studio;  // per light: the studio rig's (pipeline/studio_rig.h)
     FrameSetup previous;
     bool hasPrevious = false;
     bool targetsCurrent = false;  // the image targets hold `previous`'s image (not after a stepped frame)
@@ -192,6 +193,7 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
             for (const auto& l : cur.lights) {
                 names.push_back(l.name);
                 types.push_back(l.type);
+                studio.push_back(l.studio);
             }
             directComputed.resize(cur.lights.size());
             shadowComputed.resize(cur.lights.size());
@@ -265,6 +267,10 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
         d.reason = d.on ? "on at up to " + num(maxIntensity[i]) + " " + unit(types[i]) + " on " +
                               std::to_string(litFrames[i]) + " of " + std::to_string(total) + " frames"
                         : "intensity 0 on every frame: no pass";
+        if (studio[i])
+            d.reason = std::string(config.studioLights ? "the studio rig, as lights: studio asks"
+                                                       : "the studio rig, added: nothing else lights the frame") +
+                       " (placed from the camera's view); " + d.reason;
         d.passes = "direct";
         d.computed = directComputed[i];
         d.reuse = "kept only with the whole frame";

@@ -19,6 +19,7 @@ struct FrameLight {
     float intensity = 0.f;        // cd or lx
     float range = 0.f;            // 0 = infinite
     float innerConeRad = 0.f, outerConeRad = 0.7853981633974483f;
+    bool studio = false;          // one of the studio rig's (pipeline/studio_rig.h): for `plan`'s reasons
 };
 
 struct FrameCamera {

@@ -30,6 +30,7 @@ FrameLight spotAt(const char* name, const glm::vec3& centre, float radius, float
     fl.intensity = lux * distance * distance;
     fl.outerConeRad = std::asin(radius / distance) + 0.1f;  // 30 degrees + margin
     fl.innerConeRad = fl.outerConeRad * 0.75f;
+    fl.studio = true;
     return fl;
 }
 
@@ -58,6 +59,7 @@ std::vector<FrameLight> studioRig(const Scene& scene, const FrameCamera& camera,
         fl.intensity = kStudioKeyLux * distance * distance;
         fl.outerConeRad = glm::radians(50.f);
         fl.innerConeRad = glm::radians(35.f);
+        fl.studio = true;
         return {fl};
     }
     const float distance = 2.f * radius;

@@ -133,6 +133,23 @@ TEST(EffectPlan, AMovingLightRedrawsItsOwnMapAndRsmOnlyAndAMovingCameraOnlyTheGB
     EXPECT_TRUE(p.wholeFrameKept.empty());
 }
 
+// The plan says where the automatic lights come from and why.
+TEST(EffectPlan, TheStudioRigsLightsSayWhyTheyAreThere) {
+    Config c = config(RenderMode::Pooled, 2);
+    c.lights.clear();
+    const EffectPlan p = planEffects(triangleScene(), c);
+    const PlannedEffect& key = find(p, Effect::DirectLight, 0);
+    EXPECT_EQ(key.name, "direct light 'auto_key'");
+    EXPECT_EQ(key.reason.rfind("the studio rig, added: nothing else lights the frame", 0), 0u) << key.reason;
+    EXPECT_EQ(find(p, Effect::DirectLight, 2).name, "direct light 'auto_rim'");
+    c.studioLights = true;
+    EXPECT_EQ(find(planEffects(triangleScene(), c), Effect::DirectLight, 1).reason.rfind(
+                  "the studio rig, as lights: studio asks", 0),
+              0u);
+    EXPECT_EQ(find(planEffects(triangleScene(), config(RenderMode::Pooled, 2)), Effect::DirectLight, 0).reason.find("studio"),
+              std::string::npos);
+}
+
 TEST(FrameReuse, KeepsExactlyWhatDidNotChange) {
     const Scene s = triangleScene();
     const Config c = config(RenderMode::Rsm);
