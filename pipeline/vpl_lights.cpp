@@ -185,9 +185,11 @@ PoolStep stepPoolOfLights(VplPool& pool, const std::vector<LightRsm>& lights, co
         step.totalLuminance += usableFlux(*l.rsm);
     }
     // The unpooled VPLs go where the holes' flux is, so that each carries about
-    // as much as the others whichever light it comes from (a share by the
-    // lights' whole flux gave the few unpooled VPLs of a point light, whose six
-    // faces the pool covers thinly, several times the others' flux: splotches).
+    // as much as the others whichever light it comes from, as one draw over all
+    // the lights' holes would (a share by the lights' whole flux gave one light's
+    // unpooled VPLs twice another's flux on configs/sweeps/three_lights.yaml at
+    // 64 VPLs; the images' errors differed within the seeds' spread:
+    // docs/accuracy.md, "Every light bounces").
     const std::vector<int> unpooled = splitBudget(settings.unpooled, holeFlux);
     for (std::size_t k = 0; k < lights.size(); ++k) {
         const LightRsm& l = lights[k];
