@@ -26,6 +26,9 @@ glm::vec3 pbrNeutral(glm::vec3 c) {
     return glm::mix(c, glm::vec3(newPeak), g);
 }
 
+// A coverage as display.h takes it: clamped to [0, 1], non-finite as 0.
+float coverage(float a) { return std::isfinite(a) ? std::clamp(a, 0.f, 1.f) : 0.f; }
+
 }  // namespace
 
 glm::vec3 toneMap(const glm::vec3& exposed, ToneMap op) {
@@ -56,17 +59,15 @@ float srgbDecode(float c) {
 std::vector<float> straightRgb(const std::vector<float>& premultiplied, const std::vector<float>& alpha) {
     std::vector<float> out(premultiplied);
     for (std::size_t i = 0; i < alpha.size() && 3 * i + 2 < out.size(); ++i) {
-        const float a = std::isfinite(alpha[i]) ? std::clamp(alpha[i], 0.f, 1.f) : 0.f;
+        const float a = coverage(alpha[i]);
         for (int c = 0; c < 3; ++c) out[3 * i + c] = a > 0.f ? out[3 * i + c] / a : 0.f;
     }
     return out;
 }
 
 void putAlpha(std::vector<std::uint8_t>& rgba8, const std::vector<float>& alpha) {
-    for (std::size_t i = 0; i < alpha.size() && 4 * i + 3 < rgba8.size(); ++i) {
-        const float a = std::isfinite(alpha[i]) ? std::clamp(alpha[i], 0.f, 1.f) : 0.f;
-        rgba8[4 * i + 3] = std::uint8_t(std::lround(a * 255.f));
-    }
+    for (std::size_t i = 0; i < alpha.size() && 4 * i + 3 < rgba8.size(); ++i)
+        rgba8[4 * i + 3] = std::uint8_t(std::lround(coverage(alpha[i]) * 255.f));
 }
 
 std::vector<std::uint8_t> displayRgba8(const std::vector<float>& linearRgb, float exposureEv, ToneMap op,

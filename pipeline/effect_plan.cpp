@@ -34,12 +34,6 @@ bool sameCamera(const FrameCamera& a, const FrameCamera& b) {
            a.znear == b.znear && a.zfar == b.zfar && a.perspective == b.perspective && a.yfovRad == b.yfovRad;
 }
 
-int primaryLightIndex(const FrameSetup& frame) {
-    for (size_t i = 0; i < frame.lights.size(); ++i)
-        if (frame.lights[i].intensity > 0.f) return int(i);
-    return -1;
-}
-
 std::vector<int> litLights(const FrameSetup& frame) {
     std::vector<int> out;
     for (size_t i = 0; i < frame.lights.size(); ++i)
@@ -211,7 +205,7 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
         targetsCurrent = !stepped;
         if (stepped) addFrame(plan.steppedFrames, f);
         if (stepped) {
-            const bool lit = primaryLightIndex(cur) >= 0;
+            const bool lit = !litLights(cur).empty();
             for (size_t i = 0; i < cur.lights.size() && i < names.size(); ++i)
                 if (cur.lights[i].intensity > 0.f) {
                     ++litFrames[i];
@@ -243,8 +237,8 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
             poseDrawn[i] = cur.pose;
             drawn[i] = true;
         }
-        const bool primaryOn = primaryLightIndex(cur) >= 0;
-        if (indirectMode && hasGeometry && primaryOn && !r.frame) {
+        const bool anyOn = !litLights(cur).empty();
+        if (indirectMode && hasGeometry && anyOn && !r.frame) {
             addFrame(indirectComputed, f);
             masksDrawn = true;  // the RSM, or the VPLs' shadow maps
             if (!r.rsm) addFrame(plan.rsmComputed, f);

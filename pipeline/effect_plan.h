@@ -39,8 +39,6 @@ bool sameLightPose(const FrameLight& a, const FrameLight& b);
 bool sameLight(const FrameLight& a, const FrameLight& b);
 // Every field of the camera, exactly: what the G-buffer is computed from.
 bool sameCamera(const FrameCamera& a, const FrameCamera& b);
-// The first light with intensity > 0, or -1 when no light is on.
-int primaryLightIndex(const FrameSetup& frame);
 // The lights the indirect bounce comes from: every light with intensity > 0, in order.
 std::vector<int> litLights(const FrameSetup& frame);
 

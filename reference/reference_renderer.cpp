@@ -557,7 +557,7 @@ struct ReferenceRenderer::Impl {
                 viewT = mediaTransmittance(origin, dir, tEnd);
             }
             radiance = (id < 0 ? background : shade(surfaceAt(id, tri, u, v, fc.cameraPos))) * viewT + scattered;
-            alpha = 1.f - (id < 0 ? 1.f : 0.f) * viewT;
+            alpha = id < 0 ? 1.f - viewT : 1.f;  // a medium in front covers the background by what it hides
             if (!hasBlend) return;
             // The blend layer: the nearest BLEND surface in front of that, over it by its coverage.
             unsigned btri;
