@@ -2,9 +2,14 @@
 // messages and exit codes (0 ok, 2 bad input or usage, 1 other failure).
 #include "cli/commands.h"
 #include "farm/farm.h"
+#include "io/formats/environment_source.h"
 #include "io/formats/scene_gen.h"
 #include "pipeline/error.h"
 #include "pipeline/text.h"
+
+#if VPLPOOL_HAVE_REFERENCE
+#include "io/formats/image_any.h"
+#endif
 
 #include <CLI/CLI.hpp>
 
@@ -71,7 +76,9 @@ void addRenderOverrides(CLI::App* cmd, vpl::ConfigOverrides& o) {
                     "auto (metered from the first frame, then held) or an EV: radiance x 2^EV before tone mapping");
     cmd->add_option("--tonemap", o.toneMap, "aces | reinhard | clamp | pbr_neutral");
     cmd->add_option("--background", o.background,
-                    "transparent (RGBA frames: PNG straight, EXR premultiplied alpha) or R,G,B (linear radiance)");
+                    "transparent (RGBA frames: PNG straight, EXR premultiplied alpha), environment, or R,G,B (linear radiance)");
+    cmd->add_option("--environment", o.environment,
+                    "FILE (.exr, .hdr: an equirectangular image), generated:sky or R,G,B (uniform radiance): the environment light");
     cmd->add_option("--ocio", o.ocioConfig,
                     "CONFIG: an OpenColorIO config whose --display and --view replace the tone map in the PNGs");
     cmd->add_option("--display", o.ocioDisplay, "--ocio: the config's display");
@@ -93,6 +100,10 @@ int main(int argc, char** argv) {
     // message on stderr is only lost; a lost result on stdout is a failure).
     ::signal(SIGXFSZ, SIG_IGN);
     ::signal(SIGPIPE, SIG_IGN);
+#if VPLPOOL_HAVE_REFERENCE
+    // Environment images (.exr, .hdr) are read through OpenImageIO, which this build links.
+    setEnvironmentImageReader(&readEnvironmentImage);
+#endif
     CLI::App app{"vplpool: physically lit glTF renders with one-bounce indirect light (RSM VPLs with a buffer pool)"};
     app.require_subcommand(0, 1);
     bool version = false;
@@ -130,7 +141,9 @@ int main(int argc, char** argv) {
     referenceCmd->add_option("--out", reference.overrides.out, "output folder (default: the config's folder + _reference)");
     referenceCmd->add_option("--seed", reference.overrides.seed, "random seed");
     referenceCmd->add_option("--background", reference.overrides.background,
-                             "transparent (RGBA frames: PNG straight, EXR premultiplied alpha) or R,G,B (linear radiance)");
+                             "transparent (RGBA frames: PNG straight, EXR premultiplied alpha), environment, or R,G,B (linear radiance)");
+    referenceCmd->add_option("--environment", reference.overrides.environment,
+                             "FILE (.exr, .hdr), generated:sky or R,G,B: the environment light, integrated exactly");
     referenceCmd->add_flag("--exr", reference.overrides.exr, "accepted for symmetry with render: EXRs are always written");
     referenceCmd->add_option("--spp", reference.spp, "indirect paths per pixel (with --aa: camera rays per pixel)")
         ->default_val(64);
@@ -206,6 +219,7 @@ int main(int argc, char** argv) {
     planCmd->add_option("--resolution", plan.overrides.resolution, "WxH, e.g. 640x480");
     planCmd->add_option("--mode", plan.overrides.mode, "direct | rsm | pooled | allsm");
     planCmd->add_option("--vpls", plan.overrides.vpls, "VPLs shaded per frame, 1..4096");
+    planCmd->add_option("--environment", plan.overrides.environment, "FILE, generated:sky or R,G,B: the environment light");
     planCmd->add_flag("--no-reuse", plan.overrides.noReuse, "plan as render --no-reuse renders");
     planCmd->add_option("--effects", plan.overrides.effects, kEffectsHelp);
     planCmd->add_flag("--probe", plan.probe,

@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <fstream>
 
 namespace vpl::cli {
@@ -88,7 +89,8 @@ int runSweep(const SweepOptions& o) {
         const ref::ReferenceRenderer tracer(scene, cfg.render, rs, cfg.width, cfg.height);
         ref::ReferenceSettings directOnly = rs;
         directOnly.bounces = 0;
-        directOnly.samplesPerPixel = 1;  // direct light from punctual lights is exact: no sampling
+        // Direct light from punctual lights is exact: no sampling; an environment's is sampled.
+        if (!scene.environment) directOnly.samplesPerPixel = 1;
         const ref::ReferenceRenderer directTracer(scene, cfg.render, directOnly, cfg.width, cfg.height);
         ensureWritableFolder(folder + "/reference");
         for (const FrameSetup& setup : frames) {
@@ -135,18 +137,40 @@ int runSweep(const SweepOptions& o) {
     info.width = cfg.width;
     info.height = cfg.height;
 
-    // The GPU's direct light at every frame, to take the indirect light out of each run's images.
-    std::vector<std::vector<float>> gpuDirect;
-    {
+    // The frames as a run resolves them: the environment's directional lights
+    // follow the run's render.environment_lights (a sweep axis); the rest is the config's.
+    std::map<int, std::vector<FrameSetup>> framesByEnvironmentLights{{cfg.render.environmentLights, frames}};
+    const auto framesOf = [&](const RenderSettings& settings) -> const std::vector<FrameSetup>& {
+        auto it = framesByEnvironmentLights.find(settings.environmentLights);
+        if (it != framesByEnvironmentLights.end()) return it->second;
+        Config c = cfg;
+        c.render.environmentLights = settings.environmentLights;
+        std::vector<FrameSetup> out;
+        for (int i = 0; i < cfg.frames.count(); ++i) out.push_back(resolveFrame(scene, c, cfg.frames.at(i)));
+        return framesByEnvironmentLights.emplace(settings.environmentLights, std::move(out)).first->second;
+    };
+    // The GPU's direct light at every frame, to take the indirect light out of
+    // each run's images (per environment light count, as the runs' frames).
+    std::map<int, std::vector<std::vector<float>>> gpuDirectByEnvironmentLights;
+    const auto gpuDirectOf = [&](const RenderSettings& settings) -> const std::vector<std::vector<float>>& {
+        auto it = gpuDirectByEnvironmentLights.find(settings.environmentLights);
+        if (it != gpuDirectByEnvironmentLights.end()) return it->second;
         RenderSettings direct = cfg.render;
         direct.mode = RenderMode::Direct;
+        direct.environmentLights = settings.environmentLights;
         gpu::Renderer renderer(scene, direct, cfg.width, cfg.height);
-        for (const FrameSetup& setup : frames) gpuDirect.push_back(renderer.render(setup).linearRgb);
-    }
+        std::vector<std::vector<float>> out;
+        for (const FrameSetup& setup : framesOf(settings)) out.push_back(renderer.render(setup).linearRgb);
+        return gpuDirectByEnvironmentLights.emplace(settings.environmentLights, std::move(out)).first->second;
+    };
 
     std::vector<SweepResult> results;
     for (std::size_t k = 0; k < runs.size() && !SignalStop::stopRequested(); ++k) {
         const SweepRun& run = runs[k];
+        const std::vector<FrameSetup>& frames = framesOf(run.settings);
+        const std::vector<std::vector<float>>& gpuDirect = gpuDirectOf(run.settings);
+        Config runCfg = cfg;
+        runCfg.render = run.settings;
         gpu::Renderer renderer(scene, run.settings, cfg.width, cfg.height);
         std::vector<double> wall, gpu;
         std::vector<float> previousImage;
@@ -164,7 +188,7 @@ int runSweep(const SweepOptions& o) {
         for (std::size_t f = 0; f < frames.size(); ++f) {
             if (framesCarryState(run.settings.mode))
                 for (; nextFrame < frames[f].frame; ++nextFrame) {
-                    const FrameSetup skipped = resolveFrame(scene, cfg, nextFrame);
+                    const FrameSetup skipped = resolveFrame(scene, runCfg, nextFrame);
                     if (f == 0) renderer.advance(skipped);
                     else renderer.render(skipped);
                 }

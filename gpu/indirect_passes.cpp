@@ -316,11 +316,11 @@ IndirectStats Impl::renderIndirectSources(const FrameSetup& frame, const FrameRe
         st.rsmKept = !opened;
         const std::uint64_t seed = settings.seed;
         if (settings.mode == RenderMode::Rsm) {
-            for (const auto& v : sampleVplsOfLights(sources, shareByFlux(settings.vplCount, sources), seed))
+            for (const auto& v : sampleVplsOfLights(sources, settings.vplCount, seed))
                 gpu.push_back(toGpu(v, -1));
             st.pool.unpooled = int(gpu.size());
         } else if (settings.mode == RenderMode::AllSm) {
-            const auto vpls = sampleVplsOfLights(sources, shareByFlux(settings.vplCount, sources), seed);
+            const auto vpls = sampleVplsOfLights(sources, settings.vplCount, seed);
             begin(kPassVplShadow);
             beginVplShadows();
             for (size_t i = 0; i < vpls.size(); ++i) {

@@ -54,6 +54,7 @@ void Impl::resolve(const FrameSetup& frame) {
         glBindTextureUnit(6, blendLayer->emission.get());
     }
     setResolveVolumeUniforms(frame);
+    setResolveEnvironmentUniforms(frame);
     glDrawArrays(GL_TRIANGLES, 0, 3);
 }
 
@@ -241,6 +242,7 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, int width
         m.nearField.emplace(scene, m.space.origin);
     }
     m.createVolumeResources();  // nothing for a scene without volumes
+    m.createEnvironmentResources();  // nothing without an environment seen behind the scene
 }
 
 Renderer::~Renderer() = default;

@@ -118,6 +118,13 @@ struct Renderer::Impl {
     // The near field of frame.lights[lightIndex], whose RSM the RSM targets hold.
     void addNearField(const FrameLight& light, std::size_t lightIndex);
 
+    // --- environment_background.cpp: the environment behind the scene ------
+    // (render.background: environment; none: nothing is created)
+    Texture environmentTexture;  // GL_RGB32F equirectangular, nearest: the reference's texels
+    bool environmentOn = false;
+    void createEnvironmentResources();
+    void setResolveEnvironmentUniforms(const FrameSetup& frame) const;
+
     // --- volume_pass.cpp: the scene's volume (none: nothing is created) ----
     Program volumeProgram;
     Texture volumeDensity;  // GL_R32F 3D texture of the dense grid

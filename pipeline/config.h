@@ -133,6 +133,10 @@ struct OcioSettings {
     SourceLoc configWhere, displayWhere, viewWhere;
 };
 
+// render.environment_lights' default and bounds (docs/accuracy.md, "Environment").
+inline constexpr int kDefaultEnvironmentLights = 32;
+inline constexpr int kMaxEnvironmentLights = 256;
+
 struct RenderSettings {
     RenderMode mode = RenderMode::Pooled;
     Backend backend = Backend::Auto;
@@ -148,7 +152,15 @@ struct RenderSettings {
     // background: transparent: nothing behind the scene; the frames carry alpha
     // (coverage: PNG straight, EXR premultiplied) and `background` is 0.
     bool transparentBackground = false;
+    // background: environment: the environment (Config::environment) is seen
+    // behind the scene; the default when the config has one and no background.
+    bool environmentBackground = false;
+    bool backgroundSet = false;   // the config or --background chose one (else an environment shows)
+    SourceLoc backgroundWhere;    // where, for messages
     std::uint64_t seed = 0;
+    // The environment light's directional lights on the GPU (pipeline/environment.h
+    // environmentLights; the reference integrates the environment exactly).
+    int environmentLights = kDefaultEnvironmentLights;
 
     // Indirect light (modes rsm, pooled, allsm).
     int vplCount = 256;           // VPLs shaded per frame in every mode
@@ -198,6 +210,7 @@ struct SweepSpec {
     std::vector<bool> tiled;
     std::vector<int> interleave;
     std::vector<int> nearFieldRays;
+    std::vector<int> environmentLights;
     int referenceSpp = 256;       // samples per pixel of the ground truth
     int referenceBounces = 1;     // the transport the VPL modes approximate
     bool present = false;         // the config had a sweep section
@@ -221,6 +234,20 @@ struct VolumeSpec {
     SourceLoc where;               // the list entry
     SourceLoc fileWhere;           // its `file:` (or `box:`) value
     SourceLoc gridWhere;           // its `grid:` value, or the entry when defaulted
+};
+
+// The config's `environment:` (docs/config.md, "Environment"): an
+// equirectangular image (`file`, .exr or .hdr or anything OpenImageIO reads,
+// or generated:sky) or a uniform `color`, times `intensity`, turned by
+// `rotation_deg` about +Y. io/formats/environment_source turns it into Scene::environment.
+struct EnvironmentSpec {
+    bool present = false;
+    std::string file;              // resolved against the config's folder, or "generated:sky"; empty: uniform
+    glm::vec3 color{1.f};          // uniform radiance (linear), when `file` is empty
+    float intensity = 1.f;
+    float rotationDeg = 0.f;
+    SourceLoc where;               // the `environment:` key (or --environment)
+    SourceLoc fileWhere;           // its file (or the key)
 };
 
 // Which of the optional effects a render runs (docs/effects.md#skipping-on-the-probe):
@@ -262,6 +289,7 @@ struct Config {
     OutputSettings output;
     SweepSpec sweep;          // only `vplpool sweep` reads it
     std::vector<VolumeSpec> volumes;  // empty: a scene without media
+    EnvironmentSpec environment;
     EffectsSettings effects;
 };
 

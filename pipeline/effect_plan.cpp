@@ -2,6 +2,7 @@
 
 #include "pipeline/sequence.h"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace vpl {
@@ -175,6 +176,7 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
     std::vector<GeometryPose> poseDrawn;  // per light: the geometry its map was last drawn over
     std::vector<bool> drawn;
     std::vector<bool> studio;  // per light: the studio rig's (pipeline/studio_rig.h)
+    std::vector<bool> fromEnvironment;  // per light: one of the environment's (pipeline/environment.h)
     FrameSetup previous;
     bool hasPrevious = false;
     bool targetsCurrent = false;  // the image targets hold `previous`'s image (not after a stepped frame)
@@ -188,6 +190,7 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
                 names.push_back(l.name);
                 types.push_back(l.type);
                 studio.push_back(l.studio);
+                fromEnvironment.push_back(l.environment);
             }
             directComputed.resize(cur.lights.size());
             shadowComputed.resize(cur.lights.size());
@@ -265,6 +268,10 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
             d.reason = std::string(config.studioLights ? "the studio rig, as lights: studio asks"
                                                        : "the studio rig, added: nothing else lights the frame") +
                        " (placed from the camera's view); " + d.reason;
+        if (fromEnvironment[i] && scene.environment)
+            d.reason = "the environment (" + scene.environment->source + "): one of its " +
+                       std::to_string(std::count(fromEnvironment.begin(), fromEnvironment.end(), true)) +
+                       " directional lights (render.environment_lights); " + d.reason;
         d.passes = "direct";
         d.computed = directComputed[i];
         d.reuse = "kept only with the whole frame";

@@ -331,12 +331,32 @@ std::vector<FrameLight> resolveLights(const Scene& scene, const Config& config, 
         fl.position = movePoint(rig, fl.position);
         fl.direction = moveVector(rig, fl.direction);  // a rotation: stays unit
     }
-    // The studio rig (pipeline/studio_rig.h) when asked for, or when nothing else lights the frame.
-    if (lights.empty() || config.studioLights) {
+    // The studio rig (pipeline/studio_rig.h) when asked for, or when nothing
+    // else lights the frame (an environment does).
+    if ((lights.empty() && !scene.environment) || config.studioLights) {
         const FrameCamera unrigged = rig == glm::mat4(1.f) ? camera : resolveCamera(scene, config, timeSec, glm::mat4(1.f));
         for (FrameLight& fl : studioRig(scene, camera, unrigged, rig)) lights.push_back(std::move(fl));
     }
     return lights;
+}
+
+// The environment's directional lights (pipeline/environment.h), turned by
+// rotation_deg about +Y and then by the turntable with everything else.
+void addEnvironmentLights(const Environment& env, const Config& config, const glm::mat4& rig, FrameSetup& setup) {
+    const glm::mat3 worldFromEnv = glm::mat3(rig) * glm::mat3(glm::rotate(glm::mat4(1.f), glm::radians(config.environment.rotationDeg),
+                                                                         glm::vec3(0.f, 1.f, 0.f)));
+    setup.environmentFromWorld = glm::transpose(worldFromEnv);
+    const std::vector<EnvironmentLight> cut = environmentLights(env, config.render.environmentLights);
+    for (std::size_t i = 0; i < cut.size(); ++i) {
+        FrameLight fl;
+        fl.name = "env_" + std::to_string(i);
+        fl.type = LightType::Directional;
+        fl.direction = glm::normalize(worldFromEnv * -cut[i].fromDir);
+        fl.intensity = std::max({cut[i].irradiance.x, cut[i].irradiance.y, cut[i].irradiance.z});
+        fl.color = cut[i].irradiance / fl.intensity;
+        fl.environment = true;
+        setup.lights.push_back(fl);
+    }
 }
 
 }  // namespace
@@ -348,6 +368,7 @@ FrameSetup resolveFrame(const Scene& scene, const Config& config, int frame) {
     const glm::mat4 rig = studioRig(scene, config.turntable, frame);
     setup.camera = resolveCamera(scene, config, setup.timeSec, rig);
     setup.lights = resolveLights(scene, config, setup.timeSec, setup.camera, rig);
+    if (scene.environment) addEnvironmentLights(*scene.environment, config, rig, setup);
     setup.pose = geometryPose(scene, setup.timeSec);
     return setup;
 }

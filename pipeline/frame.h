@@ -20,6 +20,10 @@ struct FrameLight {
     float range = 0.f;            // 0 = infinite
     float innerConeRad = 0.f, outerConeRad = 0.7853981633974483f;
     bool studio = false;          // one of the studio rig's (pipeline/studio_rig.h): for `plan`'s reasons
+    // One of the environment's directional lights (pipeline/environment.h,
+    // environmentLights): the GPU lights with them; the reference skips them
+    // and integrates the environment itself.
+    bool environment = false;
 };
 
 struct FrameCamera {
@@ -36,6 +40,10 @@ struct FrameSetup {
     float timeSec = 0.f;
     FrameCamera camera;
     std::vector<FrameLight> lights;
+    // World direction -> environment-space direction (pipeline/environment.h):
+    // the environment's rotation_deg about +Y, and a turntable's turn, which
+    // carries the environment with the camera and the lights.
+    glm::mat3 environmentFromWorld{1.f};
     // Where the meshes are at this time (pipeline/motion.h): each primitive's
     // rigid motion from the rest pose, each skin's joint matrices; empty when
     // nothing moves or deforms: the geometry is the scene's as loaded.

@@ -3,6 +3,7 @@
 // procedural generators), gpu/ draws it, pipeline/ evaluates it over time.
 // Units follow glTF: metres (scene units), radians, candela for point and spot
 // lights, lux for directional lights, linear baseColor albedo.
+#include "pipeline/environment.h"
 #include "pipeline/volume.h"
 
 #include <glm/glm.hpp>
@@ -10,6 +11,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -212,6 +214,9 @@ struct Scene {
     // Participating media from the config's `volumes:` (pipeline/volume.h);
     // empty for a scene without volumes, which then runs no volume code.
     std::vector<Volume> volumes;
+    // The environment light from the config's `environment:` (pipeline/environment.h);
+    // null without one. Shared: a scene posed for a frame keeps the same image.
+    std::shared_ptr<const Environment> environment;
     std::vector<std::string> extensionsUsed;
     std::vector<std::string> extensionsRequired;
     std::vector<std::string> warnings;  // things skipped or repaired while loading

@@ -40,9 +40,11 @@ std::vector<SweepRun> expandSweep(const RenderSettings& base, const SweepSpec& s
                                 for (float clamp : orBase(spec.indirectClamp, base.indirectClamp))
                                     for (bool tiled : orBase(spec.tiled, base.tiled))
                                     for (int interleave : orBase(spec.interleave, base.interleave))
-                                    for (int nearField : orBase(spec.nearFieldRays, base.nearFieldRays)) {
+                                    for (int nearField : orBase(spec.nearFieldRays, base.nearFieldRays))
+                                    for (int envLights : orBase(spec.environmentLights, base.environmentLights)) {
                                         RenderSettings s = base;
                                         s.mode = mode;
+                                        s.environmentLights = envLights;  // every mode lights with them
                                         // Settings a mode ignores keep the base value, so duplicates collapse.
                                         if (indirect) {
                                             s.vplCount = vpls;
@@ -71,6 +73,7 @@ std::vector<SweepRun> expandSweep(const RenderSettings& base, const SweepSpec& s
                                                      number(s.indirectClamp) + (s.tiled ? " tiled" : " per-pixel") +
                                                      (s.interleave > 1 ? " k=" + std::to_string(s.interleave) : "") +
                                                      (s.nearFieldRays > 0 ? " nf=" + std::to_string(s.nearFieldRays) : "");
+                                        if (!spec.environmentLights.empty()) label += " env=" + std::to_string(envLights);
                                         if (seen.insert(label).second) out.push_back({s, label});
                                     }
     }

@@ -69,6 +69,65 @@ std::vector<int> splitBudget(int total, const std::vector<double>& weights) {
     return out;
 }
 
+BudgetSplit splitKeepingFlux(int total, const std::vector<double>& weights, std::uint64_t seed) {
+    BudgetSplit out;
+    out.scale.assign(weights.size(), 1.f);
+    double sum = 0;
+    for (double w : weights)
+        if (w > 0 && std::isfinite(w)) sum += w;
+    if (total <= 0 || !(sum > 0) || !std::isfinite(sum)) {
+        out.counts.assign(weights.size(), 0);
+        return out;
+    }
+    // The lights due less than one VPL become one entry (the last) of the split.
+    std::vector<double> entries;
+    std::vector<std::size_t> small;
+    double smallSum = 0;
+    for (std::size_t i = 0; i < weights.size(); ++i) {
+        const bool positive = weights[i] > 0 && std::isfinite(weights[i]);
+        const bool due = positive && double(total) * weights[i] / sum >= 1.0;
+        entries.push_back(due ? weights[i] : 0.0);
+        if (positive && !due) {
+            small.push_back(i);
+            smallSum += weights[i];
+        }
+    }
+    if (small.empty()) {
+        out.counts = splitBudget(total, weights);
+        return out;
+    }
+    entries.push_back(smallSum);
+    std::vector<int> counts = splitBudget(total, entries);
+    int group = counts.back();
+    counts.pop_back();
+    if (group == 0) {
+        // Due less than one VPL in all: it takes one from the light that has the
+        // most (which still carries its own flux with the rest).
+        const auto most = std::max_element(counts.begin(), counts.end());
+        if (most == counts.end() || *most < 2) {
+            out.counts = counts;
+            return out;
+        }
+        --*most;
+        group = 1;
+    }
+    out.counts = counts;
+    // Systematic sampling: `group` evenly spaced points, offset u in [0, 1),
+    // along the small lights' cumulative weight.
+    const double u = double(splitmix64(seed ^ 0x5157u) >> 11) * 0x1p-53;
+    double acc = 0;
+    std::size_t k = 0;
+    for (int j = 0; j < group; ++j) {
+        const double at = (double(j) + u) / double(group) * smallSum;
+        while (k + 1 < small.size() && acc + weights[small[k]] <= at) acc += weights[small[k++]];
+        ++out.counts[small[k]];
+    }
+    for (std::size_t i : small)
+        if (out.counts[i] > 0)
+            out.scale[i] = float(smallSum * double(out.counts[i]) / (double(group) * weights[i]));
+    return out;
+}
+
 std::uint64_t lightSeed(std::uint64_t seed, int light) {
     return light == 0 ? seed : splitmix64(seed ^ (kGolden * std::uint64_t(light)));
 }
@@ -80,15 +139,15 @@ std::vector<int> shareByFlux(int total, const std::vector<LightRsm>& lights) {
     return splitBudget(total, flux);
 }
 
-std::vector<Vpl> sampleVplsOfLights(const std::vector<LightRsm>& lights, const std::vector<int>& counts,
-                                    std::uint64_t seed) {
+std::vector<Vpl> sampleVplsOfLights(const std::vector<LightRsm>& lights, int total, std::uint64_t seed) {
     checkLights(lights, "sampleVplsOfLights");
-    if (counts.size() != lights.size())
-        throw std::invalid_argument("sampleVplsOfLights: " + std::to_string(counts.size()) + " counts for " +
-                                    std::to_string(lights.size()) + " lights");
+    std::vector<double> flux;
+    for (const LightRsm& l : lights) flux.push_back(usableFlux(*l.rsm));
+    const BudgetSplit split = splitKeepingFlux(total, flux, seed);
     std::vector<Vpl> out;
     for (std::size_t k = 0; k < lights.size(); ++k) {
-        const auto vpls = tagged(sampleVpls(*lights[k].rsm, counts[k], lightSeed(seed, lights[k].light)), lights[k].light);
+        auto vpls = tagged(sampleVpls(*lights[k].rsm, split.counts[k], lightSeed(seed, lights[k].light)), lights[k].light);
+        for (Vpl& v : vpls) v.flux *= split.scale[k];
         out.insert(out.end(), vpls.begin(), vpls.end());
     }
     return out;
@@ -190,10 +249,14 @@ PoolStep stepPoolOfLights(VplPool& pool, const std::vector<LightRsm>& lights, co
     // unpooled VPLs twice another's flux on configs/sweeps/three_lights.yaml at
     // 64 VPLs; the images' errors differed within the seeds' spread:
     // docs/accuracy.md, "Every light bounces").
-    const std::vector<int> unpooled = splitBudget(settings.unpooled, holeFlux);
+    // A light whose holes are due less than one VPL still has them lit
+    // (splitKeepingFlux): with many lights (an environment's), a share by largest
+    // remainder left most of them dark, and half the bounce was lost.
+    const BudgetSplit unpooled = splitKeepingFlux(settings.unpooled, holeFlux, settings.seed);
     for (std::size_t k = 0; k < lights.size(); ++k) {
         const LightRsm& l = lights[k];
-        const auto fresh = tagged(sampleVpls(*l.rsm, unpooled[k], lightSeed(settings.seed, l.light), holes[k]), l.light);
+        auto fresh = tagged(sampleVpls(*l.rsm, unpooled.counts[k], lightSeed(settings.seed, l.light), holes[k]), l.light);
+        for (Vpl& v : fresh) v.flux *= unpooled.scale[k];
         step.unpooled.insert(step.unpooled.end(), fresh.begin(), fresh.end());
     }
     for (const auto& p : vpls) step.pooledLuminance += luminance(p.vpl.flux);

@@ -48,6 +48,21 @@ PoolStep stepPool(VplPool& pool, const RsmData& rsm, bool lightMoved, int frame,
 // weight is, every entry gets 0. total <= 0 gives all 0.
 std::vector<int> splitBudget(int total, const std::vector<double>& weights);
 
+// A split of `total` VPLs over lights whose VPLs carry `weights` between them
+// (each light's flux) that keeps the lights' whole flux when there are more
+// lights than VPLs (an environment's many directional lights, a small budget):
+// lights due at least one VPL (total x w / sum >= 1) split by splitBudget and
+// carry their own flux, as before; the lights due less than one are one entry
+// of that split, its VPLs given among them by systematic sampling over their
+// weights (offset from `seed`), each carrying the group's flux over its count:
+// `scale` is what a chosen light's VPLs' flux is multiplied by (1 elsewhere).
+// Without such lights the split is splitBudget's, every scale 1.
+struct BudgetSplit {
+    std::vector<int> counts;
+    std::vector<float> scale;
+};
+BudgetSplit splitKeepingFlux(int total, const std::vector<double>& weights, std::uint64_t seed);
+
 // The seed light `light`'s VPLs are drawn with: `seed` itself for light 0 (a
 // scene of one light draws what it drew before the lights shared the budget),
 // splitmix64 of seed and light for the others.
@@ -63,10 +78,11 @@ struct LightRsm {
 // Each light's share of `total` VPLs: splitBudget by the lights' usableFlux.
 std::vector<int> shareByFlux(int total, const std::vector<LightRsm>& lights);
 
-// rsm and allsm modes: counts[k] fresh VPLs from lights[k]'s RSM (sampleVpls
-// with lightSeed(seed, light)), each tagged with its light, light after light.
-std::vector<Vpl> sampleVplsOfLights(const std::vector<LightRsm>& lights, const std::vector<int>& counts,
-                                    std::uint64_t seed);
+// rsm and allsm modes: `total` fresh VPLs shared by splitKeepingFlux of the
+// lights' usableFlux (seed `seed`), counts[k] from lights[k]'s RSM (sampleVpls
+// with lightSeed(seed, light), their flux times the split's scale), each
+// tagged with its light, light after light.
+std::vector<Vpl> sampleVplsOfLights(const std::vector<LightRsm>& lights, int total, std::uint64_t seed);
 
 // The pool's split among the lights (VplPool::update's quotas). Split anew by
 // shareByFlux of the capacity when the set of lights that are on changes (and
@@ -97,7 +113,7 @@ private:
 // uncovered ones of every light first); VplPool::update applies the quotas and
 // retires only the VPLs of lights that moved; each light's VPLs are re-weighted
 // on its own RSM, and its unpooled VPLs (settings.unpooled shared by the
-// flux of each light's holes, splitBudget) drawn from its own holes. The pooled and unpooled VPLs of a
+// flux of each light's holes, splitKeepingFlux) drawn from its own holes. The pooled and unpooled VPLs of a
 // light carry its RSM's usable flux between them.
 PoolStep stepPoolOfLights(VplPool& pool, const std::vector<LightRsm>& lights, const std::vector<int>& quota,
                           int frame, const PoolStepSettings& settings);

@@ -113,9 +113,13 @@ struct ReferenceRenderer::Impl {
     Material defaultMaterial;
     float offsetFloor = 1e-6f;            // smallest ray-origin offset, from the scene's size
     float sceneRadius = 1.f;  // the GPU's RenderSpace radius: the unit of the isolation settings
+    // The environment light's importance sampling (pipeline/environment.h); null without one.
+    std::unique_ptr<EnvironmentSampler> envSampler;
 
     Impl(const Scene& s, const RenderSettings& d, const ReferenceSettings& rs, int w, int h)
-        : scene(s), display(d), settings(rs), width(w), height(h) {}
+        : scene(s), display(d), settings(rs), width(w), height(h) {
+        if (scene.environment) envSampler = std::make_unique<EnvironmentSampler>(*scene.environment);
+    }
 
     ~Impl() {
         if (rtcScene) rtcReleaseScene(rtcScene);
@@ -385,22 +389,69 @@ struct ReferenceRenderer::Impl {
         return finiteOrZero(s.albedo / kPi * e);
     }
 
+    // A cosine-distributed direction about n.
+    static glm::vec3 cosineDirection(const glm::vec3& n, Rng& rng) {
+        glm::vec3 t, b;
+        basisAround(n, t, b);
+        const float u1 = rng.uniform(), u2 = rng.uniform();
+        const float r = std::sqrt(u1), phi = 2.f * kPi * u2;
+        return glm::normalize(t * (r * std::cos(phi)) + b * (r * std::sin(phi)) + n * std::sqrt(std::max(0.f, 1.f - u1)));
+    }
+
+    // The radiance the environment sends along world direction -toEnv, seen
+    // unoccluded from `origin` in direction toEnv (through the media), or 0.
+    glm::vec3 environmentArriving(const glm::vec3& origin, const glm::vec3& toEnv, const glm::mat3& envFromWorld,
+                                  std::uint64_t& rays) const {
+        ++rays;
+        if (occluded(origin, toEnv, kInf)) return glm::vec3(0.f);
+        return scene.environment->radiance(envFromWorld * toEnv) * mediaTransmittance(origin, toEnv, kInf);
+    }
+
+    // The environment's light reflected at `s` (Lambertian): one direction drawn
+    // from the environment's density and one from the cosine lobe, each with a
+    // shadow ray, combined by the balance heuristic (multiple importance
+    // sampling: unbiased, and good both for a small sun and a broad sky).
+    glm::vec3 environmentLight(const Surface& s, const glm::mat3& envFromWorld, Rng& rng, std::uint64_t& rays) const {
+        if (!envSampler || s.albedo == glm::vec3(0.f)) return glm::vec3(0.f);
+        const glm::mat3 worldFromEnv = glm::transpose(envFromWorld);
+        const float eps = offsetAt(s.position);
+        const auto originToward = [&](const glm::vec3& d) {
+            return s.position + (glm::dot(s.geometricNormal, d) >= 0.f ? s.geometricNormal : -s.geometricNormal) * eps;
+        };
+        glm::vec3 sum(0.f);
+        {  // from the environment's density
+            float pdfLight = 0.f;
+            const float u1 = rng.uniform(), u2 = rng.uniform();
+            const glm::vec3 d = glm::normalize(worldFromEnv * envSampler->sample(u1, u2, pdfLight));
+            const float c = glm::dot(s.normal, d);
+            if (c > 0.f && pdfLight > 0.f) {
+                const float pdfCos = c / kPi;
+                sum += environmentArriving(originToward(d), d, envFromWorld, rays) * (c / (pdfLight + pdfCos));
+            }
+        }
+        {  // from the cosine lobe
+            const glm::vec3 d = cosineDirection(s.normal, rng);
+            const float c = glm::dot(s.normal, d);
+            if (c > 0.f) {
+                const float pdfCos = c / kPi, pdfLight = envSampler->pdf(envFromWorld * d);
+                sum += environmentArriving(originToward(d), d, envFromWorld, rays) * (c / (pdfLight + pdfCos));
+            }
+        }
+        return finiteOrZero(s.albedo / kPi * sum);
+    }
+
     // One path's estimate of the light reaching the eye from `x` after
     // settings.bounces diffuse bounces (cosine-sampled, so each bounce
     // weighs by the albedo only).
+    // `envFromWorld`: the environment bounces too (null: it does not).
     glm::vec3 indirect(const Surface& x, const std::vector<LightParams>& lights, std::size_t firstBounced,
-                       std::size_t lastBounced, Rng& rng, std::uint64_t& rays) const {
+                       std::size_t lastBounced, const glm::mat3* envFromWorld, Rng& rng, std::uint64_t& rays) const {
         glm::vec3 sum(0.f);
         glm::vec3 throughput = x.albedo;
         Surface cur = x;
         for (int bounce = 0; bounce < settings.bounces; ++bounce) {
             if (throughput.x <= 0.f && throughput.y <= 0.f && throughput.z <= 0.f) break;
-            glm::vec3 t, b;
-            basisAround(cur.normal, t, b);
-            const float u1 = rng.uniform(), u2 = rng.uniform();
-            const float r = std::sqrt(u1), phi = 2.f * kPi * u2;
-            const glm::vec3 dir = glm::normalize(t * (r * std::cos(phi)) + b * (r * std::sin(phi)) +
-                                                 cur.normal * std::sqrt(std::max(0.f, 1.f - u1)));
+            const glm::vec3 dir = cosineDirection(cur.normal, rng);
             // A shading normal can tilt the lobe below the real surface; those
             // directions carry nothing rather than passing through it.
             if (glm::dot(dir, cur.geometricNormal) <= 0.f) break;
@@ -419,6 +470,7 @@ struct ReferenceRenderer::Impl {
             const Surface y = surfaceAt(id, tri, u, v, origin);
             throughput *= mediaTransmittance(origin, dir, dist);  // absorbed and out-scattered on the way
             sum += throughput * directLight(y, lights, firstBounced, lastBounced, rays);
+            if (envFromWorld) sum += throughput * environmentLight(y, *envFromWorld, rng, rays);
             throughput *= y.albedo;
             cur = y;
         }
@@ -431,8 +483,9 @@ struct ReferenceRenderer::Impl {
     // stratified jittered points over the span the volumes cover (strata of at
     // most half the finest voxel, at least kMinStrata), T(0,t) carried from
     // stratum to stratum. Every light scatters, not only the bounced ones.
-    glm::vec3 inScattered(const std::vector<LightParams>& lights, const glm::vec3& origin, const glm::vec3& dir, float tEnd, Rng& rng,
-                          std::uint64_t& rays) const {
+    // The environment scatters too: one direction from its density per stratum.
+    glm::vec3 inScattered(const std::vector<LightParams>& lights, const glm::mat3& envFromWorld, const glm::vec3& origin,
+                          const glm::vec3& dir, float tEnd, Rng& rng, std::uint64_t& rays) const {
         float a = kInf, b = -kInf, voxel = kInf;
         for (const Volume& v : scene.volumes) {
             float t0, t1;
@@ -469,6 +522,16 @@ struct ReferenceRenderer::Impl {
                 const float lightT = mediaTransmittance(x, toLight, tfar);
                 sum += glm::dvec3(l.radiantColor * (atten * scatter * lightT * viewT * dt));
             }
+            if (envSampler) {
+                float pdf = 0.f;
+                const float u1 = rng.uniform(), u2 = rng.uniform();
+                const glm::vec3 toEnv = glm::normalize(glm::transpose(envFromWorld) * envSampler->sample(u1, u2, pdf));
+                float scatter = 0.f;
+                for (const Volume& v : scene.volumes)
+                    if (v.sigmaS > 0.f) scatter += v.sigmaS * densityAt(v, x) * hgPhase(glm::dot(toEnv, dir), v.g);
+                if (scatter > 0.f && pdf > 0.f)
+                    sum += glm::dvec3(environmentArriving(x, toEnv, envFromWorld, rays) * (scatter / pdf * viewT * dt));
+            }
         }
         return finiteOrZero(glm::vec3(sum));
     }
@@ -491,13 +554,22 @@ struct ReferenceRenderer::Impl {
     struct FrameContext {
         std::vector<LightParams> lights;
         std::size_t firstBounced = 0, lastBounced = 0;  // lights the bounces carry (inclusive)
+        glm::mat3 envFromWorld{1.f};
+        bool environmentBounces = false;  // the environment's light is carried by the bounces
         glm::dmat4 worldFromClip{1.0};
         glm::vec3 cameraPos{0.f};
     };
 
     FrameContext frameContext(const FrameSetup& frame) const {
         FrameContext fc;
-        for (const auto& l : frame.lights) fc.lights.push_back(lightParams(l));
+        // The environment's directional lights are the GPU's approximation: here
+        // the environment itself is integrated (kept in the list, off, so light i stays light i).
+        for (const auto& l : frame.lights) {
+            fc.lights.push_back(lightParams(l));
+            if (l.environment) fc.lights.back().on = false;
+        }
+        fc.envFromWorld = frame.environmentFromWorld;
+        fc.environmentBounces = envSampler && settings.indirectFromAllLights;
         fc.lastBounced = fc.lights.empty() ? 0 : fc.lights.size() - 1;
         if (!settings.indirectFromAllLights) {
             // The GPU's VPLs come from the first light with intensity > 0 only.
@@ -522,16 +594,24 @@ struct ReferenceRenderer::Impl {
         };
         glm::dvec4 sum(0.0);
         const glm::vec3 background = display.transparentBackground ? glm::vec3(0.f) : display.background;
+        const bool environmentBehind = display.environmentBackground && scene.environment;
         // A surface's emission, direct light and (bounces > 0) indirect light toward the camera.
         auto shade = [&](const Surface& s) {
             glm::vec3 radiance = s.emission + directLight(s, fc.lights, 0, fc.lights.size() - 1, rays);
+            // Without jitter the visible surface is the same for every
+            // sample: trace it once, then average spp indirect paths (and
+            // spp estimates of the environment's direct light).
+            const int paths = settings.jitter ? 1 : spp;
+            if (envSampler && s.albedo != glm::vec3(0.f)) {
+                glm::dvec3 env(0.0);
+                for (int k = 0; k < paths; ++k) env += glm::dvec3(environmentLight(s, fc.envFromWorld, rng, rays));
+                radiance += glm::vec3(env / double(paths));
+            }
             if (settings.bounces > 0 && (s.albedo.x > 0.f || s.albedo.y > 0.f || s.albedo.z > 0.f)) {
-                // Without jitter the visible surface is the same for every
-                // sample: trace it once, then average spp indirect paths.
-                const int paths = settings.jitter ? 1 : spp;
+                const glm::mat3* envBounce = fc.environmentBounces ? &fc.envFromWorld : nullptr;
                 glm::dvec3 ind(0.0);
                 for (int k = 0; k < paths; ++k)
-                    ind += glm::dvec3(indirect(s, fc.lights, fc.firstBounced, fc.lastBounced, rng, rays));
+                    ind += glm::dvec3(indirect(s, fc.lights, fc.firstBounced, fc.lastBounced, envBounce, rng, rays));
                 radiance += glm::vec3(ind / double(paths));
             }
             return radiance;
@@ -552,11 +632,13 @@ struct ReferenceRenderer::Impl {
                 const float tEnd = id < 0 ? tfar : t;
                 // Without jitter the ray is the same for every sample: average spp estimates.
                 const int estimates = settings.jitter ? 1 : spp;
-                for (int k = 0; k < estimates; ++k) scattered += inScattered(fc.lights, origin, dir, tEnd, rng, rays);
+                for (int k = 0; k < estimates; ++k)
+                    scattered += inScattered(fc.lights, fc.envFromWorld, origin, dir, tEnd, rng, rays);
                 scattered /= float(estimates);
                 viewT = mediaTransmittance(origin, dir, tEnd);
             }
-            radiance = (id < 0 ? background : shade(surfaceAt(id, tri, u, v, fc.cameraPos))) * viewT + scattered;
+            const glm::vec3 behind = environmentBehind ? scene.environment->radiance(fc.envFromWorld * dir) : background;
+            radiance = (id < 0 ? behind : shade(surfaceAt(id, tri, u, v, fc.cameraPos))) * viewT + scattered;
             alpha = id < 0 ? 1.f - viewT : 1.f;  // a medium in front covers the background by what it hides
             if (!hasBlend) return;
             // The blend layer: the nearest BLEND surface in front of that, over it by its coverage.

@@ -109,34 +109,65 @@ void refuseNonUtf8(const std::string& configPath, const ConfigOverrides& o) {
     if (o.exposure) check(*o.exposure, "--exposure");
     if (o.toneMap) check(*o.toneMap, "--tonemap");
     if (o.background) check(*o.background, "--background");
+    if (o.environment) check(*o.environment, "--environment");
     if (o.effects) check(*o.effects, "--effects");
 }
 
-// --background transparent, or R,G,B: three finite numbers >= 0 (linear radiance).
-void applyBackground(const std::string& text, RenderSettings& render) {
-    if (text == "transparent") {
-        render.transparentBackground = true;
-        render.background = glm::vec3(0.f);
-        return;
-    }
-    const auto refuse = [&] {
-        throw InputError(SourceLoc{"--background"},
-                         "expected transparent or R,G,B (three numbers >= 0, linear radiance), got '" + text + "'");
-    };
-    glm::vec3 rgb(0.f);
+// R,G,B: three finite numbers >= 0; false for anything else.
+bool parseRgb(const std::string& text, glm::vec3& rgb) {
     std::size_t start = 0;
     for (int c = 0; c < 3; ++c) {
         const std::size_t end = c < 2 ? text.find(',', start) : text.size();
-        if (end == std::string::npos) refuse();
+        if (end == std::string::npos) return false;
         const std::string part = text.substr(start, end - start);
         char* stop = nullptr;
         const float v = std::strtof(part.c_str(), &stop);
-        if (part.empty() || stop != part.c_str() + part.size() || !std::isfinite(v) || v < 0.f) refuse();
+        if (part.empty() || stop != part.c_str() + part.size() || !std::isfinite(v) || v < 0.f) return false;
         rgb[c] = v;
         start = end + 1;
     }
-    render.transparentBackground = false;
-    render.background = rgb;
+    return true;
+}
+
+// --background transparent, environment, or R,G,B (linear radiance).
+void applyBackground(const std::string& text, RenderSettings& render) {
+    render.backgroundSet = true;
+    render.backgroundWhere = SourceLoc{"--background"};
+    render.transparentBackground = text == "transparent";
+    render.environmentBackground = text == "environment";
+    render.background = glm::vec3(0.f);
+    if (render.transparentBackground || render.environmentBackground) return;
+    if (!parseRgb(text, render.background))
+        throw InputError(SourceLoc{"--background"}, "expected transparent, environment or R,G,B (three numbers >= 0, "
+                                                    "linear radiance), got '" + text + "'");
+}
+
+// --environment FILE (an .exr or .hdr image), generated:sky, or R,G,B (uniform radiance):
+// in place of the config's `environment:`, seen behind the scene unless a background was chosen.
+void applyEnvironment(const std::string& text, Config& cfg) {
+    const SourceLoc where{"--environment"};
+    if (text.empty()) throw InputError(where, "must not be empty (an .exr or .hdr file, generated:sky or R,G,B)");
+    EnvironmentSpec env;
+    env.present = true;
+    env.where = env.fileWhere = where;
+    glm::vec3 rgb(0.f);
+    if (text.rfind("generated:", 0) == 0) {
+        if (text != "generated:sky")
+            throw InputError(where, "unknown generated environment '" + text + "'; known: generated:sky");
+        env.file = text;
+    } else if (text.find(',') != std::string::npos && !fs::exists(text)) {
+        if (!parseRgb(text, rgb))
+            throw InputError(where, "expected a file, generated:sky or R,G,B (three numbers >= 0), got '" + text + "'");
+        env.color = rgb;
+    } else {
+        env.file = fs::absolute(text).string();
+    }
+    cfg.environment = env;
+    if (!cfg.render.backgroundSet) {
+        cfg.render.environmentBackground = true;
+        cfg.render.transparentBackground = false;
+        cfg.render.background = glm::vec3(0.f);
+    }
 }
 
 }  // namespace
@@ -260,6 +291,10 @@ void applyOverrides(Config& cfg, const ConfigOverrides& o, const std::string& co
         throw InputError(SourceLoc{"--tonemap"},
                          "unknown tone map '" + *o.toneMap + "' (aces, reinhard, clamp, pbr_neutral)");
     if (o.background) applyBackground(*o.background, cfg.render);
+    if (o.environment) applyEnvironment(*o.environment, cfg);
+    if (cfg.render.environmentBackground && !cfg.environment.present)
+        throw InputError(cfg.render.backgroundWhere, "background environment needs an environment "
+                                                     "(the config's `environment:` or --environment)");
     if (o.noReuse) cfg.render.reuse = false;
     if (o.animation) {
         if (o.animation->empty())

@@ -58,6 +58,7 @@ vplpool_add_tests(reference reference 300 vplpool_reference vplpool_gpu vplpool_
 target_link_libraries(colour_chart_render_test PRIVATE vplpool_chart)
 # Reads the frames it writes back through OpenImageIO, as a compositor would.
 target_link_libraries(transparent_background_test PRIVATE vplpool_oiio)
+target_link_libraries(environment_light_test PRIVATE vplpool_oiio)
 # The farm merge's kill test preloads this into vplpool: SIGKILL before the N-th file-system change.
 add_library(kill_at_call SHARED cli/kill_at_call.cpp)
 target_link_libraries(kill_at_call PRIVATE ${CMAKE_DL_LIBS})

@@ -23,6 +23,24 @@ uniform sampler2D uBlendNormal;
 uniform sampler2D uBlendReflected;
 uniform sampler2D uBlendEmission;
 uniform mat4 uWorldFromClip;       // render space from clip space, when uVolumeOn
+// render.background: environment (gpu/environment_background.cpp): the
+// environment's texels, nearest, in pipeline/environment.h's mapping.
+uniform int uEnvironmentOn;
+uniform sampler2D uEnvironment;
+uniform mat3 uEnvFromWorld;
+uniform mat4 uCameraWorldFromClip;
+
+// The environment seen along this pixel's view ray (Environment::uvOf).
+vec3 environmentBehind() {
+    const float kPi = 3.14159265358979;
+    vec4 a = uCameraWorldFromClip * vec4(vUv * 2.0 - 1.0, -1.0, 1.0);
+    vec4 b = uCameraWorldFromClip * vec4(vUv * 2.0 - 1.0, 1.0, 1.0);
+    vec3 d = normalize(uEnvFromWorld * (b.xyz / b.w - a.xyz / a.w));
+    float u = 0.5 + atan(d.x, -d.z) / (2.0 * kPi);
+    u -= floor(u);
+    float v = min(acos(clamp(d.y, -1.0, 1.0)) / kPi, 0.99999994);
+    return textureLod(uEnvironment, vec2(u, v), 0.0).rgb;
+}
 
 vec3 acesFitted(vec3 x) {
     // Narkowicz 2015 fit of the ACES RRT+ODT.
@@ -57,7 +75,7 @@ void main() {
     // layer in front covers the background by what they hide of it.
     float alpha = 1.0;
     if (texture(uGPosition, vUv).w == 0.0) {
-        radiance = uBackground;
+        radiance = uEnvironmentOn != 0 ? environmentBehind() : uBackground;
         alpha = 0.0;
     } else {
         // An unlit surface (emission w = 1, gbuffer.frag) shows its base colour at any

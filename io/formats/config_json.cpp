@@ -117,7 +117,7 @@ nlohmann::json configJson(const Config& c) {
     }
     camera["near"] = optional(cam.znear);
     camera["far"] = optional(cam.zfar);
-    return {
+    nlohmann::json out = {
         {"config", c.sourcePath},
         {"scene", c.scenePath},
         {"animation", c.animation.spec},
@@ -139,7 +139,9 @@ nlohmann::json configJson(const Config& c) {
           {"tonemap", toString(c.render.toneMap)},
           {"shadow_map_size", c.render.shadowMapSize},
           {"shadow_filter_radius", c.render.shadowFilterRadius},
-          {"background", c.render.transparentBackground ? nlohmann::json("transparent") : vec(c.render.background)},
+          {"background", c.render.transparentBackground   ? nlohmann::json("transparent")
+                         : c.render.environmentBackground ? nlohmann::json("environment")
+                                                          : vec(c.render.background)},
           {"seed", c.render.seed},
           {"vpls", c.render.vplCount},
           {"unpooled_vpls", c.render.unpooledVpls},
@@ -164,6 +166,16 @@ nlohmann::json configJson(const Config& c) {
           {"max_mean_de00", c.effects.maxMeanDe00},
           {"max_p95_de00", c.effects.maxP95De00}}},
     };
+    // Only with an environment, so that run.json of a render without one is as it was.
+    if (c.environment.present) {
+        const EnvironmentSpec& e = c.environment;
+        out["environment"] = {{"file", e.file.empty() ? nlohmann::json(nullptr) : nlohmann::json(e.file)},
+                              {"color", e.file.empty() ? vec(e.color) : nlohmann::json(nullptr)},
+                              {"intensity", e.intensity},
+                              {"rotation_deg", e.rotationDeg}};
+        out["render"]["environment_lights"] = c.render.environmentLights;
+    }
+    return out;
 }
 
 nlohmann::json referenceConfigJson(const Config& c) {

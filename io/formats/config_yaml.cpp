@@ -69,6 +69,7 @@ private:
     void parseSweep(const Val& v, SweepSpec& sweep) const;
     void parseEffects(const Val& v, EffectsSettings& effects) const;
     void parseEffectsProbe(const Val& v, EffectsSettings& effects) const;
+    void parseEnvironment(const Val& v, EnvironmentSpec& env) const;
     // A pattern with Blender/Nuke's `#` padding or `{frame}` / `{frame:0N}`,
     // as the printf form frame names are made from (`%` then literal: `%%`);
     // a printf pattern as it is.
@@ -79,7 +80,7 @@ private:
 void Parser::parseSweep(const Val& v, SweepSpec& sweep) const {
     Fields f = fields(v, {"modes", "vpls", "unpooled_vpls", "pool_min_removed", "pool_max_added",
                           "vpl_shadow_map_size", "rsm_size", "indirect_clamp", "tiled", "interleave",
-                          "near_field_rays", "reference_spp", "reference_bounces"});
+                          "near_field_rays", "environment_lights", "reference_spp", "reference_bounces"});
     auto ints = [&](const char* key, long long lo, long long hi, std::vector<int>& out) {
         if (const Val* p = f.get(key)) out = listOf<int>(*p, [&](const Val& e) { return intIn(e, lo, hi); });
     };
@@ -101,6 +102,7 @@ void Parser::parseSweep(const Val& v, SweepSpec& sweep) const {
     if (const Val* p = f.get("tiled")) sweep.tiled = listOf<bool>(*p, [&](const Val& e) { return boolean(e); });
     ints("interleave", 1, kMaxInterleave, sweep.interleave);
     ints("near_field_rays", 0, kMaxNearFieldRays, sweep.nearFieldRays);
+    ints("environment_lights", 1, kMaxEnvironmentLights, sweep.environmentLights);
     if (const Val* p = f.get("reference_spp")) sweep.referenceSpp = intIn(*p, 1, 1 << 20);
     if (const Val* p = f.get("reference_bounces")) sweep.referenceBounces = intIn(*p, 0, 64);
 }
@@ -432,6 +434,36 @@ void Parser::parseFrames(const Val& v, FrameRange& frames) const {
     }
 }
 
+// environment: FILE | generated:sky | {file | color, intensity, rotation_deg}.
+void Parser::parseEnvironment(const Val& v, EnvironmentSpec& env) const {
+    env.present = true;
+    env.where = v.where;
+    env.fileWhere = v.where;
+    const auto setFile = [&](const Val& f) {
+        const std::string file = string(f);
+        if (file.empty()) fail(f, "must not be empty (an .exr or .hdr file, or generated:sky)");
+        if (file.rfind(kGeneratedPrefix, 0) == 0 && file != std::string(kGeneratedPrefix) + "sky")
+            fail(f, "unknown generated environment '" + file + "'; known: generated:sky");
+        env.file = resolvePath(file);
+        env.fileWhere = f.where;
+    };
+    if (v.node.IsScalar()) {
+        setFile(v);
+        return;
+    }
+    if (!v.node.IsMap())
+        fail(v, "expected a file, generated:sky, or a map with file or color, got " + describe(v.node));
+    const Fields f = fields(v, {"file", "color", "intensity", "rotation_deg"});
+    const Val* file = f.get("file");
+    const Val* color = f.get("color");
+    if (file && color) fail(*color, "give `file` or `color`, not both");
+    if (!file && !color) fail(v, "needs `file` (an .exr or .hdr image, or generated:sky) or `color` ([r, g, b] radiance)");
+    if (file) setFile(*file);
+    if (color) env.color = nonNegativeVec3(*color);
+    if (const Val* p = f.get("intensity")) env.intensity = floatIn(*p, 0.0, 1e6);
+    if (const Val* p = f.get("rotation_deg")) env.rotationDeg = floatIn(*p, -36000.0, 36000.0);
+}
+
 void Parser::parseResolution(const Val& v, Config& config) const {
     config.resolutionWhere = SourceLoc{v.where.file, v.where.line, v.where.column, v.path};
     if (v.node.IsScalar()) {
@@ -448,7 +480,7 @@ void Parser::parseRender(const Val& v, RenderSettings& render) const {
     Fields f = fields(v, {"mode", "backend", "exposure_ev", "tonemap", "shadow_map_size", "shadow_filter_radius",
                           "background", "seed", "vpls", "unpooled_vpls", "pool_min_removed", "pool_max_added",
                           "rsm_size", "vpl_shadow_map_size", "indirect_clamp", "reweight_cells", "tiled", "interleave",
-                          "near_field_rays", "ocio", "reuse"});
+                          "near_field_rays", "environment_lights", "ocio", "reuse"});
     if (const Val* p = f.get("mode")) {
         std::string s = string(*p);
         if (!parseRenderMode(s, render.mode))
@@ -486,11 +518,18 @@ void Parser::parseRender(const Val& v, RenderSettings& render) const {
     if (const Val* p = f.get("shadow_map_size")) render.shadowMapSize = intIn(*p, 16, 8192);
     if (const Val* p = f.get("shadow_filter_radius")) render.shadowFilterRadius = floatIn(*p, 0.0, 64.0);
     if (const Val* p = f.get("background")) {
-        render.transparentBackground = p->node.IsScalar() && p->node.Scalar() == "transparent";
-        if (render.transparentBackground) render.background = glm::vec3(0.f);
-        else if (p->node.IsScalar()) fail(*p, "expected transparent or [r, g, b] (linear radiance), got '" + p->node.Scalar() + "'");
+        render.backgroundSet = true;
+        render.backgroundWhere = p->where;
+        const std::string word = p->node.IsScalar() ? p->node.Scalar() : "";
+        render.transparentBackground = word == "transparent";
+        render.environmentBackground = word == "environment";
+        if (render.transparentBackground || render.environmentBackground) render.background = glm::vec3(0.f);
+        else if (p->node.IsScalar())
+            fail(*p, "expected transparent, environment or [r, g, b] (linear radiance), got '" + word + "'");
         else render.background = nonNegativeVec3(*p);
     }
+    if (const Val* p = f.get("environment_lights"))
+        render.environmentLights = intIn(*p, 1, kMaxEnvironmentLights);
     if (const Val* p = f.get("vpls")) {
         render.vplCount = intIn(*p, kMinVpls, kMaxVpls);
         render.vplCountWhere = SourceLoc{p->where.file, p->where.line, p->where.column, p->path};
@@ -661,7 +700,7 @@ Config Parser::parse(const std::string& text) {
     if (!root.IsMap()) fail(rootVal.where, "expected a map of settings at the top level, got " + describe(root));
     Fields f = fields(rootVal,
                       {"scene", "animation", "camera", "gltf_lights", "lights", "frames", "turntable", "resolution",
-                       "render", "output", "sweep", "volumes", "effects", "effects_probe"});
+                       "render", "output", "sweep", "volumes", "environment", "effects", "effects_probe"});
 
     Config config;
     config.sourcePath = file_;
@@ -728,6 +767,14 @@ Config Parser::parse(const std::string& text) {
         if (!p->node.IsNull()) parseSweep(*p, config.sweep);
     }
     if (const Val* p = f.get("volumes")) config.volumes = parseVolumes(*this, *p, baseDir_);
+    if (const Val* p = f.get("environment")) {
+        parseEnvironment(*p, config.environment);
+        // Seen behind the scene unless render.background says otherwise.
+        if (!config.render.backgroundSet) config.render.environmentBackground = true;
+    }
+    if (config.render.environmentBackground && !config.environment.present)
+        throw InputError(config.render.backgroundWhere,
+             "render.background: environment needs an `environment:` (a file, generated:sky or a color)");
     config.effects.where = SourceLoc{file_, 0, 0, "effects"};
     if (const Val* p = f.get("effects")) parseEffects(*p, config.effects);
     if (const Val* p = f.get("effects_probe"); p && !p->node.IsNull()) parseEffectsProbe(*p, config.effects);

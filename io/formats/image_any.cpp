@@ -111,4 +111,13 @@ ImageRgba8 readImageRgba8(const std::string& path) {
     return img;
 }
 
+ImageRgbF readEnvironmentImage(const std::string& path, long long maxTexels) {
+    const ImageFileInfo info = readImageInfo(path);
+    if (static_cast<long long>(info.width) * info.height > maxTexels)
+        throw InputError(SourceLoc{path}, "the environment image is " + std::to_string(info.width) + " x " +
+                                              std::to_string(info.height) + "; at most " + std::to_string(maxTexels) +
+                                              " texels are read");
+    return readImageRgbF(path);
+}
+
 }  // namespace vpl

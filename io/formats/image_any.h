@@ -27,6 +27,11 @@ ImageFileInfo readImageInfo(const std::string& path);
 // Throws InputError naming the file.
 ImageRgbF readImageRgbF(const std::string& path);
 
+// An environment image (io/formats/environment_source.h's reader): as
+// readImageRgbF, refusing an image of more than maxTexels texels from its
+// header, before its pixels are read.
+ImageRgbF readEnvironmentImage(const std::string& path, long long maxTexels);
+
 // The same channels as 8-bit RGBA (alpha 255, or the image's alpha channel),
 // converted by OIIO (float values clamped to [0, 1] and scaled, no
 // colour-space conversion).

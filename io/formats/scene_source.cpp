@@ -1,5 +1,7 @@
 #include "io/formats/scene_source.h"
 
+#include "io/formats/environment_source.h"
+
 #include "io/formats/gltf_loader.h"
 #include "io/formats/scene_gen.h"
 #include "io/formats/volume_source.h"
@@ -37,6 +39,7 @@ Scene loadScene(const Config& config) {
     Scene scene = loadScene(path, UriPolicy{config.sceneAllowFolders});
     chooseAnimation(scene, config.animation);
     scene.volumes = loadVolumes(config.volumes);
+    scene.environment = loadEnvironment(config.environment);
     // The .vdb files are inputs like the scene's buffers: run.json's fingerprint and
     // the output-folder checks cover them.
     for (const VolumeSpec& v : config.volumes) {
@@ -45,6 +48,10 @@ Scene loadScene(const Config& config) {
         const std::string& f = ec ? v.file : canonical;
         if (std::find(scene.sourceFiles.begin(), scene.sourceFiles.end(), f) == scene.sourceFiles.end())
             scene.sourceFiles.push_back(f);
+    }
+    if (config.environment.present && !config.environment.file.empty() && !isGenerated(config.environment.file)) {
+        const std::string canonical = std::filesystem::weakly_canonical(config.environment.file, ec).string();
+        scene.sourceFiles.push_back(ec ? config.environment.file : canonical);
     }
     return scene;
 }

@@ -52,7 +52,7 @@ const char* modeColour(RenderMode m) {
 std::string sweepCsv(const std::vector<SweepResult>& results) {
     std::string out =
         "run,label,mode,vpls,unpooled_vpls,pool_min_removed,pool_max_added,vpl_shadow_map_size,rsm_size,indirect_clamp,"
-        "tiled,interleave,near_field_rays,wall_ms,gpu_ms,rel_mse,indirect_rel_mse,indirect_energy_ratio,rmse,max_abs,de00_mean,de00_p95,ratio_r,ratio_g,ratio_b,flicker,pareto\n";
+        "tiled,interleave,near_field_rays,environment_lights,wall_ms,gpu_ms,rel_mse,indirect_rel_mse,indirect_energy_ratio,rmse,max_abs,de00_mean,de00_p95,ratio_r,ratio_g,ratio_b,flicker,pareto\n";
     for (std::size_t k = 0; k < results.size(); ++k) {
         const SweepResult& r = results[k];
         const RenderSettings& s = r.settings;
@@ -60,7 +60,7 @@ std::string sweepCsv(const std::vector<SweepResult>& results) {
                std::to_string(s.unpooledVpls) + "," + std::to_string(s.poolMinRemoved) + "," +
                std::to_string(s.poolMaxAdded) + "," + std::to_string(s.vplShadowMapSize) + "," +
                std::to_string(s.rsmSize) + "," + fmt("%g", s.indirectClamp) + "," + (s.tiled ? "true" : "false") +
-               "," + std::to_string(s.interleave) + "," + std::to_string(s.nearFieldRays) + "," + fmt("%.4f", r.wallMs) + "," + fmt("%.4f", r.gpuMs) + "," + fmt("%.6g", r.relMse) + "," + fmt("%.6g", r.indirectRelMse) + "," + fmt("%.5f", r.indirectEnergyRatio) + "," +
+               "," + std::to_string(s.interleave) + "," + std::to_string(s.nearFieldRays) + "," + std::to_string(s.environmentLights) + "," + fmt("%.4f", r.wallMs) + "," + fmt("%.4f", r.gpuMs) + "," + fmt("%.6g", r.relMse) + "," + fmt("%.6g", r.indirectRelMse) + "," + fmt("%.5f", r.indirectEnergyRatio) + "," +
                fmt("%.6g", r.rmse) + "," + fmt("%.6g", r.maxAbs) + "," + fmt("%.4f", r.de00Mean) + "," +
                fmt("%.4f", r.de00P95) + "," + fmt("%.5f", r.channelRatio[0]) + "," + fmt("%.5f", r.channelRatio[1]) +
                "," + fmt("%.5f", r.channelRatio[2]) + "," + fmt("%.6g", r.flicker) + "," +

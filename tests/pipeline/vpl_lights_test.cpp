@@ -73,6 +73,39 @@ TEST(SplitBudget, SharesInProportionByLargestRemainderAndSumsToTheTotal) {
     }
 }
 
+// More lights than VPLs (an environment's many): the lights due less than one
+// VPL share one entry of the split, their VPLs given by systematic sampling and
+// scaled so that the group's whole flux is carried; lights due one or more keep
+// splitBudget's counts and their own flux.
+TEST(SplitKeepingFlux, CarriesEveryLightsFluxWhenThereAreMoreLightsThanVpls) {
+    const auto same = vpl::splitKeepingFlux(10, {3, 1}, 7);
+    EXPECT_EQ(same.counts, (std::vector<int>{8, 2}));
+    EXPECT_EQ(same.scale, (std::vector<float>{1.f, 1.f}));
+    TestRng rng{11};
+    for (int trial = 0; trial < 200; ++trial) {
+        std::vector<double> w(1 + rng.below(40));
+        for (double& x : w) x = rng.uniform() < 0.2 ? 0.0 : rng.uniform() * (rng.uniform() < 0.1 ? 20.0 : 1.0);
+        const int total = 1 + rng.below(30);
+        const auto s = vpl::splitKeepingFlux(total, w, std::uint64_t(trial));
+        const double sum = std::accumulate(w.begin(), w.end(), 0.0);
+        if (!(sum > 0)) continue;
+        EXPECT_EQ(std::accumulate(s.counts.begin(), s.counts.end(), 0), total);
+        // The flux the VPLs carry: each light's w over its count, times its scale, per VPL.
+        double carried = 0;
+        for (std::size_t i = 0; i < w.size(); ++i)
+            if (s.counts[i] > 0) carried += w[i] * s.scale[i];
+            else EXPECT_LT(total * w[i] / sum, 1.0) << "only a light due less than one VPL gets none";
+        EXPECT_NEAR(carried, sum, 1e-6 * sum) << "trial " << trial;
+    }
+    // 64 equal lights, 16 VPLs: a quarter of them carry all the flux, 4x each.
+    const auto env = vpl::splitKeepingFlux(16, std::vector<double>(64, 1.0), 3);
+    EXPECT_EQ(std::count(env.counts.begin(), env.counts.end(), 1), 16);
+    for (std::size_t i = 0; i < env.counts.size(); ++i)
+        if (env.counts[i]) {
+            EXPECT_FLOAT_EQ(env.scale[i], 4.f);
+        }
+}
+
 TEST(VplLights, ThePoolIsSharedByFluxAndEveryLightsFluxIsCarried) {
     // Light 1 reflects three times light 0's flux; light 2 is off.
     const RsmData dim = spotRsm({0.4f, 0.1f, 2.f}, 1.f), bright = spotRsm({-0.5f, 0.2f, 2.2f}, 3.f);
@@ -222,8 +255,8 @@ TEST(VplLights, InconsistentLightsThrow) {
     VplPool pool({8, 0, 8, false});
     EXPECT_THROW(vpl::stepPoolOfLights(pool, {{0, nullptr, false}}, {8}, 0, {}), std::invalid_argument);
     EXPECT_THROW(vpl::stepPoolOfLights(pool, {{1, &a, false}, {0, &a, false}}, {4, 4}, 0, {}), std::invalid_argument);
-    EXPECT_THROW(vpl::sampleVplsOfLights({{0, &a, false}}, {1, 2}, 0), std::invalid_argument);
-    const auto v = vpl::sampleVplsOfLights({{0, &a, false}, {3, &a, false}}, {2, 5}, 1);
+    EXPECT_THROW(vpl::sampleVplsOfLights({{0, nullptr, false}}, 2, 0), std::invalid_argument);
+    const auto v = vpl::sampleVplsOfLights({{0, &a, false}, {3, &a, false}}, 7, 1);
     ASSERT_EQ(v.size(), 7u);
     EXPECT_EQ(v[0].light, 0);
     EXPECT_EQ(v[6].light, 3);

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -148,9 +149,42 @@ TEST(ConfigOverrides, BackgroundIsTransparentOrAColour) {
     EXPECT_EQ(cfg.render.background, glm::vec3(0.5f, 0.f, 2.f));
     for (const char* bad : {"clear", "1,2", "1,2,3,4", "1,-2,3", "1,,3", "nan,0,0", ""}) {
         o.background = bad;
-        EXPECT_EQ(outcome(text, o), std::string("--background: expected transparent or R,G,B (three numbers >= 0, "
-                                                "linear radiance), got '") + bad + "'");
+        EXPECT_EQ(outcome(text, o), std::string("--background: expected transparent, environment or R,G,B (three "
+                                                "numbers >= 0, linear radiance), got '") + bad + "'");
     }
+}
+
+// --environment replaces the config's environment: a file (made absolute),
+// generated:sky or R,G,B; it is seen behind the scene unless a background was
+// chosen; --background environment without one names the option.
+TEST(ConfigOverrides, EnvironmentIsAFileTheSkyOrAColour) {
+    const std::string text = "scene: generated:relic_room\n";
+    const auto with = [&](const std::string& env, std::optional<std::string> background = {}) {
+        Config cfg = vpl::parseConfigText(text, "c.yaml", "/tmp");
+        ConfigOverrides o;
+        o.environment = env;
+        o.background = background;
+        vpl::applyOverrides(cfg, o, "c.yaml");
+        return cfg;
+    };
+    const Config sky = with("generated:sky");
+    EXPECT_TRUE(sky.environment.present);
+    EXPECT_EQ(sky.environment.file, "generated:sky");
+    EXPECT_TRUE(sky.render.environmentBackground);
+    const Config grey = with("0.2,0.2,0.2", "0,0,0");
+    EXPECT_TRUE(grey.environment.file.empty());
+    EXPECT_EQ(grey.environment.color, glm::vec3(0.2f));
+    EXPECT_FALSE(grey.render.environmentBackground) << "--background wins";
+    EXPECT_TRUE(std::filesystem::path(with("studio.hdr").environment.file).is_absolute());
+    ConfigOverrides o;
+    o.environment = "generated:sea";
+    EXPECT_EQ(outcome(text, o), "--environment: unknown generated environment 'generated:sea'; known: generated:sky");
+    o.environment = "1,-1,1";
+    EXPECT_EQ(outcome(text, o), "--environment: expected a file, generated:sky or R,G,B (three numbers >= 0), got '1,-1,1'");
+    ConfigOverrides b;
+    b.background = "environment";
+    EXPECT_EQ(outcome(text, b), "--background: background environment needs an environment (the config's "
+                                "`environment:` or --environment)");
 }
 
 // --effects replaces the config's effects: (every form), keeps effects_probe's

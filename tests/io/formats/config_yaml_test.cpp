@@ -524,7 +524,7 @@ const BadCase kBadCases[] = {
     {"camera not a map", "scene: a.glb\ncamera: [0, 0, 1]\n", "[0", "camera: expected a map"},
     {"light not a map", "scene: a.glb\nlights: [5]\n", "5]", "lights[0]: expected a map"},
     {"background another word", "scene: a.glb\nrender: {background: clear}\n", "clear",
-     "render.background: expected transparent or [r, g, b] (linear radiance), got 'clear'"},
+     "render.background: expected transparent, environment or [r, g, b] (linear radiance), got 'clear'"},
     {"lights another word", "scene: a.glb\nlights: studios\n", "studios",
      "lights: expected a list of lights or studio (the automatic key, fill and rim), got"},
     {"path not a map", "scene: a.glb\nlights:\n  - {name: a, type: point, path: [1]}\n", "[1]}", "lights[0].path: expected a map"},
