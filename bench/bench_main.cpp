@@ -18,6 +18,11 @@
 //           Renderer::advance (the pool step alone, as chunks, --resume and
 //           frame selections step over frames they do not write), and what
 //           the first frame drawn after the steps costs above its twin.
+//   environment: the same render with the project's sky (generated:sky) as an
+//           environment light at render.environment_lights 16, 32 (the
+//           default) and 64 against the config's own lights alone, on the
+//           config's sequence and again on a turntable (every environment
+//           light moving each frame: shadow maps and RSMs drawn anew).
 //   skinning: a skinned grid of 29,768 triangles (two joints bending it,
 //           pipeline/motion.h) in pooled mode: frames whose joints move
 //           against the same grid with its joints still, the same grid
@@ -76,11 +81,12 @@ struct Options {
     int warmup = 2;
     int tilingFrames = 3;
     std::string backend = "auto";
-    std::string only;  // "", "modes", "tiling", "gather", "replay" or "skinning"
+    std::string only;  // "", "modes", "tiling", "gather", "replay", "environment" or "skinning"
     std::string config = VPLPOOL_BENCH_DEFAULT_CONFIG;  // the gather bench's render
     int gatherFrames = 6;
     int replayFrames = 12;
     int skinFrames = 4;
+    int environmentFrames = 4;
     std::string csv;
 };
 
@@ -393,6 +399,64 @@ Scene skinnedGrid(int cells, bool morphed) {
     return s;
 }
 
+// The config's render with the sky as an environment light at three light
+// counts against its own lights alone; still and on a turntable.
+std::string benchEnvironment(const Options& o, Backend backend, std::vector<Row>& rows) {
+    const Config base = loadConfigFile(o.config);
+    const Scene plain = loadScene(base.scenePath);
+    Scene sky = plain;
+    sky.environment = std::make_shared<const Environment>(skyEnvironment(256, 128));
+    const std::string name = fs::path(o.config).filename().string();
+    std::fprintf(stderr, "vplpool-bench: %s, the environment light at %dx%d\n", name.c_str(), base.width, base.height);
+    const int counts[] = {0, 16, 32, 64};  // 0: no environment
+    std::string out;
+    char buf[512];
+    for (bool turning : {false, true}) {
+        std::vector<Variant> vs;
+        std::vector<Config> cfgs;
+        for (int n : counts) {
+            Config c = base;
+            c.render.backend = backend;
+            c.environment.present = n > 0;
+            c.render.environmentLights = n > 0 ? n : c.render.environmentLights;
+            c.turntable.enabled = turning;  // still: the config's own turntable too is off
+            c.turntable.periodFrames = 72.0;
+            Variant v;
+            v.name = (n > 0 ? "sky, " + std::to_string(n) + " environment lights" : std::string("the config's lights")) +
+                     (turning ? ", turntable" : "");
+            v.settings = c.render;
+            v.renderer = std::make_unique<gpu::Renderer>(n > 0 ? sky : plain, v.settings, base.width, base.height);
+            vs.push_back(std::move(v));
+            cfgs.push_back(c);
+        }
+        const int total = std::min(base.frames.count(), 2 + o.environmentFrames);
+        for (int f = 0; f < total; ++f) {
+            for (std::size_t i = 0; i < vs.size(); ++i) {
+                const FrameSetup setup = resolveFrame(counts[i] > 0 ? sky : plain, cfgs[i], base.frames.start + f);
+                gpu::RenderedFrame r = vs[i].renderer->render(setup);
+                if (f >= 2) {
+                    vs[i].frameMs.push_back(r.frameMs);
+                    for (const auto& [pass, ms] : r.passMs) vs[i].passMs[pass].push_back(ms);
+                    vs[i].shadowMaps.push_back(r.pool.shadowMaps);
+                }
+            }
+            std::fprintf(stderr, "\r  frame %d/%d", f + 1, total);
+            std::fflush(stderr);
+        }
+        std::fputc('\n', stderr);
+        for (const auto& v : vs) rows.push_back(rowOf("environment", name, base.width, base.height, v));
+        const double without = median(vs[0].frameMs);
+        std::snprintf(buf, sizeof buf,
+                      "- %s %dx%d%s: the sky at 16 / 32 / 64 environment lights = %.2fx / %.2fx / %.2fx the frame time "
+                      "of the config's lights alone (%.1f ms)\n",
+                      name.c_str(), base.width, base.height, turning ? " on a turntable" : "",
+                      median(vs[1].frameMs) / without, median(vs[2].frameMs) / without, median(vs[3].frameMs) / without,
+                      without);
+        out += buf;
+    }
+    return out;
+}
+
 std::string benchSkinning(const Options& o, Backend backend, const RenderSettings& counts, int w, int h,
                           std::vector<Row>& rows) {
     const Scene scene = skinnedGrid(122, false), morphScene = skinnedGrid(122, true);
@@ -482,7 +546,8 @@ int run(const Options& o) {
     Backend backend;
     if (!parseBackend(o.backend, backend)) throw InputError(SourceLoc{"--backend"}, "auto, egl or osmesa");
     const std::vector<std::string> scenes =
-        o.only == "gather" || o.only == "replay" || o.only == "skinning" ? std::vector<std::string>{}
+        o.only == "gather" || o.only == "replay" || o.only == "skinning" || o.only == "environment"
+            ? std::vector<std::string>{}
         : o.scenes.empty()                                               ? defaultScenes()
                                                                          : o.scenes;
 
@@ -594,6 +659,7 @@ int run(const Options& o) {
 
     if (o.only.empty() || o.only == "gather") summary += benchGather(o, backend, rows);
     if (o.only.empty() || o.only == "replay") summary += benchReplay(o, backend, rows);
+    if (o.only.empty() || o.only == "environment") summary += benchEnvironment(o, backend, rows);
     if (o.only.empty() || o.only == "skinning") summary += benchSkinning(o, backend, counts, w, h, rows);
 
     std::printf("| bench | scene | resolution | variant | frame ms | indirect ms | vpl_shadow ms | validation ms | rsm ms | shadow maps/frame |\n");
@@ -634,8 +700,8 @@ int main(int argc, char** argv) {
     app.add_option("--warmup", o.warmup, "frames rendered first and not measured (modes)")->capture_default_str();
     app.add_option("--tiling-frames", o.tilingFrames, "measured frames per variant (tiling; one warm-up)")->capture_default_str();
     app.add_option("--backend", o.backend, "auto | egl | osmesa")->capture_default_str();
-    app.add_option("--only", o.only, "modes | tiling | gather | replay | skinning")
-        ->check(CLI::IsMember({"modes", "tiling", "gather", "replay", "skinning"}));
+    app.add_option("--only", o.only, "modes | tiling | gather | replay | environment | skinning")
+        ->check(CLI::IsMember({"modes", "tiling", "gather", "replay", "environment", "skinning"}));
     app.add_option("--config", o.config, "the gather and replay benches' config (its scene, camera, lights, settings)")
         ->capture_default_str();
     app.add_option("--gather-frames", o.gatherFrames, "measured frames per variant (gather; two warm-up)")
@@ -643,6 +709,9 @@ int main(int argc, char** argv) {
     app.add_option("--replay-frames", o.replayFrames, "measured frames per variant (replay; two warm-up)")
         ->capture_default_str();
     app.add_option("--skin-frames", o.skinFrames, "measured frames per variant (skinning; two warm-up)")
+        ->capture_default_str();
+    app.add_option("--environment-frames", o.environmentFrames,
+                   "measured frames per variant (environment; two warm-up)")
         ->capture_default_str();
     app.add_option("--csv", o.csv, "also write the table as CSV");
     try {

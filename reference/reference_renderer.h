@@ -12,7 +12,13 @@
 // Transport: emission seen directly (never bounced, as on the GPU), direct
 // light from every punctual light with exact visibility (shadow rays), and
 // `bounces` diffuse bounces (cosine-sampled; at each bounce hit the direct
-// light reflected there). Deterministic for a seed whatever the thread count:
+// light reflected there). The scene's environment (pipeline/environment.h) is
+// integrated itself, not the GPU's directional lights for it (FrameLight::
+// environment, skipped): at the visible surface and at every bounce hit, one
+// direction from its importance sampling and one from the cosine lobe per
+// estimate, each with a shadow ray, combined by the balance heuristic; camera
+// rays that escape see it with render.background: environment; media scatter
+// it. Deterministic for a seed whatever the thread count:
 // every pixel draws from its own random stream.
 //
 // Media (Scene::volumes, pipeline/volume.h): camera rays gather single
