@@ -285,3 +285,17 @@ TEST_F(BadInput, PositionsPastTheLimitAreRefusedAtTheirLine) {
                                        "intensity: 10}\n");
     expectRefused((dir_ / "far_light.yaml").string(), {"far_light.yaml:3:", "is too far from the origin: -2e7"});
 }
+
+// An environment that cannot be read stops the render before any output,
+// naming the file and where it was given (the config's line, or --environment).
+TEST_F(BadInput, EnvironmentsThatCannotBeRead) {
+    const std::string room = (dir_ / "room.glb").string();
+    expectRefused("--scene " + room + " --environment " + (dir_ / "missing.hdr").string(),
+                  {"--environment: environment image not found: " + (dir_ / "missing.hdr").string()});
+    writeText(dir_ / "not_an_image.exr", "this is not an image");
+    expectRefused("--scene " + room + " --environment " + (dir_ / "not_an_image.exr").string(),
+                  {"not_an_image.exr", "not a readable image"});
+    writeText(dir_ / "env.yaml", "scene: room.glb\nenvironment:\n  file: nowhere/sky.exr\n  intensity: 2\n");
+    expectRefused((dir_ / "env.yaml").string(), {"env.yaml:3:9: environment image not found"});
+    expectRefused("--scene " + room + " --background environment", {"--background: background environment needs"});
+}
