@@ -167,14 +167,17 @@ FrameCamera gltfCamera(const Scene& scene, const Camera& c, const CameraSpec& sp
     return cam;
 }
 
-// Frames the bounding sphere from the front (+Z) and above, looking at its centre.
+// Frames the bounding sphere from the front (+Z) and above, looking at its
+// centre, from the distance at which its silhouette spans kAutoFrameFill of
+// the frame's narrower side (tan of its angular radius = kAutoFrameFill x tan
+// of half the narrower field of view), at any aspect ratio.
 FrameCamera autoCamera(const Scene& scene, const CameraSpec& spec, float aspect, const glm::mat4& rig) {
     glm::vec3 centre = scene.bounds.center();
     float radius = scene.bounds.radius() > 0.f ? scene.bounds.radius() : 1.f;
     float yfov = spec.yfovRad;
     float hfov = 2.f * std::atan(std::tan(yfov * 0.5f) * aspect);
     float fov = std::min(yfov, hfov);
-    float distance = radius / std::sin(fov * 0.5f);
+    float distance = radius / std::sin(std::atan(kAutoFrameFill * std::tan(fov * 0.5f)));
     glm::vec3 fromCentre = glm::normalize(glm::vec3(0.f, 0.4f, 1.f));
     return lookAtCamera(centre + fromCentre * distance, centre, {0.f, 1.f, 0.f}, yfov, aspect, scene, spec, rig);
 }

@@ -50,6 +50,10 @@ struct FrameSetup {
     GeometryPose pose;
 };
 
+// The automatic camera's framing: the bounding sphere's silhouette spans this
+// share of the frame's narrower side (a 5% margin at each edge).
+inline constexpr float kAutoFrameFill = 0.9f;
+
 // Resolves camera, lights and the meshes' motion for a frame at time frame / fps. Throws InputError
 // (with the config's location) when the config names a glTF camera or light the
 // scene lacks, overrides a glTF light twice, adds a light without a type, aims a

@@ -261,6 +261,17 @@ TEST_P(VplModesCostly, StatuePooledKeepsTheSelfOcclusionThatRsmMisses) {
     cfg.render.vplCount = 128;
     cfg.render.unpooledVpls = 16;
     cfg.render.toneMap = ToneMap::Clamp;
+    // The view this test was measured from: the automatic camera's before its
+    // framing kept a margin (the bounding sphere tangent to the field of view).
+    // At 64^2 the bust's indirect light comes from a few VPLs, and the margin
+    // alone moved pooled / allsm from 0.91 to 0.897.
+    {
+        const glm::vec3 centre = scene.bounds.center();
+        cfg.camera.kind = CameraSpec::Kind::LookAt;
+        cfg.camera.target = centre;
+        cfg.camera.position =
+            centre + glm::normalize(glm::vec3(0.f, 0.4f, 1.f)) * (scene.bounds.radius() / std::sin(cfg.camera.yfovRad * 0.5f));
+    }
     // The studio rig's key alone (the automatic light this test was measured
     // under): with the fill and rim the 128 VPLs are shared by three lights and
     // the few near-field VPLs that light the bust at 64^2 move pooled / allsm

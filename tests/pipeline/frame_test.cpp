@@ -507,6 +507,32 @@ TEST(Frame, LightsStudioAddsTheRigAfterTheFilesLights) {
     EXPECT_EQ(resolveFrame(scene, config, 0).lights.size(), 1u);  // the file's light alone: no rig
 }
 
+// The automatic camera frames the bounding sphere at any aspect ratio: its
+// silhouette spans kAutoFrameFill of the narrower side, centred, a margin of
+// (1 - kAutoFrameFill) / 2 at each edge of that side.
+TEST(Frame, TheAutomaticCameraFramesTheBoundingSphereWithAMargin) {
+    Scene scene = boxScene();
+    const glm::vec3 centre = scene.bounds.center();
+    const float radius = scene.bounds.radius();
+    for (auto [w, h] : {std::pair{256, 256}, std::pair{512, 256}, std::pair{128, 384}}) {
+        Config config;
+        config.width = w;
+        config.height = h;
+        const FrameSetup f = resolveFrame(scene, config, 0);
+        const glm::vec3 eye = f.camera.position;
+        const float d = glm::length(centre - eye);
+        // The silhouette's angular radius, and its extent on the image plane in NDC of each side.
+        const float tanAlpha = std::tan(std::asin(radius / d));
+        const float tanHalfY = 1.f / f.camera.clipFromView[1][1], tanHalfX = 1.f / f.camera.clipFromView[0][0];
+        const float extentY = tanAlpha / tanHalfY, extentX = tanAlpha / tanHalfX;
+        EXPECT_NEAR(std::max(extentX, extentY), kAutoFrameFill, 1e-4f) << w << "x" << h;
+        // The centre projects to the frame's centre.
+        const glm::vec4 c = f.camera.clipFromView * f.camera.viewFromWorld * glm::vec4(centre, 1.f);
+        EXPECT_NEAR(c.x / c.w, 0.f, 1e-5f);
+        EXPECT_NEAR(c.y / c.w, 0.f, 1e-5f);
+    }
+}
+
 // The automatic key follows the camera's view: a camera looking along +Z (from
 // the scene's -Z side, as the Khronos Duck's does) gets its key on its own side,
 // above and to its right, as the automatic camera (looking along -Z) has it;
