@@ -3,6 +3,7 @@
 // environment is seen behind the scene unless render.background says
 // otherwise, render.environment_lights and the sweep's axis parse, and every
 // bad value is an InputError at its line and column (a file at its `file:`).
+#include "config_parse.h"
 #include "io/formats/config_yaml.h"
 #include "io/formats/environment_source.h"
 #include "pipeline/error.h"
@@ -12,17 +13,8 @@
 namespace vpl {
 namespace {
 
-Config parse(const std::string& text) { return parseConfigText(text, "env.yaml", "/cfg"); }
-
-InputError parseError(const std::string& text) {
-    try {
-        parse(text);
-    } catch (const InputError& e) {
-        return e;
-    }
-    ADD_FAILURE() << "expected an InputError for:\n" << text;
-    return InputError(SourceLoc{}, "");
-}
+Config parse(const std::string& text) { return vpltest::parseConfigAs("env.yaml", text); }
+InputError parseError(const std::string& text) { return vpltest::configErrorAs("env.yaml", text); }
 
 }  // namespace
 

@@ -3,6 +3,7 @@
 // transform is translation * rotation * scale (or the matrix), and every bad
 // entry is an InputError at its line and column. A generated box needs no
 // file: loadVolumes turns it into a constant Volume the renderers share.
+#include "config_parse.h"
 #include "io/formats/config_yaml.h"
 #include "io/formats/volume_source.h"
 
@@ -14,18 +15,8 @@
 namespace vpl {
 namespace {
 
-Config parse(const std::string& text) { return parseConfigText(text, "vol.yaml", "/cfg"); }
-
-// The InputError parse throws, or a failure when it does not.
-InputError parseError(const std::string& text) {
-    try {
-        parse(text);
-    } catch (const InputError& e) {
-        return e;
-    }
-    ADD_FAILURE() << "expected an InputError for:\n" << text;
-    return InputError(SourceLoc{}, "");
-}
+Config parse(const std::string& text) { return vpltest::parseConfigAs("vol.yaml", text); }
+InputError parseError(const std::string& text) { return vpltest::configErrorAs("vol.yaml", text); }
 
 }  // namespace
 
