@@ -53,6 +53,16 @@ int vplShadowLayers(const RenderSettings& s) {
     }
 }
 
+std::uint64_t environmentMapsBytes(const Config& cfg) {
+    if (!cfg.environment.present) return 0;
+    const RenderSettings& s = cfg.render;
+    const std::uint64_t shadow = std::uint64_t(s.shadowMapSize) * std::uint64_t(s.shadowMapSize) * kShadowMapBytesPerTexel;
+    const std::uint64_t rsm = s.mode == RenderMode::Direct
+                                  ? 0
+                                  : std::uint64_t(s.rsmSize) * std::uint64_t(s.rsmSize) * kRsmBytesPerTexel;
+    return std::uint64_t(std::max(s.environmentLights, 0)) * (shadow + rsm);
+}
+
 void checkRenderFits(const Config& cfg, const DeviceLimits& lim) {
     const SourceLoc& resAt = cfg.resolutionWhere;
     const std::string res = std::to_string(cfg.width) + "x" + std::to_string(cfg.height);
@@ -90,6 +100,17 @@ void checkRenderFits(const Config& cfg, const DeviceLimits& lim) {
                                      std::to_string(layers) + " (vpls - unpooled_vpls " + std::to_string(s.unpooledVpls) +
                                      ") with a shadow-map layer each, and this GL device allows " + limit +
                                      " (GL_MAX_ARRAY_TEXTURE_LAYERS): at most " + limit + " pooled VPLs");
+    }
+    const std::uint64_t envBytes = environmentMapsBytes(cfg);
+    if (envBytes > kEnvironmentMapsBudgetBytes) {
+        const std::uint64_t perLight = envBytes / std::uint64_t(s.environmentLights);
+        refuse(cfg.environment.where,
+               std::to_string(s.environmentLights) + " environment lights (render.environment_lights) with "
+               "shadow_map_size " + std::to_string(s.shadowMapSize) +
+                   (s.mode == RenderMode::Direct ? "" : " and rsm_size " + std::to_string(s.rsmSize)) + " need " +
+                   gib(envBytes) + " for their shadow maps" + (s.mode == RenderMode::Direct ? "" : " and RSMs") +
+                   ", more than the budget of " + gib(kEnvironmentMapsBudgetBytes) + ": at most " +
+                   std::to_string(kEnvironmentMapsBudgetBytes / perLight) + " lights at these sizes");
     }
 }
 

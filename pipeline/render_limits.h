@@ -52,9 +52,19 @@ inline constexpr std::uint64_t kFrameBytesPerPixel = 128;
 // (7680x4320) and 8192x4096 fit and 8192x8192 does not.
 inline constexpr std::uint64_t kFrameBudgetBytes = std::uint64_t(4) << 30;
 
+// An environment's directional lights (render.environment_lights) each hold a
+// shadow map (GL_DEPTH_COMPONENT32F: 4 bytes a texel) and, in the modes that
+// bounce, a kept RSM (position, normal, flux: 44 bytes a texel, host memory):
+// together within kEnvironmentMapsBudgetBytes.
+inline constexpr std::uint64_t kShadowMapBytesPerTexel = 4, kRsmBytesPerTexel = 44;
+inline constexpr std::uint64_t kEnvironmentMapsBudgetBytes = std::uint64_t(4) << 30;
+std::uint64_t environmentMapsBytes(const Config& config);
+
 // The resolution (width and height each at most the device's texture,
-// renderbuffer and viewport size; the frame's buffers within kFrameBudgetBytes)
-// and the VPL shadow-map layers (vplShadowLayers at most maxArrayTextureLayers).
+// renderbuffer and viewport size; the frame's buffers within kFrameBudgetBytes),
+// the VPL shadow-map layers (vplShadowLayers at most maxArrayTextureLayers) and
+// an environment's maps (environmentMapsBytes within kEnvironmentMapsBudgetBytes,
+// reported at the config's `environment:`).
 void checkRenderFits(const Config& config, const DeviceLimits& limits);
 
 }  // namespace vpl

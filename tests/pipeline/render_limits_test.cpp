@@ -127,3 +127,24 @@ TEST(RenderFits, ResolutionAgainstTheDeviceAndTheFrameBudget) {
     EXPECT_EQ(refusal([&] { checkRenderFits(cfg, llvmpipe()); }).rfind("a.yaml:7:13: resolution: 16384x16384 needs", 0),
               0u);
 }
+
+// An environment's lights' shadow maps and kept RSMs within their budget,
+// refused at the config's `environment:` with the most lights that fit.
+TEST(RenderFits, AnEnvironmentsMapsWithinTheirBudget) {
+    Config cfg;
+    cfg.environment.present = true;
+    cfg.environment.where = SourceLoc{"a.yaml", 5, 14, {}};
+    EXPECT_EQ(environmentMapsBytes(cfg), 32ull * (1024 * 1024 * 4 + 128 * 128 * 44));  // the defaults: 0.15 GiB
+    EXPECT_EQ(refusal([&] { checkRenderFits(cfg, llvmpipe()); }), "");
+    cfg.render.environmentLights = 256;
+    cfg.render.shadowMapSize = 8192;
+    const std::string over = refusal([&] { checkRenderFits(cfg, llvmpipe()); });
+    EXPECT_EQ(over.rfind("a.yaml:5:14: 256 environment lights (render.environment_lights) with shadow_map_size 8192 "
+                         "and rsm_size 128 need 64.2 GiB", 0),
+              0u)
+        << over;
+    EXPECT_NE(over.find("at most 15 lights at these sizes"), std::string::npos) << over;
+    cfg.environment.present = false;
+    EXPECT_EQ(environmentMapsBytes(cfg), 0u);
+    EXPECT_EQ(refusal([&] { checkRenderFits(cfg, llvmpipe()); }), "");
+}
