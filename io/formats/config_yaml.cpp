@@ -1,5 +1,6 @@
 #include "io/formats/config_yaml.h"
 
+#include "io/formats/config_environment.h"
 #include "io/formats/config_volumes.h"
 #include "io/formats/scene_gen.h"
 #include "io/formats/yaml_reader.h"
@@ -69,7 +70,6 @@ private:
     void parseSweep(const Val& v, SweepSpec& sweep) const;
     void parseEffects(const Val& v, EffectsSettings& effects) const;
     void parseEffectsProbe(const Val& v, EffectsSettings& effects) const;
-    void parseEnvironment(const Val& v, EnvironmentSpec& env) const;
     // A pattern with Blender/Nuke's `#` padding or `{frame}` / `{frame:0N}`,
     // as the printf form frame names are made from (`%` then literal: `%%`);
     // a printf pattern as it is.
@@ -434,36 +434,6 @@ void Parser::parseFrames(const Val& v, FrameRange& frames) const {
     }
 }
 
-// environment: FILE | generated:sky | {file | color, intensity, rotation_deg}.
-void Parser::parseEnvironment(const Val& v, EnvironmentSpec& env) const {
-    env.present = true;
-    env.where = v.where;
-    env.fileWhere = v.where;
-    const auto setFile = [&](const Val& f) {
-        const std::string file = string(f);
-        if (file.empty()) fail(f, "must not be empty (an .exr or .hdr file, or generated:sky)");
-        if (file.rfind(kGeneratedPrefix, 0) == 0 && file != std::string(kGeneratedPrefix) + "sky")
-            fail(f, "unknown generated environment '" + file + "'; known: generated:sky");
-        env.file = resolvePath(file);
-        env.fileWhere = f.where;
-    };
-    if (v.node.IsScalar()) {
-        setFile(v);
-        return;
-    }
-    if (!v.node.IsMap())
-        fail(v, "expected a file, generated:sky, or a map with file or color, got " + describe(v.node));
-    const Fields f = fields(v, {"file", "color", "intensity", "rotation_deg"});
-    const Val* file = f.get("file");
-    const Val* color = f.get("color");
-    if (file && color) fail(*color, "give `file` or `color`, not both");
-    if (!file && !color) fail(v, "needs `file` (an .exr or .hdr image, or generated:sky) or `color` ([r, g, b] radiance)");
-    if (file) setFile(*file);
-    if (color) env.color = nonNegativeVec3(*color);
-    if (const Val* p = f.get("intensity")) env.intensity = floatIn(*p, 0.0, 1e6);
-    if (const Val* p = f.get("rotation_deg")) env.rotationDeg = floatIn(*p, -36000.0, 36000.0);
-}
-
 void Parser::parseResolution(const Val& v, Config& config) const {
     config.resolutionWhere = SourceLoc{v.where.file, v.where.line, v.where.column, v.path};
     if (v.node.IsScalar()) {
@@ -768,7 +738,7 @@ Config Parser::parse(const std::string& text) {
     }
     if (const Val* p = f.get("volumes")) config.volumes = parseVolumes(*this, *p, baseDir_);
     if (const Val* p = f.get("environment")) {
-        parseEnvironment(*p, config.environment);
+        config.environment = parseEnvironment(*this, *p, [this](const std::string& path) { return resolvePath(path); });
         // Seen behind the scene unless render.background says otherwise.
         if (!config.render.backgroundSet) config.render.environmentBackground = true;
     }
