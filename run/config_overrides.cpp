@@ -1,6 +1,7 @@
 #include "run/config_overrides.h"
 
 #include "io/formats/config_yaml.h"
+#include "io/formats/environment_source.h"
 #include "pipeline/effect_choice.h"
 #include "pipeline/render_limits.h"
 #include "pipeline/sequence.h"
@@ -152,8 +153,8 @@ void applyEnvironment(const std::string& text, Config& cfg) {
     env.where = env.fileWhere = where;
     glm::vec3 rgb(0.f);
     if (text.rfind("generated:", 0) == 0) {
-        if (text != "generated:sky")
-            throw InputError(where, "unknown generated environment '" + text + "'; known: generated:sky");
+        if (text != kGeneratedSky)
+            throw InputError(where, "unknown generated environment '" + text + "'; known: " + kGeneratedSky);
         env.file = text;
     } else if (text.find(',') != std::string::npos && !fs::exists(text)) {
         if (!parseRgb(text, rgb))

@@ -1,5 +1,7 @@
 #include "io/formats/config_environment.h"
 
+#include "io/formats/environment_source.h"
+
 namespace vpl {
 
 EnvironmentSpec parseEnvironment(const yaml::Reader& r, const yaml::Val& v,
@@ -13,8 +15,8 @@ EnvironmentSpec parseEnvironment(const yaml::Reader& r, const yaml::Val& v,
     const auto setFile = [&](const Val& f) {
         const std::string file = r.string(f);
         if (file.empty()) r.fail(f, "must not be empty (an .exr or .hdr file, or generated:sky)");
-        if (file.rfind(generated, 0) == 0 && file != generated + "sky")
-            r.fail(f, "unknown generated environment '" + file + "'; known: generated:sky");
+        if (file.rfind(generated, 0) == 0 && file != kGeneratedSky)
+            r.fail(f, "unknown generated environment '" + file + "'; known: " + kGeneratedSky);
         env.file = resolvePath(file);
         env.fileWhere = f.where;
     };

@@ -21,7 +21,7 @@ std::shared_ptr<const Environment> loadEnvironment(const EnvironmentSpec& spec) 
         Environment e = Environment::uniform(spec.color * spec.intensity);
         return std::make_shared<const Environment>(std::move(e));
     }
-    if (spec.file == "generated:sky") {
+    if (spec.file == kGeneratedSky) {
         Environment sky = skyEnvironment(kGeneratedSkyWidth, kGeneratedSkyHeight);
         if (spec.intensity == 1.f) return std::make_shared<const Environment>(std::move(sky));
         Environment e = Environment::image(sky.width(), sky.height(), sky.texels(), spec.intensity);

@@ -19,7 +19,8 @@ using EnvironmentImageReader = ImageRgbF (*)(const std::string& path, long long 
 // Installed once at start-up, before any scene is loaded.
 void setEnvironmentImageReader(EnvironmentImageReader reader);
 
-// The generated environment's size (generated:sky).
+// The one generated environment, and its size.
+inline constexpr const char* kGeneratedSky = "generated:sky";
 inline constexpr int kGeneratedSkyWidth = 256, kGeneratedSkyHeight = 128;
 
 // Null when the spec is not present. InputError at the spec's file (or key)
