@@ -90,7 +90,8 @@ int runSweep(const SweepOptions& o) {
         ref::ReferenceSettings directOnly = rs;
         directOnly.bounces = 0;
         // Direct light from punctual lights is exact: no sampling; an environment's is sampled.
-        if (!scene.environment) directOnly.samplesPerPixel = 1;
+        if (std::none_of(frames.begin(), frames.end(), [](const FrameSetup& f) { return bool(f.environment); }))
+            directOnly.samplesPerPixel = 1;
         const ref::ReferenceRenderer directTracer(scene, cfg.render, directOnly, cfg.width, cfg.height);
         ensureWritableFolder(folder + "/reference");
         for (const FrameSetup& setup : frames) {

@@ -133,8 +133,11 @@ struct OcioSettings {
     SourceLoc configWhere, displayWhere, viewWhere;
 };
 
-// render.environment_lights' default and bounds (docs/accuracy.md, "Environment").
+// render.environment_lights' defaults and bounds (docs/accuracy.md, "Environment"
+// and "The studio rig's environment"): the config's environment, the studio
+// rig's dim uniform one (pipeline/studio_rig.h), the most either may have.
 inline constexpr int kDefaultEnvironmentLights = 32;
+inline constexpr int kStudioEnvironmentLights = 8;
 inline constexpr int kMaxEnvironmentLights = 256;
 
 struct RenderSettings {
@@ -160,7 +163,12 @@ struct RenderSettings {
     std::uint64_t seed = 0;
     // The environment light's directional lights on the GPU (pipeline/environment.h
     // environmentLights; the reference integrates the environment exactly).
-    int environmentLights = kDefaultEnvironmentLights;
+    // 0: not chosen, the default for the frame's environment (environmentLightsFor).
+    int environmentLights = 0;
+    int environmentLightsFor(bool studioEnvironment) const {
+        return environmentLights > 0 ? environmentLights
+                                     : studioEnvironment ? kStudioEnvironmentLights : kDefaultEnvironmentLights;
+    }
 
     // Indirect light (modes rsm, pooled, allsm).
     int vplCount = 256;           // VPLs shaded per frame in every mode

@@ -177,6 +177,7 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
     std::vector<bool> drawn;
     std::vector<bool> studio;  // per light: the studio rig's (pipeline/studio_rig.h)
     std::vector<bool> fromEnvironment;  // per light: one of the environment's (pipeline/environment.h)
+    std::string environmentSource;      // the frames' environment (FrameSetup::environment), for the reasons
     FrameSetup previous;
     bool hasPrevious = false;
     bool targetsCurrent = false;  // the image targets hold `previous`'s image (not after a stepped frame)
@@ -192,6 +193,7 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
                 studio.push_back(l.studio);
                 fromEnvironment.push_back(l.environment);
             }
+            if (cur.environment) environmentSource = cur.environment->source;
             directComputed.resize(cur.lights.size());
             shadowComputed.resize(cur.lights.size());
             litFrames.assign(cur.lights.size(), 0);
@@ -268,8 +270,8 @@ EffectPlan planEffects(const Scene& scene, const Config& config, const std::func
             d.reason = std::string(config.studioLights ? "the studio rig, as lights: studio asks"
                                                        : "the studio rig, added: nothing else lights the frame") +
                        " (placed from the camera's view); " + d.reason;
-        if (fromEnvironment[i] && scene.environment)
-            d.reason = "the environment (" + scene.environment->source + "): one of its " +
+        if (fromEnvironment[i])
+            d.reason = "the environment (" + environmentSource + "): one of its " +
                        std::to_string(std::count(fromEnvironment.begin(), fromEnvironment.end(), true)) +
                        " directional lights (render.environment_lights); " + d.reason;
         d.passes = "direct";

@@ -345,11 +345,12 @@ std::vector<FrameLight> resolveLights(const Scene& scene, const Config& config, 
 
 // The environment's directional lights (pipeline/environment.h), turned by
 // rotation_deg about +Y and then by the turntable with everything else.
-void addEnvironmentLights(const Environment& env, const Config& config, const glm::mat4& rig, FrameSetup& setup) {
+void addEnvironmentLights(const Environment& env, bool studio, const Config& config, const glm::mat4& rig,
+                          FrameSetup& setup) {
     const glm::mat3 worldFromEnv = glm::mat3(rig) * glm::mat3(glm::rotate(glm::mat4(1.f), glm::radians(config.environment.rotationDeg),
                                                                          glm::vec3(0.f, 1.f, 0.f)));
     setup.environmentFromWorld = glm::transpose(worldFromEnv);
-    const std::vector<EnvironmentLight> cut = environmentLights(env, config.render.environmentLights);
+    const std::vector<EnvironmentLight> cut = environmentLights(env, config.render.environmentLightsFor(studio));
     for (std::size_t i = 0; i < cut.size(); ++i) {
         FrameLight fl;
         fl.name = "env_" + std::to_string(i);
@@ -371,7 +372,9 @@ FrameSetup resolveFrame(const Scene& scene, const Config& config, int frame) {
     const glm::mat4 rig = studioRig(scene, config.turntable, frame);
     setup.camera = resolveCamera(scene, config, setup.timeSec, rig);
     setup.lights = resolveLights(scene, config, setup.timeSec, setup.camera, rig);
-    if (scene.environment) addEnvironmentLights(*scene.environment, config, rig, setup);
+    const bool rigged = std::any_of(setup.lights.begin(), setup.lights.end(), [](const FrameLight& l) { return l.studio; });
+    setup.environment = scene.environment ? scene.environment : rigged ? studioEnvironment() : nullptr;
+    if (setup.environment) addEnvironmentLights(*setup.environment, !scene.environment, config, rig, setup);
     setup.pose = geometryPose(scene, setup.timeSec);
     return setup;
 }

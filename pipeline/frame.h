@@ -6,6 +6,7 @@
 #include "pipeline/scene.h"
 
 #include <functional>
+#include <memory>
 #include <vector>
 
 namespace vpl {
@@ -40,6 +41,10 @@ struct FrameSetup {
     float timeSec = 0.f;
     FrameCamera camera;
     std::vector<FrameLight> lights;
+    // The environment that lights the frame: the scene's (config environment:),
+    // else the studio rig's (studioEnvironment) when the rig lights it, else null.
+    // Its directional lights are among `lights` (FrameLight::environment).
+    std::shared_ptr<const Environment> environment;
     // World direction -> environment-space direction (pipeline/environment.h):
     // the environment's rotation_deg about +Y, and a turntable's turn, which
     // carries the environment with the camera and the lights.
@@ -60,7 +65,8 @@ inline constexpr float kAutoFrameFill = 0.9f;
 // light at its own position, or leaves a spot's cone invalid. When no light
 // remains, or the config asks for it (lights: studio), the studio rig
 // (pipeline/studio_rig.h: auto_key, auto_fill, auto_rim) lights the bounds from
-// the camera's view (docs/config.md). With a turntable, the camera and every
+// the camera's view, with its dim uniform environment when the scene has none
+// (docs/config.md). With a turntable, the camera and every
 // light (the rig's included) revolve together about its axis, so the object
 // seems to turn under them.
 FrameSetup resolveFrame(const Scene& scene, const Config& config, int frame);

@@ -60,7 +60,7 @@ std::uint64_t environmentMapsBytes(const Config& cfg) {
     const std::uint64_t rsm = s.mode == RenderMode::Direct
                                   ? 0
                                   : std::uint64_t(s.rsmSize) * std::uint64_t(s.rsmSize) * kRsmBytesPerTexel;
-    return std::uint64_t(std::max(s.environmentLights, 0)) * (shadow + rsm);
+    return std::uint64_t(s.environmentLightsFor(false)) * (shadow + rsm);
 }
 
 void checkRenderFits(const Config& cfg, const DeviceLimits& lim) {
@@ -103,9 +103,9 @@ void checkRenderFits(const Config& cfg, const DeviceLimits& lim) {
     }
     const std::uint64_t envBytes = environmentMapsBytes(cfg);
     if (envBytes > kEnvironmentMapsBudgetBytes) {
-        const std::uint64_t perLight = envBytes / std::uint64_t(s.environmentLights);
+        const std::uint64_t perLight = envBytes / std::uint64_t(s.environmentLightsFor(false));
         refuse(cfg.environment.where,
-               std::to_string(s.environmentLights) + " environment lights (render.environment_lights) with "
+               std::to_string(s.environmentLightsFor(false)) + " environment lights (render.environment_lights) with "
                "shadow_map_size " + std::to_string(s.shadowMapSize) +
                    (s.mode == RenderMode::Direct ? "" : " and rsm_size " + std::to_string(s.rsmSize)) + " need " +
                    gib(envBytes) + " for their shadow maps" + (s.mode == RenderMode::Direct ? "" : " and RSMs") +

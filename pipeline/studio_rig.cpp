@@ -73,4 +73,13 @@ std::vector<FrameLight> studioRig(const Scene& scene, const FrameCamera& camera,
             spotAt("auto_rim", centre, radius, distance, kRimOffset, turn, kStudioRimLux, rig)};
 }
 
+const std::shared_ptr<const Environment>& studioEnvironment() {
+    static const std::shared_ptr<const Environment> env = [] {
+        Environment e = Environment::uniform(glm::vec3(kStudioEnvironmentRadiance));
+        e.source = "the studio rig's dim uniform environment";
+        return std::make_shared<const Environment>(std::move(e));
+    }();
+    return env;
+}
+
 }  // namespace vpl

@@ -13,10 +13,15 @@
 // keeps them as they are), so a file's own camera looking from -Z is lit from
 // its own side. A camera inside the bounds (a room, a closed vitrine) gets one
 // spot just above it that points where it looks (a rig outside would light
-// the walls' backs). docs/config.md, "Automatic light".
+// the walls' backs). With the spots comes a dim uniform environment
+// (studioEnvironment), unless the scene has an environment of its own: it
+// lights what none of the spots reaches (the dark side, a cavity's floor)
+// with its visibility, as a studio's walls do. docs/config.md, "Automatic light".
+#include "pipeline/environment.h"
 #include "pipeline/frame.h"
 #include "pipeline/scene.h"
 
+#include <memory>
 #include <vector>
 
 namespace vpl {
@@ -25,6 +30,9 @@ namespace vpl {
 inline constexpr float kStudioKeyLux = 3.14159265358979f;
 inline constexpr float kStudioFillLux = 0.35f * kStudioKeyLux;  // a key-to-fill ratio near 3:1
 inline constexpr float kStudioRimLux = 0.6f * kStudioKeyLux;
+// The rig's environment: uniform grey radiance, so a surface open to all of it
+// has radiance 0.1 x its albedo, a tenth of what the key gives it.
+inline constexpr float kStudioEnvironmentRadiance = 0.1f;
 
 // The rig for `camera` (the frame's, after a turntable's turn `rig`) seen from
 // `unrigged` (the same camera before the turn: the rig's offsets follow its
@@ -32,5 +40,9 @@ inline constexpr float kStudioRimLux = 0.6f * kStudioKeyLux;
 // key, fill and rim; a camera inside the bounds, the key alone above it.
 std::vector<FrameLight> studioRig(const Scene& scene, const FrameCamera& camera, const FrameCamera& unrigged,
                                   const glm::mat4& rig);
+
+// The rig's dim uniform environment (kStudioEnvironmentRadiance), one shared
+// instance; its source names it for `plan`.
+const std::shared_ptr<const Environment>& studioEnvironment();
 
 }  // namespace vpl

@@ -5,6 +5,7 @@
 #include "pipeline/display.h"
 #include "pipeline/error.h"
 #include "pipeline/motion.h"
+#include "pipeline/studio_rig.h"
 #include "pipeline/volume.h"
 
 #include <embree3/rtcore.h>
@@ -113,12 +114,27 @@ struct ReferenceRenderer::Impl {
     Material defaultMaterial;
     float offsetFloor = 1e-6f;            // smallest ray-origin offset, from the scene's size
     float sceneRadius = 1.f;  // the GPU's RenderSpace radius: the unit of the isolation settings
-    // The environment light's importance sampling (pipeline/environment.h); null without one.
-    std::unique_ptr<EnvironmentSampler> envSampler;
+    // The importance sampling (pipeline/environment.h) of each environment a
+    // frame can have (FrameSetup::environment): the scene's, the studio rig's.
+    std::vector<std::pair<const Environment*, std::unique_ptr<EnvironmentSampler>>> envSamplers;
+
+    // A frame's environment: its radiance, its sampling, and the turn from world directions.
+    struct FrameEnvironment {
+        const Environment* env = nullptr;
+        const EnvironmentSampler* sampler = nullptr;  // null: the frame has no environment
+        glm::mat3 fromWorld{1.f};
+    };
 
     Impl(const Scene& s, const RenderSettings& d, const ReferenceSettings& rs, int w, int h)
         : scene(s), display(d), settings(rs), width(w), height(h) {
-        if (scene.environment) envSampler = std::make_unique<EnvironmentSampler>(*scene.environment);
+        for (const Environment* e : {scene.environment.get(), studioEnvironment().get()})
+            if (e) envSamplers.emplace_back(e, std::make_unique<EnvironmentSampler>(*e));
+    }
+
+    const EnvironmentSampler* samplerOf(const Environment* e) const {
+        for (const auto& [env, sampler] : envSamplers)
+            if (env == e) return sampler.get();
+        return nullptr;
     }
 
     ~Impl() {
@@ -400,20 +416,20 @@ struct ReferenceRenderer::Impl {
 
     // The radiance the environment sends along world direction -toEnv, seen
     // unoccluded from `origin` in direction toEnv (through the media), or 0.
-    glm::vec3 environmentArriving(const glm::vec3& origin, const glm::vec3& toEnv, const glm::mat3& envFromWorld,
+    glm::vec3 environmentArriving(const glm::vec3& origin, const glm::vec3& toEnv, const FrameEnvironment& e,
                                   std::uint64_t& rays) const {
         ++rays;
         if (occluded(origin, toEnv, kInf)) return glm::vec3(0.f);
-        return scene.environment->radiance(envFromWorld * toEnv) * mediaTransmittance(origin, toEnv, kInf);
+        return e.env->radiance(e.fromWorld * toEnv) * mediaTransmittance(origin, toEnv, kInf);
     }
 
     // The environment's light reflected at `s` (Lambertian): one direction drawn
     // from the environment's density and one from the cosine lobe, each with a
     // shadow ray, combined by the balance heuristic (multiple importance
     // sampling: unbiased, and good both for a small sun and a broad sky).
-    glm::vec3 environmentLight(const Surface& s, const glm::mat3& envFromWorld, Rng& rng, std::uint64_t& rays) const {
-        if (!envSampler || s.albedo == glm::vec3(0.f)) return glm::vec3(0.f);
-        const glm::mat3 worldFromEnv = glm::transpose(envFromWorld);
+    glm::vec3 environmentLight(const Surface& s, const FrameEnvironment& e, Rng& rng, std::uint64_t& rays) const {
+        if (!e.sampler || s.albedo == glm::vec3(0.f)) return glm::vec3(0.f);
+        const glm::mat3 worldFromEnv = glm::transpose(e.fromWorld);
         const float eps = offsetAt(s.position);
         const auto originToward = [&](const glm::vec3& d) {
             return s.position + (glm::dot(s.geometricNormal, d) >= 0.f ? s.geometricNormal : -s.geometricNormal) * eps;
@@ -422,19 +438,19 @@ struct ReferenceRenderer::Impl {
         {  // from the environment's density
             float pdfLight = 0.f;
             const float u1 = rng.uniform(), u2 = rng.uniform();
-            const glm::vec3 d = glm::normalize(worldFromEnv * envSampler->sample(u1, u2, pdfLight));
+            const glm::vec3 d = glm::normalize(worldFromEnv * e.sampler->sample(u1, u2, pdfLight));
             const float c = glm::dot(s.normal, d);
             if (c > 0.f && pdfLight > 0.f) {
                 const float pdfCos = c / kPi;
-                sum += environmentArriving(originToward(d), d, envFromWorld, rays) * (c / (pdfLight + pdfCos));
+                sum += environmentArriving(originToward(d), d, e, rays) * (c / (pdfLight + pdfCos));
             }
         }
         {  // from the cosine lobe
             const glm::vec3 d = cosineDirection(s.normal, rng);
             const float c = glm::dot(s.normal, d);
             if (c > 0.f) {
-                const float pdfCos = c / kPi, pdfLight = envSampler->pdf(envFromWorld * d);
-                sum += environmentArriving(originToward(d), d, envFromWorld, rays) * (c / (pdfLight + pdfCos));
+                const float pdfCos = c / kPi, pdfLight = e.sampler->pdf(e.fromWorld * d);
+                sum += environmentArriving(originToward(d), d, e, rays) * (c / (pdfLight + pdfCos));
             }
         }
         return finiteOrZero(s.albedo / kPi * sum);
@@ -443,9 +459,9 @@ struct ReferenceRenderer::Impl {
     // One path's estimate of the light reaching the eye from `x` after
     // settings.bounces diffuse bounces (cosine-sampled, so each bounce
     // weighs by the albedo only).
-    // `envFromWorld`: the environment bounces too (null: it does not).
+    // `env`: the environment bounces too (null: it does not).
     glm::vec3 indirect(const Surface& x, const std::vector<LightParams>& lights, std::size_t firstBounced,
-                       std::size_t lastBounced, const glm::mat3* envFromWorld, Rng& rng, std::uint64_t& rays) const {
+                       std::size_t lastBounced, const FrameEnvironment* env, Rng& rng, std::uint64_t& rays) const {
         glm::vec3 sum(0.f);
         glm::vec3 throughput = x.albedo;
         Surface cur = x;
@@ -470,7 +486,7 @@ struct ReferenceRenderer::Impl {
             const Surface y = surfaceAt(id, tri, u, v, origin);
             throughput *= mediaTransmittance(origin, dir, dist);  // absorbed and out-scattered on the way
             sum += throughput * directLight(y, lights, firstBounced, lastBounced, rays);
-            if (envFromWorld) sum += throughput * environmentLight(y, *envFromWorld, rng, rays);
+            if (env) sum += throughput * environmentLight(y, *env, rng, rays);
             throughput *= y.albedo;
             cur = y;
         }
@@ -484,7 +500,7 @@ struct ReferenceRenderer::Impl {
     // most half the finest voxel, at least kMinStrata), T(0,t) carried from
     // stratum to stratum. Every light scatters, not only the bounced ones.
     // The environment scatters too: one direction from its density per stratum.
-    glm::vec3 inScattered(const std::vector<LightParams>& lights, const glm::mat3& envFromWorld, const glm::vec3& origin,
+    glm::vec3 inScattered(const std::vector<LightParams>& lights, const FrameEnvironment& env, const glm::vec3& origin,
                           const glm::vec3& dir, float tEnd, Rng& rng, std::uint64_t& rays) const {
         float a = kInf, b = -kInf, voxel = kInf;
         for (const Volume& v : scene.volumes) {
@@ -522,15 +538,15 @@ struct ReferenceRenderer::Impl {
                 const float lightT = mediaTransmittance(x, toLight, tfar);
                 sum += glm::dvec3(l.radiantColor * (atten * scatter * lightT * viewT * dt));
             }
-            if (envSampler) {
+            if (env.sampler) {
                 float pdf = 0.f;
                 const float u1 = rng.uniform(), u2 = rng.uniform();
-                const glm::vec3 toEnv = glm::normalize(glm::transpose(envFromWorld) * envSampler->sample(u1, u2, pdf));
+                const glm::vec3 toEnv = glm::normalize(glm::transpose(env.fromWorld) * env.sampler->sample(u1, u2, pdf));
                 float scatter = 0.f;
                 for (const Volume& v : scene.volumes)
                     if (v.sigmaS > 0.f) scatter += v.sigmaS * densityAt(v, x) * hgPhase(glm::dot(toEnv, dir), v.g);
                 if (scatter > 0.f && pdf > 0.f)
-                    sum += glm::dvec3(environmentArriving(x, toEnv, envFromWorld, rays) * (scatter / pdf * viewT * dt));
+                    sum += glm::dvec3(environmentArriving(x, toEnv, env, rays) * (scatter / pdf * viewT * dt));
             }
         }
         return finiteOrZero(glm::vec3(sum));
@@ -554,7 +570,7 @@ struct ReferenceRenderer::Impl {
     struct FrameContext {
         std::vector<LightParams> lights;
         std::size_t firstBounced = 0, lastBounced = 0;  // lights the bounces carry (inclusive)
-        glm::mat3 envFromWorld{1.f};
+        FrameEnvironment env;
         bool environmentBounces = false;  // the environment's light is carried by the bounces
         glm::dmat4 worldFromClip{1.0};
         glm::vec3 cameraPos{0.f};
@@ -568,8 +584,10 @@ struct ReferenceRenderer::Impl {
             fc.lights.push_back(lightParams(l));
             if (l.environment) fc.lights.back().on = false;
         }
-        fc.envFromWorld = frame.environmentFromWorld;
-        fc.environmentBounces = envSampler && settings.indirectFromAllLights;
+        fc.env = {frame.environment.get(), samplerOf(frame.environment.get()), frame.environmentFromWorld};
+        if (frame.environment && !fc.env.sampler)
+            throw RuntimeFailure("the reference has no sampling for the frame's environment (" + frame.environment->source + ")");
+        fc.environmentBounces = fc.env.sampler && settings.indirectFromAllLights;
         fc.lastBounced = fc.lights.empty() ? 0 : fc.lights.size() - 1;
         if (!settings.indirectFromAllLights) {
             // The GPU's VPLs come from the first light with intensity > 0 only.
@@ -602,13 +620,13 @@ struct ReferenceRenderer::Impl {
             // sample: trace it once, then average spp indirect paths (and
             // spp estimates of the environment's direct light).
             const int paths = settings.jitter ? 1 : spp;
-            if (envSampler && s.albedo != glm::vec3(0.f)) {
+            if (fc.env.sampler && s.albedo != glm::vec3(0.f)) {
                 glm::dvec3 env(0.0);
-                for (int k = 0; k < paths; ++k) env += glm::dvec3(environmentLight(s, fc.envFromWorld, rng, rays));
+                for (int k = 0; k < paths; ++k) env += glm::dvec3(environmentLight(s, fc.env, rng, rays));
                 radiance += glm::vec3(env / double(paths));
             }
             if (settings.bounces > 0 && (s.albedo.x > 0.f || s.albedo.y > 0.f || s.albedo.z > 0.f)) {
-                const glm::mat3* envBounce = fc.environmentBounces ? &fc.envFromWorld : nullptr;
+                const FrameEnvironment* envBounce = fc.environmentBounces ? &fc.env : nullptr;
                 glm::dvec3 ind(0.0);
                 for (int k = 0; k < paths; ++k)
                     ind += glm::dvec3(indirect(s, fc.lights, fc.firstBounced, fc.lastBounced, envBounce, rng, rays));
@@ -633,11 +651,11 @@ struct ReferenceRenderer::Impl {
                 // Without jitter the ray is the same for every sample: average spp estimates.
                 const int estimates = settings.jitter ? 1 : spp;
                 for (int k = 0; k < estimates; ++k)
-                    scattered += inScattered(fc.lights, fc.envFromWorld, origin, dir, tEnd, rng, rays);
+                    scattered += inScattered(fc.lights, fc.env, origin, dir, tEnd, rng, rays);
                 scattered /= float(estimates);
                 viewT = mediaTransmittance(origin, dir, tEnd);
             }
-            const glm::vec3 behind = environmentBehind ? scene.environment->radiance(fc.envFromWorld * dir) : background;
+            const glm::vec3 behind = environmentBehind ? scene.environment->radiance(fc.env.fromWorld * dir) : background;
             radiance = (id < 0 ? behind : shade(surfaceAt(id, tri, u, v, fc.cameraPos))) * viewT + scattered;
             alpha = id < 0 ? 1.f - viewT : 1.f;  // a medium in front covers the background by what it hides
             if (!hasBlend) return;

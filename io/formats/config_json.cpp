@@ -173,7 +173,7 @@ nlohmann::json configJson(const Config& c) {
                               {"color", e.file.empty() ? vec(e.color) : nlohmann::json(nullptr)},
                               {"intensity", e.intensity},
                               {"rotation_deg", e.rotationDeg}};
-        out["render"]["environment_lights"] = c.render.environmentLights;
+        out["render"]["environment_lights"] = c.render.environmentLightsFor(false);
     }
     return out;
 }

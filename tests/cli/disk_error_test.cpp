@@ -12,7 +12,8 @@ using namespace vpltest;
 
 namespace {
 
-const std::string kDirect = "render --scene generated:relic_room --resolution 16x16 --mode direct --frames ";
+// The embedded default config (the relic room under its moving spot), small and direct.
+const std::string kDirect = "render --resolution 16x16 --mode direct --frames ";
 
 void expectNoTemporaryFiles(const fs::path& out) {
     const auto left = filesContaining(out, ".tmp");
@@ -70,13 +71,13 @@ TEST(DiskError, FullDiskMidRunNamesTheFileAndKeepsEarlierFrames) {
 // `ulimit -f` in a shell sets the same limit but leaves SIGXFSZ at its default
 // action, which ends a process silently (exit 153) with a temporary file left.
 // vplpool ignores the signal itself, so the write fails with EFBIG and is
-// reported as above. The limit lets run.json (about 4.4 kB with the effect plan and
+// reported as above. The limit lets run.json (about 6 kB with the effect plan and
 // the effects decision) and the 16x16 images through and stops stats.jsonl within
 // the 20 frames (~470 bytes a row).
 TEST(DiskError, FileSizeLimitFromAShellIsReportedNotFatal) {
     const auto dir = freshTempDir("diskerr");
     const auto out = dir / "out";
-    ChildOptions limit{rlim_t(5120)};
+    ChildOptions limit{rlim_t(7680)};
     limit.ignoreFileSizeSignal = false;
     const Ended e = runVplpool(words(kDirect + "0-19 --out " + out.string()), dir / "log.txt", limit);
     EXPECT_EQ(e.signal, 0) << "ended by signal " << e.signal << "\n" << e.output;

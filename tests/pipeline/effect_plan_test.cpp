@@ -142,6 +142,12 @@ TEST(EffectPlan, TheStudioRigsLightsSayWhyTheyAreThere) {
     EXPECT_EQ(key.name, "direct light 'auto_key'");
     EXPECT_EQ(key.reason.rfind("the studio rig, added: nothing else lights the frame", 0), 0u) << key.reason;
     EXPECT_EQ(find(p, Effect::DirectLight, 2).name, "direct light 'auto_rim'");
+    const PlannedEffect& ambient = find(p, Effect::DirectLight, 3);
+    EXPECT_EQ(ambient.name, "direct light 'env_0'");
+    EXPECT_EQ(ambient.reason.rfind("the environment (the studio rig's dim uniform environment): one of its " +
+                                       std::to_string(kStudioEnvironmentLights) + " directional lights", 0),
+              0u)
+        << ambient.reason;
     c.studioLights = true;
     EXPECT_EQ(find(planEffects(triangleScene(), c), Effect::DirectLight, 1).reason.rfind(
                   "the studio rig, as lights: studio asks", 0),

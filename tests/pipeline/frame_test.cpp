@@ -453,7 +453,8 @@ TEST(Frame, TheStudioRigLightsAFrameWithoutLights) {
     Scene scene = boxScene();
     Config config;
     FrameSetup f = resolveFrame(scene, config, 0);
-    ASSERT_EQ(f.lights.size(), 3u);
+    // The three spots, then the dim uniform environment's directional lights.
+    ASSERT_EQ(f.lights.size(), 3u + std::size_t(kStudioEnvironmentLights));
     const glm::vec3 centre = scene.bounds.center();
     const float lux[3] = {kStudioKeyLux, kStudioFillLux, kStudioRimLux};
     const char* names[3] = {"auto_key", "auto_fill", "auto_rim"};
@@ -482,6 +483,22 @@ TEST(Frame, TheStudioRigLightsAFrameWithoutLights) {
     // Pi lux from the key: a surface facing it shows radiance equal to its albedo.
     EXPECT_NEAR(kStudioKeyLux, 3.14159265f, 1e-6f);
     EXPECT_LT(kStudioFillLux, kStudioKeyLux);
+    // The environment: uniform kStudioEnvironmentRadiance, the same radiance the
+    // reference integrates; its lights carry its whole power (4 pi L of
+    // irradiance, summed over the lights), whatever their count.
+    ASSERT_TRUE(f.environment);
+    EXPECT_EQ(f.environment, studioEnvironment());
+    EXPECT_EQ(f.environment->uniformRadiance(), glm::vec3(kStudioEnvironmentRadiance));
+    glm::vec3 power(0.f);
+    for (std::size_t i = 3; i < f.lights.size(); ++i) {
+        const FrameLight& l = f.lights[i];
+        EXPECT_TRUE(l.environment && !l.studio && l.type == LightType::Directional) << l.name;
+        power += l.intensity * l.color;
+    }
+    EXPECT_NEAR(power.y, 4.f * 3.14159265f * kStudioEnvironmentRadiance, 1e-4f);
+    EXPECT_NEAR(power.x, power.z, 1e-6f);
+    config.render.environmentLights = 20;  // chosen: every environment's count, the rig's too
+    EXPECT_EQ(resolveFrame(scene, config, 0).lights.size(), 23u);
 }
 
 // lights: studio asks for the rig over the file's own lights (gltf_lights decides
@@ -496,15 +513,25 @@ TEST(Frame, LightsStudioAddsTheRigAfterTheFilesLights) {
     Config config;
     config.studioLights = true;
     const FrameSetup f = resolveFrame(scene, config, 0);
-    ASSERT_EQ(f.lights.size(), 4u);
+    const std::size_t rig = 3u + std::size_t(kStudioEnvironmentLights);
+    ASSERT_EQ(f.lights.size(), 1u + rig);
     EXPECT_EQ(f.lights[0].name, "Sun");
     EXPECT_EQ(f.lights[1].name, "auto_key");
     EXPECT_EQ(f.lights[3].name, "auto_rim");
+    EXPECT_EQ(f.lights[4].name, "env_0");
     config.gltfLights = false;
-    EXPECT_EQ(resolveFrame(scene, config, 0).lights.size(), 3u);
+    EXPECT_EQ(resolveFrame(scene, config, 0).lights.size(), rig);
     config.studioLights = false;
     config.gltfLights = true;
-    EXPECT_EQ(resolveFrame(scene, config, 0).lights.size(), 1u);  // the file's light alone: no rig
+    const FrameSetup alone = resolveFrame(scene, config, 0);
+    EXPECT_EQ(alone.lights.size(), 1u);  // the file's light alone: no rig, no environment
+    EXPECT_FALSE(alone.environment);
+    // A scene's own environment replaces the rig's: lights: studio adds the spots alone.
+    scene.environment = std::make_shared<const Environment>(Environment::uniform(glm::vec3(0.5f)));
+    config.studioLights = true;
+    const FrameSetup own = resolveFrame(scene, config, 0);
+    EXPECT_EQ(own.environment, scene.environment);
+    EXPECT_EQ(own.lights.size(), 4u + std::size_t(kDefaultEnvironmentLights));
 }
 
 // The automatic camera frames the bounding sphere at any aspect ratio: its
@@ -545,7 +572,7 @@ TEST(Frame, AutomaticKeyLightStandsOnTheCamerasSide) {
     fromBehind.camera.position = centre + glm::vec3(0.f, 1.f, -6.f) * scene.bounds.radius();
     fromBehind.camera.target = centre;
     const FrameSetup f = resolveFrame(scene, fromBehind, 0);
-    ASSERT_EQ(f.lights.size(), 3u);
+    ASSERT_EQ(f.lights.size(), 3u + std::size_t(kStudioEnvironmentLights));
     const FrameLight& l = f.lights[0];
     EXPECT_LT(l.position.z, centre.z) << "on the camera's side, not behind the object";
     EXPECT_GT(f.lights[2].position.z, centre.z) << "the rim behind the object, seen from this camera";
@@ -573,7 +600,7 @@ TEST(Frame, AutomaticKeyLightInsideARoomRidesWithTheCamera) {
     config.camera.position = scene.bounds.center() + glm::vec3(0.f, 0.f, 0.3f) * scene.bounds.size();
     config.camera.target = scene.bounds.center();
     FrameSetup f = resolveFrame(scene, config, 0);
-    ASSERT_EQ(f.lights.size(), 1u);
+    ASSERT_EQ(f.lights.size(), 1u + std::size_t(kStudioEnvironmentLights));  // the key, then the environment's
     const FrameLight& l = f.lights[0];
     EXPECT_EQ(l.name, "auto_key");
     EXPECT_LT(glm::distance(l.position, f.camera.position), 0.1f * scene.bounds.radius());
@@ -639,9 +666,12 @@ TEST(Turntable, OnePeriodLaterTheFrameRepeatsExactly) {
     const FrameSetup a = resolveFrame(scene, config, 3), b = resolveFrame(scene, config, 15);
     EXPECT_EQ(a.camera.position, b.camera.position);
     EXPECT_EQ(a.camera.viewFromWorld, b.camera.viewFromWorld);
-    ASSERT_EQ(a.lights.size(), 3u);  // the studio rig
-    EXPECT_EQ(a.lights[0].position, b.lights[0].position);
-    EXPECT_EQ(a.lights[0].direction, b.lights[0].direction);
+    ASSERT_EQ(a.lights.size(), 3u + std::size_t(kStudioEnvironmentLights));  // the studio rig and its environment
+    ASSERT_EQ(b.lights.size(), a.lights.size());
+    for (std::size_t i = 0; i < a.lights.size(); ++i) {
+        EXPECT_EQ(a.lights[i].position, b.lights[i].position) << a.lights[i].name;
+        EXPECT_EQ(a.lights[i].direction, b.lights[i].direction) << a.lights[i].name;
+    }
     // Frame 0 stands at start_deg: the same as no turntable with the object turned by it.
     EXPECT_NEAR(config.turntable.angleRad(0), 0.3, 1e-7);
     EXPECT_NEAR(config.turntable.angleRad(6), 0.3 + 3.14159265358979, 1e-6);

@@ -12,6 +12,7 @@
 #include "pipeline/frame.h"
 #include "pipeline/metrics.h"
 #include "pipeline/procedural.h"
+#include "pipeline/studio_rig.h"
 #include "reference/reference_renderer.h"
 #include "hard/hard_util.h"
 #include "test_util.h"
@@ -216,5 +217,59 @@ TEST(EnvironmentFile, AnExrComesBackAsWritten) {
         ADD_FAILURE() << "a file loads without a reader";
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("OpenImageIO"), std::string::npos) << e.what();
+    }
+}
+
+// The studio rig's dim uniform environment (pipeline/studio_rig.h): a frame
+// without light gets it with the spots, on both renderers. It is the same light
+// as a config's uniform environment of its radiance with lights: studio (the
+// same images, byte for byte, on both), and the GPU's image of it agrees with
+// the reference's: rsm within the sky's bound above; pooled, whose pool is
+// shared by the rig's 11 lights (their holes' flux on the unpooled VPLs, which
+// have no visibility), within a looser one (docs/accuracy.md, "The studio
+// rig's environment").
+TEST_F(EnvironmentLit, TheStudioRigsEnvironmentLightsBothRenderers) {
+    Scene bare = skyScene();
+    bare.environment = nullptr;
+    Config rigged = config(RenderMode::Pooled);
+    rigged.environment.present = false;
+    rigged.render.environmentBackground = false;
+    rigged.render.environmentLights = 0;  // the rig's default
+    Scene lit = skyScene();
+    lit.environment = std::make_shared<const Environment>(Environment::uniform(glm::vec3(kStudioEnvironmentRadiance)));
+    Config asked = rigged;
+    asked.environment.present = true;
+    asked.studioLights = true;
+    asked.render.environmentLights = kStudioEnvironmentLights;
+    const FrameSetup frame = resolveFrame(bare, rigged, 0);
+    ASSERT_EQ(frame.lights.size(), 3u + std::size_t(kStudioEnvironmentLights));
+
+    const ref::ReferenceImage truth = reference(bare, rigged, 64, 1);
+    EXPECT_EQ(truth.linearRgb, reference(lit, asked, 64, 1).linearRgb);
+    gpu::Renderer renderer(bare, rigged.render, kPx, kPx);
+    EXPECT_EQ(renderer.render(frame).linearRgb,
+              gpu::Renderer(lit, asked.render, kPx, kPx).render(resolveFrame(lit, asked, 0)).linearRgb);
+
+    // What the environment adds: the reference without it (the spots alone) is darker.
+    Scene dark = lit;
+    dark.environment = std::make_shared<const Environment>(Environment::uniform(glm::vec3(0.f)));
+    const ref::ReferenceImage spots = reference(dark, asked, 64, 1);
+    const auto sum = [](const std::vector<float>& v) {
+        double s = 0;
+        for (float x : v) s += x;
+        return s;
+    };
+    const double refSum = sum(truth.linearRgb);
+    EXPECT_LT(sum(spots.linearRgb) / refSum, 0.95) << "the environment adds light where the spots do not reach";
+    for (RenderMode mode : {RenderMode::Rsm, RenderMode::Pooled}) {
+        Config c = rigged;
+        c.render.mode = mode;
+        const std::vector<float> image = gpu::Renderer(bare, c.render, kPx, kPx).render(frame).linearRgb;
+        const double relMse = radianceErrors(image, truth.linearRgb).relMse();
+        std::printf("[ measured ] the rig and its environment, %s: GPU / reference energy %.4f, relMSE %.5f; "
+                    "the spots alone carry %.4f of the energy\n",
+                    toString(mode), sum(image) / refSum, relMse, sum(spots.linearRgb) / refSum);
+        EXPECT_NEAR(sum(image) / refSum, 1.0, 0.1) << toString(mode);
+        EXPECT_LT(relMse, mode == RenderMode::Rsm ? 0.05 : 0.25) << toString(mode) << " (measured 0.0188 / 0.144)";
     }
 }

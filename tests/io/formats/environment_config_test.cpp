@@ -42,7 +42,11 @@ render: {environment_lights: 64}
     EXPECT_EQ(uniform.environment.color, glm::vec3(0.2f, 0.3f, 0.4f));
     EXPECT_FALSE(uniform.render.environmentBackground) << "a background given is kept";
     EXPECT_EQ(parse("scene: a.glb\nenvironment: generated:sky\n").environment.file, "generated:sky");
-    EXPECT_EQ(parse("scene: a.glb\n").render.environmentLights, kDefaultEnvironmentLights);
+    // Not chosen: the config's environment gets kDefaultEnvironmentLights, the studio rig's kStudioEnvironmentLights.
+    const Config plain = parse("scene: a.glb\n");
+    EXPECT_EQ(plain.render.environmentLightsFor(false), kDefaultEnvironmentLights);
+    EXPECT_EQ(plain.render.environmentLightsFor(true), kStudioEnvironmentLights);
+    EXPECT_EQ(full.render.environmentLightsFor(true), 64);  // chosen: every environment's
     EXPECT_FALSE(parse("scene: a.glb\n").environment.present);
     const Config sweep = parse("scene: a.glb\nsweep: {environment_lights: [8, 32]}\n");
     EXPECT_EQ(sweep.sweep.environmentLights, (std::vector<int>{8, 32}));
