@@ -49,6 +49,10 @@ constexpr const char* kEffectsHelp =
 constexpr const char* kAnimationHelp =
     "the glTF animation that plays: all (together; the default), its index (inspect lists them) or its name";
 
+constexpr const char* kGroundHelp =
+    "visible, shadow_catcher (seen only through the shadows and the bounce it takes: its alpha) or none: a ground "
+    "disc at the bounds' bottom";
+
 constexpr const char* kFramesHelp =
     "N (the first N frames), A-B (frames A..B), A-B:STEP (every STEP-th), or a list: 1,5,10-20,30-90:10";
 
@@ -79,6 +83,7 @@ void addRenderOverrides(CLI::App* cmd, vpl::ConfigOverrides& o) {
                     "transparent (RGBA frames: PNG straight, EXR premultiplied alpha), environment, or R,G,B (linear radiance)");
     cmd->add_option("--environment", o.environment,
                     "FILE (.exr, .hdr: an equirectangular image), generated:sky or R,G,B (uniform radiance): the environment light");
+    cmd->add_option("--ground", o.ground, kGroundHelp);
     cmd->add_option("--ocio", o.ocioConfig,
                     "CONFIG: an OpenColorIO config whose --display and --view replace the tone map in the PNGs");
     cmd->add_option("--display", o.ocioDisplay, "--ocio: the config's display");
@@ -144,6 +149,7 @@ int main(int argc, char** argv) {
                              "transparent (RGBA frames: PNG straight, EXR premultiplied alpha), environment, or R,G,B (linear radiance)");
     referenceCmd->add_option("--environment", reference.overrides.environment,
                              "FILE (.exr, .hdr), generated:sky or R,G,B: the environment light, integrated exactly");
+    referenceCmd->add_option("--ground", reference.overrides.ground, kGroundHelp);
     referenceCmd->add_flag("--exr", reference.overrides.exr, "accepted for symmetry with render: EXRs are always written");
     referenceCmd->add_option("--spp", reference.spp, "indirect paths per pixel (with --aa: camera rays per pixel)")
         ->default_val(64);
@@ -220,6 +226,7 @@ int main(int argc, char** argv) {
     planCmd->add_option("--mode", plan.overrides.mode, "direct | rsm | pooled | allsm");
     planCmd->add_option("--vpls", plan.overrides.vpls, "VPLs shaded per frame, 1..4096");
     planCmd->add_option("--environment", plan.overrides.environment, "FILE, generated:sky or R,G,B: the environment light");
+    planCmd->add_option("--ground", plan.overrides.ground, kGroundHelp);
     planCmd->add_flag("--no-reuse", plan.overrides.noReuse, "plan as render --no-reuse renders");
     planCmd->add_option("--effects", plan.overrides.effects, kEffectsHelp);
     planCmd->add_flag("--probe", plan.probe,

@@ -23,6 +23,9 @@ void Impl::begin(Pass p) {
 
 void Impl::end() { glQueryCounter(queries[2 * openPass + 1].get(), GL_TIMESTAMP); }
 
+// Past the volume's (8, 9) and the environment's (10) units.
+constexpr int kResolveAlbedoUnit = 11;
+
 // Emission, background, exposure, tone mapping.
 void Impl::resolve(const FrameSetup& frame) {
     PassState state;
@@ -34,6 +37,7 @@ void Impl::resolve(const FrameSetup& frame) {
     resolveProgram.set("uReflected", 0);
     resolveProgram.set("uGPosition", 1);
     resolveProgram.set("uGEmission", 2);
+    resolveProgram.set("uGAlbedo", kResolveAlbedoUnit);
     resolveProgram.set("uBackground", settings.transparentBackground ? glm::vec3(0.f) : settings.background);
     resolveProgram.set("uTransparent", settings.transparentBackground ? 1 : 0);
     resolveProgram.set("uExposure", std::exp2(settings.exposureEv));
@@ -42,6 +46,7 @@ void Impl::resolve(const FrameSetup& frame) {
     glBindTextureUnit(0, reflected.get());
     glBindTextureUnit(1, gbuffer.position.get());
     glBindTextureUnit(2, gbuffer.emission.get());
+    glBindTextureUnit(kResolveAlbedoUnit, gbuffer.albedo.get());
     resolveProgram.set("uBlendOn", blendLayer ? 1 : 0);
     if (blendLayer) {
         resolveProgram.set("uBlendPosition", 3);

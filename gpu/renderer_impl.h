@@ -69,7 +69,9 @@ struct Renderer::Impl {
     // --- render_resources.cpp: the targets passes share ---------------------
     VertexArray emptyVao;
     Framebuffer reflectedFbo;
-    Texture reflected;  // reflected light: direct, then the indirect bounce added
+    // Reflected light: direct, then the indirect bounce added; alpha: on a shadow
+    // catcher, its unshadowed direct light's luminance (direct_light.frag.glsl).
+    Texture reflected;
     Framebuffer blendReflectedFbo;
     Texture blendReflected;  // the blend layer's reflected light (direct only)
     Framebuffer resolveFbo;

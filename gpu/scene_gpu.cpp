@@ -184,6 +184,7 @@ void SceneGpu::drawWithMaterials(const Program& p, Layer layer) const {
         p.set("uVertexColors", g.colors.get() ? 1 : 0);
         p.set("uEmissiveFactor", m.emissiveFactor);
         p.set("uUnlit", m.unlit ? 1 : 0);
+        p.set("uShadowCatcher", m.shadowCatcher ? 1 : 0);
         p.set("uNormalScale", m.normalTexture.scale);
         bindTextureSlot(p, "Emissive", 1, m.emissiveTexture, false);
         bindTextureSlot(p, "Normal", 2, m.normalTexture, true);

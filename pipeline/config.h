@@ -258,6 +258,18 @@ struct EnvironmentSpec {
     SourceLoc fileWhere;           // its file (or the key)
 };
 
+// The config's `ground:` (docs/config.md, "Ground"; pipeline/ground.h): a
+// horizontal disc under the scene, seen as a surface or, as a shadow catcher,
+// only through the shadows and the bounce light it receives.
+struct GroundSpec {
+    bool present = false;
+    std::optional<float> height;   // world y; unset: the bottom of the scene's bounds
+    std::optional<float> radius;   // the disc's; unset: kGroundExtentRadii x the bounds' radius
+    glm::vec3 color{0.8f};         // linear albedo
+    bool shadowCatcher = false;
+    SourceLoc where;               // the `ground:` key
+};
+
 // Which of the optional effects a render runs (docs/effects.md#skipping-on-the-probe):
 // `effects: all | auto | [list]` and `effects_probe:` in the config, --effects on
 // the command line. The decision rule is pipeline/effect_choice.h.
@@ -298,6 +310,7 @@ struct Config {
     SweepSpec sweep;          // only `vplpool sweep` reads it
     std::vector<VolumeSpec> volumes;  // empty: a scene without media
     EnvironmentSpec environment;
+    GroundSpec ground;
     EffectsSettings effects;
 };
 

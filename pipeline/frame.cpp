@@ -104,7 +104,7 @@ int findLight(const Scene& scene, const std::string& name) {
 // object turning one way is the studio turning the other), else identity.
 glm::mat4 studioRig(const Scene& scene, const TurntableSpec& turntable, int frame) {
     if (!turntable.enabled) return glm::mat4(1.f);
-    const glm::vec3 pivot = turntable.pivot.value_or(scene.bounds.empty() ? glm::vec3(0.f) : scene.bounds.center());
+    const glm::vec3 pivot = turntable.pivot.value_or(scene.subject().empty() ? glm::vec3(0.f) : scene.subject().center());
     const float angle = -float(turntable.angleRad(frame));
     return glm::translate(glm::mat4(1.f), pivot) * glm::rotate(glm::mat4(1.f), angle, turntable.axis) *
            glm::translate(glm::mat4(1.f), -pivot);
@@ -172,8 +172,9 @@ FrameCamera gltfCamera(const Scene& scene, const Camera& c, const CameraSpec& sp
 // the frame's narrower side (tan of its angular radius = kAutoFrameFill x tan
 // of half the narrower field of view), at any aspect ratio.
 FrameCamera autoCamera(const Scene& scene, const CameraSpec& spec, float aspect, const glm::mat4& rig) {
-    glm::vec3 centre = scene.bounds.center();
-    float radius = scene.bounds.radius() > 0.f ? scene.bounds.radius() : 1.f;
+    const Bounds& subject = scene.subject();  // not the ground (pipeline/ground.h)
+    glm::vec3 centre = subject.center();
+    float radius = subject.radius() > 0.f ? subject.radius() : 1.f;
     float yfov = spec.yfovRad;
     float hfov = 2.f * std::atan(std::tan(yfov * 0.5f) * aspect);
     float fov = std::min(yfov, hfov);

@@ -63,6 +63,9 @@ struct Material {
     bool doubleSided = false;
     AlphaMode alphaMode = AlphaMode::Opaque;
     float alphaCutoff = 0.5f;
+    // The ground's as a shadow catcher (pipeline/ground.h): lit, shadowed and
+    // bouncing like any surface, but seen only through what the scene does to it.
+    bool shadowCatcher = false;
 };
 
 // A morph target: displacements of its primitive's vertices (each array empty
@@ -222,6 +225,10 @@ struct Scene {
     std::vector<std::string> warnings;  // things skipped or repaired while loading
     int meshCount = 0;                  // glTF meshes (primitives are per instance)
     Bounds bounds;                      // world bounds of all primitives
+    // The bounds of what is shown, which the automatic camera frames and the
+    // studio rig lights: all but an added ground (pipeline/ground.h); empty: `bounds`.
+    Bounds subjectBounds;
+    const Bounds& subject() const { return subjectBounds.empty() ? bounds : subjectBounds; }
 
     std::size_t triangleCount() const;
 };

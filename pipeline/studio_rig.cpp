@@ -38,11 +38,12 @@ FrameLight spotAt(const char* name, const glm::vec3& centre, float radius, float
 
 std::vector<FrameLight> studioRig(const Scene& scene, const FrameCamera& camera, const FrameCamera& unrigged,
                                   const glm::mat4& rig) {
-    const glm::vec3 centre = scene.bounds.center();
-    const float radius = scene.bounds.radius() > 0.f ? scene.bounds.radius() : 1.f;
-    const glm::vec3 inset = scene.bounds.size() * 0.01f;
-    const bool interior = !scene.bounds.empty() && glm::all(glm::greaterThan(camera.position, scene.bounds.min + inset)) &&
-                          glm::all(glm::lessThan(camera.position, scene.bounds.max - inset));
+    const Bounds& subject = scene.subject();  // not the ground (pipeline/ground.h)
+    const glm::vec3 centre = subject.center();
+    const float radius = subject.radius() > 0.f ? subject.radius() : 1.f;
+    const glm::vec3 inset = subject.size() * 0.01f;
+    const bool interior = !subject.empty() && glm::all(glm::greaterThan(camera.position, subject.min + inset)) &&
+                          glm::all(glm::lessThan(camera.position, subject.max - inset));
     if (interior) {
         // One spot just above the camera, looking where it looks: kStudioKeyLux at the
         // bounds' centre, or one radius ahead when the centre is behind the camera.

@@ -1,12 +1,15 @@
 #include "reference/reference_renderer.h"
 
+#include "reference/reference_lights.h"
 #include "reference/traced_surfaces.h"
 
 #include "pipeline/display.h"
 #include "pipeline/error.h"
+#include "pipeline/ground.h"
 #include "pipeline/motion.h"
 #include "pipeline/studio_rig.h"
 #include "pipeline/volume.h"
+#include "pipeline/vpl.h"
 
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
@@ -70,28 +73,8 @@ struct Surface {
     glm::vec3 albedo{0.f};           // linear diffuse albedo, 0 for unlit
     glm::vec3 emission{0.f};
     int primitive = -1;
+    bool shadowCatcher = false;      // Material::shadowCatcher (pipeline/ground.h)
 };
-
-// A punctual light's parameters in the form the shaders use (setLightUniforms).
-struct LightParams {
-    LightType type;
-    glm::vec3 position, direction, radiantColor;
-    float range, spotScale, spotOffset;
-    bool on;
-};
-
-LightParams lightParams(const FrameLight& l) {
-    LightParams p;
-    p.type = l.type;
-    p.position = l.position;
-    p.direction = l.direction;
-    p.radiantColor = l.color * l.intensity;
-    p.range = l.range;
-    p.spotScale = 1.f / std::max(1e-3f, std::cos(l.innerConeRad) - std::cos(l.outerConeRad));
-    p.spotOffset = -std::cos(l.outerConeRad) * p.spotScale;
-    p.on = l.intensity > 0.f;
-    return p;
-}
 
 void recordEmbreeError(void* user, RTCError, const char* message) {
     auto* out = static_cast<std::string*>(user);
@@ -300,6 +283,7 @@ struct ReferenceRenderer::Impl {
         const float w = 1.f - u - v;
         Surface s;
         s.primitive = g.primitiveIndex;
+        s.shadowCatcher = m.shadowCatcher;
         const glm::vec3 a = p.positions[i[0]], b = p.positions[i[1]], c = p.positions[i[2]];
         s.position = a * w + b * u + c * v;
         glm::vec3 ng = glm::cross(b - a, c - a);
@@ -346,30 +330,6 @@ struct ReferenceRenderer::Impl {
         return s;
     }
 
-    // The light's unshadowed arrival at p: direction toward it, distance
-    // (infinite for directional) and attenuation (1/d^2, range window, spot
-    // falloff) as the shaders compute it. Returns the attenuation (0: none).
-    static float arrival(const LightParams& l, const glm::vec3& p, glm::vec3& toLight, float& dist) {
-        if (l.type == LightType::Directional) {
-            toLight = -l.direction;
-            dist = kInf;
-            return 1.f;
-        }
-        const glm::vec3 d = l.position - p;
-        dist = std::max(glm::length(d), 1e-6f);
-        toLight = d / dist;
-        float atten = 1.f / (dist * dist);
-        if (l.range > 0.f) {
-            const float r = dist / l.range;
-            atten *= std::clamp(1.f - r * r * r * r, 0.f, 1.f);
-        }
-        if (l.type == LightType::Spot) {
-            const float sp = std::clamp(glm::dot(l.direction, -toLight) * l.spotScale + l.spotOffset, 0.f, 1.f);
-            atten *= sp * sp;
-        }
-        return atten;
-    }
-
     // The media's transmittance along origin + t dir, t in [0, tfar]; 1 without volumes.
     float mediaTransmittance(const glm::vec3& origin, const glm::vec3& dir, float tfar) const {
         return scene.volumes.empty() ? 1.f : transmittance(scene.volumes, origin, dir, 0.f, tfar, kMarchStepVoxels);
@@ -378,8 +338,11 @@ struct ReferenceRenderer::Impl {
     // Irradiance-weighted reflected radiance albedo/pi * sum of E from the
     // lights in [first, last], as direct_light.frag.glsl computes it per
     // light, with a shadow ray in place of the shadow map.
+    // `occlusion` false: as if nothing stood between the lights and `s` (a shadow
+    // catcher's unshadowed light, pipeline/ground.h); the media still dim it.
     glm::vec3 directLight(const Surface& s, const std::vector<LightParams>& lights, std::size_t first,
-                          std::size_t last, std::uint64_t& rays, std::uint32_t* litBy = nullptr) const {
+                          std::size_t last, std::uint64_t& rays, std::uint32_t* litBy = nullptr,
+                          bool occlusion = true) const {
         glm::vec3 e(0.f);
         if (!litBy && s.albedo == glm::vec3(0.f)) return e;  // unlit or black: reflects nothing
         for (std::size_t li = first; li <= last && li < lights.size(); ++li) {
@@ -396,7 +359,7 @@ struct ReferenceRenderer::Impl {
             const glm::vec3 origin = s.position + side * eps;
             const float tfar = std::isinf(dist) ? kInf : dist - 2.f * eps;
             ++rays;
-            if (tfar > 0.f && occluded(origin, toLight, tfar)) continue;
+            if (occlusion && tfar > 0.f && occluded(origin, toLight, tfar)) continue;
             if (litBy && li < 32) *litBy |= 1u << li;
             // The media between the surface and the light (their shadow).
             if (!litBy) atten *= mediaTransmittance(origin, toLight, tfar);
@@ -417,9 +380,9 @@ struct ReferenceRenderer::Impl {
     // The radiance the environment sends along world direction -toEnv, seen
     // unoccluded from `origin` in direction toEnv (through the media), or 0.
     glm::vec3 environmentArriving(const glm::vec3& origin, const glm::vec3& toEnv, const FrameEnvironment& e,
-                                  std::uint64_t& rays) const {
+                                  std::uint64_t& rays, bool occlusion = true) const {
         ++rays;
-        if (occluded(origin, toEnv, kInf)) return glm::vec3(0.f);
+        if (occlusion && occluded(origin, toEnv, kInf)) return glm::vec3(0.f);
         return e.env->radiance(e.fromWorld * toEnv) * mediaTransmittance(origin, toEnv, kInf);
     }
 
@@ -427,7 +390,9 @@ struct ReferenceRenderer::Impl {
     // from the environment's density and one from the cosine lobe, each with a
     // shadow ray, combined by the balance heuristic (multiple importance
     // sampling: unbiased, and good both for a small sun and a broad sky).
-    glm::vec3 environmentLight(const Surface& s, const FrameEnvironment& e, Rng& rng, std::uint64_t& rays) const {
+    // `occlusion` false: unshadowed, as directLight's.
+    glm::vec3 environmentLight(const Surface& s, const FrameEnvironment& e, Rng& rng, std::uint64_t& rays,
+                               bool occlusion = true) const {
         if (!e.sampler || s.albedo == glm::vec3(0.f)) return glm::vec3(0.f);
         const glm::mat3 worldFromEnv = glm::transpose(e.fromWorld);
         const float eps = offsetAt(s.position);
@@ -442,7 +407,7 @@ struct ReferenceRenderer::Impl {
             const float c = glm::dot(s.normal, d);
             if (c > 0.f && pdfLight > 0.f) {
                 const float pdfCos = c / kPi;
-                sum += environmentArriving(originToward(d), d, e, rays) * (c / (pdfLight + pdfCos));
+                sum += environmentArriving(originToward(d), d, e, rays, occlusion) * (c / (pdfLight + pdfCos));
             }
         }
         {  // from the cosine lobe
@@ -450,7 +415,7 @@ struct ReferenceRenderer::Impl {
             const float c = glm::dot(s.normal, d);
             if (c > 0.f) {
                 const float pdfCos = c / kPi, pdfLight = e.sampler->pdf(e.fromWorld * d);
-                sum += environmentArriving(originToward(d), d, e, rays) * (c / (pdfLight + pdfCos));
+                sum += environmentArriving(originToward(d), d, e, rays, occlusion) * (c / (pdfLight + pdfCos));
             }
         }
         return finiteOrZero(s.albedo / kPi * sum);
@@ -634,6 +599,17 @@ struct ReferenceRenderer::Impl {
             }
             return radiance;
         };
+        // A shadow catcher's direct light with nothing in its way (its media kept), as the GPU's direct pass sums it.
+        auto unshadowed = [&](const Surface& s) {
+            glm::vec3 u = directLight(s, fc.lights, 0, fc.lights.size() - 1, rays, nullptr, false);
+            const int paths = settings.jitter ? 1 : spp;
+            if (fc.env.sampler && s.albedo != glm::vec3(0.f)) {
+                glm::dvec3 env(0.0);
+                for (int k = 0; k < paths; ++k) env += glm::dvec3(environmentLight(s, fc.env, rng, rays, false));
+                u += glm::vec3(env / double(paths));
+            }
+            return u;
+        };
         auto visible = [&](glm::dvec2 c, glm::vec3& radiance, float& alpha) {
             glm::vec3 origin, dir;
             float tfar;
@@ -656,8 +632,21 @@ struct ReferenceRenderer::Impl {
                 viewT = mediaTransmittance(origin, dir, tEnd);
             }
             const glm::vec3 behind = environmentBehind ? scene.environment->radiance(fc.env.fromWorld * dir) : background;
-            radiance = (id < 0 ? behind : shade(surfaceAt(id, tri, u, v, fc.cameraPos))) * viewT + scattered;
-            alpha = id < 0 ? 1.f - viewT : 1.f;  // a medium in front covers the background by what it hides
+            glm::vec3 shown = behind;
+            float cover = 0.f;  // of what lies behind: 1 on a surface, a shadow catcher's alpha
+            if (id >= 0) {
+                const Surface s = surfaceAt(id, tri, u, v, fc.cameraPos);
+                if (s.shadowCatcher) {
+                    const CatcherPixel c = shadowCatcherPixel(shade(s), float(luminance(unshadowed(s))));
+                    shown = c.colour + (1.f - c.alpha) * behind;
+                    cover = c.alpha;
+                } else {
+                    shown = shade(s);
+                    cover = 1.f;
+                }
+            }
+            radiance = shown * viewT + scattered;
+            alpha = 1.f - (1.f - cover) * viewT;  // a medium in front covers the background by what it hides
             if (!hasBlend) return;
             // The blend layer: the nearest BLEND surface in front of that, over it by its coverage.
             unsigned btri;

@@ -111,6 +111,7 @@ void refuseNonUtf8(const std::string& configPath, const ConfigOverrides& o) {
     if (o.toneMap) check(*o.toneMap, "--tonemap");
     if (o.background) check(*o.background, "--background");
     if (o.environment) check(*o.environment, "--environment");
+    if (o.ground) check(*o.ground, "--ground");
     if (o.effects) check(*o.effects, "--effects");
 }
 
@@ -293,6 +294,16 @@ void applyOverrides(Config& cfg, const ConfigOverrides& o, const std::string& co
                          "unknown tone map '" + *o.toneMap + "' (aces, reinhard, clamp, pbr_neutral)");
     if (o.background) applyBackground(*o.background, cfg.render);
     if (o.environment) applyEnvironment(*o.environment, cfg);
+    if (o.ground) {
+        // In place of the config's `ground:`, at the bounds' bottom and of its default radius.
+        const SourceLoc where{"--ground"};
+        if (*o.ground != "visible" && *o.ground != "shadow_catcher" && *o.ground != "none")
+            throw InputError(where, "expected visible, shadow_catcher or none, got '" + *o.ground + "'");
+        cfg.ground = GroundSpec{};
+        cfg.ground.present = *o.ground != "none";
+        cfg.ground.shadowCatcher = *o.ground == "shadow_catcher";
+        cfg.ground.where = where;
+    }
     if (cfg.render.environmentBackground && !cfg.environment.present)
         throw InputError(cfg.render.backgroundWhere, "background environment needs an environment "
                                                      "(the config's `environment:` or --environment)");

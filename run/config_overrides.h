@@ -2,7 +2,7 @@
 // The command-line overrides that commands rendering a config share (a config
 // file, --scene alone or the embedded default, then --scene, --animation, --turntable, --frames,
 // --resolution, --mode, --backend, --out, --seed, --vpls, --interleave, --near-field-rays, --exr,
-// --exposure, --tonemap, --background, --environment, --no-reuse, --effects, --allow-folder on top). --scene alone (no config) meters its exposure (exposure_ev: auto).
+// --exposure, --tonemap, --background, --environment, --ground, --no-reuse, --effects, --allow-folder on top). --scene alone (no config) meters its exposure (exposure_ev: auto).
 // Used by `vplpool render`, `reference` and `sweep`, so they read configs alike.
 #include "pipeline/config.h"
 
@@ -31,6 +31,7 @@ struct ConfigOverrides {
     std::optional<std::string> toneMap;   // --tonemap (render.tonemap)
     std::optional<std::string> background;  // --background transparent | environment | R,G,B (render.background)
     std::optional<std::string> environment;  // --environment FILE | generated:sky | R,G,B (the config's `environment:`)
+    std::optional<std::string> ground;       // --ground visible | shadow_catcher | none (the config's `ground:`)
     std::string ocioConfig, ocioDisplay, ocioView;  // --ocio --display --view (render.ocio), all three or none
     std::optional<std::string> effects;  // --effects auto | all | none | NAME[,NAME]: the config's `effects:`
     bool noReuse = false;    // --no-reuse: render.reuse false (every pass on every frame)

@@ -9,7 +9,7 @@ in vec4 vColor;
 
 layout(location = 0) out vec4 outPosition;  // xyz world, w = 1 where there is geometry
 layout(location = 1) out vec4 outNormal;    // xyz unit shading normal facing the viewer; w: coverage (blend layer)
-layout(location = 2) out vec4 outAlbedo;    // rgb linear diffuse albedo (0 for unlit)
+layout(location = 2) out vec4 outAlbedo;    // rgb linear diffuse albedo (0 for unlit); w: 1, 2 on a shadow catcher
 layout(location = 3) out vec4 outEmission;  // rgb emitted radiance (unlit: the base colour)
 
 #include "material.glsl"
@@ -26,6 +26,7 @@ uniform int uNormalUvSet;
 uniform mat3 uNormalUvXform;
 uniform float uNormalScale;
 uniform int uBlendLayer;  // drawing the blend layer (gbuffer.h): w of the normal is the base colour's alpha
+uniform int uShadowCatcher;  // Material::shadowCatcher (pipeline/ground.h)
 
 void main() {
     vec3 n = surfaceNormal(vNormal, vWorldPos);  // before any discard: it takes derivatives
@@ -50,7 +51,7 @@ void main() {
         outAlbedo = vec4(0.0);
         outEmission = vec4(finiteOrZero(base.rgb), 1.0);
     } else {
-        outAlbedo = vec4(materialAlbedo(base), 1.0);
+        outAlbedo = vec4(materialAlbedo(base), uShadowCatcher != 0 ? 2.0 : 1.0);
         outEmission = vec4(finiteOrZero(emission), 0.0);
     }
 }

@@ -8,6 +8,7 @@ layout(location = 1) out vec4 outDisplay;
 uniform sampler2D uReflected;
 uniform sampler2D uGPosition;
 uniform sampler2D uGEmission;
+uniform sampler2D uGAlbedo;  // w = 2 on a shadow catcher (pipeline/ground.h)
 uniform vec3 uBackground;
 uniform bool uTransparent;  // render.background: transparent: alpha is the coverage, the background 0
 uniform float uExposure;   // 2^EV
@@ -71,12 +72,25 @@ vec3 srgbEncode(vec3 c) {
 
 void main() {
     vec3 radiance;
-    // Coverage: 1 on a surface, 0 on the background; a volume or the blend
-    // layer in front covers the background by what they hide of it.
+    // Coverage: 1 on a surface, 0 on the background, a shadow catcher's alpha
+    // on one; a volume or the blend layer in front covers the background by what they hide of it.
     float alpha = 1.0;
     if (texture(uGPosition, vUv).w == 0.0) {
         radiance = uEnvironmentOn != 0 ? environmentBehind() : uBackground;
         alpha = 0.0;
+    } else if (texture(uGAlbedo, vUv).w == 2.0) {
+        // A shadow catcher: what the scene does to it (pipeline/ground.cpp's
+        // shadowCatcherPixel, operation for operation) over what lies behind.
+        // The reflected light's alpha holds its unshadowed direct light's luminance.
+        vec4 lit = texture(uReflected, vUv);
+        vec3 colour = vec3(0.0);
+        alpha = 0.0;
+        if (lit.a > 0.0) {
+            float r = dot(lit.rgb, LUMINANCE) / lit.a;
+            if (r <= 1.0) alpha = clamp(1.0 - r, 0.0, 1.0);
+            else colour = lit.rgb * (1.0 - 1.0 / r);
+        }
+        radiance = colour + (1.0 - alpha) * (uEnvironmentOn != 0 ? environmentBehind() : uBackground);
     } else {
         // An unlit surface (emission w = 1, gbuffer.frag) shows its base colour at any
         // exposure: its radiance is the colour over the exposure the display applies.

@@ -167,6 +167,13 @@ nlohmann::json configJson(const Config& c) {
           {"max_p95_de00", c.effects.maxP95De00}}},
     };
     // Only with an environment, so that run.json of a render without one is as it was.
+    if (c.ground.present) {
+        const GroundSpec& g = c.ground;
+        out["ground"] = {{"height", g.height ? nlohmann::json(*g.height) : nlohmann::json(nullptr)},  // null: the default
+                         {"radius", g.radius ? nlohmann::json(*g.radius) : nlohmann::json(nullptr)},
+                         {"color", vec(g.color)},
+                         {"shadow_catcher", g.shadowCatcher}};
+    }
     if (c.environment.present) {
         const EnvironmentSpec& e = c.environment;
         out["environment"] = {{"file", e.file.empty() ? nlohmann::json(nullptr) : nlohmann::json(e.file)},

@@ -1,6 +1,7 @@
 #include "io/formats/config_yaml.h"
 
 #include "io/formats/config_environment.h"
+#include "io/formats/config_ground.h"
 #include "io/formats/config_volumes.h"
 #include "io/formats/scene_gen.h"
 #include "io/formats/yaml_reader.h"
@@ -670,7 +671,8 @@ Config Parser::parse(const std::string& text) {
     if (!root.IsMap()) fail(rootVal.where, "expected a map of settings at the top level, got " + describe(root));
     Fields f = fields(rootVal,
                       {"scene", "animation", "camera", "gltf_lights", "lights", "frames", "turntable", "resolution",
-                       "render", "output", "sweep", "volumes", "environment", "effects", "effects_probe"});
+                       "render", "output", "sweep", "volumes", "environment", "ground", "effects",
+                       "effects_probe"});
 
     Config config;
     config.sourcePath = file_;
@@ -737,6 +739,7 @@ Config Parser::parse(const std::string& text) {
         if (!p->node.IsNull()) parseSweep(*p, config.sweep);
     }
     if (const Val* p = f.get("volumes")) config.volumes = parseVolumes(*this, *p, baseDir_);
+    if (const Val* p = f.get("ground")) config.ground = parseGround(*this, *p);
     if (const Val* p = f.get("environment")) {
         config.environment = parseEnvironment(*this, *p, [this](const std::string& path) { return resolvePath(path); });
         // Seen behind the scene unless render.background says otherwise.

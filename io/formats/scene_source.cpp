@@ -6,6 +6,7 @@
 #include "io/formats/scene_gen.h"
 #include "io/formats/volume_source.h"
 #include "pipeline/error.h"
+#include "pipeline/ground.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -40,6 +41,7 @@ Scene loadScene(const Config& config) {
     chooseAnimation(scene, config.animation);
     scene.volumes = loadVolumes(config.volumes);
     scene.environment = loadEnvironment(config.environment);
+    if (config.ground.present) addGround(scene, config.ground);
     // The .vdb files are inputs like the scene's buffers: run.json's fingerprint and
     // the output-folder checks cover them.
     for (const VolumeSpec& v : config.volumes) {

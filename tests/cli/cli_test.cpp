@@ -1,5 +1,6 @@
 // The real binary, run as a user would: exit codes (0 ok, 2 bad input or
 // usage, 1 other failure), their messages, and the files a render leaves.
+#include "io/formats/image_io.h"
 #include "process_util.h"
 #include "shared_scenes.h"
 
@@ -313,4 +314,34 @@ TEST(Cli, RendersOnEachBackend) {
         EXPECT_NE(slurp(out / "run.json").find(std::string("\"backend\": \"") + backend), std::string::npos)
             << slurp(out / "run.json");
     }
+}
+
+// --ground shadow_catcher over a transparent background, as a catalogue's
+// turntable: the scan opaque, its shadow on the invisible ground in the alpha,
+// the ground elsewhere not seen; a wrong value is refused naming the option.
+TEST(Cli, AShadowCatcherPutsTheShadowInTheAlpha) {
+    VPL_REQUIRE_SCENES(scenes);
+    const auto dir = vpltest::freshTempDir("cli");
+    const Result r = run("render --scene " + scenes + "/stanford_bunny/bunny_npm.glb --ground shadow_catcher "
+                         "--background transparent --mode direct --frames 1 --resolution 64x64 --exr --out " +
+                         (dir / "out").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const vpl::ImageRgbF exr = vpl::readExr((dir / "out" / "frame_0000.exr").string());
+    ASSERT_EQ(exr.alpha.size(), std::size_t(64 * 64));
+    int opaque = 0, shadow = 0, clear = 0;
+    for (float a : exr.alpha) {
+        opaque += a == 1.f;
+        shadow += a > 0.05f && a < 1.f;
+        clear += a == 0.f;
+    }
+    EXPECT_GT(opaque, 100) << "the bunny";
+    EXPECT_GT(shadow, 20) << "its shadows on the catcher";
+    EXPECT_GT(clear, 1000) << "the ground where no shadow falls, and the background";
+    EXPECT_NE(slurp(dir / "out" / "run.json").find("\"shadow_catcher\": true"), std::string::npos);
+    const Result bad = run("render --scene " + scenes + "/stanford_bunny/bunny_npm.glb --ground floor --out " +
+                           (dir / "bad").string());
+    EXPECT_EQ(bad.code, 2) << bad.output;
+    EXPECT_NE(bad.output.find("--ground: expected visible, shadow_catcher or none, got 'floor'"), std::string::npos)
+        << bad.output;
+    EXPECT_FALSE(fs::exists(dir / "bad" / "frame_0000.png"));
 }
