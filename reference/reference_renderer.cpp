@@ -358,7 +358,7 @@ struct ReferenceRenderer::Impl {
             const glm::vec3 side = glm::dot(s.geometricNormal, toLight) >= 0.f ? s.geometricNormal : -s.geometricNormal;
             const glm::vec3 origin = s.position + side * eps;
             const float tfar = std::isinf(dist) ? kInf : dist - 2.f * eps;
-            ++rays;
+            rays += occlusion;
             if (occlusion && tfar > 0.f && occluded(origin, toLight, tfar)) continue;
             if (litBy && li < 32) *litBy |= 1u << li;
             // The media between the surface and the light (their shadow).
@@ -381,7 +381,7 @@ struct ReferenceRenderer::Impl {
     // unoccluded from `origin` in direction toEnv (through the media), or 0.
     glm::vec3 environmentArriving(const glm::vec3& origin, const glm::vec3& toEnv, const FrameEnvironment& e,
                                   std::uint64_t& rays, bool occlusion = true) const {
-        ++rays;
+        rays += occlusion;
         if (occlusion && occluded(origin, toEnv, kInf)) return glm::vec3(0.f);
         return e.env->radiance(e.fromWorld * toEnv) * mediaTransmittance(origin, toEnv, kInf);
     }
