@@ -4,6 +4,7 @@
 // is not seen); in the box's shadow it is 1 (the light it loses, all of it);
 // the box itself is opaque. The bounce the box throws onto the ground is
 // added colour, on both renderers alike; a visible ground is an opaque surface.
+// The GPU's cases run on both back ends (EGL and OSMesa).
 #include "gpu/context.h"
 #include "gpu/renderer.h"
 #include "pipeline/frame.h"
@@ -96,7 +97,7 @@ ref::ReferenceImage referenceOf(const Scene& scene, const Config& cfg, int bounc
     return ref::ReferenceRenderer(scene, cfg.render, rs, cfg.width, cfg.height).render(resolveFrame(scene, cfg, 0));
 }
 
-class ShadowCatcher : public vpltest::DefaultBackendTest<::testing::Test> {};
+class ShadowCatcher : public vpltest::GlBackendTest {};
 
 }  // namespace
 
@@ -141,7 +142,7 @@ TEST(Ground, StandsUnderTheSceneWithoutMovingTheFraming) {
     EXPECT_THROW(addGround(empty, g), InputError);
 }
 
-TEST_F(ShadowCatcher, IsSeenOnlyInTheShadowOnBothRenderers) {
+TEST_P(ShadowCatcher, IsSeenOnlyInTheShadowOnBothRenderers) {
     const Scene scene = boxOnGround(true);
     const Config cfg = config(RenderMode::Direct);
     const GroundPixels px = groundPixels(scene, cfg);
@@ -176,7 +177,7 @@ TEST_F(ShadowCatcher, IsSeenOnlyInTheShadowOnBothRenderers) {
     EXPECT_GT(agree, ground * 95 / 100);
 }
 
-TEST_F(ShadowCatcher, KeepsTheBoxsBounceOnBothRenderers) {
+TEST_P(ShadowCatcher, KeepsTheBoxsBounceOnBothRenderers) {
     const Scene scene = boxOnGround(true);
     // Most of the light's RSM is ground, which cannot light itself: enough VPLs
     // that the box's few carry its bounce (at 64 VPLs, the GPU's was 0.23 of the reference's).
@@ -202,7 +203,7 @@ TEST_F(ShadowCatcher, KeepsTheBoxsBounceOnBothRenderers) {
     EXPECT_LT(worstLit, 1e-4f) << "the bounce adds light: it takes none";
 }
 
-TEST_F(ShadowCatcher, AVisibleGroundIsAnOpaqueSurface) {
+TEST_P(ShadowCatcher, AVisibleGroundIsAnOpaqueSurface) {
     const Scene scene = boxOnGround(false);
     const Config cfg = config(RenderMode::Direct);
     const GroundPixels px = groundPixels(scene, cfg);
@@ -217,3 +218,5 @@ TEST_F(ShadowCatcher, AVisibleGroundIsAnOpaqueSurface) {
         EXPECT_NEAR(f.linearRgb[std::size_t(i) * 3], truth.linearRgb[std::size_t(i) * 3], 1e-3f);
     }
 }
+
+VPL_ON_BOTH_BACKENDS(ShadowCatcher);
