@@ -579,17 +579,20 @@ struct ReferenceRenderer::Impl {
         const glm::vec3 background = display.transparentBackground ? glm::vec3(0.f) : display.background;
         const bool environmentBehind = display.environmentBackground && scene.environment;
         // A surface's emission, direct light and (bounces > 0) indirect light toward the camera.
+        // Without jitter the visible surface is the same for every sample:
+        // trace it once, then average spp indirect paths (and spp estimates of
+        // the environment's direct light).
+        const int paths = settings.jitter ? 1 : spp;
+        // The environment's direct light at `s` (unshadowed: `occlusion` false).
+        auto environmentMean = [&](const Surface& s, bool occlusion) {
+            if (!fc.env.sampler || s.albedo == glm::vec3(0.f)) return glm::vec3(0.f);
+            glm::dvec3 env(0.0);
+            for (int k = 0; k < paths; ++k) env += glm::dvec3(environmentLight(s, fc.env, rng, rays, occlusion));
+            return glm::vec3(env / double(paths));
+        };
         auto shade = [&](const Surface& s) {
             glm::vec3 radiance = s.emission + directLight(s, fc.lights, 0, fc.lights.size() - 1, rays);
-            // Without jitter the visible surface is the same for every
-            // sample: trace it once, then average spp indirect paths (and
-            // spp estimates of the environment's direct light).
-            const int paths = settings.jitter ? 1 : spp;
-            if (fc.env.sampler && s.albedo != glm::vec3(0.f)) {
-                glm::dvec3 env(0.0);
-                for (int k = 0; k < paths; ++k) env += glm::dvec3(environmentLight(s, fc.env, rng, rays));
-                radiance += glm::vec3(env / double(paths));
-            }
+            radiance += environmentMean(s, true);
             if (settings.bounces > 0 && (s.albedo.x > 0.f || s.albedo.y > 0.f || s.albedo.z > 0.f)) {
                 const FrameEnvironment* envBounce = fc.environmentBounces ? &fc.env : nullptr;
                 glm::dvec3 ind(0.0);
@@ -601,14 +604,7 @@ struct ReferenceRenderer::Impl {
         };
         // A shadow catcher's direct light with nothing in its way (its media kept), as the GPU's direct pass sums it.
         auto unshadowed = [&](const Surface& s) {
-            glm::vec3 u = directLight(s, fc.lights, 0, fc.lights.size() - 1, rays, nullptr, false);
-            const int paths = settings.jitter ? 1 : spp;
-            if (fc.env.sampler && s.albedo != glm::vec3(0.f)) {
-                glm::dvec3 env(0.0);
-                for (int k = 0; k < paths; ++k) env += glm::dvec3(environmentLight(s, fc.env, rng, rays, false));
-                u += glm::vec3(env / double(paths));
-            }
-            return u;
+            return directLight(s, fc.lights, 0, fc.lights.size() - 1, rays, nullptr, false) + environmentMean(s, false);
         };
         auto visible = [&](glm::dvec2 c, glm::vec3& radiance, float& alpha) {
             glm::vec3 origin, dir;

@@ -2,6 +2,7 @@
 
 #include "io/formats/config_yaml.h"
 #include "io/formats/environment_source.h"
+#include "io/formats/scene_gen.h"
 #include "pipeline/effect_choice.h"
 #include "pipeline/render_limits.h"
 #include "pipeline/sequence.h"
@@ -153,7 +154,7 @@ void applyEnvironment(const std::string& text, Config& cfg) {
     env.present = true;
     env.where = env.fileWhere = where;
     glm::vec3 rgb(0.f);
-    if (text.rfind("generated:", 0) == 0) {
+    if (text.rfind(kGeneratedPrefix, 0) == 0) {
         if (text != kGeneratedSky)
             throw InputError(where, "unknown generated environment '" + text + "'; known: " + kGeneratedSky);
         env.file = text;

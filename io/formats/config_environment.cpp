@@ -1,13 +1,13 @@
 #include "io/formats/config_environment.h"
 
 #include "io/formats/environment_source.h"
+#include "io/formats/scene_gen.h"
 
 namespace vpl {
 
 EnvironmentSpec parseEnvironment(const yaml::Reader& r, const yaml::Val& v,
                                  const std::function<std::string(const std::string&)>& resolvePath) {
     using yaml::Val;
-    const std::string generated = "generated:";
     EnvironmentSpec env;
     env.present = true;
     env.where = v.where;
@@ -15,7 +15,7 @@ EnvironmentSpec parseEnvironment(const yaml::Reader& r, const yaml::Val& v,
     const auto setFile = [&](const Val& f) {
         const std::string file = r.string(f);
         if (file.empty()) r.fail(f, "must not be empty (an .exr or .hdr file, or generated:sky)");
-        if (file.rfind(generated, 0) == 0 && file != kGeneratedSky)
+        if (file.rfind(kGeneratedPrefix, 0) == 0 && file != kGeneratedSky)
             r.fail(f, "unknown generated environment '" + file + "'; known: " + kGeneratedSky);
         env.file = resolvePath(file);
         env.fileWhere = f.where;

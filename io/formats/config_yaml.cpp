@@ -40,7 +40,6 @@ constexpr float kDegToRad = 0.017453292519943295f;
 constexpr int kMaxResolution = 16384;
 // Frames per second: from one frame per ~2.8 hours (time-lapse of a sun path) to 1e6.
 constexpr double kMinFps = 1e-4, kMaxFps = 1e6;
-constexpr const char* kGeneratedPrefix = "generated:";
 
 class Parser : public yaml::Reader {
 public:

@@ -7,6 +7,10 @@
 
 namespace vpl {
 
+// What a path naming something the project makes begins with: generated:NAME
+// for a scene (below), generated:sky for the environment (environment_source.h).
+inline constexpr const char* kGeneratedPrefix = "generated:";
+
 // Names of the generators ("relic_room", ...).
 std::vector<std::string> generatedSceneNames();
 

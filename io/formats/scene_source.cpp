@@ -9,20 +9,19 @@
 #include "pipeline/ground.h"
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 
 namespace vpl {
 namespace {
 
-const std::string kGenerated = "generated:";
-
-bool isGenerated(const std::string& path) { return path.rfind(kGenerated, 0) == 0; }
+bool isGenerated(const std::string& path) { return path.rfind(kGeneratedPrefix, 0) == 0; }
 
 }  // namespace
 
 Scene loadScene(const std::string& pathOrGenerated, const UriPolicy& policy) {
     if (isGenerated(pathOrGenerated))
-        return loadGlbFromMemory(generateSceneGlb(pathOrGenerated.substr(kGenerated.size())), pathOrGenerated);
+        return loadGlbFromMemory(generateSceneGlb(pathOrGenerated.substr(std::strlen(kGeneratedPrefix))), pathOrGenerated);
     return loadGltfFile(pathOrGenerated, policy);
 }
 

@@ -180,7 +180,7 @@ TEST_P(ShadowCatcher, IsSeenOnlyInTheShadowOnBothRenderers) {
 TEST_P(ShadowCatcher, KeepsTheBoxsBounceOnBothRenderers) {
     const Scene scene = boxOnGround(true);
     // Most of the light's RSM is ground, which cannot light itself: enough VPLs
-    // that the box's few carry its bounce (at 64 VPLs, the GPU's was 0.23 of the reference's).
+    // that the box's few carry its bounce (at 64 VPLs and a 64² RSM, the GPU's was 0.23 of the reference's).
     Config cfg = config(RenderMode::Rsm);
     cfg.render.vplCount = 1024;
     cfg.render.rsmSize = 128;
